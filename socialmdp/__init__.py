@@ -1,0 +1,1 @@
+"""Extended Social MDPs grounded in MuJoCo."""

@@ -1,0 +1,204 @@
+"""Grid layouts read from ASCII maps: walls, landmarks, and where each robot and object starts.
+
+A map is a rectangle of one-character cells, one text row per grid row (row 0 at the top):
+
+    .  floor              #  wall
+    Y  yellow robot       R  red robot
+    A  axe                L  log               B  water bucket
+    C  construction site  T  tree
+
+Landmarks are floor cells that robots and objects may enter; robots and objects start on
+floor cells. Each entity appears at most once; both robots, at least one object and at
+least one landmark are required. Lines starting with ``;`` are comments.
+
+Cells are indexed row-major, ``cell = row * width + col``, everywhere in the package.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+AGENTS = ("yellow", "red")
+AGENT_SYMBOLS = {"Y": "yellow", "R": "red"}
+OBJECT_SYMBOLS = {"A": "axe", "L": "log", "B": "bucket"}
+LANDMARK_SYMBOLS = {"C": "construction_site", "T": "tree"}
+FLOOR, WALL = ".", "#"
+
+# Canonical orders, so that state vectors and goal lists do not depend on map reading order.
+OBJECT_ORDER = ("axe", "log", "bucket")
+LANDMARK_ORDER = ("construction_site", "tree")
+
+
+@dataclass(frozen=True)
+class Layout:
+    """An immutable grid world: static walls and landmarks, initial cells of robots and objects.
+
+    Attributes:
+        height: Number of rows.
+        width: Number of columns.
+        walls: Row-major flags, ``len == height * width``; True where a wall stands.
+        agent_cells: Start cell of ``(yellow, red)``.
+        objects: Object names present, in ``OBJECT_ORDER``.
+        object_cells: Start cell of each object, aligned with ``objects``.
+        landmarks: Landmark names present, in ``LANDMARK_ORDER``.
+        landmark_cells: Cell of each landmark, aligned with ``landmarks``.
+        name: A label for messages and file names.
+    """
+
+    height: int
+    width: int
+    walls: tuple[bool, ...] = field(repr=False)
+    agent_cells: tuple[int, int]
+    objects: tuple[str, ...]
+    object_cells: tuple[int, ...]
+    landmarks: tuple[str, ...]
+    landmark_cells: tuple[int, ...]
+    name: str = "layout"
+
+    @property
+    def n_cells(self) -> int:
+        return self.height * self.width
+
+    @property
+    def n_entities(self) -> int:
+        """Entities in a state vector: the two robots, then the objects."""
+        return 2 + len(self.objects)
+
+    @property
+    def entity_names(self) -> tuple[str, ...]:
+        return AGENTS + self.objects
+
+    @cached_property
+    def wall_mask(self) -> np.ndarray:
+        """Bool array ``[n_cells]``, True on walls."""
+        return np.array(self.walls, dtype=bool)
+
+    def initial_cells(self) -> tuple[int, ...]:
+        """The start state as cells ``(yellow, red, *objects)``."""
+        return self.agent_cells + self.object_cells
+
+    def rowcol(self, cell: int) -> tuple[int, int]:
+        return divmod(int(cell), self.width)
+
+    def cell(self, row: int, col: int) -> int:
+        return row * self.width + col
+
+    def object_index(self, name: str) -> int:
+        if name not in self.objects:
+            raise ValueError(f"object {name!r} is not in layout {self.name!r} (has {list(self.objects)})")
+        return self.objects.index(name)
+
+    def landmark_cell(self, name: str) -> int:
+        if name not in self.landmarks:
+            raise ValueError(f"landmark {name!r} is not in layout {self.name!r} (has {list(self.landmarks)})")
+        return self.landmark_cells[self.landmarks.index(name)]
+
+    def render(self, cells: tuple[int, ...] | None = None) -> str:
+        """ASCII picture of a state (default: the start), in the map's own symbols."""
+        cells = self.initial_cells() if cells is None else tuple(int(c) for c in cells)
+        grid = [WALL if w else FLOOR for w in self.walls]
+        for name, c in zip(self.landmarks, self.landmark_cells):
+            grid[c] = _symbol_of(LANDMARK_SYMBOLS, name).lower()
+        for name, c in zip(self.entity_names, cells):
+            grid[c] = _symbol_of({**AGENT_SYMBOLS, **OBJECT_SYMBOLS}, name)
+        rows = ["".join(grid[r * self.width:(r + 1) * self.width]) for r in range(self.height)]
+        return "\n".join(rows)
+
+
+def _symbol_of(table: dict[str, str], name: str) -> str:
+    return next(s for s, n in table.items() if n == name)
+
+
+def parse_layout(text: str, name: str = "layout") -> Layout:
+    """Parse an ASCII map (see the module docstring) into a `Layout`.
+
+    Raises:
+        ValueError: naming the row, the column and the symbol, for an unknown symbol, a
+            doubled entity, a ragged map; naming the entity for a missing one; naming the
+            landmark when no object can be pushed onto it.
+    """
+    rows = [line.rstrip("\n") for line in text.splitlines()]
+    rows = [r.strip() for r in rows if r.strip() and not r.strip().startswith(";")]
+    if not rows:
+        raise ValueError(f"layout {name!r}: the map is empty")
+    width = len(rows[0])
+    walls: list[bool] = []
+    found: dict[str, int] = {}
+    symbols = {**AGENT_SYMBOLS, **OBJECT_SYMBOLS, **LANDMARK_SYMBOLS}
+    for r, line in enumerate(rows):
+        if len(line) != width:
+            raise ValueError(
+                f"layout {name!r}: row {r} has {len(line)} columns, row 0 has {width}")
+        for c, ch in enumerate(line):
+            walls.append(ch == WALL)
+            if ch in (FLOOR, WALL):
+                continue
+            if ch not in symbols:
+                raise ValueError(
+                    f"layout {name!r}: unknown symbol {ch!r} at row {r}, column {c} "
+                    f"(known: {''.join(sorted(symbols))}{FLOOR}{WALL})")
+            entity = symbols[ch]
+            if entity in found:
+                r0, c0 = divmod(found[entity], width)
+                raise ValueError(
+                    f"layout {name!r}: symbol {ch!r} ({entity}) at row {r}, column {c} "
+                    f"appears again (first at row {r0}, column {c0})")
+            found[entity] = r * width + c
+    for agent in AGENTS:
+        if agent not in found:
+            raise ValueError(f"layout {name!r}: missing the {agent} robot "
+                             f"(symbol {_symbol_of(AGENT_SYMBOLS, agent)!r})")
+    objects = tuple(o for o in OBJECT_ORDER if o in found)
+    landmarks = tuple(lm for lm in LANDMARK_ORDER if lm in found)
+    if not objects:
+        raise ValueError(f"layout {name!r}: no object (symbols {''.join(OBJECT_SYMBOLS)})")
+    if not landmarks:
+        raise ValueError(f"layout {name!r}: no landmark (symbols {''.join(LANDMARK_SYMBOLS)})")
+    layout = Layout(
+        height=len(rows), width=width, walls=tuple(walls),
+        agent_cells=(found["yellow"], found["red"]),
+        objects=objects, object_cells=tuple(found[o] for o in objects),
+        landmarks=landmarks, landmark_cells=tuple(found[lm] for lm in landmarks),
+        name=name)
+    _check_landmarks_reachable(layout)
+    return layout
+
+
+def _check_landmarks_reachable(layout: Layout) -> None:
+    """Every landmark must be a cell onto which some object can be pushed by some robot."""
+    from socialmdp.world.pushing import pushable_cells  # local: pushing imports Layout
+
+    for lm, cell in zip(layout.landmarks, layout.landmark_cells):
+        if not any(pushable_cells(layout, i)[cell] for i in range(len(layout.objects))):
+            r, c = layout.rowcol(cell)
+            sym = _symbol_of(LANDMARK_SYMBOLS, lm)
+            raise ValueError(
+                f"layout {layout.name!r}: landmark {sym!r} ({lm}) at row {r}, column {c} "
+                "cannot be reached by any object")
+
+
+def load_layout(path: str | Path) -> Layout:
+    """Read a map file; the layout's name is the file's stem."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"layout file {str(path)!r} does not exist")
+    return parse_layout(path.read_text(), name=path.stem)
+
+
+def builtin_layout(name: str = "default") -> Layout:
+    """A layout shipped with the package (``socialmdp/world/layouts/<name>.txt``)."""
+    files = resources.files("socialmdp.world") / "layouts"
+    available = sorted(p.name[:-4] for p in files.iterdir() if p.name.endswith(".txt"))
+    if name not in available:
+        raise ValueError(f"no built-in layout {name!r} (available: {available})")
+    return parse_layout((files / f"{name}.txt").read_text(), name=name)
+
+
+def default_layout() -> Layout:
+    """The paper's 10x10 world, arranged so that exchange pays off (see layouts/default.txt)."""
+    return builtin_layout("default")
