@@ -1,0 +1,104 @@
+<!--
+  Differential-drive pushing robot. Describes only the robot: the scene attaches it once per agent with a
+  prefix ("yellow/", "red/") and recolours the material `paint`. Frame: the robot faces +x; the origin of
+  body `base` lies on the ground under the midpoint of the wheel axle. See README.md for numbers.
+-->
+<mujoco model="diffdrive">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="0.002" integrator="implicitfast"/>
+
+  <asset>
+    <material name="paint" rgba="0.8 0.8 0.8 1" specular="0.3" shininess="0.4"/>
+    <material name="rubber" rgba="0.08 0.08 0.08 1" specular="0.05"/>
+    <material name="metal" rgba="0.55 0.57 0.6 1" specular="0.6" shininess="0.6"/>
+    <material name="sensor" rgba="0.15 0.15 0.18 1" specular="0.4"/>
+  </asset>
+
+  <default>
+    <default class="diffdrive">
+      <geom condim="3" solref="0.005 1"/>
+      <default class="visual">
+        <geom contype="0" conaffinity="0" group="2" density="0"/>
+      </default>
+      <default class="collision">
+        <geom group="3"/>
+        <default class="chassis">
+          <geom type="cylinder" size="0.16 0.05" mass="4.0"/>
+        </default>
+        <default class="tyre">
+          <geom type="cylinder" size="0.05 0.015" mass="0.3" friction="1.0 0.005 0.0001" euler="90 0 0"/>
+        </default>
+        <default class="caster">
+          <geom type="sphere" size="0.02" mass="0.05" priority="1" friction="0.01 0.001 0.0001"/>
+        </default>
+        <default class="bumper">
+          <geom type="box" size="0.008 0.075 0.045" mass="0.15" priority="2" friction="0.05 0.001 0.0001"/>
+        </default>
+      </default>
+      <default class="wheel">
+        <joint type="hinge" axis="0 1 0" armature="0.005" damping="0.01" frictionloss="0.002"/>
+        <velocity kv="1.0" ctrlrange="-12 12" forcelimited="true" forcerange="-1.5 1.5"/>
+      </default>
+    </default>
+  </default>
+
+  <worldbody>
+    <body name="base" childclass="diffdrive">
+      <freejoint name="root"/>
+
+      <!-- Collision: chassis (bottom 0.03 m above ground), two casters, V bumper (concave, opening +x). -->
+      <geom name="chassis" class="chassis" pos="0 0 0.08"/>
+      <geom name="caster_front" class="caster" pos="0.11 0 0.021"/>
+      <geom name="caster_rear" class="caster" pos="-0.11 0 0.021"/>
+      <geom name="bumper_left" class="bumper" pos="0.1786 0.0705 0.06" euler="0 0 -20"/>
+      <geom name="bumper_right" class="bumper" pos="0.1786 -0.0705 0.06" euler="0 0 20"/>
+
+      <!-- Visual only: painted shell, top plate, sensor dome, heading marker, bumper. -->
+      <geom name="shell" class="visual" type="cylinder" size="0.16 0.05" pos="0 0 0.08" material="paint"/>
+      <geom name="top_plate" class="visual" type="cylinder" size="0.145 0.006" pos="0 0 0.136" material="paint"/>
+      <geom name="sensor_dome" class="visual" type="cylinder" size="0.04 0.025" pos="0.02 0 0.165"
+            material="sensor"/>
+      <geom name="heading_marker" class="visual" type="box" size="0.03 0.02 0.004" pos="0.11 0 0.142"
+            material="sensor"/>
+      <geom name="bumper_left_visual" class="visual" type="box" size="0.008 0.075 0.045"
+            pos="0.1786 0.0705 0.06" euler="0 0 -20" material="metal"/>
+      <geom name="bumper_right_visual" class="visual" type="box" size="0.008 0.075 0.045"
+            pos="0.1786 -0.0705 0.06" euler="0 0 20" material="metal"/>
+      <geom name="caster_front_visual" class="visual" type="sphere" size="0.02" pos="0.11 0 0.021"
+            material="metal"/>
+      <geom name="caster_rear_visual" class="visual" type="sphere" size="0.02" pos="-0.11 0 0.021"
+            material="metal"/>
+
+      <!-- Middle of the bumper's mouth (plane through the two arm tips): where an object's near face meets it. -->
+      <site name="bumper" pos="0.2043 0 0.06" size="0.01" rgba="1 0 0 0.5" group="4"/>
+      <site name="centre" pos="0 0 0.08" size="0.01" rgba="0 1 0 0.5" group="4"/>
+
+      <body name="left_wheel" pos="0 0.125 0.05">
+        <joint name="left_wheel" class="wheel"/>
+        <geom name="left_tyre" class="tyre"/>
+        <geom name="left_tyre_visual" class="visual" type="cylinder" size="0.05 0.015" euler="90 0 0"
+              material="rubber"/>
+        <geom name="left_hub_visual" class="visual" type="cylinder" size="0.02 0.017" euler="90 0 0"
+              material="metal"/>
+      </body>
+      <body name="right_wheel" pos="0 -0.125 0.05">
+        <joint name="right_wheel" class="wheel"/>
+        <geom name="right_tyre" class="tyre"/>
+        <geom name="right_tyre_visual" class="visual" type="cylinder" size="0.05 0.015" euler="90 0 0"
+              material="rubber"/>
+        <geom name="right_hub_visual" class="visual" type="cylinder" size="0.02 0.017" euler="90 0 0"
+              material="metal"/>
+      </body>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <velocity name="left_wheel" joint="left_wheel" class="wheel"/>
+    <velocity name="right_wheel" joint="right_wheel" class="wheel"/>
+  </actuator>
+
+  <sensor>
+    <jointvel name="left_wheel_vel" joint="left_wheel"/>
+    <jointvel name="right_wheel_vel" joint="right_wheel"/>
+  </sensor>
+</mujoco>
