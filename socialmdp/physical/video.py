@@ -1,0 +1,324 @@
+"""Atomic H.264 MP4 writing (imageio's ffmpeg plugin), JSON sidecars, and reading videos back."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+import imageio.v2 as imageio
+import numpy as np
+
+#: Version of the sidecar layout written by :func:`write_sidecar`; bump it when a field changes meaning.
+SIDECAR_SCHEMA_VERSION = 1
+#: Frames per second of stimulus videos.
+DEFAULT_FPS = 30.0
+#: Marker in the names of files being written; a finished file never has it, a killed run leaves it behind.
+PARTIAL_MARK = ".partial"
+
+
+def partial_path(path: Path) -> Path:
+    """Returns the temporary name under which ``path`` is written: ``clip.mp4`` -> ``clip.partial.mp4``.
+
+    It sits in the same folder (so the final rename is atomic) and keeps the extension (ffmpeg picks the
+    container from it).
+    """
+    return path.with_name(path.stem + PARTIAL_MARK + path.suffix)
+
+
+def is_partial(path: Path) -> bool:
+    """Tells whether ``path`` is a temporary file of an unfinished write (see :func:`partial_path`)."""
+    return path.stem.endswith(PARTIAL_MARK)
+
+
+def _replace_durably(tmp: Path, final: Path) -> None:
+    with open(tmp, "rb") as handle:
+        os.fsync(handle.fileno())
+    os.replace(tmp, final)
+
+
+class VideoWriter:
+    """Streams RGB frames into an H.264 MP4 that appears under its final name only when complete.
+
+    Frames go to ffmpeg as they come (nothing is kept in memory but small per-frame records). The file is
+    written as ``name.partial.mp4`` and renamed on a clean exit from the ``with`` block; on any exception,
+    KeyboardInterrupt included, ffmpeg is stopped and the partial file removed, and an existing file under
+    the final name is left untouched.
+
+    Sizes: libx264 with yuv420p needs even sides, and imageio would silently rescale frames whose sides are
+    not multiples of ``macro_block_size``, distorting the picture. This writer rescales nothing: a frame size
+    that is not a multiple of ``macro_block_size`` (16 by default: 640x480, 1280x720 are) is rejected. Pass
+    ``macro_block_size=2`` for sizes such as 1920x1080, which x264 encodes exactly (it pads internally and
+    crops on decoding).
+
+    Example:
+        >>> with VideoWriter(Path("renders/s01.mp4")) as video:
+        ...     for step, frame in frames:
+        ...         video.append(frame, {"step": step})
+        >>> video.records  # one dict per frame, with its index, for the sidecar
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        fps: float = DEFAULT_FPS,
+        crf: int = 18,
+        encoder_preset: str = "medium",
+        macro_block_size: int = 16,
+    ) -> None:
+        """Prepares the writer; ffmpeg starts with the first frame.
+
+        Args:
+            path: final file name, ending in ``.mp4``.
+            fps: frames per second.
+            crf: x264 constant rate factor, 0 (lossless) to 51; 18 is visually lossless.
+            encoder_preset: x264 speed preset ("ultrafast" ... "veryslow").
+            macro_block_size: frame sides must be multiples of it (>= 2, even).
+
+        Raises:
+            ValueError: bad suffix, fps, crf or macro_block_size.
+        """
+        self.path = Path(path)
+        if self.path.suffix.lower() != ".mp4":
+            raise ValueError(f"video path {self.path} must end in .mp4")
+        if fps <= 0:
+            raise ValueError(f"fps={fps} must be positive")
+        if not 0 <= crf <= 51:
+            raise ValueError(f"crf={crf} must be in [0, 51]")
+        if macro_block_size < 2 or macro_block_size % 2:
+            raise ValueError(f"macro_block_size={macro_block_size} must be even and >= 2 (yuv420p)")
+        self.fps = float(fps)
+        self.crf = int(crf)
+        self.encoder_preset = encoder_preset
+        self.macro_block_size = int(macro_block_size)
+        self.partial = partial_path(self.path)
+        self.size: tuple[int, int] | None = None  # (width, height) of the first frame
+        self.records: list[dict[str, Any]] = []
+        self._writer: Any = None
+        self._closed = False
+
+    @property
+    def frame_count(self) -> int:
+        """Frames appended so far."""
+        return len(self.records)
+
+    def __enter__(self) -> VideoWriter:
+        return self
+
+    def append(self, frame: np.ndarray, record: Mapping[str, Any] | None = None) -> None:
+        """Encodes one frame.
+
+        Args:
+            frame: RGB image, shape (H, W, 3), dtype uint8; every frame the size of the first.
+            record: small per-frame facts for the sidecar (time, step, ...); stored with ``"frame": index``.
+
+        Raises:
+            ValueError: wrong shape, dtype, or size (the message names expected and actual).
+            RuntimeError: the writer is closed.
+        """
+        if self._closed:
+            raise RuntimeError(f"{self.path}: append after close")
+        if frame.ndim != 3 or frame.shape[2] != 3 or frame.dtype != np.uint8:
+            raise ValueError(f"frame must be (H, W, 3) uint8, got {frame.shape} {frame.dtype}")
+        height, width = frame.shape[:2]
+        if self.size is None:
+            self._open(width, height)
+        elif (width, height) != self.size:
+            raise ValueError(
+                f"frame {len(self.records)} is {width}x{height}, the video is {self.size[0]}x{self.size[1]}"
+            )
+        self._writer.append_data(frame)
+        self.records.append({"frame": len(self.records), **(record or {})})
+
+    def _open(self, width: int, height: int) -> None:
+        block = self.macro_block_size
+        if width % block or height % block:
+            raise ValueError(
+                f"frame size {width}x{height} is not a multiple of macro_block_size={block}; use e.g. "
+                f"{width - width % block}x{height - height % block}, or macro_block_size=2 for any even size"
+            )
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.size = (width, height)
+        self._writer = imageio.get_writer(
+            self.partial,
+            format="FFMPEG",
+            mode="I",
+            fps=self.fps,
+            codec="libx264",
+            pixelformat="yuv420p",
+            macro_block_size=block,
+            quality=None,  # rate control by crf below instead of imageio's 0-10 scale
+            ffmpeg_params=["-crf", str(self.crf), "-preset", self.encoder_preset, "-movflags", "+faststart"],
+            ffmpeg_log_level="error",
+        )
+
+    def close(self) -> None:
+        """Finishes encoding and renames the file to its final name.
+
+        Raises:
+            ValueError: no frame was appended (an empty MP4 is not written).
+        """
+        if self._closed:
+            return
+        self._closed = True
+        if self._writer is None:
+            raise ValueError(f"{self.path}: no frames were appended; nothing written")
+        try:
+            self._writer.close()
+            _replace_durably(self.partial, self.path)
+        except BaseException:
+            self.partial.unlink(missing_ok=True)
+            raise
+
+    def abort(self) -> None:
+        """Stops ffmpeg and removes the partial file; the final name is not touched."""
+        self._closed = True
+        try:
+            if self._writer is not None:
+                self._writer.close()
+        except Exception:  # ffmpeg may already be gone (killed, broken pipe): the file is removed regardless
+            pass
+        finally:
+            self._writer = None
+            self.partial.unlink(missing_ok=True)
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def _to_json(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"sidecar value of type {type(value).__name__} is not JSON-serialisable: {value!r}")
+
+
+def write_json_atomic(path: str | os.PathLike[str], payload: Mapping[str, Any]) -> Path:
+    """Writes ``payload`` as JSON to ``path`` through a partial file and a rename.
+
+    numpy arrays and scalars are converted to lists and numbers; ``NaN`` is refused (not JSON).
+
+    Args:
+        path: final file name.
+        payload: JSON-serialisable mapping.
+
+    Returns:
+        ``path`` as a Path.
+
+    Raises:
+        TypeError, ValueError: a value cannot be written as JSON (nothing is left on disk).
+    """
+    path = Path(path)
+    text = json.dumps(payload, indent=1, default=_to_json, allow_nan=False)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = partial_path(path)
+    try:
+        tmp.write_text(text + "\n", encoding="utf-8")
+        _replace_durably(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_sidecar(path: str | os.PathLike[str], payload: Mapping[str, Any]) -> Path:
+    """Writes a video's JSON sidecar atomically, with ``schema_version`` first.
+
+    Args:
+        path: sidecar name, conventionally the video's with ``.json``.
+        payload: the video's facts (scenario, seed, fps, ``frames``: one record per video frame, ...).
+
+    Returns:
+        ``path`` as a Path.
+
+    Raises:
+        ValueError: ``payload`` carries a different ``schema_version``, or a value is not JSON.
+    """
+    version = payload.get("schema_version", SIDECAR_SCHEMA_VERSION)
+    if version != SIDECAR_SCHEMA_VERSION:
+        raise ValueError(f"sidecar schema_version {version!r}; this writer writes {SIDECAR_SCHEMA_VERSION}")
+    return write_json_atomic(path, {"schema_version": SIDECAR_SCHEMA_VERSION, **payload})
+
+
+def read_sidecar(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Reads a sidecar and checks its schema version.
+
+    Raises:
+        ValueError: missing or unknown ``schema_version``.
+    """
+    payload = json.loads(Path(path).read_text(encoding="utf-8"))
+    if payload.get("schema_version") != SIDECAR_SCHEMA_VERSION:
+        raise ValueError(
+            f"{path}: schema_version {payload.get('schema_version')!r}, expected {SIDECAR_SCHEMA_VERSION}"
+        )
+    return payload
+
+
+@dataclass(frozen=True)
+class VideoInfo:
+    """What a video file holds, as ffmpeg reads it back.
+
+    Attributes:
+        frames: number of decoded frames.
+        width: frame width in pixels.
+        height: frame height in pixels.
+        codec: ffmpeg's codec name, e.g. "h264".
+        pix_fmt: pixel format, e.g. "yuv420p(progressive)".
+        fps: frames per second in the container.
+    """
+
+    frames: int
+    width: int
+    height: int
+    codec: str
+    pix_fmt: str
+    fps: float
+
+
+def iter_frames(path: str | os.PathLike[str]) -> Iterator[np.ndarray]:
+    """Decodes a video frame by frame.
+
+    Yields:
+        RGB frames, shape (H, W, 3), dtype uint8.
+    """
+    reader = imageio.get_reader(Path(path), format="FFMPEG")
+    try:
+        yield from reader  # iterate: the reader reports its length as inf
+    finally:
+        reader.close()
+
+
+def read_video_info(path: str | os.PathLike[str]) -> VideoInfo:
+    """Decodes a whole video to count its frames, and reports its size and codec.
+
+    Args:
+        path: an MP4 (or anything ffmpeg reads).
+    """
+    reader = imageio.get_reader(Path(path), format="FFMPEG")
+    try:
+        meta = reader.get_meta_data()
+        frames = sum(1 for _ in reader)
+    finally:
+        reader.close()
+    width, height = meta["size"]
+    return VideoInfo(
+        frames=frames,
+        width=int(width),
+        height=int(height),
+        codec=str(meta.get("codec", "")),
+        pix_fmt=str(meta.get("pix_fmt", "")),
+        fps=float(meta.get("fps", 0.0)),
+    )
