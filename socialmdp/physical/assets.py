@@ -1,0 +1,65 @@
+"""The one loader for the MJCF files under ``models/``: every model path is resolved and checked here."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+"""The repository's ``models/`` folder (robots, objects, landmarks, arena)."""
+
+
+def model_path(*parts: str) -> Path:
+    """The path of a file under ``models/``, checked to exist.
+
+    Args:
+        *parts: Path components below ``models/``, e.g. ``("objects", "axe.xml")``.
+
+    Returns:
+        The absolute path.
+
+    Raises:
+        FileNotFoundError: naming the full path that does not exist.
+    """
+    path = MODELS_DIR.joinpath(*parts)
+    if not path.is_file():
+        raise FileNotFoundError(f"model file {str(path)!r} does not exist (models folder: {str(MODELS_DIR)!r})")
+    return path
+
+
+def load_spec(*parts: str) -> mujoco.MjSpec:
+    """Parse a model file under ``models/`` into a fresh, editable `mujoco.MjSpec`.
+
+    Each call returns a new spec, so one file can be attached several times (``MjSpec.attach`` consumes
+    the child it attaches).
+
+    Raises:
+        FileNotFoundError: naming the path, when the file does not exist.
+        ValueError: naming the path and MuJoCo's message, when the file does not parse.
+    """
+    path = model_path(*parts)
+    try:
+        return mujoco.MjSpec.from_file(str(path))
+    except Exception as error:  # MuJoCo raises a bare ValueError/mujoco.FatalError with its own text.
+        raise ValueError(f"cannot parse model file {str(path)!r}: {error}") from error
+
+
+def arena_spec() -> mujoco.MjSpec:
+    """``models/arena/arena.xml``: floor, lights, cameras, wall and cell-line classes."""
+    return load_spec("arena", "arena.xml")
+
+
+def robot_spec(robot: str = "diffdrive") -> mujoco.MjSpec:
+    """``models/robots/<robot>/<robot>.xml``."""
+    return load_spec("robots", robot, f"{robot}.xml")
+
+
+def object_spec(name: str) -> mujoco.MjSpec:
+    """``models/objects/<name>.xml`` for ``name`` in ``axe``, ``log``, ``bucket``."""
+    return load_spec("objects", f"{name}.xml")
+
+
+def landmark_spec(name: str) -> mujoco.MjSpec:
+    """``models/landmarks/<name>.xml`` for ``name`` in ``tree``, ``construction_site``."""
+    return load_spec("landmarks", f"{name}.xml")
