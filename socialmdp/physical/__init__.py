@@ -1,6 +1,5 @@
-"""The MuJoCo grounding of the grid world: model files, scene assembly and discretisation."""
+"""The MuJoCo grounding of the grid world; import submodules (``scene``, ``assets``, ...) directly.
 
-from socialmdp.physical.scene import (Discretised, Scene, build_scene, cell_center, cell_of,
-                                      discretise)
-
-__all__ = ["Discretised", "Scene", "build_scene", "cell_center", "cell_of", "discretise"]
+This package file imports nothing on purpose: `socialmdp.physical.gl` must choose ``MUJOCO_GL`` before the
+first ``import mujoco``, and importing the package must not import mujoco behind its back.
+"""
