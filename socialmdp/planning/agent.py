@@ -1,0 +1,147 @@
+"""The acting social robot: plans from the current state and keeps a posterior over the other's type.
+
+Algorithm 1 and Eq. 5-6. The belief is a joint distribution over hypotheses
+``(g~_j, xi~_j)`` (physical goal x social goal of the other robot), uniform at t = 0. After
+each step it is multiplied by the likelihood of the other's observed action under each
+hypothesis' predicted level-(l-1) policy at the previous state (the deterministic transition
+term T is the same for every hypothesis and cancels). A small lapse rate keeps a surprising
+action from zeroing a hypothesis. A level-0 robot keeps no belief.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
+from socialmdp.world.grid import N_ACTIONS
+from socialmdp.world.layout import AGENTS, Layout
+
+
+def hypothesis_space(goals: tuple[PhysicalGoal, ...],
+                     socials: tuple[SocialGoal, ...] = SOCIAL_GOALS) -> list[AgentType]:
+    """Every (physical goal, social goal) pair, physical goal major."""
+    return [AgentType(g, x) for g in goals for x in socials]
+
+
+@dataclass
+class Belief:
+    """A joint posterior over the other robot's type.
+
+    Attributes:
+        hypotheses: The candidate types, length H.
+        probs: ``[H]`` probabilities.
+    """
+
+    hypotheses: list[AgentType]
+    probs: np.ndarray
+
+    @classmethod
+    def uniform(cls, hypotheses: list[AgentType]) -> Belief:
+        return cls(list(hypotheses), np.full(len(hypotheses), 1.0 / len(hypotheses)))
+
+    def update(self, likelihood: np.ndarray) -> None:
+        """Bayes' rule with per-hypothesis likelihoods ``[H]``."""
+        post = self.probs * likelihood
+        total = post.sum()
+        if not np.isfinite(total) or total <= 0:
+            raise ValueError("belief update produced no probability mass")
+        self.probs = post / total
+
+    def social_marginal(self) -> dict[str, float]:
+        out = {x.value: 0.0 for x in SOCIAL_GOALS}
+        for h, p in zip(self.hypotheses, self.probs):
+            out[h.social.value] += float(p)
+        return out
+
+    def goal_marginal(self) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for h, p in zip(self.hypotheses, self.probs):
+            out[h.goal.label] = out.get(h.goal.label, 0.0) + float(p)
+        return out
+
+    def most_likely(self) -> tuple[str, str]:
+        """(physical goal label, social goal) with the highest marginal probability each."""
+        g, s = self.goal_marginal(), self.social_marginal()
+        return max(g, key=g.get), max(s, key=s.get)
+
+
+@dataclass
+class SocialAgent:
+    """One robot of the extended Social MDP.
+
+    Attributes:
+        index: 0 for yellow, 1 for red.
+        agent_type: Its own physical and social goal.
+        level: Its reasoning level (0 = plain MDP).
+        goals: The physical goals it considers the other may have.
+        config: Planner settings.
+        lapse: Probability that an observed action is a random lapse (belief robustness).
+        seed: Seed of its random generator (tie-breaking among equally good actions).
+    """
+
+    index: int
+    agent_type: AgentType
+    level: int
+    goals: tuple[PhysicalGoal, ...]
+    config: PlannerConfig = PlannerConfig()
+    lapse: float = 0.01
+    seed: int = 0
+    belief: Belief | None = field(init=False, default=None)
+    _predicted: np.ndarray | None = field(init=False, default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.index not in (0, 1):
+            raise ValueError(f"index must be 0 (yellow) or 1 (red), got {self.index}")
+        if self.level < 0:
+            raise ValueError(f"level must be >= 0, got {self.level}")
+        self.rng = np.random.default_rng(self.seed)
+        if self.level >= 1:
+            self.belief = Belief.uniform(hypothesis_space(self.goals))
+
+    @property
+    def name(self) -> str:
+        return AGENTS[self.index]
+
+    def q_root(self, planner: NestedPlanner) -> np.ndarray:
+        """Q values ``[A]`` of its own actions at the planner's root state."""
+        if self.level == 0:
+            self._predicted = None
+            return planner.level0_q(self.index, self.agent_type)[0]
+        Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
+                                         self.belief.hypotheses, self.belief.probs)
+        self._predicted = predicted
+        return Q[0]
+
+    def act(self, planner: NestedPlanner) -> int:
+        """Choose an action at the planner's root: argmax Q, ties broken by its generator."""
+        q = self.q_root(planner)
+        best = np.flatnonzero(q >= q.max() - 1e-9)
+        return int(best[0] if best.size == 1 else self.rng.choice(best))
+
+    def observe(self, other_action: int) -> None:
+        """Eq. 5-6: update the belief with the other's action at the state it last planned from."""
+        if self.belief is None:
+            return
+        if self._predicted is None:
+            raise RuntimeError("observe() called before act(): no prediction to score the action")
+        if not 0 <= other_action < N_ACTIONS:
+            raise ValueError(f"other_action must be in 0..{N_ACTIONS - 1}, got {other_action}")
+        like = (1 - self.lapse) * self._predicted[:, other_action] + self.lapse / N_ACTIONS
+        self.belief.update(like)
+
+
+def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],
+                config: PlannerConfig = PlannerConfig(), seed: int = 0,
+                goals: tuple[PhysicalGoal, ...] | None = None) -> tuple[SocialAgent, SocialAgent]:
+    """The two robots of a scenario, with seeds derived from one seed."""
+    from socialmdp.rewards import default_goals
+
+    goals = default_goals(layout) if goals is None else goals
+    for t in (yellow, red):
+        t.goal.validate(layout)
+    seeds = np.random.SeedSequence(seed).generate_state(2)
+    return (SocialAgent(0, yellow, levels[0], goals, config, seed=int(seeds[0])),
+            SocialAgent(1, red, levels[1], goals, config, seed=int(seeds[1])))

@@ -1,0 +1,105 @@
+"""Bellman backups on a `StateGraph` with the other robot's policy fixed (Eq. 3-4).
+
+One shape convention throughout, from the solving agent's point of view ("own first"):
+
+    succ[s, a_i, a_j]   successor state index         int   [N, A, A]
+    R[s, a_i, a_j]      immediate reward              float [N, A, A]
+    pi_j[s, a_j]        the other's policy            float [N, A]   (rows sum to 1)
+    Rbar[s, a_i]        = sum_j pi_j[s, a_j] R[s, a_i, a_j]
+    Q[s, a_i]           = Rbar[s, a_i] + gamma * sum_j pi_j[s, a_j] V[succ[s, a_i, a_j]]
+    V[s]                = max_a Q[s, a]
+
+`finite_horizon_q` runs H synchronous sweeps with leaf values held fixed (an H-step
+lookahead at the root, exact values beyond); `exact_q` solves the infinite-horizon MDP on a
+closed graph by policy iteration, each evaluation the closed form (I - gamma P_pi)^-1 R_pi.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import csr_matrix, identity
+from scipy.sparse.linalg import spsolve
+
+
+def check_policy(pi: np.ndarray, name: str = "pi") -> None:
+    """Raise ValueError unless ``pi`` is a finite row-stochastic ``[N, A]`` array."""
+    if pi.ndim != 2:
+        raise ValueError(f"{name} must be [N, A], got shape {pi.shape}")
+    if not np.all(np.isfinite(pi)) or np.any(pi < 0):
+        raise ValueError(f"{name} has negative or non-finite entries")
+    bad = np.flatnonzero(np.abs(pi.sum(axis=1) - 1.0) > 1e-6)
+    if bad.size:
+        raise ValueError(f"{name} rows must sum to 1; row {bad[0]} sums to {pi[bad[0]].sum():.6f}")
+
+
+def expected_reward(R: np.ndarray, pi_j: np.ndarray) -> np.ndarray:
+    """``Rbar[s, a_i] = sum_j pi_j[s, a_j] R[s, a_i, a_j]``."""
+    return np.einsum("sij,sj->si", R, pi_j)
+
+
+def backup(V: np.ndarray, succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, gamma: float) -> np.ndarray:
+    """One Bellman backup: ``Q[s, a_i] = Rbar[s, a_i] + gamma sum_j pi_j[s, a_j] V[succ[s, a_i, a_j]]``."""
+    return Rbar + gamma * np.einsum("sij,sj->si", V[succ], pi_j)
+
+
+def finite_horizon_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, leaf: np.ndarray,
+                     leaf_values: np.ndarray, gamma: float, sweeps: int) -> np.ndarray:
+    """Q after ``sweeps`` backups from ``V = leaf_values``, with leaves held at ``leaf_values``.
+
+    Args:
+        succ: ``[N, A, A]`` own-first successors.
+        Rbar: ``[N, A]`` expected immediate reward.
+        pi_j: ``[N, A]`` the other's policy.
+        leaf: ``[N]`` bool, states whose value stays ``leaf_values``.
+        leaf_values: ``[N]`` values beyond the horizon (used as the initial V everywhere).
+        gamma: Discount.
+        sweeps: Number of backups (the horizon).
+
+    Returns:
+        ``[N, A]`` Q values.
+    """
+    V = leaf_values.astype(float).copy()
+    Q = backup(V, succ, Rbar, pi_j, gamma)
+    for _ in range(sweeps - 1):
+        V = np.where(leaf, leaf_values, Q.max(axis=1))
+        Q = backup(V, succ, Rbar, pi_j, gamma)
+    return Q
+
+
+def policy_evaluation(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, policy: np.ndarray,
+                      gamma: float) -> np.ndarray:
+    """Closed form ``V = (I - gamma P_pi)^-1 R_pi`` for a deterministic own policy ``[N]``."""
+    n, a = Rbar.shape
+    rows = np.arange(n)
+    nxt = succ[rows, policy, :]                                  # [N, A_j]
+    P = csr_matrix((pi_j.ravel(), (np.repeat(rows, pi_j.shape[1]), nxt.ravel())), shape=(n, n))
+    A = (identity(n, format="csc") - gamma * P.tocsc())
+    return np.asarray(spsolve(A, Rbar[rows, policy]))
+
+
+def exact_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, gamma: float,
+            init_values: np.ndarray | None = None, max_iter: int = 200) -> np.ndarray:
+    """Infinite-horizon Q on a closed graph (no leaves) by policy iteration.
+
+    Each iteration evaluates the current greedy policy exactly and improves it; a state keeps
+    its action unless another is better by more than 1e-10, so the loop ends.
+    """
+    V = np.zeros(succ.shape[0]) if init_values is None else init_values.astype(float)
+    Q = backup(V, succ, Rbar, pi_j, gamma)
+    policy = Q.argmax(axis=1)
+    for _ in range(max_iter):
+        V = policy_evaluation(succ, Rbar, pi_j, policy, gamma)
+        Q = backup(V, succ, Rbar, pi_j, gamma)
+        rows = np.arange(Q.shape[0])
+        better = Q.max(axis=1) > Q[rows, policy] + 1e-10
+        if not better.any():
+            return Q
+        policy = np.where(better, Q.argmax(axis=1), policy)
+    raise RuntimeError(f"policy iteration did not converge in {max_iter} iterations")
+
+
+def softmax_policy(Q: np.ndarray, tau: float) -> np.ndarray:
+    """Eq. 7: ``psi[s, a] = exp(tau Q[s, a]) / sum_b exp(tau Q[s, b])``."""
+    z = tau * (Q - Q.max(axis=1, keepdims=True))
+    e = np.exp(z)
+    return e / e.sum(axis=1, keepdims=True)

@@ -1,0 +1,211 @@
+"""The nested Social MDP solver: level-0..L policies of both robots on one shared state graph.
+
+A level-0 robot solves a plain MDP with the other robot acting uniformly at random. A
+level-l robot models the other as Softmax(tau Q^{l-1}) (Eq. 7) under a hypothesis of the
+other's type; inside that model the other believes the modeller's true type (a point belief:
+see docs/MODEL.md). Rewards come from Table I (`socialmdp.rewards.level_reward`).
+
+Two solvers share everything but the Bellman loop:
+- ``"fast"``: the graph holds the states within H joint steps of the current state; H
+  backups with exact lone-pursuit values (`single_agent`) at the leaves.
+- ``"exact"``: the graph is the whole reachable state space; infinite-horizon policy iteration.
+
+Every distinct MDP (reward coefficients, model of the other) is solved once per graph and
+cached, so hypotheses that induce the same reward share one solve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from socialmdp.planning.bellman import (check_policy, exact_q, expected_reward, finite_horizon_q,
+                                        softmax_policy)
+from socialmdp.planning.graph import StateGraph, build_graph
+from socialmdp.planning.single_agent import goal_values
+from socialmdp.rewards import AgentType, LinearReward, RewardParams, action_costs, level_reward, physical_reward
+from socialmdp.world.grid import N_ACTIONS
+from socialmdp.world.layout import Layout
+
+SOLVERS = ("fast", "exact")
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Planner settings.
+
+    Attributes:
+        solver: ``"fast"`` (horizon search) or ``"exact"`` (full joint value iteration).
+        horizon: Joint steps the fast solver searches before exact lone-pursuit values.
+        tau: Softmax temperature of modelled policies (Eq. 7).
+        params: Reward constants.
+    """
+
+    solver: str = "fast"
+    horizon: int = 6
+    tau: float = 2.0
+    params: RewardParams = RewardParams()
+
+    def __post_init__(self) -> None:
+        if self.solver not in SOLVERS:
+            raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
+        if self.horizon < 1:
+            raise ValueError(f"horizon must be >= 1, got {self.horizon}")
+        if self.tau <= 0:
+            raise ValueError(f"tau must be positive, got {self.tau}")
+
+
+UNIFORM = "uniform"
+
+
+class NestedPlanner:
+    """All nested policies needed for decisions at one state (the graph's root).
+
+    Args:
+        layout: The world.
+        root: Cells ``(yellow, red, *objects)`` of the current state.
+        config: Planner settings.
+        graph: A prebuilt graph to reuse (its root must be ``root``).
+    """
+
+    def __init__(self, layout: Layout, root: tuple[int, ...], config: PlannerConfig = PlannerConfig(),
+                 graph: StateGraph | None = None):
+        self.layout = layout
+        self.config = config
+        horizon = None if config.solver == "exact" else config.horizon
+        self.graph = graph if graph is not None else build_graph(layout, tuple(root), horizon)
+        g = self.graph
+        self._succ = (g.succ, g.succ.transpose(0, 2, 1))          # own-first, per agent
+        self._costs = action_costs(config.params)
+        self._features: dict[tuple[int, object], np.ndarray] = {}
+        self._q_cache: dict[tuple, np.ndarray] = {}
+        self._pi_cache: dict[tuple, np.ndarray] = {}
+        self.n_solves = 0
+
+    # ----- rewards on the graph -------------------------------------------------------------
+    def _feature(self, agent: int, goal) -> np.ndarray:
+        """r(g; agent) after each joint action: ``[N, A_y, A_r]``."""
+        key = (agent, goal)
+        if key not in self._features:
+            r = physical_reward(self.layout, goal, agent, self.graph.cells, self.config.params)
+            self._features[key] = r[self.graph.succ]
+        return self._features[key]
+
+    def reward_array(self, reward: LinearReward, agent: int) -> np.ndarray:
+        """``R[s, a_agent, a_other]`` of a linear reward (own-first axes)."""
+        n = self.graph.n_states
+        R = np.zeros((n, N_ACTIONS, N_ACTIONS))
+        for k, goal, w in reward.goal_terms:
+            R += w * self._feature(k, goal)
+        ky, kr = reward.cost_weights
+        R -= ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
+        return R if agent == 0 else R.transpose(0, 2, 1)
+
+    def leaf_values(self, reward: LinearReward) -> np.ndarray:
+        """Estimated value ``[N]`` beyond the horizon: each robot pursues its goal in ``reward`` alone.
+
+        ``sum_k w_k Vr_{g_k}(s) - sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
+        values (a robot with no goal term contributes no cost estimate).
+        """
+        cells = self.graph.cells
+        out = np.zeros(self.graph.n_states)
+        goal_of: dict[int, object] = {}
+        for k, goal, w in reward.goal_terms:
+            gv = goal_values(self.layout, goal, self.config.params)
+            out += w * gv.Vr[gv.index(self.layout, goal, k, cells)]
+            goal_of.setdefault(k, goal)
+        for k, kappa in enumerate(reward.cost_weights):
+            if kappa and k in goal_of:
+                goal = goal_of[k]
+                gv = goal_values(self.layout, goal, self.config.params)
+                out -= kappa * gv.Vc[gv.index(self.layout, goal, k, cells)]
+        return out
+
+    # ----- solving ---------------------------------------------------------------------------
+    def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray) -> np.ndarray:
+        self.n_solves += 1
+        succ = self._succ[agent]
+        gamma = self.config.params.gamma
+        if self.config.solver == "exact":
+            return exact_q(succ, Rbar, pi_other, gamma, init_values=leaf)
+        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, self.config.horizon)
+
+    def _model_key(self, level: int, agent: int, own: AgentType, other: AgentType) -> tuple:
+        """A key naming the MDP behind a modelled policy, equal for MDPs that coincide."""
+        reward = level_reward(level, agent, own, other, self.config.params)
+        if level == 0:
+            return (agent, reward, UNIFORM)
+        return (agent, reward, self._model_key(level - 1, 1 - agent, other, own))
+
+    def q_values(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
+        """``Q[s, a]`` of robot ``agent`` at ``level`` with type ``own``, sure the other is ``other``."""
+        key = self._model_key(level, agent, own, other)
+        if key not in self._q_cache:
+            reward = key[1]
+            pi_other = self.other_policy(level, agent, own, other)
+            Rbar = expected_reward(self.reward_array(reward, agent), pi_other)
+            self._q_cache[key] = self._solve(agent, Rbar, pi_other, self.leaf_values(reward))
+        return self._q_cache[key]
+
+    def other_policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
+        """The policy ``[N, A]`` that a level-``level`` robot attributes to the other robot."""
+        if level == 0:
+            return np.full((self.graph.n_states, N_ACTIONS), 1.0 / N_ACTIONS)
+        return self.policy(level - 1, 1 - agent, other, own)
+
+    def policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
+        """Eq. 7: the softmax policy ``[N, A]`` of a modelled robot."""
+        key = self._model_key(level, agent, own, other)
+        if key not in self._pi_cache:
+            self._pi_cache[key] = softmax_policy(self.q_values(level, agent, own, other), self.config.tau)
+        return self._pi_cache[key]
+
+    def mixture_q(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
+                  belief: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Q of the acting robot under its belief over the other's type (Eq. 4).
+
+        ``Q[s, a_i] = sum_h b_h sum_j psi_h[s, a_j] (R_h[s, a_i, a_j] + gamma V[succ[s, a_i, a_j]])``
+        with one V for the mixture: the belief is held fixed while planning.
+
+        Args:
+            level: The acting robot's level (>= 1; level 0 has no belief).
+            agent: Its index.
+            own: Its type.
+            hypotheses: Candidate types of the other robot.
+            belief: ``[len(hypotheses)]`` probabilities.
+
+        Returns:
+            ``(Q [N, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
+            the other at the root, for the next belief update.
+        """
+        if level < 1:
+            raise ValueError(f"mixture_q needs level >= 1, got {level}")
+        belief = np.asarray(belief, dtype=float)
+        if belief.shape != (len(hypotheses),) or abs(belief.sum() - 1) > 1e-6:
+            raise ValueError(f"belief must be a distribution over {len(hypotheses)} hypotheses")
+        n = self.graph.n_states
+        Rbar = np.zeros((n, N_ACTIONS))
+        pi_bar = np.zeros((n, N_ACTIONS))
+        leaf = np.zeros(n)
+        root_pi = np.zeros((len(hypotheses), N_ACTIONS))
+        grouped: dict[tuple, tuple[np.ndarray, LinearReward]] = {}
+        for h, (hyp, b) in enumerate(zip(hypotheses, belief)):
+            pi_h = self.other_policy(level, agent, own, hyp)
+            root_pi[h] = pi_h[0]
+            if b <= 0:
+                continue
+            reward = level_reward(level, agent, own, hyp, self.config.params)
+            pkey = self._model_key(level - 1, 1 - agent, hyp, own)
+            _, acc = grouped.get(pkey, (pi_h, LinearReward()))
+            grouped[pkey] = (pi_h, acc + b * reward)
+            pi_bar += b * pi_h
+            leaf += b * self.leaf_values(reward)
+        for pi_h, weighted in grouped.values():
+            Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
+        check_policy(pi_bar, "mixture policy of the other")
+        return self._solve(agent, Rbar, pi_bar, leaf), root_pi
+
+    def level0_q(self, agent: int, own: AgentType) -> np.ndarray:
+        """Q of a level-0 robot (plain MDP, the other uniformly random)."""
+        return self.q_values(0, agent, own, own)

@@ -1,0 +1,287 @@
+"""Rewards: the physical reward r(s, a, g), action costs, and Table I's social substitution.
+
+Every reward in the model is a linear combination of physical rewards of the two robots
+and of their action costs (Table I substitutes, at level > 1, the other's whole level l-1
+reward, which is itself such a combination). `LinearReward` holds the coefficients:
+
+    R(s, a_y, a_r, s') = sum_k w_k * r(s', g_k, agent_k)  -  kappa_y * c(a_y)  -  kappa_r * c(a_r)
+
+    r(s', g, k) = max(rho * (1 - d_k(s', g) / delta), 0)
+
+with d_k the agent-centric geodesic distance of robot k from goal g after the action:
+for "bring object o to landmark L", the steps robot k needs to stand next to o plus o's
+geodesic distance to L; for "reach landmark L", k's geodesic distance to L. Agent-centric
+distances make two robots with the same goal rivals: only the one at the object is close.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from socialmdp.world.grid import NOOP, N_ACTIONS, distance_matrix, distance_to_adjacent
+from socialmdp.world.layout import AGENTS, Layout
+
+
+class SocialGoal(enum.Enum):
+    """The five interactions of microsociology, plus none ("neutral" in the scenario table)."""
+
+    NONE = "neutral"
+    COOPERATION = "cooperation"
+    CONFLICT = "conflict"
+    COMPETITION = "competition"
+    COERCION = "coercion"
+    EXCHANGE = "exchange"
+
+    @classmethod
+    def parse(cls, text: str) -> SocialGoal:
+        key = text.strip().lower()
+        if key in ("none", ""):
+            return cls.NONE
+        for g in cls:
+            if g.value == key:
+                return g
+        raise ValueError(f"unknown social goal {text!r} (known: {[g.value for g in cls]} or 'none')")
+
+
+SOCIAL_GOALS = tuple(SocialGoal)
+
+
+@dataclass(frozen=True, order=True)
+class PhysicalGoal:
+    """A physical goal: bring ``obj`` to ``landmark``, or, with ``obj=None``, reach ``landmark``."""
+
+    landmark: str
+    obj: str | None = None
+
+    @property
+    def label(self) -> str:
+        return f"{self.obj}->{self.landmark}" if self.obj else f"reach->{self.landmark}"
+
+    @classmethod
+    def parse(cls, text: str) -> PhysicalGoal:
+        """Parse ``"axe->tree"`` or ``"reach->tree"``."""
+        if "->" not in text:
+            raise ValueError(f"physical goal {text!r} must read 'object->landmark' or 'reach->landmark'")
+        obj, landmark = (p.strip() for p in text.split("->", 1))
+        return cls(landmark=landmark, obj=None if obj == "reach" else obj)
+
+    def validate(self, layout: Layout) -> None:
+        layout.landmark_cell(self.landmark)
+        if self.obj is not None:
+            layout.object_index(self.obj)
+
+
+def default_goals(layout: Layout) -> tuple[PhysicalGoal, ...]:
+    """The default goal set: every object to every landmark (3 x 2 = 6 in the paper's world)."""
+    return tuple(PhysicalGoal(landmark=lm, obj=o) for o in layout.objects for lm in layout.landmarks)
+
+
+@dataclass(frozen=True)
+class AgentType:
+    """What a robot wants: its physical goal and its social goal toward the other robot."""
+
+    goal: PhysicalGoal
+    social: SocialGoal = SocialGoal.NONE
+
+
+@dataclass(frozen=True)
+class RewardParams:
+    """Constants of the paper (Section IV) and the two free parameters of Table I and Eq. 7.
+
+    Attributes:
+        rho: Scale of the physical reward (paper: 1.25).
+        delta: Distance at which the physical reward reaches zero (paper: 5).
+        move_cost: Cost of a grid move, pushes included (paper: 1).
+        noop_cost: Cost of staying in place (paper: 0.1).
+        gamma: Discount factor (paper: 0.99).
+        exchange_n: The small positive n of the exchange row.
+        exchange_reading: ``"table"`` for Table I's ``n r(g~_j) + R~_j^{l-1}``, ``"text"`` for the
+            text's "a small positive copy of the other's goal", ``n r(g~_j)``.
+    """
+
+    rho: float = 1.25
+    delta: float = 5.0
+    move_cost: float = 1.0
+    noop_cost: float = 0.1
+    gamma: float = 0.99
+    exchange_n: float = 0.25
+    exchange_reading: str = "table"
+
+    def __post_init__(self) -> None:
+        if self.exchange_reading not in ("table", "text"):
+            raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
+        if not 0.0 < self.gamma < 1.0:
+            raise ValueError(f"gamma must lie in (0, 1), got {self.gamma}")
+        if self.delta <= 0:
+            raise ValueError(f"delta must be positive, got {self.delta}")
+
+
+@dataclass(frozen=True)
+class LinearReward:
+    """``sum_k w_k r(g_k, agent_k) - kappa_y c(a_y) - kappa_r c(a_r)`` as hashable coefficients.
+
+    Attributes:
+        goal_terms: Sorted ``(agent_index, goal, weight)`` triples, one per (agent, goal), no zeros.
+        cost_weights: ``(kappa_yellow, kappa_red)``.
+    """
+
+    goal_terms: tuple[tuple[int, PhysicalGoal, float], ...] = ()
+    cost_weights: tuple[float, float] = (0.0, 0.0)
+
+    @staticmethod
+    def physical(agent: int, goal: PhysicalGoal, weight: float = 1.0) -> LinearReward:
+        return LinearReward(((agent, goal, float(weight)),))
+
+    @staticmethod
+    def cost(agent: int, weight: float = 1.0) -> LinearReward:
+        kappa = [0.0, 0.0]
+        kappa[agent] = float(weight)
+        return LinearReward((), (kappa[0], kappa[1]))
+
+    def __add__(self, other: LinearReward) -> LinearReward:
+        acc: dict[tuple[int, PhysicalGoal], float] = defaultdict(float)
+        for k, g, w in self.goal_terms + other.goal_terms:
+            acc[(k, g)] += w
+        terms = tuple(sorted((k, g, round(w, 12)) for (k, g), w in acc.items() if abs(w) > 1e-12))
+        kappa = (self.cost_weights[0] + other.cost_weights[0], self.cost_weights[1] + other.cost_weights[1])
+        return LinearReward(terms, (round(kappa[0], 12), round(kappa[1], 12)))
+
+    def __mul__(self, scale: float) -> LinearReward:
+        return LinearReward(tuple((k, g, w * scale) for k, g, w in self.goal_terms),
+                            (self.cost_weights[0] * scale, self.cost_weights[1] * scale)) + LinearReward()
+
+    __rmul__ = __mul__
+
+    def __neg__(self) -> LinearReward:
+        return self * -1.0
+
+    def __sub__(self, other: LinearReward) -> LinearReward:
+        return self + (-other)
+
+    def weight(self, agent: int, goal: PhysicalGoal) -> float:
+        return sum(w for k, g, w in self.goal_terms if k == agent and g == goal)
+
+    def describe(self) -> str:
+        parts = [f"{w:+g} r({g.label}; {AGENTS[k]})" for k, g, w in self.goal_terms]
+        parts += [f"{-w:+g} c({AGENTS[k]})" for k, w in enumerate(self.cost_weights) if w]
+        return " ".join(parts) or "0"
+
+
+ZERO = LinearReward()
+
+
+def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
+                params: RewardParams = RewardParams()) -> LinearReward:
+    """Table I: the social term xi_ij^l of agent ``agent`` (i), given its estimate of j's type.
+
+    At level 1 the other is assumed to have no social goal (the table's right column, which
+    depends on g~_j only). At level > 1 the substitutions use R~_j^{l-1}, i's estimate of j's
+    whole level-(l-1) reward; inside that estimate j's own estimate of i is i's true type
+    (the nested model's point belief, see docs/MODEL.md). Two gaps of the table are settled as
+    the design says: a partner with no social goal at level > 1 gets the level-1 substitution
+    for the rows that depend on the partner's social goal; "N/A" (exchange with anyone but an
+    exchanger, exchange at level 1) means abort: xi = 0.
+
+    Args:
+        level: The reasoning level l of agent i (>= 0).
+        agent: Index of i (0 yellow, 1 red).
+        own: i's own type (g_i, xi_ij).
+        estimate: i's hypothesis of j's type (g~_j, xi~_ji).
+        params: Constants; ``exchange_n`` and ``exchange_reading`` matter here.
+
+    Returns:
+        The social term as a `LinearReward`.
+    """
+    if level < 0:
+        raise ValueError(f"level must be >= 0, got {level}")
+    other = 1 - agent
+    xi, xi_j = own.social, estimate.social
+    S = SocialGoal
+    if level == 0 or xi is S.NONE:
+        return ZERO
+    r_own = LinearReward.physical(agent, own.goal)
+    r_other = LinearReward.physical(other, estimate.goal)
+    level1 = {
+        S.COOPERATION: r_other,
+        S.CONFLICT: -r_other,
+        S.COMPETITION: -r_other,
+        S.COERCION: r_own,
+        S.EXCHANGE: ZERO,                                   # N/A: no exchange without a partner
+    }
+    if level == 1:
+        return level1[xi]
+    if xi is S.EXCHANGE:
+        if xi_j is not S.EXCHANGE:
+            return ZERO                                     # N/A: abort, pursue the own goal
+        copy = params.exchange_n * r_other
+        if params.exchange_reading == "text":
+            return copy
+        return copy + level_reward(level - 1, other, estimate, own, params)
+    if xi in (S.COMPETITION, S.COERCION) and xi_j is S.NONE:
+        return level1[xi]
+    R_j = level_reward(level - 1, other, estimate, own, params)
+    same_goal = own.goal == estimate.goal
+    if xi is S.COOPERATION:
+        return R_j
+    if xi is S.CONFLICT:
+        return -R_j
+    if xi is S.COMPETITION:
+        if xi_j is S.COERCION:
+            return R_j if same_goal else -R_j
+        return R_j if xi_j in (S.COOPERATION, S.EXCHANGE) else -R_j
+    # coercion
+    if xi_j is S.COMPETITION:
+        return R_j if same_goal else -R_j + r_own
+    if xi_j in (S.COOPERATION, S.EXCHANGE):
+        return R_j + r_own
+    return -R_j + r_own                                     # conflict, coercion
+
+
+def level_reward(level: int, agent: int, own: AgentType, estimate: AgentType,
+                 params: RewardParams = RewardParams()) -> LinearReward:
+    """Eq. 2: R_i^l = r(g_i) + xi_ij^l - c(a_i), as a `LinearReward`."""
+    return (LinearReward.physical(agent, own.goal) + social_term(level, agent, own, estimate, params)
+            - LinearReward.cost(agent))
+
+
+def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:
+    """Agent-centric geodesic distance d of robot ``agent`` from ``goal``.
+
+    Args:
+        cells: Int array ``[N, E]`` of states.
+
+    Returns:
+        Int array ``[N]``.
+    """
+    D = distance_matrix(layout)
+    target = layout.landmark_cell(goal.landmark)
+    a = cells[:, agent]
+    if goal.obj is None:
+        return D[a, target]
+    o = cells[:, 2 + layout.object_index(goal.obj)]
+    return distance_to_adjacent(layout)[a, o] + D[o, target]
+
+
+def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
+                    params: RewardParams = RewardParams()) -> np.ndarray:
+    """r(s, a, g) = max(rho (1 - d / delta), 0) on the states ``cells`` reached after the action.
+
+    Args:
+        cells: Int array ``[N, E]``.
+
+    Returns:
+        Float array ``[N]``.
+    """
+    d = goal_distance(layout, goal, agent, cells)
+    return np.maximum(params.rho * (1.0 - d / params.delta), 0.0)
+
+
+def action_costs(params: RewardParams = RewardParams()) -> np.ndarray:
+    """Float array ``[N_ACTIONS]``: c(a), 0.1 for no-op and 1 for every move."""
+    c = np.full(N_ACTIONS, params.move_cost)
+    c[NOOP] = params.noop_cost
+    return c

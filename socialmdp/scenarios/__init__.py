@@ -1,0 +1,173 @@
+"""The paper's 72 scenarios and scenario files (TOML) for new worlds and goals.
+
+The 72 come from the paper's project site, in its order (``data/scenarios_72.csv``): 1-36
+give the robots different physical goals, 37-72 the same one; yellow's social goal changes
+in blocks of six and red's cycles inside each block. The site leaves some landmarks blank
+and names no objects; our choices (docs/MODEL.md):
+
+- different goals: yellow brings the **axe**, red brings the **log**; in the default layout
+  red starts nearer the axe and yellow nearer the log, so an exchange pays off. A blank
+  landmark pair becomes yellow -> tree, red -> construction site.
+- same goal: both bring the **log** to the **tree**.
+"""
+
+from __future__ import annotations
+
+import csv
+import tomllib
+from dataclasses import dataclass, replace
+from importlib import resources
+from pathlib import Path
+
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.world.layout import Layout, builtin_layout, load_layout
+
+DEFAULT_LEVELS = (2, 1)
+DEFAULT_STEPS = 30
+DIFFERENT_OBJECTS = ("axe", "log")
+BLANK_LANDMARKS = ("tree", "construction_site")
+SAME_GOAL = PhysicalGoal(landmark="tree", obj="log")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One scenario: a layout, both robots' types and levels, and an episode length.
+
+    Attributes:
+        number: The paper's scenario number (1-72), or 0 for a scenario file.
+        name: A label.
+        layout: The world.
+        yellow: Yellow's type.
+        red: Red's type.
+        levels: ``(yellow_level, red_level)``.
+        steps: Episode length in discrete steps.
+        same_goal: Whether both robots have the same physical goal.
+    """
+
+    number: int
+    name: str
+    layout: Layout
+    yellow: AgentType
+    red: AgentType
+    levels: tuple[int, int] = DEFAULT_LEVELS
+    steps: int = DEFAULT_STEPS
+
+    @property
+    def same_goal(self) -> bool:
+        return self.yellow.goal == self.red.goal
+
+    def with_levels(self, yellow: int | None = None, red: int | None = None) -> Scenario:
+        levels = (self.levels[0] if yellow is None else yellow, self.levels[1] if red is None else red)
+        for who, lv in zip(("yellow", "red"), levels):
+            if lv < 0:
+                raise ValueError(f"{who} level must be >= 0, got {lv}")
+        return replace(self, levels=levels)
+
+    def describe(self) -> str:
+        return (f"#{self.number:02d} yellow: {self.yellow.social.value:<11} {self.yellow.goal.label:<24}"
+                f" red: {self.red.social.value:<11} {self.red.goal.label:<24} levels {self.levels}")
+
+
+def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
+    """The 72 scenarios, in the paper's order, on ``layout`` (default: the default layout)."""
+    layout = builtin_layout("default") if layout is None else layout
+    text = (resources.files("socialmdp.scenarios") / "data" / "scenarios_72.csv").read_text()
+    out = []
+    for row in csv.DictReader(text.splitlines()):
+        n = int(row["scenario"])
+        if row["physical_goals"] == "same":
+            gy = gr = SAME_GOAL
+        else:
+            ly = row["yellow_landmark"] or BLANK_LANDMARKS[0]
+            lr = row["red_landmark"] or BLANK_LANDMARKS[1]
+            gy = PhysicalGoal(ly, DIFFERENT_OBJECTS[0])
+            gr = PhysicalGoal(lr, DIFFERENT_OBJECTS[1])
+        yellow = AgentType(gy, SocialGoal.parse(row["yellow_social"]))
+        red = AgentType(gr, SocialGoal.parse(row["red_social"]))
+        for t in (yellow, red):
+            t.goal.validate(layout)
+        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red))
+    return out
+
+
+def paper_scenario(number: int, layout: Layout | None = None) -> Scenario:
+    """Scenario ``number`` (1-72) of the paper."""
+    if not 1 <= number <= 72:
+        raise ValueError(f"scenario must be between 1 and 72, got {number}")
+    return paper_scenarios(layout)[number - 1]
+
+
+def _field(table: dict, key: str, kind: type, where: str, default=None):
+    if key not in table:
+        if default is None:
+            raise ValueError(f"{where}: missing field {key!r}")
+        return default
+    value = table[key]
+    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        raise ValueError(f"{where}: field {key!r} must be {kind.__name__}, got {value!r}")
+    return value
+
+
+def load_scenario_file(path: str | Path) -> Scenario:
+    """Read a scenario TOML file.
+
+    Format::
+
+        name = "help at the tree"
+        layout = "default"            # a built-in layout name, or a map file relative to this file
+        steps = 30
+        [yellow]
+        goal = "axe->tree"            # "object->landmark" or "reach->landmark"
+        social = "cooperation"        # neutral, cooperation, conflict, competition, coercion, exchange
+        level = 2
+        [red]
+        goal = "log->construction_site"
+        social = "neutral"
+        level = 1
+
+    Raises:
+        ValueError: naming the field and the value that is wrong.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"scenario file {str(path)!r} does not exist")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{path}: not valid TOML: {e}") from None
+    where = str(path)
+    known = {"name", "layout", "steps", "yellow", "red"}
+    extra = sorted(set(data) - known)
+    if extra:
+        raise ValueError(f"{where}: unknown field {extra[0]!r} (known: {sorted(known)})")
+    layout_ref = _field(data, "layout", str, where, "default")
+    map_path = path.parent / layout_ref
+    try:
+        layout = load_layout(map_path) if map_path.suffix == ".txt" else builtin_layout(layout_ref)
+    except ValueError as e:
+        raise ValueError(f"{where}: field 'layout' = {layout_ref!r}: {e}") from None
+    steps = _field(data, "steps", int, where, DEFAULT_STEPS)
+    if steps < 1:
+        raise ValueError(f"{where}: field 'steps' must be >= 1, got {steps}")
+    types, levels = [], []
+    for who in ("yellow", "red"):
+        table = _field(data, who, dict, where)
+        w = f"{where}: [{who}]"
+        goal_text = _field(table, "goal", str, w)
+        try:
+            goal = PhysicalGoal.parse(goal_text)
+            goal.validate(layout)
+        except ValueError as e:
+            raise ValueError(f"{w} field 'goal' = {goal_text!r}: {e}") from None
+        social_text = _field(table, "social", str, w, "neutral")
+        try:
+            social = SocialGoal.parse(social_text)
+        except ValueError as e:
+            raise ValueError(f"{w} field 'social' = {social_text!r}: {e}") from None
+        level = _field(table, "level", int, w, DEFAULT_LEVELS[len(levels)])
+        if level < 0:
+            raise ValueError(f"{w} field 'level' must be >= 0, got {level}")
+        types.append(AgentType(goal, social))
+        levels.append(level)
+    name = _field(data, "name", str, where, path.stem)
+    return Scenario(0, name, layout, types[0], types[1], (levels[0], levels[1]), steps)
