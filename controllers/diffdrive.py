@@ -1,0 +1,264 @@
+"""Differential-drive base control: pose from MuJoCo, (v, omega) to wheel speeds, and the waypoint tracker."""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from controllers.base import Controller
+from controllers.tasks import GoTo, Hold
+
+LEFT_WHEEL = "left_wheel"
+RIGHT_WHEEL = "right_wheel"
+BASE_BODY = "base"
+
+
+def wrap_angle(angle: float) -> float:
+    """Wraps an angle to [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class WaypointGains:
+    """Gains and limits of the waypoint tracker (values live in `controllers/gains.toml`, table `waypoint`).
+
+    Attributes:
+        max_speed: Forward speed limit, m/s.
+        max_turn_rate: Yaw rate limit, rad/s.
+        max_accel: Forward acceleration limit, m/s^2 (slew on the command).
+        max_turn_accel: Yaw acceleration limit, rad/s^2.
+        k_distance: Forward speed per metre of distance to go, 1/s.
+        k_heading: Yaw rate per radian of heading error, 1/s.
+        turn_in_place: Bearing error above which the robot turns on the spot before driving, rad.
+        reverse_radius: Within this distance a target behind the robot is reached by backing up, m.
+        position_tolerance: Arrival radius, m.
+        heading_tolerance: Final heading tolerance, rad.
+        settle_speed: Speed below which the robot counts as stopped, m/s (and rad/s for yaw rate).
+        timeout: Default time budget of a GoTo task, simulated s.
+    """
+
+    max_speed: float
+    max_turn_rate: float
+    max_accel: float
+    max_turn_accel: float
+    k_distance: float
+    k_heading: float
+    turn_in_place: float
+    reverse_radius: float
+    position_tolerance: float
+    heading_tolerance: float
+    settle_speed: float
+    timeout: float
+
+
+class _LegPhase(enum.Enum):
+    DRIVE = "drive"
+    ALIGN = "align"
+    ARRIVED = "arrived"
+
+
+class DriveLeg:
+    """One go-to-pose leg of a unicycle: turn toward the point, drive, stop, then turn to the heading.
+
+    Attributes:
+        target: (x, y) in the world frame, metres.
+        heading: Final yaw, radians, or None for any.
+        position_tolerance: Arrival radius, metres.
+        heading_tolerance: Final heading tolerance, radians.
+        settle: Whether arrival also needs the robot to have stopped.
+        reverse_radius: Within this distance a target behind is reached backing up; None takes the gains'.
+    """
+
+    def __init__(
+        self,
+        target: tuple[float, float],
+        heading: float | None,
+        position_tolerance: float,
+        heading_tolerance: float,
+        settle: bool = True,
+        reverse_radius: float | None = None,
+    ) -> None:
+        self.target = (float(target[0]), float(target[1]))
+        self.heading = heading
+        self.position_tolerance = position_tolerance
+        self.heading_tolerance = heading_tolerance
+        self.settle = settle
+        self.reverse_radius = reverse_radius
+        self.phase = _LegPhase.DRIVE
+
+    @property
+    def arrived(self) -> bool:
+        """True once the leg's pose (and, if asked, standstill) has been reached."""
+        return self.phase is _LegPhase.ARRIVED
+
+    def command(
+        self, pose: np.ndarray, speed: float, yaw_rate: float, gains: WaypointGains
+    ) -> tuple[float, float]:
+        """Returns the unicycle command (v, omega) toward this leg's pose.
+
+        Args:
+            pose: (x, y, yaw) of the robot, world frame.
+            speed: Forward speed of the robot, m/s.
+            yaw_rate: Yaw rate of the robot, rad/s.
+            gains: Tracker gains.
+
+        Returns:
+            (v, omega): forward speed in m/s and yaw rate in rad/s, not yet limited.
+        """
+        dx, dy = self.target[0] - pose[0], self.target[1] - pose[1]
+        rho = math.hypot(dx, dy)
+        if self.phase is _LegPhase.ALIGN and rho > 2.0 * self.position_tolerance:
+            self.phase = _LegPhase.DRIVE
+        if self.phase is _LegPhase.DRIVE and rho <= self.position_tolerance:
+            self.phase = _LegPhase.ALIGN
+        stopped = abs(speed) < gains.settle_speed and abs(yaw_rate) < gains.settle_speed
+        if self.phase is _LegPhase.DRIVE:
+            alpha = wrap_angle(math.atan2(dy, dx) - pose[2])
+            direction = 1.0
+            reverse_radius = gains.reverse_radius if self.reverse_radius is None else self.reverse_radius
+            if rho < reverse_radius and abs(alpha) > 0.5 * math.pi:
+                alpha, direction = wrap_angle(alpha + math.pi), -1.0
+            v = (
+                0.0
+                if abs(alpha) > gains.turn_in_place
+                else direction * gains.k_distance * rho * math.cos(alpha)
+            )
+            return v, gains.k_heading * alpha
+        if self.phase is _LegPhase.ALIGN:
+            error = 0.0 if self.heading is None else wrap_angle(self.heading - pose[2])
+            if abs(error) <= self.heading_tolerance and (stopped or not self.settle):
+                self.phase = _LegPhase.ARRIVED
+            else:
+                return 0.0, gains.k_heading * error
+        return 0.0, 0.0
+
+
+class DiffDriveController(Controller):
+    """Shared machinery of controllers for a robot with `base`, `left_wheel` and `right_wheel` by name.
+
+    The wheel radius and track come from the model (tyre geoms and wheel body positions), so any robot with
+    the same names and velocity actuators on the wheel hinges fits. Commands are (v, omega) for the base,
+    slew-limited, mapped to wheel speeds and scaled down together when a wheel would exceed its ctrlrange.
+    """
+
+    supported_tasks: tuple[type, ...] = (Hold,)
+
+    def __init__(self, robot_prefix: str, gains: WaypointGains, default_timeout: float | None = None) -> None:
+        """Creates the controller.
+
+        Args:
+            robot_prefix: Prefix of the robot's elements, e.g. "yellow/".
+            gains: Driving gains and limits.
+            default_timeout: Time budget of a task without its own, simulated s (defaults to gains.timeout).
+        """
+        self.gains = gains
+        super().__init__(robot_prefix, (LEFT_WHEEL, RIGHT_WHEEL), default_timeout or gains.timeout)
+
+    # -------------------------------------------------------------------------------------- robot model
+    def _bind(self, model: mujoco.MjModel) -> None:
+        prefix = self.robot_prefix
+        try:
+            self._base_id = model.body(prefix + BASE_BODY).id
+            wheels = [model.body(prefix + name) for name in (LEFT_WHEEL, RIGHT_WHEEL)]
+            joints = [model.joint(prefix + name) for name in (LEFT_WHEEL, RIGHT_WHEEL)]
+        except KeyError as err:
+            raise KeyError(f"{type(self).__name__}: robot {prefix!r} lacks a named element: {err}") from None
+        self.track_width = float(abs(wheels[0].pos[1] - wheels[1].pos[1]))
+        self.wheel_radius = float(np.mean([self._wheel_radius(model, w.id) for w in wheels]))
+        # Sign of each hinge so that positive wheel speed drives forward: axis along +y of the base for both.
+        signs = []
+        for wheel, joint in zip(wheels, joints, strict=True):
+            axis = np.zeros(3)
+            mujoco.mju_rotVecQuat(axis, joint.axis, wheel.quat)
+            signs.append(1.0 if axis[1] >= 0.0 else -1.0)
+        gear = model.actuator_gear[self._ids, 0]
+        self._wheel_scale = np.asarray(signs) * gear / self.wheel_radius  # ctrl per (m/s at the tyre)
+        self._robot_geoms = np.flatnonzero(
+            (model.geom_bodyid == self._base_id) & ((model.geom_contype | model.geom_conaffinity) != 0)
+        )
+        self._last_cmd = np.zeros(2)
+        self._last_time: float | None = None
+
+    @staticmethod
+    def _wheel_radius(model: mujoco.MjModel, body_id: int) -> float:
+        colliding = (model.geom_bodyid == body_id) & ((model.geom_contype | model.geom_conaffinity) != 0)
+        ids = np.flatnonzero(colliding)
+        if ids.size == 0:
+            raise ValueError(f"wheel body {model.body(body_id).name!r} has no collision geom")
+        return float(model.geom_size[ids, 0].max())
+
+    def pose(self, data: mujoco.MjData) -> np.ndarray:
+        """Planar pose of the base, (x, y, yaw) in the world frame; shape (3,)."""
+        pos = data.xpos[self._base_id]
+        mat = data.xmat[self._base_id]
+        return np.array([pos[0], pos[1], math.atan2(mat[3], mat[0])])
+
+    def velocity(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
+        """Forward speed (m/s, along the robot's heading) and yaw rate (rad/s) of the base."""
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_XBODY, self._base_id, vel, 0)
+        mat = data.xmat[self._base_id]
+        return float(vel[3] * mat[0] + vel[4] * mat[3]), float(vel[2])
+
+    # ----------------------------------------------------------------------------------------- commands
+    def _wheel_command(self, data: mujoco.MjData, v: float, omega: float) -> np.ndarray:
+        """Limits (v, omega) in size and slew, and maps them to wheel actuator commands; shape (2,)."""
+        g = self.gains
+        target = np.array(
+            [np.clip(v, -g.max_speed, g.max_speed), np.clip(omega, -g.max_turn_rate, g.max_turn_rate)]
+        )
+        dt = 0.0 if self._last_time is None else max(data.time - self._last_time, 0.0)
+        if self._last_time is not None:
+            step = np.array([g.max_accel, g.max_turn_accel]) * dt
+            target = self._last_cmd + np.clip(target - self._last_cmd, -step, step)
+        self._last_cmd, self._last_time = target, float(data.time)
+        half = 0.5 * self.track_width
+        tyre = np.array([target[0] - target[1] * half, target[0] + target[1] * half])
+        ctrl = tyre * self._wheel_scale
+        peak = np.abs(ctrl).max()
+        limit = np.minimum(np.abs(self._lo), np.abs(self._hi)).min()
+        if peak > limit:  # keep the curvature, slow both wheels
+            ctrl *= limit / peak
+        return ctrl
+
+    def _rest_command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        self._last_cmd, self._last_time = np.zeros(2), float(data.time)
+        return np.zeros(2)
+
+    def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        self._last_cmd, self._last_time = np.zeros(2), None
+
+    def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        raise TypeError(f"{type(self).__name__} has no control law for {type(self.task).__name__}")
+
+
+class WaypointTracker(DiffDriveController):
+    """Drives a differential-drive robot to a point: turn in place, drive, stop, turn to the heading.
+
+    Accepts `Hold` and `GoTo`. A GoTo is done once the robot is within `position_tolerance` of the point,
+    within `heading_tolerance` of the heading (if one is given) and has stopped.
+    """
+
+    supported_tasks: tuple[type, ...] = (Hold, GoTo)
+
+    def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        super()._start(model, data)
+        task = self.task
+        if isinstance(task, GoTo):
+            self._leg = DriveLeg(
+                (task.x, task.y), task.heading, self.gains.position_tolerance, self.gains.heading_tolerance
+            )
+
+    def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        if not isinstance(self.task, GoTo):
+            return super()._command(model, data)
+        speed, yaw_rate = self.velocity(model, data)
+        v, omega = self._leg.command(self.pose(data), speed, yaw_rate, self.gains)
+        if self._leg.arrived:
+            self._finish()
+            return self._rest_command(model, data)
+        return self._wheel_command(data, v, omega)
