@@ -11,6 +11,7 @@ import sys
 import warnings
 from collections.abc import Callable, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 #: Backends that render without a display, in the order tried when ``MUJOCO_GL`` is unset.
 HEADLESS_BACKENDS: tuple[str, ...] = ("egl", "osmesa")
@@ -189,18 +190,7 @@ def select_backend(environ: MutableMapping[str, str] = os.environ) -> BackendCho
     if _choice is not None:
         return _choice
     if "mujoco" in sys.modules:
-        # Too late to choose: MuJoCo read MUJOCO_GL when it was imported. Report what it got.
-        current = environ.get("MUJOCO_GL", "").strip().lower()
-        choice = choose_backend(environ)
-        if not current:
-            problem = choice.problem or (
-                None
-                if _has_display(environ)
-                else "mujoco was imported before socialmdp.physical.gl, with MUJOCO_GL unset (GLFW, which "
-                "needs a display); import socialmdp.physical.gl first or set MUJOCO_GL=egl"
-            )
-            choice = BackendChoice(current or "glfw", current, problem)
-        _choice = choice
+        _choice = _choose_after_import(environ)
         return _choice
     choice = choose_backend(environ)
     pyopengl = environ.get("PYOPENGL_PLATFORM", "")
@@ -215,6 +205,55 @@ def select_backend(environ: MutableMapping[str, str] = os.environ) -> BackendCho
     environ["MUJOCO_GL"] = choice.name
     _choice = choice
     return _choice
+
+
+def _mujoco_gl_context() -> Any:
+    """MuJoCo's module that holds the GLContext class its Renderer uses (moved in MuJoCo 4), or None."""
+    for name in ("mujoco.rendering.classic.gl_context", "mujoco.gl_context"):
+        module = sys.modules.get(name)
+        if module is not None and hasattr(module, "GLContext"):
+            return module
+    return None
+
+
+def _choose_after_import(environ: MutableMapping[str, str]) -> BackendChoice:
+    """Backend choice when mujoco was imported first and so read ``MUJOCO_GL`` before this module could.
+
+    A MuJoCo imported with ``MUJOCO_GL`` unset uses GLFW, which cannot work without a display. Rendering can
+    still be switched to EGL or OSMesa before the first Renderer exists: MuJoCo's Renderer takes its context
+    class from its ``gl_context`` module when it is made, and PyOpenGL picks its platform when first imported.
+    """
+    module = _mujoco_gl_context()
+    imported_with = str(getattr(module, "_MUJOCO_GL", environ.get("MUJOCO_GL", ""))).strip().lower()
+    if imported_with or _has_display(environ) or not sys.platform.startswith("linux"):
+        return choose_backend({**environ, "MUJOCO_GL": imported_with})
+    late = (
+        "mujoco was imported before socialmdp.physical.gl, with MUJOCO_GL unset (GLFW, which needs a display)"
+    )
+    choice = choose_backend({k: v for k, v in environ.items() if k != "MUJOCO_GL"})
+    if choice.problem:
+        return BackendChoice(choice.name, "", f"{late}; {choice.problem}")
+    if module is None or ("OpenGL" in sys.modules and environ.get("PYOPENGL_PLATFORM") != choice.name):
+        return BackendChoice(
+            "glfw",
+            "",
+            f"{late}, and OpenGL is already loaded; import socialmdp.physical.gl first or set "
+            f"MUJOCO_GL={choice.name}",
+        )
+    environ["MUJOCO_GL"] = choice.name
+    if environ.get("PYOPENGL_PLATFORM", "").lower() not in ("", choice.name):
+        del environ["PYOPENGL_PLATFORM"]
+    try:
+        if choice.name == "egl":
+            from mujoco.egl import GLContext
+        else:
+            from mujoco.osmesa import GLContext
+    except Exception as err:  # missing GL pieces surface here as AttributeError or ImportError
+        return BackendChoice(
+            choice.name, "", f"{late}; " + diagnose(choice.name, f"{type(err).__name__}: {err}")
+        )
+    module.GLContext = GLContext  # the Renderers made from now on use the headless context
+    return choice
 
 
 def diagnose(backend: str, error: str) -> str:
