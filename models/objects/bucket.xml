@@ -31,7 +31,7 @@
   <worldbody>
     <body name="base" childclass="bucket">
       <freejoint name="root"/>
-      <geom name="collision" class="collision" size="0.11 0.11 0.11" pos="0 0 0.11" mass="1.0"/>
+      <geom name="collision" class="collision" size="0.12 0.12 0.11" pos="0 0 0.11" mass="1.0"/>
 
       <!-- Tapered body as three stacked bands, separated by darker ribs. -->
       <geom name="band_bottom" class="visual" size="0.1 0.035" pos="0 0 0.035"/>
@@ -42,17 +42,17 @@
       <geom name="rim" class="visual" size="0.12 0.007" pos="0 0 0.213" material="zinc_dark"/>
       <geom name="water" class="visual" size="0.104 0.0075" pos="0 0 0.2135" material="water"/>
       <!-- Handle: lugs on the rim and a wire arc leaning 30 degrees back (-x). -->
-      <geom name="lug_left" class="visual" type="box" size="0.012 0.006 0.016" pos="0 0.12 0.205"
+      <geom name="lug_left" class="visual" type="box" size="0.012 0.006 0.016" pos="0 0.114 0.205"
             material="zinc_dark"/>
-      <geom name="lug_right" class="visual" type="box" size="0.012 0.006 0.016" pos="0 -0.12 0.205"
+      <geom name="lug_right" class="visual" type="box" size="0.012 0.006 0.016" pos="0 -0.114 0.205"
             material="zinc_dark"/>
-      <geom name="handle_0" class="handle" fromto="0 0.124 0.215 -0.0229 0.1117 0.2546"/>
-      <geom name="handle_1" class="handle" fromto="-0.0229 0.1117 0.2546 -0.0412 0.0773 0.2864"/>
-      <geom name="handle_2" class="handle" fromto="-0.0412 0.0773 0.2864 -0.0514 0.0276 0.304"/>
-      <geom name="handle_3" class="handle" fromto="-0.0514 0.0276 0.304 -0.0514 -0.0276 0.304"/>
-      <geom name="handle_4" class="handle" fromto="-0.0514 -0.0276 0.304 -0.0412 -0.0773 0.2864"/>
-      <geom name="handle_5" class="handle" fromto="-0.0412 -0.0773 0.2864 -0.0229 -0.1117 0.2546"/>
-      <geom name="handle_6" class="handle" fromto="-0.0229 -0.1117 0.2546 0 -0.124 0.215"/>
+      <geom name="handle_0" class="handle" fromto="0 0.1197 0.215 -0.0229 0.1078 0.2546"/>
+      <geom name="handle_1" class="handle" fromto="-0.0229 0.1078 0.2546 -0.0412 0.07459 0.2864"/>
+      <geom name="handle_2" class="handle" fromto="-0.0412 0.07459 0.2864 -0.0514 0.02663 0.304"/>
+      <geom name="handle_3" class="handle" fromto="-0.0514 0.02663 0.304 -0.0514 -0.02663 0.304"/>
+      <geom name="handle_4" class="handle" fromto="-0.0514 -0.02663 0.304 -0.0412 -0.07459 0.2864"/>
+      <geom name="handle_5" class="handle" fromto="-0.0412 -0.07459 0.2864 -0.0229 -0.1078 0.2546"/>
+      <geom name="handle_6" class="handle" fromto="-0.0229 -0.1078 0.2546 0 -0.1197 0.215"/>
       <geom name="handle_grip" class="visual" type="capsule" size="0.011" fromto="-0.0514 0.022 0.304 -0.0514 -0.022 0.304"
             material="wire"/>
     </body>
