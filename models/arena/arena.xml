@@ -13,7 +13,7 @@
     <global offwidth="1920" offheight="1080" azimuth="90" elevation="-60"/>
     <quality shadowsize="2048" offsamples="4"/>
     <headlight ambient="0.28 0.28 0.28" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
-    <map znear="0.01" zfar="50" haze="0.1"/>
+    <map znear="0.01" zfar="50" haze="0.1" shadowclip="1.5"/>
   </visual>
 
   <asset>

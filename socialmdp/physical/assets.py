@@ -24,7 +24,8 @@ def model_path(*parts: str) -> Path:
     """
     path = MODELS_DIR.joinpath(*parts)
     if not path.is_file():
-        raise FileNotFoundError(f"model file {str(path)!r} does not exist (models folder: {str(MODELS_DIR)!r})")
+        raise FileNotFoundError(
+            f"model file {str(path)!r} does not exist (models folder: {str(MODELS_DIR)!r})")
     return path
 
 

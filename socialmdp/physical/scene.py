@@ -51,10 +51,15 @@ STAGE_ELEVATION_DEG = 52.0
 """Angle of the `stage` camera's line of sight below the horizon."""
 STAGE_MARGIN = 0.06
 """Fraction of the `stage` image kept free around the grid."""
+PROP_HEIGHT = 1.0
+"""Height the `stage` camera keeps in view above the grid (the tree is the tallest prop), metres."""
 
-ROBOT_BODY = "base"
+ROOT_BODY = "base"
+"""Name of every attached entity's root body in its own file (``<entity>/base`` in the scene)."""
 FREE_JOINT = "root"
+"""Name of the free joint of every robot and object (``<entity>/root`` in the scene)."""
 PAINT_MATERIAL = "paint"
+"""Material of a robot file that the scene recolours per agent."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,12 +216,12 @@ def build_scene(
     _add_grid(spec, layout, cell_size, centers)
 
     bodies: dict[str, str] = {}
-    for name, cell in zip(layout.landmarks, layout.landmark_cells):
+    for name, cell in zip(layout.landmarks, layout.landmark_cells, strict=True):
         bodies[name] = _attach(spec, assets.landmark_spec(name), name, centers[cell], yaw=0.0)
-    for name, cell in zip(layout.objects, layout.object_cells):
+    for name, cell in zip(layout.objects, layout.object_cells, strict=True):
         bodies[name] = _attach(spec, assets.object_spec(name), name, centers[cell], yaw=0.0)
     robot_file = str(assets.model_path("robots", robot, f"{robot}.xml"))
-    for agent, cell in zip(AGENTS, layout.agent_cells):
+    for agent, cell in zip(AGENTS, layout.agent_cells, strict=True):
         bodies[agent] = _attach(spec, assets.robot_spec(robot), agent, centers[cell], yaw=robot_yaw)
         paint = spec.material(f"{agent}/{PAINT_MATERIAL}")
         if paint is None:
@@ -300,7 +305,7 @@ def _attach(spec: mujoco.MjSpec, child: mujoco.MjSpec, entity: str, xy: np.ndarr
     frame = spec.worldbody.add_frame(pos=[float(xy[0]), float(xy[1]), 0.0],
                                      quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
     spec.attach(child, prefix=f"{entity}/", frame=frame)
-    return f"{entity}/{ROBOT_BODY}"
+    return f"{entity}/{ROOT_BODY}"
 
 
 def _check_contract(model: mujoco.MjModel, bodies: Mapping[str, str], movable: tuple[str, ...],
@@ -310,7 +315,7 @@ def _check_contract(model: mujoco.MjModel, bodies: Mapping[str, str], movable: t
         try:
             body_id = model.body(body).id
         except KeyError:
-            raise ValueError(f"entity {entity!r}: its model has no body {ROBOT_BODY!r} "
+            raise ValueError(f"entity {entity!r}: its model has no body {ROOT_BODY!r} "
                              f"(expected {body!r} in the scene)") from None
         if entity in movable:
             joint = f"{entity}/{FREE_JOINT}"
@@ -318,9 +323,10 @@ def _check_contract(model: mujoco.MjModel, bodies: Mapping[str, str], movable: t
                 joint_id = model.joint(joint).id
             except KeyError:
                 where = robot_file if entity in AGENTS else f"models/objects/{entity}.xml"
-                raise ValueError(f"entity {entity!r}: no free joint {FREE_JOINT!r} on body {ROBOT_BODY!r} "
+                raise ValueError(f"entity {entity!r}: no free joint {FREE_JOINT!r} on body {ROOT_BODY!r} "
                                  f"(file {where!r})") from None
-            if model.jnt_type[joint_id] != mujoco.mjtJoint.mjJNT_FREE or model.jnt_bodyid[joint_id] != body_id:
+            free = model.jnt_type[joint_id] == mujoco.mjtJoint.mjJNT_FREE
+            if not free or model.jnt_bodyid[joint_id] != body_id:
                 raise ValueError(f"entity {entity!r}: joint {joint!r} must be a free joint on {body!r}")
 
 
@@ -343,7 +349,9 @@ def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
     up = np.cross(back, right)
     tan_y = math.tan(math.radians(stage.fovy) / 2) * (1 - STAGE_MARGIN)
     tan_x = tan_y * TOP_CAMERA_ASPECT
-    corners = np.array([[sx * ex, sy * ey, z] for sx in (-1, 1) for sy in (-1, 1) for z in (0.0, WALL_HEIGHT)])
+    # The grid's outline at the floor and at the walls' top; at the back, also tall props (a tree's crown).
+    corners = np.array([[sx * ex, sy * ey, z] for sx in (-1, 1) for sy in (-1, 1)
+                        for z in (0.0, WALL_HEIGHT if sy < 0 else PROP_HEIGHT)])
     # A corner p is in view at distance d along `back` when |p.right| <= tan_x (d - p.back), same for up.
     distance = max(np.max(np.abs(corners @ right) / tan_x + corners @ back),
                    np.max(np.abs(corners @ up) / tan_y + corners @ back))

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from socialmdp.physical.scene import (ROBOT_COLOURS, build_scene, cell_center, cell_of, discretise)
+from socialmdp.physical.scene import ROBOT_COLOURS, build_scene, cell_center, cell_of, discretise
 from socialmdp.world.layout import builtin_layout, parse_layout
 
 WIDTH, HEIGHT = 640, 480
@@ -56,7 +56,7 @@ def test_entities_are_reached_by_name(scene, fresh_data):
     layout = scene.layout
     assert set(scene.bodies) == set(layout.entity_names) | set(layout.landmarks)
     data = fresh_data(scene)
-    for name, cell in zip(layout.landmarks, layout.landmark_cells):
+    for name, cell in zip(layout.landmarks, layout.landmark_cells, strict=True):
         np.testing.assert_allclose(data.body(scene.bodies[name]).xpos[:2], cell_center(scene, cell))
     for agent in ("yellow", "red"):
         assert scene.model.joint(f"{agent}/root").type == mujoco.mjtJoint.mjJNT_FREE
