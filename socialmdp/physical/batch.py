@@ -1,0 +1,404 @@
+"""Batch rendering: jobs in worker processes, a manifest of finished videos, resume, a progress bar."""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import hashlib
+import json
+import multiprocessing
+import os
+import signal
+import sys
+import time
+import traceback
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from socialmdp.physical import gl
+from socialmdp.physical.video import partial_path, write_json_atomic
+
+#: Version of the manifest layout.
+MANIFEST_SCHEMA_VERSION = 1
+#: Name of the manifest in the output folder.
+MANIFEST_NAME = "manifest.json"
+#: Lock file that keeps two runners out of one folder.
+LOCK_NAME = ".batch.lock"
+
+#: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written``. It must write both files
+#: through the atomic writers of :mod:`socialmdp.physical.video`, and be importable by name (module level),
+#: since workers are started with "spawn" (an EGL context does not survive ``fork``).
+JobFunction = Callable[..., int]
+
+
+@dataclass(frozen=True)
+class Job:
+    """One video to make.
+
+    Attributes:
+        stem: unique output name without suffix: the job writes ``<stem>.mp4`` and ``<stem>.json``.
+        fn: module-level function, called as ``fn(video_path, sidecar_path, **params)``, returning the number
+            of frames written.
+        params: keyword arguments of ``fn``, picklable; JSON-like values make the best fingerprints.
+    """
+
+    stem: str
+    fn: JobFunction
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    def fingerprint(self) -> str:
+        """Returns a digest of the function's name and the parameters: a change means the video is redone."""
+        spec = {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "params": dict(self.params)}
+        text = json.dumps(spec, sort_keys=True, default=repr)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class BatchSummary:
+    """What a batch run did.
+
+    Attributes:
+        done: stems rendered by this run, in completion order.
+        skipped: stems already finished (files present, hashes matching the manifest).
+        failed: stem -> error text, for jobs that raised or whose worker died.
+        manifest: path of the manifest.
+        seconds: wall time of the run.
+    """
+
+    done: tuple[str, ...]
+    skipped: tuple[str, ...]
+    failed: Mapping[str, str]
+    manifest: Path
+    seconds: float
+
+    @property
+    def ok(self) -> bool:
+        """True when no job failed."""
+        return not self.failed
+
+
+def sha256_file(path: Path, chunk: int = 1 << 20) -> str:
+    """Returns the hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        while block := handle.read(chunk):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _outputs(out_dir: Path, stem: str) -> tuple[Path, Path]:
+    return out_dir / f"{stem}.mp4", out_dir / f"{stem}.json"
+
+
+def _check_jobs(jobs: Sequence[Job]) -> None:
+    seen: set[str] = set()
+    for job in jobs:
+        stem = job.stem
+        if not stem or "/" in stem or "\\" in stem or stem.startswith(".") or ".partial" in stem:
+            raise ValueError(
+                f"job stem {stem!r} must be a plain file name (no '/', no leading '.', no '.partial')"
+            )
+        if stem == Path(MANIFEST_NAME).stem:
+            raise ValueError(f"job stem {stem!r} would overwrite the manifest")
+        if stem in seen:
+            raise ValueError(
+                f"job stem {stem!r} appears twice; stems name the output files and must be unique"
+            )
+        seen.add(stem)
+
+
+def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
+    """Reads ``manifest.json`` of a batch folder.
+
+    Returns:
+        Entries by job id; empty when there is no manifest yet.
+
+    Raises:
+        ValueError: the manifest has another schema version.
+    """
+    path = Path(out_dir) / MANIFEST_NAME
+    if not path.exists():
+        return {}
+    payload = json.loads(path.read_text(encoding="utf-8"))
+    if payload.get("schema_version") != MANIFEST_SCHEMA_VERSION:
+        raise ValueError(
+            f"{path}: schema_version {payload.get('schema_version')!r}, expected {MANIFEST_SCHEMA_VERSION}"
+        )
+    return {entry["id"]: entry for entry in payload["jobs"]}
+
+
+def _write_manifest(out_dir: Path, entries: Mapping[str, Mapping[str, Any]]) -> None:
+    payload = {"schema_version": MANIFEST_SCHEMA_VERSION, "jobs": [entries[k] for k in sorted(entries)]}
+    write_json_atomic(out_dir / MANIFEST_NAME, payload)
+
+
+def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None) -> bool:
+    """Tells whether a job's video and sidecar exist and match its manifest entry (hashes and fingerprint)."""
+    if entry is None or entry.get("config") != job.fingerprint():
+        return False
+    video, sidecar = _outputs(out_dir, job.stem)
+    if not (video.is_file() and sidecar.is_file()):
+        return False
+    return sha256_file(video) == entry.get("sha256") and sha256_file(sidecar) == entry.get("sidecar_sha256")
+
+
+def _remove_partials(out_dir: Path, stems: Sequence[str]) -> None:
+    for stem in stems:
+        for path in _outputs(out_dir, stem):
+            partial_path(path).unlink(missing_ok=True)
+    partial_path(out_dir / MANIFEST_NAME).unlink(missing_ok=True)
+
+
+class _Terminated(SystemExit):
+    """Raised in a worker by SIGTERM, so that the job's ``with`` blocks remove their partial files."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise _Terminated(128 + signum)
+
+
+def _init_worker(parent_pid: int) -> None:
+    # Ctrl-C reaches the whole process group: only the parent acts on it, and stops workers with SIGTERM.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    if sys.platform.startswith("linux"):
+        # A parent killed outright (SIGKILL) cannot stop its workers: have the kernel send SIGTERM instead,
+        # so that no orphan keeps rendering into the folder that the next run resumes.
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
+    if os.getppid() != parent_pid:
+        os._exit(1)  # the parent died before prctl took effect
+
+
+def _run_job(job: Job, out_dir: Path) -> dict[str, Any]:
+    """Runs one job in a worker and returns its manifest entry."""
+    video, sidecar = _outputs(out_dir, job.stem)
+    start = time.perf_counter()
+    try:
+        frames = job.fn(video, sidecar, **job.params)
+    except _Terminated:
+        # The job's writers have removed their partial files on the way up; nothing useful is left to send.
+        os._exit(143)
+    seconds = time.perf_counter() - start
+    missing = [p.name for p in (video, sidecar) if not p.is_file()]
+    if missing:
+        raise RuntimeError(
+            f"job {job.stem}: {job.fn.__qualname__} returned without writing {', '.join(missing)}"
+        )
+    if not isinstance(frames, int) or frames <= 0:
+        raise RuntimeError(
+            f"job {job.stem}: {job.fn.__qualname__} returned {frames!r}, expected the frame count"
+        )
+    return {
+        "id": job.stem,
+        "file": video.name,
+        "sidecar": sidecar.name,
+        "frames": frames,
+        "sha256": sha256_file(video),
+        "sidecar_sha256": sha256_file(sidecar),
+        "seconds": round(seconds, 3),
+        "config": job.fingerprint(),
+    }
+
+
+class ProgressBar:
+    """A one-line progress bar on a terminal; one line per finished job elsewhere (logs, pipes)."""
+
+    def __init__(self, total: int, stream: TextIO | None = None, width: int = 30) -> None:
+        """Starts the clock.
+
+        Args:
+            total: number of jobs to run (skipped ones excluded).
+            stream: where to write; default ``sys.stderr``.
+            width: characters of the bar.
+        """
+        self.total = total
+        self.stream = stream if stream is not None else sys.stderr
+        self.width = width
+        self.count = 0
+        self.failed = 0
+        self.start = time.perf_counter()
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+
+    def line(self, last: str = "") -> str:
+        """Returns the bar's text, e.g. ``[#######------] 3/8 12 s, ETA 20 s  s03``."""
+        elapsed = time.perf_counter() - self.start
+        filled = int(self.width * self.count / self.total) if self.total else self.width
+        eta = (
+            f", ETA {elapsed / self.count * (self.total - self.count):.0f} s"
+            if 0 < self.count < self.total
+            else ""
+        )
+        failed = f", {self.failed} failed" if self.failed else ""
+        bar = "#" * filled + "-" * (self.width - filled)
+        return f"[{bar}] {self.count}/{self.total} {elapsed:.0f} s{eta}{failed}  {last}".rstrip()
+
+    def advance(self, stem: str, ok: bool = True) -> None:
+        """Counts one finished (or failed) job and redraws."""
+        self.count += 1
+        self.failed += not ok
+        text = self.line(stem if ok else f"{stem} FAILED")
+        self.stream.write(f"\r{text}\x1b[K" if self.tty else text + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        """Ends the bar's line on a terminal."""
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+@contextlib.contextmanager
+def _folder_lock(out_dir: Path) -> Iterator[None]:
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: no lock, one runner per folder is then the user's care
+        yield
+        return
+    with open(out_dir / LOCK_NAME, "w") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RuntimeError(f"another batch runner is writing to {out_dir}") from None
+        yield  # the kernel releases the lock when this process ends, however it ends
+
+
+def _stop_workers(workers: Sequence[multiprocessing.process.BaseProcess], timeout: float) -> None:
+    for proc in workers:
+        if proc.is_alive():
+            proc.terminate()  # SIGTERM: the job unwinds and its writers remove their partial files
+    deadline = time.monotonic() + timeout
+    for proc in workers:
+        proc.join(max(0.0, deadline - time.monotonic()))
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
+
+
+def run_batch(
+    jobs: Sequence[Job],
+    out_dir: str | os.PathLike[str],
+    *,
+    workers: int | None = None,
+    progress: bool | TextIO = True,
+    check_backend: bool = True,
+) -> BatchSummary:
+    """Makes every job's video and sidecar in ``out_dir``, skipping those already finished.
+
+    A job counts as finished when the manifest has its entry, its fingerprint (function and parameters) is
+    unchanged and the files' SHA-256 match; anything else is redone. Partial files left by a killed run are
+    removed first. The manifest is rewritten atomically after each finished job, so a run killed at any point
+    loses at most the jobs in flight. On Ctrl-C the workers are stopped (their partial files removed), the
+    manifest keeps what finished, and KeyboardInterrupt is raised again.
+
+    Args:
+        jobs: the jobs, with unique stems.
+        out_dir: output folder (created if needed); one runner at a time (a lock file enforces it).
+        workers: worker processes (spawn context); default ``os.cpu_count()``, at most one per job to run;
+            0 runs the jobs in this process, one after the other (for debugging).
+        progress: True for a bar on stderr, False for none, or a text stream to write it to.
+        check_backend: before starting workers, find a working OpenGL backend by a probe render in a
+            subprocess and pass it to the workers through ``MUJOCO_GL`` (about a second); raises
+            ``gl.RenderBackendError`` when there is none.
+
+    Returns:
+        What was done, skipped and failed.
+
+    Raises:
+        ValueError: duplicate or unusable stems.
+        RuntimeError: another runner holds the folder.
+        gl.RenderBackendError: no OpenGL backend works (with ``check_backend``).
+        KeyboardInterrupt: the run was interrupted (after cleaning up).
+    """
+    _check_jobs(jobs)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    with _folder_lock(out):
+        _remove_partials(out, [job.stem for job in jobs])
+        entries = load_manifest(out)
+        todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem))]
+        todo_stems = {job.stem for job in todo}
+        skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)
+        if todo and check_backend:
+            gl.resolve_backend()
+        stream = None if progress is False else (sys.stderr if progress is True else progress)
+        bar = ProgressBar(len(todo), stream) if stream is not None else None
+        done: list[str] = []
+        failed: dict[str, str] = {}
+
+        def finish(job: Job, entry: dict[str, Any] | None, error: str | None) -> None:
+            if entry is not None:
+                entries[job.stem] = entry
+                _write_manifest(out, entries)
+                done.append(job.stem)
+            else:
+                entries.pop(job.stem, None)
+                failed[job.stem] = error or "unknown error"
+            if bar is not None:
+                bar.advance(job.stem, ok=entry is not None)
+
+        try:
+            if workers == 0:
+                for job in todo:
+                    try:
+                        entry = _run_job(job, out)
+                    except Exception as err:
+                        finish(job, None, _error_text(err))
+                    else:
+                        finish(job, entry, None)
+            elif todo:
+                _run_in_pool(todo, out, min(workers or os.cpu_count() or 1, len(todo)), finish)
+        except KeyboardInterrupt:
+            _remove_partials(out, [job.stem for job in todo])
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+    return BatchSummary(tuple(done), skipped, failed, out / MANIFEST_NAME, time.perf_counter() - start)
+
+
+def _error_text(err: BaseException) -> str:
+    last = traceback.format_exception_only(type(err), err)[-1].strip()
+    return last
+
+
+def _run_in_pool(
+    todo: Sequence[Job],
+    out: Path,
+    workers: int,
+    finish: Callable[[Job, dict[str, Any] | None, str | None], None],
+) -> None:
+    before = set(multiprocessing.active_children())
+    executor = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_init_worker,
+        initargs=(os.getpid(),),
+    )
+    pending: dict[Future[dict[str, Any]], Job] = {}
+    try:
+        pending = {executor.submit(_run_job, job, out): job for job in todo}
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                job = pending.pop(future)
+                try:
+                    entry = future.result()
+                except BrokenProcessPool:
+                    finish(job, None, "its worker process died (crash or kill)")
+                except Exception as err:
+                    finish(job, None, _error_text(err))
+                else:
+                    finish(job, entry, None)
+    except BaseException:
+        for future in pending:
+            future.cancel()
+        _stop_workers([p for p in multiprocessing.active_children() if p not in before], timeout=10.0)
+        executor.shutdown(wait=False, cancel_futures=True)
+        raise
+    executor.shutdown(wait=True)
