@@ -234,3 +234,32 @@ def test_a_larger_cell_scales_the_grid_but_not_the_objects():
     assert discretise(scene, data).cells == layout.initial_cells()
     assert scene.object_half_extents["axe"] == pytest.approx(
         build_scene(layout).object_half_extents["axe"])
+
+
+@pytest.mark.parametrize("symbol, name", [("A", "axe"), ("L", "log"), ("B", "bucket")])
+def test_a_robot_driving_straight_pushes_each_object_into_the_next_cell(symbol, name):
+    layout = parse_layout(f"Y.{symbol}..T.\n.......\nR......", name=f"push_{name}")
+    scene = build_scene(layout)
+    model = scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    obj = data.body(f"{name}/base")
+    start = obj.xpos.copy()
+    data.actuator("yellow/left_wheel").ctrl = 6.0  # rad/s: about 0.3 m/s on 0.05 m wheels
+    data.actuator("yellow/right_wheel").ctrl = 6.0
+    highest = 0.0
+    for _ in range(2000):  # at most 8 s
+        mujoco.mj_step(model, data, nstep=2)
+        highest = max(highest, data.body("yellow/base").xpos[2])
+        if obj.xpos[0] - start[0] > scene.cell_size:
+            break
+    data.ctrl[:] = 0.0
+    mujoco.mj_step(model, data, nstep=500)
+    moved = obj.xpos - start
+    assert scene.cell_size < moved[0] < 1.25 * scene.cell_size, moved
+    assert abs(moved[1]) < 0.02, moved
+    assert highest < 0.005, "the robot climbed the object"
+    index = layout.entity_names.index(name)
+    observed = discretise(scene, data)
+    assert observed.cells[index] == layout.object_cells[0] + 1 and name not in observed.uncertain
+    assert _warnings(data) == {}
