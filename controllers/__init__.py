@@ -1,6 +1,6 @@
 """Robot controllers behind one small interface: tasks in, clipped actuator commands out; no Social MDPs."""
 
-from controllers.base import Controller, Status
+from controllers.base import Controller, Status, diverged
 from controllers.diffdrive import DiffDriveController, WaypointGains, WaypointTracker
 from controllers.factory import CONTROLLER_KINDS, load_gains, make_controller
 from controllers.push import PushGains, PushPrimitive
@@ -21,6 +21,7 @@ __all__ = [
     "Task",
     "WaypointGains",
     "WaypointTracker",
+    "diverged",
     "load_gains",
     "make_controller",
     "run_tasks",

@@ -1,0 +1,108 @@
+"""The push primitive delivers the real axe, log and bucket one cell each way, and knows when it cannot."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from controller_scenes import CELL, DIRECTIONS, OBJECT_NAMES, PREFIX
+from controller_scenes import build_test_scene as build
+
+from controllers import Push, diverged, make_controller, run_tasks
+
+QUARTER_CELL = CELL / 4
+
+
+def _yaw(data, body: str) -> float:
+    mat = data.body(body).xmat
+    return math.atan2(mat[3], mat[0])
+
+
+def _push(obj: str, direction: str, robot_pose, object_yaw: float = 0.0, **overrides):
+    """Object at the origin pushed one cell along `direction`: (model, data, pusher, result, path)."""
+    model, data = build(robot_pose=robot_pose, objects={obj: (0.0, 0.0, object_yaw)})
+    pusher = make_controller("push", PREFIX, **overrides)
+    a = np.array(DIRECTIONS[direction])
+    pusher.set_goal(Push(f"{obj}/base", *(CELL * a), tuple(a)))
+    path = []  # (phase, object x, object y) after every control period
+    result = run_tasks(
+        model,
+        data,
+        [pusher],
+        on_update=lambda d: path.append((pusher.phase, *d.body(f"{obj}/base").xpos[:2])),
+    )
+    return model, data, pusher, result, path
+
+
+@pytest.mark.parametrize("direction", sorted(DIRECTIONS))
+@pytest.mark.parametrize("obj", OBJECT_NAMES)
+def test_pushes_each_object_one_cell_each_way(obj: str, direction: str):
+    a = np.array(DIRECTIONS[direction])
+    start_yaw = math.atan2(a[1], a[0]) + {"axe": 0.0, "bucket": 1.3, "log": -2.4}[obj]  # some turning to do
+    _, data, pusher, result, _ = _push(obj, direction, (*(-CELL * a), start_yaw), object_yaw=0.05)
+    assert pusher.done, pusher.failure_reason
+    assert not result.diverged and not diverged(data)
+    final = data.body(f"{obj}/base").xpos
+    assert np.hypot(*(final[:2] - CELL * a)) < QUARTER_CELL
+    assert np.hypot(*(final[:2] - CELL * a)) <= pusher.push_gains.target_tolerance
+    assert abs(_yaw(data, f"{obj}/base") - 0.05) < 0.35  # still square to the grid
+    assert final[2] < 0.01  # still on the floor
+    assert result.sim_time < pusher.push_gains.timeout
+
+
+@pytest.mark.parametrize("start", ["side", "front_diagonal"])
+@pytest.mark.parametrize("obj", ["log", "axe"])
+def test_approach_routes_around_the_object_without_touching_it(obj: str, start: str):
+    a, side = np.array(DIRECTIONS["+y"]), np.array([-1.0, 0.0])
+    robot = CELL * side if start == "side" else CELL * (side + a)
+    _, data, pusher, _, path = _push(obj, "+y", (*robot, 0.0))
+    assert pusher.done, pusher.failure_reason
+    approach = np.array([(x, y) for phase, x, y in path if phase == "approach"])
+    assert len(approach) > 50  # the robot did drive round
+    assert np.abs(approach).max() < 0.005  # and the object stayed where it was until the push began
+
+
+def test_four_pushes_round_a_square_from_wherever_the_last_ended():
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={"log": (0.0, 0.0, 0.0)})
+    pusher = make_controller("push", PREFIX)
+    target = np.zeros(2)
+    for direction in ("+x", "+y", "-x", "-y"):
+        a = np.array(DIRECTIONS[direction])
+        target = target + CELL * a
+        pusher.set_goal(Push("log/base", *target, tuple(a)))
+        run_tasks(model, data, [pusher])
+        assert pusher.done, f"{direction}: {pusher.failure_reason}"
+        assert np.hypot(*(data.body("log/base").xpos[:2] - target)) < QUARTER_CELL
+
+
+@pytest.mark.parametrize(("obj", "half_length"), [("bucket", 0.11), ("log", 0.2)])
+def test_push_into_a_wall_fails_within_its_time_limit(obj: str, half_length: float):
+    wall = (half_length + 0.052, 0.0, 0.05, 0.5)  # 2 mm in front of the object
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={obj: (0.0, 0.0, 0.0)}, walls={"wall": wall})
+    pusher = make_controller("push", PREFIX)
+    pusher.set_goal(Push(f"{obj}/base", CELL, 0.0, (1.0, 0.0)))
+    result = run_tasks(model, data, [pusher])
+    assert pusher.failed and "has not moved toward the target" in pusher.failure_reason
+    assert result.sim_time < pusher.push_gains.timeout
+    assert not result.diverged
+    base = data.body(PREFIX + "base")
+    assert base.xpos[2] < 0.01 and base.xmat[8] > 0.99  # it pushed, it did not climb
+    assert data.body(f"{obj}/base").xpos[0] < 0.01
+
+
+def test_unknown_body_fails_naming_it():
+    model, data = build()
+    pusher = make_controller("push", PREFIX)
+    pusher.set_goal(Push("anvil/base", 0.5, 0.0, (1.0, 0.0)))
+    run_tasks(model, data, [pusher])
+    assert pusher.failed and "anvil/base" in pusher.failure_reason
+
+
+def test_same_inputs_same_final_state():
+    finals = []
+    for _ in range(2):
+        _, data, pusher, _, _ = _push("axe", "-y", (0.03, CELL, 0.7), object_yaw=-0.04)
+        assert pusher.done
+        finals.append(np.concatenate([data.qpos, data.qvel, [data.time]]))
+    np.testing.assert_array_equal(finals[0], finals[1])
