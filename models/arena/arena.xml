@@ -51,6 +51,6 @@
     <!-- Orthographic, straight down: image up is +y (grid row 0), image right is +x (column 0 on the left). -->
     <camera name="top" pos="0 0 6" projection="orthographic" fovy="5.2"/>
     <!-- Perspective from the front (-y), looking down at the grid's centre. -->
-    <camera name="stage" pos="0 -5.2 4.6" xyaxes="1 0 0 0 0.66 0.75" fovy="45"/>
+    <camera name="stage" pos="0 -4.225 5.408" xyaxes="1 0 0 0 0.788 0.616" fovy="45"/>
   </worldbody>
 </mujoco>

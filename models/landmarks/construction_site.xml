@@ -1,7 +1,7 @@
 <!--
-  Construction-site landmark: a gravel pad framed by yellow-and-black hazard stripes, an orange traffic cone
-  on each corner and a striped barrier board behind the pad. Every geom is visual only (no contact), and the
-  cones stand in the corners, so robots and objects can enter the cell centre.
+  Construction-site landmark: a gravel pad framed by yellow-and-black hazard stripes and an orange traffic
+  cone on each corner. Every geom is visual only (no contact), and the cones stand in the corners, so robots
+  and objects can enter the cell centre.
   Describes only the site: the scene attaches it with the prefix "construction_site/" at the landmark's cell
   centre. Frame: origin on the ground at the cell centre; sized for 0.5 m cells. See README.md.
 -->

@@ -11,8 +11,8 @@ from socialmdp.physical import assets
 OBJECTS = ("axe", "log", "bucket")
 LANDMARKS = ("tree", "construction_site")
 CELL = 0.5  # the default cell size the models are designed for
-ROBOT_REACH = 0.25  # a robot at a cell centre must not clip landmark props standing lower than it is tall
-ROBOT_HEIGHT = 0.35  # props above this height may overhang the cell centre (a tree's crown)
+CENTRE_CLEARANCE = 0.20  # landmark props lower than ROBOT_HEIGHT keep this far from the cell centre
+ROBOT_HEIGHT = 0.35  # robots and objects are lower; props above may overhang the centre (a tree's crown)
 
 FLOOR_XML = """
 <mujoco>
@@ -158,7 +158,7 @@ def test_landmark_is_visual_only_and_leaves_the_cell_centre_free(name):
         if high[2] <= 0.01 or low[2] >= ROBOT_HEIGHT:
             continue  # a ground marking, or high above robots and objects
         nearest = np.clip([0.0, 0.0], low[:2], high[:2])  # nearest point of its bounds to the centre
-        if np.linalg.norm(nearest) < ROBOT_REACH * CELL / 0.5 - 0.05:
+        if np.linalg.norm(nearest) < CENTRE_CLEARANCE:
             blocking.append(model.geom(g).name)
     assert blocking == []
     # Everything stays inside the cell, but a crown may overhang its corner.

@@ -263,3 +263,13 @@ def test_a_robot_driving_straight_pushes_each_object_into_the_next_cell(symbol, 
     observed = discretise(scene, data)
     assert observed.cells[index] == layout.object_cells[0] + 1 and name not in observed.uncertain
     assert _warnings(data) == {}
+
+
+def test_an_entity_on_a_wall_cell_is_not_trusted(scene_of, fresh_data):
+    scene = scene_of("corridor6")
+    wall = int(np.flatnonzero(scene.layout.wall_mask)[0])
+    data = fresh_data(scene)
+    data.joint("red/root").qpos[:2] = cell_center(scene, wall)
+    mujoco.mj_forward(scene.model, data)
+    observed = discretise(scene, data)
+    assert observed.cells[1] == wall and observed.uncertain == ("red",)
