@@ -46,8 +46,9 @@ class RenderPreset:
 
 #: Quick looks and tests: no shadows, no reflections, no anti-aliasing (about 10x the stimulus frame rate).
 FAST = RenderPreset("fast", shadows=False, reflections=False, skybox=True, shadowsize=0, offsamples=0)
-#: Videos shown to people: shadows (2048 map: MuJoCo's 4096 costs about 40 % more on llvmpipe for little
-#: visible gain at 720p), reflections, 4x MSAA.
+#: Videos shown to people: shadows, reflections, 4x MSAA. The shadow map is 2048, not MuJoCo's default 4096,
+#: which on llvmpipe renders at 8.6 instead of 14.0 fps (640x480) and 6.1 instead of 7.8 fps (1280x720);
+#: raise it in your own preset if shadow edges look coarse.
 STIMULUS = RenderPreset(
     "stimulus", shadows=True, reflections=True, skybox=True, shadowsize=2048, offsamples=4
 )
