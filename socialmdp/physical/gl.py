@@ -178,7 +178,9 @@ def select_backend(environ: MutableMapping[str, str] = os.environ) -> BackendCho
 
     Must run before ``import mujoco``; importing this module does it. It never raises: when no backend can
     work, ``MUJOCO_GL`` becomes "disable" so that physics-only code still imports mujoco, and
-    :func:`require_backend` raises :class:`RenderBackendError` with the reason.
+    :func:`require_backend` raises :class:`RenderBackendError` with the reason. If mujoco was imported
+    first with ``MUJOCO_GL`` unset and there is no display, its Renderers are switched to EGL (or OSMesa),
+    which works as long as no Renderer was made before.
 
     Args:
         environ: the environment to read and update.

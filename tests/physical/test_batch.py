@@ -166,8 +166,8 @@ def test_interrupt_kill_and_resume(tmp_path):
     assert not (out / "c.mp4").exists()
 
     # What a killed run can leave: stale partial files, and a video that no longer matches the manifest.
-    (out / "c.partial.mp4").write_bytes(b"half a video")
-    (out / "d.partial.json").write_text("{")
+    (out / "a.partial.mp4").write_bytes(b"half a video")  # a is skipped: only the clean-up removes it
+    (out / "c.partial.json").write_text("{")
     with open(out / "b.mp4", "r+b") as handle:
         handle.seek(100)
         handle.write(b"\x00\x01\x02\x03")
