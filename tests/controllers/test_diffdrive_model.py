@@ -60,11 +60,12 @@ def test_footprint_faces_and_contacts(robot: mujoco.MjModel):
     for caster in casters:
         assert caster.type[0] == mujoco.mjtGeom.mjGEOM_SPHERE and caster.priority[0] >= 1
         assert caster.friction[0] < 0.05
-    bumper = [robot.geom(n) for n in ("bumper_left", "bumper_right")]
-    for arm in bumper:
-        assert arm.priority[0] >= 1 and arm.friction[0] <= 0.1
-    # Concave: the arms' tips stand ahead of the middle, symmetric about the x axis.
+    bumper = [robot.geom(n) for n in ("bumper_left", "bumper_right", "bumper_middle")]
+    for part in bumper:  # priority over the objects' own (1), so the bumper's low friction holds
+        assert part.priority[0] >= 2 and part.friction[0] <= 0.1
+    # Concave: the wings stand ahead of the middle, symmetric about the x axis, angled inward.
     assert bumper[0].pos[1] == pytest.approx(-bumper[1].pos[1]) and bumper[0].pos[1] > 0
+    assert bumper[0].pos[0] > bumper[2].pos[0]
     assert bumper[0].quat[3] == pytest.approx(-bumper[1].quat[3]) and bumper[0].quat[3] < 0
     painted = [g for g in range(robot.ngeom) if robot.geom_matid[g] == robot.material("paint").id]
     visual = [g for g in range(robot.ngeom) if robot.geom_contype[g] == 0 and robot.geom_conaffinity[g] == 0]
@@ -103,3 +104,20 @@ def test_positive_wheel_speed_drives_forward_and_random_controls_stay_sane():
     assert all(w.number == 0 for w in data.warning)
     base = data.body(PREFIX + "base")
     assert base.xmat[8] > 0.98 and abs(base.xpos[2]) < 0.01  # upright, on the floor
+
+
+def test_driving_into_a_wall_at_full_command_keeps_the_tyres_down():
+    """Motor torque reaction plus the bumper's push couple must not lift the nose onto the rear caster."""
+    model, data = build(walls={"wall": (0.3, 0.0, 0.05, 0.5)})
+    ids = [model.actuator(PREFIX + n).id for n in ("left_wheel", "right_wheel")]
+    tyres = {model.geom(PREFIX + n).id for n in ("left_tyre", "right_tyre")}
+    data.ctrl[ids] = model.actuator_ctrlrange[ids, 1]
+    mujoco.mj_step(model, data, nstep=1000)  # 2 s: hits the wall after about 0.1 s
+    on_floor = []
+    for _ in range(250):
+        mujoco.mj_step(model, data, nstep=2)
+        on_floor.append(tyres <= {int(g) for c in data.contact for g in c.geom})
+    assert all(on_floor)
+    wheel_speed = [data.joint(PREFIX + n).qvel[0] for n in ("left_wheel", "right_wheel")]
+    assert np.abs(wheel_speed).max() < 0.5  # stalled against the wall, not spinning
+    assert all(w.number == 0 for w in data.warning)

@@ -32,12 +32,12 @@
           <geom type="sphere" size="0.02" mass="0.05" priority="1" friction="0.01 0.001 0.0001"/>
         </default>
         <default class="bumper">
-          <geom type="box" size="0.008 0.075 0.045" mass="0.15" priority="2" friction="0.05 0.001 0.0001"/>
+          <geom type="box" size="0.006 0.0318 0.045" mass="0.1" priority="2" friction="0.05 0.001 0.0001"/>
         </default>
       </default>
       <default class="wheel">
         <joint type="hinge" axis="0 1 0" armature="0.005" damping="0.01" frictionloss="0.002"/>
-        <velocity kv="1.0" ctrlrange="-12 12" forcelimited="true" forcerange="-1.5 1.5"/>
+        <velocity kv="1.0" ctrlrange="-12 12" forcelimited="true" forcerange="-0.6 0.6"/>
       </default>
     </default>
   </default>
@@ -46,12 +46,15 @@
     <body name="base" childclass="diffdrive">
       <freejoint name="root"/>
 
-      <!-- Collision: chassis (bottom 0.03 m above ground), two casters, V bumper (concave, opening +x). -->
+      <!-- Collision: chassis (bottom 0.03 m above ground), two casters, and a concave bumper opening +x: a flat
+           middle 0.18 m wide (a narrow face sits flush on it and stays square) between two wings at 45 degrees
+           (they catch an object sliding sideways; a wide face rests on their tips, 0.27 m apart). -->
       <geom name="chassis" class="chassis" pos="0 0 0.08"/>
       <geom name="caster_front" class="caster" pos="0.11 0 0.021"/>
       <geom name="caster_rear" class="caster" pos="-0.11 0 0.021"/>
-      <geom name="bumper_left" class="bumper" pos="0.1786 0.0705 0.06" euler="0 0 -20"/>
-      <geom name="bumper_right" class="bumper" pos="0.1786 -0.0705 0.06" euler="0 0 20"/>
+      <geom name="bumper_middle" class="bumper" size="0.006 0.09 0.045" pos="0.162 0 0.06"/>
+      <geom name="bumper_left" class="bumper" pos="0.1845 0.1125 0.06" euler="0 0 -45"/>
+      <geom name="bumper_right" class="bumper" pos="0.1845 -0.1125 0.06" euler="0 0 45"/>
 
       <!-- Visual only: painted shell, top plate, sensor dome, heading marker, bumper. -->
       <geom name="shell" class="visual" type="cylinder" size="0.16 0.05" pos="0 0 0.08" material="paint"/>
@@ -60,17 +63,19 @@
             material="sensor"/>
       <geom name="heading_marker" class="visual" type="box" size="0.03 0.02 0.004" pos="0.11 0 0.142"
             material="sensor"/>
-      <geom name="bumper_left_visual" class="visual" type="box" size="0.008 0.075 0.045"
-            pos="0.1786 0.0705 0.06" euler="0 0 -20" material="metal"/>
-      <geom name="bumper_right_visual" class="visual" type="box" size="0.008 0.075 0.045"
-            pos="0.1786 -0.0705 0.06" euler="0 0 20" material="metal"/>
+      <geom name="bumper_middle_visual" class="visual" type="box" size="0.006 0.09 0.045" pos="0.162 0 0.06"
+            material="metal"/>
+      <geom name="bumper_left_visual" class="visual" type="box" size="0.006 0.0318 0.045"
+            pos="0.1845 0.1125 0.06" euler="0 0 -45" material="metal"/>
+      <geom name="bumper_right_visual" class="visual" type="box" size="0.006 0.0318 0.045"
+            pos="0.1845 -0.1125 0.06" euler="0 0 45" material="metal"/>
       <geom name="caster_front_visual" class="visual" type="sphere" size="0.02" pos="0.11 0 0.021"
             material="metal"/>
       <geom name="caster_rear_visual" class="visual" type="sphere" size="0.02" pos="-0.11 0 0.021"
             material="metal"/>
 
-      <!-- Middle of the bumper's mouth (plane through the two arm tips): where an object's near face meets it. -->
-      <site name="bumper" pos="0.2043 0 0.06" size="0.01" rgba="1 0 0 0.5" group="4"/>
+      <!-- Middle of the bumper's flat face: where a narrow object's near face meets it. -->
+      <site name="bumper" pos="0.168 0 0.06" size="0.01" rgba="1 0 0 0.5" group="4"/>
       <site name="centre" pos="0 0 0.08" size="0.01" rgba="0 1 0 0.5" group="4"/>
 
       <body name="left_wheel" pos="0 0.125 0.05">
