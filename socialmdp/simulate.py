@@ -50,7 +50,8 @@ def observe(agents: tuple[SocialAgent, SocialAgent], actions: tuple[int, int]) -
 
 def run_discrete(scenario: Scenario, config: PlannerConfig = PlannerConfig(), seed: int = 0,
                  steps: int | None = None,
-                 on_step: Callable[[StepRecord], None] | None = None) -> Trajectory:
+                 on_step: Callable[[StepRecord], None] | None = None,
+                 agents: tuple[SocialAgent, SocialAgent] | None = None) -> Trajectory:
     """Run a scenario in the discrete world.
 
     Args:
@@ -59,12 +60,14 @@ def run_discrete(scenario: Scenario, config: PlannerConfig = PlannerConfig(), se
         seed: Seeds both robots' generators.
         steps: Episode length (default: the scenario's).
         on_step: Called with each finished step (for printing progress).
+        agents: Robots to use instead of the scenario's defaults (e.g. restricted hypotheses).
 
     Returns:
         The `Trajectory`.
     """
     layout = scenario.layout
-    agents = make_agents(layout, scenario.yellow, scenario.red, scenario.levels, config, seed)
+    if agents is None:
+        agents = make_agents(layout, scenario.yellow, scenario.red, scenario.levels, config, seed)
     traj = Trajectory.start(scenario, config, seed)
     cells = layout.initial_cells()
     for t in range(scenario.steps if steps is None else steps):

@@ -80,6 +80,7 @@ class SocialAgent:
         config: Planner settings.
         lapse: Probability that an observed action is a random lapse (belief robustness).
         seed: Seed of its random generator (tie-breaking among equally good actions).
+        socials: The social goals it considers the other may have.
     """
 
     index: int
@@ -89,6 +90,7 @@ class SocialAgent:
     config: PlannerConfig = PlannerConfig()
     lapse: float = 0.01
     seed: int = 0
+    socials: tuple[SocialGoal, ...] = SOCIAL_GOALS
     belief: Belief | None = field(init=False, default=None)
     _predicted: np.ndarray | None = field(init=False, default=None, repr=False)
 
@@ -99,7 +101,7 @@ class SocialAgent:
             raise ValueError(f"level must be >= 0, got {self.level}")
         self.rng = np.random.default_rng(self.seed)
         if self.level >= 1:
-            self.belief = Belief.uniform(hypothesis_space(self.goals))
+            self.belief = Belief.uniform(hypothesis_space(self.goals, self.socials))
 
     @property
     def name(self) -> str:
@@ -135,13 +137,18 @@ class SocialAgent:
 
 def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],
                 config: PlannerConfig = PlannerConfig(), seed: int = 0,
-                goals: tuple[PhysicalGoal, ...] | None = None) -> tuple[SocialAgent, SocialAgent]:
-    """The two robots of a scenario, with seeds derived from one seed."""
+                goals: tuple[PhysicalGoal, ...] | None = None,
+                socials: tuple[SocialGoal, ...] = SOCIAL_GOALS) -> tuple[SocialAgent, SocialAgent]:
+    """The two robots of a scenario, with seeds derived from one seed.
+
+    ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
+    (default: every object to every landmark, every social goal).
+    """
     from socialmdp.rewards import default_goals
 
     goals = default_goals(layout) if goals is None else goals
     for t in (yellow, red):
         t.goal.validate(layout)
     seeds = np.random.SeedSequence(seed).generate_state(2)
-    return (SocialAgent(0, yellow, levels[0], goals, config, seed=int(seeds[0])),
-            SocialAgent(1, red, levels[1], goals, config, seed=int(seeds[1])))
+    return (SocialAgent(0, yellow, levels[0], goals, config, seed=int(seeds[0]), socials=socials),
+            SocialAgent(1, red, levels[1], goals, config, seed=int(seeds[1]), socials=socials))

@@ -8,7 +8,7 @@ and names no objects; our choices (docs/MODEL.md):
 - different goals: yellow brings the **axe**, red brings the **log**; in the default layout
   red starts nearer the axe and yellow nearer the log, so an exchange pays off. A blank
   landmark pair becomes yellow -> tree, red -> construction site.
-- same goal: both bring the **log** to the **tree**.
+- same goal: both bring the **bucket** to the **tree**.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ DEFAULT_LEVELS = (2, 1)
 DEFAULT_STEPS = 30
 DIFFERENT_OBJECTS = ("axe", "log")
 BLANK_LANDMARKS = ("tree", "construction_site")
-SAME_GOAL = PhysicalGoal(landmark="tree", obj="log")
+SAME_GOAL = PhysicalGoal(landmark="tree", obj="bucket")
 
 
 @dataclass(frozen=True)

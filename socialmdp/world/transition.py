@@ -12,7 +12,10 @@ Rules, applied to both robots simultaneously and independently of their order:
    beyond (same direction) is on the grid, not a wall, holds no object and no robot.
 3. Two individually valid moves *conflict* when they claim a common cell: the same target
    (including the same object to push), or one robot's target is the cell the other's
-   object is pushed into, or both push objects into the same cell. Conflicting moves both fail.
+   object is pushed into, or both push objects into the same cell. In a conflict yellow's
+   move goes through and red's fails. (Letting both fail is the symmetric rule, but two
+   deterministic planners then bump into each other forever: each expects the other to
+   yield. A fixed priority keeps the transition deterministic and breaks the deadlock.)
 4. A failed move leaves the robot (and any object it pushed against) where it was.
 """
 
@@ -68,7 +71,8 @@ def step_batch(layout: Layout, cells: np.ndarray, actions: np.ndarray) -> np.nda
         | (push0 & (beyond[0] == target[1]))
         | (push1 & (beyond[1] == target[0]))
         | (push0 & push1 & (beyond[0] == beyond[1])))
-    ok = valid & ~conflict[None, :]
+    ok = valid.copy()
+    ok[1] &= ~conflict                                                   # yellow has priority
 
     out = cells.copy()
     for k in (0, 1):
