@@ -66,6 +66,24 @@ def build_test_scene(
     return model, data
 
 
+def half_extent_x(obj: str) -> float:
+    """How far the object's collision geoms reach along +x from its origin, placed unrotated, metres."""
+    model, data = build_test_scene(robot_pose=(-2.0, 0.0, 0.0), objects={obj: (0.0, 0.0, 0.0)})
+    root = model.body(f"{obj}/base").id
+    geoms = [
+        g
+        for g in range(model.ngeom)
+        if model.body_rootid[model.geom_bodyid[g]] == root
+        and (model.geom_contype[g] or model.geom_conaffinity[g])
+    ]
+    reach = []
+    for g in geoms:
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        rot = data.geom_xmat[g].reshape(3, 3)
+        reach.append(data.geom_xpos[g, 0] + rot[0] @ centre + np.abs(rot[0]) @ half)
+    return float(max(reach))
+
+
 def run_recording(
     model: mujoco.MjModel, data: mujoco.MjData, controller: Controller
 ) -> tuple[RunResult, np.ndarray]:

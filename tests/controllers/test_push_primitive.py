@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from controller_scenes import CELL, DIRECTIONS, OBJECT_NAMES, PREFIX
+from controller_scenes import CELL, DIRECTIONS, OBJECT_NAMES, PREFIX, half_extent_x
 from controller_scenes import build_test_scene as build
 
 from controllers import Push, diverged, make_controller, run_tasks
@@ -76,9 +76,9 @@ def test_four_pushes_round_a_square_from_wherever_the_last_ended():
         assert np.hypot(*(data.body("log/base").xpos[:2] - target)) < QUARTER_CELL
 
 
-@pytest.mark.parametrize(("obj", "half_length"), [("bucket", 0.11), ("log", 0.2)])
-def test_push_into_a_wall_fails_within_its_time_limit(obj: str, half_length: float):
-    wall = (half_length + 0.052, 0.0, 0.05, 0.5)  # 2 mm in front of the object
+@pytest.mark.parametrize("obj", ["bucket", "log"])
+def test_push_into_a_wall_fails_within_its_time_limit(obj: str):
+    wall = (half_extent_x(obj) + 0.052, 0.0, 0.05, 0.5)  # 2 mm in front of the object
     model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={obj: (0.0, 0.0, 0.0)}, walls={"wall": wall})
     pusher = make_controller("push", PREFIX)
     pusher.set_goal(Push(f"{obj}/base", CELL, 0.0, (1.0, 0.0)))
