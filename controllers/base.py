@@ -101,7 +101,7 @@ class Controller(abc.ABC):
         self._task = task
         self._status = Status.RUNNING
         timeout = getattr(task, "timeout", None)
-        self._deadline = float(timeout) if timeout is not None else self.default_timeout
+        self._deadline = float(timeout) if timeout is not None else self._default_timeout(task)
 
     def compute(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """Computes the command for this controller's actuators from the current state.
@@ -174,6 +174,10 @@ class Controller(abc.ABC):
     def _elapsed(self, data: mujoco.MjData) -> float:
         """Simulated seconds since the current task started."""
         return 0.0 if self._start_time is None else data.time - self._start_time
+
+    def _default_timeout(self, task: Task) -> float:
+        """Time budget of a task that sets none, simulated s (`default_timeout` unless overridden)."""
+        return self.default_timeout
 
     def _bind(self, model: mujoco.MjModel) -> None:  # noqa: B027 - optional hook
         """Resolves the robot's other named elements (bodies, joints) in a newly seen model."""

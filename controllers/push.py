@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 from controllers.diffdrive import DriveLeg, WaypointGains, WaypointTracker, wrap_angle
-from controllers.tasks import GoTo, Hold, Push
+from controllers.tasks import GoTo, Hold, Push, Task
 
 
 @dataclass(frozen=True)
@@ -153,13 +153,15 @@ class PushPrimitive(WaypointTracker):
     @property
     def phase(self) -> str | None:
         """Current phase of a Push task ("approach", "push", "settle"), None otherwise."""
-        return self._phase.value if isinstance(self.task, Push) and hasattr(self, "_phase") else None
+        return self._phase.value if isinstance(self.task, Push) and self._phase is not None else None
 
     # ------------------------------------------------------------------------------------------ set-up
-    def set_goal(self, task: GoTo | Hold | Push) -> None:
-        super().set_goal(task)
-        if isinstance(task, Push):
-            self._deadline = task.timeout if task.timeout is not None else self.push_gains.timeout
+    def reset(self) -> None:
+        super().reset()
+        self._phase: _Phase | None = None
+
+    def _default_timeout(self, task: Task) -> float:
+        return self.push_gains.timeout if isinstance(task, Push) else super()._default_timeout(task)
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         super()._start(model, data)
@@ -171,12 +173,12 @@ class PushPrimitive(WaypointTracker):
         except KeyError:
             self._fail(f"no body named {task.body!r} in the model")
             return
-        subtree = np.zeros(model.nbody, dtype=bool)
-        for b in range(model.nbody):  # bodies are ordered parents first
-            subtree[b] = b == root or (b > 0 and subtree[model.body_parentid[b]])
         colliding = (model.geom_contype | model.geom_conaffinity) != 0
+        in_subtree = (
+            model.body_rootid[model.geom_bodyid] == model.body_rootid[root]
+        )  # a free body is top-level
         self._object_id = root
-        self._object_geoms = np.flatnonzero(subtree[model.geom_bodyid] & colliding)
+        self._object_geoms = np.flatnonzero(in_subtree & colliding)
         if self._object_geoms.size == 0:
             self._fail(f"body {task.body!r} has no collision geom to push")
             return

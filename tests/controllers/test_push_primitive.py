@@ -106,3 +106,26 @@ def test_same_inputs_same_final_state():
         assert pusher.done
         finals.append(np.concatenate([data.qpos, data.qvel, [data.time]]))
     np.testing.assert_array_equal(finals[0], finals[1])
+
+
+@pytest.mark.parametrize("obj", ["axe", "log"])
+def test_lateral_drift_during_the_push_is_corrected(obj: str):
+    """A sideways shove mid-push (1.6 x its sliding friction, 0.25 s) is steered out again."""
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={obj: (0.0, 0.0, 0.0)})
+    pusher = make_controller("push", PREFIX)
+    pusher.set_goal(Push(f"{obj}/base", CELL, 0.0, (1.0, 0.0)))
+    body = model.body(f"{obj}/base").id
+    shove = 1.6 * 0.5 * 9.81 * model.body_subtreemass[body]  # the objects slide with friction 0.5
+    shoved_at: list[float] = []
+    drift: list[float] = []
+
+    def disturb(d) -> None:
+        if not shoved_at and pusher.phase == "push" and d.xpos[body, 0] > 0.1:
+            shoved_at.append(d.time)
+        d.xfrc_applied[body, 1] = shove if shoved_at and d.time - shoved_at[0] < 0.25 else 0.0
+        drift.append(abs(d.xpos[body, 1]))
+
+    run_tasks(model, data, [pusher], on_update=disturb)
+    assert max(drift) > 0.08  # the shove did push it well off the line
+    assert pusher.done, pusher.failure_reason
+    assert abs(data.body(f"{obj}/base").xpos[1]) < 0.03
