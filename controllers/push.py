@@ -246,6 +246,15 @@ class PushPrimitive(WaypointTracker):
             return None
 
         start = frame @ (robot - origin)
+        in_line = (
+            abs(start[1] - prepush[1]) <= 2 * pg.prepush_position_tolerance
+            and prepush[0] - pg.prepush_position_tolerance <= start[0] <= -back
+            and abs(wrap_angle(pose[2] - self._axis_yaw)) <= 2 * pg.prepush_heading_tolerance
+        )
+        if in_line:  # already behind the object, facing the push (e.g. the last push went this way): push on
+            self._legs = []
+            self._begin_push(data)
+            return
         route: list[np.ndarray] = []
         near = (
             _box_distance(start[None], lo, hi)[0] < sweep

@@ -129,3 +129,16 @@ def test_lateral_drift_during_the_push_is_corrected(obj: str):
     assert max(drift) > 0.08  # the shove did push it well off the line
     assert pusher.done, pusher.failure_reason
     assert abs(data.body(f"{obj}/base").xpos[1]) < 0.03
+
+
+def test_a_second_push_the_same_way_starts_without_a_new_approach():
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={"bucket": (0.0, 0.0, 0.0)})
+    pusher = make_controller("push", PREFIX)
+    phases = []
+    for k in (1, 2):
+        pusher.set_goal(Push("bucket/base", k * CELL, 0.0, (1.0, 0.0)))
+        phases.append([])
+        run_tasks(model, data, [pusher], on_update=lambda d, seen=phases[-1]: seen.append(pusher.phase))
+        assert pusher.done, pusher.failure_reason
+    assert "approach" in phases[0] and "approach" not in phases[1]
+    assert np.hypot(*(data.body("bucket/base").xpos[:2] - [2 * CELL, 0.0])) < QUARTER_CELL
