@@ -201,11 +201,10 @@ class PushPrimitive(WaypointTracker):
         # Push along the line from the object to the target, which is the task's axis unless the object has
         # drifted off it (then the line is re-aimed, within 45 degrees of the task's axis).
         to_target = self._target - origin
+        distance = float(np.linalg.norm(to_target))
         axis = np.array(self.task.axis)
-        if np.linalg.norm(to_target) > 0.05 and to_target @ axis > np.linalg.norm(to_target) * math.cos(
-            math.pi / 4
-        ):
-            axis = to_target / np.linalg.norm(to_target)
+        if distance > 0.05 and to_target @ axis > distance * math.cos(math.pi / 4):
+            axis = to_target / distance
         self._axis = axis
         self._perp = np.array([-axis[1], axis[0]])
         self._axis_yaw = math.atan2(axis[1], axis[0])
