@@ -1,0 +1,192 @@
+"""Plan step to controller tasks: the one place where a discrete action becomes a robot task.
+
+For each robot, its discrete action at the observed state becomes a short sequence of controller tasks
+(`controllers.tasks`), in world coordinates of the scene (see `socialmdp.physical.scene`):
+
+- ``noop`` -> ``Hold(hold_time)``: stand still for a while, so that a waiting step is visible in a video.
+- a move into a free cell -> ``GoTo`` the centre of the next cell (any heading).
+- a move into a cell holding an object -> ``Push`` that object to the centre of the cell beyond, along the
+  move's axis, then a tidy-up ``GoTo`` to the centre of the cell the object left (the push primitive stops
+  the robot about 0.15 m short of it; the object stays at least 0.09 m ahead of the robot there, since every
+  robot-plus-object half extent along a push axis is under one cell).
+- a move the discrete rules say fails (into a wall or off the grid, a push against a wall, an object or a
+  robot, a cell the other robot holds, or a contest that yellow wins): by default ``Hold`` (policy
+  ``"hold"``): the plan's own model says the robot stays, so the robots do not bump into each other or into
+  walls for nothing, and the physical run tests the moves that the discrete world carries out. With policy
+  ``"attempt"`` the robot tries the move anyway (a ``GoTo`` or ``Push`` toward the blocked cell, whose
+  centre may lie in a wall or off the grid) and physics decides; the controller then fails the task
+  (a stalled push, an exhausted time budget) and the episode goes on from whatever state results.
+
+Which moves go through is decided by `socialmdp.world.transition.step`, the one joint transition.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from controllers.tasks import GoTo, Hold, Push, Task
+from socialmdp.physical.scene import Scene
+from socialmdp.world.grid import ACTION_DELTAS, ACTIONS, NOOP
+from socialmdp.world.layout import AGENTS
+from socialmdp.world.transition import step
+
+INFEASIBLE_POLICIES = ("hold", "attempt")
+"""What a robot does with a move the discrete rules say fails; see the module docstring."""
+DEFAULT_HOLD_TIME = 1.0
+"""Simulated seconds a ``noop`` (or a held infeasible move) stands still, so that it shows in a video."""
+
+
+@dataclass(frozen=True)
+class RobotTask:
+    """What one robot does in one discrete step.
+
+    Attributes:
+        robot: ``"yellow"`` or ``"red"``.
+        action: Its discrete action index (into ``ACTIONS``).
+        kind: ``"hold"``, ``"goto"`` or ``"push"``: the kind of its main task.
+        tasks: Controller tasks to run one after the other (a push is followed by a tidy-up ``GoTo``).
+        feasible: Whether the discrete transition carries the action out (a ``noop`` is feasible).
+        pushed: Name of the object the robot pushes (or tries to push), else None.
+        target_cell: Cell the robot should end in, as the discrete transition predicts.
+        object_target_cell: Cell the pushed object should end in, for a feasible push; else None.
+        note: Why the task is what it is, for reports (e.g. "held: move into a wall").
+    """
+
+    robot: str
+    action: int
+    kind: str
+    tasks: tuple[Task, ...]
+    feasible: bool
+    pushed: str | None
+    target_cell: int
+    object_target_cell: int | None
+    note: str
+
+    @property
+    def action_name(self) -> str:
+        return ACTIONS[self.action]
+
+
+def offset_center(scene: Scene, cell: int, action: int, cells: int = 1) -> tuple[float, float]:
+    """World ``(x, y)`` of the point ``cells`` cells from ``cell``'s centre in the direction of ``action``.
+
+    Unlike `socialmdp.physical.scene.cell_center` this works for points on walls or off the grid (the
+    target of an attempted infeasible move).
+    """
+    x, y = scene.cell_centers[int(cell)]
+    dx, dy = move_axis(action)
+    return float(x + dx * cells * scene.cell_size), float(y + dy * cells * scene.cell_size)
+
+
+def move_axis(action: int) -> tuple[float, float]:
+    """Unit world direction ``(dx, dy)`` of a move: "up" (row - 1) is +y, "right" (col + 1) is +x."""
+    d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
+    return float(d_col), float(-d_row)
+
+
+def _blocked_reason(scene: Scene, cells: tuple[int, ...], k: int, action: int) -> str:
+    """A short human-readable reason why robot ``k``'s move fails in the discrete world."""
+    layout = scene.layout
+    r, c = layout.rowcol(cells[k])
+    d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
+
+    def free_cell(row: int, col: int) -> str | None:
+        if not (0 <= row < layout.height and 0 <= col < layout.width):
+            return "off the grid"
+        if layout.walls[layout.cell(row, col)]:
+            return "a wall"
+        return None
+
+    where = free_cell(r + d_row, c + d_col)
+    if where is not None:
+        return f"move into {where}"
+    target = layout.cell(r + d_row, c + d_col)
+    if target == cells[1 - k]:
+        return "move into the other robot's cell"
+    objects = cells[2:]
+    if target in objects:
+        name = layout.objects[objects.index(target)]
+        where = free_cell(r + 2 * d_row, c + 2 * d_col)
+        if where is not None:
+            return f"push of the {name} into {where}"
+        beyond = layout.cell(r + 2 * d_row, c + 2 * d_col)
+        if beyond in objects:
+            return f"push of the {name} into the {layout.objects[objects.index(beyond)]}"
+        if beyond in cells[:2]:
+            return f"push of the {name} into a robot"
+    return "contested cell: yellow has priority"
+
+
+def tasks_for_step(
+    scene: Scene,
+    cells: tuple[int, ...],
+    actions: tuple[int, int],
+    *,
+    infeasible: str = "hold",
+    hold_time: float = DEFAULT_HOLD_TIME,
+    timeout: float | None = None,
+) -> tuple[RobotTask, RobotTask]:
+    """Map a joint action at a discrete state to one `RobotTask` per robot.
+
+    Args:
+        scene: The scene (layout, cell centres, body names).
+        cells: Observed state ``(yellow, red, *objects)``.
+        actions: ``(yellow, red)`` action indices.
+        infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails.
+        hold_time: Simulated seconds of a ``Hold``.
+        timeout: Time budget given to every ``GoTo`` and ``Push`` (None: the controllers' defaults).
+
+    Returns:
+        ``(yellow_task, red_task)``.
+
+    Raises:
+        ValueError: naming the value, for an unknown policy or an action out of range.
+    """
+    if infeasible not in INFEASIBLE_POLICIES:
+        raise ValueError(f"infeasible={infeasible!r} is not one of {INFEASIBLE_POLICIES}")
+    layout = scene.layout
+    cells = tuple(int(c) for c in cells)
+    if len(cells) != layout.n_entities:
+        raise ValueError(f"cells must hold {layout.n_entities} entries {layout.entity_names}, got {cells}")
+    for a in actions:
+        if not 0 <= int(a) < len(ACTIONS):
+            raise ValueError(f"action {a} is not in 0..{len(ACTIONS) - 1} ({ACTIONS})")
+    nxt = step(layout, cells, (int(actions[0]), int(actions[1])))
+    out = []
+    for k, agent in enumerate(AGENTS):
+        action = int(actions[k])
+        if action == NOOP:
+            out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), True, None, cells[k], None,
+                                 "noop"))
+            continue
+        feasible = nxt[k] != cells[k]
+        here = cells[k]
+        r, c = layout.rowcol(here)
+        d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
+        on_grid = 0 <= r + d_row < layout.height and 0 <= c + d_col < layout.width
+        target = layout.cell(r + d_row, c + d_col) if on_grid else -1
+        objects = cells[2:]
+        pushed = layout.objects[objects.index(target)] if target in objects else None
+        if not feasible:
+            reason = _blocked_reason(scene, cells, k, action)
+            if infeasible == "hold":
+                out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), False, pushed, here,
+                                     None, f"held: {reason}"))
+                continue
+            note = f"attempted: {reason}"
+        else:
+            note = "push" if pushed is not None else "move"
+        goal_cell = target if feasible else here
+        if pushed is None:
+            x, y = offset_center(scene, here, action)
+            tasks: tuple[Task, ...] = (GoTo(x, y, timeout=timeout),)
+            out.append(RobotTask(agent, action, "goto", tasks, feasible, None, goal_cell, None, note))
+            continue
+        ox, oy = offset_center(scene, here, action, cells=2)
+        push = Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout)
+        tx, ty = offset_center(scene, here, action)
+        tasks = (push, GoTo(tx, ty, timeout=timeout)) if feasible else (push,)
+        obj_cell = nxt[2 + layout.objects.index(pushed)] if feasible else None
+        out.append(RobotTask(agent, action, "push", tasks, feasible, pushed, goal_cell, obj_cell, note))
+    return out[0], out[1]
+

@@ -1,0 +1,165 @@
+"""Physical test of a plan: where a closed-loop MuJoCo episode left the discrete transition's predictions.
+
+`physical_report` reads a `socialmdp.physical.episode.PhysicalTrajectory` (each step's
+``extra["physical"]``) and, optionally, the discrete episode run from the same start with the same seed;
+`summary` prints it for a person. The report (a JSON-ready dict, stored in the trajectory under
+``"physical_report"``) holds:
+
+- ``steps``: per step ``t``, the ``intended`` (what ``step()`` predicts from the observed start) and
+  ``observed`` cells, ``matches``, and per robot the task outcome (done / failed / timeout);
+- ``divergences``: the steps where they differ, with the cells of each entity that differs;
+- ``pushes``: every push the transition carries out, with the object's start, intended and observed cell
+  and a ``result``: ``delivered`` (observed in the intended cell), ``partial`` (moved, but elsewhere) or
+  ``failed`` (did not move); ``blocked_pushes``: pushes the transition says fail, when the episode let the
+  robots attempt them (``infeasible="attempt"``), with ``stayed`` or ``moved``;
+- ``time_limit_steps``: steps in which a task was still running when the step's time limit passed;
+- ``goals``: per robot its physical goal and whether it was reached (``reached``, ``first_step``: the first
+  step after which it held, ``at_end``) in the physical run and in the discrete run. An object goal is
+  reached when the object is on the landmark's cell, a reach goal when the robot is;
+- ``totals``: counts and rates (``match_rate``, ``push_success_rate``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from socialmdp.rewards import PhysicalGoal
+from socialmdp.scenarios import Scenario
+from socialmdp.trajectory import Trajectory
+from socialmdp.world.layout import AGENTS, Layout
+
+
+def goal_reached(layout: Layout, goal: PhysicalGoal, agent: int, cells: tuple[int, ...]) -> bool:
+    """Whether ``goal`` holds in ``cells``: its object (for a reach goal, the robot) on the landmark."""
+    where = cells[agent] if goal.obj is None else cells[2 + layout.object_index(goal.obj)]
+    return int(where) == layout.landmark_cell(goal.landmark)
+
+
+def _goal_progress(layout: Layout, goal: PhysicalGoal, agent: int, traj: Trajectory) -> dict[str, Any]:
+    """``reached``, ``first_step`` (the step after which it first held, -1 at the start) and ``at_end``."""
+    states = [s.cells for s in traj.steps[1:]] + [traj.final_cells]
+    if traj.steps and goal_reached(layout, goal, agent, traj.steps[0].cells):
+        first = -1
+    else:
+        first = next((t for t, c in enumerate(states) if goal_reached(layout, goal, agent, c)), None)
+    return {"reached": first is not None, "first_step": first,
+            "at_end": goal_reached(layout, goal, agent, traj.final_cells)}
+
+
+def _rowcol(layout: Layout, cell: int) -> list[int]:
+    return list(layout.rowcol(int(cell)))
+
+
+def physical_report(traj: Trajectory, scenario: Scenario,
+                    discrete: Trajectory | None = None) -> dict[str, Any]:
+    """Compare a physical episode with the discrete transition, step by step, and both runs' goals.
+
+    Args:
+        traj: A physical trajectory (steps carry ``extra["physical"]``).
+        scenario: Its scenario (layout and goals).
+        discrete: The discrete episode from the same start and seed, or None to leave that column out.
+
+    Returns:
+        The report described in the module docstring.
+    """
+    layout = scenario.layout
+    names = layout.entity_names
+    steps, divergences, pushes, blocked, time_limit = [], [], [], [], []
+    diverged_at = None
+    for rec in traj.steps:
+        p = rec.extra["physical"]
+        steps.append({"t": rec.t, "intended": p["intended"], "observed": p["observed"],
+                      "matches": p["matches"], "outcomes": {r: p["tasks"][r]["outcome"] for r in AGENTS}})
+        if p["diverged"]:
+            diverged_at = rec.t
+        if p["hit_time_limit"]:
+            time_limit.append(rec.t)
+        if p["observed"] is not None and not p["matches"]:
+            entities = {n: {"intended": p["intended"][n], "observed": p["observed"][n]}
+                        for n in p["diverged_entities"]}
+            divergences.append({"t": rec.t, "entities": entities})
+        for robot in AGENTS:
+            task = p["tasks"][robot]
+            if task["kind"] != "push" or p["observed"] is None:
+                continue
+            obj = task["pushed"]
+            start = _rowcol(layout, rec.cells[names.index(obj)])
+            seen = p["observed"][obj]
+            entry = {"t": rec.t, "robot": robot, "object": obj, "from": start, "observed": seen,
+                     "outcome": task["outcome"], "reason": task["reason"]}
+            if task["feasible"]:
+                aim = task["object_target"]
+                entry["intended"] = aim
+                entry["result"] = "delivered" if seen == aim else ("failed" if seen == start else "partial")
+                pushes.append(entry)
+            else:
+                entry["note"] = task["note"]
+                entry["result"] = "stayed" if seen == start else "moved"
+                blocked.append(entry)
+    goals = {}
+    for k, (robot, agent_type) in enumerate(zip(AGENTS, (scenario.yellow, scenario.red), strict=True)):
+        goal = agent_type.goal
+        goals[robot] = {"goal": goal.label, "physical": _goal_progress(layout, goal, k, traj),
+                        "discrete": None if discrete is None else _goal_progress(layout, goal, k, discrete)}
+    n_obs = sum(1 for s in steps if s["observed"] is not None)
+    n_match = sum(1 for s in steps if s["matches"])
+    n_ok = sum(1 for p in pushes if p["result"] == "delivered")
+    totals = {"steps": len(steps), "observed_steps": n_obs, "matching_steps": n_match,
+              "match_rate": None if n_obs == 0 else round(n_match / n_obs, 4),
+              "pushes": len(pushes), "pushes_delivered": n_ok,
+              "pushes_partial": sum(1 for p in pushes if p["result"] == "partial"),
+              "pushes_failed": sum(1 for p in pushes if p["result"] == "failed"),
+              "push_success_rate": None if not pushes else round(n_ok / len(pushes), 4),
+              "blocked_pushes": len(blocked), "time_limit_steps": len(time_limit),
+              "diverged_step": diverged_at}
+    return {"steps": steps, "divergences": divergences, "pushes": pushes, "blocked_pushes": blocked,
+            "time_limit_steps": time_limit, "goals": goals, "totals": totals}
+
+
+def _cells_text(cells: dict[str, list[int]]) -> str:
+    return " ".join(f"{n}({r},{c})" for n, (r, c) in cells.items())
+
+
+def summary(report: dict[str, Any]) -> str:
+    """A human-readable account of a `physical_report`: per step, then divergences, pushes and goals."""
+    tot = report["totals"]
+    lines = [f"physical run: {tot['steps']} steps, {tot['matching_steps']}/{tot['observed_steps']} as the "
+             f"discrete transition predicts; pushes delivered {tot['pushes_delivered']}/{tot['pushes']}"
+             f" (partial {tot['pushes_partial']}, failed {tot['pushes_failed']})"]
+    for s in report["steps"]:
+        mark = "ok  " if s["matches"] else "DIFF"
+        outs = ", ".join(f"{r} {o}" for r, o in s["outcomes"].items())
+        lines.append(f"  step {s['t']:3d} {mark} intended {_cells_text(s['intended'])}")
+        if s["observed"] is None:
+            lines.append("               observed: none (simulation diverged)")
+        elif not s["matches"]:
+            lines.append(f"               observed {_cells_text(s['observed'])}")
+        lines.append(f"               tasks: {outs}")
+    for d in report["divergences"]:
+        parts = ", ".join(f"{n} at {tuple(v['observed'])} not {tuple(v['intended'])}"
+                          for n, v in d["entities"].items())
+        lines.append(f"diverged at step {d['t']}: {parts}")
+    for p in report["pushes"]:
+        if p["result"] != "delivered":
+            why = f"{p['outcome']}: {p['reason']}" if p["reason"] else p["outcome"]
+            lines.append(f"{p['result']} push at step {p['t']}: {p['robot']} pushed the {p['object']} "
+                         f"from {tuple(p['from'])} toward {tuple(p['intended'])}, it ended at "
+                         f"{tuple(p['observed'])} ({why})")
+    for p in report["blocked_pushes"]:
+        lines.append(f"blocked push at step {p['t']}: {p['robot']}, {p['note']}; the {p['object']} "
+                     f"{p['result']} ({p['outcome']}{': ' + p['reason'] if p['reason'] else ''})")
+    if report["time_limit_steps"]:
+        lines.append(f"steps that hit the time limit: {report['time_limit_steps']}")
+    if tot["diverged_step"] is not None:
+        lines.append(f"simulation diverged at step {tot['diverged_step']}: the episode ended there")
+    for robot, g in report["goals"].items():
+        def said(progress: dict[str, Any] | None) -> str:
+            if progress is None:
+                return "not run"
+            if not progress["reached"]:
+                return "not reached"
+            return f"reached after step {progress['first_step']}" + ("" if progress["at_end"] else
+                                                                     " (undone by the end)")
+        lines.append(f"{robot} goal {g['goal']}: physical {said(g['physical'])}; "
+                     f"discrete {said(g['discrete'])}")
+    return "\n".join(lines)
