@@ -1,0 +1,177 @@
+"""Closed-loop physical episodes: bounded steps, failed tasks, replanning, frames, divergence, determinism."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from socialmdp.physical.bridge import tasks_for_step
+from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot, run_physical
+from socialmdp.physical.report import summary
+from socialmdp.physical.scene import build_scene
+from socialmdp.planning.agent import make_agents
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import AgentType, PhysicalGoal
+from socialmdp.scenarios import Scenario
+from socialmdp.world.grid import ACTIONS, NOOP, RIGHT, UP
+from socialmdp.world.layout import parse_layout
+
+CONFIG = PlannerConfig(horizon=4)
+
+# Yellow stands left of the axe, which touches the east boundary: pushing right cannot succeed. (The log
+# is there so that the construction site is reachable by some object, as a layout requires.)
+WALL_MAP = """
+....T
+...YA
+RL...
+C....
+"""
+# Yellow stands left of the axe with the tree two cells beyond: a level-0 yellow pushes at once.
+PUSH_MAP = """
+.....
+YA.T.
+....R
+C....
+"""
+
+
+def scenario_of(text: str, name: str, steps: int) -> Scenario:
+    layout = parse_layout(text, name=name)
+    return Scenario(0, name, layout, AgentType(PhysicalGoal("tree", "axe")),
+                    AgentType(PhysicalGoal("construction_site", "axe")), levels=(0, 0), steps=steps)
+
+
+class ScriptedAgent:
+    """A robot whose first actions are given; after them it plans as the wrapped `SocialAgent` does."""
+
+    def __init__(self, agent, script):
+        self.agent, self.script = agent, list(script)
+
+    @property
+    def name(self):
+        return self.agent.name
+
+    @property
+    def belief(self):
+        return self.agent.belief
+
+    def act(self, planner):
+        if self.script:
+            self.agent.q_root(planner)  # keep the prediction that observe() scores against
+            return self.script.pop(0)
+        return self.agent.act(planner)
+
+    def observe(self, other_action):
+        self.agent.observe(other_action)
+
+
+def test_a_push_into_the_boundary_fails_within_the_step_and_the_robots_replan():
+    sc = scenario_of(WALL_MAP, "wall", steps=2)
+    inner = make_agents(sc.layout, sc.yellow, sc.red, sc.levels, CONFIG, seed=0)
+    agents = (ScriptedAgent(inner[0], [RIGHT]), ScriptedAgent(inner[1], [NOOP]))
+    limit = 15.0
+    traj = run_physical(sc, CONFIG, steps=2, agents=agents, infeasible="attempt", step_time_limit=limit,
+                        frame_fps=0)
+    assert len(traj.steps) == 2 and traj.ended == "steps"
+    first = traj.steps[0].extra["physical"]
+    yellow = first["tasks"]["yellow"]
+    assert yellow["kind"] == "push" and not yellow["feasible"]
+    assert yellow["outcome"] == "failed", yellow  # the controller gave up: not a timeout of the step
+    assert yellow["reason"] and yellow["seconds"] < limit
+    assert first["sim_time"][1] - first["sim_time"][0] < limit
+    assert not first["hit_time_limit"]
+    assert first["observed"]["axe"] == [1, 4]  # the axe stayed against the wall
+    # Closed loop: step 1 starts from what step 0 observed, and its actions come from planning there.
+    assert traj.steps[1].cells == tuple(sc.layout.cell(*first["observed"][n]) for n in sc.layout.entity_names)
+    assert not agents[0].script  # step 1's actions came from the planner
+    blocked = traj.physical_report["blocked_pushes"]
+    assert [(b["t"], b["robot"], b["result"]) for b in blocked] == [(0, "yellow", "stayed")]
+    assert "blocked push at step 0: yellow" in summary(traj.physical_report)
+
+
+def test_a_step_that_runs_out_of_time_ends_as_timeout_at_the_limit():
+    scene = build_scene(parse_layout(PUSH_MAP, name="push"))
+    world = PhysicalWorld(scene, frame_fps=0)
+    cells = scene.layout.initial_cells()
+    tasks = tasks_for_step(scene, cells, (RIGHT, UP))
+    execution = world.execute(tasks, time_limit=0.5, step_index=0)
+    assert [o.outcome for o in execution.outcomes] == ["timeout", "timeout"]
+    assert execution.hit_time_limit and "0.5 s" in execution.outcomes[0].reason
+    assert execution.sim_end == pytest.approx(0.5, abs=world.control_steps * world.timestep)
+    assert not execution.diverged
+
+
+@pytest.mark.parametrize("fps", [30.0, 25.0])
+def test_on_frame_is_called_at_evenly_spaced_sim_times_across_steps(fps):
+    scene = build_scene(parse_layout(PUSH_MAP, name="push"))
+    calls = []
+    world = PhysicalWorld(scene, frame_fps=fps,
+                          on_frame=lambda m, d, t, i: calls.append((t, i, float(d.time), m is scene.model)))
+    assert calls == [(0.0, 0, 0.0, True)]  # the initial frame
+    cells = scene.layout.initial_cells()
+    world.execute(tasks_for_step(scene, cells, (NOOP, NOOP), hold_time=1.0), time_limit=5.0, step_index=0)
+    world.execute(tasks_for_step(scene, cells, (NOOP, UP)), time_limit=1.3, step_index=1)
+    times = np.array([c[0] for c in calls])
+    dt = world.timestep
+    assert world.sim_time - 1 / fps - dt / 2 <= times[-1] <= world.sim_time  # no frame missing at the end
+    k = np.arange(len(times))
+    assert np.all(np.abs(times - k / fps) <= dt / 2 + 1e-12)  # on the ideal clock to half a physics step
+    assert np.all(np.abs(np.diff(times) - 1 / fps) <= dt + 1e-12)
+    assert np.allclose(times, [c[2] for c in calls])  # the data is at that time
+    steps = [c[1] for c in calls]
+    assert steps == sorted(steps) and set(steps) == {0, 1}
+    assert [f["t"] for f in world.frames] == pytest.approx(list(times))
+    assert world.frames[-1]["poses"].keys() == set(scene.layout.entity_names)
+
+
+def test_a_diverging_simulation_ends_the_episode_cleanly():
+    sc = scenario_of(PUSH_MAP, "push", steps=3)
+
+    def blow_up(model, data, t, step_index):
+        if step_index == 1 and t > 0:
+            data.qvel[:] = np.nan  # MuJoCo flags this as a bad state at the next step and resets
+
+    traj = run_physical(sc, CONFIG, on_frame=blow_up, compare_discrete=False)
+    assert traj.ended == "diverged" and len(traj.steps) == 2
+    last = traj.steps[1].extra["physical"]
+    assert last["diverged"] and last["observed"] is None
+    assert {o["outcome"] for o in last["tasks"].values()} <= {"failed", "done"}
+    assert traj.final_cells == traj.steps[1].cells  # the last good observed state
+    assert traj.physical_report["totals"]["diverged_step"] == 1
+    assert max(f["step"] for f in traj.frames) == 1
+
+
+def test_same_seed_same_trajectory():
+    sc = scenario_of(PUSH_MAP, "push", steps=3)
+    frames = []
+    one = run_physical(sc, CONFIG, seed=3, on_frame=lambda m, d, t, i: frames.append(qpos_sum(d)))
+    two = run_physical(sc, CONFIG, seed=3)
+    assert one.to_dict(timings=False) == two.to_dict(timings=False)
+    first = one.steps[0].extra["physical"]
+    assert ACTIONS[one.steps[0].actions[0]] == "right" and first["tasks"]["yellow"]["kind"] == "push"
+    assert one.physical_report["pushes"][0]["result"] == "delivered"
+    assert one.frames[0]["t"] == 0.0 and len(frames) == len(one.frames)
+    d = one.to_dict(timings=False)
+    assert d["frames"] and d["physical_report"] and d["physical"]["ended"] == "steps"
+    assert d["steps"][0]["physical"]["poses"].keys() == set(sc.layout.entity_names)
+
+
+def qpos_sum(data: mujoco.MjData) -> float:
+    return float(data.qpos.sum())
+
+
+def test_observed_state_makes_an_illegal_reading_legal():
+    layout = parse_layout(WALL_MAP.replace("RL...", "RL#.."), name="walled")
+    scene = build_scene(layout)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    wall = layout.cell(2, 2)
+    x, y = scene.cell_centers[wall]
+    qadr = scene.model.joint("axe/root").qposadr[0]
+    data.qpos[qadr:qadr + 2] = (x + 0.05, y + 0.02)  # the axe read back on the wall cell
+    mujoco.mj_forward(scene.model, data)
+    cells, disc, repaired = observed_state(scene, data)
+    assert disc.cells[2] == wall and layout.objects == ("axe", "log") and "axe" in disc.uncertain
+    assert repaired == ("axe",)
+    assert cells[2] != wall and not layout.walls[cells[2]] and len(set(cells)) == len(cells)
+    assert cells[2] == layout.cell(2, 3)  # the free floor cell nearest the axe's position
+    assert pose_snapshot(scene, data)["axe"][:2] == pytest.approx([x + 0.05, y + 0.02])
