@@ -1,0 +1,195 @@
+"""Tests of stimulus videos: a short rendered episode, its MP4, its sidecar, and the batch job's resume."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
+
+import mujoco  # noqa: E402
+
+from socialmdp.physical import stimulus  # noqa: E402
+from socialmdp.physical.batch import Job, run_batch  # noqa: E402
+from socialmdp.physical.stimulus import RenderSettings, render_stimulus  # noqa: E402
+from socialmdp.physical.video import iter_frames, read_sidecar, read_video_info  # noqa: E402
+from socialmdp.planning.nested import PlannerConfig  # noqa: E402
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal  # noqa: E402
+from socialmdp.scenarios import Scenario  # noqa: E402
+from socialmdp.world.layout import builtin_layout  # noqa: E402
+
+pytestmark = pytest.mark.render
+
+#: A cheap planner: these tests are about frames, not decisions.
+CONFIG = PlannerConfig(horizon=2)
+SMALL = RenderSettings(camera="top", width=160, height=128, preset="fast")
+
+
+def small_scenario(steps: int = 2) -> Scenario:
+    """Both robots want the axe of the 5x5 world: they move at once, so frames must change."""
+    layout = builtin_layout("small5")
+    yellow = AgentType(PhysicalGoal("tree", "axe"), SocialGoal.NONE)
+    red = AgentType(PhysicalGoal("construction_site", "axe"), SocialGoal.NONE)
+    return Scenario(0, "small test", layout, yellow, red, levels=(1, 0), steps=steps)
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory):
+    """One short episode rendered at 160x128 with the fast preset: (result, sidecar)."""
+    folder = tmp_path_factory.mktemp("stimulus")
+    result = render_stimulus(small_scenario(), folder / "clip.mp4", settings=SMALL, config=CONFIG)
+    return result, read_sidecar(result.sidecar)
+
+
+def test_video_reads_back_with_the_frames_size_and_codec_it_was_given(rendered):
+    result, sidecar = rendered
+    info = read_video_info(result.video)
+    assert info.frames == result.frames == len(sidecar["frames"]) > 2
+    assert (info.width, info.height) == (160, 128)
+    assert info.codec == "h264"
+    assert info.pix_fmt.startswith("yuv420p")
+    assert info.fps == pytest.approx(30.0)
+    assert not list(result.video.parent.glob("*.partial*"))
+
+
+def test_frames_change_as_the_robots_move(rendered):
+    result, _ = rendered
+    frames = [f.astype(np.int16) for f in iter_frames(result.video)]
+    first, last = frames[0], frames[-1]
+    changed = np.abs(first - last).max(axis=2) > 40  # pixels whose colour really changed, not codec noise
+    assert changed.mean() > 0.002, "the first and last frames look the same: nothing moved on screen"
+    assert any(np.abs(a - b).max() > 40 for a, b in zip(frames, frames[1:], strict=False))
+
+
+def test_sidecar_frames_are_the_video_frames_one_to_one(rendered):
+    result, sidecar = rendered
+    frames = sidecar["frames"]
+    assert [f["frame"] for f in frames] == list(range(result.frames))
+    times = np.array([f["time"] for f in frames])
+    # Frame k is the physics step nearest k / fps: within half the 2 ms step of it.
+    np.testing.assert_allclose(times, np.arange(len(times)) / 30, atol=1e-3 + 1e-9)
+    steps = [f["step"] for f in frames]
+    assert steps == sorted(steps) and steps[0] == 0 and steps[-1] == len(sidecar["steps"]) - 1
+    assert sidecar["video"]["frames"] == result.frames
+    for k, record in enumerate(sidecar["steps"]):
+        in_step = [f["frame"] for f in frames if f["step"] == k]
+        assert (record["first_frame"], record["last_frame"]) == (in_step[0], in_step[-1])
+
+
+def test_sidecar_says_what_a_lab_needs(rendered):
+    _, sidecar = rendered
+    assert sidecar["kind"] == stimulus.SIDECAR_KIND
+    assert sidecar["agents"]["yellow"] == {"goal": "axe->tree", "social": "neutral", "level": 1}
+    assert sidecar["agents"]["red"] == {"goal": "axe->construction_site", "social": "neutral", "level": 0}
+    assert sidecar["seed"] == 0
+    assert sidecar["render"]["camera"] == "top"
+    assert sidecar["render"]["resolution"] == [160, 128]
+    assert sidecar["render"]["preset"]["name"] == "fast"
+    software = sidecar["software"]
+    assert software["mujoco"] == mujoco.__version__ and software["numpy"] == np.__version__
+    assert software["python"] and software["socialmdp"]
+    assert software["gl_backend"].startswith(os.environ["MUJOCO_GL"])
+    assert len(sidecar["steps"]) == 2
+    for record in sidecar["steps"]:
+        assert set(record["actions"]) == {"yellow", "red"}
+        assert record["beliefs"]["red"] is None  # level 0 keeps no beliefs
+        assert sum(record["beliefs"]["yellow"]["social"].values()) == pytest.approx(1.0)
+    assert set(sidecar["frames"][0]["poses"]) == {"yellow", "red", "axe"}
+    assert set(sidecar["landmarks"]) == {"tree", "construction_site"}
+    json.dumps(sidecar, allow_nan=False)
+
+
+def test_sidecar_poses_are_the_physical_trajectory(rendered):
+    result, sidecar = rendered
+    recorded = result.trajectory.frames  # the episode's own per-frame poses (pose_snapshot)
+    assert len(recorded) == len(sidecar["frames"])
+    for ours, theirs in zip(sidecar["frames"], recorded, strict=True):
+        assert ours["step"] == theirs["step"]
+        assert ours["time"] == pytest.approx(theirs["t"], abs=1e-6)
+        assert set(ours["poses"]) == set(theirs["poses"])
+        for name, pose in theirs["poses"].items():
+            np.testing.assert_allclose(ours["poses"][name], pose, atol=2e-6, err_msg=name)
+    # Each step's end pose (after its last frame, at most a frame period later) is near that last frame.
+    for record in sidecar["steps"]:
+        last = sidecar["frames"][record["last_frame"]]["poses"]
+        for name, pose in record["physical"]["poses"].items():
+            assert np.hypot(last[name][0] - pose[0], last[name][1] - pose[1]) < 0.05, name
+
+
+def test_same_seed_gives_the_same_frames_and_sidecar(rendered, tmp_path):
+    result, sidecar = rendered
+    again = render_stimulus(small_scenario(), tmp_path / "again.mp4", settings=SMALL, config=CONFIG)
+    assert again.frames == result.frames
+    redo = read_sidecar(again.sidecar)
+    assert redo["frames"] == sidecar["frames"] and redo["steps"] == sidecar["steps"]
+    for a, b in zip(iter_frames(again.video), iter_frames(result.video), strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_caption_is_burnt_in_only_when_asked(tmp_path, rendered):
+    result, _ = rendered
+    captioned = render_stimulus(small_scenario(steps=1), tmp_path / "cap.mp4",
+                                settings=RenderSettings(camera="top", width=160, height=128, preset="fast",
+                                                        caption=True),
+                                config=CONFIG)
+    plain = next(iter_frames(result.video)).astype(np.int16)
+    marked = next(iter_frames(captioned.video)).astype(np.int16)
+    corner = np.abs(plain[:8, :80] - marked[:8, :80]).max()
+    rest = np.abs(plain[40:, :] - marked[40:, :]).max()
+    assert corner > 80 and rest < 40
+
+
+def test_a_failing_episode_leaves_no_file(tmp_path, monkeypatch):
+    real = stimulus.run_physical
+
+    def broken(*args, on_frame, **kwargs):
+        def explode(model, data, sim_time, step_index):
+            on_frame(model, data, sim_time, step_index)
+            if sim_time > 0.1:
+                raise RuntimeError("controller blew up")
+
+        return real(*args, on_frame=explode, **kwargs)
+
+    monkeypatch.setattr(stimulus, "run_physical", broken)
+    with pytest.raises(RuntimeError, match="blew up"):
+        render_stimulus(small_scenario(steps=1), tmp_path / "x.mp4", settings=SMALL, config=CONFIG)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [({"camera": "side"}, "camera"), ({"preset": "pretty"}, "preset"), ({"width": 100}, "multiples of 16")],
+)
+def test_bad_settings_are_refused_by_name(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        RenderSettings(**kwargs)
+
+
+def test_paper_jobs_name_and_parametrise_each_video():
+    jobs = stimulus.paper_jobs([1, 35], [1, 2], settings=RenderSettings(camera="top"))
+    assert [j.stem for j in jobs] == ["s01_y1_r1_top", "s35_y1_r1_top", "s01_y2_r1_top", "s35_y2_r1_top"]
+    assert jobs[3].params["scenario"] == 35 and jobs[3].params["yellow_level"] == 2
+    assert len({j.fingerprint() for j in jobs}) == 4
+    with pytest.raises(ValueError, match="72"):
+        stimulus.paper_jobs([73], [1])
+
+
+def small_job(video_path, sidecar_path, *, steps):
+    """A batch job like ``render_paper_job`` on the small world (module level, as run_batch requires)."""
+    result = render_stimulus(small_scenario(steps), video_path, sidecar_path, settings=SMALL, config=CONFIG)
+    return result.frames
+
+
+def test_a_stimulus_job_is_resumable_through_run_batch(tmp_path):
+    jobs = [Job("tiny", small_job, {"steps": 1})]
+    first = run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    assert first.done == ("tiny",) and first.ok
+    video = tmp_path / "tiny.mp4"
+    stamp = video.stat().st_mtime_ns
+    second = run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    assert second.skipped == ("tiny",) and second.done == ()
+    assert video.stat().st_mtime_ns == stamp
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    (entry,) = manifest["jobs"]
+    assert entry["frames"] == read_video_info(video).frames
