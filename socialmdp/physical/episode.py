@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from fractions import Fraction
 from typing import Any
 
@@ -433,7 +433,7 @@ def run_physical(
     scene = build_scene(layout, cell_size)
     world = PhysicalWorld(scene, control_hz=control_hz, frame_fps=frame_fps, on_frame=on_frame)
     base = Trajectory.start(scenario, config, seed)
-    traj = PhysicalTrajectory(**{f: getattr(base, f) for f in base.__dataclass_fields__})
+    traj = PhysicalTrajectory(**{f.name: getattr(base, f.name) for f in fields(base)})
     traj.physical = {"cell_size": scene.cell_size, "timestep": world.timestep,
                      "control_hz": 1.0 / (world.control_steps * world.timestep),
                      "frame_fps": world.frame_fps, "step_time_limit": float(step_time_limit),

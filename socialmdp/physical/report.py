@@ -153,13 +153,16 @@ def summary(report: dict[str, Any]) -> str:
     if tot["diverged_step"] is not None:
         lines.append(f"simulation diverged at step {tot['diverged_step']}: the episode ended there")
     for robot, g in report["goals"].items():
-        def said(progress: dict[str, Any] | None) -> str:
-            if progress is None:
-                return "not run"
-            if not progress["reached"]:
-                return "not reached"
-            return f"reached after step {progress['first_step']}" + ("" if progress["at_end"] else
-                                                                     " (undone by the end)")
-        lines.append(f"{robot} goal {g['goal']}: physical {said(g['physical'])}; "
-                     f"discrete {said(g['discrete'])}")
+        lines.append(f"{robot} goal {g['goal']}: physical {_goal_text(g['physical'])}; "
+                     f"discrete {_goal_text(g['discrete'])}")
     return "\n".join(lines)
+
+
+def _goal_text(progress: dict[str, Any] | None) -> str:
+    if progress is None:
+        return "not run"
+    if not progress["reached"]:
+        return "not reached"
+    start = "reached at the start" if progress["first_step"] == -1 else \
+        f"reached after step {progress['first_step']}"
+    return start + ("" if progress["at_end"] else " (undone by the end)")

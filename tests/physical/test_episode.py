@@ -1,12 +1,14 @@
 """Closed-loop physical episodes: bounded steps, failed tasks, replanning, frames, divergence, determinism."""
 
+import copy
+
 import mujoco
 import numpy as np
 import pytest
 
 from socialmdp.physical.bridge import tasks_for_step
 from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot, run_physical
-from socialmdp.physical.report import summary
+from socialmdp.physical.report import physical_report, summary
 from socialmdp.physical.scene import build_scene
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import PlannerConfig
@@ -31,6 +33,14 @@ PUSH_MAP = """
 YA.T.
 ....R
 C....
+"""
+
+# Yellow one push from bringing the axe to the tree; red too far to get in the way.
+GOAL_MAP = """
+.....
+YAT..
+.....
+C...R
 """
 
 
@@ -175,3 +185,31 @@ def test_observed_state_makes_an_illegal_reading_legal():
     assert cells[2] != wall and not layout.walls[cells[2]] and len(set(cells)) == len(cells)
     assert cells[2] == layout.cell(2, 3)  # the free floor cell nearest the axe's position
     assert pose_snapshot(scene, data)["axe"][:2] == pytest.approx([x + 0.05, y + 0.02])
+
+
+def test_report_goals_in_both_runs_and_push_results():
+    sc = scenario_of(GOAL_MAP, "goal", steps=2)
+    traj = run_physical(sc, CONFIG, seed=3, frame_fps=0)
+    report = traj.physical_report
+    assert [(p["t"], p["robot"], p["from"], p["intended"], p["result"]) for p in report["pushes"]] == [
+        (0, "yellow", [1, 1], [1, 2], "delivered")]
+    goal = report["goals"]["yellow"]
+    assert goal["goal"] == "axe->tree"
+    assert goal["physical"] == {"reached": True, "first_step": 0, "at_end": True}
+    assert goal["discrete"] == goal["physical"]
+    assert report["goals"]["red"]["physical"]["reached"] is False
+    text = summary(report)
+    assert "yellow goal axe->tree: physical reached after step 0; discrete reached after step 0" in text
+
+    def with_axe_observed_at(cell):
+        wrong = copy.deepcopy(traj)
+        p = wrong.steps[0].extra["physical"]
+        p["observed"]["axe"], p["matches"], p["diverged_entities"] = cell, False, ["axe"]
+        return physical_report(wrong, sc)
+
+    partial = with_axe_observed_at([2, 2])
+    assert partial["pushes"][0]["result"] == "partial"
+    assert partial["divergences"] == [{"t": 0, "entities": {"axe": {"intended": [1, 2], "observed": [2, 2]}}}]
+    assert partial["totals"]["match_rate"] == 0.5 and partial["totals"]["push_success_rate"] == 0.0
+    assert "partial push at step 0: yellow pushed the axe from (1, 1) toward (1, 2)" in summary(partial)
+    assert with_axe_observed_at([1, 1])["pushes"][0]["result"] == "failed"
