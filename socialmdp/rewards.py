@@ -4,7 +4,9 @@ Every reward in the model is a linear combination of physical rewards of the two
 and of their action costs (Table I substitutes, at level > 1, the other's whole level l-1
 reward, which is itself such a combination). `LinearReward` holds the coefficients:
 
-    R(s, a_y, a_r, s') = sum_k w_k * r(s', g_k, agent_k)  -  kappa_y * c(a_y)  -  kappa_r * c(a_r)
+    R(s, a_y, a_r, s') = sum_k w_k * r(s', g_k, agent_k)  +  kappa_y * c(a_y)  +  kappa_r * c(a_r)
+
+(an agent's own cost enters its reward with kappa = -1)
 
     r(s', g, k) = max(rho * (1 - d_k(s', g) / delta), 0)
 
@@ -122,11 +124,11 @@ class RewardParams:
 
 @dataclass(frozen=True)
 class LinearReward:
-    """``sum_k w_k r(g_k, agent_k) - kappa_y c(a_y) - kappa_r c(a_r)`` as hashable coefficients.
+    """``sum_k w_k r(g_k, agent_k) + kappa_y c(a_y) + kappa_r c(a_r)`` as hashable coefficients.
 
     Attributes:
         goal_terms: Sorted ``(agent_index, goal, weight)`` triples, one per (agent, goal), no zeros.
-        cost_weights: ``(kappa_yellow, kappa_red)``.
+        cost_weights: ``(kappa_yellow, kappa_red)``, the coefficients on each robot's action cost.
     """
 
     goal_terms: tuple[tuple[int, PhysicalGoal, float], ...] = ()
@@ -138,6 +140,7 @@ class LinearReward:
 
     @staticmethod
     def cost(agent: int, weight: float = 1.0) -> LinearReward:
+        """``weight * c(a_agent)``; subtract it to charge the cost."""
         kappa = [0.0, 0.0]
         kappa[agent] = float(weight)
         return LinearReward((), (kappa[0], kappa[1]))
@@ -167,7 +170,7 @@ class LinearReward:
 
     def describe(self) -> str:
         parts = [f"{w:+g} r({g.label}; {AGENTS[k]})" for k, g, w in self.goal_terms]
-        parts += [f"{-w:+g} c({AGENTS[k]})" for k, w in enumerate(self.cost_weights) if w]
+        parts += [f"{w:+g} c({AGENTS[k]})" for k, w in enumerate(self.cost_weights) if w]
         return " ".join(parts) or "0"
 
 

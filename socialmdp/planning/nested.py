@@ -40,12 +40,16 @@ class PlannerConfig:
         horizon: Joint steps the fast solver searches before exact lone-pursuit values.
         tau: Softmax temperature of modelled policies (Eq. 7).
         params: Reward constants.
+        sweeps: Backups the fast solver runs on its graph (default: ``horizon``). More
+            sweeps than the horizon let values circulate through cycles inside the graph
+            (e.g. two robots waiting for each other) instead of trusting the leaves.
     """
 
     solver: str = "fast"
     horizon: int = 6
     tau: float = 2.0
     params: RewardParams = RewardParams()
+    sweeps: int | None = None
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -54,6 +58,12 @@ class PlannerConfig:
             raise ValueError(f"horizon must be >= 1, got {self.horizon}")
         if self.tau <= 0:
             raise ValueError(f"tau must be positive, got {self.tau}")
+        if self.sweeps is not None and self.sweeps < 1:
+            raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
+
+    @property
+    def n_sweeps(self) -> int:
+        return self.horizon if self.sweeps is None else self.sweeps
 
 
 UNIFORM = "uniform"
@@ -99,13 +109,13 @@ class NestedPlanner:
         for k, goal, w in reward.goal_terms:
             R += w * self._feature(k, goal)
         ky, kr = reward.cost_weights
-        R -= ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
+        R += ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
         return R if agent == 0 else R.transpose(0, 2, 1)
 
     def leaf_values(self, reward: LinearReward) -> np.ndarray:
         """Estimated value ``[N]`` beyond the horizon: each robot pursues its goal in ``reward`` alone.
 
-        ``sum_k w_k Vr_{g_k}(s) - sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
+        ``sum_k w_k Vr_{g_k}(s) + sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
         values (a robot with no goal term contributes no cost estimate).
         """
         cells = self.graph.cells
@@ -119,7 +129,7 @@ class NestedPlanner:
             if kappa and k in goal_of:
                 goal = goal_of[k]
                 gv = goal_values(self.layout, goal, self.config.params)
-                out -= kappa * gv.Vc[gv.index(self.layout, goal, k, cells)]
+                out += kappa * gv.Vc[gv.index(self.layout, goal, k, cells)]
         return out
 
     # ----- solving ---------------------------------------------------------------------------
@@ -129,7 +139,7 @@ class NestedPlanner:
         gamma = self.config.params.gamma
         if self.config.solver == "exact":
             return exact_q(succ, Rbar, pi_other, gamma, init_values=leaf)
-        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, self.config.horizon)
+        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, self.config.n_sweeps)
 
     def _model_key(self, level: int, agent: int, own: AgentType, other: AgentType) -> tuple:
         """A key naming the MDP behind a modelled policy, equal for MDPs that coincide."""

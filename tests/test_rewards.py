@@ -1,0 +1,123 @@
+"""Rewards: the physical reward, and every row of Table I at level 1 and at level > 1, as numbers."""
+
+import numpy as np
+import pytest
+
+from socialmdp.rewards import (AgentType, LinearReward, PhysicalGoal, RewardParams, SocialGoal,
+                               level_reward, physical_reward, social_term)
+from socialmdp.world import parse_layout
+
+S = SocialGoal
+G_I = PhysicalGoal("tree", "axe")              # i's goal (agent 0)
+G_J = PhysicalGoal("construction_site", "log")  # j's hypothesised goal (agent 1)
+# A constructed case: numeric values of the basis terms.
+R_I, R_J, C_I, C_J = 0.7, 0.3, 1.0, 0.1
+N = RewardParams().exchange_n
+
+
+def value(lr: LinearReward, r_j: float = R_J) -> float:
+    """Evaluate a linear reward with r(g_i; i)=R_I, r(g~_j; j)=r_j, c(a_i)=C_I, c(a_j)=C_J."""
+    total = 0.0
+    for k, g, w in lr.goal_terms:
+        total += w * (R_I if k == 0 else r_j)
+    return total + lr.cost_weights[0] * C_I + lr.cost_weights[1] * C_J
+
+
+def xi(level, own_social, other_social, same_goal=False):
+    own = AgentType(G_I, own_social)
+    other = AgentType(G_I if same_goal else G_J, other_social)
+    r_j = R_I if same_goal else R_J
+    return value(social_term(level, 0, own, other), r_j=r_j)
+
+
+# j's level-1 reward R~_j^1 = r(g_j) + xi_j^1 - c(a_j), with j's estimate of i = i's true goal.
+RJ1 = {S.NONE: R_J - C_J, S.COOPERATION: R_J + R_I - C_J, S.CONFLICT: R_J - R_I - C_J,
+       S.COMPETITION: R_J - R_I - C_J, S.COERCION: 2 * R_J - C_J, S.EXCHANGE: R_J - C_J}
+
+LEVEL1 = {S.NONE: 0.0, S.COOPERATION: R_J, S.CONFLICT: -R_J, S.COMPETITION: -R_J,
+          S.COERCION: R_I, S.EXCHANGE: 0.0}
+
+
+@pytest.mark.parametrize("own", list(S))
+@pytest.mark.parametrize("other", list(S))
+def test_level1_column(own, other):
+    """Level 1 depends on g~_j only: the other's social goal makes no difference."""
+    assert xi(1, own, other) == pytest.approx(LEVEL1[own])
+
+
+def level2_expected(own, other, same_goal=False):
+    rj = RJ1[other] if not same_goal else None
+    if own is S.NONE:
+        return 0.0
+    if own is S.COOPERATION:
+        return rj
+    if own is S.CONFLICT:
+        return -rj
+    if own is S.COMPETITION:
+        return {S.COOPERATION: rj, S.CONFLICT: -rj, S.COMPETITION: -rj, S.COERCION: -rj,
+                S.EXCHANGE: rj, S.NONE: -R_J}[other]
+    if own is S.COERCION:
+        return {S.COOPERATION: rj + R_I, S.CONFLICT: -rj + R_I, S.COMPETITION: -rj + R_I,
+                S.COERCION: -rj + R_I, S.EXCHANGE: rj + R_I, S.NONE: R_I}[other]
+    return N * R_J + rj if other is S.EXCHANGE else 0.0       # exchange; N/A otherwise
+
+
+@pytest.mark.parametrize("own", list(S))
+@pytest.mark.parametrize("other", list(S))
+def test_level2_column_different_goals(own, other):
+    assert xi(2, own, other) == pytest.approx(level2_expected(own, other))
+
+
+def test_level2_conditional_rows_with_the_same_goal():
+    """Competition vs coercion and coercion vs competition switch sign when g_i = g~_j."""
+    rj_coercion_same = 2 * R_I - C_J           # j coerces with i's goal: r(g_j) + r(g_j) - c_j
+    rj_competition_same = R_I - R_I - C_J      # j competes for i's goal
+    assert xi(2, S.COMPETITION, S.COERCION, same_goal=True) == pytest.approx(rj_coercion_same)
+    assert xi(2, S.COMPETITION, S.COERCION) == pytest.approx(-RJ1[S.COERCION])
+    assert xi(2, S.COERCION, S.COMPETITION, same_goal=True) == pytest.approx(rj_competition_same)
+    assert xi(2, S.COERCION, S.COMPETITION) == pytest.approx(-RJ1[S.COMPETITION] + R_I)
+
+
+def test_level3_substitutes_the_whole_level2_reward():
+    """At level 3, cooperation adds R~_j^2, which itself holds j's level-2 social term about i."""
+    own, other = AgentType(G_I, S.COOPERATION), AgentType(G_J, S.CONFLICT)
+    # R~_j^2 = r(g_j) + xi_j^2(conflict toward a cooperating i) - c(a_j)
+    #        = r(g_j) - R~_i^1 - c(a_j),  R~_i^1 = r(g_i) + r(g_j) - c(a_i)
+    expected = R_J - (R_I + R_J - C_I) - C_J
+    assert value(social_term(3, 0, own, other)) == pytest.approx(expected)
+
+
+def test_exchange_text_reading_is_a_small_copy():
+    params = RewardParams(exchange_reading="text")
+    own, other = AgentType(G_I, S.EXCHANGE), AgentType(G_J, S.EXCHANGE)
+    assert value(social_term(2, 0, own, other, params)) == pytest.approx(N * R_J)
+    assert value(social_term(2, 0, own, AgentType(G_J, S.COOPERATION), params)) == 0.0
+
+
+def test_level_reward_adds_own_goal_and_cost():
+    own = AgentType(G_I, S.COOPERATION)
+    lr = level_reward(1, 0, own, AgentType(G_J))
+    assert value(lr) == pytest.approx(R_I + R_J - C_I)
+    assert value(level_reward(0, 0, own, AgentType(G_J))) == pytest.approx(R_I - C_I)
+
+
+def test_physical_reward_is_agent_centric():
+    layout = parse_layout("Y.A...T\n.......\n....R..")
+    goal = PhysicalGoal("tree", "axe")
+    state = np.array([layout.initial_cells()])
+    # yellow: 1 step to stand next to the axe + 4 from axe to tree = 5 -> 0; red: 2 + 4 = 6 -> 0
+    assert physical_reward(layout, goal, 0, state)[0] == 0.0
+    near = np.array([[layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
+    # yellow next to the axe (d_adj 0) with the axe 2 from the tree: 1.25 * (1 - 2/5) = 0.75
+    assert physical_reward(layout, goal, 0, near)[0] == pytest.approx(0.75)
+    # red is 1 step from standing next to it: d = 3 -> 0.5; the nearer robot gets more
+    assert physical_reward(layout, goal, 1, near)[0] == pytest.approx(0.5)
+
+
+def test_bad_inputs_name_the_value():
+    with pytest.raises(ValueError, match="'friendship'"):
+        SocialGoal.parse("friendship")
+    with pytest.raises(ValueError, match="exchange_reading"):
+        RewardParams(exchange_reading="poem")
+    with pytest.raises(ValueError, match="level must be >= 0, got -1"):
+        social_term(-1, 0, AgentType(G_I), AgentType(G_J))
