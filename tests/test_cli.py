@@ -1,0 +1,49 @@
+"""The command line: listing scenarios, running one, and byte-identical reruns."""
+
+import json
+
+from socialmdp.cli import main
+
+
+def test_scenarios_lists_72(capsys):
+    assert main(["scenarios"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 72 and lines[34].startswith("#35")
+
+
+def run_small(tmp_path, name, *extra):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text('layout = "small5"\nsteps = 3\n[yellow]\ngoal = "axe->tree"\nsocial = "cooperation"\n'
+                        'level = 1\n[red]\ngoal = "axe->construction_site"\nlevel = 0\n')
+    out = tmp_path / name
+    code = main(["run", "--file", str(scenario), "--horizon", "4", "--seed", "3", "--out", str(out), *extra])
+    return code, out
+
+
+def test_run_writes_the_trajectory(tmp_path, capsys):
+    code, out = run_small(tmp_path, "a.json")
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "step  0" in printed and "thinks the other wants" in printed
+    doc = json.loads(out.read_text())
+    assert doc["schema_version"] == 1
+    assert len(doc["steps"]) == 3
+    step = doc["steps"][0]
+    assert set(step["cells"]) == {"yellow", "red", "axe"}
+    assert set(step["actions"]) == {"yellow", "red"}
+    assert step["beliefs"]["red"] is None                          # level 0 keeps no belief
+    assert abs(sum(step["beliefs"]["yellow"]["social"].values()) - 1) < 1e-9
+    assert len(step["beliefs"]["yellow"]["joint"]) == len(doc["hypotheses"])
+    assert step["seconds"]["yellow"] >= 0
+
+
+def test_same_seed_same_file(tmp_path):
+    _, a = run_small(tmp_path, "a.json", "--no-timings")
+    _, b = run_small(tmp_path, "b.json", "--no-timings")
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_bad_input_exits_2_with_a_message(tmp_path, capsys):
+    assert main(["run", "--scenario", "99"]) == 2
+    assert "between 1 and 72, got 99" in capsys.readouterr().err
+    assert main(["run", "--scenario", "1", "--layout", str(tmp_path / "none.txt")]) == 2
