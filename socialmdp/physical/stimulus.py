@@ -16,7 +16,7 @@ from typing import Any
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
 from socialmdp.physical import gl  # noqa: F401
 
-import imageio
+import imageio.v2
 import imageio_ffmpeg
 import mujoco
 import numpy as np
@@ -85,22 +85,6 @@ class RenderSettings:
 
 #: Settings when none are given (frozen, so one shared instance is safe).
 DEFAULT_SETTINGS = RenderSettings()
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """Parses "640x480" into ``(640, 480)``.
-
-    Raises:
-        ValueError: not two positive integers joined by "x".
-    """
-    parts = text.lower().split("x")
-    try:
-        width, height = (int(p) for p in parts)
-    except ValueError:
-        raise ValueError(f"size {text!r} must look like 640x480") from None
-    if width <= 0 or height <= 0:
-        raise ValueError(f"size {text!r}: both sides must be positive")
-    return width, height
 
 
 @dataclass
@@ -481,3 +465,85 @@ def paper_jobs(
             stem = stem_prefix + stimulus_stem(number, (level, red_level), settings.camera)
             jobs.append(Job(stem, render_paper_job, params))
     return jobs
+
+
+#: The demo's scenario for each social interaction: in each, both robots have that social goal (different
+#: physical goals, so that the interaction, not a shared goal, drives what they do). Numbers of the paper's
+#: 72 (``data/scenarios_72.csv``): the diagonal of its first half.
+DEMO_SCENARIOS: Mapping[str, int] = {
+    "neutral": 6,
+    "cooperation": 7,
+    "conflict": 14,
+    "competition": 21,
+    "coercion": 28,
+    "exchange": 35,
+}
+#: Demo videos: quick to make, seen from the front.
+DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fast")
+#: The demo planner's search depth: 4 instead of 6 makes a level-2 decision about 30x faster (0.2 s
+#: instead of 6 s on 2 cores), which keeps the six videos within minutes.
+DEMO_HORIZON = 4
+
+
+def demo_jobs(
+    *,
+    settings: RenderSettings = DEMO_SETTINGS,
+    steps: int | None = None,
+    horizon: int = DEMO_HORIZON,
+    seed: int = 0,
+) -> list[Job]:
+    """Batch jobs of the demo: one video per social interaction (:data:`DEMO_SCENARIOS`), yellow at level 2.
+
+    Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r1_stage``.
+    """
+    jobs = []
+    for interaction, number in DEMO_SCENARIOS.items():
+        jobs += paper_jobs([number], [2], settings=settings, steps=steps, horizon=horizon, seed=seed,
+                           stem_prefix=f"demo_{interaction}_")
+    return jobs
+
+
+def render_stills(
+    out_dir: str | os.PathLike[str],
+    *,
+    layout: str = "default",
+    width: int = 640,
+    height: int = 480,
+    preset: str = "stimulus",
+    cell_size: float = DEFAULT_CELL_SIZE,
+) -> list[Path]:
+    """Writes a PNG of a built-in layout's start from each camera: ``still_<layout>_<camera>.png``.
+
+    Args:
+        out_dir: folder to write to (created if needed).
+        layout: built-in layout name.
+        width: image width in pixels.
+        height: image height in pixels.
+        preset: render preset name.
+        cell_size: edge of a grid cell in metres.
+
+    Returns:
+        The PNG paths, one per camera of :data:`CAMERAS`.
+    """
+    from socialmdp.physical.scene import build_scene
+    from socialmdp.physical.video import partial_path
+    from socialmdp.world.layout import builtin_layout
+
+    scene = build_scene(builtin_layout(layout), cell_size)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    with FrameRenderer(scene.model, width=width, height=height, preset=preset) as renderer:
+        for camera in CAMERAS:
+            path = out / f"still_{layout}_{camera}.png"
+            tmp = partial_path(path)
+            try:
+                imageio.v2.imwrite(tmp, renderer.render(data, camera=camera))
+                os.replace(tmp, path)
+            except BaseException:
+                tmp.unlink(missing_ok=True)
+                raise
+            paths.append(path)
+    return paths

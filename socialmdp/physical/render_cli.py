@@ -1,0 +1,191 @@
+"""The ``socialmdp render``, ``stills`` and ``demo`` commands: stimulus videos from the command line."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+# This module imports nothing heavy at the top: `socialmdp.cli` imports it to register the commands, and
+# ``socialmdp scenarios`` must not pay for (or fail on) MuJoCo and OpenGL. The commands import gl first.
+
+#: Scenario numbers of the paper.
+PAPER_SCENARIOS = range(1, 73)
+#: Where videos go by default.
+DEFAULT_OUT = Path("renders")
+
+
+def _levels(text: str) -> tuple[int, ...]:
+    try:
+        levels = tuple(int(part) for part in text.split(",") if part.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"levels {text!r} must be integers, e.g. 1,2") from None
+    if not levels or any(level < 0 for level in levels):
+        raise argparse.ArgumentTypeError(f"levels {text!r} must be integers >= 0, e.g. 1,2")
+    if len(set(levels)) != len(levels):
+        raise argparse.ArgumentTypeError(f"levels {text!r} repeat a level")
+    return levels
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """Parses "640x480" into ``(640, 480)``.
+
+    Raises:
+        argparse.ArgumentTypeError: not two positive integers joined by "x".
+    """
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size {text!r} must look like 640x480") from None
+    if width <= 0 or height <= 0:
+        raise argparse.ArgumentTypeError(f"size {text!r}: both sides must be positive")
+    return width, height
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be >= 1")
+    return value
+
+
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"workers={value} must be >= 0 (0: render in this process)")
+    return value
+
+
+def _add_look(parser: argparse.ArgumentParser, *, preset: str, camera: bool = True) -> None:
+    if camera:
+        parser.add_argument("--camera", choices=("top", "stage"), default="stage",
+                            help="scene camera (default: stage, perspective from the front)")
+    parser.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH",
+                        help="frame size, multiples of 16 (default: 640x480)")
+    parser.add_argument("--preset", choices=("fast", "stimulus"), default=preset,
+                        help=f"render preset (default: {preset})")
+
+
+def add_render_parsers(subparsers: Any) -> None:
+    """Registers ``render``, ``stills`` and ``demo`` on ``socialmdp``'s subcommand parsers.
+
+    Each sets ``func(args) -> int`` (exit status) as its default, like the other commands.
+
+    Args:
+        subparsers: what ``ArgumentParser.add_subparsers()`` returned.
+    """
+    p = subparsers.add_parser(
+        "render", help="render stimulus videos (MP4 + JSON sidecar) of paper scenarios",
+        description="Run paper scenarios in MuJoCo and render each as an H.264 MP4 with a JSON sidecar "
+                    "(per frame: sim time, discrete step, poses; per step: actions and beliefs). Through the "
+                    "batch runner: finished videos are skipped (manifest.json, sha256), files appear only "
+                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top.")
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
+    which.add_argument("--all", action="store_true", help="all 72 paper scenarios")
+    p.add_argument("--levels", type=_levels, default=(2,), metavar="L[,L...]",
+                   help="yellow's levels, one video each (default: 2; 1,2 gives the paper's 144 with --all); "
+                        "red stays at level 1")
+    p.add_argument("--workers", type=_workers, default=None, metavar="K",
+                   help="worker processes (default: one per core; 0 renders in this process)")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
+    _add_look(p, preset="stimulus")
+    p.add_argument("--caption", action="store_true",
+                   help="burn scenario, step and time into each frame (debugging; not for participants)")
+    p.add_argument("--steps", type=_positive, default=None, metavar="T",
+                   help="discrete steps per episode (default: the scenario's, 30)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seeds both robots (default: 0)")
+    p.add_argument("--horizon", type=_positive, default=None, metavar="H",
+                   help="the fast planner's search depth (default: the planner's, 6)")
+    p.set_defaults(func=cmd_render)
+
+    p = subparsers.add_parser("stills", help="a PNG of the default scene from each camera",
+                              description="Render the default layout's scene at its start from the top and "
+                                          "stage cameras, as still_default_<camera>.png.")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
+    _add_look(p, preset="stimulus", camera=False)
+    p.set_defaults(func=cmd_stills)
+
+    p = subparsers.add_parser(
+        "demo", help="one video per social interaction, quickly (fast preset, 640x480, stage camera)",
+        description="Render six paper scenarios, one per social interaction, each with both robots holding "
+                    "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
+                    "exchange 35 (yellow level 2, red level 1), with the fast preset at 640x480 from the "
+                    "stage camera and a planner horizon of 4 (see socialmdp.physical.stimulus.DEMO_HORIZON).")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
+    p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
+    p.add_argument("--steps", type=_positive, default=None, metavar="T",
+                   help="discrete steps per episode (default: the scenario's, 30)")
+    p.set_defaults(func=cmd_demo)
+
+
+def _check_backend() -> str:
+    """The working GL backend's description; exits with status 2 and the reason when there is none."""
+    from socialmdp.physical import gl
+
+    return gl.exit_unless_backend_works()
+
+
+def _run(jobs: list, out: Path, workers: int | None) -> int:
+    """Runs jobs through the batch runner, prints the outcome; returns the exit status."""
+    from socialmdp.physical.batch import run_batch
+
+    summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False)
+    for stem, error in summary.failed.items():
+        print(f"socialmdp: {stem} failed: {error}", file=sys.stderr)
+    print(f"{len(summary.done)} rendered, {len(summary.skipped)} already there, "
+          f"{len(summary.failed)} failed, in {summary.seconds:.0f} s; videos, sidecars and "
+          f"{summary.manifest.name} in {out}{os.sep}")
+    return 0 if summary.ok else 1
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    """``socialmdp render``: paper scenarios as stimulus videos."""
+    backend = _check_backend()
+    from socialmdp.physical.stimulus import RenderSettings, paper_jobs
+    from socialmdp.planning.nested import PlannerConfig
+
+    width, height = args.size
+    settings = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
+                              caption=args.caption)
+    numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
+    horizon = PlannerConfig().horizon if args.horizon is None else args.horizon
+    jobs = paper_jobs(numbers, args.levels, settings=settings, seed=args.seed, steps=args.steps,
+                      horizon=horizon)
+    print(f"rendering {len(jobs)} video(s) with {backend}", flush=True)
+    return _run(jobs, args.out, 0 if len(jobs) == 1 and args.workers is None else args.workers)
+
+
+def cmd_stills(args: argparse.Namespace) -> int:
+    """``socialmdp stills``: the default scene from each camera."""
+    _check_backend()
+    from socialmdp.physical.stimulus import render_stills
+
+    width, height = args.size
+    for path in render_stills(args.out, width=width, height=height, preset=args.preset):
+        print(path)
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """``socialmdp demo``: one quick video per social interaction."""
+    backend = _check_backend()
+    from socialmdp.physical.stimulus import DEMO_SCENARIOS, demo_jobs
+
+    jobs = demo_jobs(steps=args.steps)
+    print(f"demo: {len(jobs)} videos ({', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())}) "
+          f"with {backend}", flush=True)
+    status = _run(jobs, args.out, args.workers)
+    for job in jobs:
+        path = args.out / f"{job.stem}.mp4"
+        if path.is_file():
+            print(f"  {path}")
+    return status

@@ -1,0 +1,162 @@
+"""Tests of the ``render``, ``stills`` and ``demo`` commands: arguments, jobs, GL errors, real runs."""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
+
+from socialmdp.physical import render_cli  # noqa: E402
+from socialmdp.scenarios import paper_scenario  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(prog="socialmdp")
+    render_cli.add_render_parsers(top.add_subparsers(dest="command", required=True))
+    return top
+
+
+def cli_is_wired() -> bool:
+    """Whether ``socialmdp.cli`` registers these commands (then tests go through the real entry point)."""
+    from socialmdp.cli import build_parser
+
+    try:
+        with open(os.devnull, "w") as quiet:
+            stderr, sys.stderr = sys.stderr, quiet
+            try:
+                build_parser().parse_args(["render", "--all"])
+            finally:
+                sys.stderr = stderr
+    except SystemExit:
+        return False
+    return True
+
+
+def command(*args: str) -> list[str]:
+    """The command line of ``socialmdp ARGS`` in a fresh interpreter."""
+    if cli_is_wired():
+        return [sys.executable, "-m", "socialmdp.cli", *args]
+    entry = ("import argparse, sys; from socialmdp.physical.render_cli import add_render_parsers; "
+             "p = argparse.ArgumentParser(prog='socialmdp'); add_render_parsers(p.add_subparsers()); "
+             "a = p.parse_args(sys.argv[1:]); sys.exit(a.func(a))")
+    return [sys.executable, "-c", entry, *args]
+
+
+def run(args: list[str], env: dict[str, str], cwd: Path) -> subprocess.CompletedProcess:
+    # PYTHONPATH: the repository first, as when run from its folder (`make demo`, `python -m socialmdp.cli`).
+    env = {**env, "PYTHONPATH": os.pathsep.join([str(REPO), env.get("PYTHONPATH", "")])}
+    return subprocess.run(args, env=env, cwd=cwd, capture_output=True, text=True, timeout=300)
+
+
+def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers: seen.update(jobs=jobs, workers=workers)
+                        or 0)
+    args = parser().parse_args(["render", "--all", "--levels", "1,2", "--camera", "top", "--size", "320x240",
+                                "--preset", "fast", "--workers", "2", "--steps", "5", "--seed", "3"])
+    assert args.func(args) == 0
+    jobs = seen["jobs"]
+    assert len(jobs) == 144 and len({j.stem for j in jobs}) == 144
+    assert {j.params["red_level"] for j in jobs} == {1}
+    assert {j.params["yellow_level"] for j in jobs} == {1, 2}
+    assert "s35_y2_r1_top" in {j.stem for j in jobs}
+    assert {(j.params["width"], j.params["height"], j.params["preset"], j.params["steps"], j.params["seed"])
+            for j in jobs} == {(320, 240, "fast", 5, 3)}
+    assert seen["workers"] == 2
+
+
+def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers: seen.update(jobs=jobs, workers=workers)
+                        or 0)
+    args = parser().parse_args(["render", "--scenario", "7"])
+    args.func(args)
+    (job,) = seen["jobs"]
+    assert job.stem == "s07_y2_r1_stage" and seen["workers"] == 0
+    assert (job.params["preset"], job.params["width"], job.params["height"]) == ("stimulus", 640, 480)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["render"], ["render", "--scenario", "1", "--all"], ["render", "--all", "--levels", "1,x"],
+     ["render", "--all", "--levels", "1,1"], ["render", "--all", "--size", "640"],
+     ["render", "--all", "--camera", "side"], ["render", "--all", "--steps", "0"],
+     ["demo", "--workers", "-1"]],
+)
+def test_bad_arguments_are_refused(argv, capsys):
+    with pytest.raises(SystemExit) as stop:
+        parser().parse_args(argv)
+    assert stop.value.code == 2
+
+
+def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
+    from socialmdp.physical.stimulus import DEMO_SCENARIOS, demo_jobs
+
+    jobs = demo_jobs()
+    assert len(jobs) == 6 == len(DEMO_SCENARIOS)
+    interactions = set()
+    for job, (interaction, number) in zip(jobs, DEMO_SCENARIOS.items(), strict=True):
+        scenario = paper_scenario(number)
+        assert scenario.yellow.social.value == scenario.red.social.value == interaction
+        interactions.add(interaction)
+        assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r1_stage"
+        assert (job.params["preset"], job.params["width"], job.params["height"]) == ("fast", 640, 480)
+    assert interactions == {"neutral", "cooperation", "conflict", "competition", "coercion", "exchange"}
+
+
+@pytest.mark.parametrize("backend", ["glx", "no-such-backend"])
+def test_render_without_a_working_backend_exits_2_with_the_reason(tmp_path, backend):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["MUJOCO_GL"] = backend
+    out = tmp_path / "renders"
+    done = run(command("render", "--scenario", "1", "--out", str(out)), env, tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert "cannot render off-screen" in done.stderr and "MUJOCO_GL" in done.stderr
+    assert "Traceback" not in done.stderr
+    assert not out.exists()
+
+
+@pytest.mark.render
+def test_stills_are_one_picture_per_camera(tmp_path, capsys):
+    import imageio.v2 as imageio
+
+    args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast"])
+    assert args.func(args) == 0
+    paths = sorted(tmp_path.glob("*.png"))
+    assert [p.name for p in paths] == ["still_default_stage.png", "still_default_top.png"]
+    images = [imageio.imread(p) for p in paths]
+    for image in images:
+        assert image.shape == (128, 160, 3)
+        assert image.std() > 10  # a scene, not a blank frame
+    assert np.abs(images[0].astype(int) - images[1].astype(int)).mean() > 5  # two different views
+    assert str(paths[0]) in capsys.readouterr().out
+
+
+@pytest.mark.render
+def test_render_one_scenario_end_to_end_then_resume(tmp_path):
+    env = dict(os.environ)
+    argv = command("render", "--scenario", "35", "--steps", "1", "--horizon", "2", "--size", "160x128",
+                   "--preset", "fast", "--camera", "top", "--out", str(tmp_path / "r"))
+    first = run(argv, env, tmp_path)
+    assert first.returncode == 0, first.stderr
+    video, sidecar = tmp_path / "r" / "s35_y2_r1_top.mp4", tmp_path / "r" / "s35_y2_r1_top.json"
+    assert video.is_file() and sidecar.is_file()
+    assert "1 rendered" in first.stdout
+    payload = json.loads(sidecar.read_text())
+    assert payload["scenario"]["number"] == 35 and payload["agents"]["yellow"]["level"] == 2
+    assert payload["agents"]["red"]["level"] == 1 and len(payload["steps"]) == 1
+    manifest = json.loads((tmp_path / "r" / "manifest.json").read_text())
+    assert [e["id"] for e in manifest["jobs"]] == ["s35_y2_r1_top"]
+    second = run(argv, env, tmp_path)
+    assert second.returncode == 0, second.stderr
+    assert "0 rendered, 1 already there" in second.stdout
