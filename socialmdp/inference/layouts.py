@@ -68,7 +68,7 @@ class TrainingSpec:
         seed: Seed of everything random (layouts, types, robots' tie-breaking).
     """
 
-    n_episodes: int = 48
+    n_episodes: int = 36
     steps: int = 12
     horizon: int = 3
     size: tuple[int, int] = (7, 7)

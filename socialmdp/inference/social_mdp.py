@@ -4,18 +4,22 @@ Factorisation. Exact joint inference over both robots' types is 36 x 36 hypothes
 pair a nested solve. Instead the observer keeps one posterior per robot (`HypothesisObserver`)
 and, to score robot k's hypothesis ``h_k = (g_k, xi_k)``, uses k's level-l softmax policy
 (Eq. 7, the observer's tau) in which k is sure the other robot j has the observer's most
-probable social goal of j (``argmax_xi P(xi_j)`` from the marginals held before the step;
-ties: first in order, so at t = 0 j reads "neutral") and one of its probable physical goals:
+probable social goal of j (``argmax_xi P(xi_j)`` from the marginals held before the step)
+when that holds at least ``social_confidence`` of the mass, and no social goal otherwise
+(a flat belief about j is read as "j is neutral", not as whichever label leads by a hair),
+and one of j's probable physical goals:
 the likelihood is averaged over j's goals g weighted by the observer's ``P(g_j = g)``, over the
 few goals that hold most of the mass (`HypothesisObserver.goal_support`). (A single most
 probable goal of j made early mistakes fatal: while j's goal is still misread, helping j
 looks like hindering it, and the true hypothesis is lost for good.) Inside that model j
-(level l - 1) models k as ``h_k`` (the planner's point belief). One exception, for exchange: Table I
-makes an exchanger whose partner does not exchange abort (xi = 0), i.e. behave exactly like
-a neutral robot, so with a non-exchanging point estimate of j the exchange hypothesis would
-be a copy of the neutral one and could never be told apart. An exchange hypothesis for k is
-therefore scored against ``(g_j estimate, exchange)``: "k attempts the exchange" (the
-abort is what the neutral hypothesis already predicts). Cost per step: about 6 level-0, 6
+(level l - 1) models k as ``h_k`` (the planner's point belief). One exception, for exchange: Table I gates the exchange row on
+j's social goal (an exchanger whose partner does not exchange aborts, xi = 0, and behaves
+exactly like a neutral robot), so with a non-exchanging point estimate of j the exchange
+hypothesis would be a copy of the neutral one and never be told apart, and with an
+exchanging one it would be a stronger cooperation. The exchange hypothesis of k is
+therefore scored as the mixture over that gate: with the observer's ``P(xi_j = exchange)``
+k meets an exchanger (``n r(g~_j) + R~_j``), otherwise it aborts (the neutral policy).
+Cost per step: about 6 level-0, 6
 level-1 and <= 36 level-2 solves per robot on one shared state graph (`PlannerCache`).
 """
 
@@ -24,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from socialmdp.inference.hypotheses import HypothesisObserver, PlannerCache
+from socialmdp.inference.observer import SOCIALS
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, SocialGoal
 
@@ -39,25 +44,35 @@ class SocialMDPObserver(HypothesisObserver):
         name: The observer's name in results.
         goal_mass: See `HypothesisObserver`.
         max_goals: See `HypothesisObserver`.
+        social_confidence: Posterior mass the observer's top social goal of j needs before k's
+            model of j uses it (below it, j is modelled as neutral).
     """
 
     def __init__(self, levels: tuple[int, int] = (2, 2),
                  config: PlannerConfig | None = None,
                  lapse: float = 0.05, cache: PlannerCache | None = None, name: str = "social_mdp",
-                 goal_mass: float = 0.9, max_goals: int = 3):
+                 goal_mass: float = 0.9, max_goals: int = 3, social_confidence: float = 0.5):
         if len(levels) != 2 or min(levels) < 1:
             raise ValueError(f"levels must be two levels >= 1, got {levels}")
         super().__init__(config, lapse, cache, goal_mass, max_goals)
         self.levels = tuple(int(x) for x in levels)
+        self.social_confidence = social_confidence
         self.name = name
 
     def root_policies(self, planner: NestedPlanner, k: int) -> np.ndarray:
         level = self.levels[k]
-        social = self.point_estimate(1 - k).social
+        p_social = self.marginals()[0][1 - k]
+        top = int(np.argmax(p_social))
+        social = SOCIALS[top] if p_social[top] >= self.social_confidence else SocialGoal.NONE
+        p_exchange = float(p_social[SOCIALS.index(SocialGoal.EXCHANGE)])
         pi = np.zeros((len(self.hypotheses), planner.graph.succ.shape[1]))
         for goal, w in self.goal_support(1 - k):
-            est, exchanger = AgentType(goal, social), AgentType(goal, SocialGoal.EXCHANGE)
+            est = AgentType(goal, social)
             for i, h in enumerate(self.hypotheses):
-                other = exchanger if level >= 2 and h.social is SocialGoal.EXCHANGE else est
-                pi[i] += w * planner.policy(level, k, h, other)[0]
+                if level >= 2 and h.social is SocialGoal.EXCHANGE:
+                    meet = planner.policy(level, k, h, AgentType(goal, SocialGoal.EXCHANGE))[0]
+                    abort = planner.policy(level, k, h, AgentType(goal, SocialGoal.NONE))[0]
+                    pi[i] += w * (p_exchange * meet + (1.0 - p_exchange) * abort)
+                else:
+                    pi[i] += w * planner.policy(level, k, h, est)[0]
         return pi

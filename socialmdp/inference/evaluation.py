@@ -1,0 +1,651 @@
+"""Evaluation of the observers on the 72 scenarios: Table II, a confusion matrix, Fig. 3 curves, human ratings.
+
+Scoring (Table II). At the last step of each scenario every robot whose true social goal is
+not neutral is scored: the observer's top social label is correct when it is that robot's
+true goal; a tie of k labels at the top earns 1/k if the true one is among them (the
+accuracy of a uniformly random tie-break, in expectation). So a scenario can contribute two
+scored robots (e.g. 7, cooperation and cooperation), one (e.g. 1: only red has a social goal) or
+none (6 and 42). Per interaction the accuracy is the mean over its scored robots; "overall" is
+the mean of the five interaction accuracies; robots whose true goal is neutral are scored
+the same way and reported apart ("neutral"). Physical-goal accuracy is over every robot of
+every scenario. Row order of every per-step array: see `socialmdp.inference.observer`.
+
+Caching. Trajectories (``<out>/trajectories/discrete/scenario_NN.json``), the fitted cue model
+and every observer's posteriors (``<out>/posteriors/<source>/<observer>/scenario_NN.npz``, with
+the settings they were made with) are written atomically as they are made, so an interrupted
+run resumes where it stopped; a file made with other settings is recomputed.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import os
+import pickle
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field, replace
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from socialmdp.inference.cues import CueModel, CueObserver
+from socialmdp.inference.hypotheses import OBSERVER_HORIZON, PlannerCache
+from socialmdp.inference.inverse_planning import InverseObserver
+from socialmdp.inference.layouts import TrainingSpec, training_episodes
+from socialmdp.inference.observer import (
+    INTERACTIONS,
+    SOCIAL_NAMES,
+    SOCIALS,
+    Episode,
+    Observer,
+    Posterior,
+    observe_all,
+)
+from socialmdp.inference.social_mdp import SocialMDPObserver
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.world.layout import AGENTS
+
+OBSERVERS = ("social_mdp", "inverse_planning", "cue_based")
+OBSERVER_TITLES = {"social_mdp": "Social MDP", "inverse_planning": "Inverse planning",
+                   "cue_based": "Cue-based", "human": "Human"}
+TABLE_COLUMNS = tuple(x.value for x in INTERACTIONS) + ("overall", "physical")
+PAPER_TABLE_II: dict[str, tuple[float, ...]] = {
+    "human": (0.934, 0.952, 0.623, 0.724, 0.876, 0.823, 0.974),
+    "social_mdp": (0.845, 0.851, 0.471, 0.651, 0.814, 0.726, 0.831),
+    "inverse_planning": (0.763, 0.784, 0.261, 0.283, 0.197, 0.457, 0.783),
+    "cue_based": (0.461, 0.434, 0.127, 0.156, 0.083, 0.252, 0.432),
+}
+"""The paper's Table II, columns `TABLE_COLUMNS`."""
+FIG3_SCENARIOS = (12, 14, 21, 28, 35, 42)
+"""One scenario per interaction for the Fig. 3 curves: 12 (cooperation, the one the paper's text
+names), 14 conflict, 21 competition, 28 coercion, 35 exchange (both robots share the goal in
+14-35), 42 neutral."""
+SOCIAL_MDP_MODEL = "v3: goal support 0.9/3, social confidence 0.5, exchange gate mixture"
+"""Stored beside cached Social MDP posteriors: change it when the observer's model changes."""
+RATING_COLUMNS = ("scenario", "step", "robot") + SOCIAL_NAMES
+
+
+def progress(message: str) -> None:
+    """One progress line on stderr."""
+    print(f"[evaluate {time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
+
+
+# ----- atomic files --------------------------------------------------------------------------------
+def _atomic(path: Path, write: Callable[[Path], None]) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp" + path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_text_atomic(path: Path, text: str) -> Path:
+    """Write ``text`` so that a reader never sees a partial file."""
+    return _atomic(path, lambda p: p.write_text(text))
+
+
+# ----- settings ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class EvaluationSettings:
+    """Everything the results depend on.
+
+    Attributes:
+        scenarios: Paper scenario numbers to evaluate.
+        observers: Observer names, from `OBSERVERS`.
+        trajectory_horizon: Planner horizon of the robots when generating discrete trajectories.
+        seed: Seed of the generated trajectories.
+        observer_horizon: Planner horizon of the model-based observers.
+        observer_levels: Levels at which the Social MDP observer models ``(yellow, red)``.
+        tau: Softmax temperature of the observers' models.
+        lapse: Lapse rate of the model-based observers.
+        training: How the cue model's training episodes are generated.
+    """
+
+    scenarios: tuple[int, ...] = tuple(range(1, 73))
+    observers: tuple[str, ...] = OBSERVERS
+    trajectory_horizon: int = 4
+    seed: int = 0
+    observer_horizon: int = OBSERVER_HORIZON
+    observer_levels: tuple[int, int] = (2, 2)
+    tau: float = 2.0
+    lapse: float = 0.05
+    training: TrainingSpec = field(default_factory=TrainingSpec)
+
+    def __post_init__(self) -> None:
+        unknown = [o for o in self.observers if o not in OBSERVERS]
+        if unknown:
+            raise ValueError(f"unknown observer {unknown[0]!r} (known: {list(OBSERVERS)})")
+        bad = [n for n in self.scenarios if not 1 <= n <= 72]
+        if bad:
+            raise ValueError(f"scenario {bad[0]} is not between 1 and 72")
+
+    def observer_key(self, name: str) -> str:
+        """The settings an observer's posteriors depend on, as a string stored beside them."""
+        if name == "cue_based":
+            return json.dumps({"training": asdict(self.training)}, sort_keys=True)
+        d = {"horizon": self.observer_horizon, "tau": self.tau, "lapse": self.lapse}
+        if name == "social_mdp":
+            d["levels"] = list(self.observer_levels)
+            d["model"] = SOCIAL_MDP_MODEL
+        return json.dumps(d, sort_keys=True)
+
+
+def parse_scenarios(text: str) -> tuple[int, ...]:
+    """``"1-72"``, ``"3,5,10-12"`` -> scenario numbers (ValueError naming a bad part)."""
+    out: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                a, b = (int(x) for x in part.split("-", 1))
+                out.extend(range(a, b + 1))
+            else:
+                out.append(int(part))
+        except ValueError:
+            raise ValueError(f"bad scenario range {part!r} (use e.g. 1-72 or 3,5,10-12)") from None
+    bad = [n for n in out if not 1 <= n <= 72]
+    if bad:
+        raise ValueError(f"scenario {bad[0]} is not between 1 and 72")
+    return tuple(sorted(set(out)))
+
+
+# ----- trajectories --------------------------------------------------------------------------------
+def discrete_episode(number: int, settings: EvaluationSettings, out: Path) -> Episode:
+    """Scenario ``number`` run discretely (cached as trajectory JSON under ``out``)."""
+    from socialmdp.scenarios import paper_scenario
+    from socialmdp.simulate import run_discrete
+
+    path = out / "trajectories" / "discrete" / f"scenario_{number:02d}.json"
+    if path.is_file():
+        data = json.loads(path.read_text())
+        if data.get("seed") == settings.seed and data.get("config", {}).get("horizon") == \
+                settings.trajectory_horizon:
+            return Episode.from_json(data)
+    traj = run_discrete(paper_scenario(number), PlannerConfig(horizon=settings.trajectory_horizon),
+                        seed=settings.seed)
+    traj.write(path, timings=False)
+    return Episode.from_json(json.loads(path.read_text()))
+
+
+def load_trajectories(folder: Path) -> dict[int, Episode]:
+    """Every trajectory JSON file in ``folder`` (discrete or physical), by scenario number.
+
+    Raises:
+        ValueError: naming a file that is not a trajectory, has no scenario number, or repeats one.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"trajectory folder {str(folder)!r} does not exist")
+    out: dict[int, Episode] = {}
+    for path in sorted(folder.glob("*.json")):
+        try:
+            ep = Episode.from_json(json.loads(path.read_text()))
+        except (ValueError, KeyError, json.JSONDecodeError) as e:
+            raise ValueError(f"{path}: not a trajectory: {e}") from None
+        if not 1 <= ep.scenario <= 72:
+            raise ValueError(f"{path}: scenario number {ep.scenario} is not a paper scenario (1-72)")
+        if ep.scenario in out:
+            raise ValueError(f"{path}: a second trajectory of scenario {ep.scenario}")
+        out[ep.scenario] = ep
+    if not out:
+        raise ValueError(f"no trajectory JSON files in {str(folder)!r}")
+    return out
+
+
+# ----- observers -----------------------------------------------------------------------------------
+def cue_model(settings: EvaluationSettings, out: Path | None = None, exclude=()) -> CueModel:
+    """The cue model fitted on ``settings.training`` episodes (cached as a pickle under ``out``)."""
+    digest = hashlib.sha1(settings.observer_key("cue_based").encode()).hexdigest()[:10]
+    path = None if out is None else out / f"cue_model_{digest}.pkl"
+    if path is not None and path.is_file():
+        model = pickle.loads(path.read_bytes())
+        excluded = {lay.render() for lay in exclude}
+        if not excluded & set(model.training_layouts):
+            return model
+    t0 = time.perf_counter()
+    model = CueModel(seed=settings.training.seed).fit(training_episodes(settings.training, tuple(exclude)))
+    progress(f"cue model: {settings.training.n_episodes} training episodes generated and fitted in "
+             f"{time.perf_counter() - t0:.1f} s")
+    if path is not None:
+        _atomic(path, lambda p: p.write_bytes(pickle.dumps(model)))
+    return model
+
+
+def make_observers(settings: EvaluationSettings, model: CueModel | None) -> list[Observer]:
+    """The observers named in ``settings``, the model-based ones sharing one planner cache."""
+    cache = PlannerCache(PlannerConfig(horizon=settings.observer_horizon, tau=settings.tau))
+    out: list[Observer] = []
+    for name in settings.observers:
+        if name == "social_mdp":
+            out.append(SocialMDPObserver(settings.observer_levels, lapse=settings.lapse, cache=cache))
+        elif name == "inverse_planning":
+            out.append(InverseObserver(lapse=settings.lapse, cache=cache))
+        else:
+            out.append(CueObserver(model))
+    return out
+
+
+def _posterior_path(out: Path, source: str, observer: str, number: int) -> Path:
+    return out / "posteriors" / source / observer / f"scenario_{number:02d}.npz"
+
+
+def load_posterior(path: Path, key: str) -> Posterior | None:
+    """A cached posterior if it exists and was made with settings ``key``."""
+    from socialmdp.rewards import PhysicalGoal
+
+    if not path.is_file():
+        return None
+    with np.load(path) as z:
+        if str(z["key"]) != key:
+            return None
+        return Posterior(str(z["observer"]), z["social"], z["goal"],
+                         tuple(PhysicalGoal.parse(g) for g in z["goals"]))
+
+
+def save_posterior(path: Path, post: Posterior, key: str) -> None:
+    def write(p: Path) -> None:
+        with open(p, "wb") as f:
+            np.savez(f, observer=post.observer, social=post.social, goal=post.goal,
+                     goals=np.array([g.label for g in post.goals]), key=key)
+    _atomic(path, write)
+
+
+def _scenario_job(number: int, episode: Episode | None, settings: EvaluationSettings, model: CueModel | None,
+                  out: Path, source: str) -> tuple[int, Episode, dict[str, Posterior], float]:
+    """One scenario: its episode (generated if None) and every observer's posterior (cached)."""
+    t0 = time.perf_counter()
+    ep = episode if episode is not None else discrete_episode(number, settings, out)
+    posts: dict[str, Posterior] = {}
+    todo = []
+    for name in settings.observers:
+        cached = load_posterior(_posterior_path(out, source, name, number), settings.observer_key(name))
+        if cached is not None and cached.n_steps == ep.n_steps:
+            posts[name] = cached
+        else:
+            todo.append(name)
+    if todo:
+        observers = make_observers(replace(settings, observers=tuple(todo)), model)
+        for name, post in observe_all(observers, ep).items():
+            save_posterior(_posterior_path(out, source, name, number), post, settings.observer_key(name))
+            posts[name] = post
+    return number, ep, posts, time.perf_counter() - t0
+
+
+@dataclass
+class EvaluationRun:
+    """Episodes and posteriors of an evaluation.
+
+    Attributes:
+        source: ``"discrete"``, ``"physical"`` or ``"files"``.
+        episodes: By scenario number.
+        posteriors: ``{scenario: {observer: Posterior}}``.
+        settings: What they were made with.
+        seconds: Wall time of the run.
+    """
+
+    source: str
+    episodes: dict[int, Episode]
+    posteriors: dict[int, dict[str, Posterior]]
+    settings: EvaluationSettings
+    seconds: float = 0.0
+
+
+def evaluate(settings: EvaluationSettings, out: Path, episodes: dict[int, Episode] | None = None,
+             source: str = "discrete", workers: int = 1) -> EvaluationRun:
+    """Run (or resume) the evaluation of ``settings`` and cache everything under ``out``.
+
+    Args:
+        settings: What to evaluate.
+        out: Cache and results folder.
+        episodes: Given episodes (from trajectory files); None generates the discrete ones.
+        source: The episodes' origin, a label and cache folder name.
+        workers: Worker processes, each taking whole scenarios.
+
+    Returns:
+        The `EvaluationRun`.
+    """
+    from socialmdp.scenarios import paper_scenario
+
+    out = Path(out)
+    t0 = time.perf_counter()
+    numbers = list(settings.scenarios) if episodes is None else sorted(episodes)
+    model = None
+    if "cue_based" in settings.observers:
+        test_layouts = {paper_scenario(n).layout for n in numbers}
+        if episodes is not None:
+            test_layouts |= {ep.layout for ep in episodes.values()}
+        model = cue_model(settings, out, tuple(test_layouts))
+    results: dict[int, tuple[Episode, dict[str, Posterior]]] = {}
+    given = episodes or {}
+
+    def done(n: int, ep: Episode, posts: dict[str, Posterior], secs: float) -> None:
+        results[n] = (ep, posts)
+        progress(f"{len(results)}/{len(numbers)} scenario {n:02d} ({secs:.1f} s, "
+                 f"{time.perf_counter() - t0:.0f} s elapsed)")
+
+    if workers <= 1:
+        for n in numbers:
+            done(*_scenario_job(n, given.get(n), settings, model, out, source))
+    else:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+            futures = [pool.submit(_scenario_job, n, given.get(n), settings, model, out, source)
+                       for n in numbers]
+            for f in as_completed(futures):
+                done(*f.result())
+    return EvaluationRun(source, {n: results[n][0] for n in numbers}, {n: results[n][1] for n in numbers},
+                         settings, time.perf_counter() - t0)
+
+
+# ----- scoring -------------------------------------------------------------------------------------
+def top_credit(p: np.ndarray, true_index: int, tol: float = 1e-9) -> float:
+    """1/k if ``true_index`` is among the k labels tied at the top of ``p [L]``, else 0."""
+    top = np.flatnonzero(p >= p.max() - tol)
+    return 1.0 / top.size if true_index in top else 0.0
+
+
+def top_share(p: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """``[L]``: 1/k on each of the k labels tied at the top of ``p``, 0 elsewhere."""
+    top = p >= p.max() - tol
+    return top / top.sum()
+
+
+def table_ii(run: EvaluationRun) -> dict[str, dict[str, float]]:
+    """Table II rows: ``{observer: {column: accuracy}}``, columns `TABLE_COLUMNS` plus ``neutral``
+    and the counts ``n_<interaction>``, ``n_neutral``, ``n_physical`` (see the module docstring)."""
+    rows: dict[str, dict[str, float]] = {}
+    for name in run.settings.observers:
+        credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
+        phys: list[float] = []
+        for n, ep in run.episodes.items():
+            post = run.posteriors[n][name]
+            for k in (0, 1):
+                truth = ep.truth[k]
+                credit[truth.social.value].append(top_credit(post.social[-1, k], SOCIALS.index(truth.social)))
+                phys.append(top_credit(post.goal[-1, k], post.goals.index(truth.goal)))
+        row = {x.value: float(np.mean(credit[x.value])) if credit[x.value] else float("nan")
+               for x in SOCIALS}
+        row["overall"] = float(np.nanmean([row[x.value] for x in INTERACTIONS]))
+        row["physical"] = float(np.mean(phys))
+        for x in SOCIALS:
+            row[f"n_{x.value}"] = len(credit[x.value])
+        row["n_physical"] = len(phys)
+        rows[name] = row
+    return rows
+
+
+def confusion_matrix(run: EvaluationRun, observer: str) -> np.ndarray:
+    """``[6, 6]`` counts: row = a robot's true social goal, column = top label at the last step
+    (a tie spreads one count over the tied labels); every robot of every scenario."""
+    M = np.zeros((len(SOCIALS), len(SOCIALS)))
+    for n, ep in run.episodes.items():
+        post = run.posteriors[n][observer]
+        for k in (0, 1):
+            M[SOCIALS.index(ep.truth[k].social)] += top_share(post.social[-1, k])
+    return M
+
+
+# ----- human ratings -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class HumanRatings:
+    """Human ratings per scenario, step and robot.
+
+    Attributes:
+        scenario: ``[R]`` scenario numbers.
+        step: ``[R]`` step index t (0 = before any step; t = after seeing step t - 1, the
+            observers' row t).
+        robot: ``[R]`` 0 yellow, 1 red.
+        social: ``[R, 6]`` ratings in `SOCIALS` order (any non-negative scale).
+    """
+
+    scenario: np.ndarray
+    step: np.ndarray
+    robot: np.ndarray
+    social: np.ndarray
+
+
+def read_human_ratings(path: Path | str, known: Iterable[int], text: str | None = None) -> HumanRatings:
+    """Read a ratings CSV with columns `RATING_COLUMNS` (extra columns ignored).
+
+    Args:
+        path: The file (also the name in messages).
+        known: The scenario numbers that were evaluated.
+        text: The CSV's contents, to read instead of ``path``.
+
+    Raises:
+        ValueError: naming a missing column, an unknown scenario or robot, or a bad value (with its line).
+    """
+    text = Path(path).read_text() if text is None else text
+    reader = csv.DictReader(io.StringIO(text))
+    header = [h.strip().lower() for h in (reader.fieldnames or [])]
+    missing = [c for c in RATING_COLUMNS if c not in header]
+    if missing:
+        raise ValueError(f"human ratings {path}: missing column {missing[0]!r} (need {list(RATING_COLUMNS)})")
+    known = set(known)
+    cols: dict[str, list] = {"scenario": [], "step": [], "robot": [], "social": []}
+    for line, raw in enumerate(reader, start=2):
+        row = {k.strip().lower(): (v or "").strip() for k, v in raw.items() if k is not None}
+        try:
+            n = int(row["scenario"])
+        except ValueError:
+            raise ValueError(f"human ratings {path} line {line}: unknown scenario {row['scenario']!r}") from None
+        if n not in known:
+            raise ValueError(f"human ratings {path} line {line}: unknown scenario {n} "
+                             f"(evaluated: {min(known)}-{max(known)}, {len(known)} scenarios)")
+        robot = row["robot"].lower()
+        if robot not in AGENTS:
+            raise ValueError(f"human ratings {path} line {line}: unknown robot {row['robot']!r} "
+                             f"(known: {list(AGENTS)})")
+        try:
+            values = [float(row[c]) for c in SOCIAL_NAMES]
+            step = int(row["step"])
+        except ValueError:
+            raise ValueError(f"human ratings {path} line {line}: a rating or step is not a number") from None
+        cols["scenario"].append(n)
+        cols["step"].append(step)
+        cols["robot"].append(AGENTS.index(robot))
+        cols["social"].append(values)
+    if not cols["scenario"]:
+        raise ValueError(f"human ratings {path}: no rows")
+    return HumanRatings(np.array(cols["scenario"]), np.array(cols["step"]), np.array(cols["robot"]),
+                        np.array(cols["social"], dtype=float).reshape(-1, len(SOCIALS)))
+
+
+def human_correlations(run: EvaluationRun, ratings: HumanRatings) -> dict[str, dict[str, float]]:
+    """Pearson r between each observer's P(interaction) and the human rating, per interaction and
+    pooled over the five ("overall"); rows whose step the observer has not reached are skipped.
+
+    Returns:
+        ``{observer: {interaction or "overall": r}}`` (NaN where a side is constant).
+    """
+    out: dict[str, dict[str, float]] = {}
+    idx = [SOCIALS.index(x) for x in INTERACTIONS]
+    for name in run.settings.observers:
+        model_rows, human_rows = [], []
+        for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
+            post = run.posteriors[int(n)][name]
+            if 0 <= t <= post.n_steps:
+                model_rows.append(post.social[t, k, idx])
+                human_rows.append(h[idx])
+        m, h = np.array(model_rows).reshape(-1, len(idx)), np.array(human_rows).reshape(-1, len(idx))
+        row = {x.value: _pearson(m[:, i], h[:, i]) for i, x in enumerate(INTERACTIONS)}
+        row["overall"] = _pearson(m.ravel(), h.ravel())
+        out[name] = row
+    return out
+
+
+def _pearson(a: np.ndarray, b: np.ndarray) -> float:
+    if a.size < 2 or np.std(a) == 0 or np.std(b) == 0:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def human_posteriors(ratings: HumanRatings, scenario: int, robot: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(steps [S], normalised ratings [S, 6])`` of one scenario and robot, for plotting."""
+    sel = (ratings.scenario == scenario) & (ratings.robot == robot)
+    order = np.argsort(ratings.step[sel])
+    r = ratings.social[sel][order]
+    return ratings.step[sel][order], r / np.maximum(r.sum(axis=1, keepdims=True), 1e-12)
+
+
+# ----- writing results -----------------------------------------------------------------------------
+def table_markdown(rows: dict[str, dict[str, float]], paper: bool = True) -> str:
+    """Our Table II rows (and the paper's beside them) as a Markdown table."""
+    head = "| Model | " + " | ".join(c.capitalize() for c in TABLE_COLUMNS) + " | Neutral |"
+    lines = [head, "|" + "---|" * (len(TABLE_COLUMNS) + 2)]
+    if paper:
+        lines.append("| *Human (paper)* | " + " | ".join(f"*{v:.3f}*" for v in PAPER_TABLE_II["human"])
+                     + " | |")
+    for name, row in rows.items():
+        lines.append(f"| {OBSERVER_TITLES[name]} (ours) | "
+                     + " | ".join(f"**{_num(row[c])}**" for c in TABLE_COLUMNS) + f" | {_num(row['neutral'])} |")
+        if paper and name in PAPER_TABLE_II:
+            lines.append(f"| {OBSERVER_TITLES[name]} (paper) | "
+                         + " | ".join(f"{v:.3f}" for v in PAPER_TABLE_II[name]) + " | |")
+    return "\n".join(lines) + "\n"
+
+
+def _num(x: float) -> str:
+    return "n/a" if x != x else f"{x:.3f}"
+
+
+def table_csv(rows: dict[str, dict[str, float]], source: str) -> str:
+    cols = list(TABLE_COLUMNS) + ["neutral"] + [f"n_{x.value}" for x in SOCIALS] + ["n_physical"]
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["source", "observer"] + cols)
+    for name, row in rows.items():
+        w.writerow([source, name] + [f"{row[c]:.6g}" for c in cols])
+    for name, vals in PAPER_TABLE_II.items():
+        w.writerow(["paper", name] + [f"{v:.3f}" for v in vals] + [""] * (len(cols) - len(vals)))
+    return buf.getvalue()
+
+
+def confusion_csv(run: EvaluationRun) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["observer", "true"] + list(SOCIAL_NAMES))
+    for name in run.settings.observers:
+        M = confusion_matrix(run, name)
+        for i, x in enumerate(SOCIAL_NAMES):
+            w.writerow([name, x] + [f"{v:.4g}" for v in M[i]])
+    return buf.getvalue()
+
+
+def _savefig(fig, path: Path) -> Path:
+    def write(p: Path) -> None:
+        fig.savefig(p, dpi=110, format="png")
+    return _atomic(path, write)
+
+
+def plot_confusion(run: EvaluationRun, path: Path) -> Path:
+    """One row-normalised confusion matrix per observer, side by side (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(run.settings.observers)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.6 * len(names), 4.4), squeeze=False)
+    for ax, name in zip(axes[0], names, strict=True):
+        M = confusion_matrix(run, name)
+        R = M / np.maximum(M.sum(axis=1, keepdims=True), 1e-12)
+        ax.imshow(R, vmin=0, vmax=1, cmap="Blues")
+        for i in range(R.shape[0]):
+            for j in range(R.shape[1]):
+                ax.text(j, i, f"{R[i, j]:.2f}", ha="center", va="center", fontsize=7,
+                        color="white" if R[i, j] > 0.6 else "black")
+        ax.set_xticks(range(len(SOCIALS)), SOCIAL_NAMES, rotation=45, ha="right", fontsize=8)
+        ax.set_yticks(range(len(SOCIALS)), [f"{x} ({int(M[i].sum())})" for i, x in enumerate(SOCIAL_NAMES)],
+                      fontsize=8)
+        ax.set_xlabel("top label at the last step")
+        ax.set_title(OBSERVER_TITLES[name], fontsize=10)
+    axes[0][0].set_ylabel("true social goal (robots)")
+    fig.suptitle(f"Confusion matrices, {run.source} trajectories, {len(run.episodes)} scenarios", fontsize=10)
+    fig.tight_layout()
+    out = _savefig(fig, path)
+    plt.close(fig)
+    return out
+
+
+def plot_curves(run: EvaluationRun, scenarios: Iterable[int], path: Path,
+                ratings: HumanRatings | None = None, robot: int = 0) -> Path:
+    """Fig. 3: per-step social-goal posteriors of ``robot``, observers in rows, scenarios in columns."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    scenarios = [n for n in scenarios if n in run.episodes]
+    if not scenarios:
+        raise ValueError("none of the chosen scenarios was evaluated")
+    names = list(run.settings.observers) + (["human"] if ratings is not None else [])
+    fig, axes = plt.subplots(len(names), len(scenarios), figsize=(2.7 * len(scenarios), 2.0 * len(names) + 0.6),
+                             squeeze=False, sharey=True)
+    colours = plt.get_cmap("tab10")
+    for c, n in enumerate(scenarios):
+        ep = run.episodes[n]
+        truth = ep.truth[robot].social.value
+        for r, name in enumerate(names):
+            ax = axes[r][c]
+            if name == "human":
+                steps, P = human_posteriors(ratings, n, robot)
+            else:
+                P = run.posteriors[n][name].social[:, robot]
+                steps = np.arange(P.shape[0])
+            for i, x in enumerate(SOCIAL_NAMES):
+                ax.plot(steps, P[:, i] if len(steps) else [], color=colours(i), lw=2.2 if x == truth else 1.0,
+                        label=x)
+            ax.set_ylim(0, 1)
+            if r == 0:
+                ax.set_title(f"#{n} {AGENTS[robot]}: {truth}", fontsize=9)
+            if c == 0:
+                ax.set_ylabel(OBSERVER_TITLES[name], fontsize=8)
+            if r == len(names) - 1:
+                ax.set_xlabel("step", fontsize=8)
+            ax.tick_params(labelsize=7)
+    axes[0][-1].legend(fontsize=6, loc="upper right")
+    fig.suptitle(f"Per-step social-goal posteriors ({run.source} trajectories; thick line: true goal)",
+                 fontsize=10)
+    fig.tight_layout()
+    out = _savefig(fig, path)
+    plt.close(fig)
+    return out
+
+
+def write_results(run: EvaluationRun, out: Path, figures: Path | None = None,
+                  ratings: HumanRatings | None = None, curves: Iterable[int] = FIG3_SCENARIOS) -> dict[str, Path]:
+    """Write the tables (Markdown and CSV), the confusion matrix (CSV and PNG), the curves (PNG),
+    and the correlations with human ratings (CSV) when given. Figures go to ``figures``
+    (default: ``out``). Returns the written paths by kind."""
+    figures = Path(out) if figures is None else Path(figures)
+    rows = table_ii(run)
+    tag = run.source
+    paths = {
+        "table_md": write_text_atomic(Path(out) / f"table2_{tag}.md", table_markdown(rows)),
+        "table_csv": write_text_atomic(Path(out) / f"table2_{tag}.csv", table_csv(rows, tag)),
+        "confusion_csv": write_text_atomic(Path(out) / f"confusion_{tag}.csv", confusion_csv(run)),
+        "confusion_png": plot_confusion(run, figures / f"confusion_{tag}.png"),
+    }
+    chosen = [n for n in curves if n in run.episodes]
+    if chosen:
+        paths["curves_png"] = plot_curves(run, chosen, figures / f"curves_{tag}.png", ratings)
+    if ratings is not None:
+        corr = human_correlations(run, ratings)
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(["observer"] + [x.value for x in INTERACTIONS] + ["overall"])
+        for name, row in corr.items():
+            w.writerow([name] + [f"{row[x.value]:.4f}" for x in INTERACTIONS] + [f"{row['overall']:.4f}"])
+        paths["human_csv"] = write_text_atomic(Path(out) / f"human_correlation_{tag}.csv", buf.getvalue())
+    return paths

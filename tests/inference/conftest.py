@@ -1,0 +1,55 @@
+"""Hand-made episodes in small worlds, shared by the observer tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from socialmdp.inference.observer import Episode
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.world.grid import action_index
+from socialmdp.world.layout import parse_layout
+from socialmdp.world.transition import step
+
+# Red (R) wants the log (L) at the tree (T); yellow (Y) wants the axe (A) at the construction site (C).
+HELP_MAP = """
+.......
+.R.L..T
+.......
+.A.Y...
+C......
+"""
+# Red pushes the log twice toward the tree and steps aside (revealing its goal); yellow
+# delivers its axe (steps 0-4), walks to the log (5-10) and pushes it onto the tree (11).
+HELP_YELLOW = "left left up left down up up right right right right right".split()
+HELP_RED = "right right right down noop noop noop noop noop noop noop noop".split()
+HELP_START = 7          # the step at which yellow turns from its own goal toward the log
+
+FAST = PlannerConfig(horizon=3)
+
+
+def make_episode(text: str, yellow: list[str], red: list[str], truth=None) -> Episode:
+    """An episode from a map and both robots' action names (the transition fills in the cells)."""
+    layout = parse_layout(text, "hand")
+    actions = np.array([[action_index(a), action_index(b)] for a, b in zip(yellow, red, strict=True)])
+    cells = [layout.initial_cells()]
+    for a in actions:
+        cells.append(step(layout, cells[-1], (int(a[0]), int(a[1]))))
+    return Episode(layout, np.array(cells), actions, truth)
+
+
+@pytest.fixture(scope="session")
+def help_episode() -> Episode:
+    truth = (AgentType(PhysicalGoal("construction_site", "axe"), SocialGoal.COOPERATION),
+             AgentType(PhysicalGoal("tree", "log"), SocialGoal.NONE))
+    return make_episode(HELP_MAP, HELP_YELLOW, HELP_RED, truth)
+
+
+@pytest.fixture(scope="session")
+def help_posteriors(help_episode):
+    """Social MDP and inverse-planning posteriors on the helping episode (one shared planner cache)."""
+    from socialmdp.inference import InverseObserver, PlannerCache, SocialMDPObserver, observe_all
+
+    cache = PlannerCache(FAST)
+    return observe_all([SocialMDPObserver(cache=cache), InverseObserver(cache=cache)], help_episode)

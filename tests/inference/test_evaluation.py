@@ -1,0 +1,185 @@
+"""Evaluation: Table II scoring with ties, confusion matrix, human ratings (read, rejected, correlated), files."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import pytest
+
+from socialmdp.inference.cli import add_evaluate_parser
+from socialmdp.inference.evaluation import (
+    EvaluationRun,
+    EvaluationSettings,
+    confusion_matrix,
+    evaluate,
+    human_correlations,
+    load_trajectories,
+    parse_scenarios,
+    read_human_ratings,
+    table_ii,
+    top_credit,
+    write_results,
+)
+from socialmdp.inference.observer import SOCIAL_NAMES, SOCIALS, Episode, Posterior
+from socialmdp.rewards import AgentType, PhysicalGoal
+from socialmdp.rewards import SocialGoal as S
+
+GOALS = (PhysicalGoal("tree", "axe"), PhysicalGoal("tree", "log"))
+HEADER = "scenario,step,robot," + ",".join(SOCIAL_NAMES)
+
+
+def one_hot(label: S, T: int = 2) -> np.ndarray:
+    p = np.full((T + 1, 6), 1 / 6)
+    p[1:] = 0.0
+    p[1:, SOCIALS.index(label)] = 1.0
+    return p
+
+
+def fake_run(help_episode) -> EvaluationRun:
+    """Three scenarios, posteriors chosen so that the scores are known by hand."""
+    ep = help_episode
+    T = ep.n_steps
+    truths = {1: (S.COOPERATION, S.NONE), 2: (S.CONFLICT, S.CONFLICT), 3: (S.COMPETITION, S.NONE)}
+    said = {1: (S.COOPERATION, S.COOPERATION), 2: (S.CONFLICT, S.COMPETITION), 3: (None, S.NONE)}
+    episodes, posts = {}, {}
+    for n, (ty, tr) in truths.items():
+        episodes[n] = Episode(ep.layout, ep.cells, ep.actions,
+                              (AgentType(GOALS[0], ty), AgentType(GOALS[1], tr)), n)
+        social = np.stack([one_hot(s, T) if s is not None else np.full((T + 1, 6), 1 / 6) for s in said[n]], 1)
+        if said[n][0] is None:            # yellow: competition tied with conflict at the top
+            social[1:, 0] = 0.0
+            social[1:, 0, [SOCIALS.index(S.COMPETITION), SOCIALS.index(S.CONFLICT)]] = 0.5
+        goal = np.zeros((T + 1, 2, 2))
+        goal[0] = 0.5
+        goal[1:, :, 0] = 1.0               # always says axe: right for yellow, wrong for red
+        posts[n] = {"social_mdp": Posterior("social_mdp", social, goal, GOALS)}
+    return EvaluationRun("discrete", episodes, posts, EvaluationSettings(scenarios=(1, 2, 3),
+                                                                       observers=("social_mdp",)))
+
+
+def test_top_credit_splits_ties():
+    assert top_credit(np.array([0.5, 0.5, 0.0]), 1) == 0.5
+    assert top_credit(np.array([0.2, 0.7, 0.1]), 1) == 1.0
+    assert top_credit(np.array([0.2, 0.7, 0.1]), 0) == 0.0
+
+
+def test_table_ii_by_hand(help_episode):
+    row = table_ii(fake_run(help_episode))["social_mdp"]
+    assert row["cooperation"] == 1.0
+    assert row["conflict"] == 0.5                       # yellow right, red read as competition
+    assert row["competition"] == 0.5                    # a two-way tie that includes the truth
+    assert np.isnan(row["coercion"]) and np.isnan(row["exchange"])
+    assert row["overall"] == pytest.approx((1.0 + 0.5 + 0.5) / 3)
+    assert row["neutral"] == 0.5                        # scenario 1 red wrong, scenario 3 red right
+    assert row["physical"] == 0.5
+    assert (row["n_cooperation"], row["n_conflict"], row["n_neutral"], row["n_physical"]) == (1, 2, 2, 6)
+
+
+def test_confusion_matrix_counts_every_robot(help_episode):
+    M = confusion_matrix(fake_run(help_episode), "social_mdp")
+    assert M.sum() == 6
+    assert M[SOCIALS.index(S.NONE), SOCIALS.index(S.COOPERATION)] == 1
+    assert M[SOCIALS.index(S.COMPETITION), SOCIALS.index(S.CONFLICT)] == 0.5
+
+
+def ratings_csv(rows: list[str], header: str = HEADER) -> str:
+    return "\n".join([header] + rows) + "\n"
+
+
+def test_ratings_missing_column_is_rejected_by_name():
+    header = HEADER.replace(",coercion", "")
+    with pytest.raises(ValueError, match="missing column 'coercion'"):
+        read_human_ratings("r.csv", [1], ratings_csv([], header))
+
+
+def test_ratings_unknown_scenario_is_rejected_by_number():
+    with pytest.raises(ValueError, match="unknown scenario 9"):
+        read_human_ratings("r.csv", [1, 2], ratings_csv(["9,0,yellow,1,0,0,0,0,0"]))
+    with pytest.raises(ValueError, match="unknown scenario 'x'"):
+        read_human_ratings("r.csv", [1], ratings_csv(["x,0,yellow,1,0,0,0,0,0"]))
+
+
+def test_ratings_unknown_robot_is_rejected():
+    with pytest.raises(ValueError, match="unknown robot 'blue'"):
+        read_human_ratings("r.csv", [1], ratings_csv(["1,0,blue,1,0,0,0,0,0"]))
+
+
+def test_correlation_with_humans_who_agree_and_who_disagree(help_episode):
+    run = fake_run(help_episode)
+    rows = []
+    for n in (1, 2, 3):
+        for t in range(run.episodes[n].n_steps + 1):
+            for k, robot in enumerate(("yellow", "red")):
+                p = run.posteriors[n]["social_mdp"].social[t, k]
+                rows.append(f"{n},{t},{robot}," + ",".join(f"{x:.6f}" for x in p))
+    same = read_human_ratings("r.csv", [1, 2, 3], ratings_csv(rows))
+    r = human_correlations(run, same)["social_mdp"]
+    assert r["overall"] == pytest.approx(1.0)
+    assert r["cooperation"] == pytest.approx(1.0)
+    flipped = read_human_ratings("r.csv", [1, 2, 3], ratings_csv(
+        [",".join(row.split(",")[:3] + [f"{1 - float(x):.6f}" for x in row.split(",")[3:]]) for row in rows]))
+    assert human_correlations(run, flipped)["social_mdp"]["overall"] == pytest.approx(-1.0)
+
+
+def test_write_results_writes_tables_confusion_and_curves(help_episode, tmp_path):
+    run = fake_run(help_episode)
+    paths = write_results(run, tmp_path, curves=(1, 3))
+    assert set(paths) >= {"table_md", "table_csv", "confusion_csv", "confusion_png", "curves_png"}
+    assert paths["curves_png"].read_bytes()[:4] == b"\x89PNG"
+    assert "| Social MDP (ours) | **1.000** | **0.500** | **0.500** |" in paths["table_md"].read_text()
+    assert not list(tmp_path.glob("*.tmp*")), "a temporary file was left behind"
+
+
+def test_parse_scenarios():
+    assert parse_scenarios("1-3,7") == (1, 2, 3, 7)
+    with pytest.raises(ValueError, match="73"):
+        parse_scenarios("70-73")
+    with pytest.raises(ValueError, match="'a-b'"):
+        parse_scenarios("a-b")
+
+
+def test_cli_parses_and_rejects_physical_without_files(tmp_path):
+    parser = argparse.ArgumentParser()
+    add_evaluate_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["evaluate", "--observers", "inverse_planning", "--physical", "--out", str(tmp_path),
+                              "--scenarios", "1-2", "--workers", "2"])
+    assert args.observers == ["inverse_planning"] and args.workers == 2
+    with pytest.raises(ValueError, match="--trajectories"):
+        args.func(args)
+
+
+def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path):
+    """Trajectory JSON in, posteriors cached; a second run reads them back instead of recomputing."""
+    from socialmdp.inference.evaluation import _posterior_path
+    from socialmdp.world.grid import ACTIONS
+    from socialmdp.world.layout import AGENTS
+
+    ep = help_episode
+    lay = ep.layout
+    names = lay.entity_names
+
+    def cells(c):
+        return {n: list(lay.rowcol(x)) for n, x in zip(names, c, strict=True)}
+
+    doc = {"schema_version": 1, "layout": {"name": "hand", "map": lay.render().splitlines()},
+           "entities": list(names), "final_cells": cells(ep.cells[-1]),
+           "scenario": {"number": 5, "yellow": {"goal": "axe->construction_site", "social": "cooperation"},
+                        "red": {"goal": "log->tree", "social": "neutral"}},
+           "steps": [{"t": t, "cells": cells(ep.cells[t]),
+                      "actions": {a: ACTIONS[int(ep.actions[t, k])] for k, a in enumerate(AGENTS)}}
+                     for t in range(ep.n_steps)]}
+    (tmp_path / "traj").mkdir()
+    (tmp_path / "traj" / "s5.json").write_text(json.dumps(doc))
+    episodes = load_trajectories(tmp_path / "traj")
+    np.testing.assert_array_equal(episodes[5].cells, ep.cells)
+    settings = EvaluationSettings(scenarios=(5,), observers=("inverse_planning",), observer_horizon=2)
+    run = evaluate(settings, tmp_path / "out", episodes, source="physical")
+    path = _posterior_path(tmp_path / "out", "physical", "inverse_planning", 5)
+    assert path.is_file()
+    mtime = path.stat().st_mtime_ns
+    again = evaluate(settings, tmp_path / "out", episodes, source="physical")
+    assert path.stat().st_mtime_ns == mtime
+    np.testing.assert_array_equal(again.posteriors[5]["inverse_planning"].social,
+                                  run.posteriors[5]["inverse_planning"].social)
