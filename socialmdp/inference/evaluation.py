@@ -1,4 +1,4 @@
-"""Evaluation of the observers on the 72 scenarios: Table II, a confusion matrix, Fig. 3 curves, human ratings.
+"""Evaluation of the observers on the 72 scenarios: Table II, confusion matrix, Fig. 3 curves, human ratings.
 
 Scoring (Table II). At the last step of each scenario every robot whose true social goal is
 not neutral is scored: the observer's top social label is correct when it is that robot's
@@ -440,7 +440,8 @@ def read_human_ratings(path: Path | str, known: Iterable[int], text: str | None 
         try:
             n = int(row["scenario"])
         except ValueError:
-            raise ValueError(f"human ratings {path} line {line}: unknown scenario {row['scenario']!r}") from None
+            raise ValueError(f"human ratings {path} line {line}: "
+                             f"unknown scenario {row['scenario']!r}") from None
         if n not in known:
             raise ValueError(f"human ratings {path} line {line}: unknown scenario {n} "
                              f"(evaluated: {min(known)}-{max(known)}, {len(known)} scenarios)")
@@ -510,7 +511,8 @@ def table_markdown(rows: dict[str, dict[str, float]], paper: bool = True) -> str
                      + " | |")
     for name, row in rows.items():
         lines.append(f"| {OBSERVER_TITLES[name]} (ours) | "
-                     + " | ".join(f"**{_num(row[c])}**" for c in TABLE_COLUMNS) + f" | {_num(row['neutral'])} |")
+                     + " | ".join(f"**{_num(row[c])}**" for c in TABLE_COLUMNS)
+                     + f" | {_num(row['neutral'])} |")
         if paper and name in PAPER_TABLE_II:
             lines.append(f"| {OBSERVER_TITLES[name]} (paper) | "
                          + " | ".join(f"{v:.3f}" for v in PAPER_TABLE_II[name]) + " | |")
@@ -590,8 +592,8 @@ def plot_curves(run: EvaluationRun, scenarios: Iterable[int], path: Path,
     if not scenarios:
         raise ValueError("none of the chosen scenarios was evaluated")
     names = list(run.settings.observers) + (["human"] if ratings is not None else [])
-    fig, axes = plt.subplots(len(names), len(scenarios), figsize=(2.7 * len(scenarios), 2.0 * len(names) + 0.6),
-                             squeeze=False, sharey=True)
+    fig, axes = plt.subplots(len(names), len(scenarios), squeeze=False, sharey=True,
+                             figsize=(2.7 * len(scenarios), 2.0 * len(names) + 0.6))
     colours = plt.get_cmap("tab10")
     for c, n in enumerate(scenarios):
         ep = run.episodes[n]
@@ -624,7 +626,8 @@ def plot_curves(run: EvaluationRun, scenarios: Iterable[int], path: Path,
 
 
 def write_results(run: EvaluationRun, out: Path, figures: Path | None = None,
-                  ratings: HumanRatings | None = None, curves: Iterable[int] = FIG3_SCENARIOS) -> dict[str, Path]:
+                  ratings: HumanRatings | None = None,
+                  curves: Iterable[int] = FIG3_SCENARIOS) -> dict[str, Path]:
     """Write the tables (Markdown and CSV), the confusion matrix (CSV and PNG), the curves (PNG),
     and the correlations with human ratings (CSV) when given. Figures go to ``figures``
     (default: ``out``). Returns the written paths by kind."""

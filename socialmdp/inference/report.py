@@ -22,7 +22,8 @@ from socialmdp.inference.evaluation import (
 )
 from socialmdp.inference.observer import SOCIAL_NAMES
 
-COMMAND = ".venv/bin/python -m socialmdp.inference.cli evaluate --out renders/evaluation --docs docs/EVALUATION.md"
+COMMAND = (".venv/bin/python -m socialmdp.inference.cli evaluate --out renders/evaluation "
+           "--docs docs/EVALUATION.md")
 """The command that regenerates the report (``socialmdp evaluate ...`` once wired into the main CLI)."""
 
 METHOD = """\
@@ -99,9 +100,10 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"Regenerate with:\n\n```\n{COMMAND}\n```\n\n",
            f"(this file was written by `{command}`; `socialmdp evaluate` takes the same arguments once wired "
            "into the main CLI; `--physical --trajectories DIR` scores physical trajectory files.)\n\n",
-           f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels (yellow 2, red 1), "
-           f"planner horizon {s.trajectory_horizon}, seed {s.seed}, 30 steps. Observers: horizon "
-           f"{s.observer_horizon}, tau {s.tau}, lapse {s.lapse}, Social MDP levels {tuple(s.observer_levels)}. "
+           f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
+           f"(yellow 2, red 1), planner horizon {s.trajectory_horizon}, seed {s.seed}, 30 steps. "
+           f"Observers: horizon {s.observer_horizon}, tau {s.tau}, lapse {s.lapse}, Social MDP levels "
+           f"{tuple(s.observer_levels)}. "
            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
            "## Table II: accuracy of the top social label at the last step\n\n",
@@ -109,7 +111,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            "\nRobots scored per column: " + ", ".join(
                f"{c} {int(rows[next(iter(rows))]['n_' + c])}" for c in SOCIAL_NAMES) +
            f", physical {int(rows[next(iter(rows))]['n_physical'])}. "
-           f"CSV: `{rel(paths['table_csv'])}` (beside the cache, not committed).\n" if "table_csv" in paths else "",
+           f"CSV: `{rel(paths['table_csv'])}`.\n" if "table_csv" in paths else "",
            ]
     order = sorted(rows, key=lambda k: -rows[k]["overall"])
     paper_order = sorted((k for k in rows if k in PAPER_TABLE_II), key=lambda k: -PAPER_TABLE_II[k][5])
@@ -121,8 +123,9 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     for name in s.observers:
         M = confusion_matrix(run, name)
         out.append(f"\n{OBSERVER_TITLES[name]}: " + "; ".join(
-            f"{SOCIAL_NAMES[i]} -> {SOCIAL_NAMES[int(np.argmax(M[i]))]} ({M[i].max() / max(M[i].sum(), 1e-12):.2f})"
-            for i in range(len(SOCIAL_NAMES)) if M[i].sum()) + " (most frequent top label per true goal).\n")
+            f"{SOCIAL_NAMES[i]} -> {SOCIAL_NAMES[int(np.argmax(M[i]))]} "
+            f"({M[i].max() / max(M[i].sum(), 1e-12):.2f})" for i in range(len(SOCIAL_NAMES)) if M[i].sum())
+            + " (most frequent top label per true goal).\n")
     if "curves_png" in paths:
         out.append("\n## Per-step posteriors (Fig. 3): yellow's social goal in six scenarios\n\n")
         out.append(f"![curves]({rel(paths['curves_png'])})\n")
@@ -135,9 +138,10 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
             out.append(f"| {OBSERVER_TITLES[name]} | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS[:5])
                        + f" | {_fmt(r['overall'])} |\n")
     else:
-        out.append("\n## Correlation with human ratings\n\nNo ratings were given (`--human-ratings CSV`, columns "
-                   "scenario, step, robot, neutral, cooperation, conflict, competition, coercion, exchange; step t "
-                   "is compared with the observers' row t). The paper reports r = 0.784 for the Social MDP.\n")
+        out.append("\n## Correlation with human ratings\n\nNo ratings were given (`--human-ratings CSV`, "
+                   "columns scenario, step, robot, neutral, cooperation, conflict, competition, coercion, "
+                   "exchange; step t is compared with the observers' row t). The paper reports r = 0.784 "
+                   "for the Social MDP.\n")
     out.append("\n" + METHOD)
     out.append("\n" + (ANALYSIS if analysis is None else analysis))
     return write_text_atomic(path, "".join(out))

@@ -2,25 +2,30 @@
 
 Factorisation. Exact joint inference over both robots' types is 36 x 36 hypotheses, each
 pair a nested solve. Instead the observer keeps one posterior per robot (`HypothesisObserver`)
-and, to score robot k's hypothesis ``h_k = (g_k, xi_k)``, uses k's level-l softmax policy
-(Eq. 7, the observer's tau) in which k is sure the other robot j has the observer's most
-probable social goal of j (``argmax_xi P(xi_j)`` from the marginals held before the step)
-when that holds at least ``social_confidence`` of the mass, and no social goal otherwise
-(a flat belief about j is read as "j is neutral", not as whichever label leads by a hair),
-and one of j's probable physical goals:
-the likelihood is averaged over j's goals g weighted by the observer's ``P(g_j = g)``, over the
-few goals that hold most of the mass (`HypothesisObserver.goal_support`). (A single most
-probable goal of j made early mistakes fatal: while j's goal is still misread, helping j
-looks like hindering it, and the true hypothesis is lost for good.) Inside that model j
-(level l - 1) models k as ``h_k`` (the planner's point belief). One exception, for exchange: Table I gates the exchange row on
-j's social goal (an exchanger whose partner does not exchange aborts, xi = 0, and behaves
-exactly like a neutral robot), so with a non-exchanging point estimate of j the exchange
-hypothesis would be a copy of the neutral one and never be told apart, and with an
-exchanging one it would be a stronger cooperation. The exchange hypothesis of k is
-therefore scored as the mixture over that gate: with the observer's ``P(xi_j = exchange)``
-k meets an exchanger (``n r(g~_j) + R~_j``), otherwise it aborts (the neutral policy).
-Cost per step: about 6 level-0, 6
-level-1 and <= 36 level-2 solves per robot on one shared state graph (`PlannerCache`).
+and scores robot k's hypothesis ``h_k = (g_k, xi_k)`` with k's level-l softmax policy (Eq. 7,
+the observer's tau) in which k is sure of the other robot j's type, taken from the
+observer's current beliefs about j (the marginals held before the step):
+
+- j's social goal: the observer's most probable one when it holds at least
+  ``social_confidence`` of the mass, else none (a flat belief about j reads "j is neutral",
+  not whichever label leads by a hair);
+- j's physical goal: averaged over, weighted by ``P(g_j = g)``, the few goals that hold most
+  of the mass (`HypothesisObserver.goal_support`). A single most probable goal made early
+  mistakes fatal: while j's goal is misread, helping j looks like hindering it and the true
+  hypothesis is lost for good.
+
+Inside that model j (level l - 1) models k as ``h_k`` (the planner's point belief). One
+exception, exchange: Table I gates the exchange row on j's social goal (an exchanger whose
+partner does not exchange aborts, xi = 0, and behaves exactly like a neutral robot), so
+against a non-exchanging point estimate of j the exchange hypothesis would copy the neutral
+one and never be told apart, and against an exchanging one it would be a stronger
+cooperation. The exchange hypothesis of k is therefore the mixture over that gate: with the
+observer's ``P(xi_j = exchange)`` k meets an exchanger (``n r(g~_j) + R~_j``), otherwise it
+aborts (the neutral policy).
+
+Cost per step and robot, on one state graph shared with the other observers (`PlannerCache`):
+up to 36 level-2 solves per goal of j in the support (1-3), plus the level-1 models of j and
+level-0 models of k they need; the planner solves each distinct MDP once.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Evaluation: Table II scoring with ties, confusion matrix, human ratings (read, rejected, correlated), files."""
+"""Evaluation: Table II scoring with ties, confusion, human ratings (read, rejected, correlated), files."""
 
 from __future__ import annotations
 
@@ -47,7 +47,8 @@ def fake_run(help_episode) -> EvaluationRun:
     for n, (ty, tr) in truths.items():
         episodes[n] = Episode(ep.layout, ep.cells, ep.actions,
                               (AgentType(GOALS[0], ty), AgentType(GOALS[1], tr)), n)
-        social = np.stack([one_hot(s, T) if s is not None else np.full((T + 1, 6), 1 / 6) for s in said[n]], 1)
+        social = np.stack([one_hot(s, T) if s is not None else np.full((T + 1, 6), 1 / 6)
+                           for s in said[n]], 1)
         if said[n][0] is None:            # yellow: competition tied with conflict at the top
             social[1:, 0] = 0.0
             social[1:, 0, [SOCIALS.index(S.COMPETITION), SOCIALS.index(S.CONFLICT)]] = 0.5
@@ -143,8 +144,8 @@ def test_parse_scenarios():
 def test_cli_parses_and_rejects_physical_without_files(tmp_path):
     parser = argparse.ArgumentParser()
     add_evaluate_parser(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["evaluate", "--observers", "inverse_planning", "--physical", "--out", str(tmp_path),
-                              "--scenarios", "1-2", "--workers", "2"])
+    args = parser.parse_args(["evaluate", "--observers", "inverse_planning", "--physical",
+                              "--out", str(tmp_path), "--scenarios", "1-2", "--workers", "2"])
     assert args.observers == ["inverse_planning"] and args.workers == 2
     with pytest.raises(ValueError, match="--trajectories"):
         args.func(args)
