@@ -71,6 +71,22 @@ horizon (default 4: a level-2 solve set costs about 3.5x more per extra step).
 """
 
 
+def code_version() -> str:
+    """The git commit of the code, and which model files had uncommitted changes ("" outside git)."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "socialmdp"], cwd=root,
+                               capture_output=True, text=True, timeout=10, check=True).stdout.splitlines()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    changed = sorted(line[3:] for line in dirty if line[:2].strip() == "M")
+    return f"commit {head}" + (f", with uncommitted changes to {', '.join(changed)}" if changed else "")
+
+
 def _fmt(x: float) -> str:
     return "n/a" if x != x else f"{x:.3f}"
 
@@ -106,6 +122,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"{tuple(s.observer_levels)}. "
            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
+           f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
+           "are cached: delete `renders/evaluation` after a model change).\n\n",
            "## Table II: accuracy of the top social label at the last step\n\n",
            table_markdown(rows),
            "\nRobots scored per column: " + ", ".join(
