@@ -386,6 +386,22 @@ def table_ii(run: EvaluationRun) -> dict[str, dict[str, float]]:
     return rows
 
 
+def accuracy_by_robot(run: EvaluationRun) -> dict[str, dict[str, tuple[float, float]]]:
+    """Diagnostics: ``{observer: {interaction: (yellow accuracy, red accuracy)}}`` (Table II's credit)."""
+    out: dict[str, dict[str, tuple[float, float]]] = {}
+    for name in run.settings.observers:
+        acc: dict[str, list[list[float]]] = {x.value: [[], []] for x in INTERACTIONS}
+        for n, ep in run.episodes.items():
+            post = run.posteriors[n][name]
+            for k in (0, 1):
+                x = ep.truth[k].social
+                if x.value in acc:
+                    acc[x.value][k].append(top_credit(post.social[-1, k], SOCIALS.index(x)))
+        out[name] = {x: tuple(float(np.mean(v)) if v else float("nan") for v in ks)   # type: ignore
+                     for x, ks in acc.items()}
+    return out
+
+
 def confusion_matrix(run: EvaluationRun, observer: str) -> np.ndarray:
     """``[6, 6]`` counts: row = a robot's true social goal, column = top label at the last step
     (a tie spreads one count over the tied labels); every robot of every scenario."""

@@ -14,6 +14,7 @@ from socialmdp.inference.evaluation import (
     TABLE_COLUMNS,
     EvaluationRun,
     HumanRatings,
+    accuracy_by_robot,
     confusion_matrix,
     human_correlations,
     table_ii,
@@ -135,6 +136,14 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     paper_order = sorted((k for k in rows if k in PAPER_TABLE_II), key=lambda k: -PAPER_TABLE_II[k][5])
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
                f"{' > '.join(OBSERVER_TITLES[k] for k in paper_order)}.\n")
+    by_robot = accuracy_by_robot(run)
+    out.append("\nThe same accuracies split by robot (yellow acts at level 2, red at level 1):\n\n")
+    out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")
+    out.append("|" + "---|" * 6 + "\n")
+    for name, accs in by_robot.items():
+        out.append(f"| {OBSERVER_TITLES[name]} | "
+                   + " | ".join(f"{_fmt(accs[x][0])} / {_fmt(accs[x][1])}" for x in TABLE_COLUMNS[:5])
+                   + " |\n")
     out.append("\n## Confusion matrices (every robot, last step, rows normalised)\n\n")
     if "confusion_png" in paths:
         out.append(f"![confusion]({rel(paths['confusion_png'])})\n")
