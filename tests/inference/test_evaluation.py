@@ -184,3 +184,16 @@ def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path):
     assert path.stat().st_mtime_ns == mtime
     np.testing.assert_array_equal(again.posteriors[5]["inverse_planning"].social,
                                   run.posteriors[5]["inverse_planning"].social)
+
+
+def test_report_names_its_command_and_both_tables(help_episode, tmp_path):
+    from socialmdp.inference.report import COMMAND, write_report
+
+    run = fake_run(help_episode)
+    paths = write_results(run, tmp_path, tmp_path / "figures", curves=(1,))
+    text = write_report(run, tmp_path / "EVALUATION.md", paths).read_text()
+    assert text.splitlines()[0].startswith("# Evaluation")
+    assert COMMAND in text.split("## Table II")[0]
+    assert "| Social MDP (paper) | 0.845 | 0.851 | 0.471 | 0.651 | 0.814 | 0.726 | 0.831 | |" in text
+    assert "a subset of 3 scenarios (1-3)" in text
+    assert "](figures/curves_discrete.png)" in text
