@@ -33,7 +33,7 @@ class StateGraph:
         succ: Int array ``[N, A, A]``, successor index per joint action (self on leaves).
         depth: Int array ``[N]``, joint steps from the root (BFS depth).
         leaf: Bool array ``[N]``, True where successors were not expanded.
-        horizon: The horizon it was built with, None for the full space.
+        horizon: The depth expanded (the leaves lie there), None for the full space.
     """
 
     layout: Layout
@@ -64,7 +64,7 @@ def encode(layout: Layout, cells: np.ndarray) -> np.ndarray:
 
 
 def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
-                max_states: int = 5_000_000) -> StateGraph:
+                max_states: int = 5_000_000, state_budget: int | None = None) -> StateGraph:
     """Breadth-first expansion of every joint action from ``root``.
 
     Args:
@@ -72,6 +72,9 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
         root: The root state's cells ``(yellow, red, *objects)``.
         horizon: Depth limit in joint steps; None expands until closure.
         max_states: Safety limit; exceeding it raises ValueError naming the count.
+        state_budget: If given, stop deepening before a layer would take the graph past this
+            many states (at least depth 1 is kept): near objects pushes multiply the states,
+            and this keeps the cost of a decision bounded. The depth reached is ``horizon``.
 
     Returns:
         The `StateGraph`, root at index 0.
@@ -91,10 +94,12 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
         nxt = step_batch(layout, np.repeat(frontier, n_joint, axis=0),
                          np.tile(JOINT_ACTIONS, (frontier.shape[0], 1)))
         nxt_keys = encode(layout, nxt)
-        edges.append(nxt_keys.reshape(-1, n_joint))
         uniq, first = np.unique(nxt_keys, return_index=True)
         pos = np.searchsorted(seen, uniq)
         new = ~((pos < seen.size) & (seen[np.minimum(pos, seen.size - 1)] == uniq))
+        if state_budget is not None and depth >= 1 and seen.size + new.sum() > state_budget:
+            break
+        edges.append(nxt_keys.reshape(-1, n_joint))
         layers.append(nxt[first[new]])
         layer_keys.append(uniq[new])
         seen = np.union1d(seen, uniq[new])
@@ -113,5 +118,6 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
         all_edges = np.concatenate(edges)
         succ[:n_expanded] = order[np.searchsorted(keys[order], all_edges)]
     leaf = np.arange(n) >= n_expanded
+    reached = None if horizon is None and not leaf.any() else len(edges)
     return StateGraph(layout=layout, cells=cells, succ=succ.reshape(n, N_ACTIONS, N_ACTIONS),
-                      depth=depths, leaf=leaf, horizon=horizon)
+                      depth=depths, leaf=leaf, horizon=reached)

@@ -40,8 +40,11 @@ class PlannerConfig:
         horizon: Joint steps the fast solver searches before exact lone-pursuit values.
         tau: Softmax temperature of modelled policies (Eq. 7).
         params: Reward constants.
-        sweeps: Backups the fast solver runs on its graph (default: ``horizon``). More
-            sweeps than the horizon let values circulate through cycles inside the graph
+        state_budget: The fast solver stops deepening its graph before it would exceed
+            this many joint states (next to objects, pushes multiply them), so the horizon
+            reached may be shorter than ``horizon``.
+        sweeps: Backups the fast solver runs on its graph (default: the depth reached). More
+            sweeps than the depth let values circulate through cycles inside the graph
             (e.g. two robots waiting for each other) instead of trusting the leaves.
     """
 
@@ -49,6 +52,7 @@ class PlannerConfig:
     horizon: int = 6
     tau: float = 2.0
     params: RewardParams = RewardParams()
+    state_budget: int = 20_000
     sweeps: int | None = None
 
     def __post_init__(self) -> None:
@@ -60,10 +64,12 @@ class PlannerConfig:
             raise ValueError(f"tau must be positive, got {self.tau}")
         if self.sweeps is not None and self.sweeps < 1:
             raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
+        if self.state_budget < 1:
+            raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
-    @property
-    def n_sweeps(self) -> int:
-        return self.horizon if self.sweeps is None else self.sweeps
+    def n_sweeps(self, depth: int) -> int:
+        """Backups for a graph expanded to ``depth``."""
+        return depth if self.sweeps is None else self.sweeps
 
 
 UNIFORM = "uniform"
@@ -83,8 +89,12 @@ class NestedPlanner:
                  graph: StateGraph | None = None):
         self.layout = layout
         self.config = config
-        horizon = None if config.solver == "exact" else config.horizon
-        self.graph = graph if graph is not None else build_graph(layout, tuple(root), horizon)
+        if graph is None:
+            if config.solver == "exact":
+                graph = build_graph(layout, tuple(root), None)
+            else:
+                graph = build_graph(layout, tuple(root), config.horizon, state_budget=config.state_budget)
+        self.graph = graph
         g = self.graph
         self._succ = (g.succ, g.succ.transpose(0, 2, 1))          # own-first, per agent
         self._costs = action_costs(config.params)
@@ -139,7 +149,8 @@ class NestedPlanner:
         gamma = self.config.params.gamma
         if self.config.solver == "exact":
             return exact_q(succ, Rbar, pi_other, gamma, init_values=leaf)
-        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, self.config.n_sweeps)
+        sweeps = self.config.n_sweeps(self.graph.horizon or self.config.horizon)
+        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, sweeps)
 
     def _model_key(self, level: int, agent: int, own: AgentType, other: AgentType) -> tuple:
         """A key naming the MDP behind a modelled policy, equal for MDPs that coincide."""

@@ -1,0 +1,90 @@
+"""Planner benchmarks: seconds per decision by level, peak memory, fast/exact agreement, the 72 scenarios."""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import time
+from typing import Any
+
+from socialmdp.planning.agent import make_agents
+from socialmdp.planning.agreement import agreement
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.rewards import AgentType, SocialGoal, default_goals
+from socialmdp.scenarios import paper_scenario, paper_scenarios
+from socialmdp.simulate import run_discrete
+from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world.transition import step
+
+
+def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
+                  levels: tuple[int, ...] = (0, 1, 2, 3)) -> list[dict[str, Any]]:
+    """Seconds per yellow decision (graph build included) along scenario 35, per level."""
+    scenario = paper_scenario(35)
+    rows = []
+    for level in levels:
+        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 0), config)
+        cells = scenario.layout.initial_cells()
+        seconds = []
+        for _ in range(steps):
+            t0 = time.perf_counter()
+            planner = NestedPlanner(scenario.layout, cells, config)
+            a_y = agents[0].act(planner)
+            seconds.append(time.perf_counter() - t0)
+            a_r = agents[1].act(planner)
+            agents[0].observe(a_r)
+            cells = step(scenario.layout, cells, (a_y, a_r))
+        rows.append({"level": level, "decisions": steps, "median_s": statistics.median(seconds),
+                     "max_s": max(seconds), "graph_states": planner.graph.n_states,
+                     "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
+    return rows
+
+
+def agreement_rows(configs: tuple[PlannerConfig, ...] = (PlannerConfig(),), steps: int = 5,
+                   layouts: tuple[str, ...] = ("small5", "corridor6")) -> list[dict[str, Any]]:
+    """Share of decisions where the fast action is exact-optimal; yellow takes each social goal."""
+    rows = []
+    for name in layouts:
+        layout = builtin_layout(name)
+        goals = default_goals(layout)
+        pairs = [(AgentType(goals[0], x), AgentType(goals[1])) for x in SocialGoal]
+        for config in configs:
+            t0 = time.perf_counter()
+            result = agreement(layout, pairs, (2, 1), steps, config)
+            rows.append({"layout": name, "horizon": config.horizon, "sweeps": config.sweeps or "depth",
+                         "agreement": result.rate, "decisions": result.decisions,
+                         "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
+                         "seconds": time.perf_counter() - t0})
+    return rows
+
+
+def scenarios_row(config: PlannerConfig = PlannerConfig(), steps: int = 30,
+                  numbers: tuple[int, ...] | None = None) -> dict[str, Any]:
+    """The 72 scenarios (or ``numbers``), discrete, end to end."""
+    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+    t0 = time.perf_counter()
+    for s in chosen:
+        run_discrete(s, config, steps=steps)
+    total = time.perf_counter() - t0
+    return {"scenarios": len(chosen), "steps": steps, "seconds": total,
+            "seconds_per_step": total / (len(chosen) * steps)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--part", choices=("decisions", "agreement", "scenarios"), default="decisions")
+    args = parser.parse_args(argv)
+    if args.part == "decisions":
+        for row in decision_rows():
+            print(row)
+    elif args.part == "agreement":
+        for row in agreement_rows():
+            print(row)
+    else:
+        print(scenarios_row())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
