@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from socialmdp.world.grid import NOOP, N_ACTIONS, distance_matrix, distance_to_adjacent
+from socialmdp.world.grid import N_ACTIONS, NOOP, distance_matrix, distance_to_adjacent
 from socialmdp.world.layout import AGENTS, Layout
 
 

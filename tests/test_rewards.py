@@ -3,8 +3,16 @@
 import numpy as np
 import pytest
 
-from socialmdp.rewards import (AgentType, LinearReward, PhysicalGoal, RewardParams, SocialGoal,
-                               level_reward, physical_reward, social_term)
+from socialmdp.rewards import (
+    AgentType,
+    LinearReward,
+    PhysicalGoal,
+    RewardParams,
+    SocialGoal,
+    level_reward,
+    physical_reward,
+    social_term,
+)
 from socialmdp.world import parse_layout
 
 S = SocialGoal
@@ -18,7 +26,7 @@ N = RewardParams().exchange_n
 def value(lr: LinearReward, r_j: float = R_J) -> float:
     """Evaluate a linear reward with r(g_i; i)=R_I, r(g~_j; j)=r_j, c(a_i)=C_I, c(a_j)=C_J."""
     total = 0.0
-    for k, g, w in lr.goal_terms:
+    for k, _goal, w in lr.goal_terms:
         total += w * (R_I if k == 0 else r_j)
     return total + lr.cost_weights[0] * C_I + lr.cost_weights[1] * C_J
 

@@ -20,11 +20,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from socialmdp.planning.bellman import (check_policy, exact_q, expected_reward, finite_horizon_q,
-                                        softmax_policy)
+from socialmdp.planning.bellman import (
+    check_policy,
+    exact_q,
+    expected_reward,
+    finite_horizon_q,
+    softmax_policy,
+)
 from socialmdp.planning.graph import StateGraph, build_graph
 from socialmdp.planning.single_agent import goal_values
-from socialmdp.rewards import AgentType, LinearReward, RewardParams, action_costs, level_reward, physical_reward
+from socialmdp.rewards import (
+    AgentType,
+    LinearReward,
+    RewardParams,
+    action_costs,
+    level_reward,
+    physical_reward,
+)
 from socialmdp.world.grid import N_ACTIONS
 from socialmdp.world.layout import Layout
 

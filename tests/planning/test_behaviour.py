@@ -4,8 +4,18 @@ import pytest
 
 from socialmdp.rewards import AgentType, SocialGoal
 from socialmdp.world.grid import distance_matrix
-from tests.planning.worlds import (AXE_TO_TREE, HELP, RACE, RACE_GOAL, RED_SWAP, STAY_AT_SITE, SWAP,
-                                   YELLOW_SWAP, pushes, run)
+from tests.planning.worlds import (
+    AXE_TO_TREE,
+    HELP,
+    RACE,
+    RACE_GOAL,
+    RED_SWAP,
+    STAY_AT_SITE,
+    SWAP,
+    YELLOW_SWAP,
+    pushes,
+    run,
+)
 
 S = SocialGoal
 

@@ -3,8 +3,14 @@
 import numpy as np
 import pytest
 
-from socialmdp.planning.bellman import (check_policy, exact_q, expected_reward, finite_horizon_q,
-                                        policy_evaluation, softmax_policy)
+from socialmdp.planning.bellman import (
+    check_policy,
+    exact_q,
+    expected_reward,
+    finite_horizon_q,
+    policy_evaluation,
+    softmax_policy,
+)
 
 
 def tiny_mdp(seed=0, n=7, a=3):

@@ -1,0 +1,116 @@
+"""Run the benchmarks and write docs/PERFORMANCE.md (machine, command, tables), section by section.
+
+Each section is written as soon as it finishes, so an interrupted run keeps what it measured.
+``python -m benchmarks.run --only planning,render`` runs a subset.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2 ** 30
+    load = os.getloadavg()
+    import mujoco
+    import numpy
+
+    return (f"{os.cpu_count()} cores ({cpu}), {mem:.0f} GiB, {platform.platform()}, Python "
+            f"{platform.python_version()}, numpy {numpy.__version__}, mujoco {mujoco.__version__}; "
+            f"load average at start {load[0]:.1f}")
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    if not rows:
+        return "(no rows)\n"
+    keys = list(rows[0])
+    def fmt(v: Any) -> str:
+        if isinstance(v, float):
+            return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
+        if isinstance(v, dict):
+            return ", ".join(f"{k} {x}" for k, x in v.items())
+        return str(v)
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    lines += ["| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def planning_section() -> str:
+    from benchmarks import planning_bench as pb
+    from socialmdp.planning.nested import PlannerConfig
+
+    out = ["## Planning\n", "Seconds per yellow decision (graph building included) along scenario 35, "
+           "8 decisions per level, default planner (horizon 6, state budget 20,000); peak RSS of the "
+           "benchmark process:\n", table(pb.decision_rows())]
+    out += ["\nFast against exact solver: share of decisions where the fast action is exact-optimal "
+            "(yellow at level 2 with each social goal, red at level 1, 5 steps):\n",
+            table(pb.agreement_rows(configs=(PlannerConfig(), PlannerConfig(sweeps=18))))]
+    out += ["\nThe 72 scenarios, 30 steps each, discrete, end to end (one process):\n",
+            table([pb.scenarios_row()])]
+    return "\n".join(out)
+
+
+def module_section(title: str, module: str) -> Callable[[], str]:
+    def section() -> str:
+        mod = __import__(module, fromlist=["run"])
+        rows = mod.run()
+        return f"## {title}\n\n{table(rows)}"
+    return section
+
+
+SECTIONS: dict[str, Callable[[], str]] = {
+    "planning": planning_section,
+    "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
+                             "benchmarks.render_bench"),
+    "physical": module_section("Physical episodes", "benchmarks.physical_bench"),
+    "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path("docs/PERFORMANCE.md"))
+    parser.add_argument("--only", default=",".join(SECTIONS), help="comma-separated sections")
+    args = parser.parse_args(argv)
+    chosen = [s.strip() for s in args.only.split(",") if s.strip()]
+    unknown = [s for s in chosen if s not in SECTIONS]
+    if unknown:
+        parser.error(f"unknown section {unknown[0]!r} (known: {', '.join(SECTIONS)})")
+    head = ["# Performance\n", f"Machine: {machine()}.\n",
+            f"Command: `make bench` (`python -m benchmarks.run --only {','.join(chosen)}`), "
+            f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. These machines are shared: "
+            "every comparison below is made side by side in one run.\n"]
+    parts: list[str] = []
+    for name in chosen:
+        t0 = time.perf_counter()
+        print(f"[bench] {name} ...", file=sys.stderr, flush=True)
+        try:
+            body = SECTIONS[name]()
+        except Exception as e:  # a failing section is reported, the others still run
+            body = f"## {name}\n\nFAILED: {type(e).__name__}: {e}\n"
+        parts.append(body + f"\n({name}: {time.perf_counter() - t0:.0f} s)\n")
+        tmp = args.out.with_suffix(".md.tmp")
+        tmp.parent.mkdir(parents=True, exist_ok=True)
+        tmp.write_text("\n".join(head + parts))
+        os.replace(tmp, args.out)
+    print(f"[bench] wrote {args.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
