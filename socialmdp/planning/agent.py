@@ -5,7 +5,8 @@ Algorithm 1 and Eq. 5-6. The belief is a joint distribution over hypotheses
 each step it is multiplied by the likelihood of the other's observed action under each
 hypothesis' predicted level-(l-1) policy at the previous state (the deterministic transition
 term T is the same for every hypothesis and cancels). A small lapse rate keeps a surprising
-action from zeroing a hypothesis. A level-0 robot keeps no belief.
+action from zeroing a hypothesis; hypotheses the planner pruned (belief below
+``PlannerConfig.prune_below``) get only the lapse likelihood. A level-0 robot keeps no belief.
 """
 
 from __future__ import annotations
@@ -131,7 +132,9 @@ class SocialAgent:
             raise RuntimeError("observe() called before act(): no prediction to score the action")
         if not 0 <= other_action < N_ACTIONS:
             raise ValueError(f"other_action must be in 0..{N_ACTIONS - 1}, got {other_action}")
-        like = (1 - self.lapse) * self._predicted[:, other_action] + self.lapse / N_ACTIONS
+        predicted = self._predicted[:, other_action]
+        floor = self.lapse / N_ACTIONS
+        like = np.where(np.isnan(predicted), floor, (1 - self.lapse) * predicted + floor)
         self.belief.update(like)
 
 

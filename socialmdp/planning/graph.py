@@ -91,6 +91,12 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
         frontier = layers[-1]
         if frontier.shape[0] == 0:
             break
+        if state_budget is not None and depth >= 2:
+            # Predict the next layer from the last growth ratio, so that the expansion that
+            # would overshoot the budget is not computed only to be thrown away.
+            growth = layers[-1].shape[0] / max(layers[-2].shape[0], 1)
+            if seen.size + growth * frontier.shape[0] > state_budget:
+                break
         nxt = step_batch(layout, np.repeat(frontier, n_joint, axis=0),
                          np.tile(JOINT_ACTIONS, (frontier.shape[0], 1)))
         nxt_keys = encode(layout, nxt)

@@ -55,6 +55,9 @@ class PlannerConfig:
         state_budget: The fast solver stops deepening its graph before it would exceed
             this many joint states (next to objects, pushes multiply them), so the horizon
             reached may be shorter than ``horizon``.
+        prune_below: Hypotheses about the other whose belief is below this are not solved:
+            they add nothing to the mixture and, in the belief update, get only the lapse
+            likelihood, so a dead hypothesis stays dead. 0 solves every hypothesis.
         sweeps: Backups the fast solver runs on its graph (default: the depth reached). More
             sweeps than the depth let values circulate through cycles inside the graph
             (e.g. two robots waiting for each other) instead of trusting the leaves.
@@ -65,6 +68,7 @@ class PlannerConfig:
     tau: float = 2.0
     params: RewardParams = RewardParams()
     state_budget: int = 20_000
+    prune_below: float = 1e-4
     sweeps: int | None = None
 
     def __post_init__(self) -> None:
@@ -76,6 +80,8 @@ class PlannerConfig:
             raise ValueError(f"tau must be positive, got {self.tau}")
         if self.sweeps is not None and self.sweeps < 1:
             raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
+        if not 0.0 <= self.prune_below < 1.0:
+            raise ValueError(f"prune_below must lie in [0, 1), got {self.prune_below}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -210,7 +216,8 @@ class NestedPlanner:
 
         Returns:
             ``(Q [N, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
-            the other at the root, for the next belief update.
+            the other at the root, for the next belief update; NaN rows for hypotheses pruned
+            (belief below ``config.prune_below``).
         """
         if level < 1:
             raise ValueError(f"mixture_q needs level >= 1, got {level}")
@@ -221,13 +228,18 @@ class NestedPlanner:
         Rbar = np.zeros((n, N_ACTIONS))
         pi_bar = np.zeros((n, N_ACTIONS))
         leaf = np.zeros(n)
-        root_pi = np.zeros((len(hypotheses), N_ACTIONS))
+        root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
+        live = belief >= self.config.prune_below
+        if not live.any():
+            live = belief >= belief.max()
+        belief = np.where(live, belief, 0.0)
+        belief = belief / belief.sum()
         grouped: dict[tuple, tuple[np.ndarray, LinearReward]] = {}
         for h, (hyp, b) in enumerate(zip(hypotheses, belief)):
+            if not live[h]:
+                continue
             pi_h = self.other_policy(level, agent, own, hyp)
             root_pi[h] = pi_h[0]
-            if b <= 0:
-                continue
             reward = level_reward(level, agent, own, hyp, self.config.params)
             pkey = self._model_key(level - 1, 1 - agent, hyp, own)
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
