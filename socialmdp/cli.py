@@ -107,6 +107,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-timings", action="store_true",
                    help="leave decision seconds out of the JSON (byte-identical reruns)")
     p.set_defaults(func=cmd_run)
+
+    from socialmdp.inference.cli import add_evaluate_parser
+    from socialmdp.physical.render_cli import add_render_parsers
+
+    add_render_parsers(sub)
+    add_evaluate_parser(sub)
     return parser
 
 
