@@ -43,19 +43,27 @@ def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
 
 def agreement_rows(configs: tuple[PlannerConfig, ...] = (PlannerConfig(),), steps: int = 5,
                    layouts: tuple[str, ...] = ("small5", "corridor6")) -> list[dict[str, Any]]:
-    """Share of decisions where the fast action is exact-optimal; yellow takes each social goal."""
+    """Share of decisions where the fast action is exact-optimal; yellow takes each social goal.
+
+    Two pairings per layout (each has one object): ``same`` gives both robots the same goal
+    (as scenarios 37-72 do), ``opposed`` sends the one object to different landmarks (a tug
+    of war the paper's scenarios do not contain, and the hardest case for the planner's
+    values beyond its horizon).
+    """
     rows = []
     for name in layouts:
         layout = builtin_layout(name)
         goals = default_goals(layout)
-        pairs = [(AgentType(goals[0], x), AgentType(goals[1])) for x in SocialGoal]
-        for config in configs:
-            t0 = time.perf_counter()
-            result = agreement(layout, pairs, (2, 1), steps, config)
-            rows.append({"layout": name, "horizon": config.horizon, "sweeps": config.sweeps or "depth",
-                         "agreement": result.rate, "decisions": result.decisions,
-                         "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
-                         "seconds": time.perf_counter() - t0})
+        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
+            pairs = [(AgentType(goals[0], x), AgentType(red_goal)) for x in SocialGoal]
+            for config in configs:
+                t0 = time.perf_counter()
+                result = agreement(layout, pairs, (2, 1), steps, config)
+                rows.append({"layout": name, "pairing": pairing, "horizon": config.horizon,
+                             "sweeps": config.sweeps or "depth", "agreement": result.rate,
+                             "decisions": result.decisions,
+                             "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
+                             "seconds": time.perf_counter() - t0})
     return rows
 
 
