@@ -1,7 +1,8 @@
 """Randomised small layouts and the generated episodes the cue-based observer is trained on.
 
 Layouts are drawn as ASCII maps (then parsed, so every check of `parse_layout` applies):
-an open ``height x width`` floor with a few wall cells, both robots, all three objects away
+an open ``height x width`` floor (default 10 x 10, the test world's size, so that distance
+cues keep their scale) with a few wall cells, both robots, all three objects away
 from the border (so each can be pushed every way) and both landmarks. Episodes are the
 paper's generator (`run_discrete`) on those layouts with random types: different or the
 same physical goal with equal probability (as in the 72 scenarios), the 36 social-goal pairs
@@ -71,8 +72,8 @@ class TrainingSpec:
     n_episodes: int = 36
     steps: int = 12
     horizon: int = 3
-    size: tuple[int, int] = (7, 7)
-    n_walls: int = 3
+    size: tuple[int, int] = (10, 10)
+    n_walls: int = 6
     seed: int = 0
 
 

@@ -64,8 +64,8 @@ against the humans' top label; it does not say which robot, so this is our readi
   (distances, approach, contact, blocked moves, pushes of whose object toward or away from which
   landmark, progress on apparent goals), running mean + current step, into a multinomial logistic
   regression (scikit-learn); the physical goal by a conditional logit over goal-specific cues.
-  Trained on episodes generated (`run_discrete`, levels 2/1, horizon 3, 12 steps) in random 7x7
-  layouts that differ from the test layout (`layouts.py`; tested).
+  Trained on 36 episodes generated (`run_discrete`, levels 2/1, horizon 3, 12 steps) in random
+  10x10 layouts with 6 wall cells that differ from the test layout (`layouts.py`; tested).
 
 Both model-based observers share one `NestedPlanner` per state (`PlannerCache`), with their own
 horizon (default 4: a level-2 solve set costs about 3.5x more per extra step).
