@@ -76,8 +76,8 @@ def pose_snapshot(scene: Scene, data: mujoco.MjData) -> dict[str, list[float]]:
     out = {}
     for name in scene.layout.entity_names:
         body = data.body(scene.bodies[name])
-        out[name] = [round(float(body.xpos[0]), POSE_DECIMALS), round(float(body.xpos[1]), POSE_DECIMALS),
-                     round(yaw_of(body.xquat), POSE_DECIMALS)]
+        pose = (float(body.xpos[0]), float(body.xpos[1]), yaw_of(body.xquat))
+        out[name] = [round(v, POSE_DECIMALS) + 0.0 for v in pose]  # + 0.0: no "-0.0" in the JSON
     return out
 
 
@@ -268,17 +268,22 @@ class PhysicalWorld:
         def seconds() -> float:
             return (self.physics_steps - start_steps) * self.timestep
 
-        while updates < max_updates:
+        def settle(start_next: bool) -> None:
+            """End the sequences whose controller is done with the last task or failed; start next tasks."""
             for k, (ctrl, rt) in enumerate(zip(self.controllers, robot_tasks, strict=True)):
                 if ended[k] is not None:
                     continue
                 if ctrl.status is Status.DONE and index[k] + 1 < len(rt.tasks):
-                    index[k] += 1
-                    ctrl.set_goal(rt.tasks[index[k]])
+                    if start_next:
+                        index[k] += 1
+                        ctrl.set_goal(rt.tasks[index[k]])
                 elif ctrl.status is Status.DONE:
                     ended[k] = TaskOutcome("done", "", index[k], seconds())
                 elif ctrl.status is Status.FAILED:
                     ended[k] = TaskOutcome("failed", ctrl.failure_reason, index[k], seconds())
+
+        while updates < max_updates:
+            settle(start_next=True)
             if all(e is not None for e in ended):
                 break
             for ctrl, ids in zip(self.controllers, self._ids, strict=True):
@@ -287,6 +292,8 @@ class PhysicalWorld:
             if self.advance(self.control_steps, step_index):
                 has_diverged = True
                 break
+        if not has_diverged:
+            settle(start_next=False)  # a task that ended in the last update before the limit
         for k in range(2):
             if ended[k] is not None:
                 continue
