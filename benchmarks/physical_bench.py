@@ -70,6 +70,7 @@ def reliability_rows(config: PlannerConfig, scenarios: tuple[int, ...] = RELIABI
                      "matching_steps": tot["matching_steps"], "observed_steps": tot["observed_steps"],
                      "pushes": tot["pushes"], "pushes_delivered": tot["pushes_delivered"],
                      "pushes_partial": tot["pushes_partial"], "pushes_failed": tot["pushes_failed"],
+                     "held_moves": tot["held_moves"],
                      "time_limit_steps": tot["time_limit_steps"], "ended": traj.ended,
                      "divergences": traj.physical_report["divergences"],
                      "sim_seconds": traj.physical["sim_time"],
@@ -88,6 +89,7 @@ def reliability_rows(config: PlannerConfig, scenarios: tuple[int, ...] = RELIABI
                  "observed_steps": observed, "matching_steps": matching, "match_rate": match_rate,
                  "match_target": MATCH_TARGET,
                  "match_ok": match_rate is not None and match_rate >= MATCH_TARGET,
+                 "held_moves": sum(r["held_moves"] for r in rows),
                  "time_limit_steps": sum(r["time_limit_steps"] for r in rows)})
     return rows
 

@@ -16,7 +16,8 @@
 - ``goals``: per robot its physical goal and whether it was reached (``reached``, ``first_step``: the first
   step after which it held, ``at_end``) in the physical run and in the discrete run. An object goal is
   reached when the object is on the landmark's cell, a reach goal when the robot is;
-- ``totals``: counts and rates (``match_rate``, ``push_success_rate``).
+- ``totals``: counts and rates (``match_rate``, ``push_success_rate``, ``held_moves``: moves the discrete
+  rules say fail that the robots held instead of attempting, with ``infeasible="hold"``).
 """
 
 from __future__ import annotations
@@ -110,7 +111,10 @@ def physical_report(traj: Trajectory, scenario: Scenario,
               "pushes_partial": sum(1 for p in pushes if p["result"] == "partial"),
               "pushes_failed": sum(1 for p in pushes if p["result"] == "failed"),
               "push_success_rate": None if not pushes else round(n_ok / len(pushes), 4),
-              "blocked_pushes": len(blocked), "time_limit_steps": len(time_limit),
+              "blocked_pushes": len(blocked),
+              "held_moves": sum(1 for rec in traj.steps for task in rec.extra["physical"]["tasks"].values()
+                                if task["kind"] == "hold" and not task["feasible"]),
+              "time_limit_steps": len(time_limit),
               "diverged_step": diverged_at}
     return {"steps": steps, "divergences": divergences, "pushes": pushes, "blocked_pushes": blocked,
             "time_limit_steps": time_limit, "goals": goals, "totals": totals}

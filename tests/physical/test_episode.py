@@ -96,6 +96,19 @@ def test_a_push_into_the_boundary_fails_within_the_step_and_the_robots_replan():
     blocked = traj.physical_report["blocked_pushes"]
     assert [(b["t"], b["robot"], b["result"]) for b in blocked] == [(0, "yellow", "stayed")]
     assert "blocked push at step 0: yellow" in summary(traj.physical_report)
+    assert traj.physical_report["totals"]["held_moves"] == 0
+
+
+def test_by_default_a_move_the_rules_say_fails_is_held_and_counted():
+    sc = scenario_of(WALL_MAP, "wall", steps=1)
+    inner = make_agents(sc.layout, sc.yellow, sc.red, sc.levels, CONFIG, seed=0)
+    agents = (ScriptedAgent(inner[0], [RIGHT]), ScriptedAgent(inner[1], [NOOP]))
+    traj = run_physical(sc, CONFIG, agents=agents, frame_fps=0)
+    yellow = traj.steps[0].extra["physical"]["tasks"]["yellow"]
+    assert (yellow["kind"], yellow["outcome"], yellow["note"]) == (
+        "hold", "done", "held: push of the axe into off the grid")
+    assert traj.physical_report["totals"]["held_moves"] == 1
+    assert traj.physical_report["blocked_pushes"] == [] and traj.steps[0].extra["physical"]["matches"]
 
 
 def test_a_step_that_runs_out_of_time_ends_as_timeout_at_the_limit():
