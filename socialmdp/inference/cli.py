@@ -38,6 +38,8 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
                    help="planner horizon of the model-based observers")
     p.add_argument("--observer-levels", type=int, nargs=2, default=[2, 2], metavar=("YELLOW", "RED"),
                    help="levels at which the Social MDP observer models each robot")
+    p.add_argument("--action-tau", type=float, default=10.0,
+                   help="temperature of a watched robot's own action choice (robots act greedily)")
     p.add_argument("--seed", type=int, default=0, help="seed of the generated discrete trajectories")
     p.add_argument("--docs", type=Path, help="also write this Markdown report (e.g. docs/EVALUATION.md), "
                    "figures in a figures/ folder beside it")
@@ -68,7 +70,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
                                   trajectory_horizon=args.trajectory_horizon, seed=args.seed,
                                   observer_horizon=args.observer_horizon,
-                                  observer_levels=tuple(args.observer_levels))
+                                  observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
     episodes, source = None, "discrete"
     if args.trajectories is not None:
         episodes = load_trajectories(args.trajectories)

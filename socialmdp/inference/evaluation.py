@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.inference.cues import CueModel, CueObserver
-from socialmdp.inference.hypotheses import OBSERVER_HORIZON, PlannerCache
+from socialmdp.inference.hypotheses import ACTION_TAU, OBSERVER_HORIZON, PlannerCache
 from socialmdp.inference.inverse_planning import InverseObserver
 from socialmdp.inference.layouts import TrainingSpec, training_episodes
 from socialmdp.inference.observer import (
@@ -109,7 +109,9 @@ class EvaluationSettings:
         seed: Seed of the generated trajectories.
         observer_horizon: Planner horizon of the model-based observers.
         observer_levels: Levels at which the Social MDP observer models ``(yellow, red)``.
-        tau: Softmax temperature of the observers' models.
+        tau: Softmax temperature of the observers' models (how modelled robots model each other).
+        action_tau: Temperature of the watched robot's own action choice in the observers'
+            likelihood (the simulated robots act greedily: a large value).
         lapse: Lapse rate of the model-based observers.
         training: How the cue model's training episodes are generated.
     """
@@ -121,6 +123,7 @@ class EvaluationSettings:
     observer_horizon: int = OBSERVER_HORIZON
     observer_levels: tuple[int, int] = (2, 2)
     tau: float = 2.0
+    action_tau: float = ACTION_TAU
     lapse: float = 0.05
     training: TrainingSpec = field(default_factory=TrainingSpec)
 
@@ -136,7 +139,8 @@ class EvaluationSettings:
         """The settings an observer's posteriors depend on, as a string stored beside them."""
         if name == "cue_based":
             return json.dumps({"training": asdict(self.training)}, sort_keys=True)
-        d = {"horizon": self.observer_horizon, "tau": self.tau, "lapse": self.lapse}
+        d = {"horizon": self.observer_horizon, "tau": self.tau, "lapse": self.lapse,
+             "action_tau": self.action_tau}
         if name == "social_mdp":
             d["levels"] = list(self.observer_levels)
             d["model"] = SOCIAL_MDP_MODEL
@@ -230,9 +234,10 @@ def make_observers(settings: EvaluationSettings, model: CueModel | None) -> list
     out: list[Observer] = []
     for name in settings.observers:
         if name == "social_mdp":
-            out.append(SocialMDPObserver(settings.observer_levels, lapse=settings.lapse, cache=cache))
+            out.append(SocialMDPObserver(settings.observer_levels, lapse=settings.lapse, cache=cache,
+                                         action_tau=settings.action_tau))
         elif name == "inverse_planning":
-            out.append(InverseObserver(lapse=settings.lapse, cache=cache))
+            out.append(InverseObserver(lapse=settings.lapse, cache=cache, action_tau=settings.action_tau))
         else:
             out.append(CueObserver(model))
     return out

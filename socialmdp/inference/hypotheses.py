@@ -27,6 +27,8 @@ from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.world.grid import N_ACTIONS
 from socialmdp.world.layout import Layout
 
+ACTION_TAU = 10.0
+"""Default temperature of a watched robot's own choice: the simulated robots act greedily."""
 OBSERVER_HORIZON = 4
 """Default search depth of the observers' planners (each extra step costs ~3.5x: docs/EVALUATION.md)."""
 
@@ -73,10 +75,16 @@ class HypothesisObserver(Observer):
         goal_mass: The other robot's physical goal is marginalised over its most probable goals
             up to this much posterior mass (`goal_support`) ...
         max_goals: ... and at most this many of them (cost grows linearly with it).
+        action_tau: Temperature of the observed robot's own action choice, ``softmax(action_tau
+            Q)`` (None: the planner's tau, Eq. 7). The robots inside the model still model
+            each other with the planner's tau; this is only how the observer expects the
+            watched robot to pick its action. The simulated robots act greedily (argmax Q), which
+            a large ``action_tau`` with the lapse rate matches.
     """
 
     def __init__(self, config: PlannerConfig | None = None, lapse: float = 0.05,
-                 cache: PlannerCache | None = None, goal_mass: float = 0.9, max_goals: int = 3):
+                 cache: PlannerCache | None = None, goal_mass: float = 0.9, max_goals: int = 3,
+                 action_tau: float | None = ACTION_TAU):
         if not 0.0 <= lapse < 1.0:
             raise ValueError(f"lapse must lie in [0, 1), got {lapse}")
         if config is None:
@@ -87,6 +95,9 @@ class HypothesisObserver(Observer):
         self.lapse = lapse
         self.goal_mass = goal_mass
         self.max_goals = max_goals
+        self.action_tau = config.tau if action_tau is None else float(action_tau)
+        if self.action_tau <= 0:
+            raise ValueError(f"action_tau must be positive, got {self.action_tau}")
         self.cache = cache if cache is not None else PlannerCache(config)
         if self.cache.config != config:
             raise ValueError("the shared planner cache was built with another PlannerConfig")
@@ -152,6 +163,14 @@ class HypothesisObserver(Observer):
     @abstractmethod
     def root_policies(self, planner: NestedPlanner, k: int) -> np.ndarray:
         """Each hypothesis' predicted policy of robot k at the planner's root: ``[H, A]``."""
+
+
+def root_policy(planner: NestedPlanner, level: int, k: int, own: AgentType, other: AgentType,
+                tau: float) -> np.ndarray:
+    """``softmax(tau Q[root])`` ``[A]`` of robot k at ``level``, type ``own``, sure the other is ``other``."""
+    q = planner.q_values(level, k, own, other)[0]
+    e = np.exp(tau * (q - q.max()))
+    return e / e.sum()
 
 
 def no_social(goal: PhysicalGoal) -> AgentType:

@@ -21,7 +21,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.inference.hypotheses import HypothesisObserver, PlannerCache, no_social
+from socialmdp.inference.hypotheses import (
+    ACTION_TAU,
+    HypothesisObserver,
+    PlannerCache,
+    no_social,
+    root_policy,
+)
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 
 
@@ -35,17 +41,19 @@ class InverseObserver(HypothesisObserver):
         name: The observer's name in results.
         goal_mass: See `HypothesisObserver`.
         max_goals: See `HypothesisObserver`.
+        action_tau: See `HypothesisObserver`.
     """
 
     def __init__(self, config: PlannerConfig | None = None, lapse: float = 0.05,
                  cache: PlannerCache | None = None, name: str = "inverse_planning",
-                 goal_mass: float = 0.9, max_goals: int = 3):
-        super().__init__(config, lapse, cache, goal_mass, max_goals)
+                 goal_mass: float = 0.9, max_goals: int = 3, action_tau: float | None = ACTION_TAU):
+        super().__init__(config, lapse, cache, goal_mass, max_goals, action_tau)
         self.name = name
 
     def root_policies(self, planner: NestedPlanner, k: int) -> np.ndarray:
         pi = np.zeros((len(self.hypotheses), planner.graph.succ.shape[1]))
         for goal, w in self.goal_support(1 - k):
             other = no_social(goal)
-            pi += w * np.stack([planner.policy(1, k, h, other)[0] for h in self.hypotheses])
+            pi += w * np.stack([root_policy(planner, 1, k, h, other, self.action_tau)
+                                for h in self.hypotheses])
         return pi

@@ -119,7 +119,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            "into the main CLI; `--physical --trajectories DIR` scores physical trajectory files.)\n\n",
            f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
            f"(yellow 2, red 1), planner horizon {s.trajectory_horizon}, seed {s.seed}, 30 steps. "
-           f"Observers: horizon {s.observer_horizon}, tau {s.tau}, lapse {s.lapse}, Social MDP levels "
+           f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
+           f"{s.lapse}, Social MDP levels "
            f"{tuple(s.observer_levels)}. "
            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",

@@ -32,7 +32,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.inference.hypotheses import HypothesisObserver, PlannerCache
+from socialmdp.inference.hypotheses import (
+    ACTION_TAU,
+    HypothesisObserver,
+    PlannerCache,
+    no_social,
+    root_policy,
+)
 from socialmdp.inference.observer import SOCIALS
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, SocialGoal
@@ -49,6 +55,7 @@ class SocialMDPObserver(HypothesisObserver):
         name: The observer's name in results.
         goal_mass: See `HypothesisObserver`.
         max_goals: See `HypothesisObserver`.
+        action_tau: See `HypothesisObserver`.
         social_confidence: Posterior mass the observer's top social goal of j needs before k's
             model of j uses it (below it, j is modelled as neutral).
     """
@@ -56,10 +63,11 @@ class SocialMDPObserver(HypothesisObserver):
     def __init__(self, levels: tuple[int, int] = (2, 2),
                  config: PlannerConfig | None = None,
                  lapse: float = 0.05, cache: PlannerCache | None = None, name: str = "social_mdp",
-                 goal_mass: float = 0.9, max_goals: int = 3, social_confidence: float = 0.5):
+                 goal_mass: float = 0.9, max_goals: int = 3, social_confidence: float = 0.5,
+                 action_tau: float | None = ACTION_TAU):
         if len(levels) != 2 or min(levels) < 1:
             raise ValueError(f"levels must be two levels >= 1, got {levels}")
-        super().__init__(config, lapse, cache, goal_mass, max_goals)
+        super().__init__(config, lapse, cache, goal_mass, max_goals, action_tau)
         self.levels = tuple(int(x) for x in levels)
         self.social_confidence = social_confidence
         self.name = name
@@ -70,14 +78,15 @@ class SocialMDPObserver(HypothesisObserver):
         top = int(np.argmax(p_social))
         social = SOCIALS[top] if p_social[top] >= self.social_confidence else SocialGoal.NONE
         p_exchange = float(p_social[SOCIALS.index(SocialGoal.EXCHANGE)])
+        tau = self.action_tau
         pi = np.zeros((len(self.hypotheses), planner.graph.succ.shape[1]))
         for goal, w in self.goal_support(1 - k):
             est = AgentType(goal, social)
             for i, h in enumerate(self.hypotheses):
                 if level >= 2 and h.social is SocialGoal.EXCHANGE:
-                    meet = planner.policy(level, k, h, AgentType(goal, SocialGoal.EXCHANGE))[0]
-                    abort = planner.policy(level, k, h, AgentType(goal, SocialGoal.NONE))[0]
+                    meet = root_policy(planner, level, k, h, AgentType(goal, SocialGoal.EXCHANGE), tau)
+                    abort = root_policy(planner, level, k, h, no_social(goal), tau)
                     pi[i] += w * (p_exchange * meet + (1.0 - p_exchange) * abort)
                 else:
-                    pi[i] += w * planner.policy(level, k, h, est)[0]
+                    pi[i] += w * root_policy(planner, level, k, h, est, tau)
         return pi

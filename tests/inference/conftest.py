@@ -48,8 +48,14 @@ def help_episode() -> Episode:
 
 @pytest.fixture(scope="session")
 def help_posteriors(help_episode):
-    """Social MDP and inverse-planning posteriors on the helping episode (one shared planner cache)."""
+    """Social MDP and inverse-planning posteriors on the helping episode (one shared planner cache).
+
+    The watched robot's choice is Eq. 7's softmax at the planner's tau (``action_tau=None``): the
+    hand-made actions are plain to a person but not each the model's best, and the evaluation's
+    near-greedy default (10) punishes every such step hard (docs/EVALUATION.md).
+    """
     from socialmdp.inference import InverseObserver, PlannerCache, SocialMDPObserver, observe_all
 
     cache = PlannerCache(FAST)
-    return observe_all([SocialMDPObserver(cache=cache), InverseObserver(cache=cache)], help_episode)
+    return observe_all([SocialMDPObserver(cache=cache, action_tau=None),
+                        InverseObserver(cache=cache, action_tau=None)], help_episode)

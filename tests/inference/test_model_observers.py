@@ -72,7 +72,7 @@ def test_social_mdp_at_level_two_separates_what_level_one_cannot(help_posteriors
 
 def test_social_mdp_at_level_one_is_blind_like_inverse_planning(help_episode):
     """Modelling both robots at level 1 brings back exactly the level-1 ties."""
-    p = SocialMDPObserver(levels=(1, 1), config=FAST).observe(help_episode).social
+    p = SocialMDPObserver(levels=(1, 1), config=FAST, action_tau=None).observe(help_episode).social
     np.testing.assert_array_equal(p[:, :, idx(S.EXCHANGE)], p[:, :, idx(S.NONE)])
     np.testing.assert_array_equal(p[:, :, idx(S.COMPETITION)], p[:, :, idx(S.CONFLICT)])
 
@@ -88,3 +88,12 @@ def test_shared_planner_cache_builds_one_planner_per_state(help_episode):
 def test_observer_rejects_a_cache_with_other_settings():
     with pytest.raises(ValueError, match="PlannerConfig"):
         InverseObserver(config=FAST, cache=PlannerCache(FAST.__class__(horizon=2)))
+
+
+def test_action_tau_sharpens_the_likelihood(help_episode):
+    """A larger action temperature moves the posterior further from uniform (it is used, and in Q's sign)."""
+    flat = InverseObserver(config=FAST, action_tau=0.5).observe(help_episode).goal
+    sharp = InverseObserver(config=FAST, action_tau=5.0).observe(help_episode).goal
+    assert sharp[-1].max(axis=1).min() > flat[-1].max(axis=1).max()
+    with pytest.raises(ValueError, match="action_tau"):
+        InverseObserver(config=FAST, action_tau=0.0)
