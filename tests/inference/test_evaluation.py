@@ -151,7 +151,8 @@ def test_cli_parses_and_rejects_physical_without_files(tmp_path):
         args.func(args)
 
 
-def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path):
+@pytest.mark.parametrize("workers", [1, 2])
+def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path, workers):
     """Trajectory JSON in, posteriors cached; a second run reads them back instead of recomputing."""
     from socialmdp.inference.evaluation import _posterior_path
     from socialmdp.world.grid import ACTIONS
@@ -176,7 +177,7 @@ def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path):
     episodes = load_trajectories(tmp_path / "traj")
     np.testing.assert_array_equal(episodes[5].cells, ep.cells)
     settings = EvaluationSettings(scenarios=(5,), observers=("inverse_planning",), observer_horizon=2)
-    run = evaluate(settings, tmp_path / "out", episodes, source="physical")
+    run = evaluate(settings, tmp_path / "out", episodes, source="physical", workers=workers)
     path = _posterior_path(tmp_path / "out", "physical", "inverse_planning", 5)
     assert path.is_file()
     mtime = path.stat().st_mtime_ns
