@@ -13,7 +13,9 @@ What it measures (``python -m benchmarks.physical_bench [--part reliability|spee
   the episode's decided actions through `PhysicalWorld` (bridge, controllers, frame clock and pose records,
   discretisation: everything but planning); the bare run replays the loop's logged actuator commands with
   ``mj_step`` alone, which reproduces the same physics (checked: same final ``qpos``). Loop and bare runs
-  alternate, `SPEED_REPEATS` times each, and the fastest of each is kept (the machine is shared).
+  alternate, `SPEED_REPEATS` times each; ``loop_over_bare`` is the median of the back-to-back pairs'
+  ratios (the machine is shared and its load drifts), ``realtime_factor`` uses the fastest loop, and
+  ``episode_realtime_factor`` the episode's own physics time.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ SPEED_SCENARIO = 35
 """The speed episode's scenario (an exchange: both robots push)."""
 SPEED_STEPS = 30
 """Discrete steps of the speed episode."""
-SPEED_REPEATS = 3
+SPEED_REPEATS = 5
 """Timed repetitions of the loop and of bare stepping, alternating."""
 RELIABILITY_CONFIG = PlannerConfig()
 """Planner of the reliability episodes: the default horizon, as a user runs it."""
@@ -152,6 +154,7 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
         bare_times.append(seconds)
         same_physics &= bool(np.array_equal(data.qpos, w.data.qpos))
     loop, bare = min(loop_times), min(bare_times)
+    ratio = float(np.median(np.array(loop_times) / np.array(bare_times)))  # pairs run back to back
     return [{"bench": "speed", "scenario": scenario_number, "steps": len(traj.steps),
              "horizon": config.horizon,
              "sim_seconds": sim, "physics_steps": world.physics_steps,
@@ -161,8 +164,9 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
              "loop_wall_seconds": round(loop, 3), "bare_wall_seconds": round(bare, 3),
              "realtime_factor": round(sim / loop, 1), "realtime_target": SPEED_TARGET,
              "realtime_ok": sim / loop >= SPEED_TARGET,
-             "loop_over_bare": round(loop / bare, 3), "loop_over_bare_target": LOOP_OVERHEAD_TARGET,
-             "loop_ok": loop / bare <= LOOP_OVERHEAD_TARGET,
+             "episode_realtime_factor": round(sim / sum(traj.wall_seconds), 1),
+             "loop_over_bare": round(ratio, 3), "loop_over_bare_of_minima": round(loop / bare, 3),
+             "loop_over_bare_target": LOOP_OVERHEAD_TARGET, "loop_ok": ratio <= LOOP_OVERHEAD_TARGET,
              "replay_matches_episode": bool(same_run), "bare_matches_loop": same_physics,
              "loop_times": [round(x, 3) for x in loop_times],
              "bare_times": [round(x, 3) for x in bare_times]}]

@@ -23,6 +23,7 @@ exact time. Every frame's poses are kept in `PhysicalTrajectory.frames` (see the
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -73,12 +74,18 @@ def pose_snapshot(scene: Scene, data: mujoco.MjData) -> dict[str, list[float]]:
     Reads ``data.xpos`` and ``data.xquat`` of each ``<entity>/base`` (what a renderer shows), rounded to
     `POSE_DECIMALS`. Metres and radians, world frame (see `socialmdp.physical.scene`).
     """
-    out = {}
-    for name in scene.layout.entity_names:
-        body = data.body(scene.bodies[name])
-        pose = (float(body.xpos[0]), float(body.xpos[1]), yaw_of(body.xquat))
-        out[name] = [round(v, POSE_DECIMALS) + 0.0 for v in pose]  # + 0.0: no "-0.0" in the JSON
-    return out
+    ids = _entity_body_ids(scene)
+    xy = data.xpos[ids, :2]                                              # [E, 2]
+    w, x, y, z = data.xquat[ids].T                                       # each [E]
+    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))  # as in `yaw_of`
+    poses = np.round(np.column_stack([xy, yaw]), POSE_DECIMALS) + 0.0    # + 0.0: no "-0.0" in the JSON
+    return dict(zip(scene.layout.entity_names, poses.tolist(), strict=True))
+
+
+@functools.lru_cache(maxsize=16)
+def _entity_body_ids(scene: Scene) -> np.ndarray:
+    """Body ids ``[E]`` of the scene's robots and objects, in layout order (scenes hash by identity)."""
+    return np.array([scene.model.body(scene.bodies[n]).id for n in scene.layout.entity_names])
 
 
 def _valid_cell(layout: Layout, cell: int, taken: set[int]) -> bool:
@@ -232,16 +239,21 @@ class PhysicalWorld:
         self._next_frame_step = self._frame_step(self._frame)
 
     def advance(self, nsteps: int, step_index: int) -> bool:
-        """Steps MuJoCo ``nsteps`` physics steps, stopping at frame times; returns True if it diverged."""
+        """Steps MuJoCo ``nsteps`` physics steps, stopping at frame times; returns True if it diverged.
+
+        A diverged state makes MuJoCo reset the data, so ``data.time`` falls behind the step count: that
+        cheap test runs after every stretch (before a frame could show the reset data), and
+        `controllers.diverged` (``data.warning``) once per call.
+        """
         target = self.physics_steps + nsteps
         while self.physics_steps < target:
             stop = target if self._steps_per_frame is None else min(target, self._next_frame_step)
             mujoco.mj_step(self.model, self.data, nstep=stop - self.physics_steps)
             self.physics_steps = stop
-            if diverged(self.data):
+            if self.data.time < (stop - 0.5) * self.timestep:
                 return True
             self._maybe_frame(step_index)
-        return False
+        return diverged(self.data)
 
     def execute(self, robot_tasks: Sequence[RobotTask], time_limit: float, step_index: int) -> StepExecution:
         """Runs each robot's task sequence until both end or ``time_limit`` simulated seconds pass.
