@@ -8,7 +8,7 @@ import os
 import platform
 import subprocess
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -83,6 +83,9 @@ class RenderSettings:
         return f"{self.width}x{self.height}"
 
 
+#: ``after_frame(model, data, record)``: see :func:`render_stimulus`.
+FrameHook = Callable[[mujoco.MjModel, mujoco.MjData, Mapping[str, Any]], None]
+
 #: Settings when none are given (frozen, so one shared instance is safe).
 DEFAULT_SETTINGS = RenderSettings()
 
@@ -93,17 +96,20 @@ class StimulusTimings:
 
     Attributes:
         planning: the robots' decisions (state graphs and nested policies), from the trajectory's records.
-        simulating: the episode loop less planning and frame work: MuJoCo stepping and the controllers.
+        simulating: the episode loop less planning and frame work: building the scene, MuJoCo stepping and
+            the controllers.
         rendering: ``FrameRenderer.render`` (OpenGL, read-back and caption), setup of the renderer included.
         encoding: handing frames to ffmpeg (time blocked on its pipe) and finishing the file. ffmpeg encodes
             in its own process, so much of its work overlaps the other stages and is not counted here.
-        total: the whole call, sidecar included.
+        after_frame: the caller's ``after_frame`` hook (not counted in any stage above).
+        total: the whole call, sidecar and hook included.
     """
 
     planning: float = 0.0
     simulating: float = 0.0
     rendering: float = 0.0
     encoding: float = 0.0
+    after_frame: float = 0.0
     total: float = 0.0
 
 
@@ -229,6 +235,7 @@ def render_stimulus(
     steps: int | None = None,
     cell_size: float = DEFAULT_CELL_SIZE,
     episode_options: Mapping[str, Any] | None = None,
+    after_frame: FrameHook | None = None,
 ) -> StimulusResult:
     """Runs ``scenario`` in MuJoCo and records it as a video with a sidecar.
 
@@ -252,6 +259,9 @@ def render_stimulus(
             (``step_time_limit``, ``control_hz``, ``infeasible``, ...). Its ``compare_discrete`` is off by
             default here: the extra discrete run would double the planning time, for a report that a
             stimulus does not need; pass ``{"compare_discrete": True}`` to have it in the sidecar.
+        after_frame: called as ``after_frame(model, data, record)`` after each frame is encoded, with the
+            frame's sidecar record (``frame``, ``time``, ``step``, ``poses``); for live previews or extra
+            per-frame measurements. It must not change ``data``; its time is kept apart in the timings.
 
     Returns:
         The files, frame count, trajectory and timings.
@@ -291,11 +301,18 @@ def render_stimulus(
             t2 = time.perf_counter()
             timings.rendering += t1 - t0
             timings.encoding += t2 - t1
+            if after_frame is not None:
+                after_frame(model, data, writer.records[-1])
+                timings.after_frame += time.perf_counter() - t2
 
         episode_start = time.perf_counter()
         trajectory = run_physical(scenario, config, seed=seed, steps=n_steps, cell_size=cell_size,
                                   frame_fps=settings.fps, on_frame=on_frame, **options)
         episode_seconds = time.perf_counter() - episode_start
+        planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
+        timings.planning = planning
+        timings.simulating = max(0.0, episode_seconds - planning - timings.rendering - timings.encoding
+                                 - timings.after_frame)
         if writer.frame_count == 0:
             raise RuntimeError("the episode produced no frame (run_physical never called on_frame)")
         backend = state["renderer"].backend
@@ -304,8 +321,6 @@ def render_stimulus(
         t0 = time.perf_counter()
         writer.close()
         timings.encoding += time.perf_counter() - t0
-    timings.planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
-    timings.simulating = max(0.0, episode_seconds - timings.planning - timings.rendering - timings.encoding)
     payload = _sidecar(scenario, trajectory, settings, seed, backend, video_path, frames, state["static"])
     write_sidecar(sidecar_path, payload)
     timings.total = time.perf_counter() - start

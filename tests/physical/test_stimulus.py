@@ -157,6 +157,18 @@ def test_a_failing_episode_leaves_no_file(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_after_frame_sees_every_frame_and_its_time_is_kept_apart(tmp_path):
+    seen = []
+    result = render_stimulus(small_scenario(steps=1), tmp_path / "hook.mp4", settings=SMALL, config=CONFIG,
+                             after_frame=lambda model, data, record: seen.append((record, data.time)))
+    assert [r["frame"] for r, _ in seen] == list(range(result.frames))
+    assert all(abs(r["time"] - t) < 1e-6 for r, t in seen)  # called on the state just rendered
+    t = result.timings
+    stages = (t.planning, t.simulating, t.rendering, t.encoding, t.after_frame)
+    assert all(s >= 0 for s in stages) and t.rendering > 0 and t.after_frame > 0
+    assert sum(stages) <= t.total
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [({"camera": "side"}, "camera"), ({"preset": "pretty"}, "preset"), ({"width": 100}, "multiples of 16")],
