@@ -70,7 +70,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.physical:
         from socialmdp.physical.episode import run_physical
 
+        from socialmdp.physical.report import summary
+
         traj = run_physical(scenario, config, seed=args.seed, on_step=_print_step(scenario.layout))
+        print(summary(traj.physical_report))
     else:
         from socialmdp.simulate import run_discrete
 
