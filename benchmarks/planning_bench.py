@@ -67,16 +67,25 @@ def agreement_rows(configs: tuple[PlannerConfig, ...] = (PlannerConfig(),), step
     return rows
 
 
-def scenarios_row(config: PlannerConfig = PlannerConfig(), steps: int = 30,
-                  numbers: tuple[int, ...] | None = None) -> dict[str, Any]:
-    """The 72 scenarios (or ``numbers``), discrete, end to end."""
-    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+def _run_one(number: int, steps: int, config: PlannerConfig) -> float:
     t0 = time.perf_counter()
-    for s in chosen:
-        run_discrete(s, config, steps=steps)
+    run_discrete(paper_scenario(number), config, steps=steps)
+    return time.perf_counter() - t0
+
+
+def scenarios_row(config: PlannerConfig = PlannerConfig(), steps: int = 30,
+                  numbers: tuple[int, ...] | None = None, workers: int = 2) -> dict[str, Any]:
+    """The 72 scenarios (or ``numbers``), discrete, end to end, on ``workers`` processes."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    chosen = [s.number for s in paper_scenarios() if numbers is None or s.number in numbers]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        per = list(pool.map(_run_one, chosen, [steps] * len(chosen), [config] * len(chosen)))
     total = time.perf_counter() - t0
-    return {"scenarios": len(chosen), "steps": steps, "seconds": total,
-            "seconds_per_step": total / (len(chosen) * steps)}
+    return {"scenarios": len(chosen), "steps": steps, "workers": workers, "wall_seconds": total,
+            "cpu_seconds_per_step": sum(per) / (len(chosen) * steps),
+            "slowest_scenario_s": max(per)}
 
 
 def main(argv: list[str] | None = None) -> int:

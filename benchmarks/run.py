@@ -50,19 +50,40 @@ def table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def planning_section() -> str:
+def decisions_section() -> str:
+    from benchmarks import planning_bench as pb
+
+    return "\n".join([
+        "## Planning: seconds per decision\n",
+        "Yellow's decisions (graph building included) along scenario 35, 8 per level, red at level 0; "
+        "default planner (horizon 6, state budget 20,000, hypotheses below 1e-4 pruned). Peak RSS is "
+        "the benchmark process's so far. Target: level 2 within 1 s median, peak memory <= 4 GiB.\n",
+        table(pb.decision_rows())])
+
+
+def agreement_section() -> str:
     from benchmarks import planning_bench as pb
     from socialmdp.planning.nested import PlannerConfig
 
-    out = ["## Planning\n", "Seconds per yellow decision (graph building included) along scenario 35, "
-           "8 decisions per level, default planner (horizon 6, state budget 20,000); peak RSS of the "
-           "benchmark process:\n", table(pb.decision_rows())]
-    out += ["\nFast against exact solver: share of decisions where the fast action is exact-optimal "
-            "(yellow at level 2 with each social goal, red at level 1, 5 steps):\n",
-            table(pb.agreement_rows(configs=(PlannerConfig(), PlannerConfig(sweeps=18))))]
-    out += ["\nThe 72 scenarios, 30 steps each, discrete, end to end (one process):\n",
-            table([pb.scenarios_row()])]
-    return "\n".join(out)
+    return "\n".join([
+        "## Planning: fast against exact solver\n",
+        "Share of decisions (both robots, every step) where the fast planner's action is optimal for "
+        "the exact joint solver from the same belief; yellow at level 2 with each of the six social "
+        "goals, red neutral at level 1, 4 steps each. Target >= 95%.\n",
+        table(pb.agreement_rows(configs=(PlannerConfig(),), steps=4)),
+        "\nThe same on small5 with 18 backups (values circulate through waiting cycles instead of "
+        "trusting the leaves):\n",
+        table(pb.agreement_rows(configs=(PlannerConfig(sweeps=18),), steps=4, layouts=("small5",)))])
+
+
+def scenarios_section() -> str:
+    from benchmarks import planning_bench as pb
+
+    return "\n".join([
+        "## Planning: the 72 scenarios\n",
+        "30 steps each, discrete, yellow level 2, red level 1, end to end on two worker processes. "
+        "Target: within 10 minutes.\n",
+        table([pb.scenarios_row()])])
 
 
 def module_section(title: str, module: str) -> Callable[[], str]:
@@ -74,7 +95,9 @@ def module_section(title: str, module: str) -> Callable[[], str]:
 
 
 SECTIONS: dict[str, Callable[[], str]] = {
-    "planning": planning_section,
+    "decisions": decisions_section,
+    "agreement": agreement_section,
+    "scenarios": scenarios_section,
     "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
                              "benchmarks.render_bench"),
     "physical": module_section("Physical episodes", "benchmarks.physical_bench"),
