@@ -105,6 +105,21 @@ SECTIONS: dict[str, Callable[[], str]] = {
 }
 
 
+MARK = "<!-- section: "
+
+
+def _read_sections(path: Path) -> dict[str, str]:
+    """The sections of an existing report, by name, so a partial re-run keeps the rest."""
+    if not path.is_file():
+        return {}
+    out: dict[str, str] = {}
+    for chunk in path.read_text().split(MARK)[1:]:
+        name, _, body = chunk.partition(" -->\n")
+        if name in SECTIONS:
+            out[name] = body
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("docs/PERFORMANCE.md"))
@@ -115,10 +130,10 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         parser.error(f"unknown section {unknown[0]!r} (known: {', '.join(SECTIONS)})")
     head = ["# Performance\n", f"Machine: {machine()}.\n",
-            f"Command: `make bench` (`python -m benchmarks.run --only {','.join(chosen)}`), "
-            f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. These machines are shared: "
-            "every comparison below is made side by side in one run.\n"]
-    parts: list[str] = []
+            "Command: `make bench` (`python -m benchmarks.run`; `--only SECTION,...` re-runs some and keeps "
+            "the others). These machines are shared: every comparison is made side by side in one run. "
+            "Each section says when it was measured.\n"]
+    sections = _read_sections(args.out)
     for name in chosen:
         t0 = time.perf_counter()
         print(f"[bench] {name} ...", file=sys.stderr, flush=True)
@@ -126,10 +141,13 @@ def main(argv: list[str] | None = None) -> int:
             body = SECTIONS[name]()
         except Exception as e:  # a failing section is reported, the others still run
             body = f"## {name}\n\nFAILED: {type(e).__name__}: {e}\n"
-        parts.append(body + f"\n({name}: {time.perf_counter() - t0:.0f} s)\n")
+        stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+        sections[name] = f"{body}\n({name}: measured {stamp}, {time.perf_counter() - t0:.0f} s, "\
+                         f"load average {os.getloadavg()[0]:.1f})\n"
+        ordered = [f"{MARK}{n} -->\n{sections[n]}" for n in SECTIONS if n in sections]
         tmp = args.out.with_suffix(".md.tmp")
         tmp.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_text("\n".join(head + parts))
+        tmp.write_text("\n".join(head + ordered))
         os.replace(tmp, args.out)
     print(f"[bench] wrote {args.out}", file=sys.stderr)
     return 0
