@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 DEFAULT_OUT = Path("renders/evaluation")
@@ -40,6 +41,9 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
                    help="levels at which the Social MDP observer models each robot")
     p.add_argument("--action-tau", type=float, default=10.0,
                    help="temperature of a watched robot's own action choice (robots act greedily)")
+    p.add_argument("--also-levels", type=int, nargs=2, metavar=("YELLOW", "RED"),
+                   help="also score the Social MDP observer with these levels (e.g. 2 1, the robots' "
+                        "true levels) and add its row to the tables")
     p.add_argument("--seed", type=int, default=0, help="seed of the generated discrete trajectories")
     p.add_argument("--docs", type=Path, help="also write this Markdown report (e.g. docs/EVALUATION.md), "
                    "figures in a figures/ folder beside it")
@@ -85,11 +89,20 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         ratings = read_human_ratings(args.human_ratings, known)
     curves = parse_scenarios(args.curves) if args.curves else ()
     run = evaluate(settings, args.out, episodes, source, args.workers)
+    extra = {}
+    if args.also_levels and "social_mdp" in settings.observers:
+        levels = tuple(args.also_levels)
+        variant = replace(settings, observers=("social_mdp",), observer_levels=levels)
+        progress(f"Social MDP observer with levels {levels}")
+        other = evaluate(variant, args.out / f"levels_{levels[0]}_{levels[1]}", run.episodes, source,
+                         args.workers)
+        extra[f"Social MDP, levels {levels}"] = table_ii(other)["social_mdp"]
     figures = args.docs.parent / "figures" if args.docs else None
     paths = write_results(run, args.out, figures, ratings, curves)
     print(table_markdown(table_ii(run)))
     if args.docs:
-        paths["docs"] = write_report(run, args.docs, paths, ratings, command=" ".join(sys.argv))
+        command = "python -m socialmdp.inference.cli " + " ".join(sys.argv[1:])
+        paths["docs"] = write_report(run, args.docs, paths, ratings, command=command, extra_rows=extra)
     for kind, path in paths.items():
         progress(f"{kind}: {path}")
     progress(f"done in {run.seconds:.0f} s")

@@ -24,7 +24,7 @@ from socialmdp.inference.evaluation import (
 from socialmdp.inference.observer import SOCIAL_NAMES
 
 COMMAND = (".venv/bin/python -m socialmdp.inference.cli evaluate --out renders/evaluation "
-           "--docs docs/EVALUATION.md")
+           "--also-levels 2 1 --docs docs/EVALUATION.md")
 """The command that regenerates the report (``socialmdp evaluate ...`` once wired into the main CLI)."""
 
 METHOD = """\
@@ -93,7 +93,8 @@ def _fmt(x: float) -> str:
 
 
 def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings: HumanRatings | None = None,
-                 command: str = COMMAND, analysis: str | None = None) -> Path:
+                 command: str = COMMAND, analysis: str | None = None,
+                 extra_rows: dict[str, dict[str, float]] | None = None) -> Path:
     """Write the Markdown report of ``run`` to ``path`` (figures linked relative to it).
 
     Args:
@@ -103,6 +104,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
         ratings: Human ratings, when given.
         command: The command line shown at the top.
         analysis: Text of the "Why our figures differ" section (default: `ANALYSIS`).
+        extra_rows: Variant Table II rows by title (e.g. the Social MDP at other levels).
     """
     path = Path(path)
     rows = table_ii(run)
@@ -128,6 +130,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            "are cached: delete `renders/evaluation` after a model change).\n\n",
            "## Table II: accuracy of the top social label at the last step\n\n",
            table_markdown(rows),
+           "".join(f"| {title} (ours) | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS)
+                   + f" | {_fmt(r['neutral'])} |\n" for title, r in (extra_rows or {}).items()),
            "\nRobots scored per column: " + ", ".join(
                f"{c} {int(rows[next(iter(rows))]['n_' + c])}" for c in SOCIAL_NAMES) +
            f", physical {int(rows[next(iter(rows))]['n_physical'])}. "
