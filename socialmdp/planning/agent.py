@@ -108,19 +108,21 @@ class SocialAgent:
     def name(self) -> str:
         return AGENTS[self.index]
 
-    def q_root(self, planner: NestedPlanner) -> np.ndarray:
-        """Q values ``[A]`` of its own actions at the planner's root state."""
+    def evaluate(self, planner: NestedPlanner) -> tuple[np.ndarray, np.ndarray | None]:
+        """Q values ``[A]`` of its own actions at the planner's root, and the predicted policy
+        ``[H, A]`` of the other under each hypothesis there (None at level 0). Changes nothing."""
         if self.level == 0:
-            self._predicted = None
-            return planner.level0_q(self.index, self.agent_type)[0]
+            return planner.level0_q(self.index, self.agent_type)[0], None
         Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
                                          self.belief.hypotheses, self.belief.probs)
-        self._predicted = predicted
-        return Q[0]
+        return Q[0], predicted
 
     def act(self, planner: NestedPlanner) -> int:
-        """Choose an action at the planner's root: argmax Q, ties broken by its generator."""
-        q = self.q_root(planner)
+        """Choose an action at the planner's root: argmax Q, ties broken by its generator.
+
+        Keeps the predictions of the other's action for the next `observe`.
+        """
+        q, self._predicted = self.evaluate(planner)
         best = np.flatnonzero(q >= q.max() - 1e-9)
         return int(best[0] if best.size == 1 else self.rng.choice(best))
 

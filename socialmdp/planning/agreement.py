@@ -65,7 +65,7 @@ def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]], levels: 
             planner_exact = NestedPlanner(layout, cells, exact, graph=_rerooted(exact_graph, root))
             actions = []
             for agent in agents:
-                q_exact = _root_q(agent, planner_exact)
+                q_exact, _ = agent.evaluate(planner_exact)
                 a = agent.act(planner_fast)
                 ok = bool(q_exact[a] >= q_exact.max() - 1e-6)
                 matches += ok
@@ -78,14 +78,6 @@ def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]], levels: 
             agents[1].observe(actions[0])
             cells = step(layout, cells, (actions[0], actions[1]))
     return AgreementResult(matches, decisions, {k: (v[0], v[1]) for k, v in by_social.items() if v[1]})
-
-
-def _root_q(agent, planner: NestedPlanner) -> np.ndarray:
-    """The agent's root Q under ``planner`` without touching its stored prediction."""
-    saved = agent._predicted
-    q = agent.q_root(planner)
-    agent._predicted = saved
-    return q
 
 
 def _rerooted(graph, root: int):

@@ -66,7 +66,7 @@ class ScriptedAgent:
 
     def act(self, planner):
         if self.script:
-            self.agent.q_root(planner)  # keep the prediction that observe() scores against
+            self.agent.act(planner)  # plans and keeps the prediction observe() scores against
             return self.script.pop(0)
         return self.agent.act(planner)
 
