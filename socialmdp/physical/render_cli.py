@@ -119,11 +119,12 @@ def add_render_parsers(subparsers: Any) -> None:
         description="Render six paper scenarios, one per social interaction, each with both robots holding "
                     "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
                     "exchange 35 (yellow level 2, red level 1), with the fast preset at 640x480 from the "
-                    "stage camera and a planner horizon of 4 (see socialmdp.physical.stimulus.DEMO_HORIZON).")
+                    "stage camera, a planner horizon of 4 and the first 6 of 30 steps, so that all six "
+                    "take minutes (socialmdp.physical.stimulus.DEMO_HORIZON, DEMO_STEPS).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",
-                   help="discrete steps per episode (default: the scenario's, 30)")
+                   help="discrete steps per episode (default: 6; the paper's episodes have 30)")
     p.set_defaults(func=cmd_demo)
 
 
@@ -180,7 +181,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     backend = _check_backend()
     from socialmdp.physical.stimulus import DEMO_SCENARIOS, demo_jobs
 
-    jobs = demo_jobs(steps=args.steps)
+    jobs = demo_jobs() if args.steps is None else demo_jobs(steps=args.steps)
     print(f"demo: {len(jobs)} videos ({', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())}) "
           f"with {backend}", flush=True)
     status = _run(jobs, args.out, args.workers)

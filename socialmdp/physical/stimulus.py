@@ -498,16 +498,27 @@ DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fa
 #: The demo planner's search depth: 4 instead of 6 makes a level-2 decision about 30x faster (0.2 s
 #: instead of 6 s on 2 cores), which keeps the six videos within minutes.
 DEMO_HORIZON = 4
+#: Discrete steps of each demo video, instead of the paper's 30. Rendering is the cost: a whole episode
+#: lasts about 170 simulated seconds (5000 frames at 30 fps), and this scene renders at 15-35 fps with the
+#: fast preset at 640x480 on 2 shared cores. Six steps (about 1000 frames a video) show each interaction
+#: starting; ``socialmdp demo --steps 10`` also shows the exchange's swap (11436 frames, 6.8 min measured).
+DEMO_STEPS = 6
 
 
 def demo_jobs(
     *,
     settings: RenderSettings = DEMO_SETTINGS,
-    steps: int | None = None,
+    steps: int | None = DEMO_STEPS,
     horizon: int = DEMO_HORIZON,
     seed: int = 0,
 ) -> list[Job]:
     """Batch jobs of the demo: one video per social interaction (:data:`DEMO_SCENARIOS`), yellow at level 2.
+
+    Args:
+        settings: camera, size, preset and caption.
+        steps: discrete steps per video; None for the scenario's 30.
+        horizon: the planner's search depth.
+        seed: seeds both robots.
 
     Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r1_stage``.
     """

@@ -100,7 +100,7 @@ def test_bad_arguments_are_refused(argv, capsys):
 
 
 def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
-    from socialmdp.physical.stimulus import DEMO_SCENARIOS, demo_jobs
+    from socialmdp.physical.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
 
     jobs = demo_jobs()
     assert len(jobs) == 6 == len(DEMO_SCENARIOS)
@@ -111,6 +111,7 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
         interactions.add(interaction)
         assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r1_stage"
         assert (job.params["preset"], job.params["width"], job.params["height"]) == ("fast", 640, 480)
+        assert (job.params["steps"], job.params["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (6, 4)
     assert interactions == {"neutral", "cooperation", "conflict", "competition", "coercion", "exchange"}
 
 
