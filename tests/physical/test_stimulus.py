@@ -140,19 +140,20 @@ def test_caption_is_burnt_in_only_when_asked(tmp_path, rendered):
     assert corner > 80 and rest < 40
 
 
-def test_a_failing_episode_leaves_no_file(tmp_path, monkeypatch):
+@pytest.mark.parametrize("error", [RuntimeError, KeyboardInterrupt])
+def test_a_failing_or_interrupted_episode_leaves_no_file(tmp_path, monkeypatch, error):
     real = stimulus.run_physical
 
     def broken(*args, on_frame, **kwargs):
         def explode(model, data, sim_time, step_index):
             on_frame(model, data, sim_time, step_index)
             if sim_time > 0.1:
-                raise RuntimeError("controller blew up")
+                raise error("blew up mid-episode")
 
         return real(*args, on_frame=explode, **kwargs)
 
     monkeypatch.setattr(stimulus, "run_physical", broken)
-    with pytest.raises(RuntimeError, match="blew up"):
+    with pytest.raises(error, match="blew up"):
         render_stimulus(small_scenario(steps=1), tmp_path / "x.mp4", settings=SMALL, config=CONFIG)
     assert list(tmp_path.iterdir()) == []
 
