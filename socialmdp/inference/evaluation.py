@@ -50,6 +50,7 @@ from socialmdp.inference.observer import (
 )
 from socialmdp.inference.social_mdp import SocialMDPObserver
 from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import AgentType
 from socialmdp.world.layout import AGENTS
 
 OBSERVERS = ("social_mdp", "inverse_planning", "cue_based")
@@ -404,6 +405,55 @@ def accuracy_by_robot(run: EvaluationRun) -> dict[str, dict[str, tuple[float, fl
                     acc[x.value][k].append(top_credit(post.social[-1, k], SOCIALS.index(x)))
         out[name] = {x: tuple(float(np.mean(v)) if v else float("nan") for v in ks)   # type: ignore
                      for x, ks in acc.items()}
+    return out
+
+
+def trajectory_ceiling(run: EvaluationRun) -> dict[str, float]:
+    """Best Table II row any observer could reach: scenarios whose trajectories are identical (same
+    cells and actions at every step) get identical posteriors from any observer, so per robot at
+    most the most frequent true label of such a group can be right (ties split).
+
+    Returns:
+        ``{social goal or "overall": accuracy}`` (overall: mean of the five interactions), and
+        ``"distinct"``, the number of distinct trajectories.
+    """
+    groups: dict[bytes, list[int]] = {}
+    for n, ep in run.episodes.items():
+        groups.setdefault(ep.cells.tobytes() + b"|" + ep.actions.tobytes(), []).append(n)
+    credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
+    for members in groups.values():
+        for k in (0, 1):
+            labels = [run.episodes[n].truth[k].social for n in members]
+            counts = {x: labels.count(x) for x in set(labels)}
+            best = [x for x, c in counts.items() if c == max(counts.values())]
+            for x in labels:
+                credit[x.value].append(1.0 / len(best) if x in best else 0.0)
+    out = {x: float(np.mean(v)) if v else float("nan") for x, v in credit.items()}
+    out["overall"] = float(np.nanmean([out[x.value] for x in INTERACTIONS]))
+    out["distinct"] = float(len(groups))
+    return out
+
+
+def reward_ceiling(run: EvaluationRun, params=None) -> dict[str, float]:
+    """Best Table II row of an observer that knew everything but the social goal: a robot's social
+    goal is identifiable only up to the social goals that give it the same Table I reward at its
+    true level against the other's true type (the same reward means the same policy); credit
+    1/(number of such goals). Needs the episodes' true levels."""
+    from socialmdp.rewards import RewardParams, level_reward
+
+    params = RewardParams() if params is None else params
+    credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
+    for ep in run.episodes.values():
+        if ep.levels is None:
+            return {}
+        for k in (0, 1):
+            own, other = ep.truth[k], ep.truth[1 - k]
+            true = level_reward(ep.levels[k], k, own, other, params)
+            same = [x for x in SOCIALS
+                    if level_reward(ep.levels[k], k, AgentType(own.goal, x), other, params) == true]
+            credit[own.social.value].append(1.0 / len(same))
+    out = {x: float(np.mean(v)) if v else float("nan") for x, v in credit.items()}
+    out["overall"] = float(np.nanmean([out[x.value] for x in INTERACTIONS]))
     return out
 
 

@@ -17,8 +17,10 @@ from socialmdp.inference.evaluation import (
     accuracy_by_robot,
     confusion_matrix,
     human_correlations,
+    reward_ceiling,
     table_ii,
     table_markdown,
+    trajectory_ceiling,
     write_text_atomic,
 )
 from socialmdp.inference.observer import SOCIAL_NAMES
@@ -108,6 +110,9 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     """
     path = Path(path)
     rows = table_ii(run)
+    traj_ceiling = trajectory_ceiling(run)
+    ceilings = {"Ceiling: identical trajectories": traj_ceiling,
+                "Ceiling: identical Table I rewards": reward_ceiling(run)}
     s = run.settings
     n = len(run.episodes)
     subset = "all 72 scenarios" if n == 72 else f"a subset of {n} scenarios ({_ranges(sorted(run.episodes))})"
@@ -132,6 +137,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            table_markdown(rows),
            "".join(f"| {title} (ours) | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS)
                    + f" | {_fmt(r['neutral'])} |\n" for title, r in (extra_rows or {}).items()),
+           "".join(f"| *{title}* | " + " | ".join(_fmt(r.get(c, float('nan'))) for c in TABLE_COLUMNS)
+                   + f" | {_fmt(r['neutral'])} |\n" for title, r in ceilings.items() if r),
            "\nRobots scored per column: " + ", ".join(
                f"{c} {int(rows[next(iter(rows))]['n_' + c])}" for c in SOCIAL_NAMES) +
            f", physical {int(rows[next(iter(rows))]['n_physical'])}. "

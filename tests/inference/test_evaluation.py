@@ -198,3 +198,27 @@ def test_report_names_its_command_and_both_tables(help_episode, tmp_path):
     assert "| Social MDP (paper) | 0.845 | 0.851 | 0.471 | 0.651 | 0.814 | 0.726 | 0.831 | |" in text
     assert "a subset of 3 scenarios (1-3)" in text
     assert "](figures/curves_discrete.png)" in text
+
+
+def test_trajectory_ceiling_when_every_scenario_looks_the_same(help_episode):
+    """All three fake scenarios share one trajectory: one reading per robot for all of them."""
+    from socialmdp.inference.evaluation import trajectory_ceiling
+
+    c = trajectory_ceiling(fake_run(help_episode))
+    assert c["distinct"] == 1
+    assert c["cooperation"] == pytest.approx(1 / 3)       # yellow: three labels tied once each
+    assert c["conflict"] == pytest.approx(1 / 6)          # yellow 1/3, red 0 (red's majority is neutral)
+    assert c["neutral"] == 1.0
+
+
+def test_reward_ceiling_follows_table_one(help_episode):
+    """At level 1 competition and conflict share -r(g_j), exchange and neutral share xi = 0."""
+    from socialmdp.inference.evaluation import reward_ceiling
+
+    run = fake_run(help_episode)
+    for n, ep in run.episodes.items():
+        run.episodes[n] = Episode(ep.layout, ep.cells, ep.actions, ep.truth, n, (1, 1))
+    c = reward_ceiling(run)
+    assert c["competition"] == 0.5 and c["cooperation"] == 1.0
+    assert c["conflict"] == 0.5                            # level-1 conflict = competition
+    assert c["neutral"] == 0.5                             # level-1 neutral = exchange (N/A)
