@@ -200,5 +200,53 @@ def _ranges(numbers: list[int]) -> str:
 ANALYSIS = """\
 ## Why our figures differ from the paper's
 
-(To be written from the measured results.)
+The paper's Social MDP row (overall 0.726) is far above ours, and in our run the Social MDP does
+not come first. We did not tune anything toward the paper's numbers. What we found:
+
+1. **Many scenarios are behaviourally identical, so no observer can score well.** Of the 72
+   discrete trajectories only 34 are distinct (`trajectory_ceiling`): e.g. scenarios 10, 12 and
+   35 (yellow cooperation, cooperation, exchange) produce the very same cells and actions, and
+   58-60 and 64-66 (yellow competition or coercion against three partners) the same one too.
+   Any observer, human or model, gives identical answers on identical inputs, so the
+   "identical trajectories" ceiling row above (overall 0.71) bounds every row we can produce,
+   and it lies below the paper's human row. This is a property of the planner that generated
+   the behaviour (horizon 4, greedy actions, agent-centric distances: helping a robot only pays
+   when the object ends next to *that* robot), not of the observers; the paper's trajectories
+   (exact GPU solves, possibly hand-selected scenarios) evidently differ more.
+2. **Table I itself makes labels identical.** Red acts at level 1 (the scenarios' default
+   levels), where competition = conflict (`-r(g~_j)`) and exchange = neutral (N/A, `xi = 0`)
+   have the same reward, hence the same policy; at level 2 competition equals conflict whenever
+   the partner is not cooperative. The "identical Table I rewards" row (overall 0.72) is the
+   best an observer that knew everything but the social goal could do.
+3. **The Social MDP observer models red at level 2, but red acts at level 1.** The split by robot
+   shows it: on yellow (level 2) our Social MDP is the best model for conflict (0.75 vs 0.46
+   inverse planning) and exchange is at least possible; on red it is among the worst for
+   cooperation and conflict, where inverse planning (level 1, red's true level) fits red's actual policy.
+   The row "Social MDP, levels (2, 1)" scores the observer at the robots' true levels; with red
+   at level 1 its red half is inverse planning on red.
+4. **Goal pursuit reads as coercion.** At level 1 coercion is `r(g_i)` on top of `r(g_i)`: a
+   doubled own reward, i.e. the same goal pursued more sharply. Greedy robots that simply pursue
+   their goal are therefore best explained as coercive; inverse planning calls most neutral
+   robots coercive (18 of 24), which is also why its coercion score (0.67) is high. With the
+   observers' action temperature at the planner's tau (2, Eq. 7) the Social MDP observer did
+   the same (in a trial on scenarios 1-7 no neutral robot read as neutral, 5 of 7 as coercion
+   or exchange); a near-greedy action temperature (10, the default: the simulated robots take
+   argmax actions) turns identical argmax predictions into ties. The price is brittleness to
+   non-optimal actions: on our hand-made helping episode (tests) the observer at temperature 10
+   reads yellow as hindering, at 2 as cooperating (the test uses 2).
+5. **The cue model's high cooperation score is a bias**, not recognition: it predicts cooperation
+   for 14 of 24 neutral and 12 of 24 coercive robots and never predicts neutral or coercion
+   (confusion matrix). Trained on 7x7 layouts its overall was 0.08: distance cues must keep the
+   test world's scale (it now trains on random 10x10 layouts).
+6. **Approximations of ours.** The observers plan 4 steps ahead (horizon 5 costs about four
+   times as much per step: about an hour for the 72 scenarios on this machine), the
+   robots that generated the trajectories too; the Social MDP observer factorises the joint
+   36 x 36 inference into two 36-hypothesis posteriors with point estimates of the other's
+   social goal (`social_mdp.py`). Physical goals are easy here (all observers >= 0.92, above the
+   paper's 0.83): each robot pushes its object the whole way.
+
+No human ratings are available to us, so the correlations of the paper's Fig. 2 are not
+reported; `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo)
+trajectories were not available when this was generated; `--physical --trajectories DIR` scores
+them with the same tables.
 """
