@@ -52,13 +52,16 @@ against the humans' top label; it does not say which robot, so this is our readi
 
 - *Social MDP* (`social_mdp.py`): the nested model inverted by Bayes' rule, each robot modelled at
   level 2. Factorisation: one posterior per robot over its 36 hypotheses (goal x social goal), not
-  the 36 x 36 joint. Robot k's hypothesis predicts k's level-2 softmax policy (Eq. 7, tau = 2), in
-  which k is sure the other robot j has the observer's most probable social goal of j and a
-  physical goal averaged over the observer's (up to three) most probable goals of j. An exchange
-  hypothesis is scored against an exchanging j ("k attempts the exchange"), because Table I makes
-  an exchanger facing a non-exchanger abort, which is exactly the neutral hypothesis. Lapse 0.05.
+  the 36 x 36 joint. Robot k's hypothesis predicts k's level-2 action: Q from the nested planner
+  (inside it the robots model each other with Eq. 7's softmax, tau = 2) and the watched robot's
+  choice `softmax(10 Q)` (the simulated robots act greedily), with lapse 0.05. In that model k is
+  sure the other robot j has the observer's most probable social goal of j (when it holds at
+  least half the mass, else neutral) and a physical goal averaged over the observer's (up to
+  three) most probable goals of j. Exchange, whose Table I row is gated on j exchanging too, is
+  the mixture of "j exchanges" (weight `P(xi_j = exchange)`) and "abort" (the neutral policy).
 - *Inverse planning* (`inverse_planning.py`, Ullman et al. 2009): the same Bayesian machinery with
-  level-1 models only (Table I's level-1 column, the other robot a level-0 MDP). By Table I it
+  level-1 models only (Table I's level-1 column, the other robot a level-0 MDP; same action
+  temperature, lapse and goal averaging). By Table I it
   *cannot* separate competition from conflict (both `-r(g~_j)`) nor exchange from neutral
   (exchange is N/A at level 1: `xi = 0`); those pairs stay exactly tied at every step (tested), so
   its competition and exchange scores are at most 1/2.
