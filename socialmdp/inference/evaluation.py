@@ -701,7 +701,7 @@ def write_results(run: EvaluationRun, out: Path, figures: Path | None = None,
                   curves: Iterable[int] = FIG3_SCENARIOS) -> dict[str, Path]:
     """Write the tables (Markdown and CSV), the confusion matrix (CSV and PNG), the curves (PNG),
     and the correlations with human ratings (CSV) when given. Figures go to ``figures``
-    (default: ``out``). Returns the written paths by kind."""
+    (default: ``out``), with a copy of the CSVs beside them. Returns the written paths by kind."""
     figures = Path(out) if figures is None else Path(figures)
     rows = table_ii(run)
     tag = run.source
@@ -711,6 +711,9 @@ def write_results(run: EvaluationRun, out: Path, figures: Path | None = None,
         "confusion_csv": write_text_atomic(Path(out) / f"confusion_{tag}.csv", confusion_csv(run)),
         "confusion_png": plot_confusion(run, figures / f"confusion_{tag}.png"),
     }
+    if figures != Path(out):
+        paths["table_csv"] = write_text_atomic(figures / f"table2_{tag}.csv", table_csv(rows, tag))
+        paths["confusion_csv"] = write_text_atomic(figures / f"confusion_{tag}.csv", confusion_csv(run))
     chosen = [n for n in curves if n in run.episodes]
     if chosen:
         paths["curves_png"] = plot_curves(run, chosen, figures / f"curves_{tag}.png", ratings)

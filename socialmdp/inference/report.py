@@ -239,8 +239,8 @@ not come first. We did not tune anything toward the paper's numbers. What we fou
    reads yellow as hindering, at 2 as cooperating (the test uses 2).
 5. **The cue model's high cooperation score is a bias**, not recognition: it predicts cooperation
    for 14 of 24 neutral and 12 of 24 coercive robots, never predicts coercion and predicts
-   neutral for 2 of 144 robots (confusion matrix). Trained on 7x7 layouts its overall was 0.08: distance cues must keep the
-   test world's scale (it now trains on random 10x10 layouts).
+   neutral for 2 of 144 robots (confusion matrix). Trained on 7x7 layouts its overall was
+   0.08: distance cues must keep the test world's scale (it now trains on random 10x10 layouts).
 6. **Approximations of ours.** The observers plan 4 steps ahead (horizon 5 costs about four
    times as much per step: about an hour for the 72 scenarios on this machine), the
    robots that generated the trajectories too; the Social MDP observer factorises the joint
