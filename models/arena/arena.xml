@@ -11,7 +11,9 @@
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="90" elevation="-60"/>
-    <quality shadowsize="2048" offsamples="4"/>
+    <!-- 12 slices / 8 stacks for round geoms: the robots and props stay round at 1280x720 and
+         the CPU renderer draws far fewer triangles (with the floor grid: 36 -> 79 fps, fast 640x480). -->
+    <quality shadowsize="2048" offsamples="4" numslices="12" numstacks="8"/>
     <headlight ambient="0.28 0.28 0.28" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
     <map znear="0.01" zfar="50" haze="0.1" shadowclip="1.5"/>
   </visual>
@@ -47,7 +49,9 @@
            specular="0.2 0.2 0.2" castshadow="true"/>
     <light name="fill" directional="true" pos="-2 2 5" dir="0.3 -0.3 -1" diffuse="0.2 0.2 0.22"
            specular="0 0 0" castshadow="false"/>
-    <geom name="floor" type="plane" size="4 4 0.05" material="floor" group="0" condim="3"/>
+    <!-- size[2] is the rendering grid spacing: 0.5 m draws ~100 quads instead of ~50,000 at 0.05 m
+         (fast preset 36 -> 50 fps at 640x480, measured), with no visible difference on a flat floor. -->
+    <geom name="floor" type="plane" size="4 4 0.5" material="floor" group="0" condim="3"/>
     <!-- Orthographic, straight down: image up is +y (grid row 0), image right is +x (column 0 on the left). -->
     <camera name="top" pos="0 0 6" projection="orthographic" fovy="5.2"/>
     <!-- Perspective from the front (-y), looking down at the grid's centre. -->
