@@ -209,24 +209,29 @@ not come first. We did not tune anything toward the paper's numbers. What we fou
 1. **Many scenarios are behaviourally identical, so no observer can score well.** Of the 72
    discrete trajectories only 34 are distinct (`trajectory_ceiling`): e.g. scenarios 10, 12 and
    35 (yellow cooperation, cooperation, exchange) produce the very same cells and actions, and
-   58-60 and 64-66 (yellow competition or coercion against three partners) the same one too.
+   58-60 and 64-66 (yellow competition or coercion, red coercion, exchange or neutral, which at
+   red's level 1 all mean "pursue your own goal") share one trajectory too.
    Any observer, human or model, gives identical answers on identical inputs, so the
    "identical trajectories" ceiling row above (overall 0.71) bounds every row we can produce,
    and it lies below the paper's human row. This is a property of the planner that generated
    the behaviour (horizon 4, greedy actions, agent-centric distances: helping a robot only pays
-   when the object ends next to *that* robot), not of the observers; the paper's trajectories
-   (exact GPU solves, possibly hand-selected scenarios) evidently differ more.
+   when the object ends next to *that* robot), not of the observers. The paper's trajectories
+   (exact solves on a GPU, 72 videos we do not have) must differ more between scenarios: its
+   humans scored 0.82, above our ceiling.
 2. **Table I itself makes labels identical.** Red acts at level 1 (the scenarios' default
    levels), where competition = conflict (`-r(g~_j)`) and exchange = neutral (N/A, `xi = 0`)
-   have the same reward, hence the same policy; at level 2 competition equals conflict whenever
-   the partner is not cooperative. The "identical Table I rewards" row (overall 0.72) is the
-   best an observer that knew everything but the social goal could do.
-3. **The Social MDP observer models red at level 2, but red acts at level 1.** The split by robot
-   shows it: on yellow (level 2) our Social MDP is the best model for conflict (0.75 vs 0.46
-   inverse planning) and exchange is at least possible; on red it is among the worst for
-   cooperation and conflict, where inverse planning (level 1, red's true level) fits red's actual policy.
-   The row "Social MDP, levels (2, 1)" scores the observer at the robots' true levels; with red
-   at level 1 its red half is inverse planning on red.
+   have the same reward, hence the same policy; at level 2 competition equals conflict (`-R~_j`)
+   against a conflicting or competing partner, and against a coercive one with another goal.
+   The "identical Table I rewards" row (overall 0.72) is the best an observer that knew
+   everything but the social goal could do.
+3. **The Social MDP observer models red at level 2, but red acts at level 1.** Split by robot,
+   our Social MDP scores 0.32 on yellow (level 2; mean of the five) and 0.27 on red; on red it
+   is among the worst for cooperation (0.25) and conflict (0.08), where inverse planning (level
+   1, red's true level) fits red's policy. Scored with the robots' true levels (row "Social MDP,
+   levels (2, 1)"; its red half is then inverse planning) it reaches 0.36, level with inverse
+   planning (0.38). Even on yellow it beats inverse planning only for conflict (0.75 vs 0.46)
+   and exchange (0.08 vs 0.04). So in our data the level-2 model's extra reasoning does not pay
+   off on balance: the behaviours it could separate are rarely different (point 1).
 4. **Goal pursuit reads as coercion.** At level 1 coercion is `r(g_i)` on top of `r(g_i)`: a
    doubled own reward, i.e. the same goal pursued more sharply. Greedy robots that simply pursue
    their goal are therefore best explained as coercive; inverse planning calls most neutral
@@ -247,6 +252,16 @@ not come first. We did not tune anything toward the paper's numbers. What we fou
    36 x 36 inference into two 36-hypothesis posteriors with point estimates of the other's
    social goal (`social_mdp.py`). Physical goals are easy here (all observers >= 0.92, above the
    paper's 0.83): each robot pushes its object the whole way.
+
+**Cost** (measured on this shared 2-core machine, load 2-5 from other work, 2026-12-12):
+generating the 72 discrete trajectories (horizon 4, 30 steps) took 550 s; the three observers
+on them 1007 s from scratch (the cue model's training set and fit 116 s of it), i.e. about 12 s
+per scenario for the Social MDP and inverse-planning observers together; the levels (2, 1)
+variant another ~450 s. Reruns read the caches (a few seconds). The cached trajectories were
+generated with the planner of commit ea3c7a5 (cost sign fixed); later planner commits (the state
+budget of 61899d0, the hypothesis pruning of 2e2eef5) change the robots' behaviour, so deleting
+`renders/evaluation/trajectories` and rerunning will give somewhat different numbers.
+`benchmarks/evaluation_bench.py` measures seconds per observed step by observer horizon.
 
 No human ratings are available to us, so the correlations of the paper's Fig. 2 are not
 reported; `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo)
