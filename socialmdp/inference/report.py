@@ -261,7 +261,9 @@ variant another ~450 s. Reruns read the caches (a few seconds). The cached traje
 generated with the planner of commit ea3c7a5 (cost sign fixed); later planner commits (the state
 budget of 61899d0, the hypothesis pruning of 2e2eef5) change the robots' behaviour, so deleting
 `renders/evaluation/trajectories` and rerunning will give somewhat different numbers.
-`benchmarks/evaluation_bench.py` measures seconds per observed step by observer horizon.
+`benchmarks/evaluation_bench.py` measures seconds per observed step by observer horizon: on the
+first six steps of scenario 35 (the dearest, while the goal beliefs are still flat) 0.18, 0.86
+and 3.1 s at horizons 3, 4 and 5 (machine load ~1.5), and 31 s for the cue model's training set.
 
 No human ratings are available to us, so the correlations of the paper's Fig. 2 are not
 reported; `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo)
