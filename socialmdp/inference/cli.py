@@ -110,17 +110,10 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="socialmdp")
-    add_evaluate_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ValueError as e:
-        print(f"socialmdp: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("socialmdp: interrupted (finished scenarios are cached; rerun to resume)", file=sys.stderr)
-        return 130
+    """``python -m socialmdp.inference.cli evaluate ...``: the main CLI's ``evaluate``."""
+    from socialmdp.cli import main as cli_main
+
+    return cli_main(argv)
 
 
 if __name__ == "__main__":
