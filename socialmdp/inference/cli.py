@@ -11,6 +11,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from socialmdp.planning.nested import PlannerConfig
+
 DEFAULT_OUT = Path("renders/evaluation")
 
 
@@ -33,8 +35,9 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--workers", type=int, default=1, help="worker processes (each takes whole scenarios)")
     p.add_argument("--curves", default=",".join(map(str, FIG3_SCENARIOS)),
                    help="scenarios plotted step by step (Fig. 3)")
-    p.add_argument("--trajectory-horizon", type=int, default=4,
-                   help="planner horizon of the robots in generated discrete trajectories")
+    p.add_argument("--trajectory-horizon", type=int, default=PlannerConfig().horizon,
+                   help="planner horizon of the robots in generated discrete trajectories "
+                        "(default: the planner's, 6)")
     p.add_argument("--observer-horizon", type=int, default=OBSERVER_HORIZON,
                    help="planner horizon of the model-based observers")
     p.add_argument("--observer-levels", type=int, nargs=2, default=[2, 2], metavar=("YELLOW", "RED"),

@@ -119,7 +119,7 @@ class EvaluationSettings:
 
     scenarios: tuple[int, ...] = tuple(range(1, 73))
     observers: tuple[str, ...] = OBSERVERS
-    trajectory_horizon: int = 4
+    trajectory_horizon: int = PlannerConfig().horizon
     seed: int = 0
     observer_horizon: int = OBSERVER_HORIZON
     observer_levels: tuple[int, int] = (2, 2)
