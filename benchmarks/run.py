@@ -38,7 +38,9 @@ def machine() -> str:
 def table(rows: list[dict[str, Any]]) -> str:
     if not rows:
         return "(no rows)\n"
-    keys = list(rows[0])
+    keys: list[str] = []
+    for row in rows:                     # rows of one table may carry different fields
+        keys += [k for k in row if k not in keys]
     def fmt(v: Any) -> str:
         if isinstance(v, float):
             return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
