@@ -269,6 +269,13 @@ def save_posterior(path: Path, post: Posterior, key: str) -> None:
     _atomic(path, write)
 
 
+def _episode_digest(ep: Episode) -> str:
+    """What the observers watched, so a cached posterior is reused only for the same episode."""
+    h = hashlib.sha1(np.ascontiguousarray(ep.cells, dtype=np.int64).tobytes())
+    h.update(np.ascontiguousarray(ep.actions, dtype=np.int64).tobytes())
+    return "|episode " + h.hexdigest()[:16]
+
+
 def _scenario_job(number: int, episode: Episode | None, settings: EvaluationSettings, model: CueModel | None,
                   out: Path, source: str) -> tuple[int, Episode, dict[str, Posterior], float]:
     """One scenario: its episode (generated if None) and every observer's posterior (cached)."""
@@ -276,8 +283,10 @@ def _scenario_job(number: int, episode: Episode | None, settings: EvaluationSett
     ep = episode if episode is not None else discrete_episode(number, settings, out)
     posts: dict[str, Posterior] = {}
     todo = []
+    watched = _episode_digest(ep)
     for name in settings.observers:
-        cached = load_posterior(_posterior_path(out, source, name, number), settings.observer_key(name))
+        cached = load_posterior(_posterior_path(out, source, name, number),
+                                settings.observer_key(name) + watched)
         if cached is not None and cached.n_steps == ep.n_steps:
             posts[name] = cached
         else:
@@ -285,7 +294,8 @@ def _scenario_job(number: int, episode: Episode | None, settings: EvaluationSett
     if todo:
         observers = make_observers(replace(settings, observers=tuple(todo)), model)
         for name, post in observe_all(observers, ep).items():
-            save_posterior(_posterior_path(out, source, name, number), post, settings.observer_key(name))
+            save_posterior(_posterior_path(out, source, name, number), post,
+                           settings.observer_key(name) + watched)
             posts[name] = post
     return number, ep, posts, time.perf_counter() - t0
 
