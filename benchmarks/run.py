@@ -35,21 +35,34 @@ def machine() -> str:
             f"load average at start {load[0]:.1f}")
 
 
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
+    if isinstance(v, dict):
+        return ", ".join(f"{k} {x}" for k, x in v.items())
+    return str(v)
+
+
 def table(rows: list[dict[str, Any]]) -> str:
+    """Markdown: one table per run of rows with the same fields; a lone wide row as field | value."""
     if not rows:
         return "(no rows)\n"
-    keys: list[str] = []
-    for row in rows:                     # rows of one table may carry different fields
-        keys += [k for k in row if k not in keys]
-    def fmt(v: Any) -> str:
-        if isinstance(v, float):
-            return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
-        if isinstance(v, dict):
-            return ", ".join(f"{k} {x}" for k, x in v.items())
-        return str(v)
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
+    groups: list[list[dict[str, Any]]] = []
+    for row in rows:
+        if groups and list(groups[-1][0]) == list(row):
+            groups[-1].append(row)
+        else:
+            groups.append([row])
+    out = []
+    for group in groups:
+        keys = list(group[0])
+        if len(group) == 1 and len(keys) > 8:
+            lines = ["| field | value |", "|---|---|"] + [f"| {k} | {_fmt(v)} |" for k, v in group[0].items()]
+        else:
+            lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+            lines += ["| " + " | ".join(_fmt(r.get(k, "")) for k in keys) + " |" for r in group]
+        out.append("\n".join(lines) + "\n")
+    return "\n".join(out)
 
 
 def decisions_section() -> str:
