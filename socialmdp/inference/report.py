@@ -204,69 +204,61 @@ ANALYSIS = """\
 ## Why our figures differ from the paper's
 
 The paper's Social MDP row (overall 0.726) is far above ours, and in our run the Social MDP does
-not come first. We did not tune anything toward the paper's numbers. What we found:
+not come first. We did not tune anything toward the paper's numbers. The numbers below are from
+the run of 2026-12-12 (planner horizon 6, the commit named above); the tables are regenerated,
+this text is not, so re-read it against them after a model change. What we found:
 
 1. **Many scenarios are behaviourally identical, so no observer can score well.** Of the 72
-   discrete trajectories only 34 are distinct (`trajectory_ceiling`): e.g. scenarios 10, 12 and
-   35 (yellow cooperation, cooperation, exchange) produce the very same cells and actions, and
-   58-60 and 64-66 (yellow competition or coercion, red coercion, exchange or neutral, which at
-   red's level 1 all mean "pursue your own goal") share one trajectory too.
+   discrete trajectories only 37 are distinct (`trajectory_ceiling`): e.g. scenarios 4, 6 and 35
+   produce the very same cells and actions, and so do 22, 23, 24, 28 and 30, or 46-48 and 58-60.
    Any observer, human or model, gives identical answers on identical inputs, so the
    "identical trajectories" ceiling row above (overall 0.71) bounds every row we can produce,
-   and it lies below the paper's human row. This is a property of the planner that generated
-   the behaviour (horizon 4, greedy actions, agent-centric distances: helping a robot only pays
-   when the object ends next to *that* robot), not of the observers. The paper's trajectories
-   (exact solves on a GPU, 72 videos we do not have) must differ more between scenarios: its
-   humans scored 0.82, above our ceiling.
+   and it lies below the paper's human row (0.82). This is a property of the planner that
+   generated the behaviour (greedy actions, a 6-step horizon, agent-centric distances: helping a
+   robot only pays when the object ends next to *that* robot), not of the observers. The paper's
+   trajectories (exact solves on a GPU, 72 videos we do not have) must differ more between
+   scenarios.
 2. **Table I itself makes labels identical.** Red acts at level 1 (the scenarios' default
    levels), where competition = conflict (`-r(g~_j)`) and exchange = neutral (N/A, `xi = 0`)
    have the same reward, hence the same policy; at level 2 competition equals conflict (`-R~_j`)
    against a conflicting or competing partner, and against a coercive one with another goal.
    The "identical Table I rewards" row (overall 0.72) is the best an observer that knew
-   everything but the social goal could do.
-3. **The Social MDP observer models red at level 2, but red acts at level 1.** Split by robot,
-   our Social MDP scores 0.32 on yellow (level 2; mean of the five) and 0.27 on red; on red it
-   is among the worst for cooperation (0.25) and conflict (0.08), where inverse planning (level
-   1, red's true level) fits red's policy. Scored with the robots' true levels (row "Social MDP,
-   levels (2, 1)"; its red half is then inverse planning) it reaches 0.36, level with inverse
-   planning (0.38). Even on yellow it beats inverse planning only for conflict (0.75 vs 0.46)
-   and exchange (0.08 vs 0.04). So in our data the level-2 model's extra reasoning does not pay
-   off on balance: the behaviours it could separate are rarely different (point 1).
+   everything but the social goal could do. The confusion matrix shows it: every observer
+   mixes conflict and competition almost evenly.
+3. **The Social MDP observer models red at level 2, but red acts at level 1.** Scored with the
+   robots' true levels (row "Social MDP, levels (2, 1)"; its red half is then inverse planning)
+   it gains (0.38 against 0.33 overall), level with inverse planning (0.40). In our data the
+   level-2 model's extra reasoning does not pay off on balance: the behaviours it could separate
+   are rarely different (point 1).
 4. **Goal pursuit reads as coercion.** At level 1 coercion is `r(g_i)` on top of `r(g_i)`: a
    doubled own reward, i.e. the same goal pursued more sharply. Greedy robots that simply pursue
-   their goal are therefore best explained as coercive; inverse planning calls most neutral
-   robots coercive (18 of 24), which is also why its coercion score (0.67) is high. With the
-   observers' action temperature at the planner's tau (2, Eq. 7) the Social MDP observer did
-   the same (in a trial on scenarios 1-7 no neutral robot read as neutral, 5 of 7 as coercion
-   or exchange); a near-greedy action temperature (10, the default: the simulated robots take
-   argmax actions) turns identical argmax predictions into ties. The price is brittleness to
-   non-optimal actions: on our hand-made helping episode (tests) the observer at temperature 10
-   reads yellow as hindering, at 2 as cooperating (the test uses 2).
-5. **The cue model's high cooperation score is a bias**, not recognition: it predicts cooperation
-   for 14 of 24 neutral and 12 of 24 coercive robots, never predicts coercion and predicts
-   neutral for 2 of 144 robots (confusion matrix). Trained on 7x7 layouts its overall was
-   0.08: distance cues must keep the test world's scale (it now trains on random 10x10 layouts).
+   their goal are therefore well explained as coercive: inverse planning calls 13 of 24 neutral
+   robots coercive, the Social MDP 8 of 24, and both read most exchangers as coercive too. The
+   observers' action temperature trades this off: at the planner's tau (2, Eq. 7) goal pursuit
+   reads as coercion or exchange still more often; a near-greedy temperature (10, the default:
+   the simulated robots take argmax actions) turns identical argmax predictions into ties, at
+   the price of brittleness to non-optimal actions (on our hand-made helping episode in the
+   tests the observer at temperature 10 reads yellow as hindering, at 2 as cooperating).
+5. **The cue model's high cooperation score is a bias**, not recognition: it predicts
+   cooperation for 16 of 24 neutral and 10 of 24 coercive robots and never predicts coercion
+   (confusion matrix). Distance cues must keep the test world's scale: trained on 7x7 layouts
+   its overall was 0.08, so it trains on random 10x10 layouts.
 6. **Approximations of ours.** The observers plan 4 steps ahead (horizon 5 costs about four
-   times as much per step: about an hour for the 72 scenarios on this machine), the
-   robots that generated the trajectories too; the Social MDP observer factorises the joint
-   36 x 36 inference into two 36-hypothesis posteriors with point estimates of the other's
-   social goal (`social_mdp.py`). Physical goals are easy here (all observers >= 0.92, above the
+   times as much per step); the Social MDP observer factorises the joint 36 x 36 inference into
+   two 36-hypothesis posteriors with point estimates of the other's social goal
+   (`social_mdp.py`). Physical goals are easy here (all observers near or above 0.9, above the
    paper's 0.83): each robot pushes its object the whole way.
 
-**Cost** (measured on this shared 2-core machine, load 2-5 from other work, 2026-12-12):
-generating the 72 discrete trajectories (horizon 4, 30 steps) took 550 s; the three observers
-on them 1007 s from scratch (the cue model's training set and fit 116 s of it), i.e. about 12 s
-per scenario for the Social MDP and inverse-planning observers together; the levels (2, 1)
-variant another ~450 s. Reruns read the caches (a few seconds). The cached trajectories were
-generated with the planner of commit ea3c7a5 (cost sign fixed); later planner commits (the state
-budget of 61899d0, the hypothesis pruning of 2e2eef5) change the robots' behaviour, so deleting
-`renders/evaluation/trajectories` and rerunning will give somewhat different numbers.
-`benchmarks/evaluation_bench.py` measures seconds per observed step by observer horizon: on the
-first six steps of scenario 35 (the dearest, while the goal beliefs are still flat) 0.18, 0.86
-and 3.1 s at horizons 3, 4 and 5 (machine load ~1.5), and 31 s for the cue model's training set.
+**Cost** (this shared 2-core machine, 2026-12-12): the whole evaluation from scratch, 72
+trajectories at horizon 6, the three observers and the levels (2, 1) variant, took 701 s with
+`--workers 2`. Reruns read the caches (a few seconds); a cached posterior is reused only for
+the very episode it watched. `benchmarks/evaluation_bench.py` measures seconds per observed step
+by observer horizon: on the first six steps of scenario 35 (the dearest, while the goal beliefs
+are still flat) 0.18, 0.86 and 3.1 s at horizons 3, 4 and 5, and 31 s for the cue model's
+training set.
 
 No human ratings are available to us, so the correlations of the paper's Fig. 2 are not
 reported; `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo)
-trajectories were not available when this was generated; `--physical --trajectories DIR` scores
-them with the same tables.
+trajectories are scored by `--physical --trajectories DIR` with the same tables: see
+`docs/EVALUATION_PHYSICAL.md` for 12 of the scenarios run in MuJoCo.
 """
