@@ -119,7 +119,7 @@ def add_render_parsers(subparsers: Any) -> None:
         description="Render six paper scenarios, one per social interaction, each with both robots holding "
                     "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
                     "exchange 35 (yellow level 2, red level 1), with the fast preset at 640x480 from the "
-                    "stage camera, a planner horizon of 4 and the first 6 of 30 steps, so that all six "
+                    "stage camera and the first 10 of 30 steps, so that all six "
                     "take minutes (socialmdp.physical.stimulus.DEMO_HORIZON, DEMO_STEPS).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")

@@ -495,14 +495,14 @@ DEMO_SCENARIOS: Mapping[str, int] = {
 }
 #: Demo videos: quick to make, seen from the front.
 DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fast")
-#: The demo planner's search depth: 4 instead of 6 makes a level-2 decision about 30x faster (0.2 s
-#: instead of 6 s on 2 cores), which keeps the six videos within minutes.
-DEMO_HORIZON = 4
+#: The demo planner's search depth: the planner's default (6). With the state budget and hypothesis
+#: pruning a level-2 decision costs about 0.3 s, no longer worth a shallower search.
+DEMO_HORIZON = 6
 #: Discrete steps of each demo video, instead of the paper's 30. Rendering is the cost: a whole episode
-#: lasts about 170 simulated seconds (5000 frames at 30 fps), and this scene renders at 15-35 fps with the
-#: fast preset at 640x480 on 2 shared cores. Six steps (about 1000 frames a video) show each interaction
-#: starting; ``socialmdp demo --steps 10`` also shows the exchange's swap (11436 frames, 6.8 min measured).
-DEMO_STEPS = 6
+#: lasts about 170 simulated seconds (5000 frames at 30 fps). Ten steps (about 1,900 frames a video) show
+#: each interaction under way, the exchange's swap included; the six videos took 56 s at 6 steps and
+#: horizon 4, see the README for the measured time of this setting.
+DEMO_STEPS = 10
 
 
 def demo_jobs(

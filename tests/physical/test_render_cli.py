@@ -111,7 +111,7 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
         interactions.add(interaction)
         assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r1_stage"
         assert (job.params["preset"], job.params["width"], job.params["height"]) == ("fast", 640, 480)
-        assert (job.params["steps"], job.params["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (6, 4)
+        assert (job.params["steps"], job.params["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (10, 6)
     assert interactions == {"neutral", "cooperation", "conflict", "competition", "coercion", "exchange"}
 
 
