@@ -44,24 +44,21 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} must be >= 1")
-    return value
+def _int_at_least(minimum: int, meaning: str = "") -> Any:
+    """An argparse type: an integer >= ``minimum``; ``meaning`` explains the smallest value."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{value} must be >= {minimum}{meaning}")
+        return value
+    return parse
 
 
-def _workers(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"workers={value} must be >= 0 (0: render in this process)")
-    return value
+_positive = _int_at_least(1)
+_workers = _int_at_least(0, " (0: render in this process)")
 
 
 def _add_look(parser: argparse.ArgumentParser, *, preset: str, camera: bool = True) -> None:
