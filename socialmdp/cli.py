@@ -69,7 +69,6 @@ def cmd_run(args: argparse.Namespace) -> int:
     print(scenario.describe())
     if args.physical:
         from socialmdp.physical.episode import run_physical
-
         from socialmdp.physical.report import summary
 
         traj = run_physical(scenario, config, seed=args.seed, on_step=_print_step(scenario.layout))
