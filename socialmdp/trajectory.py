@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import json
-import os
-import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from socialmdp.atomic import write_json_atomic
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
@@ -111,19 +109,3 @@ class Trajectory:
     def write(self, path: str | Path, timings: bool = True) -> Path:
         """Write the JSON atomically (temporary file in the same folder, then rename)."""
         return write_json_atomic(path, self.to_dict(timings))
-
-
-def write_json_atomic(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as JSON to ``path`` so that a reader never sees a partial file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=1, sort_keys=False)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path

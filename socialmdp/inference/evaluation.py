@@ -22,12 +22,10 @@ import csv
 import hashlib
 import io
 import json
-import os
 import pickle
 import sys
-import tempfile
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, replace
 from multiprocessing import get_context
@@ -35,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from socialmdp.atomic import atomic_write
 from socialmdp.inference.cues import CueModel, CueObserver
 from socialmdp.inference.hypotheses import ACTION_TAU, OBSERVER_HORIZON, PlannerCache
 from socialmdp.inference.inverse_planning import InverseObserver
@@ -79,23 +78,9 @@ def progress(message: str) -> None:
 
 
 # ----- atomic files --------------------------------------------------------------------------------
-def _atomic(path: Path, write: Callable[[Path], None]) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp" + path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_text_atomic(path: Path, text: str) -> Path:
     """Write ``text`` so that a reader never sees a partial file."""
-    return _atomic(path, lambda p: p.write_text(text))
+    return atomic_write(path, lambda p: p.write_text(text))
 
 
 # ----- settings ------------------------------------------------------------------------------------
@@ -225,7 +210,7 @@ def cue_model(settings: EvaluationSettings, out: Path | None = None, exclude=())
     progress(f"cue model: {settings.training.n_episodes} training episodes generated and fitted in "
              f"{time.perf_counter() - t0:.1f} s")
     if path is not None:
-        _atomic(path, lambda p: p.write_bytes(pickle.dumps(model)))
+        atomic_write(path, lambda p: p.write_bytes(pickle.dumps(model)))
     return model
 
 
@@ -266,7 +251,7 @@ def save_posterior(path: Path, post: Posterior, key: str) -> None:
         with open(p, "wb") as f:
             np.savez(f, observer=post.observer, social=post.social, goal=post.goal,
                      goals=np.array([g.label for g in post.goals]), key=key)
-    _atomic(path, write)
+    atomic_write(path, write)
 
 
 def _episode_digest(ep: Episode) -> str:
@@ -630,7 +615,7 @@ def confusion_csv(run: EvaluationRun) -> str:
 def _savefig(fig, path: Path) -> Path:
     def write(p: Path) -> None:
         fig.savefig(p, dpi=110, format="png")
-    return _atomic(path, write)
+    return atomic_write(path, write)
 
 
 def plot_confusion(run: EvaluationRun, path: Path) -> Path:

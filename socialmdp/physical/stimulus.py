@@ -552,6 +552,7 @@ def render_stills(
         The PNG paths, one per camera of :data:`CAMERAS`.
     """
     from socialmdp.physical.scene import build_scene
+    from socialmdp.atomic import atomic_write
     from socialmdp.physical.video import partial_path
     from socialmdp.world.layout import builtin_layout
 
@@ -564,12 +565,7 @@ def render_stills(
     with FrameRenderer(scene.model, width=width, height=height, preset=preset) as renderer:
         for camera in CAMERAS:
             path = out / f"still_{layout}_{camera}.png"
-            tmp = partial_path(path)
-            try:
-                imageio.v2.imwrite(tmp, renderer.render(data, camera=camera))
-                os.replace(tmp, path)
-            except BaseException:
-                tmp.unlink(missing_ok=True)
-                raise
+            frame = renderer.render(data, camera=camera)
+            atomic_write(path, lambda p, frame=frame: imageio.v2.imwrite(p, frame), tmp=partial_path(path))
             paths.append(path)
     return paths

@@ -13,6 +13,9 @@ from typing import Any
 import imageio.v2 as imageio
 import numpy as np
 
+from socialmdp.atomic import replace_durably
+from socialmdp.atomic import write_json_atomic as _write_json
+
 #: Version of the sidecar layout written by :func:`write_sidecar`; bump it when a field changes meaning.
 SIDECAR_SCHEMA_VERSION = 1
 #: Frames per second of stimulus videos.
@@ -33,12 +36,6 @@ def partial_path(path: Path) -> Path:
 def is_partial(path: Path) -> bool:
     """Tells whether ``path`` is a temporary file of an unfinished write (see :func:`partial_path`)."""
     return path.stem.endswith(PARTIAL_MARK)
-
-
-def _replace_durably(tmp: Path, final: Path) -> None:
-    with open(tmp, "rb") as handle:
-        os.fsync(handle.fileno())
-    os.replace(tmp, final)
 
 
 class VideoWriter:
@@ -170,7 +167,7 @@ class VideoWriter:
             raise ValueError(f"{self.path}: no frames were appended; nothing written")
         try:
             self._writer.close()
-            _replace_durably(self.partial, self.path)
+            replace_durably(self.partial, self.path)
         except BaseException:
             self.partial.unlink(missing_ok=True)
             raise
@@ -196,16 +193,6 @@ class VideoWriter:
             self.abort()
 
 
-def _to_json(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"sidecar value of type {type(value).__name__} is not JSON-serialisable: {value!r}")
-
-
 def write_json_atomic(path: str | os.PathLike[str], payload: Mapping[str, Any]) -> Path:
     """Writes ``payload`` as JSON to ``path`` through a partial file and a rename.
 
@@ -221,17 +208,7 @@ def write_json_atomic(path: str | os.PathLike[str], payload: Mapping[str, Any]) 
     Raises:
         TypeError, ValueError: a value cannot be written as JSON (nothing is left on disk).
     """
-    path = Path(path)
-    text = json.dumps(payload, indent=1, default=_to_json, allow_nan=False)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = partial_path(path)
-    try:
-        tmp.write_text(text + "\n", encoding="utf-8")
-        _replace_durably(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
+    return _write_json(path, payload, tmp=partial_path(Path(path)), durable=True, allow_nan=False)
 
 
 def write_sidecar(path: str | os.PathLike[str], payload: Mapping[str, Any]) -> Path:

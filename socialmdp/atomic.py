@@ -1,0 +1,77 @@
+"""Atomic file writes: a file appears under its final name only when it is complete.
+
+One mechanism for every writer in the package (trajectories, evaluation results, sidecars,
+manifests, stills): write to a temporary file in the same folder (so the rename is atomic),
+rename it over the final name, and remove the temporary file on any failure, Ctrl-C included.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def replace_durably(tmp: Path, final: Path) -> None:
+    """Flush ``tmp`` to disk, then rename it over ``final``."""
+    with open(tmp, "rb") as handle:
+        os.fsync(handle.fileno())
+    os.replace(tmp, final)
+
+
+def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None], *, tmp: Path | None = None,
+                 durable: bool = False) -> Path:
+    """Call ``write(temporary_path)``, then move the result to ``path``.
+
+    Args:
+        path: The final file name; its folder is created.
+        write: Writes the whole file at the path it is given.
+        tmp: The temporary name (default: a unique name in the same folder that keeps the
+            extension, since some writers pick the format from it).
+        durable: fsync before the rename.
+
+    Returns:
+        ``path`` as a Path.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if tmp is None:
+        fd, name = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp" + path.suffix, dir=path.parent)
+        os.close(fd)
+        tmp = Path(name)
+    try:
+        write(tmp)
+        if durable:
+            replace_durably(tmp, path)
+        else:
+            os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _to_json(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"value of type {type(value).__name__} is not JSON-serialisable: {value!r}")
+
+
+def write_json_atomic(path: str | os.PathLike[str], data: Any, *, tmp: Path | None = None,
+                      durable: bool = False, allow_nan: bool = True) -> Path:
+    """Write ``data`` as indented JSON atomically; numpy arrays and scalars become lists and numbers.
+
+    The text is made before anything touches the disk, so a value that cannot be written
+    (TypeError, or ValueError for NaN with ``allow_nan=False``) leaves nothing behind.
+    """
+    text = json.dumps(data, indent=1, default=_to_json, allow_nan=allow_nan) + "\n"
+    return atomic_write(path, lambda p: p.write_text(text, encoding="utf-8"), tmp=tmp, durable=durable)
