@@ -22,6 +22,7 @@ import numpy as np
 
 from socialmdp.inference.observer import SOCIALS, Episode, Observer
 from socialmdp.planning.agent import hypothesis_space
+from socialmdp.planning.bellman import softmax_policy
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.world.grid import N_ACTIONS
@@ -168,9 +169,7 @@ class HypothesisObserver(Observer):
 def root_policy(planner: NestedPlanner, level: int, k: int, own: AgentType, other: AgentType,
                 tau: float) -> np.ndarray:
     """``softmax(tau Q[root])`` ``[A]`` of robot k at ``level``, type ``own``, sure the other is ``other``."""
-    q = planner.q_values(level, k, own, other)[0]
-    e = np.exp(tau * (q - q.max()))
-    return e / e.sum()
+    return softmax_policy(planner.q_values(level, k, own, other)[:1], tau)[0]
 
 
 def no_social(goal: PhysicalGoal) -> AgentType:

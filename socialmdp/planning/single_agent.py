@@ -15,8 +15,8 @@ from functools import lru_cache
 import numpy as np
 
 from socialmdp.planning.bellman import exact_q, policy_evaluation
-from socialmdp.rewards import PhysicalGoal, RewardParams, action_costs
-from socialmdp.world.grid import UNREACHABLE, distance_matrix, distance_to_adjacent, neighbour_table
+from socialmdp.rewards import PhysicalGoal, RewardParams, action_costs, physical_reward
+from socialmdp.world.grid import neighbour_table
 from socialmdp.world.layout import Layout
 from socialmdp.world.pushing import push_transitions
 
@@ -47,18 +47,20 @@ class GoalValues:
 def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = RewardParams()) -> GoalValues:
     """Solve the lone robot's MDP for ``goal`` exactly (policy iteration) and split its value."""
     goal.validate(layout)
-    D = distance_matrix(layout)
-    target = layout.landmark_cell(goal.landmark)
+    # The lone robot's states as joint states (robot in yellow's slot, the goal's object in its
+    # own), so that r(g) comes from the one definition in `socialmdp.rewards`.
     if goal.obj is None:
         succ = np.where(neighbour_table(layout) >= 0, neighbour_table(layout),
                         np.arange(layout.n_cells)[:, None])
-        d = D[:, target].astype(float)
+        robot, obj = np.arange(layout.n_cells), None
     else:
         succ = push_transitions(layout)
         robot, obj = np.divmod(np.arange(layout.n_cells ** 2), layout.n_cells)
-        d = (distance_to_adjacent(layout)[robot, obj] + D[obj, target]).astype(float)
-    d = np.minimum(d, UNREACHABLE)
-    r = np.maximum(params.rho * (1.0 - d / params.delta), 0.0)           # [n_states]
+    cells = np.zeros((robot.size, layout.n_entities), dtype=np.int64)
+    cells[:, 0] = robot
+    if obj is not None:
+        cells[:, 2 + layout.object_index(goal.obj)] = obj
+    r = physical_reward(layout, goal, 0, cells, params)                   # [n_states]
     c = action_costs(params)                                             # [A]
     n, n_a = succ.shape
     # Own-first shapes with a dummy "other" axis of size 1 that always acts deterministically.
