@@ -7,7 +7,9 @@ from pathlib import Path
 from typing import Any
 
 from socialmdp.atomic import write_json_atomic
+from socialmdp.planning.agent import hypothesis_space
 from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import default_goals
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 
@@ -68,9 +70,6 @@ class Trajectory:
 
     @classmethod
     def start(cls, scenario, config: PlannerConfig, seed: int) -> Trajectory:
-        from socialmdp.planning.agent import hypothesis_space
-        from socialmdp.rewards import default_goals
-
         layout = scenario.layout
         hyps = hypothesis_space(default_goals(layout))
         return cls(

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, default_goals
 from socialmdp.world.grid import N_ACTIONS
 from socialmdp.world.layout import AGENTS, Layout
 
@@ -149,8 +149,6 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
     ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
     (default: every object to every landmark, every social goal).
     """
-    from socialmdp.rewards import default_goals
-
     goals = default_goals(layout) if goals is None else goals
     for t in (yellow, red):
         t.goal.validate(layout)
