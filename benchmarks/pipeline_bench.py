@@ -13,15 +13,15 @@ from pathlib import Path
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.physical import gl
+from socialmdp.stimuli import gl
 
 import mujoco
 
-from socialmdp.physical.batch import Job, run_batch
+from socialmdp.stimuli.batch import Job, run_batch
 from socialmdp.physical.episode import run_physical
-from socialmdp.physical.render import PRESETS, RenderPreset
-from socialmdp.physical.stimulus import RenderSettings, render_stimulus
-from socialmdp.physical.video import DEFAULT_FPS
+from socialmdp.stimuli.render import PRESETS, RenderPreset
+from socialmdp.stimuli.stimulus import RenderSettings, render_stimulus
+from socialmdp.stimuli.video import DEFAULT_FPS
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import paper_scenario
 

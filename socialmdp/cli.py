@@ -111,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_run)
 
     from socialmdp.inference.cli import add_evaluate_parser
-    from socialmdp.physical.render_cli import add_render_parsers
+    from socialmdp.stimuli.render_cli import add_render_parsers
 
     add_render_parsers(sub)
     add_evaluate_parser(sub)

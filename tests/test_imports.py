@@ -56,17 +56,23 @@ def test_controllers_never_import_socialmdp():
     assert offenders(ROOT / "controllers", "socialmdp") == []
 
 
-def test_only_socialmdp_physical_imports_mujoco():
-    assert offenders(ROOT / "socialmdp", "mujoco", skip=(ROOT / "socialmdp" / "physical",)) == []
+MUJOCO_PACKAGES = ("physical", "stimuli", "env")
+"""The only packages of socialmdp that may import MuJoCo: the bridge, the video making, and MujocoWorld."""
+
+
+def test_only_the_mujoco_packages_import_mujoco():
+    skip = tuple(ROOT / "socialmdp" / name for name in MUJOCO_PACKAGES)
+    assert offenders(ROOT / "socialmdp", "mujoco", skip=skip) == []
 
 
 def test_tests_outside_physical_and_controllers_never_import_mujoco():
     """The planner's tests run without MuJoCo."""
-    skip = (ROOT / "tests" / "physical", ROOT / "tests" / "controllers")
+    skip = tuple(ROOT / "tests" / name for name in MUJOCO_PACKAGES + ("controllers",))
     assert offenders(ROOT / "tests", "mujoco", skip=skip) == []
 
 
-def test_physical_package_init_stays_import_free():
-    """gl.py must choose MUJOCO_GL before mujoco loads, so socialmdp/physical/__init__.py imports nothing."""
-    tree = ast.parse((ROOT / "socialmdp" / "physical" / "__init__.py").read_text())
+@pytest.mark.parametrize("package", ["physical", "stimuli"])
+def test_mujoco_package_inits_stay_import_free(package):
+    """gl.py must choose MUJOCO_GL before mujoco loads, so these package files import nothing."""
+    tree = ast.parse((ROOT / "socialmdp" / package / "__init__.py").read_text())
     assert not [n for n in ast.walk(tree) if isinstance(n, ast.Import | ast.ImportFrom)]

@@ -1,5 +1,4 @@
-"""The MuJoCo grounding of the grid world; import submodules (``scene``, ``assets``, ...) directly.
+"""The MuJoCo bridge: scene assembly from models/, plan step -> controller tasks, discretisation, episodes.
 
-This package file imports nothing on purpose: `socialmdp.physical.gl` must choose ``MUJOCO_GL`` before the
-first ``import mujoco``, and importing the package must not import mujoco behind its back.
+Import submodules (``scene``, ``assets``, ...) directly. Rendering and video live in `socialmdp.stimuli`.
 """

@@ -10,8 +10,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 import mujoco  # noqa: E402
 
-from socialmdp.physical import render, video  # noqa: E402
-from socialmdp.physical.render import FAST, STIMULUS, FrameRenderer  # noqa: E402
+from socialmdp.stimuli import render, video  # noqa: E402
+from socialmdp.stimuli.render import FAST, STIMULUS, FrameRenderer  # noqa: E402
 
 pytestmark = pytest.mark.render
 

@@ -15,8 +15,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 import mujoco  # noqa: E402
 
 import socialmdp  # noqa: E402
-from socialmdp.physical import batch, video  # noqa: E402
-from socialmdp.physical.render import FrameRenderer  # noqa: E402
+from socialmdp.stimuli import batch, video  # noqa: E402
+from socialmdp.stimuli.render import FrameRenderer  # noqa: E402
 
 PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 HERE = Path(__file__).resolve().parent
@@ -91,7 +91,7 @@ def start_batch(folder: Path, out: Path) -> subprocess.Popen[str]:
         f"sys.path.insert(0, {str(HERE)!r})\n"
         "from pathlib import Path\n"
         "from test_batch import tiny_jobs\n"
-        "from socialmdp.physical.batch import run_batch\n"
+        "from socialmdp.stimuli.batch import run_batch\n"
         f"summary = run_batch(tiny_jobs(Path({str(folder)!r})), {str(out)!r}, workers=1)\n"
         "print('done', *summary.done)\n"
         "print('skipped', *summary.skipped)\n"

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
-from socialmdp.physical import gl
-from socialmdp.physical.video import partial_path, write_json_atomic
+from socialmdp.stimuli import gl
+from socialmdp.stimuli.video import partial_path, write_json_atomic
 
 #: Version of the manifest layout.
 MANIFEST_SCHEMA_VERSION = 1
@@ -30,7 +30,7 @@ MANIFEST_NAME = "manifest.json"
 LOCK_NAME = ".batch.lock"
 
 #: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written``. It must write both files
-#: through the atomic writers of :mod:`socialmdp.physical.video`, and be importable by name (module level),
+#: through the atomic writers of :mod:`socialmdp.stimuli.video`, and be importable by name (module level),
 #: since workers are started with "spawn" (an EGL context does not survive ``fork``).
 JobFunction = Callable[..., int]
 

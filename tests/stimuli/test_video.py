@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from socialmdp.physical import video
+from socialmdp.stimuli import video
 
 
 def moving_square(index: int, width: int = 64, height: int = 48) -> np.ndarray:

@@ -14,18 +14,18 @@ from pathlib import Path
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.physical import gl  # noqa: F401
+from socialmdp.stimuli import gl  # noqa: F401
 
 import imageio.v2
 import imageio_ffmpeg
 import mujoco
 import numpy as np
 
-from socialmdp.physical.batch import Job
+from socialmdp.stimuli.batch import Job
 from socialmdp.physical.episode import DEFAULT_PLANNER_CONFIG, PhysicalTrajectory, run_physical
-from socialmdp.physical.render import FrameRenderer, preset_by_name
+from socialmdp.stimuli.render import FrameRenderer, preset_by_name
 from socialmdp.physical.scene import DEFAULT_CELL_SIZE, ROOT_BODY
-from socialmdp.physical.video import DEFAULT_FPS, VideoWriter, write_sidecar
+from socialmdp.stimuli.video import DEFAULT_FPS, VideoWriter, write_sidecar
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import Scenario, paper_scenario
 from socialmdp.world.layout import AGENTS
@@ -47,7 +47,7 @@ class RenderSettings:
         camera: scene camera, one of :data:`CAMERAS`.
         width: frame width in pixels (a multiple of 16, at most the scene's off-screen buffer, 1920).
         height: frame height in pixels (a multiple of 16, at most 1080).
-        preset: render preset name (``socialmdp.physical.render.PRESETS``: "fast" or "stimulus").
+        preset: render preset name (``socialmdp.stimuli.render.PRESETS``: "fast" or "stimulus").
         caption: burn scenario, levels, step and simulated time into each frame's top-left corner. A debugging
             aid: leave it off for videos shown to participants.
         fps: frames per second, of the video and of simulated time (one frame every ``1 / fps`` simulated
@@ -412,7 +412,7 @@ def render_paper_job(
     steps: int | None = None,
     horizon: int = PlannerConfig.horizon,
 ) -> int:
-    """A batch job (``socialmdp.physical.batch.Job.fn``): one paper scenario's video and sidecar.
+    """A batch job (``socialmdp.stimuli.batch.Job.fn``): one paper scenario's video and sidecar.
 
     Args:
         video_path: the MP4 to write.
@@ -553,7 +553,7 @@ def render_stills(
     """
     from socialmdp.physical.scene import build_scene
     from socialmdp.atomic import atomic_write
-    from socialmdp.physical.video import partial_path
+    from socialmdp.stimuli.video import partial_path
     from socialmdp.world.layout import builtin_layout
 
     scene = build_scene(builtin_layout(layout), cell_size)

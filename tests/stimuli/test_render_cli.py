@@ -12,8 +12,8 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
-from socialmdp.physical import render_cli  # noqa: E402
 from socialmdp.scenarios import paper_scenario  # noqa: E402
+from socialmdp.stimuli import render_cli  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -44,7 +44,7 @@ def command(*args: str) -> list[str]:
     """The command line of ``socialmdp ARGS`` in a fresh interpreter."""
     if cli_is_wired():
         return [sys.executable, "-m", "socialmdp.cli", *args]
-    entry = ("import argparse, sys; from socialmdp.physical.render_cli import add_render_parsers; "
+    entry = ("import argparse, sys; from socialmdp.stimuli.render_cli import add_render_parsers; "
              "p = argparse.ArgumentParser(prog='socialmdp'); add_render_parsers(p.add_subparsers()); "
              "a = p.parse_args(sys.argv[1:]); sys.exit(a.func(a))")
     return [sys.executable, "-c", entry, *args]
@@ -100,7 +100,7 @@ def test_bad_arguments_are_refused(argv, capsys):
 
 
 def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
-    from socialmdp.physical.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
+    from socialmdp.stimuli.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
 
     jobs = demo_jobs()
     assert len(jobs) == 6 == len(DEMO_SCENARIOS)

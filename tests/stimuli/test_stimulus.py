@@ -10,13 +10,13 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 import mujoco  # noqa: E402
 
-from socialmdp.physical import stimulus  # noqa: E402
-from socialmdp.physical.batch import Job, run_batch  # noqa: E402
-from socialmdp.physical.stimulus import RenderSettings, render_stimulus  # noqa: E402
-from socialmdp.physical.video import iter_frames, read_sidecar, read_video_info  # noqa: E402
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal  # noqa: E402
 from socialmdp.scenarios import Scenario  # noqa: E402
+from socialmdp.stimuli import stimulus  # noqa: E402
+from socialmdp.stimuli.batch import Job, run_batch  # noqa: E402
+from socialmdp.stimuli.stimulus import RenderSettings, render_stimulus  # noqa: E402
+from socialmdp.stimuli.video import iter_frames, read_sidecar, read_video_info  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 
 pytestmark = pytest.mark.render

@@ -117,7 +117,7 @@ def add_render_parsers(subparsers: Any) -> None:
                     "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
                     "exchange 35 (yellow level 2, red level 1), with the fast preset at 640x480 from the "
                     "stage camera and the first 10 of 30 steps, so that all six "
-                    "take minutes (socialmdp.physical.stimulus.DEMO_HORIZON, DEMO_STEPS).")
+                    "take minutes (socialmdp.stimuli.stimulus.DEMO_HORIZON, DEMO_STEPS).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",
@@ -127,14 +127,14 @@ def add_render_parsers(subparsers: Any) -> None:
 
 def _check_backend() -> str:
     """The working GL backend's description; exits with status 2 and the reason when there is none."""
-    from socialmdp.physical import gl
+    from socialmdp.stimuli import gl
 
     return gl.exit_unless_backend_works()
 
 
 def _run(jobs: list, out: Path, workers: int | None) -> int:
     """Runs jobs through the batch runner, prints the outcome; returns the exit status."""
-    from socialmdp.physical.batch import run_batch
+    from socialmdp.stimuli.batch import run_batch
 
     summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False)
     for stem, error in summary.failed.items():
@@ -148,8 +148,8 @@ def _run(jobs: list, out: Path, workers: int | None) -> int:
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: paper scenarios as stimulus videos."""
     backend = _check_backend()
-    from socialmdp.physical.stimulus import RenderSettings, paper_jobs
     from socialmdp.planning.nested import PlannerConfig
+    from socialmdp.stimuli.stimulus import RenderSettings, paper_jobs
 
     width, height = args.size
     settings = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
@@ -165,7 +165,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 def cmd_stills(args: argparse.Namespace) -> int:
     """``socialmdp stills``: the default scene from each camera."""
     _check_backend()
-    from socialmdp.physical.stimulus import render_stills
+    from socialmdp.stimuli.stimulus import render_stills
 
     width, height = args.size
     for path in render_stills(args.out, width=width, height=height, preset=args.preset):
@@ -176,7 +176,7 @@ def cmd_stills(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """``socialmdp demo``: one quick video per social interaction."""
     backend = _check_backend()
-    from socialmdp.physical.stimulus import DEMO_SCENARIOS, demo_jobs
+    from socialmdp.stimuli.stimulus import DEMO_SCENARIOS, demo_jobs
 
     jobs = demo_jobs() if args.steps is None else demo_jobs(steps=args.steps)
     print(f"demo: {len(jobs)} videos ({', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())}) "
