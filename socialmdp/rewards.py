@@ -51,6 +51,18 @@ class SocialGoal(enum.Enum):
 
 SOCIAL_GOALS = tuple(SocialGoal)
 
+MAX_LEVEL = 4
+"""The deepest reasoning level accepted anywhere (scenario files, the CLI, `SocialAgent`). Each level adds a
+nested solve per hypothesis, and a level far beyond what the paper studies (2) is more likely a typo than a
+question; docs/PERFORMANCE.md gives the seconds per decision by level."""
+
+
+def check_level(level: int, where: str = "level") -> int:
+    """``level`` if it lies in 0..MAX_LEVEL; otherwise ValueError naming ``where`` and the value."""
+    if isinstance(level, bool) or not isinstance(level, int | np.integer) or not 0 <= level <= MAX_LEVEL:
+        raise ValueError(f"{where} must be an integer from 0 to {MAX_LEVEL}, got {level!r}")
+    return int(level)
+
 
 @dataclass(frozen=True, order=True)
 class PhysicalGoal:

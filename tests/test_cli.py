@@ -47,3 +47,11 @@ def test_bad_input_exits_2_with_a_message(tmp_path, capsys):
     assert main(["run", "--scenario", "99"]) == 2
     assert "between 1 and 72, got 99" in capsys.readouterr().err
     assert main(["run", "--scenario", "1", "--layout", str(tmp_path / "none.txt")]) == 2
+
+
+def test_a_level_above_the_maximum_is_refused_with_exit_2(capsys):
+    from socialmdp.cli import main
+
+    assert main(["run", "--scenario", "3", "--yellow-level", "99", "--steps", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["socialmdp: error: yellow level must be an integer from 0 to 4, got 99"]

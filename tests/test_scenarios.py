@@ -28,8 +28,10 @@ def test_72_in_the_papers_order():
 
 def test_levels_are_selectable_and_checked():
     assert paper_scenario(1).with_levels(1, 3).levels == (1, 3)
-    with pytest.raises(ValueError, match="yellow level must be >= 0, got -1"):
+    with pytest.raises(ValueError, match="yellow level must be an integer from 0 to 4, got -1"):
         paper_scenario(1).with_levels(-1)
+    with pytest.raises(ValueError, match="red level must be an integer from 0 to 4, got 99"):
+        paper_scenario(1).with_levels(red=99)
     with pytest.raises(ValueError, match="between 1 and 72, got 73"):
         paper_scenario(73)
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, default_goals
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, check_level, default_goals
 from socialmdp.world.grid import N_ACTIONS
 from socialmdp.world.layout import AGENTS, Layout
 
@@ -98,8 +98,7 @@ class SocialAgent:
     def __post_init__(self) -> None:
         if self.index not in (0, 1):
             raise ValueError(f"index must be 0 (yellow) or 1 (red), got {self.index}")
-        if self.level < 0:
-            raise ValueError(f"level must be >= 0, got {self.level}")
+        check_level(self.level)
         self.rng = np.random.default_rng(self.seed)
         if self.level >= 1:
             self.belief = Belief.uniform(hypothesis_space(self.goals, self.socials))

@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
-from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
 from socialmdp.world.layout import Layout, builtin_layout, load_layout
 
 DEFAULT_LEVELS = (2, 1)
@@ -59,8 +59,7 @@ class Scenario:
     def with_levels(self, yellow: int | None = None, red: int | None = None) -> Scenario:
         levels = (self.levels[0] if yellow is None else yellow, self.levels[1] if red is None else red)
         for who, lv in zip(("yellow", "red"), levels):
-            if lv < 0:
-                raise ValueError(f"{who} level must be >= 0, got {lv}")
+            check_level(lv, f"{who} level")
         return replace(self, levels=levels)
 
     def describe(self) -> str:
@@ -165,8 +164,7 @@ def load_scenario_file(path: str | Path) -> Scenario:
         except ValueError as e:
             raise ValueError(f"{w} field 'social' = {social_text!r}: {e}") from None
         level = _field(table, "level", int, w, DEFAULT_LEVELS[len(levels)])
-        if level < 0:
-            raise ValueError(f"{w} field 'level' must be >= 0, got {level}")
+        check_level(level, f"{w} field 'level'")
         types.append(AgentType(goal, social))
         levels.append(level)
     name = _field(data, "name", str, where, path.stem)
