@@ -3,6 +3,8 @@
 One mechanism for every writer in the package (trajectories, evaluation results, sidecars,
 manifests, stills): write to a temporary file in the same folder (so the rename is atomic),
 rename it over the final name, and remove the temporary file on any failure, Ctrl-C included.
+Files get the mode a plain ``open()`` would give them (0666 less the user's umask), not the 0600 of
+``tempfile.mkstemp``, so a trajectory is as readable as the video beside it.
 """
 
 from __future__ import annotations
@@ -15,6 +17,24 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+
+def current_umask() -> int:
+    """Returns the process's umask without changing it (from /proc where it can, else by setting it back)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def default_file_mode() -> int:
+    """Mode of a new file under the current umask: ``0o666 & ~umask`` (0644 under the usual 022)."""
+    return 0o666 & ~current_umask()
 
 
 def replace_durably(tmp: Path, final: Path) -> None:
@@ -42,6 +62,7 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None], *,
     path.parent.mkdir(parents=True, exist_ok=True)
     if tmp is None:
         fd, name = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp" + path.suffix, dir=path.parent)
+        os.fchmod(fd, default_file_mode())  # mkstemp makes 0600 whatever the umask says
         os.close(fd)
         tmp = Path(name)
     try:
