@@ -10,6 +10,7 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
 import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -153,15 +154,41 @@ def _remove_partials(out_dir: Path, stems: Sequence[str]) -> None:
     partial_path(out_dir / MANIFEST_NAME).unlink(missing_ok=True)
 
 
-class _Terminated(SystemExit):
-    """Raised in a worker by SIGTERM, so that the job's ``with`` blocks remove their partial files."""
+class Terminated(SystemExit):
+    """Raised by SIGTERM (in the runner and in its workers), so that ``with`` blocks remove partial files.
+
+    A SystemExit with code 143 (128 + SIGTERM): uncaught, the process ends with that status and no traceback,
+    as if killed by the signal, but only after the clean-up a Ctrl-C gets.
+    """
 
 
 def _on_sigterm(signum: int, frame: Any) -> None:
-    raise _Terminated(128 + signum)
+    raise Terminated(128 + signum)
+
+
+@contextlib.contextmanager
+def sigterm_unwinds() -> Iterator[None]:
+    """Within the block SIGTERM raises :class:`Terminated` instead of ending the process on the spot.
+
+    Only the main thread can set signal handlers; elsewhere the block changes nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+#: True in a batch worker process (set by its initializer).
+_IN_WORKER = False
 
 
 def _init_worker(parent_pid: int) -> None:
+    global _IN_WORKER
+    _IN_WORKER = True
     # Ctrl-C reaches the whole process group: only the parent acts on it, and stops workers with SIGTERM.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _on_sigterm)
@@ -180,7 +207,9 @@ def _run_job(job: Job, out_dir: Path) -> dict[str, Any]:
     start = time.perf_counter()
     try:
         frames = job.fn(video, sidecar, **job.params)
-    except _Terminated:
+    except Terminated:
+        if not _IN_WORKER:
+            raise  # in the runner's own process: its clean-up runs on the way up
         # The job's writers have removed their partial files on the way up; nothing useful is left to send.
         os._exit(143)
     seconds = time.perf_counter() - start
@@ -292,8 +321,9 @@ def run_batch(
     A job counts as finished when the manifest has its entry, its fingerprint (function and parameters) is
     unchanged and the files' SHA-256 match; anything else is redone. Partial files left by a killed run are
     removed first. The manifest is rewritten atomically after each finished job, so a run killed at any point
-    loses at most the jobs in flight. On Ctrl-C the workers are stopped (their partial files removed), the
-    manifest keeps what finished, and KeyboardInterrupt is raised again.
+    loses at most the jobs in flight. On Ctrl-C or SIGTERM the workers are stopped (their partial files
+    removed), the manifest keeps what finished, and KeyboardInterrupt (or :class:`Terminated`, exit status
+    143) is raised again.
 
     Args:
         jobs: the jobs, with unique stems.
@@ -313,12 +343,13 @@ def run_batch(
         RuntimeError: another runner holds the folder.
         gl.RenderBackendError: no OpenGL backend works (with ``check_backend``).
         KeyboardInterrupt: the run was interrupted (after cleaning up).
+        Terminated: the run got SIGTERM (after cleaning up).
     """
     _check_jobs(jobs)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    with _folder_lock(out):
+    with sigterm_unwinds(), _folder_lock(out):
         _remove_partials(out, [job.stem for job in jobs])
         entries = load_manifest(out)
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem))]
@@ -353,7 +384,7 @@ def run_batch(
                         finish(job, entry, None)
             elif todo:
                 _run_in_pool(todo, out, min(workers or os.cpu_count() or 1, len(todo)), finish)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Terminated):
             _remove_partials(out, [job.stem for job in todo])
             raise
         finally:
@@ -396,9 +427,9 @@ def _run_in_pool(
                 else:
                     finish(job, entry, None)
     except BaseException:
-        for future in pending:
-            future.cancel()
+        # No Future.cancel() here: the executor's manager thread marks every pending future broken once the
+        # workers are gone, and on a cancelled one that raises InvalidStateError, whose traceback it prints.
         _stop_workers([p for p in multiprocessing.active_children() if p not in before], timeout=10.0)
-        executor.shutdown(wait=False, cancel_futures=True)
+        executor.shutdown(wait=False)
         raise
     executor.shutdown(wait=True)

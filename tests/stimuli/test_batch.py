@@ -84,18 +84,25 @@ def tiny_jobs(folder: Path) -> list[batch.Job]:
     ]
 
 
-def start_batch(folder: Path, out: Path) -> subprocess.Popen[str]:
-    """Runs ``tiny_jobs`` with one worker in a separate Python, as a user's batch would run."""
+def start_batch(folder: Path, out: Path, workers: int = 1, more: int = 0) -> subprocess.Popen[str]:
+    """Runs ``tiny_jobs`` (and ``more`` quick ones) in a separate Python, as a user's batch would run.
+
+    The runner leads its own process group with the default SIGINT handler, as a command typed in a
+    terminal does, so that a test can send Ctrl-C to the whole group.
+    """
     script = (
         "import sys\n"
         f"sys.path.insert(0, {str(HERE)!r})\n"
         "from pathlib import Path\n"
-        "from test_batch import tiny_jobs\n"
-        "from socialmdp.stimuli.batch import run_batch\n"
-        f"summary = run_batch(tiny_jobs(Path({str(folder)!r})), {str(out)!r}, workers=1)\n"
-        "print('done', *summary.done)\n"
-        "print('skipped', *summary.skipped)\n"
-        "sys.exit(0 if summary.ok else 1)\n"
+        "from test_batch import tiny_jobs, render_clip\n"
+        "from socialmdp.stimuli.batch import Job, run_batch\n"
+        f"jobs = tiny_jobs(Path({str(folder)!r}))\n"
+        f"jobs += [Job(f'e{{i}}', render_clip, {{'speed': 3.0 + i}}) for i in range({more})]\n"
+        "if __name__ == '__main__':\n"
+        f"  summary = run_batch(jobs, {str(out)!r}, workers={workers})\n"
+        "  print('done', *summary.done)\n"
+        "  print('skipped', *summary.skipped)\n"
+        "  sys.exit(0 if summary.ok else 1)\n"
     )
     environ = dict(os.environ, PYTHONPATH=str(PACKAGE_PARENT))
     return subprocess.Popen(
@@ -105,6 +112,8 @@ def start_batch(folder: Path, out: Path) -> subprocess.Popen[str]:
         text=True,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # a background shell ignores it
     )
 
 
@@ -241,3 +250,40 @@ def test_progress_bar_counts_and_estimates(capsys):
     lines = capsys.readouterr().err.splitlines()  # not a terminal: one line per job
     assert lines[0].startswith("[##------] 1/4") and "ETA" in lines[0] and lines[0].endswith("a")
     assert lines[1].startswith("[####----] 2/4") and "1 failed" in lines[1] and lines[1].endswith("b FAILED")
+
+
+def listing(out: Path) -> list[str]:
+    return sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+
+
+@pytest.mark.render
+def test_sigterm_in_process_cleans_up_like_ctrl_c(tmp_path):
+    # `timeout -s TERM 25 socialmdp render --scenario N` renders in the runner's own process (workers=0).
+    folder, out = tmp_path, tmp_path / "renders"
+    run = start_batch(folder, out, workers=0)
+    wait_for(folder / "held", run)
+    assert (out / "c.partial.mp4").exists()  # mid-video
+    os.killpg(run.pid, signal.SIGTERM)
+    _, err = run.communicate(timeout=60)
+    assert run.returncode == 143, err
+    assert "Traceback" not in err
+    assert listing(out) == ["a.json", "a.mp4", "b.json", "b.mp4", "manifest.json"]
+    assert set(manifest_entries(out)) == {"a", "b"}
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_to_the_group_with_workers_stops_cleanly(tmp_path, sig):
+    # Ctrl-C in a terminal reaches runner and workers; jobs still queued behind the busy workers made the
+    # executor's manager thread print an InvalidStateError traceback when their futures had been cancelled.
+    folder, out = tmp_path, tmp_path / "renders"
+    run = start_batch(folder, out, workers=2, more=4)
+    worker = wait_for(folder / "held", run)
+    os.killpg(run.pid, sig)
+    _, err = run.communicate(timeout=60)
+    assert run.returncode != 0
+    assert "InvalidStateError" not in err and "Exception in thread" not in err, err
+    assert gone(worker, timeout=5.0)
+    assert not [p.name for p in out.iterdir() if video.is_partial(p)]
+    for stem, entry in manifest_entries(out).items():  # whatever finished is whole and listed
+        assert entry["sha256"] == batch.sha256_file(out / f"{stem}.mp4")
