@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import hashlib
 import json
 import multiprocessing
@@ -21,6 +22,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from socialmdp.stimuli import gl
+from socialmdp.stimuli import previews as previews_module
 from socialmdp.stimuli.video import partial_path, write_json_atomic
 
 #: Version of the manifest layout.
@@ -30,7 +32,8 @@ MANIFEST_NAME = "manifest.json"
 #: Lock file that keeps two runners out of one folder.
 LOCK_NAME = ".batch.lock"
 
-#: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written``. It must write both files
+#: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written`` (or a mapping with ``frames``
+#: and ``timings``, seconds by stage, which go into the manifest entry). It must write both files
 #: through the atomic writers of :mod:`socialmdp.stimuli.video`, and be importable by name (module level),
 #: since workers are started with "spawn" (an EGL context does not survive ``fork``).
 JobFunction = Callable[..., int]
@@ -95,6 +98,11 @@ def _outputs(out_dir: Path, stem: str) -> tuple[Path, Path]:
     return out_dir / f"{stem}.mp4", out_dir / f"{stem}.json"
 
 
+def _preview_paths(out_dir: Path, stem: str) -> tuple[Path, Path]:
+    return (out_dir / f"{stem}{previews_module.POSTER_SUFFIX}",
+            out_dir / f"{stem}{previews_module.STRIP_SUFFIX}")
+
+
 def _check_jobs(jobs: Sequence[Job]) -> None:
     seen: set[str] = set()
     for job in jobs:
@@ -144,14 +152,17 @@ def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None) -> boo
     video, sidecar = _outputs(out_dir, job.stem)
     if not (video.is_file() and sidecar.is_file()):
         return False
+    if "poster" in entry and not all(p.is_file() for p in _preview_paths(out_dir, job.stem)):
+        return False
     return sha256_file(video) == entry.get("sha256") and sha256_file(sidecar) == entry.get("sidecar_sha256")
 
 
 def _remove_partials(out_dir: Path, stems: Sequence[str]) -> None:
     for stem in stems:
-        for path in _outputs(out_dir, stem):
+        for path in (*_outputs(out_dir, stem), *_preview_paths(out_dir, stem)):
             partial_path(path).unlink(missing_ok=True)
-    partial_path(out_dir / MANIFEST_NAME).unlink(missing_ok=True)
+    for name in (MANIFEST_NAME, previews_module.CONTACT_SHEET_NAME):
+        partial_path(out_dir / name).unlink(missing_ok=True)
 
 
 class Terminated(SystemExit):
@@ -201,18 +212,20 @@ def _init_worker(parent_pid: int) -> None:
         os._exit(1)  # the parent died before prctl took effect
 
 
-def _run_job(job: Job, out_dir: Path) -> dict[str, Any]:
-    """Runs one job in a worker and returns its manifest entry."""
+def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, Any]:
+    """Runs one job in a worker and returns its manifest entry (with its poster and step strip)."""
     video, sidecar = _outputs(out_dir, job.stem)
     start = time.perf_counter()
     try:
-        frames = job.fn(video, sidecar, **job.params)
+        result = job.fn(video, sidecar, **job.params)
     except Terminated:
         if not _IN_WORKER:
             raise  # in the runner's own process: its clean-up runs on the way up
         # The job's writers have removed their partial files on the way up; nothing useful is left to send.
         os._exit(143)
     seconds = time.perf_counter() - start
+    frames, timings = (result.get("frames"), result.get("timings")) if isinstance(result, Mapping) else (
+        result, None)
     missing = [p.name for p in (video, sidecar) if not p.is_file()]
     if missing:
         raise RuntimeError(
@@ -222,7 +235,7 @@ def _run_job(job: Job, out_dir: Path) -> dict[str, Any]:
         raise RuntimeError(
             f"job {job.stem}: {job.fn.__qualname__} returned {frames!r}, expected the frame count"
         )
-    return {
+    entry = {
         "id": job.stem,
         "file": video.name,
         "sidecar": sidecar.name,
@@ -232,6 +245,14 @@ def _run_job(job: Job, out_dir: Path) -> dict[str, Any]:
         "seconds": round(seconds, 3),
         "config": job.fingerprint(),
     }
+    if timings is not None:
+        entry["timings"] = {name: round(float(value), 3) for name, value in timings.items()}
+    if with_previews:
+        start = time.perf_counter()
+        poster, strip = previews_module.write_previews(video, sidecar)
+        entry.update(poster=poster.name, strip=strip.name,
+                     preview_seconds=round(time.perf_counter() - start, 3))
+    return entry
 
 
 class ProgressBar:
@@ -315,6 +336,9 @@ def run_batch(
     workers: int | None = None,
     progress: bool | TextIO = True,
     check_backend: bool = True,
+    previews: bool = True,
+    scheduler: str | None = None,
+    retries: int = 2,
 ) -> BatchSummary:
     """Makes every job's video and sidecar in ``out_dir``, skipping those already finished.
 
@@ -334,6 +358,14 @@ def run_batch(
         check_backend: before starting workers, find a working OpenGL backend by a probe render in a
             subprocess and pass it to the workers through ``MUJOCO_GL`` (about a second); raises
             ``gl.RenderBackendError`` when there is none.
+        previews: after each video, write its poster and step strip (:mod:`socialmdp.stimuli.previews`),
+            and at the end the batch's ``contact_sheet.png``.
+        scheduler: None for the local process pool (``workers``); "local" for a Dask ``LocalCluster`` of
+            ``workers`` processes made for this run; or a Dask scheduler's address, "tcp://HOST:8786", whose
+            workers see ``out_dir`` under the same path (a shared folder). One Dask task per video; see
+            :mod:`socialmdp.stimuli.dask_cluster`.
+        retries: with Dask, times a job that raised is run again (a worker that died is replaced and its
+            job rescheduled by Dask itself, up to ``distributed.scheduler.allowed-failures`` times).
 
     Returns:
         What was done, skipped and failed.
@@ -373,37 +405,52 @@ def run_batch(
             if bar is not None:
                 bar.advance(job.stem, ok=entry is not None)
 
+        run = functools.partial(_run_job, out_dir=out, with_previews=previews)
         try:
-            if workers == 0:
-                for job in todo:
-                    try:
-                        entry = _run_job(job, out)
-                    except Exception as err:
-                        finish(job, None, _error_text(err))
-                    else:
-                        finish(job, entry, None)
-            elif todo:
-                _run_in_pool(todo, out, min(workers or os.cpu_count() or 1, len(todo)), finish)
+            if not todo:
+                pass
+            elif scheduler is not None:
+                from socialmdp.stimuli import dask_cluster
+
+                dask_cluster.run_on_dask(todo, run, finish, scheduler, workers=workers, retries=retries)
+            elif workers == 0:
+                _run_serially(todo, run, finish)
+            else:
+                _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish)
         except (KeyboardInterrupt, Terminated):
             _remove_partials(out, [job.stem for job in todo])
             raise
         finally:
             if bar is not None:
                 bar.close()
+        if previews:
+            previews_module.write_contact_sheet(out, [job.stem for job in jobs if job.stem in entries])
     return BatchSummary(tuple(done), skipped, failed, out / MANIFEST_NAME, time.perf_counter() - start)
 
 
-def _error_text(err: BaseException) -> str:
+def error_text(err: BaseException) -> str:
+    """The last line of an exception's report, e.g. ``RuntimeError: no scene today``."""
     last = traceback.format_exception_only(type(err), err)[-1].strip()
     return last
 
 
-def _run_in_pool(
-    todo: Sequence[Job],
-    out: Path,
-    workers: int,
-    finish: Callable[[Job, dict[str, Any] | None, str | None], None],
-) -> None:
+#: ``run(job) -> manifest entry``: :func:`_run_job` bound to the output folder; picklable.
+JobRunner = Callable[[Job], dict[str, Any]]
+#: ``finish(job, entry, error)``: records a finished job (entry) or a failed one (error text).
+Finisher = Callable[[Job, "dict[str, Any] | None", "str | None"], None]
+
+
+def _run_serially(todo: Sequence[Job], run: JobRunner, finish: Finisher) -> None:
+    for job in todo:
+        try:
+            entry = run(job)
+        except Exception as err:
+            finish(job, None, error_text(err))
+        else:
+            finish(job, entry, None)
+
+
+def _run_in_pool(todo: Sequence[Job], run: JobRunner, workers: int, finish: Finisher) -> None:
     before = set(multiprocessing.active_children())
     executor = ProcessPoolExecutor(
         max_workers=workers,
@@ -413,7 +460,7 @@ def _run_in_pool(
     )
     pending: dict[Future[dict[str, Any]], Job] = {}
     try:
-        pending = {executor.submit(_run_job, job, out): job for job in todo}
+        pending = {executor.submit(run, job): job for job in todo}
         while pending:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
@@ -423,7 +470,7 @@ def _run_in_pool(
                 except BrokenProcessPool:
                     finish(job, None, "its worker process died (crash or kill)")
                 except Exception as err:
-                    finish(job, None, _error_text(err))
+                    finish(job, None, error_text(err))
                 else:
                     finish(job, entry, None)
     except BaseException:

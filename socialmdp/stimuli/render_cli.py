@@ -93,10 +93,19 @@ def add_render_parsers(subparsers: Any) -> None:
                         "red stays at level 1")
     p.add_argument("--workers", type=_workers, default=None, metavar="K",
                    help="worker processes (default: one per core; 0 renders in this process)")
+    cluster = p.add_mutually_exclusive_group()
+    cluster.add_argument("--dask", choices=("local",), default=None,
+                         help="run one Dask task per video on a LocalCluster of --workers processes")
+    cluster.add_argument("--scheduler", metavar="tcp://HOST:8786", default=None,
+                         help="run one Dask task per video on this scheduler's workers (they must see --out "
+                              "under the same path); see the README")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     _add_look(p, preset="stimulus")
     p.add_argument("--caption", action="store_true",
                    help="burn scenario, step and time into each frame (debugging; not for participants)")
+    p.add_argument("--encoding", choices=("archive", "web"), default="archive",
+                   help="archive (default): crf 18, no cap; web: H.264 High, yuv420p, +faststart, at most "
+                        "1280x720 and 2 Mbit/s (15 MB per minute), for jsPsych, PsychoPy and browsers")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",
                    help="discrete steps per episode (default: the scenario's, 30)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="seeds both robots (default: 0)")
@@ -132,11 +141,11 @@ def _check_backend() -> str:
     return gl.exit_unless_backend_works()
 
 
-def _run(jobs: list, out: Path, workers: int | None) -> int:
+def _run(jobs: list, out: Path, workers: int | None, scheduler: str | None = None) -> int:
     """Runs jobs through the batch runner, prints the outcome; returns the exit status."""
     from socialmdp.stimuli.batch import run_batch
 
-    summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False)
+    summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False, scheduler=scheduler)
     for stem, error in summary.failed.items():
         print(f"socialmdp: {stem} failed: {error}", file=sys.stderr)
     print(f"{len(summary.done)} rendered, {len(summary.skipped)} already there, "
@@ -153,13 +162,17 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     width, height = args.size
     settings = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
-                              caption=args.caption)
+                              caption=args.caption, encoding=args.encoding)
     numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
     horizon = PlannerConfig().horizon if args.horizon is None else args.horizon
     jobs = paper_jobs(numbers, args.levels, settings=settings, seed=args.seed, steps=args.steps,
                       horizon=horizon)
     print(f"rendering {len(jobs)} video(s) with {backend}", flush=True)
-    return _run(jobs, args.out, 0 if len(jobs) == 1 and args.workers is None else args.workers)
+    scheduler = args.scheduler or args.dask
+    if scheduler is not None and args.workers == 0:
+        raise ValueError("--workers 0 (this process) cannot be combined with --dask or --scheduler")
+    in_process = len(jobs) == 1 and args.workers is None and scheduler is None
+    return _run(jobs, args.out, 0 if in_process else args.workers, scheduler)
 
 
 def cmd_stills(args: argparse.Namespace) -> int:

@@ -25,7 +25,8 @@ from socialmdp.stimuli.batch import Job
 from socialmdp.physical.episode import DEFAULT_PLANNER_CONFIG, PhysicalTrajectory, run_physical
 from socialmdp.stimuli.render import FrameRenderer, preset_by_name
 from socialmdp.physical.scene import DEFAULT_CELL_SIZE, ROOT_BODY
-from socialmdp.stimuli.video import DEFAULT_FPS, VideoWriter, write_sidecar
+from socialmdp.stimuli.video import (ARCHIVE, DEFAULT_FPS, Encoding, VideoWriter, encoding_by_name,
+                                     write_sidecar)
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import Scenario, paper_scenario
 from socialmdp.world.layout import AGENTS
@@ -54,6 +55,8 @@ class RenderSettings:
             seconds, so the video plays in real time).
         crf: x264 constant rate factor (18: visually lossless).
         encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
+        encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.stimuli.video.WEB``:
+            H.264 High, a bit-rate cap, at most 1280x720; its own crf and speed preset).
     """
 
     camera: str = "stage"
@@ -64,8 +67,10 @@ class RenderSettings:
     fps: float = DEFAULT_FPS
     crf: int = 18
     encoder_preset: str = "medium"
+    encoding: str = "archive"
 
     def __post_init__(self) -> None:
+        encoding_by_name(self.encoding).check_size(self.width, self.height)  # raises naming the problem
         if self.camera not in CAMERAS:
             raise ValueError(f"camera {self.camera!r} is not one of {', '.join(CAMERAS)}")
         preset_by_name(self.preset)  # raises with the known names
@@ -76,6 +81,14 @@ class RenderSettings:
             )
         if not self.fps > 0:
             raise ValueError(f"fps={self.fps} must be positive")
+
+    @property
+    def video_encoding(self) -> Encoding:
+        """The x264 settings: the named encoding, with ``crf`` and ``encoder_preset`` for "archive"."""
+        chosen = encoding_by_name(self.encoding)
+        if chosen is not ARCHIVE:
+            return chosen
+        return replace(chosen, crf=self.crf, encoder_preset=self.encoder_preset)
 
     @property
     def size(self) -> str:
@@ -281,8 +294,8 @@ def render_stimulus(
     timings = StimulusTimings()
     start = time.perf_counter()
     with contextlib.ExitStack() as stack:
-        writer = stack.enter_context(VideoWriter(
-            video_path, fps=settings.fps, crf=settings.crf, encoder_preset=settings.encoder_preset))
+        writer = stack.enter_context(VideoWriter(video_path, fps=settings.fps,
+                                                 encoding=settings.video_encoding))
         state: dict[str, Any] = {}
 
         def on_frame(model: mujoco.MjModel, data: mujoco.MjData, sim_time: float, step_index: int) -> None:
@@ -354,8 +367,9 @@ def _sidecar(
             "height": settings.height,
             "frames": len(frames),
             "duration": _round(len(frames) / settings.fps),
-            "crf": settings.crf,
-            "encoder_preset": settings.encoder_preset,
+            "crf": settings.video_encoding.crf,
+            "encoder_preset": settings.video_encoding.encoder_preset,
+            "encoding": asdict(settings.video_encoding),
         },
         "alignment": (
             "frames[i] describes video frame i (0-based), shown from i/fps seconds into the video; 'time' is "
@@ -411,6 +425,7 @@ def render_paper_job(
     seed: int = 0,
     steps: int | None = None,
     horizon: int = PlannerConfig.horizon,
+    encoding: str = "archive",
 ) -> int:
     """A batch job (``socialmdp.stimuli.batch.Job.fn``): one paper scenario's video and sidecar.
 
@@ -428,12 +443,14 @@ def render_paper_job(
         seed: seeds both robots.
         steps: episode length; default the scenario's (30).
         horizon: the fast planner's search depth.
+        encoding: see :class:`RenderSettings`.
 
     Returns:
         Frames written.
     """
     chosen = paper_scenario(scenario).with_levels(yellow_level, red_level)
-    settings = RenderSettings(camera=camera, width=width, height=height, preset=preset, caption=caption)
+    settings = RenderSettings(camera=camera, width=width, height=height, preset=preset, caption=caption,
+                              encoding=encoding)
     config = replace(PlannerConfig(), horizon=horizon)
     result = render_stimulus(chosen, video_path, sidecar_path, settings=settings, config=config, seed=seed,
                              steps=steps)
@@ -477,6 +494,8 @@ def paper_jobs(
                       "camera": settings.camera, "width": settings.width, "height": settings.height,
                       "preset": settings.preset, "caption": settings.caption, "seed": int(seed),
                       "steps": steps, "horizon": int(horizon)}
+            if settings.encoding != ARCHIVE.name:  # absent by default: finished videos keep their fingerprint
+                params["encoding"] = settings.encoding
             stem = stem_prefix + stimulus_stem(number, (level, red_level), settings.camera)
             jobs.append(Job(stem, render_paper_job, params))
     return jobs

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 import os
+import re
+import struct
+import subprocess
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -11,6 +14,7 @@ from types import TracebackType
 from typing import Any
 
 import imageio.v2 as imageio
+import imageio_ffmpeg
 import numpy as np
 
 from socialmdp.atomic import replace_durably
@@ -22,6 +26,78 @@ SIDECAR_SCHEMA_VERSION = 1
 DEFAULT_FPS = 30.0
 #: Marker in the names of files being written; a finished file never has it, a killed run leaves it behind.
 PARTIAL_MARK = ".partial"
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """How frames become H.264: x264 settings and the limits a player or a browser may impose.
+
+    Attributes:
+        name: the encoding's name ("archive", "web", or your own).
+        crf: x264 constant rate factor, 0 (lossless) to 51.
+        encoder_preset: x264 speed preset ("ultrafast" ... "veryslow").
+        profile: H.264 profile ("baseline", "main", "high"), or None for x264's choice.
+        level: H.264 level, e.g. "4.0", or None for x264's choice.
+        maxrate_kbps: cap on the bit rate in kbit/s (x264's VBV, with a one-second buffer), or None.
+        max_size: largest (width, height), or None for any.
+    """
+
+    name: str
+    crf: int
+    encoder_preset: str
+    profile: str | None = None
+    level: str | None = None
+    maxrate_kbps: int | None = None
+    max_size: tuple[int, int] | None = None
+
+    @property
+    def megabytes_per_minute(self) -> float | None:
+        """The bit-rate cap as file size: ``maxrate_kbps * 60 / 8 / 1000`` MB per minute of video."""
+        return None if self.maxrate_kbps is None else self.maxrate_kbps * 60 / 8 / 1000
+
+    def check_size(self, width: int, height: int) -> None:
+        """Raises ValueError naming the size and the limit when a frame is too large for this encoding."""
+        if self.max_size is not None and (width > self.max_size[0] or height > self.max_size[1]):
+            raise ValueError(f"size {width}x{height} exceeds the {self.name} encoding's "
+                             f"{self.max_size[0]}x{self.max_size[1]}")
+
+    def ffmpeg_params(self) -> list[str]:
+        """Arguments for ffmpeg's libx264 output, ``+faststart`` included (the index before the data, so
+        that a browser starts playing before the whole file has arrived)."""
+        params = ["-crf", str(self.crf), "-preset", self.encoder_preset]
+        if self.profile is not None:
+            params += ["-profile:v", self.profile]
+        if self.level is not None:
+            params += ["-level:v", self.level]
+        if self.maxrate_kbps is not None:
+            params += ["-maxrate", f"{self.maxrate_kbps}k", "-bufsize", f"{self.maxrate_kbps}k"]
+        return params + ["-movflags", "+faststart"]
+
+
+#: The default: visually lossless (crf 18) at x264's "medium" speed, no cap; for analysis and archives.
+ARCHIVE = Encoding("archive", crf=18, encoder_preset="medium")
+#: For jsPsych, PsychoPy and browsers: H.264 High profile, level 4.0 (every browser and phone since about
+#: 2012 plays it), yuv420p, ``+faststart``, at most 1280x720, crf 23, and at most 2 Mbit/s (15 MB per
+#: minute). The cap is a VBV rate with a one-second buffer: a clip of ``d`` seconds averages at most
+#: ``2000 * (1 + 1 / d)`` kbit/s. The project's scenes are flat-shaded and mostly still, so the cap rarely
+#: binds (a 640x480 stage video is about 0.1-0.3 Mbit/s).
+WEB = Encoding("web", crf=23, encoder_preset="medium", profile="high", level="4.0", maxrate_kbps=2000,
+               max_size=(1280, 720))
+#: Encodings by name, for command lines.
+ENCODINGS: dict[str, Encoding] = {e.name: e for e in (ARCHIVE, WEB)}
+
+
+def encoding_by_name(name: str) -> Encoding:
+    """Returns the encoding called ``name``.
+
+    Raises:
+        ValueError: unknown name; the message lists the known ones.
+    """
+    try:
+        return ENCODINGS[name]
+    except KeyError:
+        known = ", ".join(sorted(ENCODINGS))
+        raise ValueError(f"unknown encoding {name!r}; known encodings: {known}") from None
 
 
 def partial_path(path: Path) -> Path:
@@ -67,6 +143,7 @@ class VideoWriter:
         crf: int = 18,
         encoder_preset: str = "medium",
         macro_block_size: int = 16,
+        encoding: Encoding | None = None,
     ) -> None:
         """Prepares the writer; ffmpeg starts with the first frame.
 
@@ -76,10 +153,16 @@ class VideoWriter:
             crf: x264 constant rate factor, 0 (lossless) to 51; 18 is visually lossless.
             encoder_preset: x264 speed preset ("ultrafast" ... "veryslow").
             macro_block_size: frame sides must be multiples of it (>= 2, even).
+            encoding: all x264 settings at once (e.g. :data:`WEB`); when given, ``crf`` and
+                ``encoder_preset`` are not used, and frames larger than its ``max_size`` are refused.
 
         Raises:
             ValueError: bad suffix, fps, crf or macro_block_size.
         """
+        if encoding is None:
+            encoding = Encoding("custom", crf=crf, encoder_preset=encoder_preset)
+        crf, encoder_preset = encoding.crf, encoding.encoder_preset
+        self.encoding = encoding
         self.path = Path(path)
         if self.path.suffix.lower() != ".mp4":
             raise ValueError(f"video path {self.path} must end in .mp4")
@@ -139,6 +222,7 @@ class VideoWriter:
                 f"frame size {width}x{height} is not a multiple of macro_block_size={block}; use e.g. "
                 f"{width - width % block}x{height - height % block}, or macro_block_size=2 for any even size"
             )
+        self.encoding.check_size(width, height)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.size = (width, height)
         self._writer = imageio.get_writer(
@@ -150,7 +234,7 @@ class VideoWriter:
             pixelformat="yuv420p",
             macro_block_size=block,
             quality=None,  # rate control by crf below instead of imageio's 0-10 scale
-            ffmpeg_params=["-crf", str(self.crf), "-preset", self.encoder_preset, "-movflags", "+faststart"],
+            ffmpeg_params=self.encoding.ffmpeg_params(),
             ffmpeg_log_level="error",
         )
 
@@ -298,4 +382,88 @@ def read_video_info(path: str | os.PathLike[str]) -> VideoInfo:
         codec=str(meta.get("codec", "")),
         pix_fmt=str(meta.get("pix_fmt", "")),
         fps=float(meta.get("fps", 0.0)),
+    )
+
+
+@dataclass(frozen=True)
+class StreamProbe:
+    """A video file's container and stream facts, as ``ffmpeg -i`` reports them (no decoding).
+
+    Attributes:
+        codec: e.g. "h264".
+        profile: e.g. "High" (empty when ffmpeg names none).
+        pix_fmt: e.g. "yuv420p".
+        width: frame width in pixels.
+        height: frame height in pixels.
+        fps: frames per second.
+        duration: seconds.
+        bitrate_kbps: the whole file's average bit rate, kbit/s.
+        faststart: the MP4's index (``moov``) comes before its media data (``mdat``).
+    """
+
+    codec: str
+    profile: str
+    pix_fmt: str
+    width: int
+    height: int
+    fps: float
+    duration: float
+    bitrate_kbps: float
+    faststart: bool
+
+    @property
+    def megabytes_per_minute(self) -> float:
+        """The average bit rate as file size per minute of video."""
+        return self.bitrate_kbps * 60 / 8 / 1000
+
+
+_STREAM_LINE = re.compile(
+    r"Video: (?P<codec>\w+)(?: \((?P<profile>[^)]*)\))?.*?, (?P<pix>\w+)(?:\([^)]*\))?, "
+    r"(?P<w>\d+)x(?P<h>\d+).*?(?P<fps>[\d.]+) fps")
+_DURATION_LINE = re.compile(r"Duration: (?P<h>\d+):(?P<m>\d+):(?P<s>[\d.]+),.*bitrate: (?P<kbps>[\d.]+) kb/s")
+
+
+def mp4_top_boxes(path: str | os.PathLike[str]) -> list[str]:
+    """Types of an MP4's top-level boxes in file order, e.g. ``["ftyp", "moov", "free", "mdat"]``."""
+    kinds = []
+    with open(path, "rb") as handle:
+        size_total = os.fstat(handle.fileno()).st_size
+        offset = 0
+        while offset + 8 <= size_total:
+            handle.seek(offset)
+            size, kind = struct.unpack(">I4s", handle.read(8))
+            if size == 1:  # 64-bit size follows
+                size = struct.unpack(">Q", handle.read(8))[0]
+            elif size == 0:  # box runs to the end of the file
+                size = size_total - offset
+            kinds.append(kind.decode("latin-1"))
+            if size < 8:
+                break
+            offset += size
+    return kinds
+
+
+def probe_video(path: str | os.PathLike[str]) -> StreamProbe:
+    """Reads a video's stream facts with imageio's ffmpeg binary (``ffmpeg -i``, which prints what ffprobe
+    would) and its MP4 box order.
+
+    Raises:
+        ValueError: ffmpeg reports no video stream in the file.
+    """
+    done = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-i", str(path)],
+                          capture_output=True, text=True, timeout=60)
+    stream, header = _STREAM_LINE.search(done.stderr), _DURATION_LINE.search(done.stderr)
+    if stream is None or header is None:
+        raise ValueError(f"{path}: ffmpeg finds no video stream: {done.stderr.strip()[-300:]}")
+    boxes = mp4_top_boxes(path)
+    return StreamProbe(
+        codec=stream["codec"],
+        profile=stream["profile"] or "",
+        pix_fmt=stream["pix"],
+        width=int(stream["w"]),
+        height=int(stream["h"]),
+        fps=float(stream["fps"]),
+        duration=int(header["h"]) * 3600 + int(header["m"]) * 60 + float(header["s"]),
+        bitrate_kbps=float(header["kbps"]),
+        faststart="moov" in boxes and "mdat" in boxes and boxes.index("moov") < boxes.index("mdat"),
     )

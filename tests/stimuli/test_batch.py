@@ -145,6 +145,16 @@ def manifest_entries(out: Path) -> dict:
     return {e["id"]: e for e in json.loads((out / "manifest.json").read_text())["jobs"]}
 
 
+def listing(out: Path) -> list[str]:
+    return sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+
+
+def outputs(*stems: str) -> list[str]:
+    """What finished jobs leave in the folder (an interrupted run writes no contact sheet)."""
+    suffixes = (".json", ".mp4", ".poster.png", ".steps.png")
+    return sorted([f"{stem}{suffix}" for stem in stems for suffix in suffixes] + ["manifest.json"])
+
+
 @pytest.mark.render
 def test_interrupt_kill_and_resume(tmp_path):
     folder, out = tmp_path, tmp_path / "renders"
@@ -159,9 +169,7 @@ def test_interrupt_kill_and_resume(tmp_path):
     assert "KeyboardInterrupt" in err
     assert gone(worker, timeout=1.0), "the runner exited before its worker"
     assert set(manifest_entries(out)) == {"a", "b"}
-    assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == [
-        "a.json", "a.mp4", "b.json", "b.mp4", "manifest.json",
-    ]  # fmt: skip
+    assert listing(out) == outputs("a", "b")
     a_mtime = (out / "a.mp4").stat().st_mtime_ns
 
     # 2. SIGKILL of the runner while "c" is mid-video again: its worker must not outlive it.
@@ -252,8 +260,6 @@ def test_progress_bar_counts_and_estimates(capsys):
     assert lines[1].startswith("[####----] 2/4") and "1 failed" in lines[1] and lines[1].endswith("b FAILED")
 
 
-def listing(out: Path) -> list[str]:
-    return sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
 
 
 @pytest.mark.render
@@ -267,7 +273,7 @@ def test_sigterm_in_process_cleans_up_like_ctrl_c(tmp_path):
     _, err = run.communicate(timeout=60)
     assert run.returncode == 143, err
     assert "Traceback" not in err
-    assert listing(out) == ["a.json", "a.mp4", "b.json", "b.mp4", "manifest.json"]
+    assert listing(out) == outputs("a", "b")
     assert set(manifest_entries(out)) == {"a", "b"}
 
 

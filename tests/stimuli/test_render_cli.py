@@ -59,8 +59,8 @@ def run(args: list[str], env: dict[str, str], cwd: Path) -> subprocess.Completed
 def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypatch):
     seen = {}
     monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
-    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers: seen.update(jobs=jobs, workers=workers)
-                        or 0)
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(
+        jobs=jobs, workers=workers, scheduler=scheduler) or 0)
     args = parser().parse_args(["render", "--all", "--levels", "1,2", "--camera", "top", "--size", "320x240",
                                 "--preset", "fast", "--workers", "2", "--steps", "5", "--seed", "3"])
     assert args.func(args) == 0
@@ -77,8 +77,8 @@ def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypat
 def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     seen = {}
     monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
-    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers: seen.update(jobs=jobs, workers=workers)
-                        or 0)
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(
+        jobs=jobs, workers=workers, scheduler=scheduler) or 0)
     args = parser().parse_args(["render", "--scenario", "7"])
     args.func(args)
     (job,) = seen["jobs"]
@@ -86,9 +86,35 @@ def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     assert (job.params["preset"], job.params["width"], job.params["height"]) == ("stimulus", 640, 480)
 
 
+@pytest.mark.parametrize("flags, scheduler", [([], None), (["--dask", "local"], "local"),
+                                              (["--scheduler", "tcp://10.0.0.5:8786"], "tcp://10.0.0.5:8786")])
+def test_dask_flags_choose_the_scheduler_and_web_the_encoding(monkeypatch, flags, scheduler):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(
+        jobs=jobs, workers=workers, scheduler=scheduler) or 0)
+    args = parser().parse_args(["render", "--scenario", "7", "--encoding", "web", *flags])
+    args.func(args)
+    assert seen["scheduler"] == scheduler
+    assert seen["workers"] == (0 if scheduler is None else None)  # one video: in this process unless Dask
+    assert seen["jobs"][0].params["encoding"] == "web"
+
+
+def test_default_encoding_keeps_the_fingerprint_of_finished_videos(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(jobs=jobs)
+                        or 0)
+    args = parser().parse_args(["render", "--scenario", "7"])
+    args.func(args)
+    assert "encoding" not in seen["jobs"][0].params
+
+
 @pytest.mark.parametrize(
     "argv",
-    [["render"], ["render", "--scenario", "1", "--all"], ["render", "--all", "--levels", "1,x"],
+    [["render", "--all", "--dask", "local", "--scheduler", "tcp://h:8786"],
+     ["render", "--all", "--encoding", "mpeg2"], ["render"], ["render", "--scenario", "1", "--all"],
+     ["render", "--all", "--levels", "1,x"],
      ["render", "--all", "--levels", "1,1"], ["render", "--all", "--size", "640"],
      ["render", "--all", "--camera", "side"], ["render", "--all", "--steps", "0"],
      ["demo", "--workers", "-1"]],

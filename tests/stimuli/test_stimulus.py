@@ -206,3 +206,13 @@ def test_a_stimulus_job_is_resumable_through_run_batch(tmp_path):
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     (entry,) = manifest["jobs"]
     assert entry["frames"] == read_video_info(video).frames
+
+
+def test_web_encoding_is_refused_above_720p_and_archive_keeps_its_crf():
+    with pytest.raises(ValueError, match="1280x720"):
+        RenderSettings(encoding="web", width=1920, height=1088)
+    with pytest.raises(ValueError, match="known encodings"):
+        RenderSettings(encoding="dvd")
+    assert RenderSettings(crf=20).video_encoding.crf == 20
+    web = RenderSettings(encoding="web", width=1280, height=720).video_encoding
+    assert (web.profile, web.maxrate_kbps) == ("high", 2000)

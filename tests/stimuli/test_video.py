@@ -138,3 +138,40 @@ def test_sidecar_schema_version_is_checked(tmp_path):
     (tmp_path / "b.json").write_text(json.dumps({"schema_version": 99}))
     with pytest.raises(ValueError, match="schema_version 99"):
         video.read_sidecar(tmp_path / "b.json")
+
+
+def noise(rng: np.random.Generator, height: int, width: int) -> np.ndarray:
+    """Frames x264 cannot compress: the worst case for a bit-rate cap."""
+    return rng.integers(0, 256, size=(height, width, 3), dtype=np.uint8)
+
+
+def test_web_encoding_reads_back_as_high_profile_faststart_under_its_cap(tmp_path):
+    rng = np.random.default_rng(0)
+    seconds, fps = 3, 30
+    capped, plain = tmp_path / "web.mp4", tmp_path / "plain.mp4"
+    with video.VideoWriter(capped, fps=fps, encoding=video.WEB) as web, \
+            video.VideoWriter(plain, fps=fps, crf=video.WEB.crf) as uncapped:
+        for _ in range(seconds * fps):
+            frame = noise(rng, 240, 320)
+            web.append(frame)
+            uncapped.append(frame)
+    probe = video.probe_video(capped)
+    assert (probe.codec, probe.profile, probe.pix_fmt) == ("h264", "High", "yuv420p")
+    assert (probe.width, probe.height, probe.fps) == (320, 240, 30.0)
+    assert probe.faststart and video.mp4_top_boxes(capped).index("moov") < video.mp4_top_boxes(capped).index(
+        "mdat")
+    # The cap binds on noise (without it the same frames need several times the rate), and holds within the
+    # one-second VBV buffer a clip this short may spend on top of it.
+    cap = video.WEB.maxrate_kbps
+    assert video.probe_video(plain).bitrate_kbps > 2 * cap
+    assert probe.bitrate_kbps <= cap * (1 + 1 / seconds)
+    assert video.WEB.megabytes_per_minute == 15.0
+
+
+def test_web_encoding_refuses_frames_above_720p(tmp_path):
+    with pytest.raises(ValueError, match="1280x720"), video.VideoWriter(tmp_path / "big.mp4",
+                                                                        encoding=video.WEB) as writer:
+        writer.append(np.zeros((1088, 1920, 3), dtype=np.uint8))
+    assert leftovers(tmp_path) == []
+    with pytest.raises(ValueError, match="known encodings: archive, web"):
+        video.encoding_by_name("dvd")

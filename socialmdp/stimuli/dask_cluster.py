@@ -1,0 +1,112 @@
+"""Batch jobs on a Dask cluster: one task per video, on a LocalCluster or a scheduler on other machines.
+
+The runner (:func:`socialmdp.stimuli.batch.run_batch` with ``scheduler=``) stays the only writer of the
+manifest: workers render a video, its sidecar and previews into the shared output folder (atomically, as in
+the local pool) and send back the manifest entry, with SHA-256 and timings; the runner records it. So
+resuming works from any machine that sees the folder: a finished video is one whose files match its entry.
+
+Workers are processes (``processes=True``) with one thread each, so each renders in its own process and makes
+its own OpenGL context per video (an EGL context does not cross a fork or a thread). Dask spawns its worker
+processes (``distributed.worker.multiprocessing-method`` is "spawn" by default), which re-import
+``__main__``: a script that starts a batch keeps it under ``if __name__ == "__main__":``.
+
+Several machines::
+
+    dask scheduler --port 8786                                   # on one machine
+    dask worker tcp://HOST:8786 --nworkers 2 --nthreads 1         # on each machine, in the repository
+    socialmdp render --all --levels 1,2 --scheduler tcp://HOST:8786 --out /shared/renders
+
+Failures: a job that raises is run again ``retries`` times (``Client.submit(retries=...)``); a worker that
+dies (crash, kill, out of memory) is replaced by its nanny and Dask reschedules its job elsewhere, up to
+``distributed.scheduler.allowed-failures`` (3) deaths, then reports it failed (``KilledWorker``). A job
+killed mid-video leaves only a ``.partial`` file, which the retry overwrites and the runner removes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import socket
+from collections.abc import Sequence
+from typing import Any
+
+from socialmdp.stimuli.batch import Finisher, Job, JobRunner, error_text
+
+#: What ``scheduler=`` takes for a cluster made on this machine for one run.
+LOCAL = "local"
+
+
+def _run_on_worker(run: JobRunner, job: Job) -> dict[str, Any]:
+    """The Dask task: runs one job in the worker's process and names the worker in its entry."""
+    entry = run(job)
+    entry["host"] = socket.gethostname()
+    entry["pid"] = os.getpid()
+    return entry
+
+
+@contextlib.contextmanager
+def client_for(scheduler: str, workers: int | None = None) -> Any:
+    """A Dask client: of a new LocalCluster of ``workers`` processes ("local"), or of a running scheduler.
+
+    Raises:
+        ValueError: ``scheduler`` is neither "local" nor an address like "tcp://HOST:8786".
+    """
+    from distributed import Client, LocalCluster
+
+    if scheduler == LOCAL:
+        n = workers or os.cpu_count() or 1
+        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+            yield client
+        return
+    if "://" not in scheduler:
+        raise ValueError(f"scheduler {scheduler!r} must be 'local' or an address like tcp://HOST:8786")
+    with Client(scheduler, timeout="30s") as client:
+        yield client
+
+
+def run_on_dask(
+    todo: Sequence[Job],
+    run: JobRunner,
+    finish: Finisher,
+    scheduler: str,
+    *,
+    workers: int | None = None,
+    retries: int = 2,
+) -> None:
+    """Submits one task per job and records each as it completes.
+
+    Args:
+        todo: jobs to run.
+        run: runs one job and returns its manifest entry (picklable).
+        finish: called in this process with each job's entry or error.
+        scheduler: "local" or a scheduler's address.
+        workers: processes of a local cluster (default one per core).
+        retries: re-runs of a job that raised.
+
+    On Ctrl-C or SIGTERM the tasks are cancelled (a local cluster is shut down with its workers; on a remote
+    one a video under way finishes but is not recorded, so a resumed run redoes it) and the exception
+    goes on.
+    """
+    from distributed import as_completed
+
+    with client_for(scheduler, workers) as client:
+        futures = {}
+        try:
+            for job in todo:
+                # pure=False: the same job submitted again (a resumed run) is run, not looked up.
+                future = client.submit(_run_on_worker, run, job, key=f"render-{job.stem}-{job.fingerprint()}",
+                                       retries=retries, pure=False)
+                futures[future] = job
+            for future in as_completed(futures):
+                job = futures[future]
+                try:
+                    entry = future.result()
+                except Exception as err:
+                    finish(job, None, error_text(err))
+                else:
+                    finish(job, entry, None)
+        except BaseException:
+            client.cancel(list(futures), force=True)
+            raise
