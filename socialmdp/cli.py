@@ -115,6 +115,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_render_parsers(sub)
     add_evaluate_parser(sub)
+    from socialmdp.world.layouts_cli import add_layouts_parser
+    add_layouts_parser(sub)
     return parser
 
 

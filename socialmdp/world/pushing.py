@@ -39,17 +39,26 @@ def push_transitions(layout: Layout) -> np.ndarray:
     return out
 
 
-def pushable_cells(layout: Layout, object_index: int) -> np.ndarray:
-    """Bool array ``[n_cells]``: cells the object can be pushed onto by either robot from the start."""
+def reachable_states(layout: Layout, starts: np.ndarray) -> np.ndarray:
+    """Bool array ``[n_cells, n_cells]`` (robot, object): states a lone robot reaches from ``starts``.
+
+    Breadth-first search on `push_transitions` from the state indices ``starts``.
+    """
     nc = layout.n_cells
     trans = push_transitions(layout)
-    o0 = layout.object_cells[object_index]
     seen = np.zeros(nc * nc, dtype=bool)
-    frontier = np.array([a * nc + o0 for a in layout.agent_cells], dtype=np.int64)
+    frontier = np.asarray(starts, dtype=np.int64)
     seen[frontier] = True
     while frontier.size:
         nxt = np.unique(trans[frontier].ravel())
         nxt = nxt[~seen[nxt]]
         seen[nxt] = True
         frontier = nxt
-    return seen.reshape(nc, nc).any(axis=0)
+    return seen.reshape(nc, nc)
+
+
+def pushable_cells(layout: Layout, object_index: int) -> np.ndarray:
+    """Bool array ``[n_cells]``: cells the object can be pushed onto by either robot from the start."""
+    o0 = layout.object_cells[object_index]
+    starts = np.array([a * layout.n_cells + o0 for a in layout.agent_cells], dtype=np.int64)
+    return reachable_states(layout, starts).any(axis=0)
