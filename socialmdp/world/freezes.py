@@ -1,0 +1,94 @@
+"""Freeze detection: a robot that could make progress on its goal but stands still while nothing moves.
+
+A robot is **frozen** over steps ``t .. t+k-1`` when, at each of them,
+
+1. it chose no-op,
+2. nothing moved: the state after the step equals the state before it (so the other robot
+   waited, or bumped, too),
+3. its physical goal is unfinished: the agent-centric goal distance d of `rewards.goal_distance`
+   is above 0 (the object is not on the landmark with its owner next to it), and
+4. its goal is reachable: alone (the other robot and the other objects absent), it could still
+   bring its object onto its landmark from the current cells (`world.pushing`), or walk to the
+   landmark for a "reach" goal.
+
+A run of at least ``k`` such steps is one `Freeze`. This is a pure function of a trajectory's
+states and actions; the benchmarks and the trajectory record call it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from socialmdp.rewards import PhysicalGoal, goal_distance
+from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix
+from socialmdp.world.layout import Layout
+from socialmdp.world.pushing import reachable_states
+
+DEFAULT_K = 5
+
+
+@dataclass(frozen=True)
+class Freeze:
+    """One run of frozen steps.
+
+    Attributes:
+        robot: 0 for yellow, 1 for red.
+        start: The first frozen step.
+        length: Consecutive frozen steps (>= k).
+    """
+
+    robot: int
+    start: int
+    length: int
+
+
+def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
+    """Can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``?"""
+    target = layout.landmark_cell(goal.landmark)
+    if goal.obj is None:
+        return bool(distance_matrix(layout)[robot_cell, target] < UNREACHABLE)
+    obj_cell = cells[2 + layout.object_index(goal.obj)]
+    start = np.array([robot_cell * layout.n_cells + obj_cell])
+    return bool(reachable_states(layout, start)[:, target].any())
+
+
+def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,
+                 goals: tuple[PhysicalGoal, PhysicalGoal]) -> np.ndarray:
+    """Bool ``[T, 2]``: steps at which each robot meets the four conditions of the module docstring.
+
+    Args:
+        layout: The world.
+        states: Int ``[T + 1, E]``, the state before each step and the final state.
+        actions: Int ``[T, 2]``, the ``(yellow, red)`` actions of each step.
+        goals: Each robot's physical goal.
+    """
+    states = np.asarray(states, dtype=np.int64)
+    actions = np.asarray(actions, dtype=np.int64)
+    if states.ndim != 2 or actions.ndim != 2 or states.shape[0] != actions.shape[0] + 1:
+        raise ValueError(f"states must be [T + 1, E] and actions [T, 2], got {states.shape} and {actions.shape}")
+    before = states[:-1]
+    still = (states[1:] == before).all(axis=1)                                  # [T]
+    out = np.zeros(actions.shape, dtype=bool)
+    for k in (0, 1):
+        unfinished = goal_distance(layout, goals[k], k, before) > 0              # [T]
+        candidate = (actions[:, k] == NOOP) & still & unfinished
+        for t in np.flatnonzero(candidate):
+            out[t, k] = goal_reachable(layout, goals[k], int(before[t, k]), tuple(before[t]))
+    return out
+
+
+def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
+                 goals: tuple[PhysicalGoal, PhysicalGoal], k: int = DEFAULT_K) -> list[Freeze]:
+    """Runs of at least ``k`` frozen steps (see `frozen_steps`), by robot then start."""
+    if k < 1:
+        raise ValueError(f"k must be >= 1, got {k}")
+    frozen = frozen_steps(layout, states, actions, goals)
+    out = []
+    for robot in (0, 1):
+        padded = np.concatenate([[False], frozen[:, robot], [False]]).astype(np.int8)
+        edges = np.diff(padded)
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        out += [Freeze(robot, int(s), int(e - s)) for s, e in zip(starts, ends) if e - s >= k]
+    return out

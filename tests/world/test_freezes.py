@@ -1,0 +1,83 @@
+"""The freeze detector: no-ops while nothing moves, with an unfinished goal that is still reachable."""
+
+import numpy as np
+import pytest
+
+from socialmdp.rewards import PhysicalGoal
+from socialmdp.world import parse_layout
+from socialmdp.world.freezes import Freeze, find_freezes, frozen_steps, goal_reachable
+from socialmdp.world.grid import NOOP, RIGHT, UP
+from socialmdp.world.transition import step
+
+WORLD = parse_layout("""
+T.....
+......
+.YA..R
+......
+C.....
+""", name="freeze-world")
+AXE_TREE = PhysicalGoal("tree", "axe")
+REACH_SITE = PhysicalGoal("construction_site", None)
+
+
+def rollout(actions):
+    states = [WORLD.initial_cells()]
+    for a in actions:
+        states.append(step(WORLD, states[-1], a))
+    return np.array(states), np.array(actions)
+
+
+def test_a_robot_that_waits_with_nothing_moving_is_frozen():
+    states, actions = rollout([(NOOP, NOOP)] * 6)
+    assert find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=5) == [
+        Freeze(0, 0, 6), Freeze(1, 0, 6)]
+    assert find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=7) == []
+
+
+def test_moving_or_a_moving_world_is_not_a_freeze():
+    # Red walks while yellow waits: something moves, so yellow's no-ops do not count.
+    states, actions = rollout([(NOOP, UP), (NOOP, UP), (NOOP, NOOP), (NOOP, NOOP)])
+    frozen = frozen_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE))
+    assert frozen[:, 0].tolist() == [False, False, True, True]
+    # A bump into a wall changes nothing but is not a no-op.
+    states, actions = rollout([(RIGHT, NOOP)] * 3)
+    assert not frozen_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE))[:, 0].any()
+
+
+def test_a_finished_goal_is_not_a_freeze():
+    done = parse_layout("""
+TA....
+.Y....
+..L..R
+C.....
+""")
+    y, r, axe, log = done.initial_cells()
+    on_tree = (done.cell(0, 1), r, done.landmark_cell("tree"), log)     # axe delivered, yellow beside it
+    states = np.array([on_tree] * 7)
+    actions = np.zeros((6, 2), dtype=int)
+    goals = (PhysicalGoal("tree", "axe"), PhysicalGoal("construction_site", None))
+    frozen = frozen_steps(done, states, actions, goals)
+    assert not frozen[:, 0].any()        # the axe is on the tree and yellow stands next to it
+    assert frozen[:, 1].all()            # red has not reached the site
+
+
+def test_an_unreachable_goal_is_not_a_freeze():
+    stuck = parse_layout("""
+A...T
+..L..
+Y...R
+C....
+""")
+    goal = PhysicalGoal("tree", "axe")
+    assert not goal_reachable(stuck, goal, stuck.agent_cells[0], stuck.initial_cells())
+    states = np.array([stuck.initial_cells()] * 7)
+    frozen = frozen_steps(stuck, states, np.zeros((6, 2), dtype=int), (goal, goal))
+    assert not frozen.any()
+
+
+def test_bad_shapes_and_k_are_refused():
+    states, actions = rollout([(NOOP, NOOP)] * 3)
+    with pytest.raises(ValueError, match="states must be"):
+        frozen_steps(WORLD, states[:-1], actions, (AXE_TREE, REACH_SITE))
+    with pytest.raises(ValueError, match="k must be"):
+        find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=0)
