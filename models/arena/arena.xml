@@ -14,14 +14,14 @@
     <!-- 12 slices / 8 stacks for round geoms: the robots and props stay round at 1280x720 and
          the CPU renderer draws far fewer triangles (with the floor grid: 36 -> 79 fps, fast 640x480). -->
     <quality shadowsize="2048" offsamples="4" numslices="12" numstacks="8"/>
-    <headlight ambient="0.28 0.28 0.28" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.4 0.4 0.4" specular="0.02 0.02 0.02"/>
     <map znear="0.01" zfar="50" haze="0.1" shadowclip="1.5"/>
   </visual>
 
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.85 0.95" rgb2="0.95 0.97 1" width="256"
              height="256"/>
-    <texture name="ground" type="2d" builtin="flat" rgb1="0.78 0.75 0.68" width="64" height="64"/>
+    <texture name="ground" type="2d" builtin="flat" rgb1="0.9 0.9 0.88" width="64" height="64"/>
     <material name="floor" texture="ground" rgba="1 1 1 1" specular="0.05" reflectance="0"/>
     <material name="grid_line" rgba="0.38 0.37 0.35 1" specular="0"/>
     <material name="wall" rgba="0.34 0.38 0.45 1" specular="0.2"/>
@@ -45,7 +45,7 @@
   </default>
 
   <worldbody>
-    <light name="sun" directional="true" pos="2 -3 6" dir="-0.3 0.45 -1" diffuse="0.65 0.65 0.62"
+    <light name="sun" directional="true" pos="2 -3 6" dir="-0.3 0.45 -1" diffuse="0.5 0.5 0.48"
            specular="0.2 0.2 0.2" castshadow="true"/>
     <light name="fill" directional="true" pos="-2 2 5" dir="0.3 -0.3 -1" diffuse="0.2 0.2 0.22"
            specular="0 0 0" castshadow="false"/>

@@ -1,17 +1,18 @@
 <!--
-  Log lying along x: brown bark, pale end-grain with growth rings at both ends, a branch stub on top.
-  Describes only the log: the scene attaches it with the prefix "log/" and places it at a cell centre.
-  Frame: origin on the ground under the log's middle. The cylinder is visual only; the collision shape is a
-  flat-bottomed box, so a push along either grid axis slides the log instead of rolling it. See README.md.
+  Log lying along x: brown bark, pale end-grain with growth rings at both ends, a branch stub on top; a fat
+  bar from every side (the axe is a "T", the bucket a disc). Describes only the log: the scene attaches it with
+  the prefix "log/" and places it at a cell centre. Frame: origin on the ground under the log's middle. The
+  cylinder is visual only; the collision shape is a flat-bottomed box, so a push along either grid axis slides
+  the log instead of rolling it. See README.md.
 -->
 <mujoco model="log">
   <compiler angle="degree" autolimits="true"/>
 
   <asset>
-    <material name="bark" rgba="0.36 0.22 0.12 1" specular="0.05"/>
-    <material name="bark_dark" rgba="0.26 0.15 0.08 1" specular="0.05"/>
-    <material name="sapwood" rgba="0.86 0.7 0.48 1" specular="0.1"/>
-    <material name="ring" rgba="0.66 0.47 0.28 1" specular="0.1"/>
+    <material name="bark" rgba="0.3 0.18 0.09 1" specular="0.05"/>
+    <material name="bark_dark" rgba="0.2 0.12 0.06 1" specular="0.05"/>
+    <material name="sapwood" rgba="0.9 0.76 0.52 1" specular="0.1"/>
+    <material name="ring" rgba="0.68 0.49 0.29 1" specular="0.1"/>
   </asset>
 
   <default>
@@ -32,25 +33,25 @@
   <worldbody>
     <body name="base" childclass="log">
       <freejoint name="root"/>
-      <geom name="collision" class="collision" size="0.2 0.075 0.075" pos="0 0 0.075" mass="1.2"/>
+      <geom name="collision" class="collision" size="0.22 0.12 0.12" pos="0 0 0.12" mass="1.2"/>
 
-      <geom name="bark" class="along_x" size="0.075 0.185" pos="0 0 0.075" material="bark"/>
-      <geom name="bark_band_left" class="along_x" size="0.077 0.012" pos="-0.09 0 0.075" material="bark_dark"/>
-      <geom name="bark_band_right" class="along_x" size="0.077 0.01" pos="0.07 0 0.075" material="bark_dark"/>
-      <geom name="branch_stub" class="visual" type="cylinder" size="0.018 0.02" pos="0.02 0.02 0.145"
+      <geom name="bark" class="along_x" size="0.118 0.2" pos="0 0 0.12" material="bark"/>
+      <geom name="bark_band_left" class="along_x" size="0.12 0.014" pos="-0.1 0 0.12" material="bark_dark"/>
+      <geom name="bark_band_right" class="along_x" size="0.12 0.012" pos="0.08 0 0.12" material="bark_dark"/>
+      <geom name="branch_stub" class="visual" type="cylinder" size="0.026 0.03" pos="0.02 0.03 0.235"
             euler="-20 0 0" material="bark_dark"/>
       <!-- End grain, +x end: sapwood disc, then alternating rings toward the pith. -->
-      <geom name="end_pos_sapwood" class="along_x" size="0.068 0.008" pos="0.19 0 0.075" material="sapwood"/>
-      <geom name="end_pos_ring_outer" class="along_x" size="0.05 0.0085" pos="0.19 0 0.075" material="ring"/>
-      <geom name="end_pos_ring_mid" class="along_x" size="0.042 0.009" pos="0.19 0 0.075" material="sapwood"/>
-      <geom name="end_pos_ring_inner" class="along_x" size="0.026 0.0095" pos="0.19 0 0.075" material="ring"/>
-      <geom name="end_pos_pith" class="along_x" size="0.018 0.01" pos="0.19 0 0.075" material="sapwood"/>
+      <geom name="end_pos_sapwood" class="along_x" size="0.108 0.008" pos="0.206 0 0.12" material="sapwood"/>
+      <geom name="end_pos_ring_outer" class="along_x" size="0.08 0.0085" pos="0.206 0 0.12" material="ring"/>
+      <geom name="end_pos_ring_mid" class="along_x" size="0.066 0.009" pos="0.206 0 0.12" material="sapwood"/>
+      <geom name="end_pos_ring_inner" class="along_x" size="0.042 0.0095" pos="0.206 0 0.12" material="ring"/>
+      <geom name="end_pos_pith" class="along_x" size="0.028 0.01" pos="0.206 0 0.12" material="sapwood"/>
       <!-- End grain, -x end. -->
-      <geom name="end_neg_sapwood" class="along_x" size="0.068 0.008" pos="-0.19 0 0.075" material="sapwood"/>
-      <geom name="end_neg_ring_outer" class="along_x" size="0.05 0.0085" pos="-0.19 0 0.075" material="ring"/>
-      <geom name="end_neg_ring_mid" class="along_x" size="0.042 0.009" pos="-0.19 0 0.075" material="sapwood"/>
-      <geom name="end_neg_ring_inner" class="along_x" size="0.026 0.0095" pos="-0.19 0 0.075" material="ring"/>
-      <geom name="end_neg_pith" class="along_x" size="0.018 0.01" pos="-0.19 0 0.075" material="sapwood"/>
+      <geom name="end_neg_sapwood" class="along_x" size="0.108 0.008" pos="-0.206 0 0.12" material="sapwood"/>
+      <geom name="end_neg_ring_outer" class="along_x" size="0.08 0.0085" pos="-0.206 0 0.12" material="ring"/>
+      <geom name="end_neg_ring_mid" class="along_x" size="0.066 0.009" pos="-0.206 0 0.12" material="sapwood"/>
+      <geom name="end_neg_ring_inner" class="along_x" size="0.042 0.0095" pos="-0.206 0 0.12" material="ring"/>
+      <geom name="end_neg_pith" class="along_x" size="0.028 0.01" pos="-0.206 0 0.12" material="sapwood"/>
     </body>
   </worldbody>
 </mujoco>

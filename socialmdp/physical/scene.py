@@ -33,10 +33,11 @@ from socialmdp.world.layout import AGENTS, Layout
 DEFAULT_CELL_SIZE = 0.5
 """Edge of one grid cell in metres."""
 ROBOT_COLOURS: Mapping[str, tuple[float, float, float, float]] = MappingProxyType({
-    "yellow": (0.95, 0.8, 0.1, 1.0),
-    "red": (0.85, 0.1, 0.1, 1.0),
+    "yellow": (0.941, 0.894, 0.259, 1.0),
+    "red": (0.835, 0.369, 0.0, 1.0),
 })
-"""RGBA given to each robot's ``paint`` material."""
+"""RGBA given to each robot's ``paint`` material: Okabe-Ito yellow #F0E442 and vermillion #D55E00, apart in
+lightness as well as hue, so that they stay apart for colour-blind viewers (palette: models/README.md)."""
 UNCERTAIN_OFFSET = 0.25
 """Default distance from a cell centre, in cells, beyond which `discretise` does not trust a cell."""
 WALL_HEIGHT = 0.2
@@ -49,7 +50,10 @@ TOP_CAMERA_ASPECT = 4 / 3
 """Narrowest image aspect (width / height) for which the `top` camera still shows the whole grid."""
 STAGE_ELEVATION_DEG = 52.0
 """Angle of the `stage` camera's line of sight below the horizon."""
-STAGE_MARGIN = 0.06
+STAGE_FOVY_DEG = 30.0
+"""Vertical field of view of the `stage` camera, degrees: a long lens from further back, so the far rows
+shrink less (a far cell is 0.75 of a near one across instead of 0.66 at fovy 45)."""
+STAGE_MARGIN = 0.03
 """Fraction of the `stage` image kept free around the grid."""
 PROP_HEIGHT = 1.0
 """Height the `stage` camera keeps in view above the grid (the tree is the tallest prop), metres."""
@@ -343,6 +347,7 @@ def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
     top.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT  # else the file's xyaxes/euler win over quat
 
     stage = spec.camera("stage")
+    stage.fovy = STAGE_FOVY_DEG
     el = math.radians(STAGE_ELEVATION_DEG)
     back = np.array([0.0, -math.cos(el), math.sin(el)])  # camera +z: from the target toward the camera
     right = np.array([1.0, 0.0, 0.0])

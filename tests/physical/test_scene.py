@@ -171,12 +171,12 @@ def test_stage_camera_sees_every_cell(scene, fresh_data, projector):
 
 def _is_yellow(rgb: np.ndarray) -> bool:
     r, g, b = rgb
-    return r > 150 and g > 120 and b < 90
+    return r > 120 and g > 0.8 * r and b < 0.5 * g
 
 
-def _is_red(rgb: np.ndarray) -> bool:
+def _is_red(rgb: np.ndarray) -> bool:  # the "red" robot is vermillion (#D55E00): red with some green
     r, g, b = rgb
-    return r > 120 and g < 60 and b < 60
+    return r > 120 and g < 0.6 * r and b < 60
 
 
 @pytest.mark.render
@@ -193,11 +193,12 @@ def test_rendered_robots_appear_where_the_layout_puts_them(scene_of, fresh_data,
         assert 2 <= u < WIDTH - 2 and 2 <= v < HEIGHT - 2, (u, v)
         return image[v - 1:v + 2, u - 1:u + 2].reshape(-1, 3).mean(axis=0)
 
-    # The painted top plate, behind the sensor dome: 0.09 m behind the centre, 0.142 m up (robots face +x).
+    # The painted top of the head, beside the heading arrow: 0.06 m behind the centre, 0.075 m to the left,
+    # 0.28 m up (robots face +x).
     layout = scene.layout
     for agent, is_colour, is_other in (("yellow", _is_yellow, _is_red), ("red", _is_red, _is_yellow)):
         x, y = cell_center(scene, layout.agent_cells[layout.entity_names.index(agent)])
-        seen = patch(np.array([x - 0.09, y, 0.142]))
+        seen = patch(np.array([x - 0.06, y + 0.075, 0.28]))
         assert is_colour(seen) and not is_other(seen), (agent, seen)
     # Empty floor cells show neither robot colour.
     occupied = set(layout.initial_cells()) | set(layout.landmark_cells)
@@ -216,7 +217,8 @@ def test_a_non_positive_cell_size_raises_naming_it(cell_size):
 def test_a_cell_too_small_for_the_robot_or_objects_raises_naming_it(scene_of):
     default = scene_of("default")
     needed = max(2 * max(default.robot_half_extents),
-                 *(max(h) + max(default.robot_half_extents) for h in default.object_half_extents.values()))
+                 *(max(h) + max(default.robot_half_extents) for h in default.object_half_extents.values()),
+                 *(2 * max(h) for h in default.object_half_extents.values()))
     assert 0.35 < needed < default.cell_size
     with pytest.raises(ValueError, match="cell_size=0.3 m"):
         build_scene(default.layout, cell_size=0.3)

@@ -12,6 +12,9 @@
     <material name="rubber" rgba="0.08 0.08 0.08 1" specular="0.05"/>
     <material name="metal" rgba="0.55 0.57 0.6 1" specular="0.6" shininess="0.6"/>
     <material name="sensor" rgba="0.15 0.15 0.18 1" specular="0.4"/>
+    <!-- Heading marks: a black arrow on the head's top and a dark visor with white eyes on its front. -->
+    <material name="arrow" rgba="0.05 0.05 0.05 1" specular="0.1"/>
+    <material name="eye" rgba="0.97 0.97 0.97 1" specular="0.3"/>
   </asset>
 
   <default>
@@ -56,13 +59,23 @@
       <geom name="bumper_left" class="bumper" pos="0.1845 0.1125 0.06" euler="0 0 -45"/>
       <geom name="bumper_right" class="bumper" pos="0.1845 -0.1125 0.06" euler="0 0 45"/>
 
-      <!-- Visual only: painted shell, top plate, sensor dome, heading marker, bumper. -->
+      <!-- Visual only: painted shell, top plate and head (all inside the chassis' footprint, so the robot
+           looks as wide as it collides, but stands 0.28 m tall and reads at a glance from the stage camera),
+           heading marks, bumper. -->
       <geom name="shell" class="visual" type="cylinder" size="0.16 0.05" pos="0 0 0.08" material="paint"/>
       <geom name="top_plate" class="visual" type="cylinder" size="0.145 0.006" pos="0 0 0.136" material="paint"/>
-      <geom name="sensor_dome" class="visual" type="cylinder" size="0.04 0.025" pos="0.02 0 0.165"
+      <geom name="head" class="visual" type="cylinder" size="0.115 0.07" pos="-0.01 0 0.21" material="paint"/>
+      <geom name="visor" class="visual" type="box" size="0.012 0.075 0.028" pos="0.098 0 0.215"
             material="sensor"/>
-      <geom name="heading_marker" class="visual" type="box" size="0.03 0.02 0.004" pos="0.11 0 0.142"
-            material="sensor"/>
+      <geom name="eye_left" class="visual" type="sphere" size="0.02" pos="0.106 0.038 0.218" material="eye"/>
+      <geom name="eye_right" class="visual" type="sphere" size="0.02" pos="0.106 -0.038 0.218" material="eye"/>
+      <!-- Arrow on top of the head, pointing +x: a shaft and a head made of two slanted bars. -->
+      <geom name="heading_shaft" class="visual" type="box" size="0.055 0.017 0.004" pos="-0.035 0 0.283"
+            material="arrow"/>
+      <geom name="heading_tip_left" class="visual" type="box" size="0.05 0.017 0.004" pos="0.035 0.026 0.283"
+            euler="0 0 -40" material="arrow"/>
+      <geom name="heading_tip_right" class="visual" type="box" size="0.05 0.017 0.004" pos="0.035 -0.026 0.283"
+            euler="0 0 40" material="arrow"/>
       <geom name="bumper_middle_visual" class="visual" type="box" size="0.006 0.09 0.045" pos="0.162 0 0.06"
             material="metal"/>
       <geom name="bumper_left_visual" class="visual" type="box" size="0.006 0.0318 0.045"
