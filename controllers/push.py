@@ -68,6 +68,7 @@ class _Phase(enum.Enum):
     APPROACH = "approach"
     PUSH = "push"
     SETTLE = "settle"
+    RELEASE = "release"
 
 
 def _support(data: mujoco.MjData, model: mujoco.MjModel, geoms: np.ndarray, direction: np.ndarray) -> float:
@@ -131,8 +132,10 @@ class PushPrimitive(WaypointTracker):
     Phases: APPROACH drives to the pre-push pose behind the object on the push line (facing the axis),
     routing around the object's corners when the straight path would touch it; PUSH drives forward, steering
     the object back onto the line through the target and keeping it centred on the bumper; SETTLE stops and
-    checks the object. Losing the object sends the robot back to APPROACH (a limited number of times); no
-    progress toward the target for `stall_time` (e.g. the object is against a wall) ends the task as failed.
+    checks the object; RELEASE (when the task names a `release` point) backs straight off along the task's
+    axis to that point, holding the heading, so the robot never turns next to the object it left. Losing
+    the object sends the robot back to APPROACH (a limited number of times); no progress toward the target
+    for `stall_time` (e.g. the object is against a wall) ends the task as failed.
 
     Also accepts `GoTo` and `Hold`, so one controller per robot serves every step of a plan.
     """
@@ -152,7 +155,7 @@ class PushPrimitive(WaypointTracker):
 
     @property
     def phase(self) -> str | None:
-        """Current phase of a Push task ("approach", "push", "settle"), None otherwise."""
+        """Current phase of a Push task ("approach", "push", "settle", "release"), None otherwise."""
         return self._phase.value if isinstance(self.task, Push) and self._phase is not None else None
 
     # ------------------------------------------------------------------------------------------ set-up
@@ -307,6 +310,8 @@ class PushPrimitive(WaypointTracker):
             self._begin_push(data)
         if self._phase is _Phase.PUSH:
             return self._push_command(model, data, pose)
+        if self._phase is _Phase.RELEASE:
+            return self._release_command(data, pose, speed, yaw_rate)
         return self._settle_command(model, data, speed, yaw_rate)
 
     def _push_command(self, model: mujoco.MjModel, data: mujoco.MjData, pose: np.ndarray) -> np.ndarray:
@@ -355,13 +360,33 @@ class PushPrimitive(WaypointTracker):
         origin, _ = self._object_xy(data)
         error = float(np.linalg.norm(origin - self._target))
         remaining = float(self._axis @ (self._target - origin))
-        if error <= pg.target_tolerance:
+        if error <= pg.target_tolerance and self.task.release is None:
             self._finish()
+        elif error <= pg.target_tolerance:
+            self._phase = _Phase.RELEASE
         elif remaining > pg.target_tolerance:  # stopped short: push on
             self._begin_push(data)
         else:
             self._fail(f"object {self.task.body!r} stopped {error:.3f} m from the target")
         return ctrl
+
+    def _release_command(
+        self, data: mujoco.MjData, pose: np.ndarray, speed: float, yaw_rate: float
+    ) -> np.ndarray:
+        """Back straight off along the task's axis to the release point, heading held on that axis.
+
+        ``v = k_distance * e`` with ``e = axis . (release - robot)`` (negative: the point is behind), and
+        ``omega = k_heading * (axis_yaw - yaw)``; done within `position_tolerance` along the axis, stopped.
+        """
+        g = self.gains
+        axis = np.array(self.task.axis)
+        along = float(axis @ (np.array(self.task.release) - pose[:2]))
+        stopped = abs(speed) < g.settle_speed and abs(yaw_rate) < g.settle_speed
+        if abs(along) <= g.position_tolerance and stopped:
+            self._finish()
+            return self._rest_command(None, data)
+        heading_error = wrap_angle(math.atan2(axis[1], axis[0]) - pose[2])
+        return self._wheel_command(data, g.k_distance * along, g.k_heading * heading_error)
 
     def _reapproach(self, model: mujoco.MjModel, data: mujoco.MjData, reason: str) -> np.ndarray:
         self._reapproaches += 1

@@ -66,6 +66,9 @@ class Push:
         target_y: Target y of the body's origin in the world frame, metres.
         axis: Push direction in the world frame, (dx, dy); normalised on construction.
         timeout: Simulated seconds before the task ends as failed; None takes the controller's default.
+        release: World ``(x, y)`` the robot backs to, straight along the push line without turning, once the
+            object is delivered (e.g. the centre of the cell the object left); None: the robot stays where
+            the push left it, in contact with the object.
     """
 
     body: str
@@ -73,6 +76,7 @@ class Push:
     target_y: float
     axis: tuple[float, float]
     timeout: float | None = None
+    release: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if not self.body:
@@ -87,6 +91,12 @@ class Push:
             raise ValueError(f"axis must be a finite non-zero vector, got {self.axis!r}")
         object.__setattr__(self, "axis", (dx / norm, dy / norm))
         _check_timeout(self.timeout)
+        if self.release is not None:
+            if len(self.release) != 2:
+                raise ValueError(f"release must be (x, y) or None, got {self.release!r}")
+            _check_finite("release x", self.release[0])
+            _check_finite("release y", self.release[1])
+            object.__setattr__(self, "release", (float(self.release[0]), float(self.release[1])))
 
 
 Task = Hold | GoTo | Push

@@ -5,10 +5,11 @@ For each robot, its discrete action at the observed state becomes a short sequen
 
 - ``noop`` -> ``Hold(hold_time)``: stand still for a while, so that a waiting step is visible in a video.
 - a move into a free cell -> ``GoTo`` the centre of the next cell (any heading).
-- a move into a cell holding an object -> ``Push`` that object to the centre of the cell beyond, along the
-  move's axis, then a tidy-up ``GoTo`` to the centre of the cell the object left (the push primitive stops
-  the robot about 0.15 m short of it; the object stays at least 0.09 m ahead of the robot there, since every
-  robot-plus-object half extent along a push axis is under one cell).
+- a move into a cell holding an object -> one ``Push`` of that object to the centre of the cell beyond,
+  along the move's axis, released at the centre of the cell the object left: after delivering, the robot
+  backs straight along the axis to that centre without turning (at contact it stands 0.09-0.21 m past it,
+  since every robot-plus-object half extent along a push axis is under one cell), so it never sweeps the
+  object or a wall beside it.
 - a move the discrete rules say fails (into a wall or off the grid, a push against a wall, an object or a
   robot, a cell the other robot holds, or a contest that yellow wins): by default ``Hold`` (policy
   ``"hold"``): the plan's own model says the robot stays, so the robots do not bump into each other or into
@@ -44,7 +45,7 @@ class RobotTask:
         robot: ``"yellow"`` or ``"red"``.
         action: Its discrete action index (into ``ACTIONS``).
         kind: ``"hold"``, ``"goto"`` or ``"push"``: the kind of its main task.
-        tasks: Controller tasks to run one after the other (a push is followed by a tidy-up ``GoTo``).
+        tasks: Controller tasks to run one after the other.
         feasible: Whether the discrete transition carries the action out (a ``noop`` is feasible).
         pushed: Name of the object the robot pushes (or tries to push), else None.
         target_cell: Cell the robot should end in, as the discrete transition predicts.
@@ -183,9 +184,8 @@ def tasks_for_step(
             out.append(RobotTask(agent, action, "goto", tasks, feasible, None, goal_cell, None, note))
             continue
         ox, oy = offset_center(scene, here, action, cells=2)
-        push = Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout)
-        tx, ty = offset_center(scene, here, action)
-        tasks = (push, GoTo(tx, ty, timeout=timeout)) if feasible else (push,)
+        release = offset_center(scene, here, action) if feasible else None
+        tasks = (Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout, release=release),)
         obj_cell = nxt[2 + layout.objects.index(pushed)] if feasible else None
         out.append(RobotTask(agent, action, "push", tasks, feasible, pushed, goal_cell, obj_cell, note))
     return out[0], out[1]

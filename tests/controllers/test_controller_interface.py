@@ -70,6 +70,11 @@ def test_tasks_are_validated_and_frozen():
     assert hash(push) == hash(Push("axe/base", 1.0, 0.0, (1.0, 0.0)))
     with pytest.raises(ValueError, match="axis"):
         Push("axe/base", 1.0, 0.0, (0.0, 0.0))
+    assert Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(0, 1)).release == (0.0, 1.0)
+    with pytest.raises(ValueError, match="release x"):
+        Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(math.inf, 0.0))
+    with pytest.raises(ValueError, match="release must be"):
+        Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(0.0,))
     with pytest.raises(ValueError, match="x"):
         GoTo(math.nan, 0.0)
     with pytest.raises(ValueError, match="timeout"):

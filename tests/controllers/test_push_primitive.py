@@ -142,3 +142,28 @@ def test_a_second_push_the_same_way_starts_without_a_new_approach():
         assert pusher.done, pusher.failure_reason
     assert "approach" in phases[0] and "approach" not in phases[1]
     assert np.hypot(*(data.body("bucket/base").xpos[:2] - [2 * CELL, 0.0])) < QUARTER_CELL
+
+
+@pytest.mark.parametrize("obj", OBJECT_NAMES)
+def test_release_backs_straight_to_the_cell_centre_without_turning_or_moving_the_object(obj: str):
+    """After delivery the robot reverses along the axis to `release`: no turn next to the object it left."""
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={obj: (0.0, 0.0, 0.0)})
+    pusher = make_controller("push", PREFIX)
+    pusher.set_goal(Push(f"{obj}/base", CELL, 0.0, (1.0, 0.0), release=(0.0, 0.0)))
+    body, base = model.body(f"{obj}/base").id, model.body(PREFIX + "base").id
+    released = []  # (robot x, robot yaw, object x, object y) during the release
+
+    def log(d) -> None:
+        if pusher.phase == "release":
+            mat = d.xmat[base]
+            released.append((d.xpos[base, 0], math.atan2(mat[3], mat[0]), *d.xpos[body, :2]))
+
+    run_tasks(model, data, [pusher], on_update=log)
+    assert pusher.done, pusher.failure_reason
+    trace = np.array(released)
+    assert trace[0, 0] > 0.08  # at contact the robot stood well past the centre of the cell it pushed from
+    assert abs(data.xpos[base, 0]) <= pusher.gains.position_tolerance + 1e-3  # and ended on it
+    assert abs(data.xpos[base, 1]) < 0.02
+    assert np.abs(trace[:, 1]).max() < 0.05  # heading held: it backed off, it did not turn
+    assert np.ptp(trace[:, 2]) < 0.003 and np.ptp(trace[:, 3]) < 0.003  # the object stayed put
+    assert np.hypot(*(data.xpos[body, :2] - [CELL, 0.0])) <= pusher.push_gains.target_tolerance

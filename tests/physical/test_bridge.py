@@ -56,15 +56,15 @@ def test_move_into_a_free_cell_goes_to_its_centre(scene, action, target):
     assert red.target_cell == scene.layout.cell(*target)
 
 
-def test_move_into_an_object_pushes_it_to_the_next_centre_then_tidies_up(scene):
+def test_move_into_an_object_is_one_push_released_at_the_cell_it_left(scene):
     lay = scene.layout
     yellow, _ = tasks_for_step(scene, lay.initial_cells(), (RIGHT, NOOP))
     assert yellow.kind == "push" and yellow.feasible and yellow.pushed == "axe"
-    push, tidy = yellow.tasks
+    (push,) = yellow.tasks  # no tidy-up move: the push itself backs the robot to the cell centre
     assert isinstance(push, Push) and push.body == "axe/base"
     assert (push.target_x, push.target_y) == pytest.approx(centre(1, 2))
     assert push.axis == pytest.approx((1.0, 0.0))
-    assert isinstance(tidy, GoTo) and (tidy.x, tidy.y) == pytest.approx(centre(1, 1))
+    assert push.release == pytest.approx(centre(1, 1))
     assert yellow.target_cell == lay.cell(1, 1) and yellow.object_target_cell == lay.cell(1, 2)
 
 
@@ -97,7 +97,7 @@ def test_infeasible_move_holds_by_default_and_is_attempted_on_request(scene, yel
     assert tried.target_cell == cells[0]
 
 
-def test_push_into_the_boundary_is_held_or_attempted_without_tidy_up(scene):
+def test_push_into_the_boundary_is_held_or_attempted_without_release(scene):
     lay = scene.layout
     cells = (lay.cell(2, 0), lay.cell(1, 3), lay.cell(3, 3), lay.cell(3, 0))  # log at (3, 0), below yellow
     held, _ = tasks_for_step(scene, cells, (DOWN, NOOP))
@@ -106,7 +106,7 @@ def test_push_into_the_boundary_is_held_or_attempted_without_tidy_up(scene):
     tried, _ = tasks_for_step(scene, cells, (DOWN, NOOP), infeasible="attempt")
     assert tried.kind == "push" and not tried.feasible and tried.object_target_cell is None
     (push,) = tried.tasks
-    assert push.axis == pytest.approx((0.0, -1.0))
+    assert push.axis == pytest.approx((0.0, -1.0)) and push.release is None
     assert (push.target_x, push.target_y) == pytest.approx(centre(4, 0))
 
 
