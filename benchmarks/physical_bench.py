@@ -1,12 +1,21 @@
 """Physical episodes: push reliability, plan-vs-physics agreement, and simulation speed against bare mj_step.
 
-What it measures (``python -m benchmarks.physical_bench [--part reliability|speed]``):
+What it measures (``python -m benchmarks.physical_bench [--part reliability|random|speed] [--workers N]``):
 
-- **reliability**, on a documented subset (running all 72 scenarios physically is too slow for now):
-  `RELIABILITY_SCENARIOS` (different and same physical goals, every social goal of yellow, levels 2 and 1)
-  for `RELIABILITY_STEPS` steps each, in closed loop. Per scenario and in total: the share of pushes the
-  discrete transition carries out whose object ends in the intended cell (target >= 97 %), and the share of
-  steps whose observed state equals the discrete transition's prediction (target >= 95 %).
+- **reliability**: all 72 paper scenarios, `RELIABILITY_STEPS` (30) steps each, in closed loop on the
+  paper's layout, at the default planner and levels. Per scenario and in total: ``push_success_rate``, the
+  share of pushes the discrete transition carries out whose object ends in the intended cell (target
+  >= 99 %); ``match_rate``, the share of observed steps whose state equals the discrete transition's
+  prediction from the observed start (target >= 98 %); ``time_limit_steps``, steps in which a task was still
+  running at the step's time limit (target: none).
+- **random**: `RANDOM_LAYOUTS` (20) layouts of issue 10's seeded generator
+  (`socialmdp.world.random_layouts.random_layouts`, seed `RANDOM_SEED`), layout ``i`` with paper scenario
+  ``1 + 7 i mod 72``'s goals (both goal kinds, every social goal of yellow), 30 steps each. Same rates;
+  targets >= 97 % pushes delivered, >= 98 % steps matching.
+- **baseline** (opt-in: environment variable ``PHYSICAL_BASELINE=<git ref>``, or ``--baseline REF``): the
+  reliability part once more with the code of that commit (``git archive`` into a temporary folder, run
+  with that commit's own benchmark, split over the same workers), totals only. Pushes and matches do not
+  depend on the machine's load (MuJoCo is deterministic), so the two runs compare exactly.
 - **speed**, one `SPEED_STEPS`-step episode without rendering: simulated seconds per wall second of the
   physics loop (planning excluded, reported apart; target >= 20x), and that loop against bare ``mj_step`` over
   the same simulated time, side by side in one run (target: within 1.5x). The loop is timed by replaying
@@ -16,13 +25,21 @@ What it measures (``python -m benchmarks.physical_bench [--part reliability|spee
   alternate, `SPEED_REPEATS` times each; ``loop_over_bare`` is the median of the back-to-back pairs'
   ratios (the machine is shared and its load drifts), ``realtime_factor`` uses the fastest loop, and
   ``episode_realtime_factor`` the episode's own physics time.
+
+Episodes run on ``workers`` processes (default `DEFAULT_WORKERS`); each row records its wall seconds, and the
+total row the machine's load average at the start and at the end.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -35,25 +52,34 @@ from socialmdp.physical.scene import build_scene
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import Scenario, paper_scenario
 from socialmdp.trajectory import Trajectory
+from socialmdp.world.random_layouts import random_layouts
 
-RELIABILITY_SCENARIOS = (1, 8, 15, 22, 29, 36, 43, 50, 57, 64)
-"""Paper scenarios run for reliability: every seventh, so yellow's six social goals and both goal kinds."""
-RELIABILITY_STEPS = 10
-"""Discrete steps per reliability episode."""
+RELIABILITY_SCENARIOS = tuple(range(1, 73))
+"""Paper scenarios run for reliability: all 72."""
+RELIABILITY_STEPS = 30
+"""Discrete steps per reliability episode (the scenarios' own length)."""
+RANDOM_LAYOUTS = 20
+"""Random layouts run."""
+RANDOM_SEED = 0
+"""Seed of the random layouts."""
 SPEED_SCENARIO = 35
 """The speed episode's scenario (an exchange: both robots push)."""
 SPEED_STEPS = 30
 """Discrete steps of the speed episode."""
 SPEED_REPEATS = 5
 """Timed repetitions of the loop and of bare stepping, alternating."""
+DEFAULT_WORKERS = 2
+"""Processes running episodes side by side (the machine has 2 cores)."""
 RELIABILITY_CONFIG = PlannerConfig()
 """Planner of the reliability episodes: the default horizon, as a user runs it."""
 SPEED_CONFIG = PlannerConfig(horizon=4)
 """Planner of the speed episode: a short horizon, since planning is timed apart anyway."""
-PUSH_TARGET = 0.97
-MATCH_TARGET = 0.95
+PUSH_TARGET = 0.99
+RANDOM_PUSH_TARGET = 0.97
+MATCH_TARGET = 0.98
 SPEED_TARGET = 20.0
 LOOP_OVERHEAD_TARGET = 1.5
+REPO = Path(__file__).resolve().parents[1]
 
 
 def planning_seconds(traj: Trajectory) -> float:
@@ -61,39 +87,103 @@ def planning_seconds(traj: Trajectory) -> float:
     return sum(sum(s.seconds) + s.graph_seconds for s in traj.steps)
 
 
-def reliability_rows(config: PlannerConfig, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,
-                     steps: int = RELIABILITY_STEPS, seed: int = 0) -> list[dict[str, Any]]:
-    """One row per scenario run physically, then a ``total`` row with the rates and their targets."""
-    rows = []
-    for number in scenarios:
-        traj = run_physical(paper_scenario(number), config, seed=seed, steps=steps, compare_discrete=False)
-        tot = traj.physical_report["totals"]
-        rows.append({"bench": "reliability", "scenario": number, "steps": tot["steps"],
-                     "matching_steps": tot["matching_steps"], "observed_steps": tot["observed_steps"],
-                     "pushes": tot["pushes"], "pushes_delivered": tot["pushes_delivered"],
-                     "pushes_partial": tot["pushes_partial"], "pushes_failed": tot["pushes_failed"],
-                     "held_moves": tot["held_moves"],
-                     "time_limit_steps": tot["time_limit_steps"], "ended": traj.ended,
-                     "divergences": traj.physical_report["divergences"],
-                     "sim_seconds": traj.physical["sim_time"],
-                     "physics_wall_seconds": round(sum(traj.wall_seconds), 3),
-                     "planning_seconds": round(planning_seconds(traj), 3)})
-    pushes = sum(r["pushes"] for r in rows)
-    delivered = sum(r["pushes_delivered"] for r in rows)
-    observed = sum(r["observed_steps"] for r in rows)
-    matching = sum(r["matching_steps"] for r in rows)
-    push_rate = delivered / pushes if pushes else None
-    match_rate = matching / observed if observed else None
-    rows.append({"bench": "reliability", "scenario": "total", "scenarios": list(scenarios),
-                 "steps_each": steps, "horizon": config.horizon, "pushes": pushes,
-                 "pushes_delivered": delivered, "push_success_rate": push_rate, "push_target": PUSH_TARGET,
-                 "push_ok": push_rate is not None and push_rate >= PUSH_TARGET,
-                 "observed_steps": observed, "matching_steps": matching, "match_rate": match_rate,
-                 "match_target": MATCH_TARGET,
-                 "match_ok": match_rate is not None and match_rate >= MATCH_TARGET,
-                 "held_moves": sum(r["held_moves"] for r in rows),
-                 "time_limit_steps": sum(r["time_limit_steps"] for r in rows)})
-    return rows
+def random_scenario(index: int, seed: int = RANDOM_SEED) -> Scenario:
+    """Random layout ``index`` of ``seed`` with paper scenario ``1 + 7 index mod 72``'s goals and levels."""
+    layout = random_layouts(index + 1, seed)[index]
+    return paper_scenario(1 + (7 * index) % 72, layout)
+
+
+def episode_row(bench: str, key: int, config: PlannerConfig, steps: int, seed: int = 0) -> dict[str, Any]:
+    """One physical episode's counts: paper scenario ``key`` ("reliability") or random layout ``key``."""
+    scenario = paper_scenario(key) if bench == "reliability" else random_scenario(key)
+    t0 = time.perf_counter()
+    traj = run_physical(scenario, config, seed=seed, steps=steps, compare_discrete=False, frame_fps=0)
+    rep = traj.physical_report
+    tot = rep["totals"]
+    row = {"bench": bench, ("scenario" if bench == "reliability" else "layout"): key}
+    if bench == "random":
+        row["scenario"] = scenario.number
+    row.update({"steps": tot["steps"], "matching_steps": tot["matching_steps"],
+                "observed_steps": tot["observed_steps"], "pushes": tot["pushes"],
+                "pushes_delivered": tot["pushes_delivered"], "pushes_partial": tot["pushes_partial"],
+                "pushes_failed": tot["pushes_failed"], "time_limit_steps": tot["time_limit_steps"],
+                "ended": traj.ended, "sim_seconds": traj.physical["sim_time"],
+                "physics_wall_seconds": round(sum(traj.wall_seconds), 2),
+                "planning_seconds": round(planning_seconds(traj), 2),
+                "wall_seconds": round(time.perf_counter() - t0, 2),
+                "divergences": [d["t"] for d in rep["divergences"]]})
+    return row
+
+
+def _episode_job(args: tuple) -> dict[str, Any]:
+    return episode_row(*args)
+
+
+def episode_rows(bench: str, keys: tuple[int, ...], config: PlannerConfig, steps: int,
+                 workers: int = DEFAULT_WORKERS) -> list[dict[str, Any]]:
+    """Rows of one part's episodes, run on ``workers`` processes, then its ``total`` row."""
+    load = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    jobs = [(bench, k, config, steps) for k in keys]
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            rows = list(pool.map(_episode_job, jobs))
+    else:
+        rows = [_episode_job(j) for j in jobs]
+    total = totals_row(bench, rows, PUSH_TARGET if bench == "reliability" else RANDOM_PUSH_TARGET)
+    total.update({"steps_each": steps, "horizon": config.horizon, "workers": workers,
+                  "wall_seconds": round(time.perf_counter() - t0, 1), "load_at_start": round(load, 1),
+                  "load_at_end": round(os.getloadavg()[0], 1)})
+    return rows + [total]
+
+
+def totals_row(bench: str, rows: list[dict[str, Any]], push_target: float) -> dict[str, Any]:
+    """Sums and rates over episode rows, with the targets and whether they are met."""
+    def total(key: str) -> int:
+        return sum(r[key] for r in rows)
+
+    pushes, observed = total("pushes"), total("observed_steps")
+    push_rate = total("pushes_delivered") / pushes if pushes else None
+    match_rate = total("matching_steps") / observed if observed else None
+    return {"bench": bench, "scenario": "total", "episodes": len(rows), "pushes": pushes,
+            "pushes_delivered": total("pushes_delivered"), "pushes_partial": total("pushes_partial"),
+            "pushes_failed": total("pushes_failed"),
+            "push_success_rate": None if push_rate is None else round(push_rate, 4),
+            "push_target": push_target, "push_ok": push_rate is not None and push_rate >= push_target,
+            "observed_steps": observed, "matching_steps": total("matching_steps"),
+            "match_rate": None if match_rate is None else round(match_rate, 4), "match_target": MATCH_TARGET,
+            "match_ok": match_rate is not None and match_rate >= MATCH_TARGET,
+            "time_limit_steps": total("time_limit_steps"),
+            "episodes_with_time_limit_steps": sum(1 for r in rows if r["time_limit_steps"])}
+
+
+def baseline_rows(ref: str, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,
+                  steps: int = RELIABILITY_STEPS, workers: int = DEFAULT_WORKERS) -> list[dict[str, Any]]:
+    """The reliability totals of commit ``ref``'s code, run by that commit's own benchmark."""
+    load = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="physical_baseline_") as tmp:
+        archive = subprocess.run(["git", "-C", str(REPO), "archive", ref], check=True, capture_output=True)
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        procs = []
+        for k in range(workers):
+            part = [str(n) for n in scenarios[k::workers]]
+            out = Path(tmp) / f"rows_{k}.json"
+            cmd = [sys.executable, "-m", "benchmarks.physical_bench", "--part", "reliability",
+                   "--steps", str(steps), "--scenarios", *part, "--out", str(out)]
+            procs.append((subprocess.Popen(cmd, cwd=tmp, env=dict(os.environ, PYTHONPATH=tmp),
+                                           stdout=subprocess.DEVNULL), out))
+        rows = []
+        for proc, out in procs:
+            if proc.wait() != 0:
+                raise RuntimeError(f"baseline {ref}: its benchmark exited with {proc.returncode}")
+            rows += [r for r in json.loads(out.read_text()) if r.get("scenario") != "total"]
+    for r in rows:
+        r.setdefault("time_limit_steps", 0)
+    total = totals_row(f"baseline {ref}", rows, PUSH_TARGET)
+    total.update({"steps_each": steps, "workers": workers, "wall_seconds": round(time.perf_counter() - t0, 1),
+                  "load_at_start": round(load, 1), "load_at_end": round(os.getloadavg()[0], 1)})
+    return [total]
 
 
 def _replay(scenario: Scenario, traj: Trajectory, log: list | None = None) -> tuple[PhysicalWorld, float]:
@@ -172,45 +262,45 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
              "bare_times": [round(x, 3) for x in bare_times]}]
 
 
-PARTS = ("reliability", "speed")
+PARTS = ("reliability", "random", "speed")
 """The benchmark's parts, in the order `run` runs them."""
 
 
-def run(reliability_config: PlannerConfig = RELIABILITY_CONFIG, speed_config: PlannerConfig = SPEED_CONFIG,
-        scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS, steps: int = RELIABILITY_STEPS,
-        speed_steps: int = SPEED_STEPS, parts: tuple[str, ...] = PARTS) -> list[dict[str, Any]]:
-    """The rows of the chosen parts: reliability per scenario and in total, then speed."""
+def run(parts: tuple[str, ...] = PARTS, workers: int = DEFAULT_WORKERS, steps: int = RELIABILITY_STEPS,
+        scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS, layouts: int = RANDOM_LAYOUTS,
+        baseline: str | None = None) -> list[dict[str, Any]]:
+    """The rows of the chosen parts (module docstring); ``baseline`` defaults to $PHYSICAL_BASELINE."""
     unknown = [p for p in parts if p not in PARTS]
     if unknown:
         raise ValueError(f"unknown part(s) {unknown} (known: {list(PARTS)})")
+    baseline = baseline if baseline is not None else os.environ.get("PHYSICAL_BASELINE") or None
     rows = []
     if "reliability" in parts:
-        rows += reliability_rows(reliability_config, scenarios, steps)
+        rows += episode_rows("reliability", scenarios, RELIABILITY_CONFIG, steps, workers)
+        if baseline:
+            rows += baseline_rows(baseline, scenarios, steps, workers)
+    if "random" in parts:
+        rows += episode_rows("random", tuple(range(layouts)), RELIABILITY_CONFIG, steps, workers)
     if "speed" in parts:
-        rows += speed_rows(speed_config, steps=speed_steps)
+        rows += speed_rows(SPEED_CONFIG)
     return rows
 
 
 def main(argv: list[str] | None = None) -> int:
     """Print the rows (and write them as JSON with ``--out``)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--horizon", type=int, default=RELIABILITY_CONFIG.horizon,
-                        help="planner horizon of the reliability episodes")
-    parser.add_argument("--speed-horizon", type=int, default=SPEED_CONFIG.horizon,
-                        help="planner horizon of the speed episode")
     parser.add_argument("--scenarios", type=int, nargs="+", default=list(RELIABILITY_SCENARIOS))
     parser.add_argument("--steps", type=int, default=RELIABILITY_STEPS)
-    parser.add_argument("--speed-steps", type=int, default=SPEED_STEPS)
+    parser.add_argument("--layouts", type=int, default=RANDOM_LAYOUTS, help="random layouts to run")
+    parser.add_argument("--workers", type=int, default=DEFAULT_WORKERS)
+    parser.add_argument("--baseline", help="git ref whose code runs the reliability part again")
     parser.add_argument("--part", choices=PARTS, action="append", help="run only this part (repeatable)")
     parser.add_argument("--out", type=Path, help="write the rows here as JSON")
     args = parser.parse_args(argv)
-    rows = run(PlannerConfig(horizon=args.horizon), PlannerConfig(horizon=args.speed_horizon),
-               tuple(args.scenarios), args.steps, args.speed_steps, tuple(args.part or PARTS))
+    rows = run(tuple(args.part or PARTS), args.workers, args.steps, tuple(args.scenarios), args.layouts,
+               args.baseline)
     for row in rows:
-        shown = {k: v for k, v in row.items() if k != "divergences"}
-        print(json.dumps(shown))
-        for d in row.get("divergences", []):
-            print(f"    scenario {row['scenario']} step {d['t']}: {d['entities']}")
+        print(json.dumps(row))
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(rows, indent=1) + "\n")
