@@ -1,5 +1,6 @@
 """Robot controllers behind one small interface: tasks in, clipped actuator commands out; no Social MDPs."""
 
+from controllers.arm import ArmController, ArmGains
 from controllers.base import Controller, Status, diverged
 from controllers.diffdrive import DiffDriveController, WaypointGains, WaypointTracker
 from controllers.factory import CONTROLLER_KINDS, load_gains, make_controller
@@ -8,6 +9,8 @@ from controllers.runner import RunResult, run_tasks
 from controllers.tasks import GoTo, Hold, Push, Task
 
 __all__ = [
+    "ArmController",
+    "ArmGains",
     "CONTROLLER_KINDS",
     "Controller",
     "DiffDriveController",

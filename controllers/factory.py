@@ -8,6 +8,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from controllers.arm import ArmController, ArmGains
 from controllers.base import Controller
 from controllers.diffdrive import WaypointGains, WaypointTracker
 from controllers.push import PushGains, PushPrimitive
@@ -76,12 +77,18 @@ def _push(prefix: str, gains: Mapping, overrides: Mapping, source: Path | str) -
     )
 
 
+def _arm(prefix: str, gains: Mapping, overrides: Mapping, source: Path | str) -> Controller:
+    (table,) = _tables(gains, ("arm",), overrides, source)
+    return ArmController(prefix, _gains(ArmGains, "arm", table, source))
+
+
 CONTROLLER_KINDS: dict[str, Callable[[str, Mapping, Mapping, Path | str], Controller]] = {
     "waypoint": _waypoint,
     "push": _push,
+    "arm": _arm,
 }
 """Kind name -> builder. "waypoint": `WaypointTracker` (Hold, GoTo). "push": `PushPrimitive` (Hold, GoTo,
-Push), using tables [push] and [waypoint]."""
+Push), using tables [push] and [waypoint]. "arm": `ArmController` (Hold, GoTo, Push), table [arm]."""
 
 
 def make_controller(
@@ -90,7 +97,7 @@ def make_controller(
     """Builds a controller of a known kind, bound by name to one robot.
 
     Args:
-        kind: One of `CONTROLLER_KINDS` ("waypoint", "push").
+        kind: One of `CONTROLLER_KINDS` ("waypoint", "push", "arm").
         robot_prefix: Prefix of the robot's elements in the compiled model, e.g. "yellow/".
         gains_file: TOML file with one table per kind; defaults to `controllers/gains.toml`.
         **overrides: Gain values replacing the file's, by name (for "push", a name in [push] wins over the

@@ -1,0 +1,359 @@
+"""Arm controller: Cartesian waypoints of a paddle end-effector turned into joint targets by differential IK.
+
+Any arm with the joints and actuators `ARM_JOINTS` (position servos), a site `pusher` on a body `pusher` whose
+collision box is the paddle (face normal: the body's x axis), and a fixed body `base` on the surface it works
+on fits (`models/robots/arm`). The end-effector keeps the tool pointing down and moves at the working height
+`work_height` above the base's origin (the table), so in the grid abstraction it is the agent.
+
+Each control update moves a reference point along the current straight leg (trapezoidal speed profile), takes
+damped-least-squares IK steps (`controllers.ik`) from the previous joint reference toward it and sends the
+result, clipped into the joint limits, to the servos. A leg ends when the end-effector is within
+`position_tolerance` of its end and nearly still; its distance from the end then is kept in
+`waypoint_errors` (the tracking error at waypoints).
+
+- `GoTo(x, y)`: one leg to ``(x, y, work height)``; the paddle keeps its yaw.
+- `Push(body, x, y, axis)`: approach to the pre-push point behind the object (straight at table height when
+  the way is clear, else up to `hover_height`, over and down), push along the axis until the object's
+  origin would be at the target, retract by `retract`, wait for the object to rest and check it is within
+  `target_tolerance`. An object that slips sideways off the paddle, or a push short of the target, is
+  approached again (at most `max_reapproaches` times), then the push fails.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from controllers.base import Controller
+from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
+from controllers.tasks import GoTo, Hold, Push, Task
+
+ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_pitch", "wrist_roll", "tool_rotate")
+"""Joint names of the arm, base to tool; each drives a position actuator of the same name."""
+PUSHER = "pusher"
+"""Name of the end-effector body and of its site."""
+BASE = "base"
+"""Name of the arm's fixed root body; its origin lies on the surface the arm works on."""
+
+
+@dataclass(frozen=True)
+class ArmGains:
+    """Gains and limits of the arm controller (`controllers/gains.toml`, table `arm`).
+
+    Attributes:
+        max_speed: End-effector speed of free moves, m/s.
+        push_speed: End-effector speed while pushing and retracting, m/s.
+        max_accel: End-effector acceleration of the reference point, m/s^2.
+        max_joint_speed: Largest change of any joint reference per second, rad/s.
+        max_rotation_rate: Largest change of the paddle's orientation per second, rad/s.
+        damping: Damped-least-squares damping lambda, m.
+        rotation_weight: Weight of a radian of orientation error against a metre of position error, m/rad.
+        limit_margin: Distance the joint references keep from every joint limit, rad.
+        ik_iterations: IK steps per control update.
+        work_height: Height of the paddle's centre above the base's origin (the table) at work, m.
+        hover_height: Extra height of the route over an object, m.
+        clearance: Gap between paddle and object at the pre-push point, m.
+        route_margin: Extra room around an object when checking whether the way to it is clear, m.
+        retract: Distance the paddle backs off along the push axis after a push, m.
+        position_tolerance: Distance from a leg's end at which the end-effector has arrived, m.
+        settle_speed: End-effector speed below which it counts as still, m/s.
+        settle_timeout: Time the end-effector may take to arrive once the reference is at a leg's end, s.
+        target_tolerance: Distance of the object's origin from the target that counts as delivered, m.
+        rest_speed: Object speed below which it counts as at rest, m/s.
+        rest_timeout: Longest wait for the object to come to rest after a push, s.
+        lost_lateral: Sideways offset of the object from the paddle's line that counts as lost, m.
+        max_reapproaches: Re-approaches allowed after a lost object or a short push.
+        goto_timeout: Default time budget of a GoTo, simulated s.
+        push_timeout: Default time budget of a Push, simulated s.
+    """
+
+    max_speed: float
+    push_speed: float
+    max_accel: float
+    max_joint_speed: float
+    max_rotation_rate: float
+    damping: float
+    rotation_weight: float
+    limit_margin: float
+    ik_iterations: int
+    work_height: float
+    hover_height: float
+    clearance: float
+    route_margin: float
+    retract: float
+    position_tolerance: float
+    settle_speed: float
+    settle_timeout: float
+    target_tolerance: float
+    rest_speed: float
+    rest_timeout: float
+    lost_lateral: float
+    max_reapproaches: int
+    goto_timeout: float
+    push_timeout: float
+
+    def __post_init__(self) -> None:
+        for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
+                     "damping", "position_tolerance", "goto_timeout", "push_timeout"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
+        if self.ik_iterations < 1:
+            raise ValueError(f"arm gain ik_iterations={self.ik_iterations!r} must be at least 1")
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One straight move of the paddle: to ``end`` (world, (3,)), face normal ``face`` (2,), at ``speed``."""
+
+    end: np.ndarray
+    face: np.ndarray
+    speed: float
+    pushing: bool = False
+
+
+@dataclass(frozen=True)
+class PushGeometry:
+    """Where a push starts and ends, in the world frame (metres), for the paddle's centre.
+
+    Attributes:
+        axis: Push direction, (2,).
+        half_along: Object's collision half extent along the axis from its origin, m.
+        half_across: Object's collision half extent across the axis, m.
+        prepush: Paddle centre before the push, (2,).
+        end: Paddle centre when the object's origin is at the target, (2,).
+    """
+
+    axis: np.ndarray
+    half_along: float
+    half_across: float
+    prepush: np.ndarray
+    end: np.ndarray
+
+
+class ArmController(Controller):
+    """Carries out Hold, GoTo and Push with a 6-DoF arm's paddle end-effector (see the module docstring).
+
+    Attributes:
+        gains: The `ArmGains`.
+        waypoint_errors: Distance (m) of the end-effector from each leg's end when it arrived, since
+            construction; the benchmark reads it.
+    """
+
+    supported_tasks = (Hold, GoTo, Push)
+
+    def __init__(self, robot_prefix: str, gains: ArmGains) -> None:
+        self.gains = gains
+        self.waypoint_errors: list[float] = []
+        self._q_ref: np.ndarray | None = None
+        self._ik: DifferentialIK | None = None
+        super().__init__(robot_prefix, ARM_JOINTS, gains.push_timeout)
+
+    # ------------------------------------------------------------------------------------------ binding
+    def _bind(self, model: mujoco.MjModel) -> None:
+        p = self.robot_prefix
+        chain = ArmChain.bind(model, [p + j for j in ARM_JOINTS], p + PUSHER)
+        g = self.gains
+        self._ik = DifferentialIK(model, chain, damping=g.damping, rotation_weight=g.rotation_weight,
+                                  limit_margin=g.limit_margin)
+        self._chain = chain
+        self._base_id = model.body(p + BASE).id
+        pusher = model.body(p + PUSHER).id
+        paddles = [i for i in range(model.ngeom) if model.geom_bodyid[i] == pusher
+                   and (model.geom_contype[i] or model.geom_conaffinity[i])
+                   and model.geom_type[i] == mujoco.mjtGeom.mjGEOM_BOX]
+        if not paddles:
+            raise ValueError(f"arm {p!r}: body {p + PUSHER!r} has no colliding box (the paddle)")
+        self._paddle_half = model.geom_size[paddles[0]].copy()   # (thickness, width, height) / 2
+        self._q_ref = None
+
+    def _default_timeout(self, task: Task) -> float:
+        return self.gains.goto_timeout if isinstance(task, GoTo) else self.gains.push_timeout
+
+    # ------------------------------------------------------------------------------------------ helpers
+    def _q(self, data: mujoco.MjData) -> np.ndarray:
+        return data.qpos[self._chain.qpos_ids].copy()
+
+    def _site(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        s = self._chain.site_id
+        return data.site_xpos[s].copy(), data.site_xmat[s].reshape(3, 3).copy()
+
+    def _work_z(self, data: mujoco.MjData) -> float:
+        return float(data.xpos[self._base_id, 2] + self.gains.work_height)
+
+    def _current_face(self, data: mujoco.MjData) -> np.ndarray:
+        x = self._site(data)[1][:2, 0]
+        n = np.linalg.norm(x)
+        return x / n if n > 1e-6 else np.array([1.0, 0.0])
+
+    def _face_toward(self, data: mujoco.MjData, axis: np.ndarray) -> np.ndarray:
+        """The push axis or its opposite (the paddle is symmetric), whichever needs the smaller turn."""
+        return axis if float(axis @ self._current_face(data)) >= 0.0 else -axis
+
+    # ------------------------------------------------------------------------------------------ tasks
+    def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        self._q_ref = self._q(data)
+        self._last_time = float(data.time)
+        self._last_pos = self._site(data)[0]
+        self._reapproaches = 0
+        self._verify_since: float | None = None
+        if isinstance(self._task, GoTo):
+            end = np.array([self._task.x, self._task.y, self._work_z(data)])
+            self._set_legs(data, [Leg(end, self._current_face(data), self.gains.max_speed)])
+        else:
+            self._object_id = model.body(self._task.body).id
+            self._plan_push(model, data)
+
+    def _set_legs(self, data: mujoco.MjData, legs: list[Leg]) -> None:
+        self._legs = legs
+        self._leg = 0
+        self._begin_leg(data)
+
+    def _begin_leg(self, data: mujoco.MjData) -> None:
+        self._leg_start = self._site(data)[0]
+        self._s = 0.0
+        self._v = 0.0
+        self._arrive_since: float | None = None
+
+    def push_geometry(self, model: mujoco.MjModel, data: mujoco.MjData, task: Push) -> PushGeometry:
+        """Pre-push and end points of the paddle for a push task, from the object's collision geoms now."""
+        axis = np.asarray(task.axis, dtype=float)
+        across = np.array([-axis[1], axis[0]])
+        body = model.body(task.body).id
+        origin = data.xpos[body, :2]
+        along_max, across_max = 0.0, 0.0
+        for g in np.flatnonzero((model.body_rootid[model.geom_bodyid] == body)
+                                & ((model.geom_contype != 0) | (model.geom_conaffinity != 0))):
+            rot = data.geom_xmat[g].reshape(3, 3)[:2]                       # (2, 3): world xy of geom axes
+            half = model.geom_size[g] if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX else \
+                np.full(3, model.geom_rbound[g])
+            centre = data.geom_xpos[g, :2] - origin
+            along_max = max(along_max, float(centre @ axis + np.abs(axis @ rot) @ half))
+            across_max = max(across_max, float(abs(centre @ across) + np.abs(across @ rot) @ half))
+        back = along_max + self._paddle_half[0]
+        prepush = origin - axis * (back + self.gains.clearance)
+        end = np.array([task.target_x, task.target_y]) - axis * back
+        return PushGeometry(axis, along_max, across_max, prepush, end)
+
+    def _plan_push(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        g = self.gains
+        geo = self.push_geometry(model, data, self._task)
+        self._geo = geo
+        face = self._face_toward(data, geo.axis)
+        z = self._work_z(data)
+        here = self._site(data)[0]
+        legs = []
+        if not self._way_clear(data, here[:2], geo):
+            legs += [Leg(np.array([*here[:2], z + g.hover_height]), face, g.max_speed),
+                     Leg(np.array([*geo.prepush, z + g.hover_height]), face, g.max_speed)]
+        legs += [Leg(np.array([*geo.prepush, z]), face, g.max_speed),
+                 Leg(np.array([*geo.end, z]), face, g.push_speed, pushing=True),
+                 Leg(np.array([*(geo.end - geo.axis * g.retract), z]), face, g.push_speed)]
+        self._set_legs(data, legs)
+        self._verify_since = None
+
+    def _way_clear(self, data: mujoco.MjData, start: np.ndarray, geo: PushGeometry) -> bool:
+        """Whether the paddle can slide from ``start`` to the pre-push point at table height past the object.
+
+        Samples the segment every 5 mm against the object's box in the push frame, inflated by the paddle's
+        half width (its largest horizontal reach) and `route_margin`.
+        """
+        origin = data.xpos[self._object_id, :2]
+        axis, across = geo.axis, np.array([-geo.axis[1], geo.axis[0]])
+        reach = float(np.hypot(self._paddle_half[0], self._paddle_half[1])) + self.gains.route_margin
+        n = max(2, int(np.linalg.norm(geo.prepush - start) / 0.005) + 1)
+        points = start + np.linspace(0.0, 1.0, n)[:, None] * (geo.prepush - start) - origin   # (n, 2)
+        inside = (np.abs(points @ axis) < geo.half_along + reach) & (np.abs(points @ across) < geo.half_across
+                                                                       + reach)
+        return not bool(inside.any())
+
+    # ------------------------------------------------------------------------------------------ control law
+    def _rest_command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        if self._q_ref is None:
+            self._q_ref = self._q(data)
+        return self._q_ref.copy()
+
+    def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        dt = max(0.0, float(data.time) - self._last_time)
+        self._last_time = float(data.time)
+        pos = self._site(data)[0]
+        speed = float(np.linalg.norm(pos - self._last_pos)) / dt if dt > 0 else 0.0
+        self._last_pos = pos
+        if self._leg < len(self._legs):
+            self._track(data, dt, pos, speed)
+        elif isinstance(self._task, GoTo):
+            self._finish()
+        else:
+            self._verify(model, data)
+        return self._q_ref.copy()
+
+    def _track(self, data: mujoco.MjData, dt: float, pos: np.ndarray, speed: float) -> None:
+        """Advances the reference along the current leg, steps the IK and moves to the next leg on arrival."""
+        g, leg = self.gains, self._legs[self._leg]
+        path = leg.end - self._leg_start
+        length = float(np.linalg.norm(path))
+        remaining = length - self._s
+        # Trapezoidal profile: v <= speed, v <= v_prev + a dt, v <= sqrt(2 a d_remaining).
+        self._v = min(leg.speed, self._v + g.max_accel * dt,
+                      float(np.sqrt(2.0 * g.max_accel * max(remaining, 0.0))))
+        self._s = min(length, self._s + self._v * dt)
+        ref = leg.end if length < 1e-9 else self._leg_start + path * (self._s / length)
+        self._ik_toward(ref, tool_down_frame(leg.face), dt)
+        if leg.pushing and self._lost(data):
+            self._reapproach(data, "the object slipped off the paddle")
+            return
+        if self._s < length:
+            return
+        error = float(np.linalg.norm(pos - leg.end))
+        if self._arrive_since is None:
+            self._arrive_since = float(data.time)
+        if error < g.position_tolerance and speed < g.settle_speed:
+            self.waypoint_errors.append(error)
+            self._leg += 1
+            if self._leg < len(self._legs):
+                self._begin_leg(data)
+        elif data.time - self._arrive_since > g.settle_timeout:
+            where = np.round(leg.end, 3).tolist()
+            self._fail(f"end-effector stopped {error:.3f} m from its waypoint {where}")
+
+    def _ik_toward(self, ref: np.ndarray, rot: np.ndarray, dt: float) -> None:
+        g = self.gains
+        q = self._q_ref
+        max_rot = max(g.max_rotation_rate * dt, 1e-3)
+        for _ in range(g.ik_iterations):
+            q, _ = self._ik.step(q, ref, rot, max_rotation_step=max_rot)
+        step = np.clip(q - self._q_ref, -g.max_joint_speed * max(dt, 1e-3), g.max_joint_speed * max(dt, 1e-3))
+        self._q_ref = self._q_ref + step
+
+    def _lost(self, data: mujoco.MjData) -> bool:
+        """Whether the object has moved sideways off the paddle's line while pushing."""
+        geo = self._geo
+        across = np.array([-geo.axis[1], geo.axis[0]])
+        offset = (data.xpos[self._object_id, :2] - self._site(data)[0][:2]) @ across
+        return abs(float(offset)) > self.gains.lost_lateral
+
+    def _reapproach(self, data: mujoco.MjData, why: str) -> None:
+        if self._reapproaches >= self.gains.max_reapproaches:
+            self._fail(f"{why} after {self._reapproaches} re-approach(es)")
+            return
+        self._reapproaches += 1
+        self._q_ref = self._q(data)
+        self._plan_push(self._model, data)
+
+    def _verify(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """After the retract: wait for the object to rest, then accept it or approach again."""
+        g = self.gains
+        if self._verify_since is None:
+            self._verify_since = float(data.time)
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_XBODY, self._object_id, vel, 0)
+        resting = float(np.linalg.norm(vel[3:5])) < g.rest_speed
+        if not resting and data.time - self._verify_since < g.rest_timeout:
+            return
+        task = self._task
+        miss = float(np.hypot(*(data.xpos[self._object_id, :2] - (task.target_x, task.target_y))))
+        if miss <= g.target_tolerance:
+            self._finish()
+        else:
+            self._reapproach(data, f"the object ended {miss:.3f} m from the target")

@@ -1,0 +1,259 @@
+"""Assemble the tabletop scene of a grid layout: two arms push scaled objects across a grid on a table.
+
+The same grid-to-world contract as `socialmdp.physical.scene` (cell centres, `discretise`, `Scene`), on a
+table: the grid is centred over the origin on the table's surface at ``z = TABLE_HEIGHT``, with cells of
+``DEFAULT_CELL_SIZE`` (0.07 m) instead of 0.5 m; row 0 lies toward +y and column 0 toward -x. The yellow arm
+stands on the table's -x side and the red arm on its +x side, each on the grid's middle line ``y = 0`` at
+``ARM_STANDOFF`` from the nearest column of cell centres, facing the grid; their workspaces overlap over the
+whole grid.
+
+In the grid abstraction the agent is the end-effector: ``Scene.bodies["yellow"]`` is ``"yellow/pusher"``,
+the paddle's body, so `discretise` reads the agent's cell from the paddle's position. At the start each
+paddle stands at its agent's cell centre at the working height (`controllers.ArmGains.work_height` above
+the table), found by inverse kinematics and baked into the compiled model as ``qpos0`` (see
+`_bake_home_pose`), so ``mujoco.MjData(scene.model)`` starts there.
+
+Models: ``models/robots/arm/arm.xml`` (attached as ``yellow/``, ``red/``), ``models/tabletop/table.xml``
+(the root: floor, table, lights, cameras `top` and `stage`), the scaled props ``models/tabletop/<name>.xml``
+(objects ``<name>/base`` on a free joint ``<name>/root``; the tree and construction site as flat markers).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+
+from controllers import load_gains
+from controllers.arm import ARM_JOINTS, PUSHER
+from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
+from socialmdp.physical import assets
+from socialmdp.physical.scene import (
+    PAINT_MATERIAL,
+    ROBOT_COLOURS,
+    Scene,
+    _cell_centers,
+    _check_fit,
+    _footprint_half_extents,
+)
+from socialmdp.world.layout import AGENTS, Layout
+
+DEFAULT_CELL_SIZE = 0.07
+"""Edge of one tabletop cell, metres (0.14 of the wheeled scene's 0.5 m; the props are scaled alike)."""
+TABLE_HEIGHT = 0.75
+"""Height of the table's surface above the floor, metres."""
+ARM_STANDOFF = 0.2
+"""Horizontal distance from an arm's shoulder axis to the nearest column of cell centres, metres."""
+ARM_REACH = 0.89
+"""Farthest horizontal distance from the shoulder axis to a cell centre the arm's IK reaches at the working
+height with the tool down (measured: 0.888 m reached on the 10x10 grid, 0.935 m not), metres."""
+TABLE_MARGIN = 0.12
+"""Table surface beyond the grid on the sides without arms, and behind the arms' bases, metres."""
+WALL_HEIGHT = 0.03
+"""Height of wall blocks and of the rim round the grid, metres (the objects are up to 0.031 m tall)."""
+RIM_THICKNESS = 0.01
+"""Thickness of the rim round the grid, metres."""
+GRID_LINE_WIDTH = 0.002
+"""Width of the painted cell lines, metres."""
+ARM_YAWS: Mapping[str, float] = MappingProxyType({"yellow": 0.0, "red": math.pi})
+"""Heading of each arm's base (0 faces +x): yellow on the -x side facing +x, red on the +x side facing -x."""
+TOP_CAMERA_ASPECT = 4 / 3
+"""Narrowest image aspect (width / height) for which the `top` camera shows the table and both arms."""
+STAGE_ELEVATION_DEG = 40.0
+"""Angle of the `stage` camera's line of sight below the horizon."""
+ARM_HEIGHT = 0.7
+"""Height above the table the `stage` camera keeps in view (an arm's elbow at the nearest cells), metres."""
+
+
+def arm_base_xy(layout: Layout, cell_size: float, agent: str) -> tuple[float, float]:
+    """World ``(x, y)`` of an agent's arm base (its shoulder axis), metres."""
+    hx = layout.width * cell_size / 2
+    x = hx - cell_size / 2 + ARM_STANDOFF
+    return (-x if agent == "yellow" else x), 0.0
+
+
+def build_tabletop(
+    layout: Layout,
+    cell_size: float = DEFAULT_CELL_SIZE,
+    *,
+    robot_colours: Mapping[str, tuple[float, float, float, float]] = ROBOT_COLOURS,
+) -> Scene:
+    """Assemble and compile the tabletop scene of a layout, with both paddles at their agents' cells.
+
+    Args:
+        layout: The grid layout.
+        cell_size: Edge of one cell, metres.
+        robot_colours: RGBA of each arm's ``paint`` material.
+
+    Returns:
+        The compiled scene; ``scene.robot_yaw`` is 0 (an arm has no heading on the grid) and
+        ``robot_radius`` / ``robot_half_extents`` describe the paddle.
+
+    Raises:
+        ValueError: naming the value, for a non-positive cell size, a cell too small for the props or the
+            paddle, or a grid whose far cells lie beyond the arms' reach.
+        FileNotFoundError: naming the path of a missing model file.
+    """
+    cell_size = float(cell_size)
+    if not math.isfinite(cell_size) or cell_size <= 0:
+        raise ValueError(f"cell_size={cell_size!r} must be a positive number of metres")
+    _check_reach(layout, cell_size)
+    for agent in AGENTS:
+        if agent not in robot_colours:
+            raise ValueError(f"robot_colours has no colour for {agent!r} (has {sorted(robot_colours)})")
+    centers = _cell_centers(layout, cell_size)
+    spec = assets.load_spec("tabletop", "table.xml")
+    spec.modelname = f"socialmdp_tabletop_{layout.name}"
+    _add_table(spec, layout, cell_size, centers)
+
+    bodies: dict[str, str] = {}
+    props = (*layout.landmarks, *layout.objects)
+    for name, cell in zip(props, (*layout.landmark_cells, *layout.object_cells), strict=True):
+        frame = spec.worldbody.add_frame(pos=[*centers[cell], TABLE_HEIGHT])
+        spec.attach(assets.load_spec("tabletop", f"{name}.xml"), prefix=f"{name}/", frame=frame)
+        bodies[name] = f"{name}/base"
+    for agent in AGENTS:
+        yaw = ARM_YAWS[agent]
+        frame = spec.worldbody.add_frame(pos=[*arm_base_xy(layout, cell_size, agent), TABLE_HEIGHT],
+                                         quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+        spec.attach(assets.robot_spec("arm"), prefix=f"{agent}/", frame=frame)
+        spec.material(f"{agent}/{PAINT_MATERIAL}").rgba = list(robot_colours[agent])
+        bodies[agent] = f"{agent}/{PUSHER}"
+    _aim_cameras(spec, layout, cell_size)
+
+    model = spec.compile()
+    for agent, cell in zip(AGENTS, layout.agent_cells, strict=True):
+        _bake_home_pose(spec, model, agent, _home_pose(model, agent, centers[cell]))
+    model = spec.compile()
+
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    paddle = _paddle_half_extents(model)
+    objects = {name: _footprint_half_extents(model, data, bodies[name]) for name in layout.objects}
+    _check_fit(cell_size, paddle, objects)
+    centers.setflags(write=False)
+    return Scene(model=model, spec=spec, layout=layout, cell_size=cell_size, cell_centers=centers,
+                 bodies=MappingProxyType(bodies), robot_yaw=0.0, robot_radius=float(math.hypot(*paddle)),
+                 robot_half_extents=paddle, object_half_extents=MappingProxyType(objects))
+
+
+def _check_reach(layout: Layout, cell_size: float) -> None:
+    """Every cell centre must lie within `ARM_REACH` of both arms' shoulder axes."""
+    centers = _cell_centers(layout, cell_size)
+    for agent in AGENTS:
+        far = float(np.max(np.linalg.norm(centers - np.array(arm_base_xy(layout, cell_size, agent)), axis=1)))
+        if far > ARM_REACH:
+            raise ValueError(f"cell_size={cell_size} m: the {layout.height}x{layout.width} grid of layout "
+                             f"{layout.name!r} puts cells {far:.3f} m from the {agent} arm, beyond its reach "
+                             f"of {ARM_REACH} m")
+
+
+def _home_pose(model: mujoco.MjModel, agent: str, xy: np.ndarray) -> np.ndarray:
+    """Joint angles (6,) putting ``agent``'s paddle at ``xy`` at the working height, tool down, facing +-x."""
+    gains = load_gains()["arm"]
+    chain = ArmChain.bind(model, [f"{agent}/{j}" for j in ARM_JOINTS], f"{agent}/{PUSHER}")
+    ik = DifferentialIK(model, chain, damping=gains["damping"], rotation_weight=gains["rotation_weight"],
+                        limit_margin=gains["limit_margin"])
+    q0 = np.zeros(len(ARM_JOINTS))
+    target = np.array([xy[0], xy[1], TABLE_HEIGHT + gains["work_height"]])
+    q, converged = ik.solve(q0, target, tool_down_frame((1.0, 0.0)))
+    if not converged:
+        where = np.round(xy, 3).tolist()
+        raise ValueError(f"the {agent} arm cannot put its paddle at the cell centre {where} "
+                         "(inverse kinematics did not converge)")
+    return q
+
+
+def _bake_home_pose(spec: mujoco.MjSpec, model: mujoco.MjModel, agent: str, q: np.ndarray) -> None:
+    """Make joint angles ``q`` (6,) the arm's initial configuration without changing what an angle means.
+
+    MuJoCo turns a hinge by ``qpos - qpos0`` from its body's frame, and ``qpos0`` is the joint's ``ref``. So
+    each body is turned by its home angle about its joint's axis (through the body origin, where every arm
+    joint sits) and the joint's ``ref`` set to that angle: ``frame' R(axis, qpos - q) = frame R(axis, qpos)``
+    for ``frame' = frame R(axis, q)``, so joint limits and servo targets keep their meaning.
+    """
+    for name, angle in zip(ARM_JOINTS, q, strict=True):
+        joint = spec.joint(f"{agent}/{name}")
+        body = model.body(model.joint(f"{agent}/{name}").bodyid[0]).name
+        turn = np.zeros(4)
+        mujoco.mju_axisAngle2Quat(turn, np.asarray(joint.axis, dtype=float), float(angle))
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, np.asarray(spec.body(body).quat, dtype=float), turn)
+        spec.body(body).quat = quat.tolist()
+        joint.ref = float(angle)
+
+
+def _paddle_half_extents(model: mujoco.MjModel) -> tuple[float, float]:
+    """Half extents (across its face, along its face) of the yellow paddle's collision box, metres."""
+    body = model.body(f"{AGENTS[0]}/{PUSHER}").id
+    geom = next(g for g in range(model.ngeom) if model.geom_bodyid[g] == body and model.geom_contype[g])
+    return float(model.geom_size[geom, 0]), float(model.geom_size[geom, 1])
+
+
+def _add_table(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: np.ndarray) -> None:
+    """Size the table top and its legs; add cell lines, a block per wall cell and the rim round the grid."""
+    hx, hy = layout.width * cell_size / 2, layout.height * cell_size / 2
+    tx = hx - cell_size / 2 + ARM_STANDOFF + TABLE_MARGIN
+    ty = hy + TABLE_MARGIN
+    for name in ("table_top", "table_top_visual"):
+        geom = spec.geom(name)
+        geom.size = [tx, ty, geom.size[2]]
+    for k, (sx, sy) in enumerate(((1, 1), (-1, 1), (1, -1), (-1, -1)), start=1):
+        leg = spec.geom(f"table_leg_{k}")
+        leg.pos = [sx * (tx - 0.05), sy * (ty - 0.05), leg.pos[2]]
+
+    z, w, h, t = TABLE_HEIGHT, GRID_LINE_WIDTH, WALL_HEIGHT, RIM_THICKNESS
+    world = spec.worldbody
+    line = spec.find_default("grid_line")
+    for i in range(layout.height + 1):
+        world.add_geom(line, name=f"grid_line_row_{i}", size=[hx + w / 2, w / 2, 0.0002],
+                       pos=[0.0, hy - i * cell_size, z + 0.0002])
+    for j in range(layout.width + 1):
+        world.add_geom(line, name=f"grid_line_col_{j}", size=[w / 2, hy + w / 2, 0.0002],
+                       pos=[-hx + j * cell_size, 0.0, z + 0.0002])
+    wall = spec.find_default("wall")
+    for cell in np.flatnonzero(layout.wall_mask):
+        r, c = layout.rowcol(int(cell))
+        world.add_geom(wall, name=f"wall_r{r}_c{c}", size=[cell_size / 2, cell_size / 2, h / 2],
+                       pos=[*centers[cell], z + h / 2])
+    rim = spec.find_default("boundary")
+    for name, size, pos in (
+        ("boundary_north", [hx + t, t / 2, h / 2], [0.0, hy + t / 2, z + h / 2]),
+        ("boundary_south", [hx + t, t / 2, h / 2], [0.0, -hy - t / 2, z + h / 2]),
+        ("boundary_east", [t / 2, hy, h / 2], [hx + t / 2, 0.0, z + h / 2]),
+        ("boundary_west", [t / 2, hy, h / 2], [-hx - t / 2, 0.0, z + h / 2]),
+    ):
+        world.add_geom(rim, name=name, size=size, pos=pos)
+
+
+def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
+    """Point `top` straight down over the table and both arms, and `stage` at the table from the front."""
+    ex = layout.width * cell_size / 2 - cell_size / 2 + ARM_STANDOFF + 0.08   # the arms' bases
+    ey = layout.height * cell_size / 2 + RIM_THICKNESS + 0.02
+    top = spec.camera("top")
+    top.fovy = 2 * max(ey, ex / TOP_CAMERA_ASPECT)   # orthographic: the view's height in metres
+    top.pos = [0.0, 0.0, TABLE_HEIGHT + 2.0]
+    top.quat = [1.0, 0.0, 0.0, 0.0]
+    top.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+
+    stage = spec.camera("stage")
+    el = math.radians(STAGE_ELEVATION_DEG)
+    back = np.array([0.0, -math.cos(el), math.sin(el)])
+    right = np.array([1.0, 0.0, 0.0])
+    up = np.cross(back, right)
+    tan_y = math.tan(math.radians(stage.fovy) / 2) * 0.94
+    tan_x = tan_y * TOP_CAMERA_ASPECT
+    corners = np.array([[sx * ex, sy * ey, zz] for sx in (-1, 1) for sy in (-1, 1)
+                        for zz in (0.0, ARM_HEIGHT)])
+    distance = max(np.max(np.abs(corners @ right) / tan_x + corners @ back),
+                   np.max(np.abs(corners @ up) / tan_y + corners @ back))
+    stage.pos = (distance * back + [0.0, 0.0, TABLE_HEIGHT]).tolist()
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, np.stack([right, up, back], axis=1).ravel())
+    stage.quat = quat.tolist()
+    stage.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    spec.stat.center = [0.0, 0.0, TABLE_HEIGHT]
+    spec.stat.extent = math.hypot(ex, ey)
