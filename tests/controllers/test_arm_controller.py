@@ -1,0 +1,174 @@
+"""The arm controller on the tabletop: IK reaches every cell, pushes in each direction, outcomes, limits."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from controllers import ArmController, GoTo, Hold, Push, Status, make_controller, run_tasks
+from controllers.arm import ARM_JOINTS, PUSHER
+from controllers.ik import ArmChain, DifferentialIK, dls_step, rotation_error, tool_down_frame
+from socialmdp.physical.scene import discretise
+from socialmdp.physical.tabletop import TABLE_HEIGHT, build_tabletop
+from socialmdp.world.layout import AGENTS, builtin_layout, parse_layout
+
+DIRECTIONS = {"up": (-1, 0), "down": (1, 0), "left": (0, -1), "right": (0, 1)}
+OBJECT_SYMBOLS = {"axe": "A", "log": "L", "bucket": "B"}
+
+
+def _arm_geoms(model: mujoco.MjModel, agent: str) -> set[int]:
+    root = model.body(f"{agent}/base").id
+    return {g for g in range(model.ngeom) if model.body_rootid[model.geom_bodyid[g]] == root}
+
+
+class Monitor:
+    """Records, at every control update, joint-limit violations and contacts between the two arms."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self.ids = np.array([model.joint(f"{a}/{j}").qposadr[0] for a in AGENTS for j in ARM_JOINTS])
+        self.lo = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 0]
+        self.hi = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 1]
+        self.yellow, self.red = _arm_geoms(model, "yellow"), _arm_geoms(model, "red")
+        self.limit_violations = 0
+        self.arm_arm_contacts = 0
+
+    def __call__(self, data: mujoco.MjData) -> None:
+        q = data.qpos[self.ids]
+        self.limit_violations += int(np.sum((q < self.lo - 1e-6) | (q > self.hi + 1e-6)))
+        pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[:data.ncon]}
+        self.arm_arm_contacts += sum((a in self.yellow and b in self.red) or (a in self.red and b in self.yellow)
+                                     for a, b in pairs)
+
+
+def _run(model, data, tasks, monitor=None):
+    """Runs one task per arm, ``{agent: task}``, the others holding; returns the controllers' statuses."""
+    ctrls = _run.ctrls
+    for agent, ctrl in zip(AGENTS, ctrls, strict=True):
+        ctrl.set_goal(tasks.get(agent, Hold(0.2)))
+    return run_tasks(model, data, ctrls, on_update=monitor)
+
+
+def _layout(symbol: str, d_row: int, d_col: int):
+    """A 5x5 world: the object in the middle, yellow in the cell behind it for a move (d_row, d_col)."""
+    grid = [["."] * 5 for _ in range(5)]
+    grid[2][2] = symbol
+    grid[2 - d_row][2 - d_col] = "Y"
+    free = [(r, c) for r, c in ((0, 4), (4, 0), (0, 0), (4, 4)) if grid[r][c] == "."]
+    (rr, rc), (tr, tc), (cr, cc) = free[:3]
+    grid[rr][rc], grid[tr][tc], grid[cr][cc] = "R", "T", "C"
+    return parse_layout("\n".join("".join(row) for row in grid), name=f"push_{symbol}_{d_row}_{d_col}")
+
+
+@pytest.mark.parametrize("direction", sorted(DIRECTIONS))
+@pytest.mark.parametrize("obj", sorted(OBJECT_SYMBOLS))
+def test_a_push_delivers_the_object_one_cell_and_the_paddle_takes_its_cell(direction, obj):
+    d_row, d_col = DIRECTIONS[direction]
+    layout = _layout(OBJECT_SYMBOLS[obj], d_row, d_col)
+    scene = build_tabletop(layout)
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    monitor = Monitor(model)
+    middle = layout.cell(2, 2)
+    target = layout.cell(2 + d_row, 2 + d_col)
+    axis = (float(d_col), float(-d_row))
+    res = _run(model, data, {"yellow": Push(f"{obj}/base", *scene.cell_centers[target], axis)}, monitor)
+    assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
+    res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[middle])}, monitor)
+    assert res.statuses[0] is Status.DONE
+    disc = discretise(scene, data)
+    assert disc.cells[0] == middle and disc.cells[2] == target and disc.trusted
+    obj_xy = data.body(f"{obj}/base").xpos[:2]
+    assert np.linalg.norm(obj_xy - scene.cell_centers[target]) < 0.01
+    yaw_turn = 2 * np.arccos(min(1.0, abs(data.body(f"{obj}/base").xquat[0])))
+    assert yaw_turn < 0.2  # the paddle keeps the object square
+    assert monitor.limit_violations == 0 and monitor.arm_arm_contacts == 0
+    assert all(w.number == 0 for w in data.warning)
+
+
+@pytest.fixture(scope="module")
+def default_table():
+    return build_tabletop(builtin_layout("default"))
+
+
+@pytest.mark.parametrize("agent", AGENTS)
+def test_ik_reaches_every_cell_centre_of_the_table_within_the_joint_limits(default_table, agent):
+    scene = default_table
+    model, data = scene.model, mujoco.MjData(scene.model)
+    chain = ArmChain.bind(model, [f"{agent}/{j}" for j in ARM_JOINTS], f"{agent}/{PUSHER}")
+    gains = make_controller("arm", f"{agent}/").gains
+    ik = DifferentialIK(model, chain, damping=gains.damping, rotation_weight=gains.rotation_weight,
+                        limit_margin=gains.limit_margin)
+    home = data.qpos[chain.qpos_ids].copy()
+    misses = []
+    for cell, (x, y) in enumerate(scene.cell_centers):
+        for face in ((1.0, 0.0), (0.0, 1.0)):
+            target = np.array([x, y, TABLE_HEIGHT + gains.work_height])
+            q, ok = ik.solve(home, target, tool_down_frame(face))
+            pos, rot = ik.forward(q)
+            inside = np.all(q >= chain.lower) and np.all(q <= chain.upper)
+            if not (ok and inside and np.linalg.norm(pos - target) < 1e-3):
+                misses.append((cell, face))
+    assert misses == []
+
+
+def test_dls_step_solves_a_well_posed_system_and_rotation_error_is_the_axis_times_sine():
+    jac = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    np.testing.assert_allclose(dls_step(jac, np.array([0.1, 0.2]), 1e-6), [0.1, 0.1, 0.0], atol=1e-9)
+    angle = 0.3
+    c, s = np.cos(angle), np.sin(angle)
+    turned = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    np.testing.assert_allclose(rotation_error(np.eye(3), turned), [0.0, 0.0, np.sin(angle)], atol=1e-12)
+
+
+@pytest.fixture
+def small_table():
+    scene = build_tabletop(builtin_layout("small5"))
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    return scene, data
+
+
+def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(small_table):
+    scene, data = small_table
+    target = scene.cell_centers[scene.layout.agent_cells[0] + 1]
+    res = _run(scene.model, data, {"yellow": GoTo(*target)})
+    assert res.statuses == (Status.DONE, Status.DONE)
+    paddle = data.site("yellow/pusher").xpos.copy()
+    assert np.linalg.norm(paddle[:2] - target) < 0.004 and paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
+    assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.004
+    _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
+    assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3
+
+
+def test_an_unreachable_goto_fails_with_a_reason_and_a_short_budget_fails_as_spent(small_table):
+    scene, data = small_table
+    res = _run(scene.model, data, {"yellow": GoTo(0.75, 0.0, timeout=15.0)})  # 1.09 m from the base
+    assert res.statuses[0] is Status.FAILED and "from its waypoint" in _run.ctrls[0].failure_reason
+    res = _run(scene.model, data, {"yellow": GoTo(*scene.cell_centers[0], timeout=0.3)})
+    assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
+
+
+def test_arms_side_by_side_in_the_middle_never_touch_and_keep_within_their_limits(default_table):
+    scene = default_table
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    monitor = Monitor(model)
+    layout = scene.layout
+    for row in (2, 5, 7):
+        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(row, 4)]),
+                                 "red": GoTo(*scene.cell_centers[layout.cell(row, 5)])}, monitor)
+        assert res.statuses == (Status.DONE, Status.DONE)
+    assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+
+
+def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
+    assert isinstance(make_controller("arm", "yellow/"), ArmController)
+    with pytest.raises(ValueError, match="no_such_gain"):
+        make_controller("arm", "yellow/", no_such_gain=1.0)
+    with pytest.raises(ValueError, match="max_speed"):
+        make_controller("arm", "yellow/", max_speed=0.0)
+    with pytest.raises(TypeError):
+        make_controller("arm", "yellow/").set_goal("push")
