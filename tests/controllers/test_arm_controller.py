@@ -36,8 +36,8 @@ class Monitor:
         q = data.qpos[self.ids]
         self.limit_violations += int(np.sum((q < self.lo - 1e-6) | (q > self.hi + 1e-6)))
         pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[:data.ncon]}
-        self.arm_arm_contacts += sum((a in self.yellow and b in self.red) or (a in self.red and b in self.yellow)
-                                     for a, b in pairs)
+        self.arm_arm_contacts += sum((a in self.yellow and b in self.red)
+                                     or (a in self.red and b in self.yellow) for a, b in pairs)
 
 
 def _run(model, data, tasks, monitor=None):
@@ -136,7 +136,8 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     res = _run(scene.model, data, {"yellow": GoTo(*target)})
     assert res.statuses == (Status.DONE, Status.DONE)
     paddle = data.site("yellow/pusher").xpos.copy()
-    assert np.linalg.norm(paddle[:2] - target) < 0.004 and paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
+    assert np.linalg.norm(paddle[:2] - target) < 0.004
+    assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
     assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.004
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
     assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3

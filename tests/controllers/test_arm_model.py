@@ -1,4 +1,4 @@
-"""models/robots/arm: the arm file and its scene compile, name everything, keep visual and collision apart, step."""
+"""models/robots/arm: the arm and its scene compile, name everything, keep visual and collision apart, step."""
 
 import mujoco
 import numpy as np
@@ -75,7 +75,8 @@ def test_scene_steps_two_seconds_of_bounded_random_servo_targets_without_warning
         data.ctrl[:] = rng.uniform(lo, hi) * 0.5
         mujoco.mj_step(model, data, nstep=50)
     assert all(w.number == 0 for w in data.warning)
-    assert np.all(data.qpos >= model.jnt_range[:, 0] - 1e-3) and np.all(data.qpos <= model.jnt_range[:, 1] + 1e-3)
+    lo, hi = model.jnt_range.T
+    assert np.all(data.qpos >= lo - 1e-3) and np.all(data.qpos <= hi + 1e-3)
 
 
 def test_servos_hold_a_pose_against_gravity_with_gravity_compensation():
