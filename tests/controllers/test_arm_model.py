@@ -1,4 +1,4 @@
-"""models/robots/arm: the arm and its scene compile, name everything, keep visual and collision apart, step."""
+"""models/robots/arm: the arm and its scene compile, are named, keep visual and collision apart, step."""
 
 import mujoco
 import numpy as np
