@@ -29,7 +29,7 @@ from controllers.diffdrive import DiffDriveController
 def test_factory_builds_every_kind():
     assert isinstance(make_controller("waypoint", PREFIX), WaypointTracker)
     assert isinstance(make_controller("push", PREFIX), PushPrimitive)
-    assert set(CONTROLLER_KINDS) == {"waypoint", "push"}
+    assert set(CONTROLLER_KINDS) == {"waypoint", "push", "arm"}
 
 
 def test_factory_rejects_an_unknown_kind_by_name():
