@@ -29,7 +29,7 @@ from controllers.diffdrive import DiffDriveController
 def test_factory_builds_every_kind():
     assert isinstance(make_controller("waypoint", PREFIX), WaypointTracker)
     assert isinstance(make_controller("push", PREFIX), PushPrimitive)
-    assert set(CONTROLLER_KINDS) == {"waypoint", "push"}
+    assert set(CONTROLLER_KINDS) == {"waypoint", "push", "arm"}
 
 
 def test_factory_rejects_an_unknown_kind_by_name():
@@ -70,6 +70,11 @@ def test_tasks_are_validated_and_frozen():
     assert hash(push) == hash(Push("axe/base", 1.0, 0.0, (1.0, 0.0)))
     with pytest.raises(ValueError, match="axis"):
         Push("axe/base", 1.0, 0.0, (0.0, 0.0))
+    assert Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(0, 1)).release == (0.0, 1.0)
+    with pytest.raises(ValueError, match="release x"):
+        Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(math.inf, 0.0))
+    with pytest.raises(ValueError, match="release must be"):
+        Push("axe/base", 1.0, 0.0, (1.0, 0.0), release=(0.0,))
     with pytest.raises(ValueError, match="x"):
         GoTo(math.nan, 0.0)
     with pytest.raises(ValueError, match="timeout"):
