@@ -33,25 +33,28 @@
   <worldbody>
     <body name="base" childclass="log">
       <freejoint name="root"/>
-      <geom name="collision" class="collision" size="0.22 0.12 0.12" pos="0 0 0.12" mass="1.2"/>
+      <geom name="collision" class="collision" size="0.22 0.09 0.09" pos="0 0 0.09" mass="1.2"/>
 
-      <geom name="bark" class="along_x" size="0.118 0.2" pos="0 0 0.12" material="bark"/>
-      <geom name="bark_band_left" class="along_x" size="0.12 0.014" pos="-0.1 0 0.12" material="bark_dark"/>
-      <geom name="bark_band_right" class="along_x" size="0.12 0.012" pos="0.08 0 0.12" material="bark_dark"/>
-      <geom name="branch_stub" class="visual" type="cylinder" size="0.026 0.03" pos="0.02 0.03 0.235"
-            euler="-20 0 0" material="bark_dark"/>
+      <geom name="bark" class="along_x" size="0.088 0.2" pos="0 0 0.09" material="bark"/>
+      <geom name="bark_band_left" class="along_x" size="0.09 0.014" pos="-0.1 0 0.09" material="bark_dark"/>
+      <geom name="bark_band_right" class="along_x" size="0.09 0.012" pos="0.08 0 0.09" material="bark_dark"/>
+      <!-- A branch stub standing up from the top: a log, not a pipe, and a taller silhouette. -->
+      <geom name="branch_stub" class="visual" type="cylinder" size="0.03 0.055" pos="0.03 0.02 0.215"
+            euler="-20 0 0" material="bark"/>
+      <geom name="branch_cut" class="visual" type="cylinder" size="0.024 0.004" pos="0.03 0.04 0.267"
+            euler="-20 0 0" material="sapwood"/>
       <!-- End grain, +x end: sapwood disc, then alternating rings toward the pith. -->
-      <geom name="end_pos_sapwood" class="along_x" size="0.108 0.008" pos="0.206 0 0.12" material="sapwood"/>
-      <geom name="end_pos_ring_outer" class="along_x" size="0.08 0.0085" pos="0.206 0 0.12" material="ring"/>
-      <geom name="end_pos_ring_mid" class="along_x" size="0.066 0.009" pos="0.206 0 0.12" material="sapwood"/>
-      <geom name="end_pos_ring_inner" class="along_x" size="0.042 0.0095" pos="0.206 0 0.12" material="ring"/>
-      <geom name="end_pos_pith" class="along_x" size="0.028 0.01" pos="0.206 0 0.12" material="sapwood"/>
+      <geom name="end_pos_sapwood" class="along_x" size="0.081 0.008" pos="0.206 0 0.09" material="sapwood"/>
+      <geom name="end_pos_ring_outer" class="along_x" size="0.060 0.0085" pos="0.206 0 0.09" material="ring"/>
+      <geom name="end_pos_ring_mid" class="along_x" size="0.050 0.009" pos="0.206 0 0.09" material="sapwood"/>
+      <geom name="end_pos_ring_inner" class="along_x" size="0.032 0.0095" pos="0.206 0 0.09" material="ring"/>
+      <geom name="end_pos_pith" class="along_x" size="0.021 0.01" pos="0.206 0 0.09" material="sapwood"/>
       <!-- End grain, -x end. -->
-      <geom name="end_neg_sapwood" class="along_x" size="0.108 0.008" pos="-0.206 0 0.12" material="sapwood"/>
-      <geom name="end_neg_ring_outer" class="along_x" size="0.08 0.0085" pos="-0.206 0 0.12" material="ring"/>
-      <geom name="end_neg_ring_mid" class="along_x" size="0.066 0.009" pos="-0.206 0 0.12" material="sapwood"/>
-      <geom name="end_neg_ring_inner" class="along_x" size="0.042 0.0095" pos="-0.206 0 0.12" material="ring"/>
-      <geom name="end_neg_pith" class="along_x" size="0.028 0.01" pos="-0.206 0 0.12" material="sapwood"/>
+      <geom name="end_neg_sapwood" class="along_x" size="0.081 0.008" pos="-0.206 0 0.09" material="sapwood"/>
+      <geom name="end_neg_ring_outer" class="along_x" size="0.060 0.0085" pos="-0.206 0 0.09" material="ring"/>
+      <geom name="end_neg_ring_mid" class="along_x" size="0.050 0.009" pos="-0.206 0 0.09" material="sapwood"/>
+      <geom name="end_neg_ring_inner" class="along_x" size="0.032 0.0095" pos="-0.206 0 0.09" material="ring"/>
+      <geom name="end_neg_pith" class="along_x" size="0.021 0.01" pos="-0.206 0 0.09" material="sapwood"/>
     </body>
   </worldbody>
 </mujoco>

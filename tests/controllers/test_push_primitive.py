@@ -161,7 +161,9 @@ def test_release_backs_straight_to_the_cell_centre_without_turning_or_moving_the
     run_tasks(model, data, [pusher], on_update=log)
     assert pusher.done, pusher.failure_reason
     trace = np.array(released)
-    assert trace[0, 0] > 0.08  # at contact the robot stood well past the centre of the cell it pushed from
+    # At contact the robot stood well past the centre of the cell it pushed from (0.06 m for the axe, whose
+    # 0.30 m face rests on the bumper's wing tips; more for a face flush on its flat middle).
+    assert trace[0, 0] > 0.05
     assert abs(data.xpos[base, 0]) <= pusher.gains.position_tolerance + 1e-3  # and ended on it
     assert abs(data.xpos[base, 1]) < 0.02
     assert np.abs(trace[:, 1]).max() < 0.05  # heading held: it backed off, it did not turn
