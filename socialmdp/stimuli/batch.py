@@ -23,6 +23,7 @@ from typing import Any, TextIO
 
 from socialmdp.stimuli import gl
 from socialmdp.stimuli import previews as previews_module
+from socialmdp.stimuli.variants import variant_stem
 from socialmdp.stimuli.video import partial_path, write_json_atomic
 
 #: Version of the manifest layout.
@@ -33,7 +34,8 @@ MANIFEST_NAME = "manifest.json"
 LOCK_NAME = ".batch.lock"
 
 #: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written`` (or a mapping with ``frames``
-#: and ``timings``, seconds by stage, which go into the manifest entry). It must write both files
+#: and ``timings``, seconds by stage, which go into the manifest entry, and ``variants``, stem -> frames of
+#: the variant videos it wrote beside its own, each with its sidecar). It must write both files
 #: through the atomic writers of :mod:`socialmdp.stimuli.video`, and be importable by name (module level),
 #: since workers are started with "spawn" (an EGL context does not survive ``fork``).
 JobFunction = Callable[..., int]
@@ -145,20 +147,35 @@ def _write_manifest(out_dir: Path, entries: Mapping[str, Mapping[str, Any]]) -> 
     write_json_atomic(out_dir / MANIFEST_NAME, payload)
 
 
-def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None) -> bool:
-    """Tells whether a job's video and sidecar exist and match its manifest entry (hashes and fingerprint)."""
-    if entry is None or entry.get("config") != job.fingerprint():
+def _files_match(out_dir: Path, stem: str, entry: Mapping[str, Any] | None) -> bool:
+    if entry is None:
         return False
-    video, sidecar = _outputs(out_dir, job.stem)
+    video, sidecar = _outputs(out_dir, stem)
     if not (video.is_file() and sidecar.is_file()):
         return False
-    if "poster" in entry and not all(p.is_file() for p in _preview_paths(out_dir, job.stem)):
+    if "poster" in entry and not all(p.is_file() for p in _preview_paths(out_dir, stem)):
         return False
     return sha256_file(video) == entry.get("sha256") and sha256_file(sidecar) == entry.get("sidecar_sha256")
 
 
-def _remove_partials(out_dir: Path, stems: Sequence[str]) -> None:
-    for stem in stems:
+def job_stems(job: Job) -> list[str]:
+    """The stems a job writes: its own, then one per variant in ``params["variants"]`` (``<stem>_mirror``)."""
+    return [job.stem, *(variant_stem(job.stem, v) for v in job.params.get("variants", ()) or ())]
+
+
+def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None,
+                entries: Mapping[str, Mapping[str, Any]] | None = None) -> bool:
+    """Tells whether a job's videos and sidecars (its variants' too) exist and match their manifest entries
+    (hashes and fingerprint)."""
+    if entry is None or entry.get("config") != job.fingerprint():
+        return False
+    others = entries or {}
+    return all(_files_match(out_dir, stem, entry if stem == job.stem else others.get(stem))
+               for stem in job_stems(job))
+
+
+def _remove_partials(out_dir: Path, jobs: Sequence[Job]) -> None:
+    for stem in (stem for job in jobs for stem in job_stems(job)):
         for path in (*_outputs(out_dir, stem), *_preview_paths(out_dir, stem)):
             partial_path(path).unlink(missing_ok=True)
     for name in (MANIFEST_NAME, previews_module.CONTACT_SHEET_NAME):
@@ -224,8 +241,8 @@ def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, A
         # The job's writers have removed their partial files on the way up; nothing useful is left to send.
         os._exit(143)
     seconds = time.perf_counter() - start
-    frames, timings = (result.get("frames"), result.get("timings")) if isinstance(result, Mapping) else (
-        result, None)
+    details = result if isinstance(result, Mapping) else {"frames": result}
+    frames, timings = details.get("frames"), details.get("timings")
     missing = [p.name for p in (video, sidecar) if not p.is_file()]
     if missing:
         raise RuntimeError(
@@ -252,6 +269,25 @@ def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, A
         poster, strip = previews_module.write_previews(video, sidecar)
         entry.update(poster=poster.name, strip=strip.name,
                      preview_seconds=round(time.perf_counter() - start, 3))
+    variants = details.get("variants") or {}
+    if variants:
+        entry["variants"] = [_variant_entry(out_dir, job, stem, n, with_previews)
+                             for stem, n in variants.items()]
+    return entry
+
+
+def _variant_entry(out_dir: Path, job: Job, stem: str, frames: int, with_previews: bool) -> dict[str, Any]:
+    """The manifest entry of a variant a job wrote beside its video (``<stem>.mp4`` and ``.json``)."""
+    video, sidecar = _outputs(out_dir, stem)
+    missing = [p.name for p in (video, sidecar) if not p.is_file()]
+    if missing:
+        raise RuntimeError(f"job {job.stem}: variant {stem} lacks {', '.join(missing)}")
+    entry: dict[str, Any] = {"id": stem, "variant_of": job.stem, "file": video.name, "sidecar": sidecar.name,
+                             "frames": int(frames), "sha256": sha256_file(video),
+                             "sidecar_sha256": sha256_file(sidecar), "config": job.fingerprint()}
+    if with_previews:
+        poster, strip = previews_module.write_previews(video, sidecar)
+        entry.update(poster=poster.name, strip=strip.name)
     return entry
 
 
@@ -382,9 +418,9 @@ def run_batch(
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     with sigterm_unwinds(), _folder_lock(out):
-        _remove_partials(out, [job.stem for job in jobs])
+        _remove_partials(out, jobs)
         entries = load_manifest(out)
-        todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem))]
+        todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
         todo_stems = {job.stem for job in todo}
         skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)
         if todo and check_backend:
@@ -396,7 +432,9 @@ def run_batch(
 
         def finish(job: Job, entry: dict[str, Any] | None, error: str | None) -> None:
             if entry is not None:
-                entries[job.stem] = entry
+                for variant in entry.get("variants", ()):
+                    entries[variant["id"]] = variant
+                entries[job.stem] = {**entry, "variants": [v["id"] for v in entry.get("variants", ())]}
                 _write_manifest(out, entries)
                 done.append(job.stem)
             else:
@@ -418,7 +456,7 @@ def run_batch(
             else:
                 _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish)
         except (KeyboardInterrupt, Terminated):
-            _remove_partials(out, [job.stem for job in todo])
+            _remove_partials(out, todo)
             raise
         finally:
             if bar is not None:
