@@ -1,0 +1,102 @@
+"""Step-locked frames: record each simulated frame's state, render each step's video frames when it ends.
+
+The episode loop calls :meth:`StepVideo.record` on every simulated frame and :meth:`StepVideo.end_step`
+after every discrete step; only then is the step's length known, so only then can its frames be chosen
+(:class:`socialmdp.stimuli.timing.StepLockedTimeline`). States are ``qpos`` copies (tens of numbers a frame);
+each chosen one is put into a render-only ``MjData`` (``mj_forward``), rendered once, and written to the
+video and to its variants (``mirror``: the same frame flipped; ``swap``: rendered again with the robots'
+paint exchanged), so variants cost no planning or physics.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+# ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
+from socialmdp.stimuli import gl  # noqa: F401
+
+import mujoco
+import numpy as np
+
+from socialmdp.stimuli.render import FrameRenderer
+from socialmdp.stimuli.timing import Shot, StepLockedTimeline
+from socialmdp.stimuli.variants import mirror_frame, swapped_paint
+from socialmdp.stimuli.video import VideoWriter
+
+#: ``poses(data) -> {entity: [x, y, yaw]}`` for a frame's sidecar record.
+PoseReader = Callable[[mujoco.MjData], Mapping[str, list[float]]]
+#: ``caption(step, time) -> text or None`` burnt into a frame.
+Captioner = Callable[[int | None, float], str | None]
+
+
+class StepVideo:
+    """Frames of one episode for one video and its variants (see the module docstring).
+
+    Args:
+        model: the scene.
+        renderer: a :class:`FrameRenderer` of ``model``.
+        timeline: decides which recorded state each frame shows.
+        writers: ``{"": main writer, "mirror": ..., "swap": ...}``; the main one is required.
+        poses: reads the sidecar poses of a state.
+        caption: debugging caption, or None.
+        timings: object with ``rendering`` and ``encoding`` float attributes, added to.
+    """
+
+    def __init__(self, model: mujoco.MjModel, renderer: FrameRenderer, timeline: StepLockedTimeline,
+                 writers: Mapping[str, VideoWriter], poses: PoseReader, caption: Captioner | None = None,
+                 timings: Any = None) -> None:
+        if "" not in writers:
+            raise ValueError("writers needs the main video under the key ''")
+        self.model = model
+        self.renderer = renderer
+        self.timeline = timeline
+        self.writers = dict(writers)
+        self.poses = poses
+        self.caption = caption
+        self.timings = timings
+        self._scratch = mujoco.MjData(model)
+        self._pending: list[tuple[float, np.ndarray]] = []
+        self._step = 0
+
+    def record(self, sim_time: float, data: mujoco.MjData) -> None:
+        """Keeps the state of one simulated frame of the step under way."""
+        self._pending.append((float(sim_time), data.qpos.copy()))
+
+    def end_step(self) -> None:
+        """Renders the frames of the step that just ended."""
+        shots = self.timeline.step(self._step, self._pending)
+        self._step += 1
+        self._pending = []
+        self._render(shots)
+
+    def finish(self) -> None:
+        """Renders what was recorded after the last step ended (if any) as one more step, then the tail."""
+        if self._pending:
+            self.end_step()
+        self._render(self.timeline.finish())
+
+    def _render(self, shots: list[Shot]) -> None:
+        last_state, images = None, None
+        for shot in shots:
+            t0 = time.perf_counter()
+            if shot.state is not last_state:  # held frames reuse the images
+                self._scratch.qpos[:] = shot.state
+                mujoco.mj_forward(self.model, self._scratch)
+                caption = self.caption(shot.step, shot.time) if self.caption else None
+                images = {"": self.renderer.render(self._scratch, caption=caption)}
+                if "mirror" in self.writers:
+                    images["mirror"] = mirror_frame(images[""])
+                if "swap" in self.writers:
+                    with swapped_paint(self.model):
+                        images["swap"] = self.renderer.render(self._scratch, caption=caption)
+                record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase,
+                          "poses": self.poses(self._scratch)}
+                last_state = shot.state
+            t1 = time.perf_counter()
+            for name, writer in self.writers.items():
+                writer.append(images[name], record)
+            if self.timings is not None:
+                self.timings.rendering += t1 - t0
+                self.timings.encoding += time.perf_counter() - t1
