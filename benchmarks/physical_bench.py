@@ -29,11 +29,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.bridge import tasks_for_step
-from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot, run_physical
+from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot
 from socialmdp.physical.scene import build_scene
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import Scenario, paper_scenario
+from socialmdp.settings import PhysicsSettings, Settings
 from socialmdp.trajectory import Trajectory
 
 RELIABILITY_SCENARIOS = (1, 8, 15, 22, 29, 36, 43, 50, 57, 64)
@@ -61,12 +63,16 @@ def planning_seconds(traj: Trajectory) -> float:
     return sum(sum(s.seconds) + s.graph_seconds for s in traj.steps)
 
 
+def _settings(config: PlannerConfig, seed: int, steps: int) -> Settings:
+    return Settings(planner=config, physics=PhysicsSettings(compare_discrete=False), seed=seed, steps=steps)
+
+
 def reliability_rows(config: PlannerConfig, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,
                      steps: int = RELIABILITY_STEPS, seed: int = 0) -> list[dict[str, Any]]:
     """One row per scenario run physically, then a ``total`` row with the rates and their targets."""
     rows = []
     for number in scenarios:
-        traj = run_physical(paper_scenario(number), config, seed=seed, steps=steps, compare_discrete=False)
+        traj = run_physical(paper_scenario(number), _settings(config, seed, steps))
         tot = traj.physical_report["totals"]
         rows.append({"bench": "reliability", "scenario": number, "steps": tot["steps"],
                      "matching_steps": tot["matching_steps"], "observed_steps": tot["observed_steps"],
@@ -139,7 +145,7 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
     """The speed episode: its planning time, then loop and bare stepping side by side."""
     scenario = paper_scenario(scenario_number)
     t0 = time.perf_counter()
-    traj = run_physical(scenario, config, seed=seed, steps=steps, compare_discrete=False)
+    traj = run_physical(scenario, _settings(config, seed, steps))
     episode_wall = time.perf_counter() - t0
     sim = traj.physical["sim_time"]
     log: list = []

@@ -18,9 +18,10 @@ from socialmdp.stimuli import gl
 import mujoco
 
 from socialmdp.stimuli.batch import Job, run_batch
-from socialmdp.physical.episode import run_physical
+from socialmdp.env.mujoco_world import run_physical
 from socialmdp.stimuli.render import PRESETS, RenderPreset
-from socialmdp.stimuli.stimulus import RenderSettings, render_stimulus
+from socialmdp.settings import PhysicsSettings, RenderSettings, Settings
+from socialmdp.stimuli.stimulus import render_stimulus, stimulus_settings
 from socialmdp.stimuli.video import DEFAULT_FPS
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import paper_scenario
@@ -100,7 +101,8 @@ def fps_rows(report: Callable[[dict[str, Any]], None] | None = None,
 
                 try:
                     result = render_stimulus(scenario, Path(tmp) / f"{preset.name}_{width}x{height}.mp4",
-                                             settings=settings, config=FPS_PLANNER, steps=steps,
+                                             settings=stimulus_settings(settings, planner=FPS_PLANNER,
+                                                                        steps=steps),
                                              after_frame=render_bare)
                 finally:
                     if "renderer" in bare:
@@ -136,7 +138,8 @@ def timed_paper_job(video_path: Path, sidecar_path: Path, *, scenario: int, yell
     timings to ``<stem>.timings.json``, for the estimate's time shares."""
     chosen = paper_scenario(scenario).with_levels(yellow_level, 1)
     settings = RenderSettings(camera="stage", width=640, height=480, preset="fast")
-    result = render_stimulus(chosen, video_path, sidecar_path, settings=settings, steps=steps)
+    result = render_stimulus(chosen, video_path, sidecar_path,
+                             settings=stimulus_settings(settings, steps=steps))
     timings = {**asdict(result.timings), "frames": result.frames, "sim_time": result.sim_time}
     Path(video_path).with_suffix(".timings.json").write_text(json.dumps(timings))
     return result.frames
@@ -145,7 +148,8 @@ def timed_paper_job(video_path: Path, sidecar_path: Path, *, scenario: int, yell
 def _full_episode_sim_time(number: int, yellow_level: int) -> float:
     """Simulated seconds of a whole 30-step episode, physics only (no frames) and a cheap planner."""
     chosen = paper_scenario(number).with_levels(yellow_level, 1)
-    trajectory = run_physical(chosen, LENGTH_PLANNER, frame_fps=0, compare_discrete=False)
+    settings = Settings(planner=LENGTH_PLANNER, physics=PhysicsSettings(frames=False, compare_discrete=False))
+    trajectory = run_physical(chosen, settings)
     return float(trajectory.physical["sim_time"])
 
 

@@ -7,36 +7,26 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from socialmdp.command import run_command
+from socialmdp.settings import ScenarioChoice, add_settings_flags, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 
 
-def _scenario_from_args(args: argparse.Namespace):
-    from socialmdp.scenarios import load_scenario_file, paper_scenario
-    from socialmdp.world.layout import load_layout
-
-    if args.file:
-        scenario = load_scenario_file(args.file)
-    else:
-        if args.scenario is None:
-            raise ValueError("give --scenario N (1-72) or --file SCENARIO.toml")
-        layout = load_layout(args.layout) if args.layout else None
-        scenario = paper_scenario(args.scenario, layout)
-    scenario = scenario.with_levels(args.yellow_level, args.red_level)
-    if args.steps is not None:
-        if args.steps < 1:
-            raise ValueError(f"--steps must be >= 1, got {args.steps}")
-        from dataclasses import replace
-        scenario = replace(scenario, steps=args.steps)
-    return scenario
+def add_scenario_flags(parser: argparse.ArgumentParser) -> None:
+    """The flags of a `socialmdp.settings.ScenarioChoice`: which scenario, on which map, at which levels."""
+    parser.add_argument("--scenario", type=int, help="paper scenario number, 1-72")
+    parser.add_argument("--file", type=Path, help="a scenario TOML file instead of --scenario")
+    parser.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenario on")
+    parser.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default 2)")
+    parser.add_argument("--red-level", type=int, default=None, help="red's level (default 1)")
 
 
-def _config_from_args(args: argparse.Namespace):
-    from socialmdp.planning.nested import PlannerConfig
-    from socialmdp.rewards import RewardParams
-
-    params = RewardParams(exchange_reading=args.exchange_reading)
-    return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params)
+def choice_from_args(args: argparse.Namespace) -> ScenarioChoice:
+    """The scenario the flags of `add_scenario_flags` choose."""
+    return ScenarioChoice(number=args.scenario, file=None if args.file is None else str(args.file),
+                          layout=None if args.layout is None else str(args.layout),
+                          yellow_level=args.yellow_level, red_level=args.red_level)
 
 
 def _print_step(layout) -> Callable:
@@ -64,19 +54,19 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    scenario = _scenario_from_args(args)
-    config = _config_from_args(args)
+    scenario = choice_from_args(args).load()
+    settings = settings_from_args(args)
     print(scenario.describe())
     if args.physical:
-        from socialmdp.physical.episode import run_physical
+        from socialmdp.env.mujoco_world import run_physical
         from socialmdp.physical.report import summary
 
-        traj = run_physical(scenario, config, seed=args.seed, on_step=_print_step(scenario.layout))
+        traj = run_physical(scenario, settings, on_step=_print_step(scenario.layout))
         print(summary(traj.physical_report))
     else:
         from socialmdp.simulate import run_discrete
 
-        traj = run_discrete(scenario, config, seed=args.seed, on_step=_print_step(scenario.layout))
+        traj = run_discrete(scenario, settings, on_step=_print_step(scenario.layout))
     print("final")
     print(scenario.layout.render(traj.final_cells))
     if args.out:
@@ -93,21 +83,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_scenarios)
 
     p = sub.add_parser("run", help="run one scenario, printing the grid step by step")
-    p.add_argument("--scenario", type=int, help="paper scenario number, 1-72")
-    p.add_argument("--file", type=Path, help="a scenario TOML file instead of --scenario")
-    p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenario on")
-    p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default 2)")
-    p.add_argument("--red-level", type=int, default=None, help="red's level (default 1)")
-    p.add_argument("--steps", type=int, default=None, help="episode length (default 30)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--solver", choices=("fast", "exact"), default="fast")
-    p.add_argument("--horizon", type=int, default=6, help="fast solver's search depth")
-    p.add_argument("--tau", type=float, default=2.0, help="softmax temperature of modelled policies")
-    p.add_argument("--exchange-reading", choices=("table", "text"), default="table")
+    add_scenario_flags(p)
     p.add_argument("--physical", action="store_true", help="run the episode in MuJoCo")
     p.add_argument("--out", type=Path, help="write the trajectory JSON here")
     p.add_argument("--no-timings", action="store_true",
                    help="leave decision seconds out of the JSON (byte-identical reruns)")
+    add_settings_flags(p)
     p.set_defaults(func=cmd_run)
 
     from socialmdp.inference.cli import add_evaluate_parser
@@ -119,16 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ValueError as e:
-        print(f"socialmdp: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("socialmdp: interrupted", file=sys.stderr)
-        return 130
+    return run_command(build_parser(), argv)
 
 
 if __name__ == "__main__":

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from socialmdp.atomic import write_json_atomic
-from socialmdp.planning.agent import hypothesis_space
-from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import default_goals
+from socialmdp.env.records import PhysicalStep
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
+
+if TYPE_CHECKING:
+    from socialmdp.settings import Settings
 
 SCHEMA_VERSION = 1
 
@@ -29,7 +31,8 @@ class StepRecord:
         seconds: Per robot, the seconds its decision took (graph building excluded).
         graph_seconds: Seconds spent building the shared state graph.
         graph_states: Size of that graph.
-        extra: Mode-specific data (the physical loop adds observed cells, poses, reports).
+        physical: What MuJoCo made of the step (`socialmdp.env.records.PhysicalStep`), None in the grid
+            world.
     """
 
     t: int
@@ -39,10 +42,12 @@ class StepRecord:
     seconds: tuple[float, float]
     graph_seconds: float = 0.0
     graph_states: int = 0
-    extra: dict[str, Any] = field(default_factory=dict)
+    physical: PhysicalStep | None = None
 
     @classmethod
-    def make(cls, t: int, cells, decision, agents) -> StepRecord:
+    def make(cls, t: int, cells, decision, agents, physical: PhysicalStep | None = None) -> StepRecord:
+        """The record of step ``t``: ``decision`` (a `socialmdp.env.episode.Decision`) taken at ``cells``
+        by ``agents`` (anything with ``name`` and ``belief``), after their beliefs were updated."""
         beliefs = {}
         for agent in agents:
             b = agent.belief
@@ -50,7 +55,7 @@ class StepRecord:
                 "social": b.social_marginal(), "goal": b.goal_marginal(),
                 "joint": [round(float(p), 10) for p in b.probs]}
         return cls(t, tuple(int(c) for c in cells), decision.actions, beliefs, decision.seconds,
-                   decision.graph_seconds, decision.graph_states)
+                   decision.graph_seconds, decision.graph_states, physical)
 
 
 @dataclass
@@ -69,9 +74,13 @@ class Trajectory:
     width: int = 0
 
     @classmethod
-    def start(cls, scenario, config: PlannerConfig, seed: int) -> Trajectory:
+    def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
+        """An empty trajectory of ``scenario`` under ``settings``; its hypotheses are those the agents'
+        beliefs range over (the first agent with a belief; none when no agent keeps one)."""
         layout = scenario.layout
-        hyps = hypothesis_space(default_goals(layout))
+        config = settings.planner
+        beliefs = [a.belief for a in agents if getattr(a, "belief", None) is not None]
+        hyps = beliefs[0].hypotheses if beliefs else []
         return cls(
             scenario={"number": scenario.number, "name": scenario.name,
                       "yellow": {"goal": scenario.yellow.goal.label, "social": scenario.yellow.social.value,
@@ -81,7 +90,7 @@ class Trajectory:
                       "steps": scenario.steps},
             config={"solver": config.solver, "horizon": config.horizon, "tau": config.tau,
                     "params": asdict(config.params)},
-            seed=seed, layout_name=layout.name, layout_map=layout.render(),
+            seed=settings.seed, layout_name=layout.name, layout_map=layout.render(),
             entities=layout.entity_names, hypotheses=[f"{h.goal.label}|{h.social.value}" for h in hyps],
             width=layout.width)
 
@@ -98,7 +107,8 @@ class Trajectory:
             if timings:
                 d["seconds"] = {name: round(x, 6) for name, x in zip(AGENTS, s.seconds)}
                 d["graph_seconds"] = round(s.graph_seconds, 6)
-            d.update(s.extra)
+            if s.physical is not None:
+                d["physical"] = s.physical.to_dict(self.entities, self.rowcol)
             steps.append(d)
         return {"schema_version": SCHEMA_VERSION, "scenario": self.scenario, "config": self.config,
                 "seed": self.seed, "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},

@@ -113,10 +113,12 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m socialmdp.inference.cli evaluate ...``: the main CLI's ``evaluate``."""
-    from socialmdp.cli import main as cli_main
+    """``python -m socialmdp.inference.cli evaluate ...``: the ``evaluate`` command alone."""
+    from socialmdp.command import run_command
 
-    return cli_main(argv)
+    parser = argparse.ArgumentParser(prog="socialmdp")
+    add_evaluate_parser(parser.add_subparsers(dest="command", required=True))
+    return run_command(parser, argv)
 
 
 if __name__ == "__main__":

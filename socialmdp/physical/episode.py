@@ -1,31 +1,33 @@
-"""Closed-loop physical episodes: plan from the observed cells, drive MuJoCo, discretise, plan again.
+"""The MuJoCo side of a closed-loop episode: the step executor, the frame clock, the physical trajectory.
 
-Each discrete step of `run_physical`:
+`socialmdp.env.MujocoWorld` carries each discrete step out with a `PhysicalWorld` here:
 
-1. both robots `decide` (``socialmdp.simulate``) from the current *observed* discrete state;
-2. `socialmdp.physical.bridge.tasks_for_step` turns each action into controller tasks;
-3. `PhysicalWorld.execute` steps both controllers at a fixed control rate (MuJoCo stepped in between) until
+1. `socialmdp.physical.bridge.tasks_for_step` (through the robot kind) turns each action into controller
+   tasks;
+2. `PhysicalWorld.execute` steps both controllers at a fixed control rate (MuJoCo stepped in between) until
    both task sequences are done or failed, or the step's time limit passes (a bounded loop on step counts,
    never on ``data.time``);
-4. the scene is discretised back to cells (`observed_state`), the robots `observe` each other's actions, and
-   that observed state is the next step's start.
+3. the scene is discretised back to cells (`observed_state`), which is the next step's start.
+
+The episode loop itself is `socialmdp.env.run_episode`; `socialmdp.env.mujoco_world.run_physical` is a short
+way to call it in a `socialmdp.env.MujocoWorld`.
 
 A simulation that diverges (MuJoCo flags ``data.warning`` and resets the data) marks the step
-(``extra["physical"]["diverged"]``), and the episode ends cleanly there: the reset data no longer shows the
+(``PhysicalStep.diverged``), and the episode ends cleanly there: the reset data no longer shows the
 episode, so the trajectory stops at the last good observed state and `PhysicalTrajectory.ended` says why.
 
-Frames: `PhysicalWorld` calls ``on_frame(model, data, sim_time, step_index)`` at every ``1 / frame_fps``
-seconds of simulated time, from the initial state at t = 0 on, across all steps (planning takes no
-simulated time). Frame ``k`` is taken at physics step ``round(k / (frame_fps * timestep))``, so its time is
-``k / frame_fps`` within half a physics step (1 ms at the 2 ms step); ``sim_time`` is that physics step's
-exact time. Every frame's poses are kept in `PhysicalTrajectory.frames` (see there for the format).
+Frames: `PhysicalWorld` calls ``on_frame(frame)`` with a `Frame` (model, data, frame index, simulated time,
+discrete step index) at every ``1 / frame_fps`` seconds of simulated time, from the initial state at t = 0
+on, across all steps (planning takes no simulated time). Frame ``k`` is taken at physics step
+``round(k / (frame_fps * timestep))``, so its time is ``k / frame_fps`` within half a physics step (1 ms at
+the 2 ms step); ``Frame.time`` is that physics step's exact time. Every frame's poses are kept in
+`PhysicalTrajectory.frames` (see there for the format).
 """
 
 from __future__ import annotations
 
 import functools
 import math
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, fields
 from fractions import Fraction
@@ -35,31 +37,41 @@ import mujoco
 import numpy as np
 
 from controllers import Controller, Status, diverged, make_controller
-from socialmdp.physical.bridge import DEFAULT_HOLD_TIME, RobotTask, tasks_for_step
-from socialmdp.physical.scene import DEFAULT_CELL_SIZE, Discretised, Scene, build_scene, discretise
-from socialmdp.planning.agent import SocialAgent, make_agents
-from socialmdp.planning.nested import PlannerConfig
-from socialmdp.scenarios import Scenario
-from socialmdp.simulate import decide, observe
-from socialmdp.trajectory import StepRecord, Trajectory
+from socialmdp.physical.bridge import RobotTask
+from socialmdp.physical.scene import Discretised, Scene, discretise
+from socialmdp.settings import DEFAULT_CONTROL_HZ, DEFAULT_FPS
+from socialmdp.trajectory import Trajectory
 from socialmdp.world.layout import AGENTS, Layout
-from socialmdp.world.transition import step
 
-DEFAULT_CONTROL_HZ = 50.0
-"""Controller updates per simulated second."""
-DEFAULT_STEP_TIME_LIMIT = 25.0
-"""Simulated seconds one discrete step may take before its unfinished tasks end as ``timeout``."""
-DEFAULT_FRAME_FPS = 30.0
+DEFAULT_FRAME_FPS = DEFAULT_FPS
 """Frames per simulated second handed to ``on_frame`` and recorded in `PhysicalTrajectory.frames`."""
-CONTROLLER_KIND = "push"
-"""Controller kind (``controllers.make_controller``) driving each robot: it handles Hold, GoTo and Push."""
-DEFAULT_PLANNER_CONFIG = PlannerConfig()
-"""Planner settings when none are given (frozen, so one shared instance is safe)."""
+DEFAULT_CONTROLLER = "push"
+"""Controller kind (``controllers.make_controller``) of a `PhysicalWorld` made without one."""
 POSE_DECIMALS = 6
 """Decimals kept of recorded poses (metres, radians)."""
 
-FrameCallback = Callable[[mujoco.MjModel, mujoco.MjData, float, int], None]
-"""``on_frame(model, data, sim_time, step_index)``."""
+
+@dataclass(frozen=True)
+class Frame:
+    """One frame of a MuJoCo episode, as handed to ``on_frame`` (and to recorders' ``on_frame``).
+
+    Attributes:
+        model: The compiled model.
+        data: The simulation state at the frame (read it, do not change it).
+        index: Frame number, from 0 at the episode's start.
+        time: Simulated seconds since the start (``index / fps`` within half a physics step).
+        step: Index of the discrete step under way (0 for the initial frame).
+    """
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    index: int
+    time: float
+    step: int
+
+
+FrameCallback = Callable[[Frame], None]
+"""``on_frame(frame)``."""
 
 
 def yaw_of(quat: Sequence[float]) -> float:
@@ -179,15 +191,16 @@ class PhysicalWorld:
 
     def __init__(self, scene: Scene, *, control_hz: float = DEFAULT_CONTROL_HZ,
                  frame_fps: float = DEFAULT_FRAME_FPS, on_frame: FrameCallback | None = None,
-                 record_frames: bool = True) -> None:
+                 record_frames: bool = True, controller: str = DEFAULT_CONTROLLER) -> None:
         """Makes fresh data at the scene's initial pose and takes frame 0.
 
         Args:
             scene: The scene to simulate.
             control_hz: Controller updates per simulated second (rounded to whole physics steps).
             frame_fps: Frames per simulated second; 0 takes no frames.
-            on_frame: Called with ``(model, data, sim_time, step_index)`` at each frame.
+            on_frame: Called with a `Frame` at each frame.
             record_frames: Keep each frame's poses in `frames`.
+            controller: ``controllers.make_controller`` kind of both robots' controllers.
 
         Raises:
             ValueError: naming the value, for a non-positive control rate or a negative frame rate.
@@ -202,7 +215,8 @@ class PhysicalWorld:
         self.timestep = float(self.model.opt.timestep)
         self.control_steps = max(1, round(1.0 / (control_hz * self.timestep)))
         self.controllers: tuple[Controller, Controller] = tuple(
-            make_controller(CONTROLLER_KIND, f"{agent}/") for agent in AGENTS)
+            make_controller(controller, f"{agent}/") for agent in AGENTS)
+        self.controller = controller
         self._ids = [c.actuator_ids(self.model) for c in self.controllers]
         self.on_frame = on_frame
         self.record_frames = record_frames
@@ -234,7 +248,7 @@ class PhysicalWorld:
             self.frames.append({"frame": self._frame, "t": round(t, 9), "step": step_index,
                                 "poses": pose_snapshot(self.scene, self.data)})
         if self.on_frame is not None:
-            self.on_frame(self.model, self.data, t, step_index)
+            self.on_frame(Frame(self.model, self.data, self._frame, t, step_index))
         self._frame += 1
         self._next_frame_step = self._frame_step(self._frame)
 
@@ -328,7 +342,8 @@ class PhysicalTrajectory(Trajectory):
 
     In the JSON (`to_dict`), on top of the discrete fields:
 
-    - ``steps[t]["physical"]``: per step, ``intended`` (what ``step()`` predicts from the observed start)
+    - ``steps[t]["physical"]``: per step (`socialmdp.env.records.PhysicalStep.to_dict`), ``intended``
+      (what ``step()`` predicts from the observed start)
       and ``observed`` cells (``{entity: [row, col]}``), ``matches``, ``diverged_entities``, the raw
       reading's ``uncertain`` entities and ``offsets`` (cells), ``repaired`` entities (moved to make the
       state legal), per robot ``tasks`` (``kind``, ``action``, ``feasible``, ``note``, ``pushed``,
@@ -356,6 +371,11 @@ class PhysicalTrajectory(Trajectory):
     wall_seconds: list[float] = field(default_factory=list)
     ended: str = "steps"
 
+    @classmethod
+    def extend(cls, base: Trajectory, physical: dict[str, Any]) -> PhysicalTrajectory:
+        """A physical trajectory with ``base``'s fields and the physical settings ``physical``."""
+        return cls(**{f.name: getattr(base, f.name) for f in fields(base)}, physical=dict(physical))
+
     def to_dict(self, timings: bool = True) -> dict[str, Any]:
         d = super().to_dict(timings)
         physical = dict(self.physical, ended=self.ended)
@@ -365,129 +385,3 @@ class PhysicalTrajectory(Trajectory):
         d["frames"] = self.frames
         d["physical_report"] = self.physical_report
         return d
-
-
-def _rowcols(layout: Layout, cells: Sequence[int]) -> dict[str, list[int]]:
-    return {name: list(layout.rowcol(c)) for name, c in zip(layout.entity_names, cells, strict=True)}
-
-
-def _step_extra(layout: Layout, tasks: Sequence[RobotTask], execution: StepExecution,
-                intended: tuple[int, ...], observed: tuple[int, ...] | None, disc: Discretised | None,
-                repaired: tuple[str, ...], poses: dict[str, list[float]] | None) -> dict[str, Any]:
-    """The ``extra["physical"]`` record of one step (see `PhysicalTrajectory`)."""
-    robots = {}
-    for rt, out in zip(tasks, execution.outcomes, strict=True):
-        robots[rt.robot] = {"kind": rt.kind, "action": rt.action_name, "feasible": rt.feasible,
-                            "note": rt.note, "pushed": rt.pushed,
-                            "object_target": None if rt.object_target_cell is None
-                            else list(layout.rowcol(rt.object_target_cell)),
-                            "outcome": out.outcome, "reason": out.reason, "task_index": out.task_index,
-                            "seconds": round(out.seconds, 6)}
-    rec: dict[str, Any] = {
-        "intended": _rowcols(layout, intended),
-        "observed": None if observed is None else _rowcols(layout, observed),
-        "matches": observed is not None and tuple(observed) == tuple(intended),
-        "diverged_entities": [] if observed is None else
-        [n for n, a, b in zip(layout.entity_names, intended, observed, strict=True) if a != b],
-        "uncertain": [] if disc is None else list(disc.uncertain),
-        "offsets": {} if disc is None else
-        {n: round(o, 4) for n, o in zip(layout.entity_names, disc.offsets, strict=True)},
-        "repaired": list(repaired),
-        "tasks": robots,
-        "sim_time": [round(execution.sim_start, 6), round(execution.sim_end, 6)],
-        "hit_time_limit": execution.hit_time_limit,
-        "diverged": execution.diverged,
-        "poses": poses,
-    }
-    return rec
-
-
-def run_physical(
-    scenario: Scenario,
-    config: PlannerConfig = DEFAULT_PLANNER_CONFIG,
-    seed: int = 0,
-    steps: int | None = None,
-    on_step: Callable[[StepRecord], None] | None = None,
-    *,
-    cell_size: float = DEFAULT_CELL_SIZE,
-    control_hz: float = DEFAULT_CONTROL_HZ,
-    step_time_limit: float = DEFAULT_STEP_TIME_LIMIT,
-    frame_fps: float = DEFAULT_FRAME_FPS,
-    on_frame: FrameCallback | None = None,
-    agents: tuple[SocialAgent, SocialAgent] | None = None,
-    infeasible: str = "hold",
-    hold_time: float = DEFAULT_HOLD_TIME,
-    compare_discrete: bool = True,
-) -> PhysicalTrajectory:
-    """Run a scenario in closed loop through MuJoCo (see the module docstring).
-
-    Args:
-        scenario: What to run.
-        config: Planner settings.
-        seed: Seeds both robots' generators (MuJoCo itself is deterministic).
-        steps: Episode length in discrete steps (default: the scenario's).
-        on_step: Called with each finished step's `StepRecord` (its ``extra["physical"]`` filled).
-        cell_size: Edge of a grid cell, metres.
-        control_hz: Controller updates per simulated second.
-        step_time_limit: Simulated seconds a discrete step may take; unfinished tasks end as ``timeout``.
-        frame_fps: Frames per simulated second for ``on_frame`` and `PhysicalTrajectory.frames`; 0 for none.
-        on_frame: ``on_frame(model, data, sim_time, step_index)`` at every frame, from t = 0 on.
-        agents: Robots to use instead of the scenario's defaults (then no discrete comparison is run, since
-            the same robots cannot start afresh).
-        infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails
-            (`socialmdp.physical.bridge`).
-        hold_time: Simulated seconds a ``noop`` stands still.
-        compare_discrete: Also run `run_discrete` with the same seed for the report's goal comparison.
-
-    Returns:
-        The `PhysicalTrajectory`, with its ``physical_report``.
-    """
-    from socialmdp.physical.report import physical_report
-    from socialmdp.simulate import run_discrete
-
-    layout = scenario.layout
-    fresh_agents = agents is None
-    if agents is None:
-        agents = make_agents(layout, scenario.yellow, scenario.red, scenario.levels, config, seed)
-    scene = build_scene(layout, cell_size)
-    world = PhysicalWorld(scene, control_hz=control_hz, frame_fps=frame_fps, on_frame=on_frame)
-    base = Trajectory.start(scenario, config, seed)
-    traj = PhysicalTrajectory(**{f.name: getattr(base, f.name) for f in fields(base)})
-    traj.physical = {"cell_size": scene.cell_size, "timestep": world.timestep,
-                     "control_hz": 1.0 / (world.control_steps * world.timestep),
-                     "frame_fps": world.frame_fps, "step_time_limit": float(step_time_limit),
-                     "hold_time": float(hold_time), "infeasible": infeasible,
-                     "controller": CONTROLLER_KIND}
-    traj.frames = world.frames
-    cells, _, _ = observed_state(scene, world.data)
-    n_steps = scenario.steps if steps is None else steps
-    for t in range(n_steps):
-        decision = decide(agents, layout, cells, config)
-        intended = step(layout, cells, decision.actions)
-        tasks = tasks_for_step(scene, cells, decision.actions, infeasible=infeasible, hold_time=hold_time)
-        wall = time.perf_counter()
-        execution = world.execute(tasks, step_time_limit, t)
-        traj.wall_seconds.append(time.perf_counter() - wall)
-        if execution.diverged:
-            observed, disc, repaired, poses = None, None, (), None
-        else:
-            observed, disc, repaired = observed_state(scene, world.data)
-            poses = pose_snapshot(scene, world.data)
-        observe(agents, decision.actions)
-        record = StepRecord.make(t, cells, decision, agents)
-        record.extra["physical"] = _step_extra(layout, tasks, execution, intended, observed, disc, repaired,
-                                               poses)
-        traj.steps.append(record)
-        if on_step is not None:
-            on_step(record)
-        if observed is None:
-            traj.ended = "diverged"
-            break
-        cells = observed
-    traj.final_cells = cells
-    traj.physical["sim_time"] = round(world.sim_time, 6)
-    discrete = None
-    if compare_discrete and fresh_agents:
-        discrete = run_discrete(scenario, config, seed=seed, steps=n_steps)
-    traj.physical_report = physical_report(traj, scenario, discrete)
-    return traj

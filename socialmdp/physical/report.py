@@ -1,7 +1,8 @@
 """Physical test of a plan: where a closed-loop MuJoCo episode left the discrete transition's predictions.
 
 `physical_report` reads a `socialmdp.physical.episode.PhysicalTrajectory` (each step's
-``extra["physical"]``) and, optionally, the discrete episode run from the same start with the same seed;
+`socialmdp.env.records.PhysicalStep`) and, optionally, the discrete episode run from the same start with
+the same seed;
 `summary` prints it for a person. The report (a JSON-ready dict, stored in the trajectory under
 ``"physical_report"``) holds:
 
@@ -56,7 +57,7 @@ def physical_report(traj: Trajectory, scenario: Scenario,
     """Compare a physical episode with the discrete transition, step by step, and both runs' goals.
 
     Args:
-        traj: A physical trajectory (steps carry ``extra["physical"]``).
+        traj: A physical trajectory (each step carries its ``physical`` record).
         scenario: Its scenario (layout and goals).
         discrete: The discrete episode from the same start and seed, or None to leave that column out.
 
@@ -67,34 +68,39 @@ def physical_report(traj: Trajectory, scenario: Scenario,
     names = layout.entity_names
     steps, divergences, pushes, blocked, time_limit = [], [], [], [], []
     diverged_at = None
+    def rowcols(cells: tuple[int, ...]) -> dict[str, list[int]]:
+        return {n: _rowcol(layout, c) for n, c in zip(names, cells, strict=True)}
+
     for rec in traj.steps:
-        p = rec.extra["physical"]
-        steps.append({"t": rec.t, "intended": p["intended"], "observed": p["observed"],
-                      "matches": p["matches"], "outcomes": {r: p["tasks"][r]["outcome"] for r in AGENTS}})
-        if p["diverged"]:
+        p = rec.physical
+        intended = rowcols(p.intended)
+        observed = None if p.observed is None else rowcols(p.observed)
+        steps.append({"t": rec.t, "intended": intended, "observed": observed,
+                      "matches": p.matches, "outcomes": {r: p.task(r).outcome for r in AGENTS}})
+        if p.diverged:
             diverged_at = rec.t
-        if p["hit_time_limit"]:
+        if p.hit_time_limit:
             time_limit.append(rec.t)
-        if p["observed"] is not None and not p["matches"]:
-            entities = {n: {"intended": p["intended"][n], "observed": p["observed"][n]}
-                        for n in p["diverged_entities"]}
+        if observed is not None and not p.matches:
+            entities = {n: {"intended": intended[n], "observed": observed[n]}
+                        for n in p.diverged_entities(names)}
             divergences.append({"t": rec.t, "entities": entities})
         for robot in AGENTS:
-            task = p["tasks"][robot]
-            if task["kind"] != "push" or p["observed"] is None:
+            task = p.task(robot)
+            if task.kind != "push" or observed is None:
                 continue
-            obj = task["pushed"]
+            obj = task.pushed
             start = _rowcol(layout, rec.cells[names.index(obj)])
-            seen = p["observed"][obj]
+            seen = observed[obj]
             entry = {"t": rec.t, "robot": robot, "object": obj, "from": start, "observed": seen,
-                     "outcome": task["outcome"], "reason": task["reason"]}
-            if task["feasible"]:
-                aim = task["object_target"]
+                     "outcome": task.outcome, "reason": task.reason}
+            if task.feasible:
+                aim = _rowcol(layout, task.object_target)
                 entry["intended"] = aim
                 entry["result"] = "delivered" if seen == aim else ("failed" if seen == start else "partial")
                 pushes.append(entry)
             else:
-                entry["note"] = task["note"]
+                entry["note"] = task.note
                 entry["result"] = "stayed" if seen == start else "moved"
                 blocked.append(entry)
     goals = {}
@@ -112,8 +118,8 @@ def physical_report(traj: Trajectory, scenario: Scenario,
               "pushes_failed": sum(1 for p in pushes if p["result"] == "failed"),
               "push_success_rate": None if not pushes else round(n_ok / len(pushes), 4),
               "blocked_pushes": len(blocked),
-              "held_moves": sum(1 for rec in traj.steps for task in rec.extra["physical"]["tasks"].values()
-                                if task["kind"] == "hold" and not task["feasible"]),
+              "held_moves": sum(1 for rec in traj.steps for task in rec.physical.tasks
+                                if task.kind == "hold" and not task.feasible),
               "time_limit_steps": len(time_limit),
               "diverged_step": diverged_at}
     return {"steps": steps, "divergences": divergences, "pushes": pushes, "blocked_pushes": blocked,

@@ -29,21 +29,6 @@ def _levels(text: str) -> tuple[int, ...]:
     return levels
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """Parses "640x480" into ``(640, 480)``.
-
-    Raises:
-        argparse.ArgumentTypeError: not two positive integers joined by "x".
-    """
-    try:
-        width, height = (int(part) for part in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size {text!r} must look like 640x480") from None
-    if width <= 0 or height <= 0:
-        raise argparse.ArgumentTypeError(f"size {text!r}: both sides must be positive")
-    return width, height
-
-
 def _int_at_least(minimum: int, meaning: str = "") -> Any:
     """An argparse type: an integer >= ``minimum``; ``meaning`` explains the smallest value."""
     def parse(text: str) -> int:
@@ -65,6 +50,8 @@ def _add_look(parser: argparse.ArgumentParser, *, preset: str, camera: bool = Tr
     if camera:
         parser.add_argument("--camera", choices=("top", "stage"), default="stage",
                             help="scene camera (default: stage, perspective from the front)")
+    from socialmdp.settings import parse_size
+
     parser.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH",
                         help="frame size, multiples of 16 (default: 640x480)")
     parser.add_argument("--preset", choices=("fast", "stimulus"), default=preset,
@@ -79,29 +66,28 @@ def add_render_parsers(subparsers: Any) -> None:
     Args:
         subparsers: what ``ArgumentParser.add_subparsers()`` returned.
     """
+    from socialmdp.settings import add_settings_flags
+
     p = subparsers.add_parser(
-        "render", help="render stimulus videos (MP4 + JSON sidecar) of paper scenarios",
-        description="Run paper scenarios in MuJoCo and render each as an H.264 MP4 with a JSON sidecar "
+        "render", help="render stimulus videos (MP4 + JSON sidecar) of paper scenarios or scenario files",
+        description="Run scenarios in MuJoCo and render each as an H.264 MP4 with a JSON sidecar "
                     "(per frame: sim time, discrete step, poses; per step: actions and beliefs). Through the "
                     "batch runner: finished videos are skipped (manifest.json, sha256), files appear only "
-                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top.")
+                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top. Every flag of `run` works.")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
     which.add_argument("--all", action="store_true", help="all 72 paper scenarios")
-    p.add_argument("--levels", type=_levels, default=(2,), metavar="L[,L...]",
-                   help="yellow's levels, one video each (default: 2; 1,2 gives the paper's 144 with --all); "
-                        "red stays at level 1")
+    which.add_argument("--file", type=Path, help="a scenario TOML file")
+    p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
+    p.add_argument("--levels", type=_levels, default=None, metavar="L[,L...]",
+                   help="yellow's levels, one video each (default: 2, or the file's; 1,2 gives the paper's "
+                        "144 with --all)")
+    p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (same as --levels L)")
+    p.add_argument("--red-level", type=int, default=None, help="red's level (default: 1, or the file's)")
     p.add_argument("--workers", type=_workers, default=None, metavar="K",
                    help="worker processes (default: one per core; 0 renders in this process)")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
-    _add_look(p, preset="stimulus")
-    p.add_argument("--caption", action="store_true",
-                   help="burn scenario, step and time into each frame (debugging; not for participants)")
-    p.add_argument("--steps", type=_positive, default=None, metavar="T",
-                   help="discrete steps per episode (default: the scenario's, 30)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="seeds both robots (default: 0)")
-    p.add_argument("--horizon", type=_positive, default=None, metavar="H",
-                   help="the fast planner's search depth (default: the planner's, 6)")
+    add_settings_flags(p, render_preset="stimulus", compare_discrete=False)
     p.set_defaults(func=cmd_render)
 
     p = subparsers.add_parser("stills", help="a PNG of the default scene from each camera",
@@ -145,19 +131,33 @@ def _run(jobs: list, out: Path, workers: int | None) -> int:
     return 0 if summary.ok else 1
 
 
-def cmd_render(args: argparse.Namespace) -> int:
-    """``socialmdp render``: paper scenarios as stimulus videos."""
-    backend = _check_backend()
-    from socialmdp.planning.nested import PlannerConfig
-    from socialmdp.stimuli.stimulus import RenderSettings, paper_jobs
+def render_choices(args: argparse.Namespace) -> list:
+    """The `socialmdp.settings.ScenarioChoice` of every video ``render``'s flags ask for."""
+    from socialmdp.settings import ScenarioChoice
 
-    width, height = args.size
-    settings = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
-                              caption=args.caption)
+    if args.yellow_level is not None and args.levels is not None:
+        raise ValueError("give --levels or --yellow-level, not both")
+    levels = args.levels or ((args.yellow_level,) if args.yellow_level is not None else (None,))
+    file = None if args.file is None else str(args.file)
+    layout = None if args.layout is None else str(args.layout)
+    if file is not None:
+        return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
     numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
-    horizon = PlannerConfig().horizon if args.horizon is None else args.horizon
-    jobs = paper_jobs(numbers, args.levels, settings=settings, seed=args.seed, steps=args.steps,
-                      horizon=horizon)
+    red = 1 if args.red_level is None else args.red_level
+    return [ScenarioChoice(number=n, layout=layout, yellow_level=2 if lv is None else lv, red_level=red)
+            for lv in levels for n in numbers]
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    """``socialmdp render``: scenarios as stimulus videos."""
+    from socialmdp.settings import settings_from_args
+
+    settings = settings_from_args(args)
+    choices = render_choices(args)
+    backend = _check_backend()
+    from socialmdp.stimuli.stimulus import scenario_jobs
+
+    jobs = scenario_jobs(choices, settings)
     print(f"rendering {len(jobs)} video(s) with {backend}", flush=True)
     return _run(jobs, args.out, 0 if len(jobs) == 1 and args.workers is None else args.workers)
 
@@ -176,9 +176,9 @@ def cmd_stills(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """``socialmdp demo``: one quick video per social interaction."""
     backend = _check_backend()
-    from socialmdp.stimuli.stimulus import DEMO_SCENARIOS, demo_jobs
+    from socialmdp.stimuli.stimulus import DEMO_SCENARIOS, demo_jobs, demo_settings
 
-    jobs = demo_jobs() if args.steps is None else demo_jobs(steps=args.steps)
+    jobs = demo_jobs() if args.steps is None else demo_jobs(demo_settings(steps=args.steps))
     print(f"demo: {len(jobs)} videos ({', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())}) "
           f"with {backend}", flush=True)
     status = _run(jobs, args.out, args.workers)

@@ -9,7 +9,7 @@ import platform
 import subprocess
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,73 +21,48 @@ import imageio_ffmpeg
 import mujoco
 import numpy as np
 
-from socialmdp.stimuli.batch import Job
-from socialmdp.physical.episode import DEFAULT_PLANNER_CONFIG, PhysicalTrajectory, run_physical
-from socialmdp.stimuli.render import FrameRenderer, preset_by_name
-from socialmdp.physical.scene import DEFAULT_CELL_SIZE, ROOT_BODY
-from socialmdp.stimuli.video import DEFAULT_FPS, VideoWriter, write_sidecar
+from socialmdp.env.episode import EpisodeStart, Recorder
+from socialmdp.env.mujoco_world import run_physical
+from socialmdp.physical.episode import Frame, PhysicalTrajectory
+from socialmdp.physical.scene import ROOT_BODY
+from socialmdp.scenarios import Scenario
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.scenarios import Scenario, paper_scenario
+from socialmdp.settings import (
+    CAMERAS,
+    DEFAULT_CELL_SIZE,
+    PhysicsSettings,
+    RenderSettings,
+    ScenarioChoice,
+    Settings,
+)
+from socialmdp.stimuli.batch import Job
+from socialmdp.stimuli.render import FrameRenderer, preset_by_name
+from socialmdp.stimuli.video import VideoWriter, write_sidecar
 from socialmdp.world.layout import AGENTS
 
-#: Cameras every scene has (``socialmdp.physical.scene``): orthographic from above, perspective from front.
-CAMERAS: tuple[str, ...] = ("top", "stage")
+__all__ = ["CAMERAS", "RenderSettings", "render_stimulus", "VideoRecorder", "paper_jobs", "demo_jobs",
+           "render_stills", "stimulus_settings"]
+
 #: What a sidecar's ``kind`` field says, so that tools can tell a stimulus sidecar from other JSON.
 SIDECAR_KIND = "socialmdp.stimulus"
 #: Decimals kept for positions (metres), angles (radians) and times (seconds) in the sidecar, as the
 #: episode's own records (``socialmdp.physical.episode.POSE_DECIMALS``).
 SIDECAR_DECIMALS = 6
 
-
-@dataclass(frozen=True)
-class RenderSettings:
-    """How a stimulus video looks and is encoded.
-
-    Attributes:
-        camera: scene camera, one of :data:`CAMERAS`.
-        width: frame width in pixels (a multiple of 16, at most the scene's off-screen buffer, 1920).
-        height: frame height in pixels (a multiple of 16, at most 1080).
-        preset: render preset name (``socialmdp.stimuli.render.PRESETS``: "fast" or "stimulus").
-        caption: burn scenario, levels, step and simulated time into each frame's top-left corner. A debugging
-            aid: leave it off for videos shown to participants.
-        fps: frames per second, of the video and of simulated time (one frame every ``1 / fps`` simulated
-            seconds, so the video plays in real time).
-        crf: x264 constant rate factor (18: visually lossless).
-        encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
-    """
-
-    camera: str = "stage"
-    width: int = 640
-    height: int = 480
-    preset: str = "stimulus"
-    caption: bool = False
-    fps: float = DEFAULT_FPS
-    crf: int = 18
-    encoder_preset: str = "medium"
-
-    def __post_init__(self) -> None:
-        if self.camera not in CAMERAS:
-            raise ValueError(f"camera {self.camera!r} is not one of {', '.join(CAMERAS)}")
-        preset_by_name(self.preset)  # raises with the known names
-        if self.width <= 0 or self.height <= 0 or self.width % 16 or self.height % 16:
-            raise ValueError(
-                f"size {self.width}x{self.height}: both sides must be positive multiples of 16 "
-                "(H.264 macroblocks; e.g. 320x240, 640x480, 1280x720)"
-            )
-        if not self.fps > 0:
-            raise ValueError(f"fps={self.fps} must be positive")
-
-    @property
-    def size(self) -> str:
-        """The size as "WIDTHxHEIGHT"."""
-        return f"{self.width}x{self.height}"
-
-
 #: ``after_frame(model, data, record)``: see :func:`render_stimulus`.
 FrameHook = Callable[[mujoco.MjModel, mujoco.MjData, Mapping[str, Any]], None]
 
+
+def stimulus_settings(render: RenderSettings = RenderSettings(), **fields: Any) -> Settings:
+    """Settings of a stimulus video: ``render``, the other fields of `Settings` as given, and no discrete
+    comparison run unless ``physics`` asks for one (a stimulus does not need the report's discrete column,
+    and it would double the planning time)."""
+    fields.setdefault("physics", PhysicsSettings(compare_discrete=False))
+    return Settings(render=render, **fields)
+
+
 #: Settings when none are given (frozen, so one shared instance is safe).
-DEFAULT_SETTINGS = RenderSettings()
+DEFAULT_SETTINGS = stimulus_settings()
 
 
 @dataclass
@@ -224,25 +199,75 @@ def _step_frames(frames: Sequence[Mapping[str, Any]], n_steps: int) -> list[dict
     return spans
 
 
+class VideoRecorder(Recorder):
+    """The episode loop's video recorder: each frame of a MuJoCo world rendered into a `VideoWriter`.
+
+    Frames arrive through `on_frame` with their discrete step index and simulated time (a
+    `socialmdp.physical.episode.Frame`); each becomes one video frame and one sidecar record
+    (``time``, ``step``, ``poses``). The renderer is made at the first frame (it needs the model) and
+    entered into ``stack``, so that it is closed with the writer.
+
+    Args:
+        writer: The open video writer.
+        render: Camera, size, preset and caption.
+        stack: Where the renderer's context goes.
+        after_frame: ``after_frame(model, data, record)`` after each frame is encoded.
+        timings: Where rendering, encoding and hook seconds are added.
+    """
+
+    def __init__(self, writer: VideoWriter, render: RenderSettings, stack: contextlib.ExitStack,
+                 after_frame: FrameHook | None = None, timings: StimulusTimings | None = None) -> None:
+        self.writer = writer
+        self.render = render
+        self.stack = stack
+        self.after_frame = after_frame
+        self.timings = StimulusTimings() if timings is None else timings
+        self.renderer: FrameRenderer | None = None
+        self.landmarks: dict[str, list[float]] = {}
+        self._scenario: Scenario | None = None
+        self._steps = 0
+
+    def start(self, episode: EpisodeStart) -> None:
+        self._scenario = episode.scenario
+        self._steps = episode.steps
+
+    def on_frame(self, frame: Frame) -> None:
+        t0 = time.perf_counter()
+        layout = self._scenario.layout
+        if self.renderer is None:
+            r = self.render
+            self.renderer = self.stack.enter_context(FrameRenderer(
+                frame.model, width=r.width, height=r.height, camera=r.camera, preset=r.preset))
+            self._poses = _PoseReader(frame.model, layout.entity_names)
+            self.landmarks = _PoseReader(frame.model, layout.landmarks).read(frame.data)
+        caption = (_caption(self._scenario, frame.step, self._steps, frame.time) if self.render.caption
+                   else None)
+        image = self.renderer.render(frame.data, caption=caption)
+        t1 = time.perf_counter()
+        self.writer.append(image, {"time": _round(frame.time), "step": int(frame.step),
+                                   "poses": self._poses.read(frame.data)})
+        t2 = time.perf_counter()
+        self.timings.rendering += t1 - t0
+        self.timings.encoding += t2 - t1
+        if self.after_frame is not None:
+            self.after_frame(frame.model, frame.data, self.writer.records[-1])
+            self.timings.after_frame += time.perf_counter() - t2
+
+
 def render_stimulus(
     scenario: Scenario,
     video_path: str | os.PathLike[str],
     sidecar_path: str | os.PathLike[str] | None = None,
     *,
-    settings: RenderSettings = DEFAULT_SETTINGS,
-    config: PlannerConfig = DEFAULT_PLANNER_CONFIG,
-    seed: int = 0,
-    steps: int | None = None,
-    cell_size: float = DEFAULT_CELL_SIZE,
-    episode_options: Mapping[str, Any] | None = None,
+    settings: Settings = DEFAULT_SETTINGS,
     after_frame: FrameHook | None = None,
 ) -> StimulusResult:
     """Runs ``scenario`` in MuJoCo and records it as a video with a sidecar.
 
-    Frames come from ``run_physical``'s ``on_frame`` hook, one every ``1 / settings.fps`` simulated seconds
-    from t = 0; planning pauses the simulation, so the video shows only motion, in real time. Frame ``i`` of
-    the MP4 is shown at ``i / fps`` seconds into the video and is the scene at simulated time
-    ``sidecar["frames"][i]["time"]``, during discrete step ``sidecar["frames"][i]["step"]``.
+    Frames reach the `VideoRecorder` from the episode loop, one every ``1 / settings.render.fps``
+    simulated seconds from t = 0; planning pauses the simulation, so the video shows only motion, in real
+    time. Frame ``i`` of the MP4 is shown at ``i / fps`` seconds into the video and is the scene at
+    simulated time ``sidecar["frames"][i]["time"]``, during discrete step ``sidecar["frames"][i]["step"]``.
 
     Both files appear only when complete (see ``VideoWriter``); on an error or Ctrl-C nothing is left.
 
@@ -250,15 +275,8 @@ def render_stimulus(
         scenario: what to run (its levels and length included).
         video_path: the MP4 to write.
         sidecar_path: the JSON sidecar; default the video's name with ``.json``.
-        settings: camera, size, preset, caption, fps and encoder.
-        config: planner settings.
-        seed: seeds both robots.
-        steps: episode length in discrete steps; default the scenario's.
-        cell_size: edge of a grid cell in metres.
-        episode_options: more keyword arguments of ``socialmdp.physical.episode.run_physical``
-            (``step_time_limit``, ``control_hz``, ``infeasible``, ...). Its ``compare_discrete`` is off by
-            default here: the extra discrete run would double the planning time, for a report that a
-            stimulus does not need; pass ``{"compare_discrete": True}`` to have it in the sidecar.
+        settings: planner, physics, render (camera, size, preset, caption, fps, encoder), seed and steps.
+            `stimulus_settings` makes them with the discrete comparison off (the default here).
         after_frame: called as ``after_frame(model, data, record)`` after each frame is encoded, with the
             frame's sidecar record (``frame``, ``time``, ``step``, ``poses``); for live previews or extra
             per-frame measurements. It must not change ``data``; its time is kept apart in the timings.
@@ -270,58 +288,33 @@ def render_stimulus(
         ValueError: bad settings or frame size for the scene.
         gl.RenderBackendError: no off-screen OpenGL backend works.
     """
+    if not settings.physics.frames:
+        raise ValueError("physics frames=False takes no frame: a video needs frames")
     video_path = Path(video_path)
     sidecar_path = video_path.with_suffix(".json") if sidecar_path is None else Path(sidecar_path)
-    options = {"compare_discrete": False, **(episode_options or {})}
-    n_steps = scenario.steps if steps is None else int(steps)
-    if n_steps < 1:
-        raise ValueError(f"steps={n_steps} must be >= 1")
-    layout = scenario.layout
-    movable = tuple(layout.entity_names)
+    render = settings.render
     timings = StimulusTimings()
     start = time.perf_counter()
     with contextlib.ExitStack() as stack:
         writer = stack.enter_context(VideoWriter(
-            video_path, fps=settings.fps, crf=settings.crf, encoder_preset=settings.encoder_preset))
-        state: dict[str, Any] = {}
-
-        def on_frame(model: mujoco.MjModel, data: mujoco.MjData, sim_time: float, step_index: int) -> None:
-            t0 = time.perf_counter()
-            if "renderer" not in state:
-                state["renderer"] = stack.enter_context(FrameRenderer(
-                    model, width=settings.width, height=settings.height, camera=settings.camera,
-                    preset=settings.preset))
-                state["poses"] = _PoseReader(model, movable)
-                state["static"] = _PoseReader(model, layout.landmarks).read(data)
-            caption = _caption(scenario, step_index, n_steps, sim_time) if settings.caption else None
-            frame = state["renderer"].render(data, caption=caption)
-            t1 = time.perf_counter()
-            writer.append(frame, {"time": _round(sim_time), "step": int(step_index),
-                                  "poses": state["poses"].read(data)})
-            t2 = time.perf_counter()
-            timings.rendering += t1 - t0
-            timings.encoding += t2 - t1
-            if after_frame is not None:
-                after_frame(model, data, writer.records[-1])
-                timings.after_frame += time.perf_counter() - t2
-
+            video_path, fps=render.fps, crf=render.crf, encoder_preset=render.encoder_preset))
+        video = VideoRecorder(writer, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
-        trajectory = run_physical(scenario, config, seed=seed, steps=n_steps, cell_size=cell_size,
-                                  frame_fps=settings.fps, on_frame=on_frame, **options)
+        trajectory = run_physical(scenario, settings, recorders=(video,))
         episode_seconds = time.perf_counter() - episode_start
         planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
         timings.planning = planning
         timings.simulating = max(0.0, episode_seconds - planning - timings.rendering - timings.encoding
                                  - timings.after_frame)
         if writer.frame_count == 0:
-            raise RuntimeError("the episode produced no frame (run_physical never called on_frame)")
-        backend = state["renderer"].backend
+            raise RuntimeError("the episode produced no frame (the video recorder never got one)")
+        backend = video.renderer.backend
         frames = list(writer.records)
         sim_time = frames[-1]["time"]
         t0 = time.perf_counter()
         writer.close()
         timings.encoding += time.perf_counter() - t0
-    payload = _sidecar(scenario, trajectory, settings, seed, backend, video_path, frames, state["static"])
+    payload = _sidecar(scenario, trajectory, settings, backend, video_path, frames, video.landmarks)
     write_sidecar(sidecar_path, payload)
     timings.total = time.perf_counter() - start
     return StimulusResult(video_path, sidecar_path, len(frames), sim_time, trajectory, timings)
@@ -330,8 +323,7 @@ def render_stimulus(
 def _sidecar(
     scenario: Scenario,
     trajectory: PhysicalTrajectory,
-    settings: RenderSettings,
-    seed: int,
+    full: Settings,
     backend: str,
     video_path: Path,
     frames: list[dict[str, Any]],
@@ -342,6 +334,7 @@ def _sidecar(
     steps = discrete["steps"]  # actions, beliefs, cells and, under "physical", what MuJoCo made of them
     for record, span in zip(steps, _step_frames(frames, len(steps)), strict=True):
         record.update(span)
+    settings = full.render
     preset = preset_by_name(settings.preset)
     return {
         "kind": SIDECAR_KIND,
@@ -374,7 +367,7 @@ def _sidecar(
             for name, kind, level in zip(AGENTS, (scenario.yellow, scenario.red), scenario.levels,
                                          strict=True)
         },
-        "seed": seed,
+        "seed": full.seed,
         "episode": {"steps": len(steps), "ended": trajectory.ended, "sim_time": discrete["physical"].get(
             "sim_time")},
         "planner": discrete["config"],
@@ -396,48 +389,59 @@ def _sidecar(
     }
 
 
-def render_paper_job(
-    video_path: Path,
-    sidecar_path: Path,
-    *,
-    scenario: int,
-    yellow_level: int,
-    red_level: int,
-    camera: str = "stage",
-    width: int = 640,
-    height: int = 480,
-    preset: str = "stimulus",
-    caption: bool = False,
-    seed: int = 0,
-    steps: int | None = None,
-    horizon: int = PlannerConfig.horizon,
-) -> int:
-    """A batch job (``socialmdp.stimuli.batch.Job.fn``): one paper scenario's video and sidecar.
+def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any],
+               settings: Mapping[str, Any]) -> int:
+    """A batch job (``socialmdp.stimuli.batch.Job.fn``): one scenario's video and sidecar.
 
     Args:
         video_path: the MP4 to write.
         sidecar_path: its sidecar.
-        scenario: paper scenario number, 1-72.
-        yellow_level: yellow's level.
-        red_level: red's level.
-        camera: see :class:`RenderSettings`.
-        width: see :class:`RenderSettings`.
-        height: see :class:`RenderSettings`.
-        preset: see :class:`RenderSettings`.
-        caption: see :class:`RenderSettings`.
-        seed: seeds both robots.
-        steps: episode length; default the scenario's (30).
-        horizon: the fast planner's search depth.
+        choice: the fields of a `socialmdp.settings.ScenarioChoice` (scenario number or file, layout,
+            levels).
+        settings: `Settings.record` of the settings (JSON-like, so that the batch's fingerprint changes with
+            every setting).
 
     Returns:
         Frames written.
     """
-    chosen = paper_scenario(scenario).with_levels(yellow_level, red_level)
-    settings = RenderSettings(camera=camera, width=width, height=height, preset=preset, caption=caption)
-    config = replace(PlannerConfig(), horizon=horizon)
-    result = render_stimulus(chosen, video_path, sidecar_path, settings=settings, config=config, seed=seed,
-                             steps=steps)
+    scenario = ScenarioChoice(**choice).load()
+    result = render_stimulus(scenario, video_path, sidecar_path, settings=Settings.from_record(settings))
     return result.frames
+
+
+def choice_stem(choice: ScenarioChoice, levels: Sequence[int], camera: str) -> str:
+    """The stem of a video: `stimulus_stem` for a paper scenario (with the map's name when it runs on
+    another layout), the file's stem for a scenario file (``room_y2_r1_top``)."""
+    if choice.file is not None:
+        return f"{Path(choice.file).stem}_y{levels[0]}_r{levels[1]}_{camera}"
+    stem = stimulus_stem(choice.number, levels, camera)
+    return stem if choice.layout is None else f"{Path(choice.layout).stem}_{stem}"
+
+
+def scenario_jobs(
+    choices: Sequence[ScenarioChoice],
+    settings: Settings = DEFAULT_SETTINGS,
+    *,
+    stem_prefix: str = "",
+) -> list[Job]:
+    """Batch jobs, one per chosen scenario, every one with ``settings``.
+
+    Each choice is loaded now, so that a bad number, file or level fails before anything renders.
+
+    Args:
+        choices: the scenarios and levels.
+        settings: planner, physics, render, seed and steps of every video.
+        stem_prefix: put before each stem (e.g. "demo_exchange_").
+
+    Returns:
+        One job per choice, in order.
+    """
+    jobs = []
+    for choice in choices:
+        scenario = choice.load()
+        stem = stem_prefix + choice_stem(choice, scenario.levels, settings.render.camera)
+        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record()}))
+    return jobs
 
 
 def paper_jobs(
@@ -445,10 +449,7 @@ def paper_jobs(
     yellow_levels: Sequence[int],
     *,
     red_level: int = 1,
-    settings: RenderSettings = DEFAULT_SETTINGS,
-    seed: int = 0,
-    steps: int | None = None,
-    horizon: int = PlannerConfig.horizon,
+    settings: Settings = DEFAULT_SETTINGS,
     stem_prefix: str = "",
 ) -> list[Job]:
     """Batch jobs for paper scenarios at each of yellow's levels, stems like ``s35_y2_r1_top``.
@@ -457,29 +458,18 @@ def paper_jobs(
         numbers: scenario numbers, 1-72.
         yellow_levels: yellow's levels; one video per scenario and level.
         red_level: red's level in every video.
-        settings: camera, size, preset and caption (fps, crf and encoder stay at their defaults).
-        seed: seeds both robots.
-        steps: episode length; default the scenario's.
-        horizon: the fast planner's search depth.
+        settings: every other setting (planner, physics, render, seed, steps).
         stem_prefix: put before each stem (e.g. "demo_exchange_").
 
     Returns:
         One job per (level, scenario), levels outermost.
 
     Raises:
-        ValueError: a scenario number outside 1-72 or a negative level.
+        ValueError: a scenario number outside 1-72 or a level out of range.
     """
-    jobs = []
-    for level in yellow_levels:
-        for number in numbers:
-            paper_scenario(number).with_levels(level, red_level)  # validates number and levels now
-            params = {"scenario": int(number), "yellow_level": int(level), "red_level": int(red_level),
-                      "camera": settings.camera, "width": settings.width, "height": settings.height,
-                      "preset": settings.preset, "caption": settings.caption, "seed": int(seed),
-                      "steps": steps, "horizon": int(horizon)}
-            stem = stem_prefix + stimulus_stem(number, (level, red_level), settings.camera)
-            jobs.append(Job(stem, render_paper_job, params))
-    return jobs
+    choices = [ScenarioChoice(number=int(n), yellow_level=int(level), red_level=int(red_level))
+               for level in yellow_levels for n in numbers]
+    return scenario_jobs(choices, settings, stem_prefix=stem_prefix)
 
 
 #: The demo's scenario for each social interaction: in each, both robots have that social goal (different
@@ -505,27 +495,24 @@ DEMO_HORIZON = 6
 DEMO_STEPS = 10
 
 
-def demo_jobs(
-    *,
-    settings: RenderSettings = DEMO_SETTINGS,
-    steps: int | None = DEMO_STEPS,
-    horizon: int = DEMO_HORIZON,
-    seed: int = 0,
-) -> list[Job]:
+def demo_settings(steps: int | None = DEMO_STEPS, seed: int = 0) -> Settings:
+    """The demo's settings: :data:`DEMO_SETTINGS` look, :data:`DEMO_HORIZON`, ``steps`` per video."""
+    return stimulus_settings(DEMO_SETTINGS, planner=PlannerConfig(horizon=DEMO_HORIZON), seed=seed,
+                             steps=steps)
+
+
+def demo_jobs(settings: Settings | None = None) -> list[Job]:
     """Batch jobs of the demo: one video per social interaction (:data:`DEMO_SCENARIOS`), yellow at level 2.
 
     Args:
-        settings: camera, size, preset and caption.
-        steps: discrete steps per video; None for the scenario's 30.
-        horizon: the planner's search depth.
-        seed: seeds both robots.
+        settings: the settings of every video (default `demo_settings`).
 
     Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r1_stage``.
     """
+    settings = demo_settings() if settings is None else settings
     jobs = []
     for interaction, number in DEMO_SCENARIOS.items():
-        jobs += paper_jobs([number], [2], settings=settings, steps=steps, horizon=horizon, seed=seed,
-                           stem_prefix=f"demo_{interaction}_")
+        jobs += paper_jobs([number], [2], settings=settings, stem_prefix=f"demo_{interaction}_")
     return jobs
 
 

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
-from socialmdp.world.layout import Layout
+if TYPE_CHECKING:  # a type only: layout.py imports this module to check its landmarks
+    from socialmdp.world.layout import Layout
+
 
 ACTIONS = ("noop", "up", "down", "left", "right")
 NOOP, UP, DOWN, LEFT, RIGHT = range(5)

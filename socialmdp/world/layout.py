@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from socialmdp.world.pushing import pushable_cells
+
 AGENTS = ("yellow", "red")
 AGENT_SYMBOLS = {"Y": "yellow", "R": "red"}
 OBJECT_SYMBOLS = {"A": "axe", "L": "log", "B": "bucket"}
@@ -171,8 +173,6 @@ def parse_layout(text: str, name: str = "layout") -> Layout:
 
 def _check_landmarks_reachable(layout: Layout) -> None:
     """Every landmark must be a cell onto which some object can be pushed by some robot."""
-    from socialmdp.world.pushing import pushable_cells  # local: pushing imports Layout
-
     for lm, cell in zip(layout.landmarks, layout.landmark_cells):
         if not any(pushable_cells(layout, i)[cell] for i in range(len(layout.objects))):
             r, c = layout.rowcol(cell)

@@ -7,11 +7,14 @@ single-agent values beyond its search horizon. State index ``s = robot * n_cells
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from socialmdp.world.grid import N_ACTIONS, neighbour_table
-from socialmdp.world.layout import Layout
+
+if TYPE_CHECKING:  # a type only: layout.py imports this module to check its landmarks
+    from socialmdp.world.layout import Layout
 
 
 @lru_cache(maxsize=64)

@@ -1,23 +1,31 @@
 """Closed-loop physical episodes: bounded steps, failed tasks, replanning, frames, divergence, determinism."""
 
 import copy
+from dataclasses import replace
 
 import mujoco
 import numpy as np
 import pytest
 
+from socialmdp.env.episode import Recorder
+from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.bridge import tasks_for_step
-from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot, run_physical
+from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot
 from socialmdp.physical.report import physical_report, summary
 from socialmdp.physical.scene import build_scene
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.scenarios import Scenario
+from socialmdp.settings import PhysicsSettings, Settings
 from socialmdp.world.grid import ACTIONS, NOOP, RIGHT, UP
 from socialmdp.world.layout import parse_layout
 
 CONFIG = PlannerConfig(horizon=4)
+
+
+def settings(seed: int = 0, frames: bool = True, **physics) -> Settings:
+    return Settings(planner=CONFIG, physics=PhysicsSettings(frames=frames, **physics), seed=seed)
 
 # Yellow stands left of the axe, which touches the east boundary: pushing right cannot succeed. (The log
 # is there so that the construction site is reachable by some object, as a layout requires.)
@@ -64,7 +72,8 @@ class ScriptedAgent:
     def belief(self):
         return self.agent.belief
 
-    def act(self, planner):
+    def act(self, situation):
+        planner = situation.planner(self.agent.config)
         if self.script:
             self.agent.act(planner)  # plans and keeps the prediction observe() scores against
             return self.script.pop(0)
@@ -79,10 +88,10 @@ def test_a_push_into_the_boundary_fails_within_the_step_and_the_robots_replan():
     inner = make_agents(sc.layout, sc.yellow, sc.red, sc.levels, CONFIG, seed=0)
     agents = (ScriptedAgent(inner[0], [RIGHT]), ScriptedAgent(inner[1], [NOOP]))
     limit = 15.0
-    traj = run_physical(sc, CONFIG, steps=2, agents=agents, infeasible="attempt", step_time_limit=limit,
-                        frame_fps=0)
+    traj = run_physical(sc, settings(frames=False, infeasible="attempt", step_time_limit=limit),
+                        agents=agents)
     assert len(traj.steps) == 2 and traj.ended == "steps"
-    first = traj.steps[0].extra["physical"]
+    first = traj.to_dict()["steps"][0]["physical"]
     yellow = first["tasks"]["yellow"]
     assert yellow["kind"] == "push" and not yellow["feasible"]
     assert yellow["outcome"] == "failed", yellow  # the controller gave up: not a timeout of the step
@@ -103,12 +112,12 @@ def test_by_default_a_move_the_rules_say_fails_is_held_and_counted():
     sc = scenario_of(WALL_MAP, "wall", steps=1)
     inner = make_agents(sc.layout, sc.yellow, sc.red, sc.levels, CONFIG, seed=0)
     agents = (ScriptedAgent(inner[0], [RIGHT]), ScriptedAgent(inner[1], [NOOP]))
-    traj = run_physical(sc, CONFIG, agents=agents, frame_fps=0)
-    yellow = traj.steps[0].extra["physical"]["tasks"]["yellow"]
-    assert (yellow["kind"], yellow["outcome"], yellow["note"]) == (
+    traj = run_physical(sc, settings(frames=False), agents=agents)
+    yellow = traj.steps[0].physical.task("yellow")
+    assert (yellow.kind, yellow.outcome, yellow.note) == (
         "hold", "done", "held: push of the axe into off the grid")
     assert traj.physical_report["totals"]["held_moves"] == 1
-    assert traj.physical_report["blocked_pushes"] == [] and traj.steps[0].extra["physical"]["matches"]
+    assert traj.physical_report["blocked_pushes"] == [] and traj.steps[0].physical.matches
 
 
 def test_a_step_that_runs_out_of_time_ends_as_timeout_at_the_limit():
@@ -128,7 +137,8 @@ def test_on_frame_is_called_at_evenly_spaced_sim_times_across_steps(fps):
     scene = build_scene(parse_layout(PUSH_MAP, name="push"))
     calls = []
     world = PhysicalWorld(scene, frame_fps=fps,
-                          on_frame=lambda m, d, t, i: calls.append((t, i, float(d.time), m is scene.model)))
+                          on_frame=lambda f: calls.append((f.time, f.step, float(f.data.time),
+                                                           f.model is scene.model)))
     assert calls == [(0.0, 0, 0.0, True)]  # the initial frame
     cells = scene.layout.initial_cells()
     world.execute(tasks_for_step(scene, cells, (NOOP, NOOP), hold_time=1.0), time_limit=5.0, step_index=0)
@@ -149,13 +159,14 @@ def test_on_frame_is_called_at_evenly_spaced_sim_times_across_steps(fps):
 def test_a_diverging_simulation_ends_the_episode_cleanly():
     sc = scenario_of(PUSH_MAP, "push", steps=3)
 
-    def blow_up(model, data, t, step_index):
-        if step_index == 1 and t > 0:
-            data.qvel[:] = np.nan  # MuJoCo flags this as a bad state at the next step and resets
+    class BlowUp(Recorder):
+        def on_frame(self, frame):
+            if frame.step == 1 and frame.time > 0:
+                frame.data.qvel[:] = np.nan  # MuJoCo flags this as a bad state at the next step and resets
 
-    traj = run_physical(sc, CONFIG, on_frame=blow_up, compare_discrete=False)
+    traj = run_physical(sc, settings(compare_discrete=False), recorders=(BlowUp(),))
     assert traj.ended == "diverged" and len(traj.steps) == 2
-    last = traj.steps[1].extra["physical"]
+    last = traj.to_dict()["steps"][1]["physical"]
     assert last["diverged"] and last["observed"] is None
     assert {o["outcome"] for o in last["tasks"].values()} <= {"failed", "done"}
     assert traj.final_cells == traj.steps[1].cells  # the last good observed state
@@ -166,10 +177,15 @@ def test_a_diverging_simulation_ends_the_episode_cleanly():
 def test_same_seed_same_trajectory():
     sc = scenario_of(PUSH_MAP, "push", steps=3)
     frames = []
-    one = run_physical(sc, CONFIG, seed=3, on_frame=lambda m, d, t, i: frames.append(qpos_sum(d)))
-    two = run_physical(sc, CONFIG, seed=3)
+
+    class Sums(Recorder):
+        def on_frame(self, frame):
+            frames.append(qpos_sum(frame.data))
+
+    one = run_physical(sc, settings(seed=3), recorders=(Sums(),))
+    two = run_physical(sc, settings(seed=3))
     assert one.to_dict(timings=False) == two.to_dict(timings=False)
-    first = one.steps[0].extra["physical"]
+    first = one.to_dict()["steps"][0]["physical"]
     assert ACTIONS[one.steps[0].actions[0]] == "right" and first["tasks"]["yellow"]["kind"] == "push"
     assert one.physical_report["pushes"][0]["result"] == "delivered"
     assert one.frames[0]["t"] == 0.0 and len(frames) == len(one.frames)
@@ -202,7 +218,7 @@ def test_observed_state_makes_an_illegal_reading_legal():
 
 def test_report_goals_in_both_runs_and_push_results():
     sc = scenario_of(GOAL_MAP, "goal", steps=2)
-    traj = run_physical(sc, CONFIG, seed=3, frame_fps=0)
+    traj = run_physical(sc, settings(seed=3, frames=False))
     report = traj.physical_report
     assert [(p["t"], p["robot"], p["from"], p["intended"], p["result"]) for p in report["pushes"]] == [
         (0, "yellow", [1, 1], [1, 2], "delivered")]
@@ -216,8 +232,10 @@ def test_report_goals_in_both_runs_and_push_results():
 
     def with_axe_observed_at(cell):
         wrong = copy.deepcopy(traj)
-        p = wrong.steps[0].extra["physical"]
-        p["observed"]["axe"], p["matches"], p["diverged_entities"] = cell, False, ["axe"]
+        p = wrong.steps[0].physical
+        observed = list(p.observed)
+        observed[sc.layout.entity_names.index("axe")] = sc.layout.cell(*cell)
+        wrong.steps[0].physical = replace(p, observed=tuple(observed))
         return physical_report(wrong, sc)
 
     partial = with_axe_observed_at([2, 2])

@@ -66,11 +66,12 @@ def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypat
     assert args.func(args) == 0
     jobs = seen["jobs"]
     assert len(jobs) == 144 and len({j.stem for j in jobs}) == 144
-    assert {j.params["red_level"] for j in jobs} == {1}
-    assert {j.params["yellow_level"] for j in jobs} == {1, 2}
+    assert {j.params["choice"]["red_level"] for j in jobs} == {1}
+    assert {j.params["choice"]["yellow_level"] for j in jobs} == {1, 2}
     assert "s35_y2_r1_top" in {j.stem for j in jobs}
-    assert {(j.params["width"], j.params["height"], j.params["preset"], j.params["steps"], j.params["seed"])
-            for j in jobs} == {(320, 240, "fast", 5, 3)}
+    looks = {(s["render"]["width"], s["render"]["height"], s["render"]["preset"], s["steps"], s["seed"])
+             for s in (j.params["settings"] for j in jobs)}
+    assert looks == {(320, 240, "fast", 5, 3)}
     assert seen["workers"] == 2
 
 
@@ -83,14 +84,16 @@ def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     args.func(args)
     (job,) = seen["jobs"]
     assert job.stem == "s07_y2_r1_stage" and seen["workers"] == 0
-    assert (job.params["preset"], job.params["width"], job.params["height"]) == ("stimulus", 640, 480)
+    render = job.params["settings"]["render"]
+    assert (render["preset"], render["width"], render["height"]) == ("stimulus", 640, 480)
+    assert job.params["settings"]["physics"]["compare_discrete"] is False
 
 
 @pytest.mark.parametrize(
     "argv",
     [["render"], ["render", "--scenario", "1", "--all"], ["render", "--all", "--levels", "1,x"],
      ["render", "--all", "--levels", "1,1"], ["render", "--all", "--size", "640"],
-     ["render", "--all", "--camera", "side"], ["render", "--all", "--steps", "0"],
+     ["render", "--all", "--camera", "side"], ["render", "--all", "--steps", "x"],
      ["demo", "--workers", "-1"]],
 )
 def test_bad_arguments_are_refused(argv, capsys):
@@ -110,8 +113,10 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
         assert scenario.yellow.social.value == scenario.red.social.value == interaction
         interactions.add(interaction)
         assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r1_stage"
-        assert (job.params["preset"], job.params["width"], job.params["height"]) == ("fast", 640, 480)
-        assert (job.params["steps"], job.params["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (10, 6)
+        settings = job.params["settings"]
+        render = settings["render"]
+        assert (render["preset"], render["width"], render["height"]) == ("fast", 640, 480)
+        assert (settings["steps"], settings["planner"]["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (10, 6)
     assert interactions == {"neutral", "cooperation", "conflict", "competition", "coercion", "exchange"}
 
 

@@ -2,6 +2,7 @@
 
 import json
 import os
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -13,9 +14,10 @@ import mujoco  # noqa: E402
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal  # noqa: E402
 from socialmdp.scenarios import Scenario  # noqa: E402
+from socialmdp.settings import RenderSettings  # noqa: E402
 from socialmdp.stimuli import stimulus  # noqa: E402
 from socialmdp.stimuli.batch import Job, run_batch  # noqa: E402
-from socialmdp.stimuli.stimulus import RenderSettings, render_stimulus  # noqa: E402
+from socialmdp.stimuli.stimulus import render_stimulus, stimulus_settings  # noqa: E402
 from socialmdp.stimuli.video import iter_frames, read_sidecar, read_video_info  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 
@@ -23,7 +25,8 @@ pytestmark = pytest.mark.render
 
 #: A cheap planner: these tests are about frames, not decisions.
 CONFIG = PlannerConfig(horizon=2)
-SMALL = RenderSettings(camera="top", width=160, height=128, preset="fast")
+SMALL_LOOK = RenderSettings(camera="top", width=160, height=128, preset="fast")
+SMALL = stimulus_settings(SMALL_LOOK, planner=CONFIG)
 
 
 def small_scenario(steps: int = 2) -> Scenario:
@@ -38,7 +41,7 @@ def small_scenario(steps: int = 2) -> Scenario:
 def rendered(tmp_path_factory):
     """One short episode rendered at 160x128 with the fast preset: (result, sidecar)."""
     folder = tmp_path_factory.mktemp("stimulus")
-    result = render_stimulus(small_scenario(), folder / "clip.mp4", settings=SMALL, config=CONFIG)
+    result = render_stimulus(small_scenario(), folder / "clip.mp4", settings=SMALL)
     return result, read_sidecar(result.sidecar)
 
 
@@ -119,7 +122,7 @@ def test_sidecar_poses_are_the_physical_trajectory(rendered):
 
 def test_same_seed_gives_the_same_frames_and_sidecar(rendered, tmp_path):
     result, sidecar = rendered
-    again = render_stimulus(small_scenario(), tmp_path / "again.mp4", settings=SMALL, config=CONFIG)
+    again = render_stimulus(small_scenario(), tmp_path / "again.mp4", settings=SMALL)
     assert again.frames == result.frames
     redo = read_sidecar(again.sidecar)
     assert redo["frames"] == sidecar["frames"] and redo["steps"] == sidecar["steps"]
@@ -130,9 +133,7 @@ def test_same_seed_gives_the_same_frames_and_sidecar(rendered, tmp_path):
 def test_caption_is_burnt_in_only_when_asked(tmp_path, rendered):
     result, _ = rendered
     captioned = render_stimulus(small_scenario(steps=1), tmp_path / "cap.mp4",
-                                settings=RenderSettings(camera="top", width=160, height=128, preset="fast",
-                                                        caption=True),
-                                config=CONFIG)
+                                settings=stimulus_settings(replace(SMALL_LOOK, caption=True), planner=CONFIG))
     plain = next(iter_frames(result.video)).astype(np.int16)
     marked = next(iter_frames(captioned.video)).astype(np.int16)
     corner = np.abs(plain[:8, :80] - marked[:8, :80]).max()
@@ -142,25 +143,18 @@ def test_caption_is_burnt_in_only_when_asked(tmp_path, rendered):
 
 @pytest.mark.parametrize("error", [RuntimeError, KeyboardInterrupt])
 def test_a_failing_or_interrupted_episode_leaves_no_file(tmp_path, monkeypatch, error):
-    real = stimulus.run_physical
+    def explode(model, data, record):
+        if record["time"] > 0.1:
+            raise error("blew up mid-episode")
 
-    def broken(*args, on_frame, **kwargs):
-        def explode(model, data, sim_time, step_index):
-            on_frame(model, data, sim_time, step_index)
-            if sim_time > 0.1:
-                raise error("blew up mid-episode")
-
-        return real(*args, on_frame=explode, **kwargs)
-
-    monkeypatch.setattr(stimulus, "run_physical", broken)
     with pytest.raises(error, match="blew up"):
-        render_stimulus(small_scenario(steps=1), tmp_path / "x.mp4", settings=SMALL, config=CONFIG)
+        render_stimulus(small_scenario(steps=1), tmp_path / "x.mp4", settings=SMALL, after_frame=explode)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_after_frame_sees_every_frame_and_its_time_is_kept_apart(tmp_path):
     seen = []
-    result = render_stimulus(small_scenario(steps=1), tmp_path / "hook.mp4", settings=SMALL, config=CONFIG,
+    result = render_stimulus(small_scenario(steps=1), tmp_path / "hook.mp4", settings=SMALL,
                              after_frame=lambda model, data, record: seen.append((record, data.time)))
     assert [r["frame"] for r, _ in seen] == list(range(result.frames))
     assert all(abs(r["time"] - t) < 1e-6 for r, t in seen)  # called on the state just rendered
@@ -180,9 +174,10 @@ def test_bad_settings_are_refused_by_name(kwargs, match):
 
 
 def test_paper_jobs_name_and_parametrise_each_video():
-    jobs = stimulus.paper_jobs([1, 35], [1, 2], settings=RenderSettings(camera="top"))
+    jobs = stimulus.paper_jobs([1, 35], [1, 2], settings=stimulus_settings(RenderSettings(camera="top")))
     assert [j.stem for j in jobs] == ["s01_y1_r1_top", "s35_y1_r1_top", "s01_y2_r1_top", "s35_y2_r1_top"]
-    assert jobs[3].params["scenario"] == 35 and jobs[3].params["yellow_level"] == 2
+    assert jobs[3].params["choice"]["number"] == 35 and jobs[3].params["choice"]["yellow_level"] == 2
+    assert jobs[3].params["settings"]["render"]["camera"] == "top"
     assert len({j.fingerprint() for j in jobs}) == 4
     with pytest.raises(ValueError, match="72"):
         stimulus.paper_jobs([73], [1])
@@ -190,7 +185,7 @@ def test_paper_jobs_name_and_parametrise_each_video():
 
 def small_job(video_path, sidecar_path, *, steps):
     """A batch job like ``render_paper_job`` on the small world (module level, as run_batch requires)."""
-    result = render_stimulus(small_scenario(steps), video_path, sidecar_path, settings=SMALL, config=CONFIG)
+    result = render_stimulus(small_scenario(steps), video_path, sidecar_path, settings=SMALL)
     return result.frames
 
 

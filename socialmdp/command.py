@@ -1,0 +1,27 @@
+"""Running a parsed command line: a bad input is one line and exit status 2, Ctrl-C is status 130.
+
+Both entry points (``socialmdp`` and ``python -m socialmdp.inference.cli``) run through `run_command`, so the
+sub-command modules never import the main CLI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
+    """Parses ``argv`` and runs the chosen command's ``func(args)``; returns the exit status.
+
+    A ``ValueError`` (bad input: the message names the field and the value) prints
+    ``<prog>: error: <message>`` on stderr and returns 2, as argparse does for bad flags.
+    """
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as e:
+        print(f"{parser.prog}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{parser.prog}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,339 @@
+"""The one settings object: from the command line and scenario files to planner, physics and renderer.
+
+`Settings` is frozen and holds everything that changes an episode's output besides the scenario itself:
+the planner's `PlannerConfig`, the `PhysicsSettings` of a MuJoCo episode (with the `RobotSpec` that names the
+robot kind and its controller), the `RenderSettings` of a video, the seed and the episode length. Each part
+checks its own fields when it is made, so a bad value fails at once with one line naming the field and the
+value (the CLI turns that ``ValueError`` into ``socialmdp: error: ...`` and exit status 2), before anything
+runs or is written. `Settings.record` is what trajectories and sidecars store, so that every setting that
+changes the output is on record.
+
+Nothing here imports MuJoCo: the grid world and the planner take the same object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import RewardParams
+
+DEFAULT_CELL_SIZE = 0.5
+"""Edge of one grid cell in metres (`socialmdp.physical.scene` uses the same)."""
+DEFAULT_CONTROL_HZ = 50.0
+"""Controller updates per simulated second."""
+DEFAULT_STEP_TIME_LIMIT = 25.0
+"""Simulated seconds one discrete step may take before its unfinished tasks end as ``timeout``."""
+DEFAULT_HOLD_TIME = 1.0
+"""Simulated seconds a ``noop`` (or a held infeasible move) stands still, so that it shows in a video."""
+INFEASIBLE_POLICIES = ("hold", "attempt")
+"""What a robot does with a move the discrete rules say fails (`socialmdp.physical.bridge`)."""
+CAMERAS: tuple[str, ...] = ("top", "stage")
+"""Cameras every scene has (`socialmdp.physical.scene`): orthographic from above, perspective from front."""
+RENDER_PRESETS: tuple[str, ...] = ("fast", "stimulus")
+"""Names of `socialmdp.stimuli.render.PRESETS` (a test keeps the two equal; this module stays MuJoCo-free)."""
+ENCODER_PRESETS: tuple[str, ...] = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
+                                   "slower", "veryslow")
+"""x264 speed presets."""
+DEFAULT_FPS = 30.0
+"""Frames per second of videos, and of simulated time between two frames."""
+
+
+def _positive(value: float, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (
+            math.isfinite(value) and value > 0):
+        raise ValueError(f"{name}={value!r} must be a positive number")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """Which robot plays in a MuJoCo world, and what drives it.
+
+    A robot kind (``socialmdp.env.robots.ROBOT_KINDS``) names a scene builder (diff-drive robots on the
+    grid arena; an arm on a tabletop) and the bridge from a discrete action to controller tasks; the
+    controller kind is any ``controllers.make_controller`` kind that carries those tasks out. Register a new
+    kind with ``socialmdp.env.robots.register_robot_kind``: the episode loop does not change.
+
+    Attributes:
+        kind: Registered robot kind ("diffdrive": two wheeled robots on the grid arena).
+        controller: Controller kind of each robot; None: the robot kind's default ("push" for "diffdrive").
+        yaw: Start heading of the robots, radians (0 faces +x).
+    """
+
+    kind: str = "diffdrive"
+    controller: str | None = None
+    yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.kind, str) or not self.kind:
+            raise ValueError(f"robot kind={self.kind!r} must be a non-empty name")
+        if not math.isfinite(self.yaw):
+            raise ValueError(f"robot yaw={self.yaw!r} must be a finite angle in radians")
+
+
+@dataclass(frozen=True)
+class PhysicsSettings:
+    """How a discrete step is carried out in MuJoCo (`socialmdp.env.MujocoWorld`).
+
+    Attributes:
+        cell_size: Edge of a grid cell, metres.
+        control_hz: Controller updates per simulated second (rounded to whole physics steps).
+        step_time_limit: Simulated seconds a discrete step may take; unfinished tasks end as ``timeout``.
+        infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails.
+        hold_time: Simulated seconds a ``noop`` stands still.
+        frames: Take frames (poses in the trajectory, images for a video) every ``1 / RenderSettings.fps``
+            simulated seconds; False takes none (faster, for tests and benchmarks).
+        compare_discrete: Also run the discrete episode with the same seed, for the physical report's goal
+            comparison.
+        robot: The robot kind and its controller.
+    """
+
+    cell_size: float = DEFAULT_CELL_SIZE
+    control_hz: float = DEFAULT_CONTROL_HZ
+    step_time_limit: float = DEFAULT_STEP_TIME_LIMIT
+    infeasible: str = "hold"
+    hold_time: float = DEFAULT_HOLD_TIME
+    frames: bool = True
+    compare_discrete: bool = True
+    robot: RobotSpec = RobotSpec()
+
+    def __post_init__(self) -> None:
+        _positive(self.cell_size, "cell_size")
+        _positive(self.control_hz, "control_hz")
+        _positive(self.step_time_limit, "step_time_limit")
+        if isinstance(self.hold_time, bool) or not (math.isfinite(self.hold_time) and self.hold_time >= 0):
+            raise ValueError(f"hold_time={self.hold_time!r} must be a number of seconds >= 0")
+        if self.infeasible not in INFEASIBLE_POLICIES:
+            raise ValueError(f"infeasible={self.infeasible!r} is not one of {', '.join(INFEASIBLE_POLICIES)}")
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """How a stimulus video looks and is encoded.
+
+    Attributes:
+        camera: Scene camera, one of `CAMERAS`.
+        width: Frame width in pixels (a multiple of 16, at most the scene's off-screen buffer, 1920).
+        height: Frame height in pixels (a multiple of 16, at most 1080).
+        preset: Render preset name (`RENDER_PRESETS`).
+        caption: Burn scenario, levels, step and simulated time into each frame's top-left corner. A
+            debugging aid: leave it off for videos shown to participants.
+        fps: Frames per second, of the video and of simulated time (one frame every ``1 / fps`` simulated
+            seconds, so the video plays in real time).
+        crf: x264 constant rate factor (18: visually lossless).
+        encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
+    """
+
+    camera: str = "stage"
+    width: int = 640
+    height: int = 480
+    preset: str = "stimulus"
+    caption: bool = False
+    fps: float = DEFAULT_FPS
+    crf: int = 18
+    encoder_preset: str = "medium"
+
+    def __post_init__(self) -> None:
+        if self.camera not in CAMERAS:
+            raise ValueError(f"camera {self.camera!r} is not one of {', '.join(CAMERAS)}")
+        if self.preset not in RENDER_PRESETS:
+            raise ValueError(f"unknown render preset {self.preset!r}; known presets: "
+                             f"{', '.join(sorted(RENDER_PRESETS))}")
+        if self.width <= 0 or self.height <= 0 or self.width % 16 or self.height % 16:
+            raise ValueError(
+                f"size {self.width}x{self.height}: both sides must be positive multiples of 16 "
+                "(H.264 macroblocks; e.g. 320x240, 640x480, 1280x720)"
+            )
+        if isinstance(self.fps, bool) or not (isinstance(self.fps, int | float) and self.fps > 0
+                                               and math.isfinite(self.fps)):
+            raise ValueError(f"fps={self.fps} must be positive")
+        if isinstance(self.crf, bool) or not isinstance(self.crf, int) or not 0 <= self.crf <= 51:
+            raise ValueError(f"crf={self.crf!r} must be an integer in 0..51")
+        if self.encoder_preset not in ENCODER_PRESETS:
+            raise ValueError(f"encoder_preset={self.encoder_preset!r} is not one of "
+                             f"{', '.join(ENCODER_PRESETS)}")
+
+    @property
+    def size(self) -> str:
+        """The size as "WIDTHxHEIGHT"."""
+        return f"{self.width}x{self.height}"
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Everything besides the scenario that changes an episode's output.
+
+    Attributes:
+        planner: The robots' planner settings.
+        physics: How MuJoCo carries out a step (ignored by the grid world).
+        render: How frames look and how often they are taken (``render.fps`` is the frame clock of a MuJoCo
+            episode, video or not).
+        seed: Seeds both robots' generators (MuJoCo itself is deterministic).
+        steps: Episode length in discrete steps; None: the scenario's.
+    """
+
+    planner: PlannerConfig = PlannerConfig()
+    physics: PhysicsSettings = PhysicsSettings()
+    render: RenderSettings = RenderSettings()
+    seed: int = 0
+    steps: int | None = None
+
+    def __post_init__(self) -> None:
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ValueError(f"seed={self.seed!r} must be an integer >= 0")
+        if self.steps is not None and (isinstance(self.steps, bool) or not isinstance(self.steps, int)
+                                       or self.steps < 1):
+            raise ValueError(f"steps={self.steps!r} must be an integer >= 1")
+
+    @property
+    def frame_fps(self) -> float:
+        """Frames per simulated second of a MuJoCo episode: ``render.fps``, or 0 without frames."""
+        return self.render.fps if self.physics.frames else 0.0
+
+    def episode_steps(self, scenario_steps: int) -> int:
+        """The episode's length: `steps`, or the scenario's."""
+        return scenario_steps if self.steps is None else self.steps
+
+    def record(self) -> dict[str, Any]:
+        """Every setting, as JSON-ready data (planner, physics, render, seed, steps)."""
+        return {"planner": asdict(self.planner), "physics": asdict(self.physics),
+                "render": asdict(self.render), "seed": self.seed, "steps": self.steps}
+
+    @classmethod
+    def from_record(cls, record: Mapping[str, Any]) -> Settings:
+        """The settings `record` wrote (for batch jobs, which pass settings as JSON-like data)."""
+        planner = dict(record["planner"])
+        planner["params"] = RewardParams(**planner["params"])
+        physics = dict(record["physics"])
+        physics["robot"] = RobotSpec(**physics["robot"])
+        return cls(planner=PlannerConfig(**planner), physics=PhysicsSettings(**physics),
+                   render=RenderSettings(**record["render"]), seed=record["seed"], steps=record["steps"])
+
+
+@dataclass(frozen=True)
+class ScenarioChoice:
+    """Which scenario to run: a paper scenario (on its layout or another map), or a scenario file; levels.
+
+    Attributes:
+        number: Paper scenario number, 1-72 (None with `file`).
+        file: A scenario TOML file (instead of `number`).
+        layout: An ASCII map file to run the paper scenario on (not with `file`).
+        yellow_level: Yellow's level instead of the scenario's.
+        red_level: Red's level instead of the scenario's.
+    """
+
+    number: int | None = None
+    file: str | None = None
+    layout: str | None = None
+    yellow_level: int | None = None
+    red_level: int | None = None
+
+    def __post_init__(self) -> None:
+        if (self.number is None) == (self.file is None):
+            raise ValueError("give --scenario N (1-72) or --file SCENARIO.toml")
+        if self.file is not None and self.layout is not None:
+            raise ValueError(f"--layout {self.layout!r} applies to a paper scenario; a scenario file "
+                             "names its own layout")
+
+    def load(self):
+        """The `socialmdp.scenarios.Scenario`, with the chosen levels (checked)."""
+        from socialmdp.scenarios import load_scenario_file, paper_scenario
+        from socialmdp.world.layout import load_layout
+
+        if self.file is not None:
+            scenario = load_scenario_file(self.file)
+        else:
+            scenario = paper_scenario(self.number, None if self.layout is None else load_layout(self.layout))
+        return scenario.with_levels(self.yellow_level, self.red_level)
+
+
+DEFAULT_SETTINGS = Settings()
+"""Settings when none are given (frozen, so one shared instance is safe)."""
+
+
+# --- Command-line flags: one definition for `run`, `render` and `evaluate` -------------------------------
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """Parses "640x480" into ``(640, 480)``.
+
+    Raises:
+        argparse.ArgumentTypeError: not two positive integers joined by "x".
+    """
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size {text!r} must look like 640x480") from None
+    if width <= 0 or height <= 0:
+        raise argparse.ArgumentTypeError(f"size {text!r}: both sides must be positive")
+    return width, height
+
+
+def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = "stimulus",
+                       compare_discrete: bool = True) -> None:
+    """Adds every flag of `Settings` to ``parser``: planner, physics, render, seed and steps.
+
+    Defaults are those of the dataclasses (argparse shows them in ``--help``); ``render_preset`` and
+    ``compare_discrete`` are the command's own defaults. `settings_from_args` reads them back.
+    """
+    planner, physics, render = PlannerConfig(), PhysicsSettings(), RenderSettings()
+    g = parser.add_argument_group("planner")
+    g.add_argument("--solver", choices=("fast", "exact"), default=planner.solver)
+    g.add_argument("--horizon", type=int, default=planner.horizon, help="fast solver's search depth")
+    g.add_argument("--tau", type=float, default=planner.tau, help="softmax temperature of modelled policies")
+    g.add_argument("--exchange-reading", choices=("table", "text"), default=planner.params.exchange_reading)
+    g.add_argument("--state-budget", type=int, default=planner.state_budget,
+                   help="joint states at which the fast solver stops deepening")
+    g.add_argument("--prune-below", type=float, default=planner.prune_below,
+                   help="hypotheses with less belief than this are not solved (0: solve all)")
+    g.add_argument("--sweeps", type=int, default=planner.sweeps,
+                   help="backups the fast solver runs on its graph (default: the depth reached)")
+    g = parser.add_argument_group("episode")
+    g.add_argument("--seed", type=int, default=0, help="seeds both robots (default: 0)")
+    g.add_argument("--steps", type=int, default=None, help="episode length (default: the scenario's, 30)")
+    g = parser.add_argument_group("physics (MuJoCo episodes)")
+    g.add_argument("--cell-size", type=float, default=physics.cell_size, help="grid cell edge, metres")
+    g.add_argument("--control-hz", type=float, default=physics.control_hz,
+                   help="controller updates per second")
+    g.add_argument("--step-time-limit", type=float, default=physics.step_time_limit,
+                   help="simulated seconds a discrete step may take")
+    g.add_argument("--infeasible", choices=INFEASIBLE_POLICIES, default=physics.infeasible,
+                   help="what a robot does with a move the discrete rules say fails")
+    g.add_argument("--hold-time", type=float, default=physics.hold_time, help="seconds a no-op stands still")
+    g.add_argument("--robot", default=physics.robot.kind, help="robot kind (socialmdp.env.robots)")
+    g.add_argument("--controller", default=None, help="controller kind (default: the robot kind's)")
+    g.add_argument("--compare-discrete", action=argparse.BooleanOptionalAction, default=compare_discrete,
+                   help="also run the discrete episode for the physical report's goal comparison")
+    g = parser.add_argument_group("render (frames and videos)")
+    g.add_argument("--camera", choices=CAMERAS, default=render.camera,
+                   help="scene camera (default: stage, perspective from the front)")
+    g.add_argument("--size", type=parse_size, default=(render.width, render.height), metavar="WxH",
+                   help="frame size, multiples of 16 (default: 640x480)")
+    g.add_argument("--preset", choices=RENDER_PRESETS, default=render_preset,
+                   help=f"render preset (default: {render_preset})")
+    g.add_argument("--caption", action="store_true",
+                   help="burn scenario, step and time into each frame (debugging; not for participants)")
+    g.add_argument("--fps", type=float, default=render.fps, help="frames per (simulated) second")
+    g.add_argument("--crf", type=int, default=render.crf, help="x264 constant rate factor")
+    g.add_argument("--encoder-preset", choices=ENCODER_PRESETS, default=render.encoder_preset)
+
+
+def settings_from_args(args: argparse.Namespace) -> Settings:
+    """The `Settings` of flags added by `add_settings_flags` (each part checks its fields)."""
+    params = RewardParams(exchange_reading=args.exchange_reading)
+    planner = PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
+                            state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps)
+    physics = PhysicsSettings(cell_size=args.cell_size, control_hz=args.control_hz,
+                              step_time_limit=args.step_time_limit, infeasible=args.infeasible,
+                              hold_time=args.hold_time, compare_discrete=args.compare_discrete,
+                              robot=RobotSpec(kind=args.robot, controller=args.controller))
+    width, height = args.size
+    render = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
+                            caption=args.caption, fps=args.fps, crf=args.crf,
+                            encoder_preset=args.encoder_preset)
+    return Settings(planner=planner, physics=physics, render=render, seed=args.seed, steps=args.steps)
