@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from socialmdp.planning.nested import PlannerConfig
@@ -127,6 +127,8 @@ class RenderSettings:
             seconds, so the video plays in real time).
         crf: x264 constant rate factor (18: visually lossless).
         encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
+        encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.stimuli.video.WEB``:
+            H.264 High, a bit-rate cap, at most 1280x720; its own crf and speed preset).
     """
 
     camera: str = "stage"
@@ -137,8 +139,12 @@ class RenderSettings:
     fps: float = DEFAULT_FPS
     crf: int = 18
     encoder_preset: str = "medium"
+    encoding: str = "archive"
 
     def __post_init__(self) -> None:
+        from socialmdp.stimuli.video import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
+
+        encoding_by_name(self.encoding).check_size(self.width, self.height)  # raises naming the problem
         if self.camera not in CAMERAS:
             raise ValueError(f"camera {self.camera!r} is not one of {', '.join(CAMERAS)}")
         if self.preset not in RENDER_PRESETS:
@@ -157,6 +163,16 @@ class RenderSettings:
         if self.encoder_preset not in ENCODER_PRESETS:
             raise ValueError(f"encoder_preset={self.encoder_preset!r} is not one of "
                              f"{', '.join(ENCODER_PRESETS)}")
+
+    @property
+    def video_encoding(self):
+        """The x264 settings (``socialmdp.stimuli.video.Encoding``): the named encoding, with ``crf`` and
+        ``encoder_preset`` for "archive"."""
+        from socialmdp.stimuli.video import ARCHIVE, encoding_by_name
+
+        chosen = encoding_by_name(self.encoding)
+        return chosen if chosen is not ARCHIVE else replace(chosen, crf=self.crf,
+                                                            encoder_preset=self.encoder_preset)
 
     @property
     def size(self) -> str:
@@ -321,6 +337,9 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
     g.add_argument("--fps", type=float, default=render.fps, help="frames per (simulated) second")
     g.add_argument("--crf", type=int, default=render.crf, help="x264 constant rate factor")
     g.add_argument("--encoder-preset", choices=ENCODER_PRESETS, default=render.encoder_preset)
+    g.add_argument("--encoding", choices=("archive", "web"), default=render.encoding,
+                   help="archive (default): --crf, no cap; web: H.264 High, yuv420p, +faststart, at most "
+                        "1280x720 and 2 Mbit/s (15 MB per minute), for jsPsych, PsychoPy and browsers")
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:
@@ -335,5 +354,5 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     width, height = args.size
     render = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
                             caption=args.caption, fps=args.fps, crf=args.crf,
-                            encoder_preset=args.encoder_preset)
+                            encoder_preset=args.encoder_preset, encoding=args.encoding)
     return Settings(planner=planner, physics=physics, render=render, seed=args.seed, steps=args.steps)

@@ -86,6 +86,12 @@ def add_render_parsers(subparsers: Any) -> None:
     p.add_argument("--red-level", type=int, default=None, help="red's level (default: 1, or the file's)")
     p.add_argument("--workers", type=_workers, default=None, metavar="K",
                    help="worker processes (default: one per core; 0 renders in this process)")
+    cluster = p.add_mutually_exclusive_group()
+    cluster.add_argument("--dask", choices=("local",), default=None,
+                         help="run one Dask task per video on a LocalCluster of --workers processes")
+    cluster.add_argument("--scheduler", metavar="tcp://HOST:8786", default=None,
+                         help="run one Dask task per video on this scheduler's workers (they must see --out "
+                              "under the same path); see the README")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     add_settings_flags(p, render_preset="stimulus", compare_discrete=False)
     p.set_defaults(func=cmd_render)
@@ -118,11 +124,11 @@ def _check_backend() -> str:
     return gl.exit_unless_backend_works()
 
 
-def _run(jobs: list, out: Path, workers: int | None) -> int:
+def _run(jobs: list, out: Path, workers: int | None, scheduler: str | None = None) -> int:
     """Runs jobs through the batch runner, prints the outcome; returns the exit status."""
     from socialmdp.stimuli.batch import run_batch
 
-    summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False)
+    summary = run_batch(jobs, out, workers=workers, progress=True, check_backend=False, scheduler=scheduler)
     for stem, error in summary.failed.items():
         print(f"socialmdp: {stem} failed: {error}", file=sys.stderr)
     print(f"{len(summary.done)} rendered, {len(summary.skipped)} already there, "
@@ -154,12 +160,16 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     settings = settings_from_args(args)
     choices = render_choices(args)
+    scheduler = args.scheduler or args.dask
+    if scheduler is not None and args.workers == 0:
+        raise ValueError("--workers 0 (this process) cannot be combined with --dask or --scheduler")
     backend = _check_backend()
     from socialmdp.stimuli.stimulus import scenario_jobs
 
     jobs = scenario_jobs(choices, settings)
     print(f"rendering {len(jobs)} video(s) with {backend}", flush=True)
-    return _run(jobs, args.out, 0 if len(jobs) == 1 and args.workers is None else args.workers)
+    in_process = len(jobs) == 1 and args.workers is None and scheduler is None
+    return _run(jobs, args.out, 0 if in_process else args.workers, scheduler)
 
 
 def cmd_stills(args: argparse.Namespace) -> int:

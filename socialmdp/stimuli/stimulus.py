@@ -296,8 +296,7 @@ def render_stimulus(
     timings = StimulusTimings()
     start = time.perf_counter()
     with contextlib.ExitStack() as stack:
-        writer = stack.enter_context(VideoWriter(
-            video_path, fps=render.fps, crf=render.crf, encoder_preset=render.encoder_preset))
+        writer = stack.enter_context(VideoWriter(video_path, fps=render.fps, encoding=render.video_encoding))
         video = VideoRecorder(writer, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
         trajectory = run_physical(scenario, settings, recorders=(video,))
@@ -347,8 +346,9 @@ def _sidecar(
             "height": settings.height,
             "frames": len(frames),
             "duration": _round(len(frames) / settings.fps),
-            "crf": settings.crf,
-            "encoder_preset": settings.encoder_preset,
+            "crf": settings.video_encoding.crf,
+            "encoder_preset": settings.video_encoding.encoder_preset,
+            "encoding": asdict(settings.video_encoding),
         },
         "alignment": (
             "frames[i] describes video frame i (0-based), shown from i/fps seconds into the video; 'time' is "
