@@ -1,4 +1,4 @@
-"""Frames per second of the stimulus pipeline against bare mujoco.Renderer; the 144-video batch estimate."""
+"""Frames per second of the stimulus pipeline against bare mujoco.Renderer (the 144: stimulus_set_bench)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ import os
 import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -17,12 +16,9 @@ from socialmdp.stimuli import gl
 
 import mujoco
 
-from socialmdp.stimuli.batch import Job, run_batch
-from socialmdp.env.mujoco_world import run_physical
 from socialmdp.stimuli.render import PRESETS, RenderPreset
-from socialmdp.settings import PhysicsSettings, RenderSettings, Settings
+from socialmdp.settings import RenderSettings
 from socialmdp.stimuli.stimulus import render_stimulus, stimulus_settings
-from socialmdp.stimuli.video import DEFAULT_FPS
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import paper_scenario
 
@@ -33,18 +29,6 @@ FPS_SCENARIO = 35
 FPS_STEPS = 1
 #: Planner of the fps comparison: planning is timed apart and left out of the pipeline's frame rate.
 FPS_PLANNER = PlannerConfig(horizon=4)
-#: The measured subset of the 144-video estimate: (scenario, yellow level), run as ``render --all`` would
-#: (default planner, fast preset, 640x480, stage camera) but for `ESTIMATE_STEPS` steps instead of 30.
-ESTIMATE_SUBSET: tuple[tuple[int, int], ...] = ((7, 1), (35, 2))
-ESTIMATE_STEPS = 4
-#: Planner of the physics-only runs that measure how long whole episodes last.
-LENGTH_PLANNER = PlannerConfig(horizon=4)
-#: Frames per simulated second of every video.
-VIDEO_FPS = DEFAULT_FPS
-#: Discrete steps of a full paper episode and the number of paper videos (72 scenarios x levels 1 and 2).
-FULL_STEPS = 30
-PAPER_VIDEOS = 144
-
 
 def _bare_renderer(model: mujoco.MjModel, preset: RenderPreset, width: int, height: int) -> mujoco.Renderer:
     """A ``mujoco.Renderer`` set up by hand with the preset's settings, as a user would without our code."""
@@ -85,7 +69,9 @@ def fps_rows(report: Callable[[dict[str, Any]], None] | None = None,
     with tempfile.TemporaryDirectory() as tmp:
         for preset in (PRESETS["fast"], PRESETS["stimulus"]):
             for width, height in SIZES:
-                settings = RenderSettings(camera="stage", width=width, height=height, preset=preset.name)
+                # Physical timing: every simulated frame rendered once, so that both sides render the same.
+                settings = RenderSettings(camera="stage", width=width, height=height, preset=preset.name,
+                                          step_seconds=None)
                 bare: dict[str, Any] = {"seconds": 0.0, "frames": 0}
 
                 def render_bare(model: mujoco.MjModel, data: mujoco.MjData, record: Mapping[str, Any],
@@ -132,92 +118,15 @@ def fps_rows(report: Callable[[dict[str, Any]], None] | None = None,
     return rows
 
 
-def timed_paper_job(video_path: Path, sidecar_path: Path, *, scenario: int, yellow_level: int,
-                    steps: int) -> int:
-    """A batch job like ``render --all``'s (default planner, fast 640x480, stage) that also writes its
-    timings to ``<stem>.timings.json``, for the estimate's time shares."""
-    chosen = paper_scenario(scenario).with_levels(yellow_level, 1)
-    settings = RenderSettings(camera="stage", width=640, height=480, preset="fast")
-    result = render_stimulus(chosen, video_path, sidecar_path,
-                             settings=stimulus_settings(settings, steps=steps))
-    timings = {**asdict(result.timings), "frames": result.frames, "sim_time": result.sim_time}
-    Path(video_path).with_suffix(".timings.json").write_text(json.dumps(timings))
-    return result.frames
-
-
-def _full_episode_sim_time(number: int, yellow_level: int) -> float:
-    """Simulated seconds of a whole 30-step episode, physics only (no frames) and a cheap planner."""
-    chosen = paper_scenario(number).with_levels(yellow_level, 1)
-    settings = Settings(planner=LENGTH_PLANNER, physics=PhysicsSettings(frames=False, compare_discrete=False))
-    trajectory = run_physical(chosen, settings)
-    return float(trajectory.physical["sim_time"])
-
-
-def estimate_row(workers: int = 2, steps: int = ESTIMATE_STEPS) -> dict[str, Any]:
-    """Estimates the 144 paper videos (fast preset, 640x480, ``workers`` workers) from measured parts.
-
-    Measured: `ESTIMATE_SUBSET` through ``run_batch`` with ``workers`` workers, `ESTIMATE_STEPS` steps each
-    with the default planner (planning seconds per step, seconds per frame of simulating, rendering and
-    encoding, and how well the workers share the machine: job seconds / (workers x wall seconds)); and the
-    length of whole 30-step episodes of the same scenarios, physics only with a horizon-4 planner (first
-    steps are mostly moves, later ones pushes, which take longer: a short run's frames per step would
-    underestimate). Extrapolated: per video, 30 x planning per step + frames of a whole episode x seconds
-    per frame; times 144, divided by the workers and their efficiency.
-
-    Returns:
-        The measured parts, ``estimate_144_min``, and the share of the estimated time spent planning,
-        simulating, rendering and encoding.
-    """
-    jobs = [Job(f"s{n:02d}_y{lv}_r1_stage", timed_paper_job, {"scenario": n, "yellow_level": lv,
-                                                              "steps": steps})
-            for n, lv in ESTIMATE_SUBSET]
-    with tempfile.TemporaryDirectory() as tmp:
-        summary = run_batch(jobs, tmp, workers=workers, progress=False, check_backend=False)
-        if not summary.ok:
-            raise RuntimeError(f"estimate jobs failed: {dict(summary.failed)}")
-        timings = [json.loads((Path(tmp) / f"{job.stem}.timings.json").read_text()) for job in jobs]
-    frames = sum(t["frames"] for t in timings)
-    frame_stages = ("simulating", "rendering", "encoding")
-    per_frame = {s: sum(t[s] for t in timings) / frames for s in frame_stages}
-    per_frame["other"] = sum(t["total"] - t["planning"] - sum(t[s] for s in frame_stages)
-                             for t in timings) / frames
-    planning_per_step = sum(t["planning"] for t in timings) / (len(jobs) * steps)
-    efficiency = sum(t["total"] for t in timings) / (workers * summary.seconds)
-    full_sim = [_full_episode_sim_time(n, lv) for n, lv in ESTIMATE_SUBSET]
-    full_frames = sum(s * VIDEO_FPS + 1 for s in full_sim) / len(full_sim)
-    spent = {"planning": PAPER_VIDEOS * FULL_STEPS * planning_per_step,
-             **{s: PAPER_VIDEOS * full_frames * c for s, c in per_frame.items()}}
-    machine_seconds = sum(spent.values())
-    minutes = machine_seconds / (workers * efficiency) / 60
-    return {
-        "benchmark": "batch_144_estimate",
-        "method": f"extrapolated: {len(jobs)} videos x {steps} steps measured through run_batch with "
-                  f"{workers} workers ({', '.join(f's{n:02d} y{lv}' for n, lv in ESTIMATE_SUBSET)}, fast "
-                  f"640x480 stage, default planner horizon {PlannerConfig().horizon}); whole-episode length "
-                  f"from physics-only 30-step runs of the same scenarios (horizon {LENGTH_PLANNER.horizon})",
-        "subset_wall_s": round(summary.seconds, 1),
-        "subset_frames": frames,
-        "worker_efficiency": round(efficiency, 2),
-        "planning_s_per_step": round(planning_per_step, 2),
-        "ms_per_frame": {s: round(1000 * c, 1) for s, c in per_frame.items()},
-        "full_episode_sim_s": [round(s, 1) for s in full_sim],
-        "full_episode_frames": round(full_frames),
-        "estimate_144_min": round(minutes, 1),
-        "share": {s: round(v / machine_seconds, 3) for s, v in spent.items()},
-        "load_avg_1min": round(os.getloadavg()[0], 2),
-    }
-
-
-def run(report: Callable[[dict[str, Any]], None] | None = None, *, estimate: bool = True) -> list[dict]:
-    """All measurements: the fps rows, then the 144-video estimate.
+def run(report: Callable[[dict[str, Any]], None] | None = None) -> list[dict]:
+    """The fps rows (the whole stimulus set end to end is `benchmarks.stimulus_set_bench`).
 
     Args:
         report: called with each row as soon as it is measured; optional.
-        estimate: also measure the batch subset for the 144-video estimate.
 
     Returns:
-        The rows of :func:`fps_rows`, then the row of :func:`estimate_row`; each names its ``backend`` and
-        the machine's 1-minute load average when it was measured (the machine may be shared).
+        The rows of :func:`fps_rows`; each names its ``backend`` and the machine's 1-minute load average
+        when it was measured (the machine may be shared).
     """
     backend = gl.require_backend()
 
@@ -232,8 +141,6 @@ def run(report: Callable[[dict[str, Any]], None] | None = None, *, estimate: boo
             report(rows[-1])
 
     fps_rows(keep)
-    if estimate:
-        keep(estimate_row())
     return rows
 
 
@@ -246,24 +153,16 @@ def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
             lines.append(f"| {r['preset']} | {r['size']} | {r['frames']} | {r['fps_pipeline']} | "
                          f"{r['fps_bare']} | {r['ratio']} | {r['simulating_s']} | {r['rendering_s']} | "
                          f"{r['encoding_s']} | {r['planning_s']} |")
-    for r in rows:
-        if r["benchmark"] == "batch_144_estimate":
-            share = ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["share"].items())
-            lines += ["", f"144 videos: about {r['estimate_144_min']} min ({r['method']}; "
-                          f"{r['full_episode_frames']} frames per whole episode, "
-                          f"{r['planning_s_per_step']} s planning per step, ms per frame "
-                          f"{r['ms_per_frame']}). Time: {share}."]
     return "\n".join(lines)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m benchmarks.pipeline_bench``: prints rows as JSON lines, then Markdown."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks.pipeline_bench", description=__doc__)
-    parser.add_argument("--no-estimate", action="store_true", help="skip the 144-video estimate")
     parser.add_argument("--json", type=Path, help="also write the rows here")
     args = parser.parse_args(argv)
     print(f"backend: {gl.exit_unless_backend_works()}", flush=True)
-    rows = run(lambda row: print(json.dumps(row), flush=True), estimate=not args.no_estimate)
+    rows = run(lambda row: print(json.dumps(row), flush=True))
     print(markdown_table(rows))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1) + "\n")

@@ -123,12 +123,21 @@ class RenderSettings:
         preset: Render preset name (`RENDER_PRESETS`).
         caption: Burn scenario, levels, step and simulated time into each frame's top-left corner. A
             debugging aid: leave it off for videos shown to participants.
-        fps: Frames per second, of the video and of simulated time (one frame every ``1 / fps`` simulated
-            seconds, so the video plays in real time).
+        fps: Frames per second of the video, and of the recording (a state every ``1 / fps`` simulated
+            seconds, from which each step's frames are chosen; with ``step_seconds=None`` the video then plays
+            in real time).
         crf: x264 constant rate factor (18: visually lossless).
         encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
         encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.stimuli.video.WEB``:
             H.264 High, a bit-rate cap, at most 1280x720; its own crf and speed preset).
+        step_seconds: video seconds per discrete step (`socialmdp.stimuli.timing`: step k starts at frame
+            ``lead_seconds * fps + k * step_seconds * fps``, its physics time-lapsed or held to fit), or
+            None for the physical timing (every simulated frame, real time).
+        lead_seconds: hold on the first frame before step 0.
+        tail_seconds: hold on the last frame after the last step.
+        total_seconds: pad the video to this length (the last frame held), or None.
+        variants: counterbalanced copies written beside the video (`socialmdp.stimuli.variants`: "mirror",
+            "swap").
     """
 
     camera: str = "stage"
@@ -140,9 +149,22 @@ class RenderSettings:
     crf: int = 18
     encoder_preset: str = "medium"
     encoding: str = "archive"
+    step_seconds: float | None = 1.0
+    lead_seconds: float = 0.0
+    tail_seconds: float = 0.0
+    total_seconds: float | None = None
+    variants: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        from socialmdp.stimuli.variants import parse_variants  # MuJoCo-free (numpy only)
         from socialmdp.stimuli.video import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
+
+        object.__setattr__(self, "variants", parse_variants(",".join(self.variants)))  # lists from JSON too
+        timing = self.timing
+        if not timing.physical:
+            timing.frames_per_step(self.fps)  # raises when not a whole number of frames
+        timing.lead_frames(self.fps)
+        timing.tail_frames(self.fps)
 
         encoding_by_name(self.encoding).check_size(self.width, self.height)  # raises naming the problem
         if self.camera not in CAMERAS:
@@ -173,6 +195,14 @@ class RenderSettings:
         chosen = encoding_by_name(self.encoding)
         return chosen if chosen is not ARCHIVE else replace(chosen, crf=self.crf,
                                                             encoder_preset=self.encoder_preset)
+
+    @property
+    def timing(self):
+        """The video's timing (``socialmdp.stimuli.timing.StepTiming``; it checks the four fields)."""
+        from socialmdp.stimuli.timing import StepTiming
+
+        return StepTiming(step_seconds=self.step_seconds, lead_seconds=self.lead_seconds,
+                          tail_seconds=self.tail_seconds, total_seconds=self.total_seconds)
 
     @property
     def size(self) -> str:
@@ -340,6 +370,36 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
     g.add_argument("--encoding", choices=("archive", "web"), default=render.encoding,
                    help="archive (default): --crf, no cap; web: H.264 High, yuv420p, +faststart, at most "
                         "1280x720 and 2 Mbit/s (15 MB per minute), for jsPsych, PsychoPy and browsers")
+    g.add_argument("--step-seconds", type=_step_seconds, default=render.step_seconds, metavar="S|physical",
+                   help="video seconds per discrete step; step k starts at frame lead*fps + k*S*fps, its "
+                        "physics time-lapsed or held to fit (default: 1.0); 'physical': real time")
+    g.add_argument("--lead-seconds", type=float, default=render.lead_seconds,
+                   help="hold the first frame this long before step 0 (default: 0)")
+    g.add_argument("--tail-seconds", type=float, default=render.tail_seconds,
+                   help="hold the last frame this long after the last step (default: 0)")
+    g.add_argument("--total-seconds", type=float, default=render.total_seconds,
+                   help="pad each video to this length, holding the last frame (default: no padding)")
+    g.add_argument("--variants", type=_variants, default=render.variants, metavar="mirror,swap",
+                   help="counterbalanced copies beside each video: mirror (left-right), swap (robot "
+                        "colours); named <stem>_mirror, <stem>_swap, no re-planning")
+
+
+def _step_seconds(text: str) -> float | None:
+    from socialmdp.stimuli.timing import StepTiming
+
+    try:
+        return StepTiming.parse_step_seconds(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def _variants(text: str) -> tuple[str, ...]:
+    from socialmdp.stimuli.variants import parse_variants
+
+    try:
+        return parse_variants(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:
@@ -354,5 +414,8 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     width, height = args.size
     render = RenderSettings(camera=args.camera, width=width, height=height, preset=args.preset,
                             caption=args.caption, fps=args.fps, crf=args.crf,
-                            encoder_preset=args.encoder_preset, encoding=args.encoding)
+                            encoder_preset=args.encoder_preset, encoding=args.encoding,
+                            step_seconds=args.step_seconds, lead_seconds=args.lead_seconds,
+                            tail_seconds=args.tail_seconds, total_seconds=args.total_seconds,
+                            variants=args.variants)
     return Settings(planner=planner, physics=physics, render=render, seed=args.seed, steps=args.steps)

@@ -50,15 +50,20 @@ class Job:
         fn: module-level function, called as ``fn(video_path, sidecar_path, **params)``, returning the number
             of frames written.
         params: keyword arguments of ``fn``, picklable; JSON-like values make the best fingerprints.
+        variants: names of the variants ``fn`` writes beside its video, as ``<stem>_<variant>.mp4`` and
+            ``.json`` (``socialmdp.stimuli.variants``); each gets its own manifest entry.
     """
 
     stem: str
     fn: JobFunction
     params: Mapping[str, Any] = field(default_factory=dict)
+    variants: tuple[str, ...] = ()
 
     def fingerprint(self) -> str:
         """Returns a digest of the function's name and the parameters: a change means the video is redone."""
         spec = {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "params": dict(self.params)}
+        if self.variants:
+            spec["variants"] = list(self.variants)
         text = json.dumps(spec, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -159,8 +164,8 @@ def _files_match(out_dir: Path, stem: str, entry: Mapping[str, Any] | None) -> b
 
 
 def job_stems(job: Job) -> list[str]:
-    """The stems a job writes: its own, then one per variant in ``params["variants"]`` (``<stem>_mirror``)."""
-    return [job.stem, *(variant_stem(job.stem, v) for v in job.params.get("variants", ()) or ())]
+    """The stems a job writes: its own, then one per variant (``<stem>_mirror``, ...)."""
+    return [job.stem, *(variant_stem(job.stem, v) for v in job.variants)]
 
 
 def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None,

@@ -73,7 +73,8 @@ def add_render_parsers(subparsers: Any) -> None:
         description="Run scenarios in MuJoCo and render each as an H.264 MP4 with a JSON sidecar "
                     "(per frame: sim time, discrete step, poses; per step: actions and beliefs). Through the "
                     "batch runner: finished videos are skipped (manifest.json, sha256), files appear only "
-                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top. Every flag of `run` works.")
+                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top. Every flag of `run` works. "
+                    "Defaults: fast preset, 640x480, stage camera, 1 s of video per discrete step.")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
     which.add_argument("--all", action="store_true", help="all 72 paper scenarios")
@@ -93,7 +94,7 @@ def add_render_parsers(subparsers: Any) -> None:
                          help="run one Dask task per video on this scheduler's workers (they must see --out "
                               "under the same path); see the README")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
-    add_settings_flags(p, render_preset="stimulus", compare_discrete=False)
+    add_settings_flags(p, render_preset="fast", compare_discrete=False)
     p.set_defaults(func=cmd_render)
 
     p = subparsers.add_parser("stills", help="a PNG of the default scene from each camera",

@@ -41,12 +41,14 @@ class StepVideo:
         writers: ``{"": main writer, "mirror": ..., "swap": ...}``; the main one is required.
         poses: reads the sidecar poses of a state.
         caption: debugging caption, or None.
-        timings: object with ``rendering`` and ``encoding`` float attributes, added to.
+        timings: object with ``rendering``, ``encoding`` and ``after_frame`` float attributes, added to.
+        after_frame: ``after_frame(model, data, record)`` after each newly rendered frame is encoded (held
+            frames repeat an image and are not reported), with the render-only data of that state.
     """
 
     def __init__(self, model: mujoco.MjModel, renderer: FrameRenderer, timeline: StepLockedTimeline,
                  writers: Mapping[str, VideoWriter], poses: PoseReader, caption: Captioner | None = None,
-                 timings: Any = None) -> None:
+                 timings: Any = None, after_frame: Callable[..., None] | None = None) -> None:
         if "" not in writers:
             raise ValueError("writers needs the main video under the key ''")
         self.model = model
@@ -56,6 +58,7 @@ class StepVideo:
         self.poses = poses
         self.caption = caption
         self.timings = timings
+        self.after_frame = after_frame
         self._scratch = mujoco.MjData(model)
         self._pending: list[tuple[float, np.ndarray]] = []
         self._step = 0
@@ -78,11 +81,13 @@ class StepVideo:
         self._render(self.timeline.finish())
 
     def _render(self, shots: list[Shot]) -> None:
-        last_state, images = None, None
+        last_state, images, poses = None, None, None
         for shot in shots:
             t0 = time.perf_counter()
-            if shot.state is not last_state:  # held frames reuse the images
+            fresh = shot.state is not last_state  # held frames reuse the images
+            if fresh:
                 self._scratch.qpos[:] = shot.state
+                self._scratch.time = shot.time
                 mujoco.mj_forward(self.model, self._scratch)
                 caption = self.caption(shot.step, shot.time) if self.caption else None
                 images = {"": self.renderer.render(self._scratch, caption=caption)}
@@ -91,12 +96,16 @@ class StepVideo:
                 if "swap" in self.writers:
                     with swapped_paint(self.model):
                         images["swap"] = self.renderer.render(self._scratch, caption=caption)
-                record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase,
-                          "poses": self.poses(self._scratch)}
+                poses = self.poses(self._scratch)
                 last_state = shot.state
+            record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase, "poses": poses}
             t1 = time.perf_counter()
             for name, writer in self.writers.items():
                 writer.append(images[name], record)
+            t2 = time.perf_counter()
+            if self.after_frame is not None and fresh:
+                self.after_frame(self.model, self._scratch, self.writers[""].records[-1])
             if self.timings is not None:
                 self.timings.rendering += t1 - t0
-                self.timings.encoding += time.perf_counter() - t1
+                self.timings.encoding += t2 - t1
+                self.timings.after_frame += time.perf_counter() - t2

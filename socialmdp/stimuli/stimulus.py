@@ -37,6 +37,9 @@ from socialmdp.settings import (
 )
 from socialmdp.stimuli.batch import Job
 from socialmdp.stimuli.render import FrameRenderer, preset_by_name
+from socialmdp.stimuli.step_video import StepVideo
+from socialmdp.stimuli.timing import StepLockedTimeline
+from socialmdp.stimuli.variants import variant_stem, with_variant
 from socialmdp.stimuli.video import VideoWriter, write_sidecar
 from socialmdp.world.layout import AGENTS
 
@@ -99,6 +102,7 @@ class StimulusResult:
         sim_time: simulated seconds the episode lasted.
         trajectory: the physical episode.
         timings: where the time went.
+        variants: stem -> MP4 of each variant written beside the video (its sidecar has the same stem).
     """
 
     video: Path
@@ -107,6 +111,7 @@ class StimulusResult:
     sim_time: float
     trajectory: PhysicalTrajectory
     timings: StimulusTimings = field(default_factory=StimulusTimings)
+    variants: Mapping[str, Path] = field(default_factory=dict)
 
 
 def stimulus_stem(number: int, levels: Sequence[int], camera: str) -> str:
@@ -185,44 +190,34 @@ def _caption(scenario: Scenario, step: int, steps: int, sim_time: float) -> str:
             f"t={sim_time:.2f}s")
 
 
-def _step_frames(frames: Sequence[Mapping[str, Any]], n_steps: int) -> list[dict[str, Any]]:
-    """First and last frame of each discrete step (None when a step got no frame)."""
-    spans: list[dict[str, Any]] = [{"first_frame": None, "last_frame": None} for _ in range(n_steps)]
-    for record in frames:
-        step = record["step"]
-        if 0 <= step < n_steps:
-            span = spans[step]
-            if span["first_frame"] is None:
-                span["first_frame"] = record["frame"]
-                span["start_time"] = record["time"]
-            span["last_frame"] = record["frame"]
-    return spans
-
-
 class VideoRecorder(Recorder):
-    """The episode loop's video recorder: each frame of a MuJoCo world rendered into a `VideoWriter`.
+    """The episode loop's video recorder: step-locked frames of a MuJoCo world into a video and its variants.
 
-    Frames arrive through `on_frame` with their discrete step index and simulated time (a
-    `socialmdp.physical.episode.Frame`); each becomes one video frame and one sidecar record
-    (``time``, ``step``, ``poses``). The renderer is made at the first frame (it needs the model) and
-    entered into ``stack``, so that it is closed with the writer.
+    Each simulated frame (`on_frame`, a `socialmdp.physical.episode.Frame`) is recorded as a ``qpos`` copy;
+    after each discrete step (`on_step`) the step's video frames are chosen by a
+    `socialmdp.stimuli.timing.StepLockedTimeline` and rendered (`socialmdp.stimuli.step_video.StepVideo`),
+    each with its sidecar record (``time``, ``step``, ``phase``, ``poses``); `finish` adds the tail. The
+    renderer is made at the first frame (it needs the model) and entered into ``stack``.
 
     Args:
-        writer: The open video writer.
-        render: Camera, size, preset and caption.
+        writers: ``{"": the video, "mirror": ..., "swap": ...}``, open.
+        render: Camera, size, preset, caption and timing.
         stack: Where the renderer's context goes.
-        after_frame: ``after_frame(model, data, record)`` after each frame is encoded.
+        after_frame: ``after_frame(model, data, record)`` after each newly rendered frame is encoded.
         timings: Where rendering, encoding and hook seconds are added.
     """
 
-    def __init__(self, writer: VideoWriter, render: RenderSettings, stack: contextlib.ExitStack,
-                 after_frame: FrameHook | None = None, timings: StimulusTimings | None = None) -> None:
-        self.writer = writer
+    def __init__(self, writers: Mapping[str, VideoWriter], render: RenderSettings,
+                 stack: contextlib.ExitStack, after_frame: FrameHook | None = None,
+                 timings: StimulusTimings | None = None) -> None:
+        self.writers = dict(writers)
         self.render = render
         self.stack = stack
         self.after_frame = after_frame
         self.timings = StimulusTimings() if timings is None else timings
+        self.timeline = StepLockedTimeline(render.timing, render.fps)
         self.renderer: FrameRenderer | None = None
+        self.video: StepVideo | None = None
         self.landmarks: dict[str, list[float]] = {}
         self._scenario: Scenario | None = None
         self._steps = 0
@@ -231,27 +226,29 @@ class VideoRecorder(Recorder):
         self._scenario = episode.scenario
         self._steps = episode.steps
 
+    def _caption(self, step: int | None, sim_time: float) -> str | None:
+        shown = self._steps if step is None else step
+        return _caption(self._scenario, shown, self._steps, sim_time)
+
     def on_frame(self, frame: Frame) -> None:
-        t0 = time.perf_counter()
-        layout = self._scenario.layout
-        if self.renderer is None:
-            r = self.render
+        if self.video is None:
+            r, layout = self.render, self._scenario.layout
             self.renderer = self.stack.enter_context(FrameRenderer(
                 frame.model, width=r.width, height=r.height, camera=r.camera, preset=r.preset))
-            self._poses = _PoseReader(frame.model, layout.entity_names)
             self.landmarks = _PoseReader(frame.model, layout.landmarks).read(frame.data)
-        caption = (_caption(self._scenario, frame.step, self._steps, frame.time) if self.render.caption
-                   else None)
-        image = self.renderer.render(frame.data, caption=caption)
-        t1 = time.perf_counter()
-        self.writer.append(image, {"time": _round(frame.time), "step": int(frame.step),
-                                   "poses": self._poses.read(frame.data)})
-        t2 = time.perf_counter()
-        self.timings.rendering += t1 - t0
-        self.timings.encoding += t2 - t1
-        if self.after_frame is not None:
-            self.after_frame(frame.model, frame.data, self.writer.records[-1])
-            self.timings.after_frame += time.perf_counter() - t2
+            self.video = StepVideo(frame.model, self.renderer, self.timeline, self.writers,
+                                   _PoseReader(frame.model, layout.entity_names).read,
+                                   caption=self._caption if r.caption else None, timings=self.timings,
+                                   after_frame=self.after_frame)
+        self.video.record(frame.time, frame.data)
+
+    def on_step(self, record: Any) -> None:
+        if self.video is not None:
+            self.video.end_step()
+
+    def finish(self, end: Any) -> None:
+        if self.video is not None:
+            self.video.finish()
 
 
 def render_stimulus(
@@ -262,24 +259,27 @@ def render_stimulus(
     settings: Settings = DEFAULT_SETTINGS,
     after_frame: FrameHook | None = None,
 ) -> StimulusResult:
-    """Runs ``scenario`` in MuJoCo and records it as a video with a sidecar.
+    """Runs ``scenario`` in MuJoCo and records it as a step-locked video with a sidecar (and variants).
 
-    Frames reach the `VideoRecorder` from the episode loop, one every ``1 / settings.render.fps``
-    simulated seconds from t = 0; planning pauses the simulation, so the video shows only motion, in real
-    time. Frame ``i`` of the MP4 is shown at ``i / fps`` seconds into the video and is the scene at
-    simulated time ``sidecar["frames"][i]["time"]``, during discrete step ``sidecar["frames"][i]["step"]``.
+    The episode loop records a state every ``1 / settings.render.fps`` simulated seconds; each discrete
+    step then gets ``render.step_seconds`` of video (`socialmdp.stimuli.timing`): step ``k`` starts at
+    frame ``lead_seconds * fps + k * step_seconds * fps``, its physics time-lapsed or held to fit, never
+    cut (``step_seconds=None``: every recorded frame, real time). Frame ``i`` of the MP4 is shown at
+    ``i / fps`` seconds and is the scene at simulated time ``sidecar["frames"][i]["time"]``;
+    ``sidecar["steps"][k]`` gives the step's first and last frame and onset. Each of ``render.variants``
+    is written beside the video as ``<stem>_<variant>.mp4`` with its own sidecar, from the same episode.
 
-    Both files appear only when complete (see ``VideoWriter``); on an error or Ctrl-C nothing is left.
+    All files appear only when complete (see ``VideoWriter``); on an error or Ctrl-C nothing is left.
 
     Args:
         scenario: what to run (its levels and length included).
         video_path: the MP4 to write.
         sidecar_path: the JSON sidecar; default the video's name with ``.json``.
-        settings: planner, physics, render (camera, size, preset, caption, fps, encoder), seed and steps.
-            `stimulus_settings` makes them with the discrete comparison off (the default here).
-        after_frame: called as ``after_frame(model, data, record)`` after each frame is encoded, with the
-            frame's sidecar record (``frame``, ``time``, ``step``, ``poses``); for live previews or extra
-            per-frame measurements. It must not change ``data``; its time is kept apart in the timings.
+        settings: planner, physics, render (camera, size, preset, caption, fps, encoder, timing, variants),
+            seed and steps. `stimulus_settings` makes them with the discrete comparison off (the default).
+        after_frame: called as ``after_frame(model, data, record)`` after each newly rendered frame is
+            encoded, with the frame's sidecar record (``frame``, ``time``, ``step``, ``phase``, ``poses``);
+            held frames are not reported. It must not change ``data``; its time is kept apart in the timings.
 
     Returns:
         The files, frame count, trajectory and timings.
@@ -293,11 +293,15 @@ def render_stimulus(
     video_path = Path(video_path)
     sidecar_path = video_path.with_suffix(".json") if sidecar_path is None else Path(sidecar_path)
     render = settings.render
+    paths = {"": video_path, **{v: video_path.with_name(f"{variant_stem(video_path.stem, v)}.mp4")
+                                for v in render.variants}}
     timings = StimulusTimings()
     start = time.perf_counter()
     with contextlib.ExitStack() as stack:
-        writer = stack.enter_context(VideoWriter(video_path, fps=render.fps, encoding=render.video_encoding))
-        video = VideoRecorder(writer, render, stack, after_frame, timings)
+        encoding = render.video_encoding
+        writers = {name: stack.enter_context(VideoWriter(path, fps=render.fps, encoding=encoding))
+                   for name, path in paths.items()}
+        video = VideoRecorder(writers, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
         trajectory = run_physical(scenario, settings, recorders=(video,))
         episode_seconds = time.perf_counter() - episode_start
@@ -305,18 +309,24 @@ def render_stimulus(
         timings.planning = planning
         timings.simulating = max(0.0, episode_seconds - planning - timings.rendering - timings.encoding
                                  - timings.after_frame)
-        if writer.frame_count == 0:
+        if writers[""].frame_count == 0:
             raise RuntimeError("the episode produced no frame (the video recorder never got one)")
         backend = video.renderer.backend
-        frames = list(writer.records)
-        sim_time = frames[-1]["time"]
+        frames = list(writers[""].records)
+        sim_time = max(r["time"] for r in frames)
         t0 = time.perf_counter()
-        writer.close()
+        for writer in writers.values():
+            writer.close()
         timings.encoding += time.perf_counter() - t0
-    payload = _sidecar(scenario, trajectory, settings, backend, video_path, frames, video.landmarks)
+    payload = _sidecar(scenario, trajectory, settings, backend, video_path, frames, video.landmarks,
+                       video.timeline)
     write_sidecar(sidecar_path, payload)
+    for name, path in paths.items():
+        if name:
+            write_sidecar(path.with_suffix(".json"), with_variant(payload, name, video_path.stem, path.name))
     timings.total = time.perf_counter() - start
-    return StimulusResult(video_path, sidecar_path, len(frames), sim_time, trajectory, timings)
+    return StimulusResult(video_path, sidecar_path, len(frames), sim_time, trajectory, timings,
+                          {path.stem: path for name, path in paths.items() if name})
 
 
 def _sidecar(
@@ -327,11 +337,12 @@ def _sidecar(
     video_path: Path,
     frames: list[dict[str, Any]],
     landmarks: Mapping[str, list[float]],
+    timeline: StepLockedTimeline,
 ) -> dict[str, Any]:
     """The sidecar's content (see :func:`render_stimulus` and the ``alignment`` text for how to read it)."""
     discrete = trajectory.to_dict(timings=False)  # no wall-clock seconds: reruns give identical sidecars
     steps = discrete["steps"]  # actions, beliefs, cells and, under "physical", what MuJoCo made of them
-    for record, span in zip(steps, _step_frames(frames, len(steps)), strict=True):
+    for record, span in zip(steps, timeline.spans, strict=False):
         record.update(span)
     settings = full.render
     preset = preset_by_name(settings.preset)
@@ -352,11 +363,13 @@ def _sidecar(
         },
         "alignment": (
             "frames[i] describes video frame i (0-based), shown from i/fps seconds into the video; 'time' is "
-            "the simulated time when it was captured and 'step' the discrete step under way (steps[k] lists "
-            "its first and last frame). Planning pauses the simulation, so simulated time and video time run "
-            "together. Poses are [x, y, yaw] in metres and radians, world frame (x right, y up in the 'top' "
-            "view), of each body's origin."
+            "the simulated time of the state it shows, 'step' the discrete step under way (null during the "
+            "lead, tail and padding holds, see 'phase'). steps[k] gives step k's first_frame, last_frame and "
+            "onset (video seconds) and its simulated span; 'timing' says how steps map to frames. Poses are "
+            "[x, y, yaw] in metres and radians, world frame (x right, y up in the 'top' view), of each "
+            "body's origin."
         ),
+        "timing": timeline.describe(),
         "scenario": {
             **discrete["scenario"],
             "layout": discrete["layout"],
@@ -390,7 +403,7 @@ def _sidecar(
 
 
 def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any],
-               settings: Mapping[str, Any]) -> int:
+               settings: Mapping[str, Any]) -> dict[str, Any]:
     """A batch job (``socialmdp.stimuli.batch.Job.fn``): one scenario's video and sidecar.
 
     Args:
@@ -402,11 +415,13 @@ def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any
             every setting).
 
     Returns:
-        Frames written.
+        ``frames`` written, ``timings`` (seconds by stage, for the manifest) and ``variants`` (stem ->
+        frames of each variant video, which has as many frames as the original).
     """
     scenario = ScenarioChoice(**choice).load()
     result = render_stimulus(scenario, video_path, sidecar_path, settings=Settings.from_record(settings))
-    return result.frames
+    return {"frames": result.frames, "timings": asdict(result.timings),
+            "variants": {stem: result.frames for stem in result.variants}}
 
 
 def choice_stem(choice: ScenarioChoice, levels: Sequence[int], camera: str) -> str:
@@ -440,7 +455,8 @@ def scenario_jobs(
     for choice in choices:
         scenario = choice.load()
         stem = stem_prefix + choice_stem(choice, scenario.levels, settings.render.camera)
-        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record()}))
+        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record()},
+                        variants=settings.render.variants))
     return jobs
 
 

@@ -85,8 +85,29 @@ def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     (job,) = seen["jobs"]
     assert job.stem == "s07_y2_r1_stage" and seen["workers"] == 0
     render = job.params["settings"]["render"]
-    assert (render["preset"], render["width"], render["height"]) == ("stimulus", 640, 480)
+    assert (render["preset"], render["width"], render["height"]) == ("fast", 640, 480)
+    assert (render["step_seconds"], render["lead_seconds"], render["variants"]) == (1.0, 0.0, ())
     assert job.params["settings"]["physics"]["compare_discrete"] is False
+
+
+def test_timing_and_variant_flags_reach_the_jobs(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(jobs=jobs)
+                        or 0)
+    args = parser().parse_args(["render", "--scenario", "7", "--step-seconds", "physical", "--lead-seconds",
+                                "1", "--tail-seconds", "2", "--total-seconds", "60", "--variants",
+                                "mirror,swap"])
+    args.func(args)
+    (job,) = seen["jobs"]
+    render = job.params["settings"]["render"]
+    assert (render["step_seconds"], render["lead_seconds"], render["tail_seconds"],
+            render["total_seconds"]) == (None, 1.0, 2.0, 60.0)
+    assert job.variants == ("mirror", "swap")
+    with pytest.raises(SystemExit):
+        parser().parse_args(["render", "--all", "--variants", "upside-down"])
+    with pytest.raises(SystemExit):
+        parser().parse_args(["render", "--all", "--step-seconds", "soon"])
 
 
 @pytest.mark.parametrize("flags, scheduler", [([], None), (["--dask", "local"], "local"),

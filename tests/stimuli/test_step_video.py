@@ -46,7 +46,7 @@ def test_steps_are_locked_and_variants_follow(tmp_path):
     timing = StepTiming(step_seconds=0.5, lead_seconds=0.2, tail_seconds=0.1)
     timeline = StepLockedTimeline(timing, FPS)
     paths = {"": tmp_path / "v.mp4", "mirror": tmp_path / "v_mirror.mp4", "swap": tmp_path / "v_swap.mp4"}
-    timings = SimpleNamespace(rendering=0.0, encoding=0.0)
+    timings = SimpleNamespace(rendering=0.0, encoding=0.0, after_frame=0.0)
     with FrameRenderer(model, width=160, height=128, camera="top", preset="fast") as renderer, \
             VideoWriter(paths[""], fps=FPS) as main, VideoWriter(paths["mirror"], fps=FPS) as mirror, \
             VideoWriter(paths["swap"], fps=FPS) as swap:

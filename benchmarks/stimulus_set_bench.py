@@ -1,0 +1,106 @@
+"""The paper's stimulus set rendered end to end: wall time of ``render --all --levels 1,2`` at the defaults.
+
+Defaults: fast preset, 640x480, stage camera, step-locked at 1 s per step, 30 steps, the default planner,
+through ``run_batch`` with two worker processes and the posters and contact sheet, exactly the jobs that
+``socialmdp render --all --levels 1,2`` makes. The whole 144 takes longer than a bench run should, so the
+default run measures 24 of them end to end (twelve scenarios, one from each block of six, each at both of
+yellow's levels), and says so; ``--videos 144`` measures the whole set. Time per stage comes from each
+video's manifest entry (planning, simulating, rendering, encoding, previews).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from typing import Any
+
+# ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
+from socialmdp.stimuli import gl
+
+from socialmdp.stimuli.batch import load_manifest, run_batch
+from socialmdp.stimuli.render_cli import PAPER_SCENARIOS
+
+#: The set's size and the target, minutes, for the whole 144 on this 2-core machine.
+PAPER_VIDEOS, TARGET_MIN = 144, 30.0
+#: Stages a manifest entry's ``timings`` may hold, in report order.
+STAGES = ("planning", "simulating", "rendering", "encoding")
+
+
+def subset(videos: int) -> list[int]:
+    """Scenario numbers for ``videos`` videos (two levels each): one from each block of six, moving along
+    the block (1, 8, 15, ..., 36, 37, 44, ...), so that every yellow social goal and every red one appear."""
+    if videos >= PAPER_VIDEOS:
+        return list(PAPER_SCENARIOS)
+    count = max(1, videos // 2)
+    picks = [6 * block + (block % 6) + 1 for block in range(12)]
+    return picks[:count] if count <= 12 else sorted(set(picks) | set(range(1, 73)[:count - 12]))
+
+
+def paper_set_jobs(numbers: Sequence[int]) -> list:
+    """The jobs ``socialmdp render --all --levels 1,2`` makes (its own parser and defaults), restricted to
+    ``numbers``."""
+    from socialmdp.cli import build_parser
+    from socialmdp.settings import settings_from_args
+    from socialmdp.stimuli.render_cli import render_choices
+    from socialmdp.stimuli.stimulus import scenario_jobs
+
+    args = build_parser().parse_args(["render", "--all", "--levels", "1,2"])
+    chosen = [c for c in render_choices(args) if c.number in set(numbers)]
+    return scenario_jobs(chosen, settings_from_args(args))
+
+
+def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int = 24,
+        workers: int = 2) -> list[dict[str, Any]]:
+    """Renders ``videos`` of the set end to end and reports wall time and the share of each stage.
+
+    Returns:
+        One row: videos, wall minutes, the target scaled to that many videos, per-video seconds by stage.
+    """
+    backend = gl.require_backend()
+    jobs = paper_set_jobs(subset(videos))
+    with tempfile.TemporaryDirectory() as tmp:
+        summary = run_batch(jobs, tmp, workers=workers, progress=False, check_backend=False)
+        entries = [e for e in load_manifest(tmp).values() if "variant_of" not in e]
+    if not summary.ok:
+        raise RuntimeError(f"{len(summary.failed)} videos failed: {dict(list(summary.failed.items())[:3])}")
+    n = len(entries)
+    per_video = {s: sum(e.get("timings", {}).get(s, 0.0) for e in entries) / n for s in STAGES}
+    per_video["previews"] = sum(e.get("preview_seconds", 0.0) for e in entries) / n
+    per_video["job_total"] = sum(e["seconds"] + e.get("preview_seconds", 0.0) for e in entries) / n
+    staged = sum(per_video[s] for s in (*STAGES, "previews"))
+    wall_min = summary.seconds / 60
+    row = {
+        "benchmark": "stimulus_set_end_to_end",
+        "videos": n,
+        "measured": ("the whole 144" if n >= PAPER_VIDEOS
+                     else f"{n} of the 144, end to end (not extrapolated)"),
+        "workers": workers,
+        "wall_min": round(wall_min, 2),
+        "target_min_for_these": round(TARGET_MIN * n / PAPER_VIDEOS, 2),
+        "pro_rata_144_min": round(wall_min * PAPER_VIDEOS / n, 1),
+        "frames_per_video": round(sum(e["frames"] for e in entries) / n),
+        "s_per_video": {k: round(v, 2) for k, v in per_video.items()},
+        "share": {s: round(per_video[s] / staged, 3) for s in (*STAGES, "previews")},
+        "backend": backend,
+        "load_avg_1min": round(os.getloadavg()[0], 2),
+    }
+    if report is not None:
+        report(row)
+    return [row]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m benchmarks.stimulus_set_bench [--videos N]``: prints the row as JSON."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.stimulus_set_bench", description=__doc__)
+    parser.add_argument("--videos", type=int, default=24, help="videos to render (144: the whole set)")
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args(argv)
+    run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
