@@ -70,9 +70,8 @@ def test_the_cycle_finder_finds_a_cycle():
     assert find_cycle({"a": {"b"}, "b": set()}) is None
 
 
-KNOWN_EDGES = {("socialmdp.stimuli.batch", "socialmdp.stimuli.dask_cluster")}
-"""Function-level imports that close a cycle, left to their owner (issue 12: the batch runner hands its jobs
-to the Dask module, which imports the runner's Job and JobRunner); listed in /work/coord/STATUS.md."""
+KNOWN_EDGES: set[tuple[str, str]] = set()
+"""Function-level imports that close a cycle, left to their owner (none left)."""
 
 
 def test_socialmdp_has_no_import_cycle():

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
-from socialmdp.stimuli import gl
+from socialmdp.stimuli import dask_cluster, gl
 from socialmdp.stimuli import previews as previews_module
 from socialmdp.stimuli.variants import variant_stem
 from socialmdp.stimuli.video import partial_path, write_json_atomic
@@ -453,9 +453,8 @@ def run_batch(
             if not todo:
                 pass
             elif scheduler is not None:
-                from socialmdp.stimuli import dask_cluster
-
-                dask_cluster.run_on_dask(todo, run, finish, scheduler, workers=workers, retries=retries)
+                dask_cluster.run_on_dask(todo, run, finish, scheduler, workers=workers, retries=retries,
+                                         describe=error_text)
             elif workers == 0:
                 _run_serially(todo, run, finish)
             else:

@@ -28,10 +28,11 @@ import contextlib
 import logging
 import os
 import socket
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
-from socialmdp.stimuli.batch import Finisher, Job, JobRunner, error_text
+if TYPE_CHECKING:  # the runner imports this module: no import back at run time
+    from socialmdp.stimuli.batch import Finisher, Job, JobRunner
 
 #: What ``scheduler=`` takes for a cluster made on this machine for one run.
 LOCAL = "local"
@@ -74,6 +75,7 @@ def run_on_dask(
     *,
     workers: int | None = None,
     retries: int = 2,
+    describe: Callable[[BaseException], str] = repr,
 ) -> None:
     """Submits one task per job and records each as it completes.
 
@@ -84,6 +86,7 @@ def run_on_dask(
         scheduler: "local" or a scheduler's address.
         workers: processes of a local cluster (default one per core).
         retries: re-runs of a job that raised.
+        describe: turns a job's exception into the error text given to ``finish``.
 
     On Ctrl-C or SIGTERM the tasks are cancelled (a local cluster is shut down with its workers; on a remote
     one a video under way finishes but is not recorded, so a resumed run redoes it) and the exception
@@ -104,7 +107,7 @@ def run_on_dask(
                 try:
                     entry = future.result()
                 except Exception as err:
-                    finish(job, None, error_text(err))
+                    finish(job, None, describe(err))
                 else:
                     finish(job, entry, None)
         except BaseException:
