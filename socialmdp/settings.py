@@ -21,6 +21,8 @@ from typing import Any
 
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import RewardParams
+from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
+from socialmdp.stimuli.variants import parse_variants
 
 DEFAULT_CELL_SIZE = 0.5
 """Edge of one grid cell in metres (`socialmdp.physical.scene` uses the same)."""
@@ -156,7 +158,6 @@ class RenderSettings:
     variants: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        from socialmdp.stimuli.variants import parse_variants  # MuJoCo-free (numpy only)
         from socialmdp.stimuli.video import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
 
         object.__setattr__(self, "variants", parse_variants(",".join(self.variants)))  # lists from JSON too
@@ -198,9 +199,7 @@ class RenderSettings:
 
     @property
     def timing(self):
-        """The video's timing (``socialmdp.stimuli.timing.StepTiming``; it checks the four fields)."""
-        from socialmdp.stimuli.timing import StepTiming
-
+        """The video's timing (`StepTiming`; it checks the four fields)."""
         return StepTiming(step_seconds=self.step_seconds, lead_seconds=self.lead_seconds,
                           tail_seconds=self.tail_seconds, total_seconds=self.total_seconds)
 
@@ -384,22 +383,18 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
                         "colours); named <stem>_mirror, <stem>_swap, no re-planning")
 
 
-def _step_seconds(text: str) -> float | None:
-    from socialmdp.stimuli.timing import StepTiming
+def _argument_type(parse: Any) -> Any:
+    """An argparse type from a parser that raises ValueError (argparse shows the message)."""
+    def checked(text: str) -> Any:
+        try:
+            return parse(text)
+        except ValueError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+    return checked
 
-    try:
-        return StepTiming.parse_step_seconds(text)
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(str(err)) from None
 
-
-def _variants(text: str) -> tuple[str, ...]:
-    from socialmdp.stimuli.variants import parse_variants
-
-    try:
-        return parse_variants(text)
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(str(err)) from None
+_step_seconds = _argument_type(StepTiming.parse_step_seconds)
+_variants = _argument_type(parse_variants)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:
