@@ -14,9 +14,16 @@ result, clipped into the joint limits, to the servos. A leg ends when the end-ef
 - `GoTo(x, y)`: one leg to ``(x, y, work height)``; the paddle keeps its yaw.
 - `Push(body, x, y, axis)`: approach to the pre-push point behind the object (straight at table height when
   the way is clear, else up to `hover_height`, over and down), push along the axis until the object's
-  origin would be at the target, retract by `retract`, wait for the object to rest and check it is within
+  origin would be at the target, retract straight back to the task's ``release`` point (by `retract` when
+  it has none: the paddle always leaves the object), wait for the object to rest and check it is within
   `target_tolerance`. An object that slips sideways off the paddle, or a push short of the target, is
   approached again (at most `max_reapproaches` times), then the push fails.
+
+A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
+arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
+does not arrive within `settle_timeout` of the reference reaching a leg's end. A failed arm then moves its
+joint references back, at `max_joint_speed`, to where the task started (the way it came), and holds there:
+it does not stay pressed against whatever stopped it.
 """
 
 from __future__ import annotations
@@ -56,10 +63,12 @@ class ArmGains:
         hover_height: Extra height of the route over an object, m.
         clearance: Gap between paddle and object at the pre-push point, m.
         route_margin: Extra room around an object when checking whether the way to it is clear, m.
-        retract: Distance the paddle backs off along the push axis after a push, m.
+        retract: Distance the paddle backs off along the push axis after a push without a release point, m.
         position_tolerance: Distance from a leg's end at which the end-effector has arrived, m.
         settle_speed: End-effector speed below which it counts as still, m/s.
         settle_timeout: Time the end-effector may take to arrive once the reference is at a leg's end, s.
+        blocked_error: Lag of the end-effector behind its moving reference that counts as blocked, m.
+        blocked_time: Time the lag must last before the task fails as blocked, s.
         target_tolerance: Distance of the object's origin from the target that counts as delivered, m.
         rest_speed: Object speed below which it counts as at rest, m/s.
         rest_timeout: Longest wait for the object to come to rest after a push, s.
@@ -86,6 +95,8 @@ class ArmGains:
     position_tolerance: float
     settle_speed: float
     settle_timeout: float
+    blocked_error: float
+    blocked_time: float
     target_tolerance: float
     rest_speed: float
     rest_timeout: float
@@ -192,8 +203,18 @@ class ArmController(Controller):
         return axis if float(axis @ self._current_face(data)) >= 0.0 else -axis
 
     # ------------------------------------------------------------------------------------------ tasks
+    def reset(self) -> None:
+        super().reset()
+        self._retreat: np.ndarray | None = None
+
+    def _fail(self, reason: str) -> None:
+        super()._fail(reason)
+        self._retreat = getattr(self, "_q_start", None)
+
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self._q_ref = self._q(data)
+        self._q_start = self._q_ref.copy()
+        self._lag_since: float | None = None
         self._last_time = float(data.time)
         self._last_pos = self._site(data)[0]
         self._reapproaches = 0
@@ -247,9 +268,11 @@ class ArmController(Controller):
         if not self._way_clear(data, here[:2], geo):
             legs += [Leg(np.array([*here[:2], z + g.hover_height]), face, g.max_speed),
                      Leg(np.array([*geo.prepush, z + g.hover_height]), face, g.max_speed)]
+        task = self._task
+        back = geo.end - geo.axis * g.retract if task.release is None else np.asarray(task.release, float)
         legs += [Leg(np.array([*geo.prepush, z]), face, g.max_speed),
                  Leg(np.array([*geo.end, z]), face, g.push_speed, pushing=True),
-                 Leg(np.array([*(geo.end - geo.axis * g.retract), z]), face, g.push_speed)]
+                 Leg(np.array([*back, z]), face, g.push_speed)]
         self._set_legs(data, legs)
         self._verify_since = None
 
@@ -272,6 +295,11 @@ class ArmController(Controller):
     def _rest_command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         if self._q_ref is None:
             self._q_ref = self._q(data)
+        if self._retreat is not None:  # after a failure: back to the task's start pose, the way it came
+            dt = max(0.0, float(data.time) - self._last_time)
+            self._last_time = float(data.time)
+            step = self.gains.max_joint_speed * dt
+            self._q_ref = self._q_ref + np.clip(self._retreat - self._q_ref, -step, step)
         return self._q_ref.copy()
 
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -300,6 +328,8 @@ class ArmController(Controller):
         self._s = min(length, self._s + self._v * dt)
         ref = leg.end if length < 1e-9 else self._leg_start + path * (self._s / length)
         self._ik_toward(ref, tool_down_frame(leg.face), dt)
+        if self._blocked(data, ref, pos):
+            return
         if leg.pushing and self._lost(data):
             self._reapproach(data, "the object slipped off the paddle")
             return
@@ -316,6 +346,31 @@ class ArmController(Controller):
         elif data.time - self._arrive_since > g.settle_timeout:
             where = np.round(leg.end, 3).tolist()
             self._fail(f"end-effector stopped {error:.3f} m from its waypoint {where}")
+
+    def _blocked(self, data: mujoco.MjData, ref: np.ndarray, pos: np.ndarray) -> bool:
+        """Fails the task when the end-effector has lagged `blocked_error` behind ``ref`` for `blocked_time`."""
+        model = self._model
+        g = self.gains
+        lag = float(np.linalg.norm(ref - pos))
+        if lag < g.blocked_error:
+            self._lag_since = None
+            return False
+        if self._lag_since is None:
+            self._lag_since = float(data.time)
+        if data.time - self._lag_since < g.blocked_time:
+            return False
+        self._fail(f"blocked: end-effector {lag:.3f} m behind its reference{self._contact_note(model, data)}")
+        return True
+
+    def _contact_note(self, model: mujoco.MjModel, data: mujoco.MjData) -> str:
+        """``" (touching <geom>)"`` for a geom outside this arm that one of its links touches, else ""."""
+        root = self._base_id
+        for c in data.contact[:data.ncon]:
+            mine = [model.body_rootid[model.geom_bodyid[g]] == root for g in (c.geom1, c.geom2)]
+            if mine[0] != mine[1]:
+                other = c.geom2 if mine[0] else c.geom1
+                return f" (touching {model.geom(other).name})"
+        return ""
 
     def _ik_toward(self, ref: np.ndarray, rot: np.ndarray, dt: float) -> None:
         g = self.gains

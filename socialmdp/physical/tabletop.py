@@ -58,21 +58,44 @@ RIM_THICKNESS = 0.01
 """Thickness of the rim round the grid, metres."""
 GRID_LINE_WIDTH = 0.002
 """Width of the painted cell lines, metres."""
-ARM_YAWS: Mapping[str, float] = MappingProxyType({"yellow": 0.0, "red": math.pi})
-"""Heading of each arm's base (0 faces +x): yellow on the -x side facing +x, red on the +x side facing -x."""
+ARM_SIDES = ("west_east", "north_south")
+"""Where the two arms stand: yellow on the west (-x) and red on the east (+x) side, or yellow on the north
+(+y, grid row 0) and red on the south side; each faces the grid across the table."""
+DEFAULT_ARM_SIDES = "west_east"
+"""The default of `ARM_SIDES`: the robots of the paper's layout start on the grid's west and east halves."""
 TOP_CAMERA_ASPECT = 4 / 3
 """Narrowest image aspect (width / height) for which the `top` camera shows the table and both arms."""
 STAGE_ELEVATION_DEG = 40.0
 """Angle of the `stage` camera's line of sight below the horizon."""
 ARM_HEIGHT = 0.7
 """Height above the table the `stage` camera keeps in view (an arm's elbow at the nearest cells), metres."""
+STAGE_TARGET_HEIGHT = 0.2
+"""Height above the table's centre at which the `stage` camera aims (the arms rise above the grid), metres."""
 
 
-def arm_base_xy(layout: Layout, cell_size: float, agent: str) -> tuple[float, float]:
-    """World ``(x, y)`` of an agent's arm base (its shoulder axis), metres."""
-    hx = layout.width * cell_size / 2
-    x = hx - cell_size / 2 + ARM_STANDOFF
-    return (-x if agent == "yellow" else x), 0.0
+def arm_base_pose(layout: Layout, cell_size: float, agent: str,
+                  sides: str = DEFAULT_ARM_SIDES) -> tuple[float, float, float]:
+    """World ``(x, y, yaw)`` of an agent's arm base (its shoulder axis; yaw 0 faces +x), metres and radians.
+
+    Raises:
+        ValueError: naming ``sides`` when it is not one of `ARM_SIDES`.
+    """
+    if sides not in ARM_SIDES:
+        raise ValueError(f"arm sides={sides!r} is not one of {', '.join(ARM_SIDES)}")
+    sign = -1.0 if agent == "yellow" else 1.0
+    if sides == "west_east":
+        x = layout.width * cell_size / 2 - cell_size / 2 + ARM_STANDOFF
+        return sign * x, 0.0, 0.0 if agent == "yellow" else math.pi
+    y = layout.height * cell_size / 2 - cell_size / 2 + ARM_STANDOFF
+    return 0.0, -sign * y, -math.pi / 2 if agent == "yellow" else math.pi / 2
+
+
+def _workspace_half_extents(layout: Layout, cell_size: float, sides: str) -> tuple[float, float]:
+    """Half extents ``(x, y)`` of the grid and the arms' shoulder axes together, metres."""
+    hx, hy = layout.width * cell_size / 2, layout.height * cell_size / 2
+    if sides == "west_east":
+        return hx - cell_size / 2 + ARM_STANDOFF, hy
+    return hx, hy - cell_size / 2 + ARM_STANDOFF
 
 
 def build_tabletop(
@@ -80,6 +103,7 @@ def build_tabletop(
     cell_size: float = DEFAULT_CELL_SIZE,
     *,
     robot_colours: Mapping[str, tuple[float, float, float, float]] = ROBOT_COLOURS,
+    sides: str = DEFAULT_ARM_SIDES,
 ) -> Scene:
     """Assemble and compile the tabletop scene of a layout, with both paddles at their agents' cells.
 
@@ -87,6 +111,7 @@ def build_tabletop(
         layout: The grid layout.
         cell_size: Edge of one cell, metres.
         robot_colours: RGBA of each arm's ``paint`` material.
+        sides: Where the arms stand, one of `ARM_SIDES`.
 
     Returns:
         The compiled scene; ``scene.robot_yaw`` is 0 (an arm has no heading on the grid) and
@@ -100,14 +125,15 @@ def build_tabletop(
     cell_size = float(cell_size)
     if not math.isfinite(cell_size) or cell_size <= 0:
         raise ValueError(f"cell_size={cell_size!r} must be a positive number of metres")
-    _check_reach(layout, cell_size)
+    arm_base_pose(layout, cell_size, AGENTS[0], sides)  # checks `sides`
+    _check_reach(layout, cell_size, sides)
     for agent in AGENTS:
         if agent not in robot_colours:
             raise ValueError(f"robot_colours has no colour for {agent!r} (has {sorted(robot_colours)})")
     centers = _cell_centers(layout, cell_size)
     spec = assets.load_spec("tabletop", "table.xml")
     spec.modelname = f"socialmdp_tabletop_{layout.name}"
-    _add_table(spec, layout, cell_size, centers)
+    _add_table(spec, layout, cell_size, centers, sides)
 
     bodies: dict[str, str] = {}
     props = (*layout.landmarks, *layout.objects)
@@ -116,13 +142,13 @@ def build_tabletop(
         spec.attach(assets.load_spec("tabletop", f"{name}.xml"), prefix=f"{name}/", frame=frame)
         bodies[name] = f"{name}/base"
     for agent in AGENTS:
-        yaw = ARM_YAWS[agent]
-        frame = spec.worldbody.add_frame(pos=[*arm_base_xy(layout, cell_size, agent), TABLE_HEIGHT],
+        x, y, yaw = arm_base_pose(layout, cell_size, agent, sides)
+        frame = spec.worldbody.add_frame(pos=[x, y, TABLE_HEIGHT],
                                          quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
         spec.attach(assets.robot_spec("arm"), prefix=f"{agent}/", frame=frame)
         spec.material(f"{agent}/{PAINT_MATERIAL}").rgba = list(robot_colours[agent])
         bodies[agent] = f"{agent}/{PUSHER}"
-    _aim_cameras(spec, layout, cell_size)
+    _aim_cameras(spec, layout, cell_size, sides)
 
     model = spec.compile()
     for agent, cell in zip(AGENTS, layout.agent_cells, strict=True):
@@ -140,11 +166,12 @@ def build_tabletop(
                  robot_half_extents=paddle, object_half_extents=MappingProxyType(objects))
 
 
-def _check_reach(layout: Layout, cell_size: float) -> None:
+def _check_reach(layout: Layout, cell_size: float, sides: str) -> None:
     """Every cell centre must lie within `ARM_REACH` of both arms' shoulder axes."""
     centers = _cell_centers(layout, cell_size)
     for agent in AGENTS:
-        far = float(np.max(np.linalg.norm(centers - np.array(arm_base_xy(layout, cell_size, agent)), axis=1)))
+        base = np.array(arm_base_pose(layout, cell_size, agent, sides)[:2])
+        far = float(np.max(np.linalg.norm(centers - base, axis=1)))
         if far > ARM_REACH:
             raise ValueError(f"cell_size={cell_size} m: the {layout.height}x{layout.width} grid of layout "
                              f"{layout.name!r} puts cells {far:.3f} m from the {agent} arm, beyond its reach "
@@ -193,11 +220,11 @@ def _paddle_half_extents(model: mujoco.MjModel) -> tuple[float, float]:
     return float(model.geom_size[geom, 0]), float(model.geom_size[geom, 1])
 
 
-def _add_table(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: np.ndarray) -> None:
+def _add_table(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: np.ndarray,
+               sides: str) -> None:
     """Size the table top and its legs; add cell lines, a block per wall cell and the rim round the grid."""
     hx, hy = layout.width * cell_size / 2, layout.height * cell_size / 2
-    tx = hx - cell_size / 2 + ARM_STANDOFF + TABLE_MARGIN
-    ty = hy + TABLE_MARGIN
+    tx, ty = (e + TABLE_MARGIN for e in _workspace_half_extents(layout, cell_size, sides))
     for name in ("table_top", "table_top_visual"):
         geom = spec.geom(name)
         geom.size = [tx, ty, geom.size[2]]
@@ -229,10 +256,9 @@ def _add_table(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: n
         world.add_geom(rim, name=name, size=size, pos=pos)
 
 
-def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
+def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float, sides: str) -> None:
     """Point `top` straight down over the table and both arms, and `stage` at the table from the front."""
-    ex = layout.width * cell_size / 2 - cell_size / 2 + ARM_STANDOFF + 0.08   # the arms' bases
-    ey = layout.height * cell_size / 2 + RIM_THICKNESS + 0.02
+    ex, ey = (e + 0.08 for e in _workspace_half_extents(layout, cell_size, sides))  # the bases' radius
     top = spec.camera("top")
     top.fovy = 2 * max(ey, ex / TOP_CAMERA_ASPECT)   # orthographic: the view's height in metres
     top.pos = [0.0, 0.0, TABLE_HEIGHT + 2.0]
@@ -246,11 +272,11 @@ def _aim_cameras(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
     up = np.cross(back, right)
     tan_y = math.tan(math.radians(stage.fovy) / 2) * 0.94
     tan_x = tan_y * TOP_CAMERA_ASPECT
-    corners = np.array([[sx * ex, sy * ey, zz] for sx in (-1, 1) for sy in (-1, 1)
+    corners = np.array([[sx * ex, sy * ey, zz - STAGE_TARGET_HEIGHT] for sx in (-1, 1) for sy in (-1, 1)
                         for zz in (0.0, ARM_HEIGHT)])
     distance = max(np.max(np.abs(corners @ right) / tan_x + corners @ back),
                    np.max(np.abs(corners @ up) / tan_y + corners @ back))
-    stage.pos = (distance * back + [0.0, 0.0, TABLE_HEIGHT]).tolist()
+    stage.pos = (distance * back + [0.0, 0.0, TABLE_HEIGHT + STAGE_TARGET_HEIGHT]).tolist()
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, np.stack([right, up, back], axis=1).ravel())
     stage.quat = quat.tolist()

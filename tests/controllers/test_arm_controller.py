@@ -72,10 +72,9 @@ def test_a_push_delivers_the_object_one_cell_and_the_paddle_takes_its_cell(direc
     middle = layout.cell(2, 2)
     target = layout.cell(2 + d_row, 2 + d_col)
     axis = (float(d_col), float(-d_row))
-    res = _run(model, data, {"yellow": Push(f"{obj}/base", *scene.cell_centers[target], axis)}, monitor)
+    push = Push(f"{obj}/base", *scene.cell_centers[target], axis, release=tuple(scene.cell_centers[middle]))
+    res = _run(model, data, {"yellow": push}, monitor)
     assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
-    res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[middle])}, monitor)
-    assert res.statuses[0] is Status.DONE
     disc = discretise(scene, data)
     assert disc.cells[0] == middle and disc.cells[2] == target and disc.trusted
     obj_xy = data.body(f"{obj}/base").xpos[:2]

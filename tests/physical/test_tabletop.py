@@ -8,9 +8,10 @@ from socialmdp.physical import assets
 from socialmdp.physical.scene import cell_center, discretise
 from socialmdp.physical.tabletop import (
     ARM_REACH,
+    ARM_SIDES,
     DEFAULT_CELL_SIZE,
     TABLE_HEIGHT,
-    arm_base_xy,
+    arm_base_pose,
     build_tabletop,
 )
 from socialmdp.world.layout import AGENTS, builtin_layout, parse_layout
@@ -76,11 +77,22 @@ def test_start_pose_touches_nothing_and_one_second_of_holding_keeps_every_cell()
     assert all(w.number == 0 for w in data.warning)
 
 
-def test_arms_face_each_other_from_opposite_sides_of_the_table():
+@pytest.mark.parametrize("sides", ARM_SIDES)
+def test_arms_face_each_other_from_opposite_sides_of_the_table_and_reach_every_start(sides):
     layout = builtin_layout("default")
-    (yx, yy), (rx, ry) = (arm_base_xy(layout, DEFAULT_CELL_SIZE, a) for a in AGENTS)
+    (yx, yy, yyaw), (rx, ry, ryaw) = (arm_base_pose(layout, DEFAULT_CELL_SIZE, a, sides) for a in AGENTS)
     half = layout.width * DEFAULT_CELL_SIZE / 2
-    assert yx < -half and rx > half and yy == ry == 0.0
+    if sides == "west_east":
+        assert yx < -half and rx > half and yy == ry == 0.0
+    else:
+        assert yy > half and ry < -half and yx == rx == 0.0
+    assert np.cos(yyaw - ryaw) == pytest.approx(-1.0)  # facing each other
+    scene = build_tabletop(layout, sides=sides)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    assert discretise(scene, data, tolerance=0.05).cells == layout.initial_cells()
+    with pytest.raises(ValueError, match="arm sides='left_right'"):
+        build_tabletop(layout, sides="left_right")
 
 
 def test_a_grid_beyond_the_arms_reach_and_a_bad_cell_size_are_refused_in_one_line():
