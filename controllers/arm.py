@@ -348,7 +348,7 @@ class ArmController(Controller):
             self._fail(f"end-effector stopped {error:.3f} m from its waypoint {where}")
 
     def _blocked(self, data: mujoco.MjData, ref: np.ndarray, pos: np.ndarray) -> bool:
-        """Fails the task when the end-effector has lagged `blocked_error` behind ``ref`` for `blocked_time`."""
+        """Fails the task when the end-effector lags `blocked_error` behind ``ref`` for `blocked_time`."""
         model = self._model
         g = self.gains
         lag = float(np.linalg.norm(ref - pos))
