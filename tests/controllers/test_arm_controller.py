@@ -142,10 +142,20 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3
 
 
-def test_an_unreachable_goto_fails_with_a_reason_and_a_short_budget_fails_as_spent(small_table):
+def test_an_unreachable_goto_fails_as_blocked_then_the_arm_backs_to_where_it_started(small_table):
     scene, data = small_table
+    start = data.site("yellow/pusher").xpos.copy()
     res = _run(scene.model, data, {"yellow": GoTo(0.75, 0.0, timeout=15.0)})  # 1.09 m from the base
-    assert res.statuses[0] is Status.FAILED and "from its waypoint" in _run.ctrls[0].failure_reason
+    assert res.statuses[0] is Status.FAILED and "blocked" in _run.ctrls[0].failure_reason
+    yellow = _run.ctrls[0]
+    for _ in range(100):  # a failed controller keeps outputting its safe command: the retreat, then a hold
+        data.ctrl[yellow.actuator_ids(scene.model)] = yellow.compute(scene.model, data)
+        mujoco.mj_step(scene.model, data, nstep=10)
+    assert np.linalg.norm(data.site("yellow/pusher").xpos - start) < 0.003
+
+
+def test_a_short_budget_fails_as_spent(small_table):
+    scene, data = small_table
     res = _run(scene.model, data, {"yellow": GoTo(*scene.cell_centers[0], timeout=0.3)})
     assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
 
