@@ -8,8 +8,9 @@ on fits (`models/robots/arm`). The end-effector keeps the tool pointing down and
 Each control update moves a reference point along the current straight leg (trapezoidal speed profile), takes
 damped-least-squares IK steps (`controllers.ik`) from the previous joint reference toward it and sends the
 result, clipped into the joint limits, to the servos. A leg ends when the end-effector is within
-`position_tolerance` of its end and nearly still; its distance from the end then is kept in
-`waypoint_errors` (the tracking error at waypoints).
+`position_tolerance` of its end and nearly still. The end-effector's distance from a leg's end at the
+moment the reference gets there is kept in `waypoint_errors` (the tracking error at waypoints: the lag of
+the servoed arm behind its Cartesian reference, before it settles).
 
 - `GoTo(x, y)`: one leg to ``(x, y, work height)``; the paddle keeps its yaw.
 - `Push(body, x, y, axis)`: approach to the pre-push point behind the object (straight at table height when
@@ -148,8 +149,8 @@ class ArmController(Controller):
 
     Attributes:
         gains: The `ArmGains`.
-        waypoint_errors: Distance (m) of the end-effector from each leg's end when it arrived, since
-            construction; the benchmark reads it.
+        waypoint_errors: Distance (m) of the end-effector from each leg's end when the reference reached
+            it, since construction; the benchmark reads it.
     """
 
     supported_tasks = (Hold, GoTo, Push)
@@ -336,10 +337,10 @@ class ArmController(Controller):
         if self._s < length:
             return
         error = float(np.linalg.norm(pos - leg.end))
-        if self._arrive_since is None:
+        if self._arrive_since is None:  # the reference has just reached the leg's end
             self._arrive_since = float(data.time)
-        if error < g.position_tolerance and speed < g.settle_speed:
             self.waypoint_errors.append(error)
+        if error < g.position_tolerance and speed < g.settle_speed:
             self._leg += 1
             if self._leg < len(self._legs):
                 self._begin_leg(data)

@@ -137,7 +137,7 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     paddle = data.site("yellow/pusher").xpos.copy()
     assert np.linalg.norm(paddle[:2] - target) < 0.004
     assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
-    assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.004
+    assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.02
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
     assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3
 
