@@ -23,7 +23,10 @@ from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import RewardParams
 
 DEFAULT_CELL_SIZE = 0.5
-"""Edge of one grid cell in metres (`socialmdp.physical.scene` uses the same)."""
+"""Edge of one grid cell in metres of the wheeled robots' arena (`socialmdp.physical.scene` uses the same);
+each robot kind has its own (`socialmdp.env.robots`)."""
+TABLETOP_CELL_SIZE = 0.07
+"""Edge of one grid cell in metres on the arms' tabletop (`socialmdp.physical.tabletop`)."""
 DEFAULT_CONTROL_HZ = 50.0
 """Controller updates per simulated second."""
 DEFAULT_STEP_TIME_LIMIT = 25.0
@@ -60,7 +63,8 @@ class RobotSpec:
     kind with ``socialmdp.env.robots.register_robot_kind``: the episode loop does not change.
 
     Attributes:
-        kind: Registered robot kind ("diffdrive": two wheeled robots on the grid arena).
+        kind: Registered robot kind ("diffdrive": two wheeled robots on the grid arena; "arm": two 6-DoF
+            arms pushing on a tabletop).
         controller: Controller kind of each robot; None: the robot kind's default ("push" for "diffdrive").
         yaw: Start heading of the robots, radians (0 faces +x).
     """
@@ -81,7 +85,8 @@ class PhysicsSettings:
     """How a discrete step is carried out in MuJoCo (`socialmdp.env.MujocoWorld`).
 
     Attributes:
-        cell_size: Edge of a grid cell, metres.
+        cell_size: Edge of a grid cell, metres; None takes the robot kind's (0.5 for "diffdrive", 0.07 for
+            "arm").
         control_hz: Controller updates per simulated second (rounded to whole physics steps).
         step_time_limit: Simulated seconds a discrete step may take; unfinished tasks end as ``timeout``.
         infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails.
@@ -93,7 +98,7 @@ class PhysicsSettings:
         robot: The robot kind and its controller.
     """
 
-    cell_size: float = DEFAULT_CELL_SIZE
+    cell_size: float | None = None
     control_hz: float = DEFAULT_CONTROL_HZ
     step_time_limit: float = DEFAULT_STEP_TIME_LIMIT
     infeasible: str = "hold"
@@ -103,7 +108,8 @@ class PhysicsSettings:
     robot: RobotSpec = RobotSpec()
 
     def __post_init__(self) -> None:
-        _positive(self.cell_size, "cell_size")
+        if self.cell_size is not None:
+            _positive(self.cell_size, "cell_size")
         _positive(self.control_hz, "control_hz")
         _positive(self.step_time_limit, "step_time_limit")
         if isinstance(self.hold_time, bool) or not (math.isfinite(self.hold_time) and self.hold_time >= 0):
@@ -313,7 +319,8 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
     g.add_argument("--seed", type=int, default=0, help="seeds both robots (default: 0)")
     g.add_argument("--steps", type=int, default=None, help="episode length (default: the scenario's, 30)")
     g = parser.add_argument_group("physics (MuJoCo episodes)")
-    g.add_argument("--cell-size", type=float, default=physics.cell_size, help="grid cell edge, metres")
+    g.add_argument("--cell-size", type=float, default=physics.cell_size,
+                   help="grid cell edge, metres (default: the robot kind's, 0.5 diffdrive, 0.07 arm)")
     g.add_argument("--control-hz", type=float, default=physics.control_hz,
                    help="controller updates per second")
     g.add_argument("--step-time-limit", type=float, default=physics.step_time_limit,

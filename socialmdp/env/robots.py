@@ -3,9 +3,11 @@
 A `RobotKind` is what changes when the robots change: how the scene is built from a layout (two wheeled
 robots on the grid arena; an arm on a tabletop), which ``controllers.make_controller`` kind drives each robot
 by default, and how one discrete joint action becomes each robot's controller tasks. `RobotSpec` in the
-settings names the kind (and may name another controller); `MujocoWorld` looks it up here. To add a robot,
-``register_robot_kind(RobotKind("arm", build_arm_scene, "arm", arm_tasks_for_step))``: the episode loop,
-the recorders and the planner stay as they are. Unknown names are refused with the known ones listed.
+settings names the kind (and may name another controller); `MujocoWorld` looks it up here. Two are
+registered: "diffdrive" and "arm" (two 6-DoF arms on a tabletop: its own scene builder and controller kind,
+the same bridge). To add a robot, ``register_robot_kind(RobotKind(name, build_scene, controller, tasks))``:
+the episode loop, the recorders and the planner stay as they are. Unknown names are refused with the known
+ones listed.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from socialmdp.settings import PhysicsSettings, RobotSpec
+from socialmdp.settings import DEFAULT_CELL_SIZE, TABLETOP_CELL_SIZE, PhysicsSettings, RobotSpec
 from socialmdp.world.layout import Layout
 
 SceneBuilder = Callable[[Layout, PhysicsSettings], Any]
@@ -32,18 +34,31 @@ class RobotKind:
         build_scene: Builds the compiled scene of a layout.
         controller: Default ``controllers.make_controller`` kind for each robot.
         tasks_for_step: Turns a joint action at a discrete state into per-robot task sequences.
+        cell_size: Edge of a grid cell, metres, when ``PhysicsSettings.cell_size`` is None.
     """
 
     name: str
     build_scene: SceneBuilder
     controller: str
     tasks_for_step: TaskBridge
+    cell_size: float = DEFAULT_CELL_SIZE
+
+    def cell_size_of(self, physics: PhysicsSettings) -> float:
+        """The cell size a scene of this kind is built with: the physics settings', else the kind's own."""
+        return self.cell_size if physics.cell_size is None else physics.cell_size
 
 
 def _diffdrive_scene(layout: Layout, physics: PhysicsSettings):
     from socialmdp.physical.scene import build_scene
 
-    return build_scene(layout, physics.cell_size, robot="diffdrive", robot_yaw=physics.robot.yaw)
+    return build_scene(layout, DIFFDRIVE.cell_size_of(physics), robot="diffdrive",
+                       robot_yaw=physics.robot.yaw)
+
+
+def _arm_scene(layout: Layout, physics: PhysicsSettings):
+    from socialmdp.physical.tabletop import build_tabletop
+
+    return build_tabletop(layout, ARM.cell_size_of(physics))
 
 
 def _grid_tasks(scene, cells: tuple[int, ...], actions: tuple[int, int], physics: PhysicsSettings):
@@ -52,9 +67,12 @@ def _grid_tasks(scene, cells: tuple[int, ...], actions: tuple[int, int], physics
     return tasks_for_step(scene, cells, actions, infeasible=physics.infeasible, hold_time=physics.hold_time)
 
 
-ROBOT_KINDS: dict[str, RobotKind] = {
-    "diffdrive": RobotKind("diffdrive", _diffdrive_scene, "push", _grid_tasks),
-}
+DIFFDRIVE = RobotKind("diffdrive", _diffdrive_scene, "push", _grid_tasks)
+"""Two wheeled robots on the grid arena, 0.5 m cells (`socialmdp.physical.scene`)."""
+ARM = RobotKind("arm", _arm_scene, "arm", _grid_tasks, cell_size=TABLETOP_CELL_SIZE)
+"""Two 6-DoF arms pushing with paddles on a tabletop, 0.07 m cells (`socialmdp.physical.tabletop`): the agent
+is the paddle, so the same bridge turns actions into the same tasks."""
+ROBOT_KINDS: dict[str, RobotKind] = {"diffdrive": DIFFDRIVE, "arm": ARM}
 """Registered robot kinds by name."""
 
 

@@ -39,10 +39,11 @@ from socialmdp.physical.scene import (
     _check_fit,
     _footprint_half_extents,
 )
+from socialmdp.settings import TABLETOP_CELL_SIZE
 from socialmdp.world.layout import AGENTS, Layout
 
-DEFAULT_CELL_SIZE = 0.07
-"""Edge of one tabletop cell, metres (0.14 of the wheeled scene's 0.5 m; the props are scaled alike)."""
+DEFAULT_CELL_SIZE = TABLETOP_CELL_SIZE
+"""Edge of one tabletop cell, metres: 0.07, 0.14 of the wheeled scene's 0.5 m (the props are scaled alike)."""
 TABLE_HEIGHT = 0.75
 """Height of the table's surface above the floor, metres."""
 ARM_STANDOFF = 0.2

@@ -119,11 +119,17 @@ def _round(value: float) -> float:
 
 
 class _PoseReader:
-    """Reads ``[x, y, yaw]`` of named top-level bodies (``<entity>/base``) from MuJoCo data, by id."""
+    """Reads ``[x, y, yaw]`` of the entities' bodies from MuJoCo data, by id.
 
-    def __init__(self, model: mujoco.MjModel, entities: Sequence[str]) -> None:
+    An entity's body is the scene's (``Scene.bodies``: an arm's is its paddle, ``<agent>/pusher``), else its
+    top-level body ``<entity>/base``.
+    """
+
+    def __init__(self, model: mujoco.MjModel, entities: Sequence[str],
+                 bodies: Mapping[str, str] | None = None) -> None:
         self.entities = tuple(entities)
-        self.ids = np.array([model.body(f"{name}/{ROOT_BODY}").id for name in self.entities])
+        names = [(bodies or {}).get(name, f"{name}/{ROOT_BODY}") for name in self.entities]
+        self.ids = np.array([model.body(name).id for name in names])
 
     def read(self, data: mujoco.MjData) -> dict[str, list[float]]:
         xy = data.xpos[self.ids, :2]
@@ -226,10 +232,12 @@ class VideoRecorder(Recorder):
         self.landmarks: dict[str, list[float]] = {}
         self._scenario: Scenario | None = None
         self._steps = 0
+        self._bodies: Mapping[str, str] = {}
 
     def start(self, episode: EpisodeStart) -> None:
         self._scenario = episode.scenario
         self._steps = episode.steps
+        self._bodies = getattr(getattr(episode.world, "scene", None), "bodies", {})
 
     def on_frame(self, frame: Frame) -> None:
         t0 = time.perf_counter()
@@ -238,7 +246,7 @@ class VideoRecorder(Recorder):
             r = self.render
             self.renderer = self.stack.enter_context(FrameRenderer(
                 frame.model, width=r.width, height=r.height, camera=r.camera, preset=r.preset))
-            self._poses = _PoseReader(frame.model, layout.entity_names)
+            self._poses = _PoseReader(frame.model, layout.entity_names, self._bodies)
             self.landmarks = _PoseReader(frame.model, layout.landmarks).read(frame.data)
         caption = (_caption(self._scenario, frame.step, self._steps, frame.time) if self.render.caption
                    else None)
