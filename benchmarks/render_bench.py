@@ -77,13 +77,17 @@ def _bare_renderer(model: mujoco.MjModel, preset: RenderPreset, width: int, heig
     return renderer
 
 
-def _side_by_side(preset: RenderPreset, width: int, height: int, frames: int) -> tuple[float, float, str]:
+def side_by_side(preset: RenderPreset, width: int, height: int, frames: int,
+                 scene: tuple[mujoco.MjModel, mujoco.MjData] | None = None) -> tuple[float, float, str]:
     """Frames per second of bare ``mujoco.Renderer`` and of ``FrameRenderer``, measured in turns.
 
     Both renderers live at once and take turns on the same states (the first one alternating), so that load
     from other processes on a shared machine hits both alike. Physics is stepped outside the clock.
+
+    Args:
+        scene: ``(model, data)`` with a camera "stage" to render; default the bench's own scene.
     """
-    model, data = _model_and_data()
+    model, data = _model_and_data() if scene is None else scene
     spent = [0.0, 0.0]
     with _bare_renderer(model, preset, width, height) as bare:
         with FrameRenderer(model, width=width, height=height, camera="stage", preset=preset) as ours:
@@ -140,7 +144,7 @@ def run(
     for preset in (PRESETS["fast"], PRESETS["stimulus"]):
         for width, height in SIZES:
             n = frames or (60 if preset.name == "fast" else 30)
-            bare, ours, backend = _side_by_side(preset, width, height, n)
+            bare, ours, backend = side_by_side(preset, width, height, n)
             with_mp4 = _with_mp4_fps(preset, width, height, n)
             row = {
                 "benchmark": "render",

@@ -117,6 +117,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
                              "benchmarks.render_bench"),
     "physical": module_section("Physical episodes", "benchmarks.physical_bench"),
     "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
+    "arm": lambda: __import__("benchmarks.arm_bench", fromlist=["section"]).section(),
 }
 
 
