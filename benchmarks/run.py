@@ -117,8 +117,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
                              "benchmarks.render_bench"),
     "physical": module_section("Physical episodes", "benchmarks.physical_bench"),
     "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
-    "stimulus_set": module_section("The 144 stimuli end to end (render --all --levels 1,2, defaults)",
-                                   "benchmarks.stimulus_set_bench"),
+    "stimulus_set": lambda: __import__("benchmarks.stimulus_set_bench", fromlist=["section"]).section(),
     "arm": lambda: __import__("benchmarks.arm_bench", fromlist=["section"]).section(),
 }
 

@@ -104,3 +104,29 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def markdown(row: dict[str, Any]) -> str:
+    """The PERFORMANCE.md section for one row of :func:`run`: the measurement against the target, in words."""
+    from benchmarks.run import table
+
+    n, wall = row["videos"], row["wall_min"]
+    verdict = "within" if wall <= row["target_min_for_these"] else "over"
+    share = ", ".join(f"{k} {100 * v:.0f} %" for k, v in row["share"].items())
+    return (
+        "## The 144 stimuli end to end (render --all --levels 1,2, defaults)\n\n"
+        f"Measured: {row['measured']}, through `run_batch` with {row['workers']} worker processes, at "
+        "the defaults of `socialmdp render` (fast preset, 640x480, stage camera, 1 s of video per step, "
+        "30 steps, default planner, posters and contact sheet). Command: "
+        "`python -m benchmarks.run --only stimulus_set` (or `python -m benchmarks.stimulus_set_bench "
+        "--videos 144` for the whole set).\n\n"
+        f"{n} videos took {wall} min against {row['target_min_for_these']} min, the 30-minute target "
+        f"scaled to {n} videos: {verdict} it, at a 1-minute load average of {row['load_avg_1min']} on 2 "
+        f"cores shared with other sessions. Pro rata, the 144 would take {row['pro_rata_144_min']} min at "
+        "that load (a proportion, not a measurement). Where a video's time goes (seconds per video from the "
+        f"manifest's per-stage timings): {share}.\n\n" + table([row]))
+
+
+def section() -> str:
+    """``benchmarks.run``'s section: :func:`run` with the defaults, as Markdown."""
+    return markdown(run()[0])
