@@ -512,10 +512,9 @@ DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fa
 #: The demo planner's search depth: the planner's default (6). With the state budget and hypothesis
 #: pruning a level-2 decision costs about 0.3 s, no longer worth a shallower search.
 DEMO_HORIZON = 6
-#: Discrete steps of each demo video, instead of the paper's 30. Rendering is the cost: a whole episode
-#: lasts about 170 simulated seconds (5000 frames at 30 fps). Ten steps (about 1,900 frames a video) show
-#: each interaction under way, the exchange's swap included; the six videos took 56 s at 6 steps and
-#: horizon 4, see the README for the measured time of this setting.
+#: Discrete steps of each demo video, instead of the paper's 30. Ten steps show each interaction under way,
+#: the exchange's swap included; step-locked at 1 s a step (``RenderSettings.step_seconds``) a demo video
+#: is 300 frames, the simulation of its ~55 s time-lapsed (before step-locking it was ~1,900 frames).
 DEMO_STEPS = 10
 
 
