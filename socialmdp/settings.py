@@ -145,7 +145,7 @@ class RenderSettings:
         tail_seconds: hold on the last frame after the last step.
         total_seconds: pad the video to this length (the last frame held), or None.
         variants: counterbalanced copies written beside the video (`socialmdp.stimuli.variants`: "mirror",
-            "swap").
+            "swap", or the other camera, "top" or "stage").
     """
 
     camera: str = "stage"
@@ -167,6 +167,9 @@ class RenderSettings:
         from socialmdp.stimuli.video import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
 
         object.__setattr__(self, "variants", parse_variants(",".join(self.variants)))  # lists from JSON too
+        if self.camera in self.variants:
+            raise ValueError(f"variants={','.join(self.variants)!r}: {self.camera!r} is the video's own "
+                             "camera")
         timing = self.timing
         if not timing.physical:
             timing.frames_per_step(self.fps)  # raises when not a whole number of frames
@@ -387,7 +390,7 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
                    help="pad each video to this length, holding the last frame (default: no padding)")
     g.add_argument("--variants", type=_variants, default=render.variants, metavar="mirror,swap",
                    help="counterbalanced copies beside each video: mirror (left-right), swap (robot "
-                        "colours); named <stem>_mirror, <stem>_swap, no re-planning")
+                        "colours), top or stage (the other camera); named <stem>_<variant>, no re-planning")
 
 
 def _argument_type(parse: Any) -> Any:

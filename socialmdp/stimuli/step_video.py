@@ -5,7 +5,8 @@ after every discrete step; only then is the step's length known, so only then ca
 (:class:`socialmdp.stimuli.timing.StepLockedTimeline`). States are ``qpos`` copies (tens of numbers a frame);
 each chosen one is put into a render-only ``MjData`` (``mj_forward``), rendered once, and written to the
 video and to its variants (``mirror``: the same frame flipped; ``swap``: rendered again with the robots'
-paint exchanged), so variants cost no planning or physics.
+paint exchanged; ``top`` / ``stage``: rendered again from that camera), so variants cost no planning or
+physics.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from socialmdp.stimuli.render import FrameRenderer
 from socialmdp.stimuli.timing import Shot, StepLockedTimeline
-from socialmdp.stimuli.variants import mirror_frame, swapped_paint
+from socialmdp.stimuli.variants import CAMERA_VARIANTS, mirror_frame, swapped_paint
 from socialmdp.stimuli.video import VideoWriter
 
 #: ``poses(data) -> {entity: [x, y, yaw]}`` for a frame's sidecar record.
@@ -96,6 +97,9 @@ class StepVideo:
                 if "swap" in self.writers:
                     with swapped_paint(self.model):
                         images["swap"] = self.renderer.render(self._scratch, caption=caption)
+                for camera in CAMERA_VARIANTS:
+                    if camera in self.writers:
+                        images[camera] = self.renderer.render(self._scratch, camera=camera, caption=caption)
                 poses = self.poses(self._scratch)
                 last_state = shot.state
             record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase, "poses": poses}

@@ -9,6 +9,9 @@
   states); in the sidecar every key and name "yellow" becomes "red" and back (agents, cells, actions,
   beliefs, poses, the map's Y and R), so that it describes what is seen.
 
+- ``top`` / ``stage``: the same episode seen from the other scene camera (rendered again from the same
+  states); the sidecar's ``render.camera`` says which.
+
 Each variant is a video of its own, ``<stem>_<variant>.mp4`` with its sidecar, whose ``variant`` section
 names the original (``of``), so that a study script can pair them.
 """
@@ -22,8 +25,10 @@ from typing import Any
 
 import numpy as np
 
+#: Variants that show the episode from another scene camera (`socialmdp.settings.CAMERAS`).
+CAMERA_VARIANTS: tuple[str, ...] = ("top", "stage")
 #: The variants, in the order they are written.
-VARIANTS: tuple[str, ...] = ("mirror", "swap")
+VARIANTS: tuple[str, ...] = ("mirror", "swap", *CAMERA_VARIANTS)
 _ACTION_MIRROR = {"left": "right", "right": "left"}
 _AGENT_SWAP = {"yellow": "red", "red": "yellow"}
 _MAP_SWAP = str.maketrans({"Y": "R", "R": "Y"})
@@ -116,14 +121,18 @@ def swap_sidecar(payload: Mapping[str, Any]) -> dict[str, Any]:
 
 def with_variant(payload: Mapping[str, Any], variant: str, original_stem: str, file: str) -> dict[str, Any]:
     """The variant's sidecar: transformed, its ``video.file`` renamed, and a ``variant`` section."""
-    transform = {"mirror": mirror_sidecar, "swap": swap_sidecar}[variant]
-    out = transform(payload)
+    if variant in CAMERA_VARIANTS:
+        out = _deep_copy(payload)
+        out["render"] = {**out.get("render", {}), "camera": variant}
+        meaning = f"the same episode seen from the '{variant}' camera (re-rendered from the same states)"
+    else:
+        out = {"mirror": mirror_sidecar, "swap": swap_sidecar}[variant](payload)
+        meaning = {"mirror": "left and right exchanged (frames flipped; x, yaw, columns and left/right "
+                             "actions mirrored)",
+                   "swap": "robot colours exchanged (re-rendered; 'yellow' and 'red' exchanged throughout "
+                           "this sidecar)"}[variant]
     out["video"] = {**out["video"], "file": file}
-    out["variant"] = {"name": variant, "of": original_stem,
-                      "meaning": {"mirror": "left and right exchanged (frames flipped; x, yaw, columns and "
-                                            "left/right actions mirrored)",
-                                  "swap": "robot colours exchanged (re-rendered; 'yellow' and 'red' "
-                                          "exchanged throughout this sidecar)"}[variant]}
+    out["variant"] = {"name": variant, "of": original_stem, "meaning": meaning}
     return out
 
 

@@ -141,10 +141,14 @@ def test_step_k_starts_at_lead_plus_k_steps_and_physical_timing_is_real_time(tmp
 
 
 def test_variants_are_written_beside_the_video_without_replanning(tmp_path, rendered):
-    look = replace(SMALL_LOOK, variants=("mirror", "swap"))
+    look = replace(SMALL_LOOK, variants=("mirror", "swap", "stage"))
     result = render_stimulus(small_scenario(), tmp_path / "clip.mp4",
                              settings=stimulus_settings(look, planner=CONFIG))
-    assert set(result.variants) == {"clip_mirror", "clip_swap"}
+    assert set(result.variants) == {"clip_mirror", "clip_swap", "clip_stage"}
+    stage = read_sidecar(tmp_path / "clip_stage.json")
+    assert stage["render"]["camera"] == "stage" and stage["frames"] == read_sidecar(result.sidecar)["frames"]
+    first_top, first_stage = next(iter_frames(result.video)), next(iter_frames(tmp_path / "clip_stage.mp4"))
+    assert np.abs(first_top.astype(int) - first_stage).mean() > 10  # another view of the same state
     original = read_sidecar(result.sidecar)
     mirror, swap = read_sidecar(tmp_path / "clip_mirror.json"), read_sidecar(tmp_path / "clip_swap.json")
     assert mirror["variant"]["of"] == swap["variant"]["of"] == "clip"
@@ -242,6 +246,11 @@ def test_a_stimulus_job_is_resumable_through_run_batch(tmp_path):
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     (entry,) = manifest["jobs"]
     assert entry["frames"] == read_video_info(video).frames
+
+
+def test_a_camera_variant_must_be_another_camera():
+    with pytest.raises(ValueError, match="'top' is the video's own camera"):
+        RenderSettings(camera="top", variants=("top",))
 
 
 def test_web_encoding_is_refused_above_720p_and_archive_keeps_its_crf():

@@ -56,5 +56,5 @@ def test_mirrored_frames_are_flipped_and_variant_names_pair():
     assert flipped.flags["C_CONTIGUOUS"] and np.array_equal(flipped[:, 0], frame[:, 2])
     assert variants.variant_stem("s01_y1_r1_top", "swap") == "s01_y1_r1_top_swap"
     assert variants.parse_variants("mirror, swap") == ("mirror", "swap")
-    with pytest.raises(ValueError, match="mirror, swap"):
+    with pytest.raises(ValueError, match="mirror, swap, top, stage"):
         variants.parse_variants("mirror,upside")
