@@ -8,7 +8,8 @@ What it measures (``python -m benchmarks.arm_bench [--scenarios 1,4,...] [--step
   how many delivered their object to the intended cell; steps whose observed state equals the discrete
   transition's prediction from the observed start; the tracking error at waypoints (the paddle's distance
   from a leg's end when its Cartesian reference reaches it: `controllers.ArmController.waypoint_errors`),
-  median and 95th percentile; at every control update (frames at 50 Hz): joint-limit violations (any arm
+  median and 95th percentile, over every waypoint and over those of tasks that ended done (a blocked arm's
+  lag counts in the first); at every control update (frames at 50 Hz): joint-limit violations (any arm
   joint more than `LIMIT_TOLERANCE` past its range), updates with a contact between the two arms, updates
   with an arm link other than the paddle touching the table, and the deepest paddle-table penetration.
 - **speed**: one episode (scenario `SPEED_SCENARIO`) without frames: simulated seconds per wall second of
@@ -132,7 +133,9 @@ def episode_row(number: int, steps: int = STEPS) -> dict[str, Any]:
     t0 = time.perf_counter()
     traj = run_physical(paper_scenario(number), _settings(steps, frames=True), recorders=(monitor,))
     tot = traj.physical_report["totals"]
-    errors = [e for c in monitor.world.engine.controllers for e in c.waypoint_errors]
+    ctrls = monitor.world.engine.controllers
+    errors = [e for c in ctrls for e in c.waypoint_errors]
+    done = [e for c in ctrls for e, ok in zip(c.waypoint_errors, c.waypoint_task_done, strict=True) if ok]
     blocked = sum(1 for rec in traj.steps for task in rec.physical.tasks if task.reason.startswith("blocked"))
     return {"scenario": number, "steps": tot["steps"], "observed_steps": tot["observed_steps"],
             "matching_steps": tot["matching_steps"], "pushes": tot["pushes"],
@@ -145,7 +148,8 @@ def episode_row(number: int, steps: int = STEPS) -> dict[str, Any]:
             "paddle_table_depth_mm": round(1000 * monitor.paddle_table_depth, 2),
             "sim_seconds": traj.physical["sim_time"],
             "physics_wall_seconds": round(sum(traj.wall_seconds), 1),
-            "wall_seconds": round(time.perf_counter() - t0, 1), "ended": traj.ended, "_errors": errors}
+            "wall_seconds": round(time.perf_counter() - t0, 1), "ended": traj.ended, "_errors": errors,
+            "_done_errors": done}
 
 
 def totals_row(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -154,6 +158,7 @@ def totals_row(rows: list[dict[str, Any]]) -> dict[str, Any]:
         return sum(r[key] for r in rows)
 
     errors = np.array([e for r in rows for e in r["_errors"]])
+    done = np.array([e for r in rows for e in r["_done_errors"]])
     pushes, observed = total("pushes"), total("observed_steps")
     push_rate = total("pushes_delivered") / pushes if pushes else None
     match_rate = total("matching_steps") / observed if observed else None
@@ -172,6 +177,9 @@ def totals_row(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "tracking_p95_mm": None if p95 is None else round(1000 * p95, 2),
             "tracking_ok": median is not None and median <= TRACKING_MEDIAN_TARGET
             and p95 <= TRACKING_P95_TARGET,
+            "done_waypoints": int(done.size),
+            "done_tracking_median_mm": round(1000 * float(np.median(done)), 2) if done.size else None,
+            "done_tracking_p95_mm": round(1000 * float(np.percentile(done, 95)), 2) if done.size else None,
             "limit_violations": total("limit_violations"),
             "episodes_with_arm_arm_contact": sum(1 for r in rows if r["arm_arm_frames"]),
             "arm_arm_frames": total("arm_arm_frames"), "arm_table_frames": total("arm_table_frames"),
@@ -191,7 +199,7 @@ def episode_rows(numbers: tuple[int, ...], steps: int = STEPS) -> list[dict[str,
     total.update({"steps_each": steps, "load_at_start": round(load, 1),
                   "load_at_end": round(os.getloadavg()[0], 1)})
     for r in rows:
-        del r["_errors"]
+        del r["_errors"], r["_done_errors"]
     return rows + [total]
 
 

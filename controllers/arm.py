@@ -151,6 +151,8 @@ class ArmController(Controller):
         gains: The `ArmGains`.
         waypoint_errors: Distance (m) of the end-effector from each leg's end when the reference reached
             it, since construction; the benchmark reads it.
+        waypoint_task_done: Aligned with `waypoint_errors`: whether the waypoint's task ended done (False
+            while it runs and when it failed: a blocked arm's lag is in `waypoint_errors` too).
     """
 
     supported_tasks = (Hold, GoTo, Push)
@@ -158,6 +160,7 @@ class ArmController(Controller):
     def __init__(self, robot_prefix: str, gains: ArmGains) -> None:
         self.gains = gains
         self.waypoint_errors: list[float] = []
+        self.waypoint_task_done: list[bool] = []
         self._q_ref: np.ndarray | None = None
         self._ik: DifferentialIK | None = None
         super().__init__(robot_prefix, ARM_JOINTS, gains.push_timeout)
@@ -207,6 +210,12 @@ class ArmController(Controller):
     def reset(self) -> None:
         super().reset()
         self._retreat: np.ndarray | None = None
+        self._task_waypoints = 0
+
+    def _finish(self) -> None:
+        super()._finish()
+        n = len(self.waypoint_task_done)
+        self.waypoint_task_done[n - self._task_waypoints:] = [True] * self._task_waypoints
 
     def _fail(self, reason: str) -> None:
         super()._fail(reason)
@@ -340,6 +349,8 @@ class ArmController(Controller):
         if self._arrive_since is None:  # the reference has just reached the leg's end
             self._arrive_since = float(data.time)
             self.waypoint_errors.append(error)
+            self.waypoint_task_done.append(False)
+            self._task_waypoints += 1
         if error < g.position_tolerance and speed < g.settle_speed:
             self._leg += 1
             if self._leg < len(self._legs):

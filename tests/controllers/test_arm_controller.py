@@ -138,6 +138,7 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     assert np.linalg.norm(paddle[:2] - target) < 0.004
     assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
     assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.02
+    assert _run.ctrls[0].waypoint_task_done == [True] * len(_run.ctrls[0].waypoint_errors)
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
     assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3
 
@@ -147,6 +148,7 @@ def test_an_unreachable_goto_fails_as_blocked_then_the_arm_backs_to_where_it_sta
     start = data.site("yellow/pusher").xpos.copy()
     res = _run(scene.model, data, {"yellow": GoTo(0.75, 0.0, timeout=15.0)})  # 1.09 m from the base
     assert res.statuses[0] is Status.FAILED and "blocked" in _run.ctrls[0].failure_reason
+    assert not any(_run.ctrls[0].waypoint_task_done)
     yellow = _run.ctrls[0]
     for _ in range(100):  # a failed controller keeps outputting its safe command: the retreat, then a hold
         data.ctrl[yellow.actuator_ids(scene.model)] = yellow.compute(scene.model, data)
