@@ -357,7 +357,9 @@ class ArmController(Controller):
                 self._begin_leg(data)
         elif data.time - self._arrive_since > g.settle_timeout:
             where = np.round(leg.end, 3).tolist()
-            self._fail(f"end-effector stopped {error:.3f} m from its waypoint {where}")
+            ik_miss = float(np.linalg.norm(self._ik.forward(self._q_ref)[0] - leg.end))
+            self._fail(f"end-effector stopped {error:.3f} m from its waypoint {where}, its joint reference "
+                       f"{ik_miss:.3f} m{self._contact_note(self._model, data)}")
 
     def _blocked(self, data: mujoco.MjData, ref: np.ndarray, pos: np.ndarray) -> bool:
         """Fails the task when the end-effector lags `blocked_error` behind ``ref`` for `blocked_time`."""
