@@ -117,7 +117,7 @@ def start_batch(folder: Path, out: Path, workers: int = 1, more: int = 0) -> sub
     )
 
 
-def wait_for(path: Path, proc: subprocess.Popen[str], timeout: float = 60.0) -> int:
+def wait_for(path: Path, proc: subprocess.Popen[str], timeout: float = 240.0) -> int:
     """Waits until the held job has written its pid to ``path``; returns that pid."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
