@@ -114,6 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
     from socialmdp.stimuli.render_cli import add_render_parsers
 
     add_render_parsers(sub)
+    from socialmdp.inference.signatures_cli import add_signatures_parser
+
+    add_signatures_parser(sub)
     add_evaluate_parser(sub)
     return parser
 

@@ -115,6 +115,9 @@ class RewardParams:
         exchange_n: The small positive n of the exchange row.
         exchange_reading: ``"table"`` for Table I's ``n r(g~_j) + R~_j^{l-1}``, ``"text"`` for the
             text's "a small positive copy of the other's goal", ``n r(g~_j)``.
+        level1_exchange: What a level-1 exchanger substitutes: ``"abort"`` for Table I's N/A (xi = 0), or
+            ``"weak"`` for the text's "a copy of the other agent's goal with a positive, but small,
+            scalar n", ``n r(g~_j)`` (a level-1 robot cannot see whether its partner exchanges).
     """
 
     rho: float = 1.25
@@ -124,8 +127,11 @@ class RewardParams:
     gamma: float = 0.99
     exchange_n: float = 0.25
     exchange_reading: str = "table"
+    level1_exchange: str = "abort"
 
     def __post_init__(self) -> None:
+        if self.level1_exchange not in ("abort", "weak"):
+            raise ValueError(f"level1_exchange must be 'abort' or 'weak', got {self.level1_exchange!r}")
         if self.exchange_reading not in ("table", "text"):
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
         if not 0.0 < self.gamma < 1.0:
@@ -225,7 +231,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
         S.CONFLICT: -r_other,
         S.COMPETITION: -r_other,
         S.COERCION: r_own,
-        S.EXCHANGE: ZERO,                                   # N/A: no exchange without a partner
+        # Table I's N/A ("abort"), or the text's weak copy of the other's goal (docs/MODEL.md).
+        S.EXCHANGE: ZERO if params.level1_exchange == "abort" else params.exchange_n * r_other,
     }
     if level == 1:
         return level1[xi]

@@ -1,0 +1,320 @@
+"""Behaviour signatures: what each interaction looks like on a trajectory, against its neutral counterpart.
+
+The rules are written down, with their reasons, in docs/SIGNATURES.md; this module computes them. For a robot
+``i`` with a social goal in a scenario, its *counterpart* is the same scenario (layout, goals, levels, seed,
+settings, partner) with ``i``'s social goal set to neutral. On both runs we measure, over the states after
+each step ``t = 1..T``, the agent-centric distance of each robot from its own physical goal (the paper's
+"that agent's distance from the goal": steps to stand next to the goal's object plus that object's geodesic
+distance to the landmark; `socialmdp.rewards.goal_distance`):
+
+    D_own     = sum_t d_i(s_t, g_i)            D_partner = sum_t d_j(s_t, g_j)
+    dD_own    = D_own(run) - D_own(counterpart)      < 0: i nearer its own goal than when neutral
+    dD_partner = D_partner(run) - D_partner(counterpart)   < 0: the partner helped, > 0: set back
+
+together with what a viewer sees: ``helps``, the pushes by ``i`` that bring the partner's goal object nearer
+the partner's landmark, and ``hinders``, those that take it farther. The distance is parameter-free (it does
+not use rho or delta), so changing the reward's range does not change the yardstick.
+
+Each (social goal of i, social goal of the partner, same or different goals, level of i) maps to an
+`Expectation` read from the paper's Table I and its text (`expectation`): the sign of the partner effect
+(help, hinder, or none), whether i's own goal weighs more than when neutral (coercion's ``+ r(g_i)``), and
+whether i must abort (exchange with a partner who does not exchange). A robot's signature holds when its
+measured effects have the expected signs (`judge`).
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from socialmdp.inference.observer import Episode
+from socialmdp.rewards import AgentType, SocialGoal, goal_distance
+from socialmdp.world.grid import distance_matrix
+from socialmdp.world.layout import AGENTS, Layout
+
+S = SocialGoal
+
+
+class Effect(enum.IntEnum):
+    """The expected effect of a robot's social goal on its partner's progress, against its neutral run."""
+
+    HINDER = -1
+    NONE = 0
+    HELP = 1
+
+
+@dataclass(frozen=True)
+class Expectation:
+    """What Table I says robot i's behaviour should show.
+
+    Attributes:
+        partner: Help, hinder, or no requirement on the partner's progress.
+        own: True where i's own goal enters its reward with more weight than a neutral robot's (coercion's
+            ``r(g_i)`` rows): i must be at least as near its own goal as when neutral, and strictly nearer
+            where nothing else is required of it.
+        abort: True for exchange with a partner who does not exchange (Table I's "N/A", the text's "abort
+            and pursue your own goal"): i must not be farther from its own goal than when neutral, beyond
+            the cost of an attempt (`ABORT_SLACK`).
+        row: The Table I row the expectation comes from, for the report.
+    """
+
+    partner: Effect
+    own: bool = False
+    abort: bool = False
+    row: str = ""
+
+
+ABORT_SLACK = 0.1
+"""An aborting exchanger's own goal distance may exceed its neutral run's by this share (an attempt costs)."""
+
+# Table I, level > 1 column: the sign of R~_j in xi_ij and whether r(g_i) is added, per (xi_i, xi_j).
+# "same" / "diff" mark the rows that depend on g_i = g~_j. Cooperation and conflict hold against any partner.
+_LEVEL2_COMPETITION = {S.COOPERATION: Effect.HELP, S.CONFLICT: Effect.HINDER, S.COMPETITION: Effect.HINDER,
+                       S.EXCHANGE: Effect.HELP}
+_LEVEL2_COERCION = {S.COOPERATION: Effect.HELP, S.CONFLICT: Effect.HINDER, S.COERCION: Effect.HINDER,
+                    S.EXCHANGE: Effect.HELP}
+
+
+def expectation(social: SocialGoal, partner: SocialGoal, same_goal: bool, level: int) -> Expectation:
+    """The expected signature of a robot with ``social`` toward a partner with ``partner`` (Table I).
+
+    At level 1 the robot assumes its partner has no social goal (the table's right column); at level > 1 a
+    partner with no social goal gets the level-1 entry (docs/MODEL.md, gap 1).
+
+    Raises:
+        ValueError: for a neutral robot (it has no signature) or a level below 1.
+    """
+    if social is S.NONE:
+        raise ValueError("a neutral robot has no signature; it is the counterpart")
+    if level < 1:
+        raise ValueError(f"a level-0 robot is a plain MDP and has no social goal to show (level {level})")
+    if social is S.COOPERATION:
+        return Expectation(Effect.HELP, row="cooperation: +R~_j (any partner)")
+    if social is S.CONFLICT:
+        return Expectation(Effect.HINDER, row="conflict: -R~_j (any partner)")
+    if social is S.EXCHANGE:
+        if level > 1 and partner is S.EXCHANGE:
+            return Expectation(Effect.HELP, row="exchange with an exchanger: n r(g~_j) + R~_j")
+        return Expectation(Effect.NONE, abort=True, row="exchange with a non-exchanger: N/A, abort")
+    social_partner = partner if level > 1 else S.NONE
+    if social is S.COMPETITION:
+        if social_partner is S.COERCION:
+            effect = Effect.HELP if same_goal else Effect.HINDER
+        else:
+            effect = _LEVEL2_COMPETITION.get(social_partner, Effect.HINDER)
+        return Expectation(effect, row=f"competition vs {social_partner.value}")
+    # coercion
+    if social_partner is S.COMPETITION:
+        if same_goal:
+            return Expectation(Effect.HELP, row="coercion vs competition, same goal: +R~_j")
+        return Expectation(Effect.HINDER, own=True, row="coercion vs competition, different goals")
+    effect = _LEVEL2_COERCION.get(social_partner, Effect.NONE)
+    return Expectation(effect, own=True, row=f"coercion vs {social_partner.value}: r(g_i)")
+
+
+@dataclass(frozen=True)
+class RobotMeasures:
+    """One robot's progress on one run (sums over the states after each step).
+
+    Attributes:
+        own_distance: ``sum_t d_i(s_t, g_i)``.
+        partner_distance: ``sum_t d_j(s_t, g_j)``.
+        helps: Pushes by this robot that bring the partner's goal object nearer the partner's landmark.
+        hinders: Pushes by this robot that take it farther.
+        own_delivered: The robot's goal object stands on its landmark at the end.
+        partner_delivered: The partner's goal object stands on its landmark at the end.
+    """
+
+    own_distance: int
+    partner_distance: int
+    helps: int
+    hinders: int
+    own_delivered: bool
+    partner_delivered: bool
+
+
+def pushes(episode: Episode) -> list[tuple[int, int, int, int]]:
+    """Every push of the episode as ``(t, robot, object index, cell the object entered)``.
+
+    An object that moved between ``cells[t]`` and ``cells[t + 1]`` was pushed by the robot that now stands
+    where the object stood.
+    """
+    out = []
+    cells = episode.cells
+    for t in range(episode.n_steps):
+        moved = np.flatnonzero(cells[t, 2:] != cells[t + 1, 2:])
+        for o in moved:
+            pusher = np.flatnonzero(cells[t + 1, :2] == cells[t, 2 + o])
+            if pusher.size:
+                out.append((t, int(pusher[0]), int(o), int(cells[t + 1, 2 + o])))
+    return out
+
+
+def measure(episode: Episode, robot: int) -> RobotMeasures:
+    """`RobotMeasures` of ``robot`` (0 yellow, 1 red) on an episode with known types."""
+    if episode.truth is None:
+        raise ValueError("the episode has no true types: signatures need the robots' goals")
+    layout = episode.layout
+    own, partner = episode.truth[robot].goal, episode.truth[1 - robot].goal
+    after = episode.cells[1:]
+    d_own = goal_distance(layout, own, robot, after)
+    d_partner = goal_distance(layout, partner, 1 - robot, after)
+    helps = hinders = 0
+    final = episode.cells[-1]
+    partner_delivered = own_delivered = False
+    D = distance_matrix(layout)
+    if partner.obj is not None:
+        o = layout.object_index(partner.obj)
+        target = layout.landmark_cell(partner.landmark)
+        for t, pusher, obj, cell in pushes(episode):
+            if pusher != robot or obj != o:
+                continue
+            before = D[episode.cells[t, 2 + o], target]
+            helps += int(D[cell, target] < before)
+            hinders += int(D[cell, target] > before)
+        partner_delivered = bool(final[2 + o] == target)
+    if own.obj is not None:
+        own_delivered = bool(final[2 + layout.object_index(own.obj)] == layout.landmark_cell(own.landmark))
+    return RobotMeasures(int(d_own.sum()), int(d_partner.sum()), helps, hinders, own_delivered,
+                         partner_delivered)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """A robot's signature on one scenario, against its counterpart.
+
+    Attributes:
+        label: The scenario's label (its paper number, or layout and number).
+        robot: ``"yellow"`` or ``"red"``.
+        social: The robot's social goal.
+        partner: The partner's social goal.
+        level: The robot's level.
+        same_goal: Whether both robots want the same thing.
+        expected: What Table I says should show.
+        d_own: ``D_own(run) - D_own(counterpart)``.
+        d_partner: ``D_partner(run) - D_partner(counterpart)``.
+        helps: Pushes toward the partner's landmark on the run (counterpart's in ``helps_neutral``).
+        hinders: Pushes away from it on the run.
+        helps_neutral: ``helps`` on the counterpart.
+        hinders_neutral: ``hinders`` on the counterpart.
+        identical: The run and its counterpart are the same trajectory.
+        holds: The signature holds.
+    """
+
+    label: str
+    robot: str
+    social: SocialGoal
+    partner: SocialGoal
+    level: int
+    same_goal: bool
+    expected: Expectation
+    d_own: int
+    d_partner: int
+    helps: int
+    hinders: int
+    helps_neutral: int
+    hinders_neutral: int
+    identical: bool
+    holds: bool
+
+
+def judge(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> bool:
+    """Whether measured effects have the expected signs (docs/SIGNATURES.md states the same rules).
+
+    - help: the partner is nearer its goal over the episode (``dD_partner < 0``), or the robot pushed the
+      partner's object toward its landmark more often than when neutral, never away;
+    - hinder: the partner is farther (``dD_partner > 0``), or the robot pushed the partner's object away
+      more often than when neutral;
+    - own (coercion): ``dD_own <= 0``, and ``dD_own < 0`` where nothing is required of the partner effect;
+    - abort (exchange with a non-exchanger): ``D_own <= (1 + ABORT_SLACK) D_own(counterpart)``.
+    """
+    d_partner = run.partner_distance - neutral.partner_distance
+    d_own = run.own_distance - neutral.own_distance
+    ok = True
+    if expected.partner is Effect.HELP:
+        ok &= d_partner < 0 or (run.helps > neutral.helps and run.hinders <= neutral.hinders)
+    elif expected.partner is Effect.HINDER:
+        ok &= d_partner > 0 or run.hinders > neutral.hinders
+    if expected.own:
+        ok &= d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)
+    if expected.abort:
+        ok &= run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance
+    return bool(ok)
+
+
+# ----- which runs a set of scenarios needs -------------------------------------------------------------
+def neutral_counterpart(yellow: AgentType, red: AgentType, robot: int) -> tuple[AgentType, AgentType]:
+    """The types of the counterpart run of ``robot``: its social goal set to neutral."""
+    types = [yellow, red]
+    types[robot] = replace(types[robot], social=S.NONE)
+    return types[0], types[1]
+
+
+@dataclass(frozen=True)
+class RunKey:
+    """What makes two runs the same: layout, both types, both levels (the settings are shared by a batch)."""
+
+    layout: Layout
+    yellow: AgentType
+    red: AgentType
+    levels: tuple[int, int]
+
+
+def runs_needed(cases: Iterable[RunKey]) -> list[RunKey]:
+    """Every case and the neutral counterpart of each of its social robots, each once, in first-seen order."""
+    out: dict[RunKey, None] = {}
+    for case in cases:
+        out.setdefault(case)
+        for robot, t in enumerate((case.yellow, case.red)):
+            if t.social is not S.NONE and case.levels[robot] >= 1:
+                y, r = neutral_counterpart(case.yellow, case.red, robot)
+                out.setdefault(RunKey(case.layout, y, r, case.levels))
+    return list(out)
+
+
+def _same_trajectory(a: Episode, b: Episode) -> bool:
+    return a.cells.shape == b.cells.shape and bool((a.cells == b.cells).all()) and \
+        bool((a.actions == b.actions).all())
+
+
+def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[Verdict]:
+    """The verdict of every social robot (level >= 1) of every labelled case, from the runs' episodes."""
+    out = []
+    for label, case in cases:
+        run = episodes[case]
+        types = (case.yellow, case.red)
+        for robot, t in enumerate(types):
+            if t.social is S.NONE or case.levels[robot] < 1:
+                continue
+            y, r = neutral_counterpart(case.yellow, case.red, robot)
+            neutral_ep = episodes[RunKey(case.layout, y, r, case.levels)]
+            same = types[0].goal == types[1].goal
+            exp = expectation(t.social, types[1 - robot].social, same, case.levels[robot])
+            m, m0 = measure(run, robot), measure(neutral_ep, robot)
+            out.append(Verdict(
+                label=label, robot=AGENTS[robot], social=t.social, partner=types[1 - robot].social,
+                level=case.levels[robot], same_goal=same, expected=exp,
+                d_own=m.own_distance - m0.own_distance, d_partner=m.partner_distance - m0.partner_distance,
+                helps=m.helps, hinders=m.hinders, helps_neutral=m0.helps, hinders_neutral=m0.hinders,
+                identical=_same_trajectory(run, neutral_ep), holds=judge(exp, m, m0)))
+    return out
+
+
+def rates(found: Sequence[Verdict]) -> dict[str, tuple[int, int]]:
+    """Per interaction (and ``"all"``): ``(robots whose signature holds, robots holding it)``."""
+    out: dict[str, tuple[int, int]] = {}
+    for v in found:
+        for key in (v.social.value, "all"):
+            ok, n = out.get(key, (0, 0))
+            out[key] = (ok + int(v.holds), n + 1)
+    order = [s.value for s in SocialGoal if s is not S.NONE] + ["all"]
+    return {k: out[k] for k in order if k in out}
+
+
+def distinct_trajectories(episodes: Iterable[Episode]) -> int:
+    """How many of the episodes differ in cells or actions from every other."""
+    seen = {(ep.cells.tobytes(), ep.actions.tobytes()) for ep in episodes}
+    return len(seen)

@@ -1,0 +1,211 @@
+"""``socialmdp signatures``: run scenarios and their neutral counterparts, judge each signature, report.
+
+The runs are cached as trajectory JSON under ``<out>/runs/`` (named by a digest of everything they depend
+on), written atomically as they finish, so an interrupted run resumes; a table (``signatures.md``), the
+verdicts (``signatures.csv``) and a plot (``signatures.png``) are written at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+import io
+import json
+import sys
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict
+from multiprocessing import get_context
+from pathlib import Path
+
+from socialmdp.atomic import atomic_write
+from socialmdp.inference.observer import Episode
+from socialmdp.inference.signatures import (
+    RunKey,
+    Verdict,
+    distinct_trajectories,
+    rates,
+    runs_needed,
+    verdicts,
+)
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import SOCIAL_GOALS, RewardParams, SocialGoal
+from socialmdp.scenarios import Scenario, paper_scenarios
+
+INTERACTION_NAMES = tuple(s.value for s in SOCIAL_GOALS if s is not SocialGoal.NONE)
+
+
+def progress(message: str) -> None:
+    print(f"[signatures {time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
+
+
+def run_digest(key: RunKey, config: PlannerConfig, seed: int, steps: int) -> str:
+    """A name for a run's file: a digest of the layout, types, levels, planner settings, seed and steps."""
+    text = json.dumps({"map": key.layout.render(), "walls": key.layout.walls,
+                       "yellow": [key.yellow.goal.label, key.yellow.social.value],
+                       "red": [key.red.goal.label, key.red.social.value], "levels": key.levels,
+                       "config": repr(config), "seed": seed, "steps": steps}, sort_keys=True)
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _run_one(key: RunKey, config: PlannerConfig, seed: int, steps: int, path: Path) -> Path:
+    from socialmdp.simulate import run_discrete
+
+    scenario = Scenario(0, path.stem, key.layout, key.yellow, key.red, key.levels, steps)
+    run_discrete(scenario, config, seed=seed).write(path, timings=False)
+    return path
+
+
+def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int, out: Path,
+            workers: int = 1) -> dict[RunKey, Episode]:
+    """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes)."""
+    folder = out / "runs"
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = {k: folder / f"{run_digest(k, config, seed, steps)}.json" for k in keys}
+    todo = [k for k in keys if not paths[k].is_file()]
+    progress(f"{len(keys)} runs, {len(keys) - len(todo)} cached, {len(todo)} to run on {workers} worker(s)")
+    t0 = time.perf_counter()
+    if workers <= 1:
+        for i, k in enumerate(todo, 1):
+            _run_one(k, config, seed, steps, paths[k])
+            progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
+    elif todo:
+        with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k]) for k in todo]
+            for i, f in enumerate(as_completed(futures), 1):
+                f.result()
+                if i % 10 == 0 or i == len(todo):
+                    progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
+    return {k: Episode.from_json(json.loads(paths[k].read_text())) for k in keys}
+
+
+def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:
+    return [(f"{s.number:02d}", RunKey(s.layout, s.yellow, s.red, s.levels)) for s in scenarios]
+
+
+# ----- report --------------------------------------------------------------------------------------
+def rate_table(found: Sequence[Verdict]) -> str:
+    """Markdown: per interaction, signatures holding / robots holding it, and the share."""
+    lines = ["| interaction | signature holds | share |", "|---|---|---|"]
+    for name, (ok, n) in rates(found).items():
+        lines.append(f"| {name} | {ok} / {n} | {ok / n:.0%} |")
+    return "\n".join(lines) + "\n"
+
+
+def verdict_rows(found: Sequence[Verdict]) -> list[dict[str, object]]:
+    return [{"case": v.label, "robot": v.robot, "level": v.level, "social": v.social.value,
+             "partner": v.partner.value, "same_goal": int(v.same_goal), "expected": v.expected.row,
+             "dD_own": v.d_own, "dD_partner": v.d_partner, "helps": v.helps, "hinders": v.hinders,
+             "helps_neutral": v.helps_neutral, "hinders_neutral": v.hinders_neutral,
+             "identical_to_neutral": int(v.identical), "holds": int(v.holds)} for v in found]
+
+
+def write_csv(path: Path, rows: list[dict[str, object]]) -> None:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write(path, lambda p: p.write_text(buf.getvalue()))
+
+
+def plot(found: Sequence[Verdict], path: Path, title: str) -> None:
+    """Left: share of robots whose signature holds, per interaction. Right: each robot's effect on its
+    partner (dD_partner, negative = helped) by interaction, coloured by the expected effect."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1, 1.6]})
+    r = rates(found)
+    names = [n for n in INTERACTION_NAMES if n in r]
+    shares = [r[n][0] / r[n][1] for n in names]
+    ax0.bar(names, shares, color="#4C72B0")
+    ax0.axhline(0.9, color="0.4", ls="--", lw=1)
+    ax0.set_ylim(0, 1.05)
+    ax0.set_ylabel("signature holds (share of robots)")
+    ax0.tick_params(axis="x", rotation=30)
+    colours = {1: "#009E73", -1: "#D55E00", 0: "#999999"}
+    for i, n in enumerate(names):
+        vs = [v for v in found if v.social.value == n]
+        xs = [i + (k - len(vs) / 2) * 0.6 / max(len(vs), 1) for k in range(len(vs))]
+        ax1.scatter(xs, [v.d_partner for v in vs], c=[colours[int(v.expected.partner)] for v in vs],
+                    marker="o", s=18, edgecolors=["k" if not v.holds else "none" for v in vs])
+    ax1.axhline(0, color="0.4", lw=1)
+    ax1.set_xticks(range(len(names)), names, rotation=30)
+    ax1.set_ylabel("dD_partner (cell-steps; < 0 helped)")
+    ax1.set_title("green: should help, orange: should hinder, grey: no requirement; ringed: fails",
+                  fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"))
+    plt.close(fig)
+
+
+def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, settings: dict) -> str:
+    n_cases = len(episodes)
+    lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
+             f"Distinct trajectories: {distinct_trajectories(episodes)} of {n_cases}.", "",
+             rate_table(found)]
+    fails = [v for v in found if not v.holds]
+    if fails:
+        lines += ["Robots whose signature does not hold:", ""]
+        lines += [f"- {v.label} {v.robot} (level {v.level}) {v.social.value} vs {v.partner.value}"
+                  f"{' same goal' if v.same_goal else ''}: expected {v.expected.row}; dD_partner "
+                  f"{v.d_partner:+d}, dD_own {v.d_own:+d}, helps {v.helps} (neutral {v.helps_neutral}), "
+                  f"hinders {v.hinders} (neutral {v.hinders_neutral})"
+                  f"{', identical to neutral' if v.identical else ''}" for v in fails]
+    return "\n".join(lines) + "\n"
+
+
+# ----- command -------------------------------------------------------------------------------------
+def config_from_args(args: argparse.Namespace) -> PlannerConfig:
+    params = RewardParams(**{k: v for k, v in {
+        "exchange_reading": args.exchange_reading, "delta": args.delta,
+        "level1_exchange": args.level1_exchange}.items() if v is not None})
+    return PlannerConfig(horizon=args.horizon, tau=args.tau, params=params)
+
+
+def cmd_signatures(args: argparse.Namespace) -> int:
+    config = config_from_args(args)
+    levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
+    scenarios = paper_scenarios()
+    if levels is not None:
+        scenarios = [s.with_levels(*levels) for s in scenarios]
+    from socialmdp.inference.evaluation import parse_scenarios
+
+    wanted = set(parse_scenarios(args.scenarios))
+    scenarios = [s for s in scenarios if s.number in wanted]
+    cases = paper_cases(scenarios)
+    keys = runs_needed(k for _, k in cases)
+    out = Path(args.out)
+    episodes = run_all(keys, config, args.seed, args.steps, out, args.workers)
+    found = verdicts(cases, episodes)
+    settings = {"levels": list(scenarios[0].levels), "steps": args.steps, "seed": args.seed,
+                "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)}
+    title = f"Signatures on {len(cases)} scenarios"
+    text = report(found, [episodes[k] for _, k in cases], title, settings)
+    atomic_write(out / "signatures.md", lambda p: p.write_text(text))
+    write_csv(out / "signatures.csv", verdict_rows(found))
+    plot(found, out / "signatures.png", title)
+    print(text)
+    print(f"written: {out / 'signatures.md'}, {out / 'signatures.csv'}, {out / 'signatures.png'}")
+    return 0
+
+
+def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("signatures", help="judge each robot's interaction signature against its neutral run")
+    p.add_argument("--scenarios", default="1-72", help="paper scenarios, e.g. 1-36 or 5,35")
+    p.add_argument("--levels", default=None, help="yellow,red levels (default: the scenarios')")
+    p.add_argument("--steps", type=int, default=30)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--horizon", type=int, default=PlannerConfig().horizon)
+    p.add_argument("--tau", type=float, default=PlannerConfig().tau)
+    p.add_argument("--delta", type=float, default=None, help="the reward's range (default: RewardParams)")
+    p.add_argument("--exchange-reading", choices=("table", "text"), default=None)
+    p.add_argument("--level1-exchange", choices=("abort", "weak"), default=None)
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--out", type=Path, default=Path("renders/signatures"))
+    p.set_defaults(func=cmd_signatures)
