@@ -1,0 +1,129 @@
+"""Behaviour signatures: Table I's expectations, the measures on hand-made episodes, and the verdict rules."""
+
+import numpy as np
+import pytest
+
+from socialmdp.inference.observer import Episode
+from socialmdp.inference.signatures import (
+    Effect,
+    RobotMeasures,
+    RunKey,
+    distinct_trajectories,
+    expectation,
+    judge,
+    measure,
+    pushes,
+    rates,
+    runs_needed,
+    verdicts,
+)
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.world import parse_layout
+from socialmdp.world.transition import step
+
+S = SocialGoal
+# Yellow stands left of red's log; the log's landmark (construction site) is to its right.
+MAP = """
+T.......
+.YL...C.
+.......R
+...A....
+"""
+LAYOUT = parse_layout(MAP, name="sig")
+YELLOW_GOAL = PhysicalGoal("tree", "axe")
+RED_GOAL = PhysicalGoal("construction_site", "log")
+NOOP, UP, DOWN, LEFT, RIGHT = range(5)
+
+
+def episode(actions, yellow=S.NONE, red=S.NONE):
+    cells = [LAYOUT.initial_cells()]
+    for a in actions:
+        cells.append(step(LAYOUT, cells[-1], a))
+    truth = (AgentType(YELLOW_GOAL, yellow), AgentType(RED_GOAL, red))
+    return Episode(LAYOUT, np.array(cells), np.array(actions).reshape(-1, 2), truth, 0, (2, 2))
+
+
+def test_expectations_follow_table_one():
+    assert expectation(S.COOPERATION, S.CONFLICT, False, 2).partner is Effect.HELP
+    assert expectation(S.CONFLICT, S.COOPERATION, False, 1).partner is Effect.HINDER
+    # Competition answers a pleasant partner with help only when it can see social goals (level > 1).
+    assert expectation(S.COMPETITION, S.COOPERATION, False, 1).partner is Effect.HINDER
+    assert expectation(S.COMPETITION, S.COOPERATION, False, 2).partner is Effect.HELP
+    assert expectation(S.COMPETITION, S.COERCION, True, 2).partner is Effect.HELP
+    assert expectation(S.COMPETITION, S.COERCION, False, 2).partner is Effect.HINDER
+    coercion = expectation(S.COERCION, S.NONE, False, 2)
+    assert coercion.partner is Effect.NONE and coercion.own
+    assert expectation(S.COERCION, S.CONFLICT, False, 2).partner is Effect.HINDER
+    assert expectation(S.EXCHANGE, S.EXCHANGE, False, 2).partner is Effect.HELP
+    assert expectation(S.EXCHANGE, S.EXCHANGE, False, 1).abort
+    assert expectation(S.EXCHANGE, S.COOPERATION, False, 3).abort
+    with pytest.raises(ValueError, match="neutral robot has no signature"):
+        expectation(S.NONE, S.NONE, False, 2)
+
+
+def test_a_push_is_credited_to_the_robot_that_took_the_objects_cell():
+    ep = episode([(RIGHT, NOOP), (RIGHT, LEFT)])
+    assert pushes(ep) == [(0, 0, 1, LAYOUT.cell(1, 3)), (1, 0, 1, LAYOUT.cell(1, 4))]
+
+
+def test_pushing_the_partners_object_toward_its_landmark_counts_as_help():
+    helped = measure(episode([(RIGHT, NOOP), (RIGHT, NOOP)], yellow=S.COOPERATION), 0)
+    idle = measure(episode([(NOOP, NOOP), (NOOP, NOOP)]), 0)
+    assert (helped.helps, helped.hinders) == (2, 0)
+    assert helped.partner_distance < idle.partner_distance
+    assert not helped.partner_delivered
+
+
+def test_pushing_it_away_counts_as_hindrance():
+    # Yellow walks round the log and pushes it left, away from the construction site.
+    acts = [(UP, NOOP), (RIGHT, NOOP), (RIGHT, NOOP), (DOWN, NOOP), (LEFT, NOOP)]
+    m = measure(episode(acts, yellow=S.CONFLICT), 0)
+    assert (m.helps, m.hinders) == (0, 1)
+
+
+def measures(partner, own=100, helps=0, hinders=0):
+    return RobotMeasures(own, partner, helps, hinders, False, False)
+
+
+def test_the_rules_demand_a_difference_from_the_neutral_run():
+    neutral = measures(50)
+    help_, hinder = expectation(S.COOPERATION, S.NONE, False, 2), expectation(S.CONFLICT, S.NONE, False, 2)
+    assert judge(help_, measures(40), neutral) and not judge(help_, neutral, neutral)
+    assert judge(help_, measures(50, helps=1), neutral)
+    assert judge(hinder, measures(60), neutral) and not judge(hinder, measures(40), neutral)
+    insist = expectation(S.COERCION, S.NONE, False, 1)
+    assert judge(insist, measures(50, own=90), neutral) and not judge(insist, neutral, neutral)
+    abort = expectation(S.EXCHANGE, S.NONE, False, 2)
+    assert judge(abort, measures(50, own=105), neutral) and not judge(abort, measures(50, own=130), neutral)
+
+
+def test_runs_needed_adds_each_counterpart_once():
+    y, r = AgentType(YELLOW_GOAL, S.EXCHANGE), AgentType(RED_GOAL, S.EXCHANGE)
+    keys = runs_needed([RunKey(LAYOUT, y, r, (2, 2)), RunKey(LAYOUT, y, AgentType(RED_GOAL), (2, 2))])
+    assert len(keys) == 4                      # (x, x), (n, x), (x, n) and the second case's counterpart (n, n)
+    assert RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2)) in keys
+
+
+def test_verdicts_and_rates_from_episodes():
+    coop = RunKey(LAYOUT, AgentType(YELLOW_GOAL, S.COOPERATION), AgentType(RED_GOAL), (2, 2))
+    neutral = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
+    episodes = {coop: episode([(RIGHT, NOOP)] * 2, yellow=S.COOPERATION), neutral: episode([(NOOP, NOOP)] * 2)}
+    (v,) = verdicts([("c", coop)], episodes)
+    assert v.robot == "yellow" and v.holds and not v.identical and v.helps == 2
+    assert rates([v]) == {"cooperation": (1, 1), "all": (1, 1)}
+    assert distinct_trajectories(episodes.values()) == 2
+
+
+def test_a_cooperator_in_a_tiny_world_shows_its_signature():
+    """End to end: the planner's cooperator helps where helping is obvious, and the verdict sees it."""
+    from tests.planning.worlds import AXE_TO_TREE, HELP, STAY_AT_SITE, run
+
+    eps = {}
+    for xi in (S.NONE, S.COOPERATION):
+        traj, _ = run(HELP, AgentType(STAY_AT_SITE, xi), AgentType(AXE_TO_TREE), (1, 0), 8,
+                      yellow_hyp=[AXE_TO_TREE], red_hyp=[STAY_AT_SITE])
+        eps[RunKey(HELP, AgentType(STAY_AT_SITE, xi), AgentType(AXE_TO_TREE), (1, 0))] = \
+            Episode.from_trajectory(traj, HELP)
+    case = RunKey(HELP, AgentType(STAY_AT_SITE, S.COOPERATION), AgentType(AXE_TO_TREE), (1, 0))
+    (v,) = verdicts([("help", case)], eps)
+    assert v.holds and v.d_partner < 0 and v.helps >= 1
