@@ -195,24 +195,59 @@ class LinearReward:
 ZERO = LinearReward()
 
 
+@dataclass(frozen=True)
+class Substitution:
+    """One cell of Table I's level > 1 column: ``xi = other * R~_j^{l-1} + own * r(g_i) + copy * n r(g~_j)``."""
+
+    other: int
+    own: int = 0
+    copy: int = 0
+
+
+def _both(sub: Substitution) -> tuple[Substitution, Substitution]:
+    return sub, sub
+
+
+PLUS, MINUS = Substitution(+1), Substitution(-1)
+# Table I, level > 1: (xi_ij, xi~_ji) -> (substitution if g_i = g~_j, substitution if g_i != g~_j).
+# Cooperation and conflict hold against any partner (None); a pair missing here is the level-1 entry
+# (partner with no social goal, gap 1 of docs/MODEL.md) or, for exchange, N/A = abort (xi = 0).
+TABLE_I_LEVEL2: dict[tuple[SocialGoal, SocialGoal | None], tuple[Substitution, Substitution]] = {
+    (SocialGoal.COOPERATION, None): _both(PLUS),
+    (SocialGoal.CONFLICT, None): _both(MINUS),
+    (SocialGoal.COMPETITION, SocialGoal.COOPERATION): _both(PLUS),
+    (SocialGoal.COMPETITION, SocialGoal.CONFLICT): _both(MINUS),
+    (SocialGoal.COMPETITION, SocialGoal.COMPETITION): _both(MINUS),
+    (SocialGoal.COMPETITION, SocialGoal.COERCION): (PLUS, MINUS),
+    (SocialGoal.COMPETITION, SocialGoal.EXCHANGE): _both(PLUS),
+    (SocialGoal.COERCION, SocialGoal.COOPERATION): _both(Substitution(+1, own=1)),
+    (SocialGoal.COERCION, SocialGoal.CONFLICT): _both(Substitution(-1, own=1)),
+    (SocialGoal.COERCION, SocialGoal.COMPETITION): (PLUS, Substitution(-1, own=1)),
+    (SocialGoal.COERCION, SocialGoal.COERCION): _both(Substitution(-1, own=1)),
+    (SocialGoal.COERCION, SocialGoal.EXCHANGE): _both(Substitution(+1, own=1)),
+    (SocialGoal.EXCHANGE, SocialGoal.EXCHANGE): _both(Substitution(+1, copy=1)),
+}
+
+
 def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
                 params: RewardParams = RewardParams()) -> LinearReward:
     """Table I: the social term xi_ij^l of agent ``agent`` (i), given its estimate of j's type.
 
     At level 1 the other is assumed to have no social goal (the table's right column, which
     depends on g~_j only). At level > 1 the substitutions use R~_j^{l-1}, i's estimate of j's
-    whole level-(l-1) reward; inside that estimate j's own estimate of i is i's true type
-    (the nested model's point belief, see docs/MODEL.md). Two gaps of the table are settled as
-    the design says: a partner with no social goal at level > 1 gets the level-1 substitution
-    for the rows that depend on the partner's social goal; "N/A" (exchange with anyone but an
-    exchanger, exchange at level 1) means abort: xi = 0.
+    whole level-(l-1) reward (`TABLE_I_LEVEL2`); inside that estimate j's own estimate of i is
+    i's true type (the nested model's point belief, see docs/MODEL.md). Two gaps of the table
+    are settled as the design says: a partner with no social goal at level > 1 gets the level-1
+    substitution for the rows that depend on the partner's social goal; "N/A" (exchange with
+    anyone but an exchanger) means abort: xi = 0. At level 1 exchange is N/A too, unless
+    ``params.level1_exchange`` is ``"weak"`` (the text's small copy of the other's goal).
 
     Args:
         level: The reasoning level l of agent i (>= 0).
         agent: Index of i (0 yellow, 1 red).
         own: i's own type (g_i, xi_ij).
         estimate: i's hypothesis of j's type (g~_j, xi~_ji).
-        params: Constants; ``exchange_n`` and ``exchange_reading`` matter here.
+        params: Constants; ``exchange_n``, ``exchange_reading`` and ``level1_exchange`` matter here.
 
     Returns:
         The social term as a `LinearReward`.
@@ -236,31 +271,14 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
     }
     if level == 1:
         return level1[xi]
-    if xi is S.EXCHANGE:
-        if xi_j is not S.EXCHANGE:
-            return ZERO                                     # N/A: abort, pursue the own goal
-        copy = params.exchange_n * r_other
-        if params.exchange_reading == "text":
-            return copy
-        return copy + level_reward(level - 1, other, estimate, own, params)
-    if xi in (S.COMPETITION, S.COERCION) and xi_j is S.NONE:
-        return level1[xi]
+    row = TABLE_I_LEVEL2.get((xi, None)) or TABLE_I_LEVEL2.get((xi, xi_j))
+    if row is None:
+        return ZERO if xi is S.EXCHANGE else level1[xi]
+    sub = row[0] if own.goal == estimate.goal else row[1]
     R_j = level_reward(level - 1, other, estimate, own, params)
-    same_goal = own.goal == estimate.goal
-    if xi is S.COOPERATION:
-        return R_j
-    if xi is S.CONFLICT:
-        return -R_j
-    if xi is S.COMPETITION:
-        if xi_j is S.COERCION:
-            return R_j if same_goal else -R_j
-        return R_j if xi_j in (S.COOPERATION, S.EXCHANGE) else -R_j
-    # coercion
-    if xi_j is S.COMPETITION:
-        return R_j if same_goal else -R_j + r_own
-    if xi_j in (S.COOPERATION, S.EXCHANGE):
-        return R_j + r_own
-    return -R_j + r_own                                     # conflict, coercion
+    if sub.copy and params.exchange_reading == "text":
+        R_j = ZERO
+    return sub.other * R_j + sub.own * r_own + sub.copy * params.exchange_n * r_other
 
 
 def level_reward(level: int, agent: int, own: AgentType, estimate: AgentType,
