@@ -197,7 +197,7 @@ ZERO = LinearReward()
 
 @dataclass(frozen=True)
 class Substitution:
-    """One cell of Table I's level > 1 column: ``xi = other * R~_j^{l-1} + own * r(g_i) + copy * n r(g~_j)``."""
+    """A cell of Table I's level > 1 column: ``xi = other R~_j^{l-1} + own r(g_i) + copy n r(g~_j)``."""
 
     other: int
     own: int = 0
