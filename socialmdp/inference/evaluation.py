@@ -159,13 +159,17 @@ def discrete_episode(number: int, settings: EvaluationSettings, out: Path) -> Ep
     from socialmdp.simulate import run_discrete
 
     path = out / "trajectories" / "discrete" / f"scenario_{number:02d}.json"
+    scenario = paper_scenario(number)
+    config = PlannerConfig(horizon=settings.trajectory_horizon)
     if path.is_file():
         data = json.loads(path.read_text())
-        if data.get("seed") == settings.seed and data.get("config", {}).get("horizon") == \
-                settings.trajectory_horizon:
+        made_with = {k: data.get("config", {}).get(k) for k in ("horizon", "tau", "params")}
+        if data.get("seed") == settings.seed and made_with == {
+                "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)} and \
+                data.get("scenario", {}).get("yellow", {}).get("level") == scenario.levels[0] and \
+                data.get("scenario", {}).get("red", {}).get("level") == scenario.levels[1]:
             return Episode.from_json(data)
-    traj = run_discrete(paper_scenario(number), PlannerConfig(horizon=settings.trajectory_horizon),
-                        seed=settings.seed)
+    traj = run_discrete(scenario, config, seed=settings.seed)
     traj.write(path, timings=False)
     return Episode.from_json(json.loads(path.read_text()))
 

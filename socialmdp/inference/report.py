@@ -108,7 +108,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
         paths: Written result files by kind (from `write_results`).
         ratings: Human ratings, when given.
         command: The command line shown at the top.
-        analysis: Text of the "Why our figures differ" section (default: `ANALYSIS`).
+        analysis: Text of the closing sections (default: `analysis_text` of this run, then `NOTES`).
         extra_rows: Variant Table II rows by title (e.g. the Social MDP at other levels).
     """
     path = Path(path)
@@ -128,7 +128,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"(this file was written by `{command}`; `socialmdp evaluate` takes the same arguments once wired "
            "into the main CLI; `--physical --trajectories DIR` scores physical trajectory files.)\n\n",
            f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
-           f"(yellow 2, red 1), planner horizon {s.trajectory_horizon}, seed {s.seed}, 30 steps. "
+           f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
+           f"{_steps_text(run)} steps. "
            f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
            f"{s.lapse}, Social MDP levels "
            f"{tuple(s.observer_levels)}. "
@@ -152,7 +153,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
                f"{' > '.join(OBSERVER_TITLES[k] for k in paper_order)}.\n")
     by_robot = accuracy_by_robot(run)
-    out.append("\nThe same accuracies split by robot (yellow acts at level 2, red at level 1):\n\n")
+    out.append(f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n")
     out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")
     out.append("|" + "---|" * 6 + "\n")
     for name, accs in by_robot.items():
@@ -185,8 +186,21 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
                    "exchange; step t is compared with the observers' row t). The paper reports r = 0.784 "
                    "for the Social MDP.\n")
     out.append("\n" + METHOD)
-    out.append("\n" + (ANALYSIS if analysis is None else analysis))
+    out.append("\n" + (analysis_text(run) + "\n" + NOTES if analysis is None else analysis))
     return write_text_atomic(path, "".join(out))
+
+
+def _levels_text(run: EvaluationRun) -> str:
+    """The robots' levels in the run's episodes, e.g. ``yellow 2, red 2`` (or each distinct pair)."""
+    pairs = sorted({ep.levels for ep in run.episodes.values() if ep.levels is not None})
+    if not pairs:
+        return "unknown"
+    return "; ".join(f"yellow {y}, red {r}" for y, r in pairs)
+
+
+def _steps_text(run: EvaluationRun) -> str:
+    counts = sorted({ep.n_steps for ep in run.episodes.values()})
+    return "/".join(str(c) for c in counts)
 
 
 def _ranges(numbers: list[int]) -> str:
@@ -200,65 +214,61 @@ def _ranges(numbers: list[int]) -> str:
     return ",".join(parts)
 
 
-ANALYSIS = """\
-## Why our figures differ from the paper's
+def identical_groups(run: EvaluationRun) -> list[list[int]]:
+    """Scenarios whose trajectories are the same cells and actions at every step, groups of two or more."""
+    groups: dict[bytes, list[int]] = {}
+    for n, ep in sorted(run.episodes.items()):
+        groups.setdefault(ep.cells.tobytes() + b"|" + ep.actions.tobytes(), []).append(n)
+    return [g for g in groups.values() if len(g) > 1]
 
-The paper's Social MDP row (overall 0.726) is far above ours, and in our run the Social MDP does
-not come first. We did not tune anything toward the paper's numbers. The numbers below are from
-the run of 2026-12-12 (planner horizon 6, the commit named above); the tables are regenerated,
-this text is not, so re-read it against them after a model change. What we found:
 
-1. **Many scenarios are behaviourally identical, so no observer can score well.** Of the 72
-   discrete trajectories only 37 are distinct (`trajectory_ceiling`): e.g. scenarios 4, 6 and 35
-   produce the very same cells and actions, and so do 22, 23, 24, 28 and 30, or 46-48 and 58-60.
-   Any observer, human or model, gives identical answers on identical inputs, so the
-   "identical trajectories" ceiling row above (overall 0.71) bounds every row we can produce,
-   and it lies below the paper's human row (0.82). This is a property of the planner that
-   generated the behaviour (greedy actions, a 6-step horizon, agent-centric distances: helping a
-   robot only pays when the object ends next to *that* robot), not of the observers. The paper's
-   trajectories (exact solves on a GPU, 72 videos we do not have) must differ more between
-   scenarios.
-2. **Table I itself makes labels identical.** Red acts at level 1 (the scenarios' default
-   levels), where competition = conflict (`-r(g~_j)`) and exchange = neutral (N/A, `xi = 0`)
-   have the same reward, hence the same policy; at level 2 competition equals conflict (`-R~_j`)
-   against a conflicting or competing partner, and against a coercive one with another goal.
-   The "identical Table I rewards" row (overall 0.72) is the best an observer that knew
-   everything but the social goal could do. The confusion matrix shows it: every observer
-   mixes conflict and competition almost evenly.
-3. **The Social MDP observer models red at level 2, but red acts at level 1.** Scored with the
-   robots' true levels (row "Social MDP, levels (2, 1)"; its red half is then inverse planning)
-   it gains (0.38 against 0.33 overall), level with inverse planning (0.40). In our data the
-   level-2 model's extra reasoning does not pay off on balance: the behaviours it could separate
-   are rarely different (point 1).
-4. **Goal pursuit reads as coercion.** At level 1 coercion is `r(g_i)` on top of `r(g_i)`: a
-   doubled own reward, i.e. the same goal pursued more sharply. Greedy robots that simply pursue
-   their goal are therefore well explained as coercive: inverse planning calls 13 of 24 neutral
-   robots coercive, the Social MDP 8 of 24, and both read most exchangers as coercive too. The
-   observers' action temperature trades this off: at the planner's tau (2, Eq. 7) goal pursuit
-   reads as coercion or exchange still more often; a near-greedy temperature (10, the default:
-   the simulated robots take argmax actions) turns identical argmax predictions into ties, at
-   the price of brittleness to non-optimal actions (on our hand-made helping episode in the
-   tests the observer at temperature 10 reads yellow as hindering, at 2 as cooperating).
-5. **The cue model's high cooperation score is a bias**, not recognition: it predicts
-   cooperation for 16 of 24 neutral and 10 of 24 coercive robots and never predicts coercion
-   (confusion matrix). Distance cues must keep the test world's scale: trained on 7x7 layouts
-   its overall was 0.08, so it trains on random 10x10 layouts.
-6. **Approximations of ours.** The observers plan 4 steps ahead (horizon 5 costs about four
-   times as much per step); the Social MDP observer factorises the joint 36 x 36 inference into
-   two 36-hypothesis posteriors with point estimates of the other's social goal
-   (`social_mdp.py`). Physical goals are easy here (all observers near or above 0.9, above the
-   paper's 0.83): each robot pushes its object the whole way.
+def top_confusions(run: EvaluationRun, observer: str, k: int = 3) -> list[tuple[str, str, float]]:
+    """The ``k`` largest off-diagonal shares of the confusion matrix: (true goal, read as, share of row)."""
+    M = confusion_matrix(run, observer)
+    rows = M.sum(axis=1, keepdims=True)
+    share = np.divide(M, rows, out=np.zeros_like(M), where=rows > 0)
+    np.fill_diagonal(share, 0.0)
+    flat = np.argsort(-share, axis=None)[:k]
+    return [(SOCIAL_NAMES[i], SOCIAL_NAMES[j], float(share[i, j]))
+            for i, j in zip(*np.unravel_index(flat, share.shape)) if share[i, j] > 0]
 
-**Cost** (this shared 2-core machine, 2026-12-12): the whole evaluation from scratch, 72
-trajectories at horizon 6, the three observers and the levels (2, 1) variant, took 701 s with
-`--workers 2`. Reruns read the caches (a few seconds); a cached posterior is reused only for
-the very episode it watched. `benchmarks/evaluation_bench.py` measures seconds per observed step
-by observer horizon: on the first six steps of scenario 35 (the dearest, while the goal beliefs
-are still flat) 0.18, 0.86 and 3.1 s at horizons 3, 4 and 5, and 31 s for the cue model's
-training set.
 
-No human ratings are available to us, so the correlations of the paper's Fig. 2 are not
-reported; `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo)
-trajectories are scored by `--physical --trajectories DIR` with the same tables: see
-`docs/EVALUATION_PHYSICAL.md` for 12 of the scenarios run in MuJoCo.
+def analysis_text(run: EvaluationRun) -> str:
+    """The "Reading the results" section, generated from this run's numbers (nothing in it is typed in)."""
+    rows = table_ii(run)
+    ceiling = trajectory_ceiling(run)
+    groups = identical_groups(run)
+    n = len(run.episodes)
+    out = ["## Reading the results\n\n",
+           f"- **Distinct behaviour.** {int(ceiling['distinct'])} of the {n} trajectories are distinct. "]
+    if groups:
+        shown = "; ".join(", ".join(map(str, g)) for g in groups[:8])
+        out.append(f"Identical ones (no observer can tell them apart): {shown}"
+                   f"{' and more' if len(groups) > 8 else ''}. ")
+    out.append(f"That caps any observer at {_fmt(ceiling['overall'])} overall (the ceiling row).\n")
+    order = sorted(rows, key=lambda k: -rows[k]["overall"])
+    out.append("- **Ordering.** " + " > ".join(
+        f"{OBSERVER_TITLES[k]} {_fmt(rows[k]['overall'])}" for k in order) + " overall; the paper: "
+        "Social MDP 0.726 > inverse planning 0.457 > cue-based 0.252.\n")
+    for name in order:
+        conf = top_confusions(run, name)
+        if conf:
+            out.append(f"- **{OBSERVER_TITLES[name]}** confuses most: " + "; ".join(
+                f"{t} read as {p} ({x:.0%})" for t, p, x in conf) + ".\n")
+    out.append(f"- **Cost.** This run took {run.seconds:.0f} s of wall time (cached parts excluded).\n")
+    return "".join(out)
+
+
+NOTES = """\
+## What bounds these numbers
+
+- The observers plan 4 steps ahead (a level-2 solve set costs about 3.5x more per extra step) and the
+  Social MDP observer factorises the joint 36 x 36 inference into two 36-hypothesis posteriors with point
+  estimates of the other's social goal (`social_mdp.py`).
+- Identical Table I rewards make labels indistinguishable for any observer (the second ceiling row): at
+  level 2 competition equals conflict against a conflicting or competing partner, and against a coercive
+  one with another goal.
+- No human ratings are available to us, so the correlations of the paper's Fig. 2 are not reported;
+  `--human-ratings` computes them when a lab has the CSV. Physical (MuJoCo) trajectories are scored by
+  `--physical --trajectories DIR` with the same tables (docs/EVALUATION_PHYSICAL.md).
 """

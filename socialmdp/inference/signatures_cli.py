@@ -20,6 +20,8 @@ from dataclasses import asdict
 from multiprocessing import get_context
 from pathlib import Path
 
+import numpy as np
+
 from socialmdp.atomic import atomic_write
 from socialmdp.inference.observer import Episode
 from socialmdp.inference.signatures import (
@@ -31,8 +33,9 @@ from socialmdp.inference.signatures import (
     verdicts,
 )
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, RewardParams, SocialGoal
-from socialmdp.scenarios import Scenario, paper_scenarios
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, RewardParams, SocialGoal
+from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
+from socialmdp.world.layout import Layout
 
 INTERACTION_NAMES = tuple(s.value for s in SOCIAL_GOALS if s is not SocialGoal.NONE)
 
@@ -83,6 +86,30 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
 
 def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:
     return [(f"{s.number:02d}", RunKey(s.layout, s.yellow, s.red, s.levels)) for s in scenarios]
+
+
+def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, int],
+                 seed: int = 0) -> list[tuple[str, RunKey]]:
+    """``per_layout`` seeded cases on each layout, the interactions spread evenly over them.
+
+    Case ``c`` of layout ``i`` gives yellow interaction ``(per_layout * i + c) mod 5`` and red one drawn
+    from the six social goals; the goals alternate between different (yellow the axe, red the log, each
+    to a drawn landmark) and the same (the bucket to a drawn landmark), as in the paper's two halves.
+    """
+    rng = np.random.default_rng(seed)
+    interactions = [s for s in SOCIAL_GOALS if s is not SocialGoal.NONE]
+    out = []
+    for i, layout in enumerate(layouts):
+        for c in range(per_layout):
+            ys = interactions[(per_layout * i + c) % len(interactions)]
+            rs = SOCIAL_GOALS[int(rng.integers(len(SOCIAL_GOALS)))]
+            lm = [layout.landmarks[int(x)] for x in rng.integers(len(layout.landmarks), size=2)]
+            if c % 2:
+                gy = gr = PhysicalGoal(lm[0], "bucket")
+            else:
+                gy, gr = PhysicalGoal(lm[0], "axe"), PhysicalGoal(lm[1], "log")
+            out.append((f"{layout.name}/{c}", RunKey(layout, AgentType(gy, ys), AgentType(gr, rs), levels)))
+    return out
 
 
 # ----- report --------------------------------------------------------------------------------------
@@ -171,21 +198,27 @@ def config_from_args(args: argparse.Namespace) -> PlannerConfig:
 def cmd_signatures(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
-    scenarios = paper_scenarios()
-    if levels is not None:
-        scenarios = [s.with_levels(*levels) for s in scenarios]
-    from socialmdp.inference.evaluation import parse_scenarios
+    if args.random:
+        from socialmdp.world.random_layouts import random_layouts
 
-    wanted = set(parse_scenarios(args.scenarios))
-    scenarios = [s for s in scenarios if s.number in wanted]
-    cases = paper_cases(scenarios)
+        layouts = random_layouts(args.random, seed=args.layout_seed)
+        cases = random_cases(layouts, args.per_layout, levels or DEFAULT_LEVELS, seed=args.layout_seed)
+        title = f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed})"
+    else:
+        from socialmdp.inference.evaluation import parse_scenarios
+
+        wanted = set(parse_scenarios(args.scenarios))
+        scenarios = [s for s in paper_scenarios() if s.number in wanted]
+        if levels is not None:
+            scenarios = [s.with_levels(*levels) for s in scenarios]
+        cases = paper_cases(scenarios)
+        title = f"Signatures on {len(cases)} paper scenarios"
     keys = runs_needed(k for _, k in cases)
     out = Path(args.out)
     episodes = run_all(keys, config, args.seed, args.steps, out, args.workers)
     found = verdicts(cases, episodes)
-    settings = {"levels": list(scenarios[0].levels), "steps": args.steps, "seed": args.seed,
+    settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)}
-    title = f"Signatures on {len(cases)} scenarios"
     text = report(found, [episodes[k] for _, k in cases], title, settings)
     atomic_write(out / "signatures.md", lambda p: p.write_text(text))
     write_csv(out / "signatures.csv", verdict_rows(found))
@@ -199,6 +232,10 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("signatures", help="judge each robot's interaction signature against its neutral run")
     p.add_argument("--scenarios", default="1-72", help="paper scenarios, e.g. 1-36 or 5,35")
     p.add_argument("--levels", default=None, help="yellow,red levels (default: the scenarios')")
+    p.add_argument("--random", type=int, default=0, metavar="N",
+                   help="instead of the paper's scenarios, seeded cases on N random layouts")
+    p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts and cases")
+    p.add_argument("--per-layout", type=int, default=3, help="cases per random layout")
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--horizon", type=int, default=PlannerConfig().horizon)

@@ -85,7 +85,9 @@ def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
         red = AgentType(gr, SocialGoal.parse(row["red_social"]))
         for t in (yellow, red):
             t.goal.validate(layout)
-        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red))
+        levels = (check_level(int(row["yellow_level"]), f"scenario {n} yellow_level"),
+                  check_level(int(row["red_level"]), f"scenario {n} red_level"))
+        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red, levels))
     return out
 
 
