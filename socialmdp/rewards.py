@@ -108,7 +108,10 @@ class RewardParams:
 
     Attributes:
         rho: Scale of the physical reward (paper: 1.25).
-        delta: Distance at which the physical reward reaches zero (paper: 5).
+        delta: Distance at which the physical reward reaches zero (paper: 5). None takes the layout's
+            height plus width (20 in the paper's 10x10 world), so that r(g) > 0 wherever a robot and its
+            object are within about one crossing of the grid from the goal; measured against 5 in
+            docs/MODEL.md ("Interactions that show"), where 5 stays the default.
         move_cost: Cost of a grid move, pushes included (paper: 1).
         noop_cost: Cost of staying in place (paper: 0.1).
         gamma: Discount factor (paper: 0.99).
@@ -118,16 +121,23 @@ class RewardParams:
         level1_exchange: What a level-1 exchanger substitutes: ``"abort"`` for Table I's N/A (xi = 0), or
             ``"weak"`` for the text's "a copy of the other agent's goal with a positive, but small,
             scalar n", ``n r(g~_j)`` (a level-1 robot cannot see whether its partner exchanges).
+            Default ``"weak"``: with ``"abort"`` a level-1 exchanger is a neutral robot, so no level-2
+            robot can ever tell an exchanger from a neutral partner and exchange never happens
+            (docs/MODEL.md, "Interactions that show").
     """
 
     rho: float = 1.25
-    delta: float = 5.0
+    delta: float | None = 5.0
     move_cost: float = 1.0
     noop_cost: float = 0.1
     gamma: float = 0.99
     exchange_n: float = 0.25
     exchange_reading: str = "table"
-    level1_exchange: str = "abort"
+    level1_exchange: str = "weak"
+
+    def delta_for(self, layout: Layout) -> float:
+        """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
+        return float(layout.height + layout.width) if self.delta is None else float(self.delta)
 
     def __post_init__(self) -> None:
         if self.level1_exchange not in ("abort", "weak"):
@@ -136,8 +146,8 @@ class RewardParams:
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
         if not 0.0 < self.gamma < 1.0:
             raise ValueError(f"gamma must lie in (0, 1), got {self.gamma}")
-        if self.delta <= 0:
-            raise ValueError(f"delta must be positive, got {self.delta}")
+        if self.delta is not None and not self.delta > 0:
+            raise ValueError(f"delta must be positive (or None: height + width), got {self.delta}")
 
 
 @dataclass(frozen=True)
@@ -317,7 +327,7 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
         Float array ``[N]``.
     """
     d = goal_distance(layout, goal, agent, cells)
-    return np.maximum(params.rho * (1.0 - d / params.delta), 0.0)
+    return np.maximum(params.rho * (1.0 - d / params.delta_for(layout)), 0.0)
 
 
 def action_costs(params: RewardParams = RewardParams()) -> np.ndarray:

@@ -39,11 +39,12 @@ def xi(level, own_social, other_social, same_goal=False):
 
 
 # j's level-1 reward R~_j^1 = r(g_j) + xi_j^1 - c(a_j), with j's estimate of i = i's true goal.
+# A level-1 exchanger holds a weak copy n r(g) of the other's goal (the default reading; see below).
 RJ1 = {S.NONE: R_J - C_J, S.COOPERATION: R_J + R_I - C_J, S.CONFLICT: R_J - R_I - C_J,
-       S.COMPETITION: R_J - R_I - C_J, S.COERCION: 2 * R_J - C_J, S.EXCHANGE: R_J - C_J}
+       S.COMPETITION: R_J - R_I - C_J, S.COERCION: 2 * R_J - C_J, S.EXCHANGE: R_J + N * R_I - C_J}
 
 LEVEL1 = {S.NONE: 0.0, S.COOPERATION: R_J, S.CONFLICT: -R_J, S.COMPETITION: -R_J,
-          S.COERCION: R_I, S.EXCHANGE: 0.0}
+          S.COERCION: R_I, S.EXCHANGE: N * R_J}
 
 
 @pytest.mark.parametrize("own", list(S))
@@ -93,6 +94,28 @@ def test_level3_substitutes_the_whole_level2_reward():
     #        = r(g_j) - R~_i^1 - c(a_j),  R~_i^1 = r(g_i) + r(g_j) - c(a_i)
     expected = R_J - (R_I + R_J - C_I) - C_J
     assert value(social_term(3, 0, own, other)) == pytest.approx(expected)
+
+
+def test_level1_exchange_abort_is_the_papers_na():
+    """Table I's N/A at level 1: an exchanger that cannot see social goals has xi = 0."""
+    params = RewardParams(level1_exchange="abort")
+    own, other = AgentType(G_I, S.EXCHANGE), AgentType(G_J, S.EXCHANGE)
+    assert social_term(1, 0, own, other, params) == LinearReward()
+    with pytest.raises(ValueError, match="level1_exchange"):
+        RewardParams(level1_exchange="sometimes")
+
+
+def test_delta_none_is_the_layouts_height_plus_width():
+    layout = parse_layout(".T...\n.....\nY.A.R\n.....\n", name="d")
+    assert RewardParams(delta=None).delta_for(layout) == 9.0 and RewardParams().delta_for(layout) == 5.0
+    cells = np.array([layout.initial_cells()])
+    goal = PhysicalGoal("tree", "axe")
+    d = 1 + 3                       # yellow one step from standing next to the axe; the axe 3 from the tree
+    assert physical_reward(layout, goal, 0, cells, RewardParams(delta=None))[0] == \
+        pytest.approx(1.25 * (1 - d / 9))
+    assert physical_reward(layout, goal, 0, cells, RewardParams(delta=4))[0] == 0.0
+    with pytest.raises(ValueError, match="delta must be positive"):
+        RewardParams(delta=0)
 
 
 def test_exchange_text_reading_is_a_small_copy():

@@ -22,7 +22,7 @@ def test_72_in_the_papers_order():
             assert red == [order[1], order[2], order[3], order[4], order[5], order[0]]
     s35 = paper_scenario(35)
     assert s35.yellow.social is s35.red.social is SocialGoal.EXCHANGE
-    assert s35.levels == (2, 1)
+    assert s35.levels == (2, 2)
     assert s35.yellow.goal.obj == "axe" and s35.red.goal.obj == "log"
 
 
@@ -53,7 +53,7 @@ def test_scenario_file(tmp_path):
     path = tmp_path / "help.toml"
     path.write_text(GOOD)
     s = load_scenario_file(path)
-    assert s.name == "help at the tree" and s.steps == 12 and s.levels == (2, 1)
+    assert s.name == "help at the tree" and s.steps == 12 and s.levels == (2, 2)
     assert s.layout.name == "small5" and s.red.social is SocialGoal.NONE
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
 from socialmdp.world.layout import Layout, builtin_layout, load_layout
 
-DEFAULT_LEVELS = (2, 1)
+DEFAULT_LEVELS = (2, 2)
 DEFAULT_STEPS = 30
 DIFFERENT_OBJECTS = ("axe", "log")
 BLANK_LANDMARKS = ("tree", "construction_site")

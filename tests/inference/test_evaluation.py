@@ -212,7 +212,8 @@ def test_trajectory_ceiling_when_every_scenario_looks_the_same(help_episode):
 
 
 def test_reward_ceiling_follows_table_one(help_episode):
-    """At level 1 competition and conflict share -r(g_j), exchange and neutral share xi = 0."""
+    """At level 1 competition and conflict share -r(g_j); with Table I's N/A, exchange and neutral share
+    xi = 0, while the default weak copy tells them apart."""
     from socialmdp.inference.evaluation import reward_ceiling
 
     run = fake_run(help_episode)
@@ -221,4 +222,7 @@ def test_reward_ceiling_follows_table_one(help_episode):
     c = reward_ceiling(run)
     assert c["competition"] == 0.5 and c["cooperation"] == 1.0
     assert c["conflict"] == 0.5                            # level-1 conflict = competition
-    assert c["neutral"] == 0.5                             # level-1 neutral = exchange (N/A)
+    assert c["neutral"] == 1.0                             # a level-1 exchanger holds n r(g~_j)
+    from socialmdp.rewards import RewardParams
+
+    assert reward_ceiling(run, RewardParams(level1_exchange="abort"))["neutral"] == 0.5   # N/A: xi = 0

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from socialmdp.inference import SOCIALS, InverseObserver, Posterior, SocialMDPObserver
 from socialmdp.inference.hypotheses import PlannerCache
+from socialmdp.rewards import RewardParams
 from socialmdp.rewards import SocialGoal as S
 
 from .conftest import FAST, HELP_START
@@ -55,11 +58,12 @@ def test_social_mdp_infers_both_physical_goals(help_posteriors, help_episode):
 
 
 def test_inverse_planning_ties_exactly_where_table_one_level_one_coincides(help_posteriors):
-    """Level 1: competition = conflict = -r(g_j), exchange = N/A = neutral, at every step, both robots."""
+    """Level 1: competition = conflict = -r(g_j) at every step, both robots; exchange's weak copy
+    n r(g_j) is a reward of its own (with Table I's N/A it would tie with neutral: tested below)."""
     p = help_posteriors["inverse_planning"].social
     np.testing.assert_array_equal(p[:, :, idx(S.COMPETITION)], p[:, :, idx(S.CONFLICT)])
-    np.testing.assert_array_equal(p[:, :, idx(S.EXCHANGE)], p[:, :, idx(S.NONE)])
-    # ... but cooperation and coercion are their own rewards: they move apart from exchange
+    assert np.abs(p[:, :, idx(S.EXCHANGE)] - p[:, :, idx(S.NONE)]).max() > 0.0
+    # ... and cooperation and coercion are their own rewards: they move apart from exchange
     assert np.abs(p[:, :, idx(S.COOPERATION)] - p[:, :, idx(S.EXCHANGE)]).max() > 0.05
     assert np.abs(p[:, :, idx(S.COERCION)] - p[:, :, idx(S.NONE)]).max() > 0.05
 
@@ -71,10 +75,13 @@ def test_social_mdp_at_level_two_separates_what_level_one_cannot(help_posteriors
 
 
 def test_social_mdp_at_level_one_is_blind_like_inverse_planning(help_episode):
-    """Modelling both robots at level 1 brings back exactly the level-1 ties."""
+    """Modelling both robots at level 1 brings back exactly the level-1 ties (exchange = neutral only
+    under Table I's N/A reading)."""
     p = SocialMDPObserver(levels=(1, 1), config=FAST, action_tau=None).observe(help_episode).social
-    np.testing.assert_array_equal(p[:, :, idx(S.EXCHANGE)], p[:, :, idx(S.NONE)])
     np.testing.assert_array_equal(p[:, :, idx(S.COMPETITION)], p[:, :, idx(S.CONFLICT)])
+    na = replace(FAST, params=RewardParams(level1_exchange="abort"))
+    p = SocialMDPObserver(levels=(1, 1), config=na, action_tau=None).observe(help_episode).social
+    np.testing.assert_array_equal(p[:, :, idx(S.EXCHANGE)], p[:, :, idx(S.NONE)])
 
 
 def test_shared_planner_cache_builds_one_planner_per_state(help_episode):

@@ -100,14 +100,15 @@ def test_the_rules_demand_a_difference_from_the_neutral_run():
 def test_runs_needed_adds_each_counterpart_once():
     y, r = AgentType(YELLOW_GOAL, S.EXCHANGE), AgentType(RED_GOAL, S.EXCHANGE)
     keys = runs_needed([RunKey(LAYOUT, y, r, (2, 2)), RunKey(LAYOUT, y, AgentType(RED_GOAL), (2, 2))])
-    assert len(keys) == 4                      # (x, x), (n, x), (x, n) and the second case's counterpart (n, n)
+    assert len(keys) == 4                      # (x, x), (n, x), (x, n), and the second case's (n, n)
     assert RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2)) in keys
 
 
 def test_verdicts_and_rates_from_episodes():
     coop = RunKey(LAYOUT, AgentType(YELLOW_GOAL, S.COOPERATION), AgentType(RED_GOAL), (2, 2))
     neutral = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
-    episodes = {coop: episode([(RIGHT, NOOP)] * 2, yellow=S.COOPERATION), neutral: episode([(NOOP, NOOP)] * 2)}
+    episodes = {coop: episode([(RIGHT, NOOP)] * 2, yellow=S.COOPERATION),
+                neutral: episode([(NOOP, NOOP)] * 2)}
     (v,) = verdicts([("c", coop)], episodes)
     assert v.robot == "yellow" and v.holds and not v.identical and v.helps == 2
     assert rates([v]) == {"cooperation": (1, 1), "all": (1, 1)}

@@ -1,11 +1,14 @@
 """Each social interaction, in a tiny world whose right behaviour is obvious."""
 
+from dataclasses import replace
+
 import pytest
 
-from socialmdp.rewards import AgentType, SocialGoal
+from socialmdp.rewards import AgentType, RewardParams, SocialGoal
 from socialmdp.world.grid import distance_matrix
 from tests.planning.worlds import (
     AXE_TO_TREE,
+    CONFIG,
     HELP,
     RACE,
     RACE_GOAL,
@@ -111,11 +114,22 @@ def test_exchange_with_a_partner_who_does_not_exchange_aborts():
     assert distance_matrix(SWAP)[final[0], axe] == 1
 
 
-def test_exchange_against_a_level1_partner_cannot_be_told_from_neutral():
-    """A level-1 exchanger has xi = 0 (N/A), so a level-2 robot watching it keeps the
-    posteriors of exchange and of no social goal equal, whatever it sees."""
-    _, agents = run(SWAP, AgentType(YELLOW_SWAP, S.EXCHANGE), AgentType(RED_SWAP, S.NONE), (2, 1), 6,
-                    yellow_hyp=[RED_SWAP], red_hyp=[YELLOW_SWAP])
+def test_exchange_against_a_level1_partner_under_table_one_na_cannot_be_told_from_neutral():
+    """With Table I's N/A at level 1 a level-1 exchanger has xi = 0, so a level-2 robot watching it keeps
+    the posteriors of exchange and of no social goal equal, whatever it sees."""
+    config = replace(CONFIG, params=RewardParams(level1_exchange="abort"))
+    _, agents = run(SWAP, AgentType(YELLOW_SWAP, S.EXCHANGE), AgentType(RED_SWAP, S.EXCHANGE), (2, 1), 6,
+                    yellow_hyp=[RED_SWAP], red_hyp=[YELLOW_SWAP], config=config)
     belief = agents[0].belief.social_marginal()
     assert belief["exchange"] == pytest.approx(belief["neutral"])
     assert belief["conflict"] < 1 / 6
+
+
+def test_a_level1_exchanger_with_the_texts_weak_copy_is_told_from_neutral():
+    """The default reading gives a level-1 exchanger n r(g~_j), a reward of its own: a level-2 partner
+    watching it puts exchange above neutral (n = 0.25 is too weak here to make red push yellow's axe
+    away from its own side: the weak copy shows in its no-ops, not in pushes)."""
+    _, agents = run(SWAP, AgentType(YELLOW_SWAP, S.EXCHANGE), AgentType(RED_SWAP, S.EXCHANGE), (2, 1), 6,
+                    yellow_hyp=[RED_SWAP], red_hyp=[YELLOW_SWAP])
+    belief = agents[0].belief.social_marginal()
+    assert belief["exchange"] > belief["neutral"]
