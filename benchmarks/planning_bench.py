@@ -1,105 +1,187 @@
-"""Planner benchmarks: seconds per decision by level, peak memory, fast/exact agreement, the 72 scenarios."""
+"""Planner benchmarks: seconds per decision by level, fast/exact agreement, freezes, the 72 scenarios.
+
+Every function takes the planner settings to measure, so a baseline and a candidate are measured
+side by side in one run (``--compare``). ``python -m benchmarks.planning_bench --part NAME``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import statistics
 import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 from typing import Any
 
+import numpy as np
+
 from socialmdp.planning.agent import make_agents
-from socialmdp.planning.agreement import agreement
+from socialmdp.planning.agreement import agreement, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import AgentType, SocialGoal, default_goals
-from socialmdp.scenarios import paper_scenario, paper_scenarios
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, default_goals
+from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
 from socialmdp.simulate import run_discrete
 from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world.freezes import DEFAULT_K, find_freezes
+from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
+
+AGREEMENT_WORLDS = ("small5", "corridor6")
+LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 
 def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
-                  levels: tuple[int, ...] = (0, 1, 2, 3)) -> list[dict[str, Any]]:
-    """Seconds per yellow decision (graph build included) along scenario 35, per level."""
+                  levels: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[dict[str, Any]]:
+    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1."""
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
-        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 0), config)
+        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
-        seconds = []
+        seconds, states = [], []
         for _ in range(steps):
             t0 = time.perf_counter()
             planner = NestedPlanner(scenario.layout, cells, config)
             a_y = agents[0].act(planner)
             seconds.append(time.perf_counter() - t0)
+            states.append(planner.graph.n_states)
             a_r = agents[1].act(planner)
             agents[0].observe(a_r)
+            agents[1].observe(a_y)
             cells = step(scenario.layout, cells, (a_y, a_r))
         rows.append({"level": level, "decisions": steps, "median_s": statistics.median(seconds),
-                     "max_s": max(seconds), "graph_states": planner.graph.n_states,
+                     "max_s": max(seconds), "first_s": seconds[0], "graph_states_max": max(states),
                      "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
     return rows
 
 
-def agreement_rows(configs: tuple[PlannerConfig, ...] = (PlannerConfig(),), steps: int = 5,
-                   layouts: tuple[str, ...] = ("small5", "corridor6")) -> list[dict[str, Any]]:
-    """Share of decisions where the fast action is exact-optimal; yellow takes each social goal.
+def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], list[tuple[int, int]]]:
+    """Every social goal on each robot in turn, the social robot at level 2 and the other neutral at 1."""
+    pairs, levels = [], []
+    for x in SOCIAL_GOALS:
+        pairs.append((AgentType(goal_y, x), AgentType(goal_r)))
+        levels.append((2, 1))
+    for x in SOCIAL_GOALS[1:]:
+        pairs.append((AgentType(goal_y), AgentType(goal_r, x)))
+        levels.append((1, 2))
+    return pairs, levels
 
-    Two pairings per layout (each has one object): ``same`` gives both robots the same goal
-    (as scenarios 37-72 do), ``opposed`` sends the one object to different landmarks (a tug
-    of war the paper's scenarios do not contain, and the hardest case for the planner's
-    values beyond its horizon).
+
+def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
+                   worlds: tuple[str, ...] = AGREEMENT_WORLDS) -> list[dict[str, Any]]:
+    """Share of decisions where the fast action is exact-optimal, per world, pairing and planner.
+
+    Pairings (each world has one object): ``same`` gives both robots the same goal (as scenarios
+    37-72 do), ``opposed`` sends the object to different landmarks (a tug of war). Each pairing
+    runs `agreement_pairs`: 11 episodes of ``steps`` steps, both robots' decisions compared.
     """
     rows = []
-    for name in layouts:
+    for name in worlds:
         layout = builtin_layout(name)
         goals = default_goals(layout)
+        exact = exact_planner(layout)
         for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
-            pairs = [(AgentType(goals[0], x), AgentType(red_goal)) for x in SocialGoal]
-            for config in configs:
+            pairs, levels = agreement_pairs(goals[0], red_goal)
+            for label, config in configs.items():
                 t0 = time.perf_counter()
-                result = agreement(layout, pairs, (2, 1), steps, config)
-                rows.append({"layout": name, "pairing": pairing, "horizon": config.horizon,
-                             "sweeps": config.sweeps or "depth", "agreement": result.rate,
+                result = agreement(layout, pairs, levels, steps, config, exact=exact)
+                rows.append({"world": name, "pairing": pairing, "planner": label, "agreement": result.rate,
                              "decisions": result.decisions,
+                             "yellow": "{}/{}".format(*result.by_robot[0]),
+                             "red": "{}/{}".format(*result.by_robot[1]),
                              "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
                              "seconds": time.perf_counter() - t0})
     return rows
 
 
-def _run_one(number: int, steps: int, config: PlannerConfig) -> float:
+def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
+    scenario, config, k = job
     t0 = time.perf_counter()
-    run_discrete(paper_scenario(number), config, steps=steps)
-    return time.perf_counter() - t0
+    traj = run_discrete(scenario, config)
+    seconds = time.perf_counter() - t0
+    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
+    actions = np.array([s.actions for s in traj.steps])
+    freezes = find_freezes(scenario.layout, states, actions, (scenario.yellow.goal, scenario.red.goal), k)
+    decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
+    return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
+            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,
+            "max_decision_s": max(decisions)}
 
 
-def scenarios_row(config: PlannerConfig = PlannerConfig(), steps: int = 30,
-                  numbers: tuple[int, ...] | None = None, workers: int = 2) -> dict[str, Any]:
-    """The 72 scenarios (or ``numbers``), discrete, end to end, on ``workers`` processes."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    chosen = [s.number for s in paper_scenarios() if numbers is None or s.number in numbers]
+def run_episodes(scenarios: list[Scenario], config: PlannerConfig, workers: int = 2,
+                 k: int = DEFAULT_K) -> tuple[list[dict[str, Any]], float]:
+    """Each scenario once, on ``workers`` processes; per-episode freezes and seconds, and wall time."""
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        per = list(pool.map(_run_one, chosen, [steps] * len(chosen), [config] * len(chosen)))
-    total = time.perf_counter() - t0
-    return {"scenarios": len(chosen), "steps": steps, "workers": workers, "wall_seconds": total,
-            "cpu_seconds_per_step": sum(per) / (len(chosen) * steps),
-            "slowest_scenario_s": max(per)}
+        out = list(pool.map(_episode, [(s, config, k) for s in scenarios]))
+    return out, time.perf_counter() - t0
+
+
+def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
+    """Random layouts x the six social goals of yellow (level 2) against a neutral red (level 1).
+
+    On layout ``i`` both goals are drawn from its own generator: any object to any landmark,
+    the same goal for both robots with probability 1/2 (as in the 72 scenarios).
+    """
+    out = []
+    for i in range(n_layouts):
+        layout = random_layout(seed, i)
+        goals = default_goals(layout)
+        rng = np.random.default_rng([seed, i, 1])
+        g_y = goals[rng.integers(len(goals))]
+        g_r = g_y if rng.random() < 0.5 else goals[rng.integers(len(goals))]
+        for x in SOCIAL_GOALS:
+            out.append(Scenario(0, f"{layout.name}/{x.value}", layout, AgentType(g_y, x), AgentType(g_r),
+                                (2, 1), steps))
+    return out
+
+
+def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
+                steps: int = 30) -> list[dict[str, Any]]:
+    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
+    sets = {f"72 scenarios, levels {a}/{b}":
+            [replace(s.with_levels(a, b), steps=steps) for s in paper_scenarios()] for a, b in LEVEL_SETTINGS}
+    if n_layouts:
+        sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
+    rows = []
+    for set_name, scenarios in sets.items():
+        for label, config in configs.items():
+            per, wall = run_episodes(scenarios, config, workers)
+            frozen = [p["name"] for p in per if p["freezes"]]
+            rows.append({"episodes": set_name, "planner": label, "n": len(per),
+                         "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+                         "wall_s": wall, "workers": workers,
+                         "max_decision_s": max(p["max_decision_s"] for p in per),
+                         "examples": ", ".join(frozen[:4]) or "-"})
+    return rows
+
+
+BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0)
+"""The planner before issue 10: lone values that walk through the other objects, plain argmax."""
+CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig()}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "scenarios"), default="decisions")
+    parser.add_argument("--part", choices=("decisions", "agreement", "freezes"), default="decisions")
+    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
+    parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
+    parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
+    parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
     if args.part == "decisions":
-        for row in decision_rows():
-            print(row)
+        rows = decision_rows()
     elif args.part == "agreement":
-        for row in agreement_rows():
-            print(row)
+        rows = agreement_rows(CANDIDATES, args.steps, tuple(args.worlds.split(",")))
     else:
-        print(scenarios_row())
+        rows = freeze_rows(CANDIDATES, args.layouts)
+    for row in rows:
+        print(row, flush=True)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1, default=str)
     return 0
 
 

@@ -16,8 +16,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, check_level, default_goals
-from socialmdp.world.grid import N_ACTIONS
+from socialmdp.rewards import (
+    SOCIAL_GOALS,
+    AgentType,
+    PhysicalGoal,
+    SocialGoal,
+    check_level,
+    default_goals,
+    goal_distance,
+)
+from socialmdp.world.freezes import goal_reachable
+from socialmdp.world.grid import N_ACTIONS, NOOP
 from socialmdp.world.layout import AGENTS, Layout
 
 
@@ -107,23 +116,40 @@ class SocialAgent:
     def name(self) -> str:
         return AGENTS[self.index]
 
-    def evaluate(self, planner: NestedPlanner) -> tuple[np.ndarray, np.ndarray | None]:
-        """Q values ``[A]`` of its own actions at the planner's root, and the predicted policy
-        ``[H, A]`` of the other under each hypothesis there (None at level 0). Changes nothing."""
+    def evaluate(self, planner: NestedPlanner, state: int = 0) -> tuple[np.ndarray, np.ndarray | None]:
+        """Q values ``[A]`` of its own actions at graph state ``state`` (default: the root), and the
+        predicted policy ``[H, A]`` of the other under each hypothesis there (None at level 0).
+        Changes nothing."""
         if self.level == 0:
-            return planner.level0_q(self.index, self.agent_type)[0], None
+            return planner.level0_q(self.index, self.agent_type)[state], None
         Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
-                                         self.belief.hypotheses, self.belief.probs)
-        return Q[0], predicted
+                                         self.belief.hypotheses, self.belief.probs, state)
+        return Q[state], predicted
 
     def act(self, planner: NestedPlanner) -> int:
         """Choose an action at the planner's root: argmax Q, ties broken by its generator.
 
-        Keeps the predictions of the other's action for the next `observe`.
+        The near-tie rule (`PlannerConfig.noop_margin`): when no-op wins by no more than the
+        margin over the best move, and the robot's own goal is unfinished (d > 0) and reachable
+        alone from here, the robot takes the best move instead. Keeps the predictions of the
+        other's action for the next `observe`.
         """
         q, self._predicted = self.evaluate(planner)
         best = np.flatnonzero(q >= q.max() - 1e-9)
+        margin = planner.config.noop_margin
+        if margin > 0 and NOOP in best and q[NOOP] - np.delete(q, NOOP).max() <= margin \
+                and self._goal_open(planner):
+            moves = np.delete(np.arange(q.size), NOOP)
+            best = moves[q[moves] >= q[moves].max() - 1e-9]
         return int(best[0] if best.size == 1 else self.rng.choice(best))
+
+    def _goal_open(self, planner: NestedPlanner) -> bool:
+        """Is the robot's own goal unfinished and reachable alone from the planner's root?"""
+        cells = planner.graph.cells[:1]
+        goal = self.agent_type.goal
+        if goal_distance(planner.layout, goal, self.index, cells)[0] == 0:
+            return False
+        return goal_reachable(planner.layout, goal, int(cells[0, self.index]), tuple(cells[0]))
 
     def observe(self, other_action: int) -> None:
         """Eq. 5-6: update the belief with the other's action at the state it last planned from."""

@@ -4,11 +4,15 @@ On worlds small enough for exact joint value iteration, run episodes with the fa
 at every visited state and for every robot, recompute the decision with the exact solver
 from the same belief, and count a match when the fast action is among the exact optimal
 actions (within 1e-6 of the exact maximum: ties are real in symmetric grids).
+
+The exact planner is built once per world on the whole reachable space from the start, so
+every state an episode visits is in it; its nested models do not depend on the beliefs and are
+solved once for all episodes and steps (only each robot's belief mixture is re-solved).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -20,6 +24,27 @@ from socialmdp.world.transition import step
 
 
 @dataclass(frozen=True)
+class Mismatch:
+    """One decision where the fast action is not exact-optimal.
+
+    Attributes:
+        pair: Index of the episode's type pair.
+        t: Step.
+        robot: The deciding robot.
+        cells: The state.
+        fast_action: What the fast planner chose.
+        exact_q: ``[A]`` the exact Q at that state.
+    """
+
+    pair: int
+    t: int
+    robot: int
+    cells: tuple[int, ...]
+    fast_action: int
+    exact_q: tuple[float, ...]
+
+
+@dataclass(frozen=True)
 class AgreementResult:
     """Counts of matching decisions.
 
@@ -27,65 +52,68 @@ class AgreementResult:
         matches: Decisions where the fast action is exact-optimal.
         decisions: Decisions compared.
         by_social: ``{social goal: (matches, decisions)}`` of the robot deciding.
+        by_robot: ``((matches, decisions) of yellow, (matches, decisions) of red)``.
+        mismatches: Every disagreement, for diagnosis.
     """
 
     matches: int
     decisions: int
     by_social: dict[str, tuple[int, int]]
+    by_robot: tuple[tuple[int, int], tuple[int, int]] = ((0, 0), (0, 0))
+    mismatches: tuple[Mismatch, ...] = field(default=(), repr=False)
 
     @property
     def rate(self) -> float:
         return self.matches / max(self.decisions, 1)
 
 
-def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]], levels: tuple[int, int],
-              steps: int, fast: PlannerConfig = PlannerConfig(), seed: int = 0) -> AgreementResult:
+def exact_planner(layout: Layout, fast: PlannerConfig = PlannerConfig()) -> NestedPlanner:
+    """The exact reference for ``layout``: the whole space reachable from the start, solved lazily."""
+    return NestedPlanner(layout, layout.initial_cells(), replace(fast, solver="exact"))
+
+
+def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]],
+              levels: tuple[int, int] | list[tuple[int, int]], steps: int,
+              fast: PlannerConfig = PlannerConfig(), seed: int = 0,
+              exact: NestedPlanner | None = None) -> AgreementResult:
     """Compare fast and exact decisions along fast-planner episodes.
 
     Args:
         layout: A world small enough for the exact solver (a few 10^4 joint states).
         pairs: ``(yellow type, red type)`` per episode.
-        levels: Both robots' levels.
+        levels: Both robots' levels, for every pair or one ``(yellow, red)`` per pair.
         steps: Episode length.
         fast: The fast planner's settings; the exact planner uses the same but ``solver="exact"``.
         seed: Seeds the robots' tie-breaking.
+        exact: A prebuilt `exact_planner` for ``layout`` (shares its solves across calls).
     """
-    exact = replace(fast, solver="exact")
-    exact_graph = None
-    matches = decisions = 0
+    exact = exact_planner(layout, fast) if exact is None else exact
+    per_pair = [tuple(levels)] * len(pairs) if isinstance(levels[0], int) else list(levels)
     by_social: dict[str, list[int]] = {x.value: [0, 0] for x in SocialGoal}
-    for yellow, red in pairs:
-        agents = make_agents(layout, yellow, red, levels, fast, seed)
+    by_robot = [[0, 0], [0, 0]]
+    mismatches = []
+    for p, ((yellow, red), lv) in enumerate(zip(pairs, per_pair)):
+        agents = make_agents(layout, yellow, red, lv, fast, seed)
         cells = layout.initial_cells()
-        for _ in range(steps):
+        for t in range(steps):
             planner_fast = NestedPlanner(layout, cells, fast)
-            if exact_graph is None:
-                exact_graph = NestedPlanner(layout, cells, exact).graph
-            root = exact_graph.index_of(cells)
-            planner_exact = NestedPlanner(layout, cells, exact, graph=_rerooted(exact_graph, root))
+            at = exact.graph.index_of(cells)
             actions = []
             for agent in agents:
-                q_exact, _ = agent.evaluate(planner_exact)
+                q_exact, _ = agent.evaluate(exact, at)
                 a = agent.act(planner_fast)
                 ok = bool(q_exact[a] >= q_exact.max() - 1e-6)
-                matches += ok
-                decisions += 1
-                tally = by_social[agent.agent_type.social.value]
-                tally[0] += ok
-                tally[1] += 1
+                for tally in (by_social[agent.agent_type.social.value], by_robot[agent.index]):
+                    tally[0] += ok
+                    tally[1] += 1
+                if not ok:
+                    mismatches.append(Mismatch(p, t, agent.index, cells, a, tuple(np.round(q_exact, 6))))
                 actions.append(a)
             agents[0].observe(actions[1])
             agents[1].observe(actions[0])
             cells = step(layout, cells, (actions[0], actions[1]))
-    return AgreementResult(matches, decisions, {k: (v[0], v[1]) for k, v in by_social.items() if v[1]})
-
-
-def _rerooted(graph, root: int):
-    """The same closed graph with state ``root`` moved to index 0 (planners read the root there)."""
-    n = graph.n_states
-    perm = np.arange(n)
-    perm[[0, root]] = perm[[root, 0]]
-    inv = np.empty(n, dtype=np.int64)
-    inv[perm] = np.arange(n)
-    return replace(graph, cells=graph.cells[perm], succ=inv[graph.succ[perm]], depth=graph.depth[perm],
-                   leaf=graph.leaf[perm])
+    matches = by_robot[0][0] + by_robot[1][0]
+    decisions = by_robot[0][1] + by_robot[1][1]
+    return AgreementResult(matches, decisions, {k: (v[0], v[1]) for k, v in by_social.items() if v[1]},
+                           ((by_robot[0][0], by_robot[0][1]), (by_robot[1][0], by_robot[1][1])),
+                           tuple(mismatches))

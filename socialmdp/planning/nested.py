@@ -61,6 +61,12 @@ class PlannerConfig:
         sweeps: Backups the fast solver runs on its graph (default: the depth reached). More
             sweeps than the depth let values circulate through cycles inside the graph
             (e.g. two robots waiting for each other) instead of trusting the leaves.
+        leaf_obstacles: Values beyond the search treat the other objects as obstacles (where
+            they stood at the root); False ignores them (the lone robot walks through them).
+        noop_margin: The near-tie rule of the acting robot: while its own goal is unfinished and
+            reachable, it chooses no-op only if no-op beats its best move by more than this
+            (half a no-op's cost by default; the values beyond the search are estimates, and a
+            no-op that wins by less is a freeze waiting to happen). 0 is the plain argmax.
     """
 
     solver: str = "fast"
@@ -70,6 +76,8 @@ class PlannerConfig:
     state_budget: int = 20_000
     prune_below: float = 1e-4
     sweeps: int | None = None
+    leaf_obstacles: bool = True
+    noop_margin: float = 0.05
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -82,6 +90,8 @@ class PlannerConfig:
             raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
         if not 0.0 <= self.prune_below < 1.0:
             raise ValueError(f"prune_below must lie in [0, 1), got {self.prune_below}")
+        if self.noop_margin < 0:
+            raise ValueError(f"noop_margin must be >= 0, got {self.noop_margin}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -119,6 +129,8 @@ class NestedPlanner:
         self._features: dict[tuple[int, object], np.ndarray] = {}
         self._q_cache: dict[tuple, np.ndarray] = {}
         self._pi_cache: dict[tuple, np.ndarray] = {}
+        self._warm: dict[tuple, np.ndarray] = {}
+        self._lone: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self.n_solves = 0
 
     # ----- rewards on the graph -------------------------------------------------------------
@@ -140,33 +152,67 @@ class NestedPlanner:
         R += ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
         return R if agent == 0 else R.transpose(0, 2, 1)
 
+    def lone_values(self, agent: int, goal) -> tuple[np.ndarray, np.ndarray]:
+        """``(Vr [N], Vc [N])``: robot ``agent``'s lone pursuit of ``goal`` from every graph state.
+
+        With ``config.leaf_obstacles`` the other objects that stand where they stood at the root
+        are obstacles (`single_agent`): at most 2^(objects - 1) lone solves per goal, cached
+        across decisions; an object already moved within the search is left out.
+        """
+        key = (agent, goal)
+        if key not in self._lone:
+            cells = self.graph.cells
+            params = self.config.params
+            others = [o for o, name in enumerate(self.layout.objects) if name != goal.obj]
+            if not self.config.leaf_obstacles or not others:
+                gv = goal_values(self.layout, goal, params)
+                idx = gv.index(self.layout, goal, agent, cells)
+                self._lone[key] = (gv.Vr[idx], gv.Vc[idx])
+                return self._lone[key]
+            here = cells[:, [2 + o for o in others]]                          # [N, O']
+            home = here[0]
+            still = here == home[None, :]                                     # [N, O'] unmoved
+            code = still @ (1 << np.arange(len(others)))                      # [N] subset id
+            Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
+            for subset in np.unique(code):
+                rows = np.flatnonzero(code == subset)
+                blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
+                gv = goal_values(self.layout, goal, params, blocked)
+                idx = gv.index(self.layout, goal, agent, cells[rows])
+                Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
+            self._lone[key] = (Vr, Vc)
+        return self._lone[key]
+
     def leaf_values(self, reward: LinearReward) -> np.ndarray:
         """Estimated value ``[N]`` beyond the horizon: each robot pursues its goal in ``reward`` alone.
 
         ``sum_k w_k Vr_{g_k}(s) + sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
-        values (a robot with no goal term contributes no cost estimate).
+        values (`lone_values`; a robot with no goal term contributes no cost estimate).
         """
-        cells = self.graph.cells
         out = np.zeros(self.graph.n_states)
         goal_of: dict[int, object] = {}
         for k, goal, w in reward.goal_terms:
-            gv = goal_values(self.layout, goal, self.config.params)
-            out += w * gv.Vr[gv.index(self.layout, goal, k, cells)]
+            out += w * self.lone_values(k, goal)[0]
             goal_of.setdefault(k, goal)
         for k, kappa in enumerate(reward.cost_weights):
             if kappa and k in goal_of:
-                goal = goal_of[k]
-                gv = goal_values(self.layout, goal, self.config.params)
-                out += kappa * gv.Vc[gv.index(self.layout, goal, k, cells)]
+                out += kappa * self.lone_values(k, goal_of[k])[1]
         return out
 
     # ----- solving ---------------------------------------------------------------------------
-    def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray) -> np.ndarray:
+    def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray,
+               warm: tuple | None = None) -> np.ndarray:
+        """Q ``[N, A]`` of one MDP on the graph. The exact solver starts policy iteration from the
+        values of the last solve named ``warm`` (a mixture re-solved under an updated belief
+        converges in a few iterations from there), else from the leaf estimate."""
         self.n_solves += 1
         succ = self._succ[agent]
         gamma = self.config.params.gamma
         if self.config.solver == "exact":
-            return exact_q(succ, Rbar, pi_other, gamma, init_values=leaf)
+            Q = exact_q(succ, Rbar, pi_other, gamma, init_values=self._warm.get(warm, leaf))
+            if warm is not None:
+                self._warm[warm] = Q.max(axis=1)
+            return Q
         sweeps = self.config.n_sweeps(self.graph.horizon or self.config.horizon)
         return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, sweeps)
 
@@ -201,7 +247,7 @@ class NestedPlanner:
         return self._pi_cache[key]
 
     def mixture_q(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
-                  belief: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                  belief: np.ndarray, state: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Q of the acting robot under its belief over the other's type (Eq. 4).
 
         ``Q[s, a_i] = sum_h b_h sum_j psi_h[s, a_j] (R_h[s, a_i, a_j] + gamma V[succ[s, a_i, a_j]])``
@@ -213,10 +259,11 @@ class NestedPlanner:
             own: Its type.
             hypotheses: Candidate types of the other robot.
             belief: ``[len(hypotheses)]`` probabilities.
+            state: The graph state the predictions are read at (default: the root).
 
         Returns:
             ``(Q [N, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
-            the other at the root, for the next belief update; NaN rows for hypotheses pruned
+            the other at ``state``, for the next belief update; NaN rows for hypotheses pruned
             (belief below ``config.prune_below``).
         """
         if level < 1:
@@ -239,7 +286,7 @@ class NestedPlanner:
             if not live[h]:
                 continue
             pi_h = self.other_policy(level, agent, own, hyp)
-            root_pi[h] = pi_h[0]
+            root_pi[h] = pi_h[state]
             reward = level_reward(level, agent, own, hyp, self.config.params)
             pkey = self._model_key(level - 1, 1 - agent, hyp, own)
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
@@ -249,7 +296,7 @@ class NestedPlanner:
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         check_policy(pi_bar, "mixture policy of the other")
-        return self._solve(agent, Rbar, pi_bar, leaf), root_pi
+        return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
     def level0_q(self, agent: int, own: AgentType) -> np.ndarray:
         """Q of a level-0 robot (plain MDP, the other uniformly random)."""

@@ -5,20 +5,30 @@ For "object o to landmark L" the state is (robot cell, object cell), ``n_cells**
 the optimal policy of ``r(g) - c(a)``; we keep the discounted sums of the physical reward
 (``Vr``) and of the action cost (``Vc``) under that policy separately, so that any linear
 reward that weights them differently can be estimated beyond the horizon.
+
+``blocked`` cells (the other objects where they stand) are walls for this lone robot: it
+walks round them and cannot push its object into them, while r(g) keeps the layout's own
+distances. With the other objects as obstacles the values are exact for a lone robot that
+leaves them in place; the planner's search covers pushing them out of the way.
+
+The lone MDP is deterministic, so a policy's value is a discounted sum along one path:
+`discounted_path_sum` computes it by pointer doubling (2^12 steps, gamma^4096 < 1e-17) in a
+dozen vectorised gathers, and policy iteration needs no linear solve.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
-from socialmdp.planning.bellman import exact_q, policy_evaluation
 from socialmdp.rewards import PhysicalGoal, RewardParams, action_costs, physical_reward
 from socialmdp.world.grid import neighbour_table
 from socialmdp.world.layout import Layout
 from socialmdp.world.pushing import push_transitions
+
+DOUBLINGS = 12
 
 
 @dataclass(frozen=True)
@@ -43,32 +53,95 @@ class GoalValues:
         return a * layout.n_cells + cells[:, 2 + layout.object_index(goal.obj)]
 
 
-@lru_cache(maxsize=256)
-def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = RewardParams()) -> GoalValues:
-    """Solve the lone robot's MDP for ``goal`` exactly (policy iteration) and split its value."""
+def discounted_path_sum(nxt: np.ndarray, x: np.ndarray, gamma: float) -> np.ndarray:
+    """``V[s] = sum_t gamma^t x[s_t]`` along the deterministic chain ``s_{t+1} = nxt[s_t]``, ``s_0 = s``.
+
+    Pointer doubling: after k rounds ``acc`` sums 2^k steps and ``jump`` is the 2^k-th successor.
+    """
+    acc = x.astype(float).copy()
+    jump = nxt.copy()
+    g = gamma
+    for _ in range(DOUBLINGS):
+        acc = acc + g * acc[jump]
+        jump = jump[jump]
+        g *= g
+    return acc
+
+
+def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: float,
+                                   init_values: np.ndarray | None = None, max_iter: int = 500) -> np.ndarray:
+    """Optimal policy ``[n]`` of a deterministic MDP, ``succ [n, A]``, ``reward [n, A]``.
+
+    Starts from the greedy policy of ``init_values`` (default: of the immediate reward). A state
+    keeps its action unless another is better by more than 1e-10, so the loop ends.
+    """
+    rows = np.arange(succ.shape[0])
+    start = reward if init_values is None else reward + gamma * init_values[succ]
+    policy = start.argmax(axis=1)
+    for _ in range(max_iter):
+        V = discounted_path_sum(succ[rows, policy], reward[rows, policy], gamma)
+        Q = reward + gamma * V[succ]
+        better = Q.max(axis=1) > Q[rows, policy] + 1e-10
+        if not better.any():
+            return policy
+        policy = np.where(better, Q.argmax(axis=1), policy)
+    raise RuntimeError(f"policy iteration did not converge in {max_iter} iterations")
+
+
+def _lone_transitions(layout: Layout, pushing: bool, blocked: frozenset[int]) -> np.ndarray:
+    """``[n_states, A]`` successors of the lone robot with ``blocked`` cells as walls."""
+    if blocked:
+        walls = list(layout.walls)
+        for c in blocked:
+            walls[c] = True
+        layout = replace(layout, walls=tuple(walls))
+    if pushing:
+        return push_transitions(layout)
+    nb = neighbour_table(layout)
+    return np.where(nb >= 0, nb, np.arange(layout.n_cells)[:, None])
+
+
+def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = RewardParams(),
+                blocked: frozenset[int] = frozenset()) -> GoalValues:
+    """Solve the lone robot's MDP for ``goal`` exactly and split its value into reward and cost.
+
+    Cached (one key however the arguments are passed).
+
+    Args:
+        layout: The world.
+        goal: The robot's goal.
+        params: Reward constants.
+        blocked: Cells the lone robot treats as walls (the other objects).
+    """
+    return _goal_values(layout, goal, params, frozenset(blocked))
+
+
+@lru_cache(maxsize=4096)
+def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
+                 blocked: frozenset[int]) -> GoalValues:
     goal.validate(layout)
+    pushing = goal.obj is not None
+    succ = _lone_transitions(layout, pushing, blocked)
     # The lone robot's states as joint states (robot in yellow's slot, the goal's object in its
     # own), so that r(g) comes from the one definition in `socialmdp.rewards`.
-    if goal.obj is None:
-        succ = np.where(neighbour_table(layout) >= 0, neighbour_table(layout),
-                        np.arange(layout.n_cells)[:, None])
-        robot, obj = np.arange(layout.n_cells), None
-    else:
-        succ = push_transitions(layout)
+    if pushing:
         robot, obj = np.divmod(np.arange(layout.n_cells ** 2), layout.n_cells)
+    else:
+        robot, obj = np.arange(layout.n_cells), None
     cells = np.zeros((robot.size, layout.n_entities), dtype=np.int64)
     cells[:, 0] = robot
     if obj is not None:
         cells[:, 2 + layout.object_index(goal.obj)] = obj
-    r = physical_reward(layout, goal, 0, cells, params)                   # [n_states]
+    r_after = physical_reward(layout, goal, 0, cells, params)[succ]          # [n, A]
     c = action_costs(params)                                             # [A]
-    n, n_a = succ.shape
-    # Own-first shapes with a dummy "other" axis of size 1 that always acts deterministically.
-    succ3 = succ[:, :, None]
-    r_after = r[succ]                                                    # [n, A]
-    one = np.ones((n, 1))
-    Q = exact_q(succ3, r_after - c[None, :], one, params.gamma)
-    policy = Q.argmax(axis=1)
-    Vr = policy_evaluation(succ3, r_after, one, policy, params.gamma)
-    Vc = policy_evaluation(succ3, np.broadcast_to(c, (n, n_a)).copy(), one, policy, params.gamma)
-    return GoalValues(Vr=Vr, Vc=Vc, pushing=goal.obj is not None)
+    # Obstacles change the values locally: start from the policy of the world without them.
+    init = None
+    if blocked:
+        free = goal_values(layout, goal, params)
+        init = free.Vr - free.Vc
+    policy = deterministic_policy_iteration(succ, r_after - c[None, :], params.gamma, init)
+    rows = np.arange(succ.shape[0])
+    nxt = succ[rows, policy]
+    Vr = discounted_path_sum(nxt, r_after[rows, policy], params.gamma)
+    Vc = discounted_path_sum(nxt, c[policy], params.gamma)
+    return GoalValues(Vr=Vr, Vc=Vc, pushing=pushing)

@@ -67,7 +67,8 @@ def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,
     states = np.asarray(states, dtype=np.int64)
     actions = np.asarray(actions, dtype=np.int64)
     if states.ndim != 2 or actions.ndim != 2 or states.shape[0] != actions.shape[0] + 1:
-        raise ValueError(f"states must be [T + 1, E] and actions [T, 2], got {states.shape} and {actions.shape}")
+        raise ValueError(f"states must be [T + 1, E] and actions [T, 2], "
+                         f"got {states.shape} and {actions.shape}")
     before = states[:-1]
     still = (states[1:] == before).all(axis=1)                                  # [T]
     out = np.zeros(actions.shape, dtype=bool)
