@@ -169,14 +169,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
     parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
+    parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
     parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
+    configs = {name: CANDIDATES[name] for name in args.planners.split(",")}
     if args.part == "decisions":
-        rows = decision_rows()
+        rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
-        rows = agreement_rows(CANDIDATES, args.steps, tuple(args.worlds.split(",")))
+        rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")))
     else:
-        rows = freeze_rows(CANDIDATES, args.layouts)
+        rows = freeze_rows(configs, args.layouts)
     for row in rows:
         print(row, flush=True)
     if args.json:

@@ -65,40 +65,48 @@ def table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(out)
 
 
+PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
+            "default: lone values with the other objects as obstacles and the near-tie rule (docs/MODEL.md)")
+
+
 def decisions_section() -> str:
     from benchmarks import planning_bench as pb
 
+    rows = [{"planner": name, **row}
+            for name, config in pb.CANDIDATES.items() for row in pb.decision_rows(config)]
     return "\n".join([
         "## Planning: seconds per decision\n",
-        "Yellow's decisions (graph building included) along scenario 35, 8 per level, red at level 0; "
-        "default planner (horizon 6, state budget 20,000, hypotheses below 1e-4 pruned). Peak RSS is "
-        "the benchmark process's so far. Target: level 2 within 1 s median, peak memory <= 4 GiB.\n",
-        table(pb.decision_rows())])
+        "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
+        "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
+        f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
+        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB.\n",
+        table(rows)])
 
 
 def agreement_section() -> str:
     from benchmarks import planning_bench as pb
-    from socialmdp.planning.nested import PlannerConfig
 
     return "\n".join([
         "## Planning: fast against exact solver\n",
         "Share of decisions (both robots, every step) where the fast planner's action is optimal for "
-        "the exact joint solver from the same belief; yellow at level 2 with each of the six social "
-        "goals, red neutral at level 1, 4 steps each. Target >= 95%.\n",
-        table(pb.agreement_rows(configs=(PlannerConfig(),), steps=4)),
-        "\nThe same on small5 with 18 backups (values circulate through waiting cycles instead of "
-        "trusting the leaves):\n",
-        table(pb.agreement_rows(configs=(PlannerConfig(sweeps=18),), steps=4, layouts=("small5",)))])
+        "the exact joint solver from the same belief (`planning/agreement.py`). Per world and pairing, 11 "
+        "episodes of 5 steps: yellow with each of the six social goals at level 2 against a neutral red "
+        "at level 1, then red with each of the five social goals at level 2 against a neutral yellow at "
+        f"level 1. {PLANNERS}. Target >= 95% on each row.\n",
+        table(pb.agreement_rows(pb.CANDIDATES, steps=5))])
 
 
 def scenarios_section() -> str:
     from benchmarks import planning_bench as pb
 
     return "\n".join([
-        "## Planning: the 72 scenarios\n",
-        "30 steps each, discrete, yellow level 2, red level 1, end to end on two worker processes. "
-        "Target: within 10 minutes.\n",
-        table([pb.scenarios_row()])])
+        "## Planning: freezes, and the 72 scenarios end to end\n",
+        "30 steps per episode, discrete, two worker processes. A freeze (`world/freezes.py`): a robot "
+        "with an unfinished goal it could still reach alone no-ops 5 steps in a row while nothing moves. "
+        "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
+        "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
+        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes.\n",
+        table(pb.freeze_rows(pb.CANDIDATES, n_layouts=50))])
 
 
 def module_section(title: str, module: str) -> Callable[[], str]:

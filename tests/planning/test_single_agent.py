@@ -65,3 +65,27 @@ def test_other_objects_as_obstacles_equal_walls_there():
 
 def test_cache_is_one_key_however_called():
     assert goal_values(WORLD, AXE_TREE) is goal_values(WORLD, AXE_TREE, RewardParams(), frozenset())
+
+
+GAP = parse_layout("""
+T..#...
+...#.A.
+...L..Y
+R..#..C
+""", name="gap")
+
+
+def test_planner_leaf_values_see_an_object_in_the_way():
+    """The log stands in the gap the axe must go through: with obstacles the lone value drops,
+    and in graph states where the search has pushed the log away it is the free value again."""
+    from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+
+    goal = PhysicalGoal("tree", "axe")
+    seen = NestedPlanner(GAP, GAP.initial_cells(), PlannerConfig(horizon=3))
+    blind = NestedPlanner(GAP, GAP.initial_cells(), PlannerConfig(horizon=3, leaf_obstacles=False))
+    v_seen, v_blind = seen.lone_values(0, goal)[0], blind.lone_values(0, goal)[0]
+    log = 2 + GAP.object_index("log")
+    home = seen.graph.cells[:, log] == GAP.object_cells[GAP.object_index("log")]
+    assert (v_seen[home] <= v_blind[home] + 1e-9).all()
+    assert v_seen[0] < v_blind[0] - 1.0
+    assert np.allclose(v_seen[~home], v_blind[~home])
