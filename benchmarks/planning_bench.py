@@ -70,12 +70,13 @@ def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], 
 
 
 def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
-                   worlds: tuple[str, ...] = AGREEMENT_WORLDS) -> list[dict[str, Any]]:
+                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None) -> list[dict[str, Any]]:
     """Share of decisions where the fast action is exact-optimal, per world, pairing and planner.
 
     Pairings (each world has one object): ``same`` gives both robots the same goal (as scenarios
     37-72 do), ``opposed`` sends the object to different landmarks (a tug of war). Each pairing
     runs `agreement_pairs`: 11 episodes of ``steps`` steps, both robots' decisions compared.
+    ``log``, if given, is called with a line per episode (progress of a long run).
     """
     rows = []
     for name in worlds:
@@ -86,14 +87,31 @@ def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
             pairs, levels = agreement_pairs(goals[0], red_goal)
             for label, config in configs.items():
                 t0 = time.perf_counter()
-                result = agreement(layout, pairs, levels, steps, config, exact=exact)
-                rows.append({"world": name, "pairing": pairing, "planner": label, "agreement": result.rate,
-                             "decisions": result.decisions,
-                             "yellow": "{}/{}".format(*result.by_robot[0]),
-                             "red": "{}/{}".format(*result.by_robot[1]),
-                             "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
-                             "seconds": time.perf_counter() - t0})
+                parts = []
+                for pair, lv in zip(pairs, levels):
+                    parts.append(agreement(layout, [pair], lv, steps, config, exact=exact))
+                    if log is not None:
+                        misses = [(m.t, m.robot, m.fast_action, m.exact_q) for m in parts[-1].mismatches]
+                        log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
+                            f"{parts[-1].matches}/{parts[-1].decisions} mismatches {misses}")
+                rows.append({"world": name, "pairing": pairing, "planner": label,
+                             **_agreement_summary(parts), "seconds": time.perf_counter() - t0})
     return rows
+
+
+def _agreement_summary(parts: list) -> dict[str, Any]:
+    """Totals of several `AgreementResult`: rate, decisions, per robot, per social goal."""
+    m = sum(p.matches for p in parts)
+    n = sum(p.decisions for p in parts)
+    robots = [(sum(p.by_robot[k][0] for p in parts), sum(p.by_robot[k][1] for p in parts)) for k in (0, 1)]
+    social: dict[str, list[int]] = {}
+    for p in parts:
+        for k, (a, b) in p.by_social.items():
+            acc = social.setdefault(k, [0, 0])
+            acc[0] += a
+            acc[1] += b
+    return {"agreement": m / max(n, 1), "decisions": n, "yellow": "{}/{}".format(*robots[0]),
+            "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
 
 
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
@@ -176,7 +194,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.part == "decisions":
         rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
-        rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")))
+        rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
+                              log=lambda line: print(line, flush=True))
     else:
         rows = freeze_rows(configs, args.layouts)
     for row in rows:
