@@ -70,7 +70,8 @@ def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], 
 
 
 def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
-                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None) -> list[dict[str, Any]]:
+                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
+                   pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
     """Share of decisions where the fast action is exact-optimal, per world, pairing and planner.
 
     Pairings (each world has one object): ``same`` gives both robots the same goal (as scenarios
@@ -84,6 +85,8 @@ def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
         goals = default_goals(layout)
         exact = exact_planner(layout)
         for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
+            if pairing not in pairings:
+                continue
             pairs, levels = agreement_pairs(goals[0], red_goal)
             for label, config in configs.items():
                 t0 = time.perf_counter()
@@ -187,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
     parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
+    parser.add_argument("--pairings", default="same,opposed")
     parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
     parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
@@ -195,7 +199,8 @@ def main(argv: list[str] | None = None) -> int:
         rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
         rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
-                              log=lambda line: print(line, flush=True))
+                              log=lambda line: print(line, flush=True),
+                              pairings=tuple(args.pairings.split(",")))
     else:
         rows = freeze_rows(configs, args.layouts)
     for row in rows:
