@@ -59,13 +59,10 @@ def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
 
 def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], list[tuple[int, int]]]:
     """Every social goal on each robot in turn, the social robot at level 2 and the other neutral at 1."""
-    pairs, levels = [], []
-    for x in SOCIAL_GOALS:
-        pairs.append((AgentType(goal_y, x), AgentType(goal_r)))
-        levels.append((2, 1))
-    for x in SOCIAL_GOALS[1:]:
-        pairs.append((AgentType(goal_y), AgentType(goal_r, x)))
-        levels.append((1, 2))
+    pairs, levels = [(AgentType(goal_y), AgentType(goal_r))], [(2, 1)]
+    for x in SOCIAL_GOALS[1:]:                               # alternating, so a partial run covers both
+        pairs += [(AgentType(goal_y, x), AgentType(goal_r)), (AgentType(goal_y), AgentType(goal_r, x))]
+        levels += [(2, 1), (1, 2)]
     return pairs, levels
 
 
@@ -88,17 +85,21 @@ def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
             if pairing not in pairings:
                 continue
             pairs, levels = agreement_pairs(goals[0], red_goal)
-            for label, config in configs.items():
-                t0 = time.perf_counter()
-                parts = []
-                for pair, lv in zip(pairs, levels):
-                    parts.append(agreement(layout, [pair], lv, steps, config, exact=exact))
+            parts: dict[str, list] = {label: [] for label in configs}
+            seconds = dict.fromkeys(configs, 0.0)
+            for pair, lv in zip(pairs, levels):
+                for label, config in configs.items():          # interleaved: partial runs stay paired
+                    t0 = time.perf_counter()
+                    parts[label].append(agreement(layout, [pair], lv, steps, config, exact=exact))
+                    seconds[label] += time.perf_counter() - t0
                     if log is not None:
-                        misses = [(m.t, m.robot, m.fast_action, m.exact_q) for m in parts[-1].mismatches]
+                        last = parts[label][-1]
+                        misses = [(m.t, m.robot, m.fast_action, m.exact_q) for m in last.mismatches]
                         log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
-                            f"{parts[-1].matches}/{parts[-1].decisions} mismatches {misses}")
+                            f"{last.matches}/{last.decisions} mismatches {misses}")
+            for label in configs:
                 rows.append({"world": name, "pairing": pairing, "planner": label,
-                             **_agreement_summary(parts), "seconds": time.perf_counter() - t0})
+                             **_agreement_summary(parts[label]), "seconds": seconds[label]})
     return rows
 
 
@@ -131,13 +132,19 @@ def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
             "max_decision_s": max(decisions)}
 
 
-def run_episodes(scenarios: list[Scenario], config: PlannerConfig, workers: int = 2,
-                 k: int = DEFAULT_K) -> tuple[list[dict[str, Any]], float]:
-    """Each scenario once, on ``workers`` processes; per-episode freezes and seconds, and wall time."""
-    t0 = time.perf_counter()
+def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
+                 k: int = DEFAULT_K, log=None) -> dict[str, list[dict[str, Any]]]:
+    """Each scenario under each planner (interleaved, so partial runs stay paired) on ``workers``
+    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode."""
+    jobs = [(s, config, k) for s in scenarios for config in configs.values()]
+    labels = [label for _ in scenarios for label in configs]
+    out: dict[str, list[dict[str, Any]]] = {label: [] for label in configs}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        out = list(pool.map(_episode, [(s, config, k) for s in scenarios]))
-    return out, time.perf_counter() - t0
+        for label, result in zip(labels, pool.map(_episode, jobs)):
+            out[label].append(result)
+            if log is not None:
+                log(f"{label} {result}")
+    return out
 
 
 def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
@@ -160,21 +167,24 @@ def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> lis
 
 
 def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
-                steps: int = 30) -> list[dict[str, Any]]:
+                steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
+                log=None) -> list[dict[str, Any]]:
     """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
     sets = {f"72 scenarios, levels {a}/{b}":
-            [replace(s.with_levels(a, b), steps=steps) for s in paper_scenarios()] for a, b in LEVEL_SETTINGS}
+            [replace(s.with_levels(a, b), steps=steps) for s in paper_scenarios()] for a, b in level_settings}
     if n_layouts:
         sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
     rows = []
     for set_name, scenarios in sets.items():
-        for label, config in configs.items():
-            per, wall = run_episodes(scenarios, config, workers)
+        t0 = time.perf_counter()
+        per_planner = run_episodes(scenarios, configs, workers, log=log)
+        wall = time.perf_counter() - t0
+        for label, per in per_planner.items():
             frozen = [p["name"] for p in per if p["freezes"]]
             rows.append({"episodes": set_name, "planner": label, "n": len(per),
                          "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
-                         "wall_s": wall, "workers": workers,
-                         "max_decision_s": max(p["max_decision_s"] for p in per),
+                         "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
+                         "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
                          "examples": ", ".join(frozen[:4]) or "-"})
     return rows
 
@@ -191,6 +201,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
     parser.add_argument("--pairings", default="same,opposed")
+    parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
+    parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
     parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
@@ -202,7 +214,9 @@ def main(argv: list[str] | None = None) -> int:
                               log=lambda line: print(line, flush=True),
                               pairings=tuple(args.pairings.split(",")))
     else:
-        rows = freeze_rows(configs, args.layouts)
+        settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
+        rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings,
+                           log=lambda line: print(line, flush=True))
     for row in rows:
         print(row, flush=True)
     if args.json:
