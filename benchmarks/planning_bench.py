@@ -168,10 +168,11 @@ def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> lis
 
 def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
                 steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
-                log=None) -> list[dict[str, Any]]:
+                log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
     """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
-    sets = {f"72 scenarios, levels {a}/{b}":
-            [replace(s.with_levels(a, b), steps=steps) for s in paper_scenarios()] for a, b in level_settings}
+    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+    sets = {f"{len(chosen)} scenarios, levels {a}/{b}":
+            [replace(s.with_levels(a, b), steps=steps) for s in chosen] for a, b in level_settings}
     if n_layouts:
         sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
     rows = []
@@ -203,6 +204,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pairings", default="same,opposed")
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
     parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
     parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
@@ -215,7 +217,8 @@ def main(argv: list[str] | None = None) -> int:
                               pairings=tuple(args.pairings.split(",")))
     else:
         settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
-        rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings,
+        numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
+        rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
     for row in rows:
         print(row, flush=True)
