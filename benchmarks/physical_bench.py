@@ -46,11 +46,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.bridge import tasks_for_step
-from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot, run_physical
+from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot
 from socialmdp.physical.scene import build_scene
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import Scenario, paper_scenario
+from socialmdp.settings import PhysicsSettings, Settings
 from socialmdp.trajectory import Trajectory
 from socialmdp.world.random_layouts import random_layouts
 
@@ -87,6 +89,11 @@ def planning_seconds(traj: Trajectory) -> float:
     return sum(sum(s.seconds) + s.graph_seconds for s in traj.steps)
 
 
+def _settings(config: PlannerConfig, seed: int, steps: int, frames: bool = True) -> Settings:
+    return Settings(planner=config, physics=PhysicsSettings(compare_discrete=False, frames=frames), seed=seed,
+                    steps=steps)
+
+
 def random_scenario(index: int, seed: int = RANDOM_SEED) -> Scenario:
     """Random layout ``index`` of ``seed`` with paper scenario ``1 + 7 index mod 72``'s goals and levels."""
     layout = random_layouts(index + 1, seed)[index]
@@ -97,7 +104,7 @@ def episode_row(bench: str, key: int, config: PlannerConfig, steps: int, seed: i
     """One physical episode's counts: paper scenario ``key`` ("reliability") or random layout ``key``."""
     scenario = paper_scenario(key) if bench == "reliability" else random_scenario(key)
     t0 = time.perf_counter()
-    traj = run_physical(scenario, config, seed=seed, steps=steps, compare_discrete=False, frame_fps=0)
+    traj = run_physical(scenario, _settings(config, seed, steps, frames=False))
     rep = traj.physical_report
     tot = rep["totals"]
     row = {"bench": bench, ("scenario" if bench == "reliability" else "layout"): key}
@@ -229,7 +236,7 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
     """The speed episode: its planning time, then loop and bare stepping side by side."""
     scenario = paper_scenario(scenario_number)
     t0 = time.perf_counter()
-    traj = run_physical(scenario, config, seed=seed, steps=steps, compare_discrete=False)
+    traj = run_physical(scenario, _settings(config, seed, steps))
     episode_wall = time.perf_counter() - t0
     sim = traj.physical["sim_time"]
     log: list = []
