@@ -17,14 +17,18 @@ from typing import Any
 
 import numpy as np
 
+from socialmdp.env.episode import run_episode
+from socialmdp.env.freeze_recorder import FreezeRecorder
+from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import agreement, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, default_goals
 from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
-from socialmdp.simulate import run_discrete
+from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout, default_layout
-from socialmdp.world.freezes import DEFAULT_K, find_freezes
+from socialmdp.world.freezes import DEFAULT_K
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
@@ -121,11 +125,11 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
     t0 = time.perf_counter()
-    traj = run_discrete(scenario, config)
+    trajectory, frozen = TrajectoryRecorder(), FreezeRecorder(k)
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory, frozen))
     seconds = time.perf_counter() - t0
-    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
-    actions = np.array([s.actions for s in traj.steps])
-    freezes = find_freezes(scenario.layout, states, actions, (scenario.yellow.goal, scenario.red.goal), k)
+    traj, freezes = trajectory.trajectory, frozen.freezes
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
             "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,

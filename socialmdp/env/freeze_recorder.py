@@ -1,0 +1,48 @@
+"""A recorder that runs the freeze detector (`socialmdp.world.freezes`) on the episode it watches."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from socialmdp.env.episode import EpisodeEnd, EpisodeStart, Recorder
+from socialmdp.trajectory import StepRecord
+from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes
+
+
+class FreezeRecorder(Recorder):
+    """Collects each step's state and actions and, at the end, the episode's freezes.
+
+    Args:
+        k: Consecutive frozen steps that make a freeze.
+
+    Attributes:
+        freezes: The `Freeze` runs found, set by `finish` (empty before).
+    """
+
+    def __init__(self, k: int = DEFAULT_K) -> None:
+        self.k = k
+        self.freezes: list[Freeze] = []
+        self._states: list[tuple[int, ...]] = []
+        self._actions: list[tuple[int, int]] = []
+
+    def start(self, episode: EpisodeStart) -> None:
+        self._scenario = episode.scenario
+        self._states, self._actions, self.freezes = [], [], []
+
+    def on_step(self, record: StepRecord) -> None:
+        self._states.append(tuple(record.cells))
+        self._actions.append(tuple(record.actions))
+
+    def finish(self, end: EpisodeEnd) -> None:
+        if not self._actions:
+            return
+        s = self._scenario
+        states = np.array(self._states + [tuple(end.final_cells)])
+        goals = (s.yellow.goal, s.red.goal)
+        self.freezes = find_freezes(s.layout, states, np.array(self._actions), goals, self.k)
+
+    def to_dict(self) -> list[dict[str, int | str]]:
+        """The freezes as JSON-ready dicts: robot name, first step, length."""
+        from socialmdp.world.layout import AGENTS
+
+        return [{"robot": AGENTS[f.robot], "start": f.start, "length": f.length} for f in self.freezes]
