@@ -25,9 +25,8 @@ from socialmdp.inference.evaluation import (
 )
 from socialmdp.inference.observer import SOCIAL_NAMES
 
-COMMAND = (".venv/bin/python -m socialmdp.inference.cli evaluate --out renders/evaluation "
-           "--also-levels 2 1 --docs docs/EVALUATION.md")
-"""The command that regenerates the report (``socialmdp evaluate ...`` once wired into the main CLI)."""
+COMMAND = "socialmdp evaluate --out renders/evaluation --docs docs/EVALUATION.md --workers 2"
+"""The command that regenerates the report."""
 
 METHOD = """\
 ## What is measured
@@ -125,8 +124,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
 
     out = ["# Evaluation of the observers (paper Table II, Figs. 2-3)\n\n",
            f"Regenerate with:\n\n```\n{COMMAND}\n```\n\n",
-           f"(this file was written by `{command}`; `socialmdp evaluate` takes the same arguments once wired "
-           "into the main CLI; `--physical --trajectories DIR` scores physical trajectory files.)\n\n",
+           f"(this file was written by `{command}`; `--physical --trajectories DIR` scores physical "
+           "trajectory files.)\n\n",
            f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
            f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
            f"{_steps_text(run)} steps. "

@@ -84,6 +84,20 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
     return {k: Episode.from_json(json.loads(paths[k].read_text())) for k in keys}
 
 
+def export_scenarios(scenarios: Sequence[Scenario], config: PlannerConfig, seed: int, steps: int,
+                     out: Path) -> Path:
+    """Copy each paper scenario's run to ``out/scenarios/scenario_NN.json`` with its number, so that
+    ``socialmdp evaluate --trajectories out/scenarios`` scores the very trajectories judged here."""
+    folder = out / "scenarios"
+    folder.mkdir(parents=True, exist_ok=True)
+    for s in scenarios:
+        key = RunKey(s.layout, s.yellow, s.red, s.levels)
+        data = json.loads((out / "runs" / f"{run_digest(key, config, seed, steps)}.json").read_text())
+        data["scenario"]["number"], data["scenario"]["name"] = s.number, s.name
+        atomic_write(folder / f"scenario_{s.number:02d}.json", lambda p, d=data: p.write_text(json.dumps(d)))
+    return folder
+
+
 def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:
     return [(f"{s.number:02d}", RunKey(s.layout, s.yellow, s.red, s.levels)) for s in scenarios]
 
@@ -216,6 +230,8 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     keys = runs_needed(k for _, k in cases)
     out = Path(args.out)
     episodes = run_all(keys, config, args.seed, args.steps, out, args.workers)
+    if not args.random:
+        export_scenarios(scenarios, config, args.seed, args.steps, out)
     found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)}

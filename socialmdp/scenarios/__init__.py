@@ -27,6 +27,19 @@ DEFAULT_STEPS = 30
 DIFFERENT_OBJECTS = ("axe", "log")
 BLANK_LANDMARKS = ("tree", "construction_site")
 SAME_GOAL = PhysicalGoal(landmark="tree", obj="bucket")
+DEMO_SCENARIOS: dict[str, int] = {
+    "neutral": 6,
+    "cooperation": 7,
+    "conflict": 14,
+    "competition": 21,
+    "coercion": 28,
+    "exchange": 35,
+}
+"""One paper scenario per interaction for ``make demo``: for each interaction the first scenario in which
+both robots hold it (neutral: both hold none); tests/test_demo_signatures.py judges their signatures
+over the demo's steps."""
+DEMO_STEPS = 10
+"""Discrete steps of each demo video."""
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.episode import Frame, PhysicalTrajectory
 from socialmdp.physical.scene import ROOT_BODY
-from socialmdp.scenarios import Scenario
+from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, Scenario
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.settings import (
     CAMERAS,
@@ -496,27 +496,13 @@ def paper_jobs(
     return scenario_jobs(choices, settings, stem_prefix=stem_prefix)
 
 
-#: The demo's scenario for each social interaction: in each, both robots have that social goal (different
-#: physical goals, so that the interaction, not a shared goal, drives what they do). Numbers of the paper's
-#: 72 (``data/scenarios_72.csv``): the diagonal of its first half.
-DEMO_SCENARIOS: Mapping[str, int] = {
-    "neutral": 6,
-    "cooperation": 7,
-    "conflict": 14,
-    "competition": 21,
-    "coercion": 28,
-    "exchange": 35,
-}
+#: The demo's scenarios (one per interaction) and its steps are `socialmdp.scenarios.DEMO_SCENARIOS` and
+#: `DEMO_STEPS`: data the MuJoCo-free tests judge the signatures of.
 #: Demo videos: quick to make, seen from the front.
 DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fast")
 #: The demo planner's search depth: the planner's default (6). With the state budget and hypothesis
 #: pruning a level-2 decision costs about 0.3 s, no longer worth a shallower search.
 DEMO_HORIZON = 6
-#: Discrete steps of each demo video, instead of the paper's 30. Rendering is the cost: a whole episode
-#: lasts about 170 simulated seconds (5000 frames at 30 fps). Ten steps (about 1,900 frames a video) show
-#: each interaction under way, the exchange's swap included; the six videos took 56 s at 6 steps and
-#: horizon 4, see the README for the measured time of this setting.
-DEMO_STEPS = 10
 
 
 def demo_settings(steps: int | None = DEMO_STEPS, seed: int = 0) -> Settings:
