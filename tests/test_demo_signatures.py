@@ -35,7 +35,8 @@ def test_the_six_demo_videos_differ_pairwise(demo):
     assert distinct_trajectories(episodes[k] for _, k in cases) == len(DEMO_SCENARIOS)
 
 
-ROBOTS = [(n, robot) for name, n in DEMO_SCENARIOS.items() if name != "neutral" for robot in ("yellow", "red")]
+ROBOTS = [(n, robot) for name, n in DEMO_SCENARIOS.items() if name != "neutral"
+          for robot in ("yellow", "red")]
 
 
 @pytest.mark.parametrize("number, robot", [
