@@ -4,6 +4,10 @@ The demo renders `socialmdp.scenarios.DEMO_SCENARIOS` for `DEMO_STEPS` steps wit
 here the same discrete episodes (and each social robot's neutral counterpart) are run and judged by the
 signature rules of docs/SIGNATURES.md. Robots whose signature the model does not show yet are listed in
 `NOT_SHOWN`, measured, as strict expected failures: the day one starts to hold, this test says so.
+
+Marked slow (16 level-2 episodes of 10 steps, minutes on 2 cores; `make test-all`): the verdict rules are
+covered fast by tests/inference/test_signatures.py and each interaction's behaviour in tiny worlds by
+tests/planning/test_behaviour.py.
 """
 
 import pytest
@@ -12,6 +16,8 @@ from socialmdp.inference.signatures import distinct_trajectories, runs_needed, v
 from socialmdp.inference.signatures_cli import paper_cases, run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, paper_scenario
+
+pytestmark = pytest.mark.slow
 
 NOT_SHOWN = {
     (21, "red"): "competition vs competition, different goals: red acts as when neutral",
