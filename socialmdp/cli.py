@@ -95,6 +95,9 @@ def build_parser() -> argparse.ArgumentParser:
     from socialmdp.stimuli.render_cli import add_render_parsers
 
     add_render_parsers(sub)
+    from socialmdp.inference.signatures_cli import add_signatures_parser
+
+    add_signatures_parser(sub)
     add_evaluate_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)

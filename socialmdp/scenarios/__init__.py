@@ -22,11 +22,24 @@ from pathlib import Path
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
 from socialmdp.world.layout import Layout, builtin_layout, load_layout
 
-DEFAULT_LEVELS = (2, 1)
+DEFAULT_LEVELS = (2, 2)
 DEFAULT_STEPS = 30
 DIFFERENT_OBJECTS = ("axe", "log")
 BLANK_LANDMARKS = ("tree", "construction_site")
 SAME_GOAL = PhysicalGoal(landmark="tree", obj="bucket")
+DEMO_SCENARIOS: dict[str, int] = {
+    "neutral": 6,
+    "cooperation": 7,
+    "conflict": 14,
+    "competition": 21,
+    "coercion": 28,
+    "exchange": 35,
+}
+"""One paper scenario per interaction for ``make demo``: for each interaction the first scenario in which
+both robots hold it (neutral: both hold none); tests/test_demo_signatures.py judges their signatures
+over the demo's steps."""
+DEMO_STEPS = 10
+"""Discrete steps of each demo video."""
 
 
 @dataclass(frozen=True)
@@ -85,7 +98,9 @@ def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
         red = AgentType(gr, SocialGoal.parse(row["red_social"]))
         for t in (yellow, red):
             t.goal.validate(layout)
-        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red))
+        levels = (check_level(int(row["yellow_level"]), f"scenario {n} yellow_level"),
+                  check_level(int(row["red_level"]), f"scenario {n} red_level"))
+        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red, levels))
     return out
 
 
