@@ -19,11 +19,26 @@ For each robot, its discrete action at the observed state becomes a short sequen
   (a stalled push, an exhausted time budget) and the episode goes on from whatever state results.
 
 Which moves go through is decided by `socialmdp.world.transition.step`, the one joint transition.
+
+Recovery. A move or push that failed or timed out is reported, and the next decision is taken from the
+observed state as always; if the planner then asks the same robot for the same action from the same
+observed cells, the command is never re-issued unchanged. `Retries` counts, per robot, how many times in a
+row that (cells, action) has failed, and ``tasks_for_step(..., retries=...)`` varies the command:
+
+- retry 1, 3, 5, ...: first a ``GoTo`` to the centre of the robot's own cell facing the move's axis
+  (re-centring a robot left off-centre or turned, the state the controllers start from), then the move;
+- retry 2, 4, ...: ``Hold`` for a step (a robot or object in the way may move off), note ``"held: retry"``.
+
+An object left between cells is read back into its nearest free cell (`episode.observed_state`, with the
+entity listed as ``uncertain``); the next push of it re-aims its line at the next cell's centre (the push
+primitive steers the object onto the line through the target), so it is re-centred by being pushed.
+A robot with a physics fault (`socialmdp.physical.faults`: flipped or stuck) holds: it cannot drive.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 from controllers.tasks import GoTo, Hold, Push, Task
 from socialmdp.physical.scene import Scene
@@ -66,6 +81,33 @@ class RobotTask:
     @property
     def action_name(self) -> str:
         return ACTIONS[self.action]
+
+
+@dataclass
+class Retries:
+    """How many times in a row each robot's command from one observed state has failed (see the module).
+
+    `update` after each step with its start cells, actions and outcomes; `for_step` gives the counts that
+    `tasks_for_step` takes for the next step. A success, another action or other cells reset a robot's count.
+    """
+
+    _last: list[tuple[tuple[int, ...], int] | None] = field(default_factory=lambda: [None, None])
+    _count: list[int] = field(default_factory=lambda: [0, 0])
+
+    def for_step(self, cells: tuple[int, ...], actions: tuple[int, int]) -> tuple[int, int]:
+        """Retries of each robot's command if the step starts in ``cells`` with ``actions``."""
+        key = tuple(int(c) for c in cells)
+        out = [self._count[k] if self._last[k] == (key, int(a)) else 0 for k, a in enumerate(actions)]
+        return out[0], out[1]
+
+    def update(self, cells: tuple[int, ...], actions: tuple[int, int], outcomes: tuple[str, str]) -> None:
+        """Record a step: ``outcomes[k]`` is ``"done"``, ``"failed"`` or ``"timeout"``."""
+        counts = self.for_step(cells, actions)
+        key = tuple(int(c) for c in cells)
+        for k, (a, outcome) in enumerate(zip(actions, outcomes, strict=True)):
+            failed = outcome != "done" and int(a) != NOOP
+            self._last[k] = (key, int(a)) if failed else None
+            self._count[k] = counts[k] + 1 if failed else 0
 
 
 def offset_center(scene: Scene, cell: int, action: int, cells: int = 1) -> tuple[float, float]:
@@ -126,6 +168,8 @@ def tasks_for_step(
     infeasible: str = "hold",
     hold_time: float = DEFAULT_HOLD_TIME,
     timeout: float | None = None,
+    retries: tuple[int, int] = (0, 0),
+    disabled: tuple[bool, bool] = (False, False),
 ) -> tuple[RobotTask, RobotTask]:
     """Map a joint action at a discrete state to one `RobotTask` per robot.
 
@@ -136,6 +180,8 @@ def tasks_for_step(
         infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails.
         hold_time: Simulated seconds of a ``Hold``.
         timeout: Time budget given to every ``GoTo`` and ``Push`` (None: the controllers' defaults).
+        retries: Per robot, how many times in a row this command from these cells has failed (`Retries`).
+        disabled: Per robot, whether a physics fault (flipped, stuck) keeps it from driving: it holds.
 
     Returns:
         ``(yellow_task, red_task)``.
@@ -161,6 +207,12 @@ def tasks_for_step(
                                  "noop"))
             continue
         feasible = nxt[k] != cells[k]
+        if disabled[k] or (retries[k] > 0 and retries[k] % 2 == 0):
+            why = "robot disabled by a physics fault" if disabled[k] else \
+                f"retry {retries[k]} of a move that failed from this state"
+            out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), feasible, None, cells[k], None,
+                                 f"held: {why}"))
+            continue
         here = cells[k]
         r, c = layout.rowcol(here)
         d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
@@ -177,15 +229,22 @@ def tasks_for_step(
             note = f"attempted: {reason}"
         else:
             note = "push" if pushed is not None else "move"
+        recentre: tuple[Task, ...] = ()
+        if retries[k] > 0:  # odd retry: re-centre on the own cell, facing the move, then try again
+            dx, dy = move_axis(action)
+            cx, cy = scene.cell_centers[here]
+            recentre = (GoTo(float(cx), float(cy), heading=math.atan2(dy, dx), timeout=timeout),)
+            note += f" (retry {retries[k]}: re-centred first)"
         goal_cell = target if feasible else here
         if pushed is None:
             x, y = offset_center(scene, here, action)
-            tasks: tuple[Task, ...] = (GoTo(x, y, timeout=timeout),)
+            tasks: tuple[Task, ...] = (*recentre, GoTo(x, y, timeout=timeout))
             out.append(RobotTask(agent, action, "goto", tasks, feasible, None, goal_cell, None, note))
             continue
         ox, oy = offset_center(scene, here, action, cells=2)
         release = offset_center(scene, here, action) if feasible else None
-        tasks = (Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout, release=release),)
+        tasks = (*recentre, Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout,
+                                 release=release))
         obj_cell = nxt[2 + layout.objects.index(pushed)] if feasible else None
         out.append(RobotTask(agent, action, "push", tasks, feasible, pushed, goal_cell, obj_cell, note))
     return out[0], out[1]

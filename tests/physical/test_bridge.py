@@ -5,7 +5,7 @@ import math
 import pytest
 
 from controllers.tasks import GoTo, Hold, Push
-from socialmdp.physical.bridge import DEFAULT_HOLD_TIME, tasks_for_step
+from socialmdp.physical.bridge import DEFAULT_HOLD_TIME, Retries, tasks_for_step
 from socialmdp.physical.scene import build_scene
 from socialmdp.world.grid import DOWN, LEFT, NOOP, RIGHT, UP
 from socialmdp.world.layout import parse_layout
@@ -135,3 +135,42 @@ def test_bad_arguments_are_named(scene):
     with pytest.raises(ValueError, match="cells must hold 4"):
         tasks_for_step(scene, cells[:3], (NOOP, NOOP))
     assert math.isfinite(DEFAULT_HOLD_TIME)
+
+
+def test_retries_count_one_robots_failures_in_a_row_from_the_same_state():
+    retries = Retries()
+    cells, other = (1, 2, 3, 4), (1, 2, 3, 5)
+    assert retries.for_step(cells, (RIGHT, UP)) == (0, 0)
+    retries.update(cells, (RIGHT, UP), ("timeout", "done"))
+    assert retries.for_step(cells, (RIGHT, UP)) == (1, 0)
+    assert retries.for_step(cells, (LEFT, UP)) == (0, 0)  # another action is a new command
+    assert retries.for_step(other, (RIGHT, UP)) == (0, 0)  # so is another state
+    retries.update(cells, (RIGHT, UP), ("failed", "done"))
+    assert retries.for_step(cells, (RIGHT, UP)) == (2, 0)
+    retries.update(cells, (RIGHT, UP), ("done", "done"))
+    assert retries.for_step(cells, (RIGHT, UP)) == (0, 0)
+    retries.update(cells, (NOOP, UP), ("timeout", "done"))  # a noop never counts as failed
+    assert retries.for_step(cells, (NOOP, UP)) == (0, 0)
+
+
+def test_a_failed_command_is_never_reissued_unchanged(scene):
+    lay = scene.layout
+    cells = lay.initial_cells()
+    commands = [tasks_for_step(scene, cells, (RIGHT, NOOP), retries=(n, 0))[0] for n in range(5)]
+    for before, after in zip(commands, commands[1:]):
+        assert before.tasks != after.tasks
+    first, recentre, held = commands[:3]
+    assert first.note == "push" and len(first.tasks) == 1
+    goto, push = recentre.tasks
+    assert isinstance(goto, GoTo) and (goto.x, goto.y) == pytest.approx(centre(1, 0))
+    assert goto.heading == pytest.approx(0.0)  # facing the push, +x
+    assert push == first.tasks[0] and "retry 1" in recentre.note
+    assert held.kind == "hold" and held.feasible and held.target_cell == cells[0]
+    assert held.note == "held: retry 2 of a move that failed from this state"
+    assert commands[3].tasks == recentre.tasks
+
+
+def test_a_disabled_robot_holds(scene):
+    cells = scene.layout.initial_cells()
+    _, red = tasks_for_step(scene, cells, (NOOP, UP), disabled=(False, True))
+    assert red.kind == "hold" and red.note == "held: robot disabled by a physics fault"
