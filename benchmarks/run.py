@@ -101,6 +101,23 @@ def scenarios_section() -> str:
         table([pb.scenarios_row()])])
 
 
+def physical_section() -> str:
+    from benchmarks import physical_bench as phb
+
+    rows = phb.run()
+    return "\n".join([
+        "## Physical episodes\n",
+        "Closed-loop MuJoCo episodes (`benchmarks/physical_bench.py`, its docstring defines every figure): "
+        "the 72 paper scenarios x 30 steps on the paper's layout and 20 seeded random layouts x 30 steps, "
+        f"default planner and levels, on {phb.DEFAULT_WORKERS} worker processes; a push is delivered when "
+        "its object is read in the intended cell, a step matches when the observed state equals the discrete "
+        "transition's prediction from the observed start. Targets: pushes >= 99 % (72 x 30) and >= 97 % "
+        "(random), steps matching >= 98 % on both, no step at the time limit on the paper's layout, episode "
+        ">= 20x real time, loop <= 1.5x bare `mj_step`. With `PHYSICAL_BASELINE=<git ref>` the 72 x 30 run "
+        "is repeated with that commit's code (a `baseline` total row).\n",
+        table(rows)])
+
+
 def module_section(title: str, module: str) -> Callable[[], str]:
     def section() -> str:
         mod = __import__(module, fromlist=["run"])
@@ -115,7 +132,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
     "scenarios": scenarios_section,
     "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
                              "benchmarks.render_bench"),
-    "physical": module_section("Physical episodes", "benchmarks.physical_bench"),
+    "physical": physical_section,
     "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
 }
 
