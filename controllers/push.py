@@ -364,6 +364,7 @@ class PushPrimitive(WaypointTracker):
             self._finish()
         elif error <= pg.target_tolerance:
             self._phase = _Phase.RELEASE
+            self._best_remaining, self._best_time = math.inf, float(data.time)
         elif remaining > pg.target_tolerance:  # stopped short: push on
             self._begin_push(data)
         else:
@@ -376,11 +377,18 @@ class PushPrimitive(WaypointTracker):
         """Back straight off along the task's axis to the release point, heading held on that axis.
 
         ``v = k_distance * e`` with ``e = axis . (release - robot)`` (negative: the point is behind), and
-        ``omega = k_heading * (axis_yaw - yaw)``; done within `position_tolerance` along the axis, stopped.
+        ``omega = k_heading * (axis_yaw - yaw)``; done within `position_tolerance` along the axis, stopped;
+        failed when blocked (no `min_progress` for `stall_time`, e.g. the other robot stands behind).
         """
-        g = self.gains
+        g, pg = self.gains, self.push_gains
         axis = np.array(self.task.axis)
         along = float(axis @ (np.array(self.task.release) - pose[:2]))
+        if abs(along) < self._best_remaining - pg.min_progress:
+            self._best_remaining, self._best_time = abs(along), float(data.time)
+        elif abs(along) > g.position_tolerance and data.time - self._best_time > pg.stall_time:
+            self._fail(f"object {self.task.body!r} delivered, but the robot is blocked {abs(along):.2f} m "
+                       "from its release point")
+            return self._rest_command(None, data)
         stopped = abs(speed) < g.settle_speed and abs(yaw_rate) < g.settle_speed
         if abs(along) <= g.position_tolerance and stopped:
             self._finish()

@@ -167,3 +167,15 @@ def test_release_backs_straight_to_the_cell_centre_without_turning_or_moving_the
     assert np.abs(trace[:, 1]).max() < 0.05  # heading held: it backed off, it did not turn
     assert np.ptp(trace[:, 2]) < 0.003 and np.ptp(trace[:, 3]) < 0.003  # the object stayed put
     assert np.hypot(*(data.xpos[body, :2] - [CELL, 0.0])) <= pusher.push_gains.target_tolerance
+
+
+def test_a_blocked_release_fails_naming_it_with_the_object_delivered():
+    """A release point behind a wall: the robot backs into the wall, stalls, and says so; the push held."""
+    model, data = build(robot_pose=(-CELL, 0.0, 0.0), objects={"axe": (0.0, 0.0, 0.0)},
+                        walls={"wall": (-0.75, 0.0, 0.05, 0.5)})  # just behind the robot's start
+    pusher = make_controller("push", PREFIX)
+    pusher.set_goal(Push("axe/base", CELL, 0.0, (1.0, 0.0), release=(-1.0, 0.0)))
+    result = run_tasks(model, data, [pusher])
+    assert pusher.failed and "blocked" in pusher.failure_reason, pusher.failure_reason
+    assert result.sim_time < pusher.push_gains.timeout
+    assert np.hypot(*(data.body("axe/base").xpos[:2] - [CELL, 0.0])) <= pusher.push_gains.target_tolerance
