@@ -125,11 +125,12 @@ def episode_rows(bench: str, keys: tuple[int, ...], config: PlannerConfig, steps
     load = os.getloadavg()[0]
     t0 = time.perf_counter()
     jobs = [(bench, k, config, steps) for k in keys]
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            rows = list(pool.map(_episode_job, jobs))
-    else:
-        rows = [_episode_job(j) for j in jobs]
+    rows = []
+    with ProcessPoolExecutor(workers) as pool:
+        for row in pool.map(_episode_job, jobs):  # in order; progress on stderr
+            rows.append(row)
+            print(f"[physical] {bench} {len(rows)}/{len(jobs)} {time.perf_counter() - t0:.0f} s",
+                  file=sys.stderr, flush=True)
     total = totals_row(bench, rows, PUSH_TARGET if bench == "reliability" else RANDOM_PUSH_TARGET)
     total.update({"steps_each": steps, "horizon": config.horizon, "workers": workers,
                   "wall_seconds": round(time.perf_counter() - t0, 1), "load_at_start": round(load, 1),
