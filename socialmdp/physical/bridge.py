@@ -7,7 +7,7 @@ For each robot, its discrete action at the observed state becomes a short sequen
 - a move into a free cell -> ``GoTo`` the centre of the next cell (any heading).
 - a move into a cell holding an object -> one ``Push`` of that object to the centre of the cell beyond,
   along the move's axis, released at the centre of the cell the object left: after delivering, the robot
-  backs straight along the axis to that centre without turning (at contact it stands 0.09-0.21 m past it,
+  backs straight along the axis to that centre without turning (at contact it stands 0.11-0.25 m past it,
   since every robot-plus-object half extent along a push axis is under one cell), so it never sweeps the
   object or a wall beside it.
 - a move the discrete rules say fails (into a wall or off the grid, a push against a wall, an object or a

@@ -1,9 +1,8 @@
 """The physical push bench: each hard case of `push_layouts` run in MuJoCo; its object's final cell and pose.
 
 Tolerances (documented in controllers/README.md): a delivered object's origin ends within the push gains'
-``target_tolerance`` (0.05 m) of its cell centre and keeps its yaw within `YAW_TOLERANCE` of the grid (the
-bucket, round to the eye, a wider band: its square collision box rests on both bumper wings); the pushing
-robot ends within `ROBOT_TOLERANCE` of the centre of the cell the object left, with no tidy-up move.
+``target_tolerance`` (0.05 m) of its cell centre and keeps its yaw within `YAW_TOLERANCE` of the grid; the
+pushing robot ends within `ROBOT_TOLERANCE` of the centre of the cell the object left, with no tidy-up move.
 """
 
 from __future__ import annotations
@@ -15,7 +14,7 @@ import pytest
 from controllers import make_controller
 from tests.physical.push_layouts import CASES, run_script
 
-YAW_TOLERANCE = {"axe": 0.1, "log": 0.1, "bucket": 0.35}
+YAW_TOLERANCE = 0.1
 """Largest |yaw| of a pushed object after the case, radians."""
 ROBOT_TOLERANCE = 0.03
 """Largest distance of a robot from its cell centre after any step, metres."""
@@ -44,7 +43,7 @@ def test_the_object_ends_centred_on_its_cell_and_square(played):
     x, y, yaw = last.poses[obj]
     cx, cy = scene.cell_centers[layout.cell(row, col)]
     assert math.hypot(x - cx, y - cy) <= TARGET_TOLERANCE
-    assert abs(yaw) <= YAW_TOLERANCE[obj]
+    assert abs(yaw) <= YAW_TOLERANCE
 
 
 def test_robots_end_every_step_on_a_cell_centre(played):
