@@ -83,12 +83,30 @@ class RobotTask:
         return ACTIONS[self.action]
 
 
+@dataclass(frozen=True)
+class Recovery:
+    """What the recovery rules (module docstring) ask of one step's commands.
+
+    Attributes:
+        retries: Per robot ``(yellow, red)``, how many times in a row this command from these cells failed.
+        disabled: Per robot, whether a physics fault (flipped, stuck) keeps it from driving.
+    """
+
+    retries: tuple[int, int] = (0, 0)
+    disabled: tuple[bool, bool] = (False, False)
+
+
+NO_RECOVERY = Recovery()
+"""A first attempt by two working robots."""
+
+
 @dataclass
 class Retries:
     """How many times in a row each robot's command from one observed state has failed (see the module).
 
     `update` after each step with its start cells, actions and outcomes; `for_step` gives the counts that
-    `tasks_for_step` takes for the next step. A success, another action or other cells reset a robot's count.
+    `tasks_for_step` takes for the next step. A success, another action or other cells reset a robot's count
+    (a retry's hold is no success: the count goes on, so the plain command is not tried again from there).
     """
 
     _last: list[tuple[tuple[int, ...], int] | None] = field(default_factory=lambda: [None, None])
@@ -105,7 +123,8 @@ class Retries:
         counts = self.for_step(cells, actions)
         key = tuple(int(c) for c in cells)
         for k, (a, outcome) in enumerate(zip(actions, outcomes, strict=True)):
-            failed = outcome != "done" and int(a) != NOOP
+            held = counts[k] > 0 and counts[k] % 2 == 0  # a retry hold did not carry the move out either
+            failed = (outcome != "done" or held) and int(a) != NOOP
             self._last[k] = (key, int(a)) if failed else None
             self._count[k] = counts[k] + 1 if failed else 0
 

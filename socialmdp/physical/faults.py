@@ -31,6 +31,8 @@ STUCK_TILT = math.radians(15.0)
 """Tilt of a robot beyond which it counts as stuck on something (not flipped), radians."""
 LIFT_HEIGHT = 0.03
 """Height of a base origin above the floor beyond which it counts as lifted, metres."""
+ROBOT_FAULTS = ("flipped", "stuck")
+"""Fault kinds that keep a robot from driving (the episode then has it hold)."""
 
 
 @dataclass(frozen=True)

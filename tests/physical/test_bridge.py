@@ -147,7 +147,9 @@ def test_retries_count_one_robots_failures_in_a_row_from_the_same_state():
     assert retries.for_step(other, (RIGHT, UP)) == (0, 0)  # so is another state
     retries.update(cells, (RIGHT, UP), ("failed", "done"))
     assert retries.for_step(cells, (RIGHT, UP)) == (2, 0)
-    retries.update(cells, (RIGHT, UP), ("done", "done"))
+    retries.update(cells, (RIGHT, UP), ("done", "done"))  # retry 2 holds: no success, the count goes on
+    assert retries.for_step(cells, (RIGHT, UP)) == (3, 0)
+    retries.update(cells, (RIGHT, UP), ("done", "done"))  # retry 3 re-centres and moves: done resets
     assert retries.for_step(cells, (RIGHT, UP)) == (0, 0)
     retries.update(cells, (NOOP, UP), ("timeout", "done"))  # a noop never counts as failed
     assert retries.for_step(cells, (NOOP, UP)) == (0, 0)
