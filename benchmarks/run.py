@@ -134,6 +134,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
                              "benchmarks.render_bench"),
     "physical": physical_section,
     "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
+    "arm": lambda: __import__("benchmarks.arm_bench", fromlist=["section"]).section(),
 }
 
 
