@@ -7,7 +7,9 @@ What it measures (``python -m benchmarks.physical_bench [--part reliability|rand
   share of pushes the discrete transition carries out whose object ends in the intended cell (target
   >= 99 %); ``match_rate``, the share of observed steps whose state equals the discrete transition's
   prediction from the observed start (target >= 98 %); ``time_limit_steps``, steps in which a task was still
-  running at the step's time limit (target: none).
+  running at the step's time limit (target: none); ``failed_commands`` (a robot's task failed or timed out),
+  ``reissued_unchanged`` (the next command of that robot was the same action from the same cells at the same
+  retry count: the recovery rules allow none) and ``faults`` (physics faults, `socialmdp.physical.faults`).
 - **random**: `RANDOM_LAYOUTS` (20) layouts of issue 10's seeded generator
   (`socialmdp.world.random_layouts.random_layouts`, seed `RANDOM_SEED`), layout ``i`` with paper scenario
   ``1 + 7 i mod 72``'s goals (both goal kinds, every social goal of yellow), 30 steps each. Same rates;
@@ -114,7 +116,8 @@ def episode_row(bench: str, key: int, config: PlannerConfig, steps: int, seed: i
                 "observed_steps": tot["observed_steps"], "pushes": tot["pushes"],
                 "pushes_delivered": tot["pushes_delivered"], "pushes_partial": tot["pushes_partial"],
                 "pushes_failed": tot["pushes_failed"], "time_limit_steps": tot["time_limit_steps"],
-                "ended": traj.ended, "sim_seconds": traj.physical["sim_time"],
+                "failed_commands": tot["failed_commands"], "reissued_unchanged": tot["reissued_unchanged"],
+                "faults": tot["faults"], "ended": traj.ended, "sim_seconds": traj.physical["sim_time"],
                 "physics_wall_seconds": round(sum(traj.wall_seconds), 2),
                 "planning_seconds": round(planning_seconds(traj), 2),
                 "wall_seconds": round(time.perf_counter() - t0, 2),
@@ -148,7 +151,7 @@ def episode_rows(bench: str, keys: tuple[int, ...], config: PlannerConfig, steps
 def totals_row(bench: str, rows: list[dict[str, Any]], push_target: float) -> dict[str, Any]:
     """Sums and rates over episode rows, with the targets and whether they are met."""
     def total(key: str) -> int:
-        return sum(r[key] for r in rows)
+        return sum(r.get(key, 0) for r in rows)
 
     pushes, observed = total("pushes"), total("observed_steps")
     push_rate = total("pushes_delivered") / pushes if pushes else None
@@ -162,7 +165,9 @@ def totals_row(bench: str, rows: list[dict[str, Any]], push_target: float) -> di
             "match_rate": None if match_rate is None else round(match_rate, 4), "match_target": MATCH_TARGET,
             "match_ok": match_rate is not None and match_rate >= MATCH_TARGET,
             "time_limit_steps": total("time_limit_steps"),
-            "episodes_with_time_limit_steps": sum(1 for r in rows if r["time_limit_steps"])}
+            "episodes_with_time_limit_steps": sum(1 for r in rows if r.get("time_limit_steps")),
+            "failed_commands": total("failed_commands"), "reissued_unchanged": total("reissued_unchanged"),
+            "faults": total("faults")}
 
 
 def baseline_rows(ref: str, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,

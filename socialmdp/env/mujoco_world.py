@@ -6,6 +6,13 @@ MuJoCo until both finish or the step's time limit passes, and the scene is read 
 every robot's and object's ``[x, y, yaw]`` at the step's end; `last_physical` the step's typed
 `socialmdp.env.records.PhysicalStep`. A diverged simulation terminates the episode (the last good cells
 stay). The robot kind and controller come from ``settings.physics.robot`` (`socialmdp.env.robots`).
+
+Recovery (`socialmdp.physical.bridge`, module docstring): a failed or timed-out command is reported in its
+step's record, the next decision is taken from the observed cells, and `Retries` makes sure that a command
+that failed from the same cells is never re-issued unchanged (re-centred first, or held). Physics faults
+(`socialmdp.physical.faults`: a robot flipped or stuck, an object off the grid) are detected at every step's
+end and recorded with the step and the entity; a faulty robot holds from then on until the fault clears.
+The episode goes on in every case except a diverged simulation.
 """
 
 from __future__ import annotations
@@ -24,12 +31,15 @@ from socialmdp.env.records import PhysicalStep, TaskRecord
 from socialmdp.env.recorders import PhysicalReportRecorder, TrajectoryRecorder
 from socialmdp.env.robots import controller_kind, robot_kind
 from socialmdp.env.world import SocialWorld
+from socialmdp.physical.bridge import Recovery, Retries
 from socialmdp.physical.episode import Frame, PhysicalTrajectory, PhysicalWorld, observed_state, pose_snapshot
+from socialmdp.physical.faults import ROBOT_FAULTS, detect_faults
 from socialmdp.planning.agent import SocialAgent, make_agents
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import DEFAULT_SETTINGS, Settings
 from socialmdp.simulate import run_discrete
 from socialmdp.trajectory import StepRecord
+from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step
 
 
@@ -60,6 +70,8 @@ class MujocoWorld(SocialWorld):
         self.engine = PhysicalWorld(self.scene, control_hz=physics.control_hz,
                                     frame_fps=self.settings.frame_fps, on_frame=self._on_frame,
                                     controller=self._controller)
+        self._retries = Retries()
+        self._disabled = (False, False)
         cells, _, _ = observed_state(self.scene, self.engine.data)
         return cells
 
@@ -71,27 +83,35 @@ class MujocoWorld(SocialWorld):
     def _transition(self, cells: tuple[int, ...], actions: tuple[int, int]) -> tuple[int, ...] | None:
         physics = self.settings.physics
         intended = step(self.layout, cells, actions)
-        tasks = self._kind.tasks_for_step(self.scene, cells, actions, physics)
+        retries = self._retries.for_step(cells, actions)
+        recovery = Recovery(retries, self._disabled)
+        tasks = self._kind.tasks_for_step(self.scene, cells, actions, physics, recovery)
         wall = time.perf_counter()
         execution = self.engine.execute(tasks, physics.step_time_limit, self.t)
         wall = time.perf_counter() - wall
+        faults = ()
         if execution.diverged:
             observed, disc, repaired, poses = None, None, (), None
         else:
             observed, disc, repaired = observed_state(self.scene, self.engine.data)
             poses = pose_snapshot(self.scene, self.engine.data)
+            faults = detect_faults(self.scene, self.engine.data)
+        self._retries.update(cells, actions, tuple(out.outcome for out in execution.outcomes))
+        self._disabled = tuple(any(f.entity == robot and f.kind in ROBOT_FAULTS for f in faults)
+                               for robot in AGENTS)
         records = tuple(
             TaskRecord(rt.robot, rt.kind, rt.action_name, rt.feasible, rt.note, rt.pushed,
                        rt.object_target_cell,
-                       out.outcome, out.reason, out.task_index, out.seconds)
-            for rt, out in zip(tasks, execution.outcomes, strict=True))
+                       out.outcome, out.reason, out.task_index, out.seconds, retry)
+            for rt, out, retry in zip(tasks, execution.outcomes, retries, strict=True))
         self.last_physical = PhysicalStep(
             intended=intended, observed=observed,
             uncertain=() if disc is None else tuple(disc.uncertain),
             offsets=() if disc is None else tuple(float(o) for o in disc.offsets),
             repaired=tuple(repaired), tasks=(records[0], records[1]),
             sim_time=(execution.sim_start, execution.sim_end), hit_time_limit=execution.hit_time_limit,
-            diverged=execution.diverged, poses=poses, wall_seconds=wall)
+            diverged=execution.diverged, poses=poses, wall_seconds=wall,
+            faults=tuple((f.kind, f.entity, f.detail) for f in faults))
         return observed
 
     def physical_record(self) -> dict[str, Any]:

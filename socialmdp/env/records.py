@@ -32,6 +32,7 @@ class TaskRecord:
         reason: The controller's failure reason or the time limit, "" when done.
         task_index: Index of the task that ended the sequence.
         seconds: Simulated seconds until the sequence ended.
+        retry: How many times in a row this command from these cells had failed before (0: first try).
     """
 
     robot: str
@@ -45,13 +46,14 @@ class TaskRecord:
     reason: str
     task_index: int
     seconds: float
+    retry: int = 0
 
     def to_dict(self, rowcol: RowCol) -> dict[str, Any]:
         return {"kind": self.kind, "action": self.action, "feasible": self.feasible, "note": self.note,
                 "pushed": self.pushed,
                 "object_target": None if self.object_target is None else rowcol(self.object_target),
                 "outcome": self.outcome, "reason": self.reason, "task_index": self.task_index,
-                "seconds": round(self.seconds, 6)}
+                "seconds": round(self.seconds, 6), "retry": self.retry}
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,8 @@ class PhysicalStep:
         diverged: Whether MuJoCo flagged a diverged state.
         poses: ``{entity: (x, y, yaw)}`` at the step's end, or None when diverged.
         wall_seconds: Wall seconds of the physics loop (planning excluded).
+        faults: Physics faults at the step's end, ``(kind, entity, detail)`` each
+            (`socialmdp.physical.faults`: ``"flipped"``, ``"stuck"``, ``"out_of_grid"``).
     """
 
     intended: tuple[int, ...]
@@ -84,6 +88,7 @@ class PhysicalStep:
     diverged: bool
     poses: dict[str, list[float]] | None
     wall_seconds: float = 0.0
+    faults: tuple[tuple[str, str, str], ...] = ()
 
     @property
     def matches(self) -> bool:
@@ -119,4 +124,5 @@ class PhysicalStep:
             "hit_time_limit": self.hit_time_limit,
             "diverged": self.diverged,
             "poses": self.poses,
+            "faults": [{"kind": k, "entity": e, "detail": d} for k, e, d in self.faults],
         }

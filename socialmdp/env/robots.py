@@ -21,8 +21,10 @@ from socialmdp.world.layout import Layout
 
 SceneBuilder = Callable[[Layout, PhysicsSettings], Any]
 """``build(layout, physics) -> socialmdp.physical.scene.Scene`` (or a scene with the same fields)."""
-TaskBridge = Callable[[Any, tuple[int, ...], tuple[int, int], PhysicsSettings], tuple[Any, Any]]
-"""``tasks(scene, cells, actions, physics) -> (yellow, red)`` `socialmdp.physical.bridge.RobotTask`s."""
+TaskBridge = Callable[..., tuple[Any, Any]]
+"""``tasks(scene, cells, actions, physics, recovery) -> (yellow, red)`` `RobotTask`s
+(`socialmdp.physical.bridge`); ``recovery`` is a `socialmdp.physical.bridge.Recovery` (per robot: retries
+of a failed command, disabled by a physics fault), which a bridge may ignore."""
 
 
 @dataclass(frozen=True)
@@ -61,10 +63,13 @@ def _arm_scene(layout: Layout, physics: PhysicsSettings):
     return build_tabletop(layout, ARM.cell_size_of(physics))
 
 
-def _grid_tasks(scene, cells: tuple[int, ...], actions: tuple[int, int], physics: PhysicsSettings):
-    from socialmdp.physical.bridge import tasks_for_step
+def _grid_tasks(scene, cells: tuple[int, ...], actions: tuple[int, int], physics: PhysicsSettings,
+                recovery=None):
+    from socialmdp.physical.bridge import NO_RECOVERY, tasks_for_step
 
-    return tasks_for_step(scene, cells, actions, infeasible=physics.infeasible, hold_time=physics.hold_time)
+    recovery = NO_RECOVERY if recovery is None else recovery
+    return tasks_for_step(scene, cells, actions, infeasible=physics.infeasible, hold_time=physics.hold_time,
+                          retries=recovery.retries, disabled=recovery.disabled)
 
 
 DIFFDRIVE = RobotKind("diffdrive", _diffdrive_scene, "push", _grid_tasks)

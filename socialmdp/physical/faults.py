@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 
 from socialmdp.physical.scene import Scene
+from socialmdp.world.layout import AGENTS
 
 FLIP_TILT = math.radians(60.0)
 """Tilt of a body's up axis beyond which it counts as flipped, radians."""
@@ -51,28 +52,40 @@ class Fault:
 
 
 @functools.lru_cache(maxsize=16)
-def _movable_ids(scene: Scene) -> np.ndarray:
-    """Body ids ``[E]`` of the robots and objects, in layout order (scenes hash by identity)."""
-    return np.array([scene.model.body(scene.bodies[n]).id for n in scene.layout.entity_names])
+def _free_bodies(scene: Scene) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Body ids ``[F]`` and names of the robots and objects that move on a free joint, in layout order.
+
+    Only free bodies can flip, ride up or leave the grid; an arm's paddle (a link of a fixed-base arm) is
+    not one, and is left out. Scenes hash by identity.
+    """
+    model = scene.model
+    ids, names = [], []
+    for name in scene.layout.entity_names:
+        body = model.body(scene.bodies[name])
+        joints = range(int(body.jntadr[0]), int(body.jntadr[0] + body.jntnum[0]))
+        if any(model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE for j in joints):
+            ids.append(body.id)
+            names.append(name)
+    return np.array(ids, dtype=int), tuple(names)
 
 
 def detect_faults(scene: Scene, data: mujoco.MjData) -> tuple[Fault, ...]:
-    """The faults of every robot and object now, in layout order (empty when all is well).
+    """The faults of every free-moving robot and object now, in layout order (empty when all is well).
 
     Tilt is ``arccos(R_zz)``, the angle between a body's up axis (the third column of its rotation
     matrix ``R``) and the world's z; height is the origin's z; the grid spans ``|x| <= W c / 2`` and
     ``|y| <= H c / 2`` (`socialmdp.physical.scene`).
     """
     layout = scene.layout
-    ids = _movable_ids(scene)
+    ids, names = _free_bodies(scene)
     pos = data.xpos[ids]                                                   # [E, 3]
     tilt = np.arccos(np.clip(data.xmat[ids, 8], -1.0, 1.0))                # [E]
     half = np.array([layout.width, layout.height]) * scene.cell_size / 2   # [2]
     outside = np.any(np.abs(pos[:, :2]) > half, axis=1)                    # [E]
     lifted = pos[:, 2] > LIFT_HEIGHT                                       # [E]
     faults = []
-    for k, name in enumerate(layout.entity_names):
-        robot = k < 2
+    for k, name in enumerate(names):
+        robot = name in AGENTS
         x, y, z = pos[k]
         where = f"at ({x:.2f}, {y:.2f}, {z:.2f}) m, tilted {math.degrees(tilt[k]):.0f} deg"
         if tilt[k] > FLIP_TILT:

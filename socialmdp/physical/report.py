@@ -17,6 +17,12 @@ the same seed;
 - ``goals``: per robot its physical goal and whether it was reached (``reached``, ``first_step``: the first
   step after which it held, ``at_end``) in the physical run and in the discrete run. An object goal is
   reached when the object is on the landmark's cell, a reach goal when the robot is;
+- ``faults``: physics faults (`socialmdp.physical.faults`) at the step where each first appeared, with
+  ``t``, ``kind``, ``entity`` and ``detail``;
+- ``recoveries``: every robot command that failed or timed out, with what came next (``next``: the next
+  step's ``action``, ``retry`` count and whether the command was ``unchanged``: the same action from the same
+  cells at the same retry count, which the recovery rules never allow), or ``next: None`` at the episode's
+  end;
 - ``totals``: counts and rates (``match_rate``, ``push_success_rate``, ``held_moves``: moves the discrete
   rules say fail that the robots held instead of attempting, with ``infeasible="hold"``).
 """
@@ -103,6 +109,8 @@ def physical_report(traj: Trajectory, scenario: Scenario,
                 entry["note"] = task.note
                 entry["result"] = "stayed" if seen == start else "moved"
                 blocked.append(entry)
+    faults = _new_faults(traj)
+    recoveries = _recoveries(traj)
     goals = {}
     for k, (robot, agent_type) in enumerate(zip(AGENTS, (scenario.yellow, scenario.red), strict=True)):
         goal = agent_type.goal
@@ -121,9 +129,44 @@ def physical_report(traj: Trajectory, scenario: Scenario,
               "held_moves": sum(1 for rec in traj.steps for task in rec.physical.tasks
                                 if task.kind == "hold" and not task.feasible),
               "time_limit_steps": len(time_limit),
+              "failed_commands": len(recoveries),
+              "reissued_unchanged": sum(1 for r in recoveries if r["next"] and r["next"]["unchanged"]),
+              "faults": len(faults),
               "diverged_step": diverged_at}
     return {"steps": steps, "divergences": divergences, "pushes": pushes, "blocked_pushes": blocked,
-            "time_limit_steps": time_limit, "goals": goals, "totals": totals}
+            "time_limit_steps": time_limit, "faults": faults, "recoveries": recoveries, "goals": goals,
+            "totals": totals}
+
+
+def _new_faults(traj: Trajectory) -> list[dict[str, Any]]:
+    """Each fault at the step where it appeared (present now, not at the step before)."""
+    out, before = [], set()
+    for rec in traj.steps:
+        now = set(rec.physical.faults)
+        out += [{"t": rec.t, "kind": k, "entity": e, "detail": d} for k, e, d in rec.physical.faults
+                if (k, e, d) not in before and not any(k == k0 and e == e0 for k0, e0, _ in before)]
+        before = now
+    return out
+
+
+def _recoveries(traj: Trajectory) -> list[dict[str, Any]]:
+    """Every failed or timed-out command of a robot, and the command that robot got next."""
+    out = []
+    for i, rec in enumerate(traj.steps):
+        for robot in AGENTS:
+            task = rec.physical.task(robot)
+            if task.outcome == "done":
+                continue
+            entry: dict[str, Any] = {"t": rec.t, "robot": robot, "action": task.action,
+                                     "outcome": task.outcome, "reason": task.reason, "next": None}
+            if i + 1 < len(traj.steps):
+                nxt = traj.steps[i + 1]
+                later = nxt.physical.task(robot)
+                same = tuple(nxt.cells) == tuple(rec.cells) and later.action == task.action
+                entry["next"] = {"action": later.action, "retry": later.retry, "note": later.note,
+                                 "unchanged": same and later.retry == task.retry}
+            out.append(entry)
+    return out
 
 
 def _cells_text(cells: dict[str, list[int]]) -> str:
@@ -158,6 +201,11 @@ def summary(report: dict[str, Any]) -> str:
     for p in report["blocked_pushes"]:
         lines.append(f"blocked push at step {p['t']}: {p['robot']}, {p['note']}; the {p['object']} "
                      f"{p['result']} ({p['outcome']}{': ' + p['reason'] if p['reason'] else ''})")
+    for f in report.get("faults", []):
+        lines.append(f"fault at step {f['t']}: {f['entity']} {f['kind']} ({f['detail']})")
+    for r in report.get("recoveries", []):
+        then = "episode ended" if r["next"] is None else f"next: {r['next']['action']} ({r['next']['note']})"
+        lines.append(f"{r['outcome']} command at step {r['t']}: {r['robot']} {r['action']}; {then}")
     if report["time_limit_steps"]:
         lines.append(f"steps that hit the time limit: {report['time_limit_steps']}")
     if tot["diverged_step"] is not None:
