@@ -42,14 +42,10 @@ from dataclasses import dataclass, field
 
 from controllers.tasks import GoTo, Hold, Push, Task
 from socialmdp.physical.scene import Scene
+from socialmdp.settings import DEFAULT_HOLD_TIME, INFEASIBLE_POLICIES
 from socialmdp.world.grid import ACTION_DELTAS, ACTIONS, NOOP
 from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step
-
-INFEASIBLE_POLICIES = ("hold", "attempt")
-"""What a robot does with a move the discrete rules say fails; see the module docstring."""
-DEFAULT_HOLD_TIME = 1.0
-"""Simulated seconds a ``noop`` (or a held infeasible move) stands still, so that it shows in a video."""
 
 
 @dataclass(frozen=True)
