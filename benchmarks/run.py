@@ -102,9 +102,14 @@ def scenarios_section() -> str:
 
 
 def physical_section() -> str:
+    import json
+
     from benchmarks import physical_bench as phb
 
-    rows = phb.run()
+    # Rows measured part by part (`python -m benchmarks.physical_bench --part P --out F.json`) may be
+    # given as PHYSICAL_ROWS=F1.json,F2.json instead of measuring again here.
+    files = [f for f in os.environ.get("PHYSICAL_ROWS", "").split(",") if f]
+    rows = [r for f in files for r in json.loads(Path(f).read_text())] if files else phb.run()
     return "\n".join([
         "## Physical episodes\n",
         "Closed-loop MuJoCo episodes (`benchmarks/physical_bench.py`, its docstring defines every figure): "
