@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from socialmdp.env.episode import Recorder, run_episode
+from socialmdp.env.episode import Policy, Recorder, run_episode
 from socialmdp.env.records import PhysicalStep, TaskRecord
 from socialmdp.env.recorders import PhysicalReportRecorder, TrajectoryRecorder
 from socialmdp.env.robots import controller_kind, robot_kind
@@ -134,7 +134,7 @@ class MujocoWorld(SocialWorld):
 
 def run_physical(scenario: Scenario, settings: Settings = DEFAULT_SETTINGS, *,
                  on_step: Callable[[StepRecord], None] | None = None,
-                 agents: tuple[SocialAgent, SocialAgent] | None = None,
+                 agents: Sequence[SocialAgent | Policy] | None = None,
                  recorders: Sequence[Recorder] = ()) -> PhysicalTrajectory:
     """Runs a scenario in closed loop through MuJoCo: `socialmdp.env.run_episode` in a `MujocoWorld`.
 

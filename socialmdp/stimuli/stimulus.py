@@ -261,6 +261,7 @@ def render_stimulus(
     *,
     settings: Settings = DEFAULT_SETTINGS,
     after_frame: FrameHook | None = None,
+    agents: Sequence[Any] | None = None,
 ) -> StimulusResult:
     """Runs ``scenario`` in MuJoCo and records it as a video with a sidecar.
 
@@ -280,6 +281,8 @@ def render_stimulus(
         after_frame: called as ``after_frame(model, data, record)`` after each frame is encoded, with the
             frame's sidecar record (``frame``, ``time``, ``step``, ``poses``); for live previews or extra
             per-frame measurements. It must not change ``data``; its time is kept apart in the timings.
+        agents: ``(yellow, red)`` policies (`socialmdp.env.Policy` or `SocialAgent`) instead of the
+            scenario's Social MDP robots.
 
     Returns:
         The files, frame count, trajectory and timings.
@@ -299,7 +302,7 @@ def render_stimulus(
         writer = stack.enter_context(VideoWriter(video_path, fps=render.fps, encoding=render.video_encoding))
         video = VideoRecorder(writer, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
-        trajectory = run_physical(scenario, settings, recorders=(video,))
+        trajectory = run_physical(scenario, settings, agents=agents, recorders=(video,))
         episode_seconds = time.perf_counter() - episode_start
         planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
         timings.planning = planning
