@@ -60,7 +60,12 @@ class StepRecord:
 
 @dataclass
 class Trajectory:
-    """A whole episode: the scenario, settings, and one `StepRecord` per step."""
+    """A whole episode: the scenario, settings, and one `StepRecord` per step.
+
+    In the JSON: ``config`` is the planner's `PlannerConfig` (every field), ``settings`` every setting
+    (`socialmdp.settings.Settings.record`: planner, physics, render, seed and the episode length ``steps``,
+    None for the scenario's), ``hypotheses`` the types the robots' beliefs range over.
+    """
 
     scenario: dict[str, Any]
     config: dict[str, Any]
@@ -72,6 +77,7 @@ class Trajectory:
     steps: list[StepRecord] = field(default_factory=list)
     final_cells: tuple[int, ...] = ()
     width: int = 0
+    settings: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
     def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
@@ -88,11 +94,10 @@ class Trajectory:
                       "red": {"goal": scenario.red.goal.label, "social": scenario.red.social.value,
                               "level": scenario.levels[1]},
                       "steps": scenario.steps},
-            config={"solver": config.solver, "horizon": config.horizon, "tau": config.tau,
-                    "params": asdict(config.params)},
+            config=asdict(config),
             seed=settings.seed, layout_name=layout.name, layout_map=layout.render(),
             entities=layout.entity_names, hypotheses=[f"{h.goal.label}|{h.social.value}" for h in hyps],
-            width=layout.width)
+            width=layout.width, settings=settings.record())
 
     def rowcol(self, cell: int) -> list[int]:
         return list(divmod(int(cell), self.width))
@@ -111,7 +116,8 @@ class Trajectory:
                 d["physical"] = s.physical.to_dict(self.entities, self.rowcol)
             steps.append(d)
         return {"schema_version": SCHEMA_VERSION, "scenario": self.scenario, "config": self.config,
-                "seed": self.seed, "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
+                "settings": self.settings, "seed": self.seed,
+                "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)}}
 

@@ -104,7 +104,7 @@ class MujocoWorld(SocialWorld):
                 "control_hz": 1.0 / (control_steps * timestep),
                 "frame_fps": float(self.settings.frame_fps) if engine is None else engine.frame_fps,
                 "step_time_limit": float(physics.step_time_limit), "hold_time": float(physics.hold_time),
-                "infeasible": physics.infeasible, "controller": self._controller}
+                "infeasible": physics.infeasible, "robot": self._kind.name, "controller": self._controller}
 
     @property
     def frames(self) -> list[dict[str, Any]]:

@@ -371,6 +371,7 @@ def _sidecar(
                                          strict=True)
         },
         "seed": full.seed,
+        "settings": full.record(),
         "episode": {"steps": len(steps), "ended": trajectory.ended, "sim_time": discrete["physical"].get(
             "sim_time")},
         "planner": discrete["config"],

@@ -7,7 +7,9 @@ Writes, through the command line of the tree given (so that any past commit can 
 
 Then ``--compare A B`` reports every file that differs, ignoring what must differ between two trees: a
 sidecar's ``software`` block (it names the git commit) and the manifest (it holds times and hashes of the
-sidecars). Usage (from a checkout, ``MUJOCO_GL=egl``)::
+sidecars). ``--named`` also ignores the fields issue 11 added on purpose after its interface landed: the
+``settings`` record, the planner fields ``state_budget``, ``prune_below`` and ``sweeps`` in ``config`` and a
+sidecar's ``planner``, and ``robot`` in the physics block. Usage (from a checkout, ``MUJOCO_GL=egl``)::
 
     git worktree add --detach /tmp/ref c5d4669
     python -m tests.env.reference_outputs --tree /tmp/ref --out /tmp/ref_out
@@ -26,6 +28,18 @@ from pathlib import Path
 
 #: Sidecar fields that name the software, not the episode.
 VOLATILE_SIDECAR_FIELDS = ("software",)
+#: Planner fields added to ``config`` on purpose (issue 11: the trajectory records every setting).
+ADDED_PLANNER_FIELDS = ("state_budget", "prune_below", "sweeps")
+
+
+def _drop_named_changes(data: dict) -> None:
+    data.pop("settings", None)
+    for key in ("config", "planner"):
+        for name in ADDED_PLANNER_FIELDS:
+            data.get(key, {}).pop(name, None)
+    for key in ("physical", "physics"):
+        if isinstance(data.get(key), dict):
+            data[key].pop("robot", None)
 
 
 def _cli(tree: Path, args: list[str]) -> None:
@@ -45,17 +59,19 @@ def write_outputs(tree: Path, out: Path, scenarios: range = range(1, 73), demo: 
         _cli(tree, ["demo", "--workers", "1", "--out", str((out / "demo").resolve())])
 
 
-def _normalised(path: Path) -> object:
+def _normalised(path: Path, named: bool) -> object:
     if path.suffix != ".json":
         return path.read_bytes()
     data = json.loads(path.read_text())
     if isinstance(data, dict) and data.get("kind") == "socialmdp.stimulus":
         for key in VOLATILE_SIDECAR_FIELDS:
             data.pop(key, None)
+    if named and isinstance(data, dict):
+        _drop_named_changes(data)
     return data
 
 
-def compare(a: Path, b: Path) -> list[str]:
+def compare(a: Path, b: Path, named: bool = False) -> list[str]:
     """Relative paths that differ between two output folders (or exist in one only)."""
     names = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
     names |= {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
@@ -64,7 +80,7 @@ def compare(a: Path, b: Path) -> list[str]:
         if name.name == "manifest.json":
             continue
         pa, pb = a / name, b / name
-        if not (pa.is_file() and pb.is_file()) or _normalised(pa) != _normalised(pb):
+        if not (pa.is_file() and pb.is_file()) or _normalised(pa, named) != _normalised(pb, named):
             differ.append(str(name))
     return differ
 
@@ -76,9 +92,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="folder for its outputs")
     parser.add_argument("--no-demo", action="store_true", help="only the 72 discrete trajectories")
     parser.add_argument("--compare", type=Path, nargs=2, metavar=("A", "B"))
+    parser.add_argument("--named", action="store_true", help="ignore the named, intended changes")
     args = parser.parse_args(argv)
     if args.compare:
-        differ = compare(*args.compare)
+        differ = compare(*args.compare, named=args.named)
         for name in differ:
             print(f"differs: {name}")
         n = sum(1 for p in args.compare[0].rglob("*") if p.is_file())
