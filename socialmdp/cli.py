@@ -7,8 +7,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from socialmdp.command import run_command
-from socialmdp.settings import ScenarioChoice, add_settings_flags, settings_from_args
+from socialmdp.command import run_command, warn_unreachable
+from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 
@@ -56,7 +56,10 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     scenario = choice_from_args(args).load()
     settings = settings_from_args(args)
+    if args.out:
+        check_output_file(args.out)
     print(scenario.describe())
+    warn_unreachable(scenario)
     if args.physical:
         from socialmdp.env.mujoco_world import run_physical
         from socialmdp.physical.report import summary

@@ -10,6 +10,20 @@ import argparse
 import sys
 
 
+def warn(message: str, prog: str = "socialmdp") -> None:
+    """Prints ``<prog>: warning: <message>`` on stderr (the run goes on)."""
+    print(f"{prog}: warning: {message}", file=sys.stderr, flush=True)
+
+
+def warn_unreachable(scenario) -> None:
+    """Warns, one line each, about goals the robots cannot achieve from the start
+    (`socialmdp.scenarios.unreachable_goals`)."""
+    from socialmdp.scenarios import unreachable_goals
+
+    for line in unreachable_goals(scenario):
+        warn(f"{line}; that robot will only wait")
+
+
 def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
     """Parses ``argv`` and runs the chosen command's ``func(args)``; returns the exit status.
 

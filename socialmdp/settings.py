@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
+from pathlib import Path
 from typing import Any
 
 from socialmdp.planning.nested import PlannerConfig
@@ -356,3 +358,55 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
                             caption=args.caption, fps=args.fps, crf=args.crf,
                             encoder_preset=args.encoder_preset, encoding=args.encoding)
     return Settings(planner=planner, physics=physics, render=render, seed=args.seed, steps=args.steps)
+
+
+# --- Output paths: checked before anything runs, so that a bad --out fails at once and writes nothing ------
+
+
+def _first_existing(path: Path) -> Path:
+    probe = path
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    return probe
+
+
+def _check_writable_parent(path: Path, flag: str) -> None:
+    holder = _first_existing(path.parent)
+    if not holder.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is inside {str(holder)!r}, which is a file, not a folder")
+    if not os.access(holder, os.W_OK | os.X_OK):
+        raise ValueError(f"{flag} {str(path)!r}: cannot write in {str(holder)!r} (read-only)")
+
+
+def check_output_file(path: str | os.PathLike[str], flag: str = "--out") -> Path:
+    """Refuses, naming the flag and the path, an output file that cannot be written.
+
+    Raises:
+        ValueError: the path is a folder, lies inside a file, or its folder (or the file) is read-only.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is a folder; give a file name, "
+                         f"e.g. {str(path / 'out.json')!r}")
+    _check_writable_parent(path, flag)
+    if path.exists() and not os.access(path, os.W_OK):
+        raise ValueError(f"{flag} {str(path)!r} is read-only")
+    return path
+
+
+def check_output_dir(path: str | os.PathLike[str], flag: str = "--out") -> Path:
+    """Refuses, naming the flag and the path, an output folder that cannot be made or written.
+
+    Raises:
+        ValueError: the path is a file, lies inside a file, or the folder (or the one it would be made in)
+            is read-only.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is a file, not a folder")
+    if path.is_dir():
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise ValueError(f"{flag} {str(path)!r}: cannot write in it (read-only)")
+        return path
+    _check_writable_parent(path, flag)
+    return path

@@ -12,6 +12,8 @@ from dataclasses import replace
 from pathlib import Path
 
 from socialmdp.planning.nested import PlannerConfig
+from socialmdp.scenarios import DEFAULT_STEPS
+from socialmdp.settings import ScenarioChoice, Settings, add_settings_flags, settings_from_args
 
 DEFAULT_OUT = Path("renders/evaluation")
 
@@ -35,9 +37,6 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--workers", type=int, default=1, help="worker processes (each takes whole scenarios)")
     p.add_argument("--curves", default=",".join(map(str, FIG3_SCENARIOS)),
                    help="scenarios plotted step by step (Fig. 3)")
-    p.add_argument("--trajectory-horizon", type=int, default=PlannerConfig().horizon,
-                   help="planner horizon of the robots in generated discrete trajectories "
-                        "(default: the planner's, 6)")
     p.add_argument("--observer-horizon", type=int, default=OBSERVER_HORIZON,
                    help="planner horizon of the model-based observers")
     p.add_argument("--observer-levels", type=int, nargs=2, default=[2, 2], metavar=("YELLOW", "RED"),
@@ -47,11 +46,65 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--also-levels", type=int, nargs=2, metavar=("YELLOW", "RED"),
                    help="also score the Social MDP observer with these levels (e.g. 2 1, the robots' "
                         "true levels) and add its row to the tables")
-    p.add_argument("--seed", type=int, default=0, help="seed of the generated discrete trajectories")
     p.add_argument("--docs", type=Path, help="also write this Markdown report (e.g. docs/EVALUATION.md), "
                    "figures in a figures/ folder beside it")
+    p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
+    p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default 2)")
+    p.add_argument("--red-level", type=int, default=None, help="red's level (default 1)")
+    add_settings_flags(p)  # the robots' settings in generated trajectories: every flag of `run`
     p.set_defaults(func=cmd_evaluate)
     return p
+
+
+def _evaluation_generates(robots: Settings, args: argparse.Namespace) -> bool:
+    """Whether the evaluation's own generator (its cache, its workers) makes the trajectories these settings
+    ask for: the paper's layout and levels, the planner's defaults but the horizon, the scenarios' length."""
+    default = PlannerConfig(horizon=robots.planner.horizon)
+    return (robots.planner == default and robots.steps is None and args.layout is None
+            and args.yellow_level is None and args.red_level is None)
+
+
+def generate_episodes(numbers, robots: Settings, args: argparse.Namespace) -> dict:
+    """The discrete episodes of paper scenarios ``numbers`` under ``robots`` (layout and levels as chosen)."""
+    from socialmdp.inference.evaluation import progress
+    from socialmdp.inference.observer import Episode
+    from socialmdp.simulate import run_discrete
+
+    episodes = {}
+    for n in numbers:
+        choice = ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
+                                yellow_level=args.yellow_level, red_level=args.red_level)
+        scenario = choice.load()
+        episodes[n] = Episode.from_trajectory(run_discrete(scenario, robots), scenario.layout)
+        progress(f"trajectory {len(episodes)}/{len(numbers)}: scenario {n:02d}")
+    return episodes
+
+
+def check_rating_steps(ratings, lengths: dict[int, int], path: Path) -> None:
+    """Refuses a rating whose step lies outside its episode or whose value is not finite.
+
+    Steps run ``0 <= step <= length`` (the state before each step and the final one, as
+    ``human_correlations`` reads them). The message names the line (the header is line 1, as
+    ``read_human_ratings`` counts), the scenario and the value.
+
+    Args:
+        ratings: What ``read_human_ratings`` read.
+        lengths: Steps of each evaluated scenario's episode.
+        path: The CSV, for the message.
+    """
+    import numpy as np
+
+    limit = np.array([lengths[int(n)] for n in ratings.scenario])
+    bad = np.flatnonzero((ratings.step < 0) | (ratings.step > limit))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"human ratings {path} line {i + 2}: step {int(ratings.step[i])} of scenario "
+                         f"{int(ratings.scenario[i])} is outside its episode (0-{int(limit[i])})")
+    bad = np.flatnonzero(~np.isfinite(ratings.social).all(axis=1))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"human ratings {path} line {i + 2}: a rating is not a finite number "
+                         f"({ratings.social[i].tolist()})")
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
@@ -68,14 +121,21 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         write_results,
     )
     from socialmdp.inference.report import write_report
+    from socialmdp.settings import check_output_dir, check_output_file
 
     if args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    check_output_dir(args.out)
+    if args.docs is not None:
+        check_output_file(args.docs, "--docs")
+    if args.human_ratings is not None and not args.human_ratings.is_file():
+        raise ValueError(f"--human-ratings {str(args.human_ratings)!r} does not exist")
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")
+    robots = settings_from_args(args)
     settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
-                                  trajectory_horizon=args.trajectory_horizon, seed=args.seed,
+                                  trajectory_horizon=robots.planner.horizon, seed=robots.seed,
                                   observer_horizon=args.observer_horizon,
                                   observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
     episodes, source = None, "discrete"
@@ -90,6 +150,12 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.human_ratings is not None:
         known = settings.scenarios if episodes is None else tuple(episodes)
         ratings = read_human_ratings(args.human_ratings, known)
+        steps = DEFAULT_STEPS if robots.steps is None else robots.steps
+        lengths = {n: steps for n in known} if episodes is None else \
+            {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
+        check_rating_steps(ratings, lengths, args.human_ratings)
+    if episodes is None and not _evaluation_generates(robots, args):
+        episodes = generate_episodes(settings.scenarios, robots, args)
     curves = parse_scenarios(args.curves) if args.curves else ()
     run = evaluate(settings, args.out, episodes, source, args.workers)
     extra = {}

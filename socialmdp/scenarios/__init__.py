@@ -14,6 +14,7 @@ and names no objects; our choices (docs/MODEL.md):
 from __future__ import annotations
 
 import csv
+import difflib
 import tomllib
 from dataclasses import dataclass, replace
 from importlib import resources
@@ -107,6 +108,45 @@ def _field(table: dict, key: str, kind: type, where: str, default=None):
     return value
 
 
+FILE_FIELDS = ("name", "layout", "steps", "yellow", "red")
+"""Top-level fields of a scenario file."""
+AGENT_FIELDS = ("goal", "social", "level")
+"""Fields of a scenario file's ``[yellow]`` and ``[red]`` tables."""
+
+
+def _refuse_unknown(table: dict, known: tuple[str, ...], where: str) -> None:
+    """A misspelled key would be ignored silently (``socail`` left the robot neutral): refuse it, by name."""
+    extra = sorted(set(table) - set(known))
+    if extra:
+        close = difflib.get_close_matches(extra[0], known, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"{where}: unknown field {extra[0]!r} (known: {list(known)}){hint}")
+
+
+def unreachable_goals(scenario: Scenario) -> list[str]:
+    """What the robots cannot achieve from the start, one line each (empty when every goal is reachable).
+
+    An object goal is unreachable when no robot can push the object onto the landmark
+    (`socialmdp.world.pushing.pushable_cells`); a reach goal when no floor path joins the robot and the
+    landmark. The planner would then no-op the whole episode without a word, so the CLI warns at start.
+    """
+    from socialmdp.world.grid import UNREACHABLE, distance_matrix
+    from socialmdp.world.pushing import pushable_cells
+
+    layout = scenario.layout
+    out = []
+    for k, (who, kind) in enumerate(zip(("yellow", "red"), (scenario.yellow, scenario.red))):
+        goal = kind.goal
+        target = layout.landmark_cell(goal.landmark)
+        if goal.obj is None:
+            if distance_matrix(layout)[layout.agent_cells[k], target] >= UNREACHABLE:
+                out.append(f"{who}'s goal {goal.label!r} cannot be reached: no path to the {goal.landmark}")
+        elif not pushable_cells(layout, layout.object_index(goal.obj))[target]:
+            out.append(f"{who}'s goal {goal.label!r} cannot be reached: no robot can push the {goal.obj} "
+                       f"onto the {goal.landmark} in layout {layout.name!r}")
+    return out
+
+
 def load_scenario_file(path: str | Path) -> Scenario:
     """Read a scenario TOML file.
 
@@ -135,10 +175,7 @@ def load_scenario_file(path: str | Path) -> Scenario:
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{path}: not valid TOML: {e}") from None
     where = str(path)
-    known = {"name", "layout", "steps", "yellow", "red"}
-    extra = sorted(set(data) - known)
-    if extra:
-        raise ValueError(f"{where}: unknown field {extra[0]!r} (known: {sorted(known)})")
+    _refuse_unknown(data, FILE_FIELDS, where)
     layout_ref = _field(data, "layout", str, where, "default")
     map_path = path.parent / layout_ref
     try:
@@ -152,6 +189,7 @@ def load_scenario_file(path: str | Path) -> Scenario:
     for who in ("yellow", "red"):
         table = _field(data, who, dict, where)
         w = f"{where}: [{who}]"
+        _refuse_unknown(table, AGENT_FIELDS, w)
         goal_text = _field(table, "goal", str, w)
         try:
             goal = PhysicalGoal.parse(goal_text)

@@ -156,10 +156,14 @@ def render_choices(args: argparse.Namespace) -> list:
 
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: scenarios as stimulus videos."""
-    from socialmdp.settings import settings_from_args
+    from socialmdp.command import warn_unreachable
+    from socialmdp.settings import check_output_dir, settings_from_args
 
     settings = settings_from_args(args)
     choices = render_choices(args)
+    check_output_dir(args.out)
+    for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
+        warn_unreachable(choice.load())  # the paper's scenarios on their own layout are all reachable
     scheduler = args.scheduler or args.dask
     if scheduler is not None and args.workers == 0:
         raise ValueError("--workers 0 (this process) cannot be combined with --dask or --scheduler")
@@ -174,6 +178,9 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def cmd_stills(args: argparse.Namespace) -> int:
     """``socialmdp stills``: the default scene from each camera."""
+    from socialmdp.settings import check_output_dir
+
+    check_output_dir(args.out)
     _check_backend()
     from socialmdp.stimuli.stimulus import render_stills
 
@@ -185,6 +192,9 @@ def cmd_stills(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """``socialmdp demo``: one quick video per social interaction."""
+    from socialmdp.settings import check_output_dir
+
+    check_output_dir(args.out)
     backend = _check_backend()
     from socialmdp.stimuli.stimulus import DEMO_SCENARIOS, demo_jobs, demo_settings
 
