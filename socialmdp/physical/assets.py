@@ -2,12 +2,25 @@
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import mujoco
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
-"""The repository's ``models/`` folder (robots, objects, landmarks, arena)."""
+def _models_dir() -> Path:
+    """The repository's top-level ``models/`` in a source checkout (or an editable install); in an installed
+    wheel, the copy shipped as the package data ``socialmdp.models`` (``setup.py`` maps it there)."""
+    source = Path(__file__).resolve().parents[2] / "models"
+    if source.is_dir():
+        return source
+    spec = importlib.util.find_spec("socialmdp.models")
+    if spec is not None and spec.submodule_search_locations:
+        return Path(next(iter(spec.submodule_search_locations)))
+    return source  # missing: model_path names it
+
+
+MODELS_DIR = _models_dir()
+"""The ``models/`` folder (robots, objects, landmarks, arena, tabletop)."""
 
 
 def model_path(*parts: str) -> Path:
