@@ -7,6 +7,7 @@ from pathlib import Path
 
 import mujoco
 
+
 def _models_dir() -> Path:
     """The repository's top-level ``models/`` in a source checkout (or an editable install); in an installed
     wheel, the copy shipped as the package data ``socialmdp.models`` (``setup.py`` maps it there)."""

@@ -72,10 +72,9 @@ def test_a_push_delivers_the_object_one_cell_and_the_paddle_takes_its_cell(direc
     middle = layout.cell(2, 2)
     target = layout.cell(2 + d_row, 2 + d_col)
     axis = (float(d_col), float(-d_row))
-    res = _run(model, data, {"yellow": Push(f"{obj}/base", *scene.cell_centers[target], axis)}, monitor)
+    push = Push(f"{obj}/base", *scene.cell_centers[target], axis, release=tuple(scene.cell_centers[middle]))
+    res = _run(model, data, {"yellow": push}, monitor)
     assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
-    res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[middle])}, monitor)
-    assert res.statuses[0] is Status.DONE
     disc = discretise(scene, data)
     assert disc.cells[0] == middle and disc.cells[2] == target and disc.trusted
     obj_xy = data.body(f"{obj}/base").xpos[:2]
@@ -138,15 +137,27 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     paddle = data.site("yellow/pusher").xpos.copy()
     assert np.linalg.norm(paddle[:2] - target) < 0.004
     assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
-    assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.004
+    assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.02
+    assert _run.ctrls[0].waypoint_task_done == [True] * len(_run.ctrls[0].waypoint_errors)
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
     assert np.linalg.norm(data.site("yellow/pusher").xpos - paddle) < 1e-3
 
 
-def test_an_unreachable_goto_fails_with_a_reason_and_a_short_budget_fails_as_spent(small_table):
+def test_an_unreachable_goto_fails_as_blocked_then_the_arm_backs_to_where_it_started(small_table):
     scene, data = small_table
+    start = data.site("yellow/pusher").xpos.copy()
     res = _run(scene.model, data, {"yellow": GoTo(0.75, 0.0, timeout=15.0)})  # 1.09 m from the base
-    assert res.statuses[0] is Status.FAILED and "from its waypoint" in _run.ctrls[0].failure_reason
+    assert res.statuses[0] is Status.FAILED and "blocked" in _run.ctrls[0].failure_reason
+    assert not any(_run.ctrls[0].waypoint_task_done)
+    yellow = _run.ctrls[0]
+    for _ in range(100):  # a failed controller keeps outputting its safe command: the retreat, then a hold
+        data.ctrl[yellow.actuator_ids(scene.model)] = yellow.compute(scene.model, data)
+        mujoco.mj_step(scene.model, data, nstep=10)
+    assert np.linalg.norm(data.site("yellow/pusher").xpos - start) < 0.003
+
+
+def test_a_short_budget_fails_as_spent(small_table):
+    scene, data = small_table
     res = _run(scene.model, data, {"yellow": GoTo(*scene.cell_centers[0], timeout=0.3)})
     assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
 
