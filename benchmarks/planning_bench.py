@@ -1,105 +1,234 @@
-"""Planner benchmarks: seconds per decision by level, peak memory, fast/exact agreement, the 72 scenarios."""
+"""Planner benchmarks: seconds per decision by level, fast/exact agreement, freezes, the 72 scenarios.
+
+Every function takes the planner settings to measure, so a baseline and a candidate are measured
+side by side in one run (``--compare``). ``python -m benchmarks.planning_bench --part NAME``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import statistics
 import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 from typing import Any
 
+import numpy as np
+
+from socialmdp.env.episode import run_episode
+from socialmdp.env.freeze_recorder import FreezeRecorder
+from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
-from socialmdp.planning.agreement import agreement
+from socialmdp.planning.agreement import agreement, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import AgentType, SocialGoal, default_goals
-from socialmdp.scenarios import paper_scenario, paper_scenarios
-from socialmdp.simulate import run_discrete
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, default_goals
+from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
+from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world.freezes import DEFAULT_K
+from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
+
+AGREEMENT_WORLDS = ("small5", "corridor6")
+LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 
 def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
-                  levels: tuple[int, ...] = (0, 1, 2, 3)) -> list[dict[str, Any]]:
-    """Seconds per yellow decision (graph build included) along scenario 35, per level."""
+                  levels: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[dict[str, Any]]:
+    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1."""
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
-        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 0), config)
+        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
-        seconds = []
+        seconds, states = [], []
         for _ in range(steps):
             t0 = time.perf_counter()
             planner = NestedPlanner(scenario.layout, cells, config)
             a_y = agents[0].act(planner)
             seconds.append(time.perf_counter() - t0)
+            states.append(planner.graph.n_states)
             a_r = agents[1].act(planner)
             agents[0].observe(a_r)
+            agents[1].observe(a_y)
             cells = step(scenario.layout, cells, (a_y, a_r))
         rows.append({"level": level, "decisions": steps, "median_s": statistics.median(seconds),
-                     "max_s": max(seconds), "graph_states": planner.graph.n_states,
+                     "max_s": max(seconds), "first_s": seconds[0], "graph_states_max": max(states),
                      "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
     return rows
 
 
-def agreement_rows(configs: tuple[PlannerConfig, ...] = (PlannerConfig(),), steps: int = 5,
-                   layouts: tuple[str, ...] = ("small5", "corridor6")) -> list[dict[str, Any]]:
-    """Share of decisions where the fast action is exact-optimal; yellow takes each social goal.
+def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], list[tuple[int, int]]]:
+    """Every social goal on each robot in turn, the social robot at level 2 and the other neutral at 1."""
+    pairs, levels = [(AgentType(goal_y), AgentType(goal_r))], [(2, 1)]
+    for x in SOCIAL_GOALS[1:]:                               # alternating, so a partial run covers both
+        pairs += [(AgentType(goal_y, x), AgentType(goal_r)), (AgentType(goal_y), AgentType(goal_r, x))]
+        levels += [(2, 1), (1, 2)]
+    return pairs, levels
 
-    Two pairings per layout (each has one object): ``same`` gives both robots the same goal
-    (as scenarios 37-72 do), ``opposed`` sends the one object to different landmarks (a tug
-    of war the paper's scenarios do not contain, and the hardest case for the planner's
-    values beyond its horizon).
+
+def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
+                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
+                   pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
+    """Share of decisions where the fast action is exact-optimal, per world, pairing and planner.
+
+    Pairings (each world has one object): ``same`` gives both robots the same goal (as scenarios
+    37-72 do), ``opposed`` sends the object to different landmarks (a tug of war). Each pairing
+    runs `agreement_pairs`: 11 episodes of ``steps`` steps, both robots' decisions compared.
+    ``log``, if given, is called with a line per episode (progress of a long run).
     """
     rows = []
-    for name in layouts:
+    for name in worlds:
         layout = builtin_layout(name)
         goals = default_goals(layout)
+        exact = exact_planner(layout)
         for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
-            pairs = [(AgentType(goals[0], x), AgentType(red_goal)) for x in SocialGoal]
-            for config in configs:
-                t0 = time.perf_counter()
-                result = agreement(layout, pairs, (2, 1), steps, config)
-                rows.append({"layout": name, "pairing": pairing, "horizon": config.horizon,
-                             "sweeps": config.sweeps or "depth", "agreement": result.rate,
-                             "decisions": result.decisions,
-                             "by_social": {k: f"{m}/{n}" for k, (m, n) in result.by_social.items()},
-                             "seconds": time.perf_counter() - t0})
+            if pairing not in pairings:
+                continue
+            pairs, levels = agreement_pairs(goals[0], red_goal)
+            parts: dict[str, list] = {label: [] for label in configs}
+            seconds = dict.fromkeys(configs, 0.0)
+            for pair, lv in zip(pairs, levels):
+                for label, config in configs.items():          # interleaved: partial runs stay paired
+                    t0 = time.perf_counter()
+                    parts[label].append(agreement(layout, [pair], lv, steps, config, exact=exact))
+                    seconds[label] += time.perf_counter() - t0
+                    if log is not None:
+                        last = parts[label][-1]
+                        misses = [(m.t, m.robot, m.fast_action, m.exact_q) for m in last.mismatches]
+                        log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
+                            f"{last.matches}/{last.decisions} mismatches {misses}")
+            for label in configs:
+                rows.append({"world": name, "pairing": pairing, "planner": label,
+                             **_agreement_summary(parts[label]), "seconds": seconds[label]})
     return rows
 
 
-def _run_one(number: int, steps: int, config: PlannerConfig) -> float:
+def _agreement_summary(parts: list) -> dict[str, Any]:
+    """Totals of several `AgreementResult`: rate, decisions, per robot, per social goal."""
+    m = sum(p.matches for p in parts)
+    n = sum(p.decisions for p in parts)
+    robots = [(sum(p.by_robot[k][0] for p in parts), sum(p.by_robot[k][1] for p in parts)) for k in (0, 1)]
+    social: dict[str, list[int]] = {}
+    for p in parts:
+        for k, (a, b) in p.by_social.items():
+            acc = social.setdefault(k, [0, 0])
+            acc[0] += a
+            acc[1] += b
+    return {"agreement": m / max(n, 1), "decisions": n, "yellow": "{}/{}".format(*robots[0]),
+            "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
+
+
+def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
+    scenario, config, k = job
     t0 = time.perf_counter()
-    run_discrete(paper_scenario(number), config, steps=steps)
-    return time.perf_counter() - t0
+    trajectory, frozen = TrajectoryRecorder(), FreezeRecorder(k)
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory, frozen))
+    seconds = time.perf_counter() - t0
+    traj, freezes = trajectory.trajectory, frozen.freezes
+    decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
+    return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
+            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,
+            "max_decision_s": max(decisions)}
 
 
-def scenarios_row(config: PlannerConfig = PlannerConfig(), steps: int = 30,
-                  numbers: tuple[int, ...] | None = None, workers: int = 2) -> dict[str, Any]:
-    """The 72 scenarios (or ``numbers``), discrete, end to end, on ``workers`` processes."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    chosen = [s.number for s in paper_scenarios() if numbers is None or s.number in numbers]
-    t0 = time.perf_counter()
+def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
+                 k: int = DEFAULT_K, log=None) -> dict[str, list[dict[str, Any]]]:
+    """Each scenario under each planner (interleaved, so partial runs stay paired) on ``workers``
+    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode."""
+    jobs = [(s, config, k) for s in scenarios for config in configs.values()]
+    labels = [label for _ in scenarios for label in configs]
+    out: dict[str, list[dict[str, Any]]] = {label: [] for label in configs}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        per = list(pool.map(_run_one, chosen, [steps] * len(chosen), [config] * len(chosen)))
-    total = time.perf_counter() - t0
-    return {"scenarios": len(chosen), "steps": steps, "workers": workers, "wall_seconds": total,
-            "cpu_seconds_per_step": sum(per) / (len(chosen) * steps),
-            "slowest_scenario_s": max(per)}
+        for label, result in zip(labels, pool.map(_episode, jobs)):
+            out[label].append(result)
+            if log is not None:
+                log(f"{label} {result}")
+    return out
+
+
+def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
+    """Random layouts x the six social goals of yellow (level 2) against a neutral red (level 1).
+
+    On layout ``i`` both goals are drawn from its own generator: any object to any landmark,
+    the same goal for both robots with probability 1/2 (as in the 72 scenarios).
+    """
+    out = []
+    for i in range(n_layouts):
+        layout = random_layout(seed, i)
+        goals = default_goals(layout)
+        rng = np.random.default_rng([seed, i, 1])
+        g_y = goals[rng.integers(len(goals))]
+        g_r = g_y if rng.random() < 0.5 else goals[rng.integers(len(goals))]
+        for x in SOCIAL_GOALS:
+            out.append(Scenario(0, f"{layout.name}/{x.value}", layout, AgentType(g_y, x), AgentType(g_r),
+                                (2, 1), steps))
+    return out
+
+
+def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
+                steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
+                log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
+    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
+    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+    sets = {f"{len(chosen)} scenarios, levels {a}/{b}":
+            [replace(s.with_levels(a, b), steps=steps) for s in chosen] for a, b in level_settings}
+    if n_layouts:
+        sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
+    rows = []
+    for set_name, scenarios in sets.items():
+        t0 = time.perf_counter()
+        per_planner = run_episodes(scenarios, configs, workers, log=log)
+        wall = time.perf_counter() - t0
+        for label, per in per_planner.items():
+            frozen = [p["name"] for p in per if p["freezes"]]
+            rows.append({"episodes": set_name, "planner": label, "n": len(per),
+                         "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+                         "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
+                         "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
+                         "examples": ", ".join(frozen[:4]) or "-"})
+    return rows
+
+
+BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0)
+"""The planner before issue 10: lone values that walk through the other objects, plain argmax."""
+CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig()}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "scenarios"), default="decisions")
+    parser.add_argument("--part", choices=("decisions", "agreement", "freezes"), default="decisions")
+    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
+    parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
+    parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
+    parser.add_argument("--pairings", default="same,opposed")
+    parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
+    parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
+    parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args(argv)
+    configs = {name: CANDIDATES[name] for name in args.planners.split(",")}
     if args.part == "decisions":
-        for row in decision_rows():
-            print(row)
+        rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
-        for row in agreement_rows():
-            print(row)
+        rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
+                              log=lambda line: print(line, flush=True),
+                              pairings=tuple(args.pairings.split(",")))
     else:
-        print(scenarios_row())
+        settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
+        numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
+        rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
+                           log=lambda line: print(line, flush=True))
+    for row in rows:
+        print(row, flush=True)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1, default=str)
     return 0
 
 
