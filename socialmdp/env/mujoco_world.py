@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from socialmdp.env.episode import Recorder, run_episode
+from socialmdp.env.episode import Policy, Recorder, run_episode
 from socialmdp.env.records import PhysicalStep, TaskRecord
 from socialmdp.env.recorders import PhysicalReportRecorder, TrajectoryRecorder
 from socialmdp.env.robots import controller_kind, robot_kind
@@ -124,7 +124,7 @@ class MujocoWorld(SocialWorld):
                 "control_hz": 1.0 / (control_steps * timestep),
                 "frame_fps": float(self.settings.frame_fps) if engine is None else engine.frame_fps,
                 "step_time_limit": float(physics.step_time_limit), "hold_time": float(physics.hold_time),
-                "infeasible": physics.infeasible, "controller": self._controller}
+                "infeasible": physics.infeasible, "robot": self._kind.name, "controller": self._controller}
 
     @property
     def frames(self) -> list[dict[str, Any]]:
@@ -154,7 +154,7 @@ class MujocoWorld(SocialWorld):
 
 def run_physical(scenario: Scenario, settings: Settings = DEFAULT_SETTINGS, *,
                  on_step: Callable[[StepRecord], None] | None = None,
-                 agents: tuple[SocialAgent, SocialAgent] | None = None,
+                 agents: Sequence[SocialAgent | Policy] | None = None,
                  recorders: Sequence[Recorder] = ()) -> PhysicalTrajectory:
     """Runs a scenario in closed loop through MuJoCo: `socialmdp.env.run_episode` in a `MujocoWorld`.
 

@@ -266,6 +266,7 @@ def render_stimulus(
     *,
     settings: Settings = DEFAULT_SETTINGS,
     after_frame: FrameHook | None = None,
+    agents: Sequence[Any] | None = None,
 ) -> StimulusResult:
     """Runs ``scenario`` in MuJoCo and records it as a step-locked video with a sidecar (and variants).
 
@@ -288,6 +289,8 @@ def render_stimulus(
         after_frame: called as ``after_frame(model, data, record)`` after each newly rendered frame is
             encoded, with the frame's sidecar record (``frame``, ``time``, ``step``, ``phase``, ``poses``);
             held frames are not reported. It must not change ``data``; its time is kept apart in the timings.
+        agents: ``(yellow, red)`` policies (`socialmdp.env.Policy` or `SocialAgent`) instead of the
+            scenario's Social MDP robots.
 
     Returns:
         The files, frame count, trajectory and timings.
@@ -311,7 +314,7 @@ def render_stimulus(
                    for name, path in paths.items()}
         video = VideoRecorder(writers, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
-        trajectory = run_physical(scenario, settings, recorders=(video,))
+        trajectory = run_physical(scenario, settings, agents=agents, recorders=(video,))
         episode_seconds = time.perf_counter() - episode_start
         planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
         timings.planning = planning
@@ -389,6 +392,7 @@ def _sidecar(
                                          strict=True)
         },
         "seed": full.seed,
+        "settings": full.record(),
         "episode": {"steps": len(steps), "ended": trajectory.ended, "sim_time": discrete["physical"].get(
             "sim_time")},
         "planner": discrete["config"],
