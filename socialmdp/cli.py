@@ -7,8 +7,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from socialmdp.command import run_command
-from socialmdp.settings import ScenarioChoice, add_settings_flags, settings_from_args
+from socialmdp.command import run_command, warn_unreachable
+from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 
@@ -56,7 +56,10 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     scenario = choice_from_args(args).load()
     settings = settings_from_args(args)
+    if args.out:
+        check_output_file(args.out)
     print(scenario.describe())
+    warn_unreachable(scenario)
     if args.physical:
         from socialmdp.env.mujoco_world import run_physical
         from socialmdp.physical.report import summary
@@ -95,6 +98,9 @@ def build_parser() -> argparse.ArgumentParser:
     from socialmdp.stimuli.render_cli import add_render_parsers
 
     add_render_parsers(sub)
+    from socialmdp.inference.signatures_cli import add_signatures_parser
+
+    add_signatures_parser(sub)
     add_evaluate_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)

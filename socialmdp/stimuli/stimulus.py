@@ -25,7 +25,7 @@ from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.episode import Frame, PhysicalTrajectory
 from socialmdp.physical.scene import ROOT_BODY
-from socialmdp.scenarios import Scenario
+from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, Scenario
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.settings import (
     CAMERAS,
@@ -266,6 +266,7 @@ def render_stimulus(
     *,
     settings: Settings = DEFAULT_SETTINGS,
     after_frame: FrameHook | None = None,
+    agents: Sequence[Any] | None = None,
 ) -> StimulusResult:
     """Runs ``scenario`` in MuJoCo and records it as a step-locked video with a sidecar (and variants).
 
@@ -288,6 +289,8 @@ def render_stimulus(
         after_frame: called as ``after_frame(model, data, record)`` after each newly rendered frame is
             encoded, with the frame's sidecar record (``frame``, ``time``, ``step``, ``phase``, ``poses``);
             held frames are not reported. It must not change ``data``; its time is kept apart in the timings.
+        agents: ``(yellow, red)`` policies (`socialmdp.env.Policy` or `SocialAgent`) instead of the
+            scenario's Social MDP robots.
 
     Returns:
         The files, frame count, trajectory and timings.
@@ -311,7 +314,7 @@ def render_stimulus(
                    for name, path in paths.items()}
         video = VideoRecorder(writers, render, stack, after_frame, timings)
         episode_start = time.perf_counter()
-        trajectory = run_physical(scenario, settings, recorders=(video,))
+        trajectory = run_physical(scenario, settings, agents=agents, recorders=(video,))
         episode_seconds = time.perf_counter() - episode_start
         planning = sum(sum(s.seconds) + s.graph_seconds for s in trajectory.steps)
         timings.planning = planning
@@ -389,6 +392,7 @@ def _sidecar(
                                          strict=True)
         },
         "seed": full.seed,
+        "settings": full.record(),
         "episode": {"steps": len(steps), "ended": trajectory.ended, "sim_time": discrete["physical"].get(
             "sim_time")},
         "planner": discrete["config"],
@@ -496,26 +500,13 @@ def paper_jobs(
     return scenario_jobs(choices, settings, stem_prefix=stem_prefix)
 
 
-#: The demo's scenario for each social interaction: in each, both robots have that social goal (different
-#: physical goals, so that the interaction, not a shared goal, drives what they do). Numbers of the paper's
-#: 72 (``data/scenarios_72.csv``): the diagonal of its first half.
-DEMO_SCENARIOS: Mapping[str, int] = {
-    "neutral": 6,
-    "cooperation": 7,
-    "conflict": 14,
-    "competition": 21,
-    "coercion": 28,
-    "exchange": 35,
-}
+#: The demo's scenarios (one per interaction) and its steps are `socialmdp.scenarios.DEMO_SCENARIOS` and
+#: `DEMO_STEPS`: data the MuJoCo-free tests judge the signatures of.
 #: Demo videos: quick to make, seen from the front.
 DEMO_SETTINGS = RenderSettings(camera="stage", width=640, height=480, preset="fast")
 #: The demo planner's search depth: the planner's default (6). With the state budget and hypothesis
 #: pruning a level-2 decision costs about 0.3 s, no longer worth a shallower search.
 DEMO_HORIZON = 6
-#: Discrete steps of each demo video, instead of the paper's 30. Ten steps show each interaction under way,
-#: the exchange's swap included; step-locked at 1 s a step (``RenderSettings.step_seconds``) a demo video
-#: is 300 frames, the simulation of its ~55 s time-lapsed (before step-locking it was ~1,900 frames).
-DEMO_STEPS = 10
 
 
 def demo_settings(steps: int | None = DEMO_STEPS, seed: int = 0) -> Settings:
