@@ -70,7 +70,7 @@ def test_render_file_and_layout_make_jobs_with_every_setting(tmp_path, monkeypat
     layout.write_text((resources.files("socialmdp.world") / "layouts" / "default.txt").read_text())
     jobs = captured_jobs(monkeypatch, ["render", "--scenario", "35", "--layout", str(layout), "--levels",
                                        "1,2", "--out", str(tmp_path / "r")])
-    assert [j.stem for j in jobs] == ["map_s35_y1_r1_stage", "map_s35_y2_r1_stage"]
+    assert [j.stem for j in jobs] == ["map_s35_y1_r2_stage", "map_s35_y2_r2_stage"]
     assert jobs[0].params["choice"]["layout"] == str(layout)
     assert ScenarioChoice(**jobs[0].params["choice"]).load().layout.name == "map"
 

@@ -73,7 +73,7 @@ def add_render_parsers(subparsers: Any) -> None:
         description="Run scenarios in MuJoCo and render each as an H.264 MP4 with a JSON sidecar "
                     "(per frame: sim time, discrete step, poses; per step: actions and beliefs). Through the "
                     "batch runner: finished videos are skipped (manifest.json, sha256), files appear only "
-                    "when complete, Ctrl-C is safe. Stems like s35_y2_r1_top. Every flag of `run` works. "
+                    "when complete, Ctrl-C is safe. Stems like s35_y2_r2_top. Every flag of `run` works. "
                     "Defaults: fast preset, 640x480, stage camera, 1 s of video per discrete step.")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
@@ -150,8 +150,7 @@ def render_choices(args: argparse.Namespace) -> list:
     if file is not None:
         return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
     numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
-    red = 1 if args.red_level is None else args.red_level
-    return [ScenarioChoice(number=n, layout=layout, yellow_level=2 if lv is None else lv, red_level=red)
+    return [ScenarioChoice(number=n, layout=layout, yellow_level=lv, red_level=args.red_level)
             for lv in levels for n in numbers]
 
 

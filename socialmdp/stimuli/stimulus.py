@@ -115,7 +115,7 @@ class StimulusResult:
 
 
 def stimulus_stem(number: int, levels: Sequence[int], camera: str) -> str:
-    """Names a paper scenario's video: ``stimulus_stem(35, (2, 1), "top") == "s35_y2_r1_top"``."""
+    """Names a paper scenario's video: ``stimulus_stem(35, (2, 2), "top") == "s35_y2_r2_top"``."""
     return f"s{number:02d}_y{levels[0]}_r{levels[1]}_{camera}"
 
 
@@ -438,7 +438,7 @@ def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any
 
 def choice_stem(choice: ScenarioChoice, levels: Sequence[int], camera: str) -> str:
     """The stem of a video: `stimulus_stem` for a paper scenario (with the map's name when it runs on
-    another layout), the file's stem for a scenario file (``room_y2_r1_top``)."""
+    another layout), the file's stem for a scenario file (``room_y2_r2_top``)."""
     if choice.file is not None:
         return f"{Path(choice.file).stem}_y{levels[0]}_r{levels[1]}_{camera}"
     stem = stimulus_stem(choice.number, levels, camera)
@@ -476,16 +476,16 @@ def paper_jobs(
     numbers: Sequence[int],
     yellow_levels: Sequence[int],
     *,
-    red_level: int = 1,
+    red_level: int | None = None,
     settings: Settings = DEFAULT_SETTINGS,
     stem_prefix: str = "",
 ) -> list[Job]:
-    """Batch jobs for paper scenarios at each of yellow's levels, stems like ``s35_y2_r1_top``.
+    """Batch jobs for paper scenarios at each of yellow's levels, stems like ``s35_y2_r2_top``.
 
     Args:
         numbers: scenario numbers, 1-72.
         yellow_levels: yellow's levels; one video per scenario and level.
-        red_level: red's level in every video.
+        red_level: red's level in every video (None: each scenario's, from the scenario table).
         settings: every other setting (planner, physics, render, seed, steps).
         stem_prefix: put before each stem (e.g. "demo_exchange_").
 
@@ -495,7 +495,8 @@ def paper_jobs(
     Raises:
         ValueError: a scenario number outside 1-72 or a level out of range.
     """
-    choices = [ScenarioChoice(number=int(n), yellow_level=int(level), red_level=int(red_level))
+    choices = [ScenarioChoice(number=int(n), yellow_level=int(level),
+                              red_level=None if red_level is None else int(red_level))
                for level in yellow_levels for n in numbers]
     return scenario_jobs(choices, settings, stem_prefix=stem_prefix)
 
@@ -521,7 +522,7 @@ def demo_jobs(settings: Settings | None = None) -> list[Job]:
     Args:
         settings: the settings of every video (default `demo_settings`).
 
-    Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r1_stage``.
+    Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r2_stage``.
     """
     settings = demo_settings() if settings is None else settings
     jobs = []

@@ -56,7 +56,7 @@ def run(args: list[str], env: dict[str, str], cwd: Path) -> subprocess.Completed
     return subprocess.run(args, env=env, cwd=cwd, capture_output=True, text=True, timeout=300)
 
 
-def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypatch):
+def test_render_all_with_two_levels_makes_144_jobs_with_red_at_its_scenario_level(monkeypatch):
     seen = {}
     monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
     monkeypatch.setattr(render_cli, "_run", lambda jobs, out, workers, scheduler=None: seen.update(
@@ -66,9 +66,9 @@ def test_render_all_with_two_levels_makes_144_jobs_with_red_at_level_1(monkeypat
     assert args.func(args) == 0
     jobs = seen["jobs"]
     assert len(jobs) == 144 and len({j.stem for j in jobs}) == 144
-    assert {j.params["choice"]["red_level"] for j in jobs} == {1}
+    assert {j.params["choice"]["red_level"] for j in jobs} == {None}     # the scenario table's: 2
     assert {j.params["choice"]["yellow_level"] for j in jobs} == {1, 2}
-    assert "s35_y2_r1_top" in {j.stem for j in jobs}
+    assert "s35_y2_r2_top" in {j.stem for j in jobs} and "s35_y1_r2_top" in {j.stem for j in jobs}
     looks = {(s["render"]["width"], s["render"]["height"], s["render"]["preset"], s["steps"], s["seed"])
              for s in (j.params["settings"] for j in jobs)}
     assert looks == {(320, 240, "fast", 5, 3)}
@@ -83,7 +83,7 @@ def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     args = parser().parse_args(["render", "--scenario", "7"])
     args.func(args)
     (job,) = seen["jobs"]
-    assert job.stem == "s07_y2_r1_stage" and seen["workers"] == 0
+    assert job.stem == "s07_y2_r2_stage" and seen["workers"] == 0
     render = job.params["settings"]["render"]
     assert (render["preset"], render["width"], render["height"]) == ("fast", 640, 480)
     assert (render["step_seconds"], render["lead_seconds"], render["variants"]) == (1.0, 0.0, ())
@@ -149,7 +149,7 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
         scenario = paper_scenario(number)
         assert scenario.yellow.social.value == scenario.red.social.value == interaction
         interactions.add(interaction)
-        assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r1_stage"
+        assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r2_stage"
         settings = job.params["settings"]
         render = settings["render"]
         assert (render["preset"], render["width"], render["height"]) == ("fast", 640, 480)
@@ -192,14 +192,14 @@ def test_render_one_scenario_end_to_end_then_resume(tmp_path):
                    "--preset", "fast", "--camera", "top", "--out", str(tmp_path / "r"))
     first = run(argv, env, tmp_path)
     assert first.returncode == 0, first.stderr
-    video, sidecar = tmp_path / "r" / "s35_y2_r1_top.mp4", tmp_path / "r" / "s35_y2_r1_top.json"
+    video, sidecar = tmp_path / "r" / "s35_y2_r2_top.mp4", tmp_path / "r" / "s35_y2_r2_top.json"
     assert video.is_file() and sidecar.is_file()
     assert "1 rendered" in first.stdout
     payload = json.loads(sidecar.read_text())
     assert payload["scenario"]["number"] == 35 and payload["agents"]["yellow"]["level"] == 2
-    assert payload["agents"]["red"]["level"] == 1 and len(payload["steps"]) == 1
+    assert payload["agents"]["red"]["level"] == 2 and len(payload["steps"]) == 1
     manifest = json.loads((tmp_path / "r" / "manifest.json").read_text())
-    assert [e["id"] for e in manifest["jobs"]] == ["s35_y2_r1_top"]
+    assert [e["id"] for e in manifest["jobs"]] == ["s35_y2_r2_top"]
     second = run(argv, env, tmp_path)
     assert second.returncode == 0, second.stderr
     assert "0 rendered, 1 already there" in second.stdout

@@ -220,7 +220,7 @@ def test_bad_settings_are_refused_by_name(kwargs, match):
 
 def test_paper_jobs_name_and_parametrise_each_video():
     jobs = stimulus.paper_jobs([1, 35], [1, 2], settings=stimulus_settings(RenderSettings(camera="top")))
-    assert [j.stem for j in jobs] == ["s01_y1_r1_top", "s35_y1_r1_top", "s01_y2_r1_top", "s35_y2_r1_top"]
+    assert [j.stem for j in jobs] == ["s01_y1_r2_top", "s35_y1_r2_top", "s01_y2_r2_top", "s35_y2_r2_top"]
     assert jobs[3].params["choice"]["number"] == 35 and jobs[3].params["choice"]["yellow_level"] == 2
     assert jobs[3].params["settings"]["render"]["camera"] == "top"
     assert len({j.fingerprint() for j in jobs}) == 4
