@@ -19,7 +19,7 @@ $(STAMP): pyproject.toml
 	  fi; \
 	fi
 	test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q --upgrade pip 'setuptools>=77'
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
