@@ -155,6 +155,7 @@ def outputs(*stems: str) -> list[str]:
     return sorted([f"{stem}{suffix}" for stem in stems for suffix in suffixes] + ["manifest.json"])
 
 
+@pytest.mark.slow  # fast cover: signals with workers, the killed Dask worker, redo-only-changed
 @pytest.mark.render
 def test_interrupt_kill_and_resume(tmp_path):
     folder, out = tmp_path, tmp_path / "renders"

@@ -185,6 +185,7 @@ def test_stills_are_one_picture_per_camera(tmp_path, capsys):
     assert str(paths[0]) in capsys.readouterr().out
 
 
+@pytest.mark.slow  # fast cover: CLI-to-jobs tests above, real renders (test_stimulus), batch resume
 @pytest.mark.render
 def test_render_one_scenario_end_to_end_then_resume(tmp_path):
     env = dict(os.environ)
