@@ -330,6 +330,30 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def add_planner_flags(parser: argparse.ArgumentParser) -> None:
+    """Adds the planner's flags (`PlannerConfig` and its reward readings); `planner_from_args` reads them."""
+    planner = PlannerConfig()
+    g = parser.add_argument_group("planner")
+    g.add_argument("--solver", choices=("fast", "exact"), default=planner.solver)
+    g.add_argument("--horizon", type=int, default=planner.horizon, help="fast solver's search depth")
+    g.add_argument("--tau", type=float, default=planner.tau, help="softmax temperature of modelled policies")
+    g.add_argument("--exchange-reading", choices=("table", "text"), default=planner.params.exchange_reading)
+    g.add_argument("--level1-exchange", choices=("abort", "weak"), default=planner.params.level1_exchange,
+                   help="a level-1 exchanger: Table I's N/A (abort) or the text's weak copy (default)")
+    g.add_argument("--delta", type=_delta, default=planner.params.delta, metavar="D|layout",
+                   help="distance at which r(g) reaches 0 (paper: 5); 'layout': height + width")
+    g.add_argument("--state-budget", type=int, default=planner.state_budget,
+                   help="joint states at which the fast solver stops deepening")
+    g.add_argument("--prune-below", type=float, default=planner.prune_below,
+                   help="hypotheses with less belief than this are not solved (0: solve all)")
+    g.add_argument("--sweeps", type=int, default=planner.sweeps,
+                   help="backups the fast solver runs on its graph (default: the depth reached)")
+
+
+def _parse_delta(text: str) -> float | None:
+    return None if text.strip().lower() == "layout" else float(text)
+
+
 def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = "stimulus",
                        compare_discrete: bool = True) -> None:
     """Adds every flag of `Settings` to ``parser``: planner, physics, render, seed and steps.
@@ -337,18 +361,8 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
     Defaults are those of the dataclasses (argparse shows them in ``--help``); ``render_preset`` and
     ``compare_discrete`` are the command's own defaults. `settings_from_args` reads them back.
     """
-    planner, physics, render = PlannerConfig(), PhysicsSettings(), RenderSettings()
-    g = parser.add_argument_group("planner")
-    g.add_argument("--solver", choices=("fast", "exact"), default=planner.solver)
-    g.add_argument("--horizon", type=int, default=planner.horizon, help="fast solver's search depth")
-    g.add_argument("--tau", type=float, default=planner.tau, help="softmax temperature of modelled policies")
-    g.add_argument("--exchange-reading", choices=("table", "text"), default=planner.params.exchange_reading)
-    g.add_argument("--state-budget", type=int, default=planner.state_budget,
-                   help="joint states at which the fast solver stops deepening")
-    g.add_argument("--prune-below", type=float, default=planner.prune_below,
-                   help="hypotheses with less belief than this are not solved (0: solve all)")
-    g.add_argument("--sweeps", type=int, default=planner.sweeps,
-                   help="backups the fast solver runs on its graph (default: the depth reached)")
+    physics, render = PhysicsSettings(), RenderSettings()
+    add_planner_flags(parser)
     g = parser.add_argument_group("episode")
     g.add_argument("--seed", type=int, default=0, help="seeds both robots (default: 0)")
     g.add_argument("--steps", type=int, default=None, help="episode length (default: the scenario's, 30)")
@@ -406,14 +420,21 @@ def _argument_type(parse: Any) -> Any:
 
 
 _step_seconds = _argument_type(StepTiming.parse_step_seconds)
+_delta = _argument_type(_parse_delta)
 _variants = _argument_type(parse_variants)
+
+
+def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
+    """The `PlannerConfig` of flags added by `add_planner_flags`."""
+    params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
+                          delta=args.delta)
+    return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
+                         state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:
     """The `Settings` of flags added by `add_settings_flags` (each part checks its fields)."""
-    params = RewardParams(exchange_reading=args.exchange_reading)
-    planner = PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
-                            state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps)
+    planner = planner_from_args(args)
     physics = PhysicsSettings(cell_size=args.cell_size, control_hz=args.control_hz,
                               step_time_limit=args.step_time_limit, infeasible=args.infeasible,
                               hold_time=args.hold_time, compare_discrete=args.compare_discrete,

@@ -407,6 +407,14 @@ def accuracy_by_robot(run: EvaluationRun) -> dict[str, dict[str, tuple[float, fl
     return out
 
 
+def trajectory_groups(run: EvaluationRun) -> list[list[int]]:
+    """The scenarios grouped by trajectory (same cells and actions at every step), in scenario order."""
+    groups: dict[bytes, list[int]] = {}
+    for n, ep in sorted(run.episodes.items()):
+        groups.setdefault(ep.behaviour_key, []).append(n)
+    return list(groups.values())
+
+
 def trajectory_ceiling(run: EvaluationRun) -> dict[str, float]:
     """Best Table II row any observer could reach: scenarios whose trajectories are identical (same
     cells and actions at every step) get identical posteriors from any observer, so per robot at
@@ -416,11 +424,9 @@ def trajectory_ceiling(run: EvaluationRun) -> dict[str, float]:
         ``{social goal or "overall": accuracy}`` (overall: mean of the five interactions), and
         ``"distinct"``, the number of distinct trajectories.
     """
-    groups: dict[bytes, list[int]] = {}
-    for n, ep in run.episodes.items():
-        groups.setdefault(ep.cells.tobytes() + b"|" + ep.actions.tobytes(), []).append(n)
+    groups = trajectory_groups(run)
     credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
-    for members in groups.values():
+    for members in groups:
         for k in (0, 1):
             labels = [run.episodes[n].truth[k].social for n in members]
             counts = {x: labels.count(x) for x in set(labels)}

@@ -63,6 +63,11 @@ class Episode:
     def n_steps(self) -> int:
         return int(self.actions.shape[0])
 
+    @property
+    def behaviour_key(self) -> bytes:
+        """Equal for two episodes exactly when their cells and actions are equal at every step."""
+        return self.cells.tobytes() + b"|" + self.actions.tobytes()
+
     @classmethod
     def from_trajectory(cls, traj: Any, layout: Layout) -> Episode:
         """An episode from an in-memory `socialmdp.trajectory.Trajectory` run on ``layout``."""

@@ -21,6 +21,7 @@ from socialmdp.inference.evaluation import (
     table_ii,
     table_markdown,
     trajectory_ceiling,
+    trajectory_groups,
     write_text_atomic,
 )
 from socialmdp.inference.observer import SOCIAL_NAMES
@@ -215,10 +216,7 @@ def _ranges(numbers: list[int]) -> str:
 
 def identical_groups(run: EvaluationRun) -> list[list[int]]:
     """Scenarios whose trajectories are the same cells and actions at every step, groups of two or more."""
-    groups: dict[bytes, list[int]] = {}
-    for n, ep in sorted(run.episodes.items()):
-        groups.setdefault(ep.cells.tobytes() + b"|" + ep.actions.tobytes(), []).append(n)
-    return [g for g in groups.values() if len(g) > 1]
+    return [g for g in trajectory_groups(run) if len(g) > 1]
 
 
 def top_confusions(run: EvaluationRun, observer: str, k: int = 3) -> list[tuple[str, str, float]]:

@@ -275,11 +275,6 @@ def runs_needed(cases: Iterable[RunKey]) -> list[RunKey]:
     return list(out)
 
 
-def _same_trajectory(a: Episode, b: Episode) -> bool:
-    return a.cells.shape == b.cells.shape and bool((a.cells == b.cells).all()) and \
-        bool((a.actions == b.actions).all())
-
-
 def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[Verdict]:
     """The verdict of every social robot (level >= 1) of every labelled case, from the runs' episodes."""
     out = []
@@ -299,7 +294,7 @@ def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Epis
                 level=case.levels[robot], same_goal=same, expected=exp,
                 d_own=m.own_distance - m0.own_distance, d_partner=m.partner_distance - m0.partner_distance,
                 helps=m.helps, hinders=m.hinders, helps_neutral=m0.helps, hinders_neutral=m0.hinders,
-                identical=_same_trajectory(run, neutral_ep), holds=judge(exp, m, m0)))
+                identical=run.behaviour_key == neutral_ep.behaviour_key, holds=judge(exp, m, m0)))
     return out
 
 
@@ -316,5 +311,4 @@ def rates(found: Sequence[Verdict]) -> dict[str, tuple[int, int]]:
 
 def distinct_trajectories(episodes: Iterable[Episode]) -> int:
     """How many of the episodes differ in cells or actions from every other."""
-    seen = {(ep.cells.tobytes(), ep.actions.tobytes()) for ep in episodes}
-    return len(seen)
+    return len({ep.behaviour_key for ep in episodes})

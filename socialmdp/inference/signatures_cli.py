@@ -33,8 +33,9 @@ from socialmdp.inference.signatures import (
     verdicts,
 )
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, RewardParams, SocialGoal
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
+from socialmdp.settings import add_planner_flags, planner_from_args
 from socialmdp.world.layout import Layout
 
 INTERACTION_NAMES = tuple(s.value for s in SOCIAL_GOALS if s is not SocialGoal.NONE)
@@ -202,15 +203,8 @@ def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, se
 
 
 # ----- command -------------------------------------------------------------------------------------
-def config_from_args(args: argparse.Namespace) -> PlannerConfig:
-    params = RewardParams(**{k: v for k, v in {
-        "exchange_reading": args.exchange_reading, "delta": args.delta,
-        "level1_exchange": args.level1_exchange}.items() if v is not None})
-    return PlannerConfig(horizon=args.horizon, tau=args.tau, params=params)
-
-
 def cmd_signatures(args: argparse.Namespace) -> int:
-    config = config_from_args(args)
+    config = planner_from_args(args)
     levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
     if args.random:
         from socialmdp.world.random_layouts import random_layouts
@@ -254,11 +248,7 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--per-layout", type=int, default=3, help="cases per random layout")
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--horizon", type=int, default=PlannerConfig().horizon)
-    p.add_argument("--tau", type=float, default=PlannerConfig().tau)
-    p.add_argument("--delta", type=float, default=None, help="the reward's range (default: RewardParams)")
-    p.add_argument("--exchange-reading", choices=("table", "text"), default=None)
-    p.add_argument("--level1-exchange", choices=("abort", "weak"), default=None)
+    add_planner_flags(p)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--out", type=Path, default=Path("renders/signatures"))
     p.set_defaults(func=cmd_signatures)
