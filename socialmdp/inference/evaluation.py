@@ -47,14 +47,15 @@ from socialmdp.inference.observer import (
     Posterior,
     observe_all,
 )
+from socialmdp.inference.replay import ReplayObserver
 from socialmdp.inference.social_mdp import SocialMDPObserver
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType
 from socialmdp.world.layout import AGENTS
 
-OBSERVERS = ("social_mdp", "inverse_planning", "cue_based")
-OBSERVER_TITLES = {"social_mdp": "Social MDP", "inverse_planning": "Inverse planning",
-                   "cue_based": "Cue-based", "human": "Human"}
+OBSERVERS = ("social_mdp_replay", "social_mdp", "inverse_planning", "cue_based")
+OBSERVER_TITLES = {"social_mdp_replay": "Social MDP (replay)", "social_mdp": "Social MDP (point estimates)",
+                   "inverse_planning": "Inverse planning", "cue_based": "Cue-based", "human": "Human"}
 TABLE_COLUMNS = tuple(x.value for x in INTERACTIONS) + ("overall", "physical")
 PAPER_TABLE_II: dict[str, tuple[float, ...]] = {
     "human": (0.934, 0.952, 0.623, 0.724, 0.876, 0.823, 0.974),
@@ -63,6 +64,10 @@ PAPER_TABLE_II: dict[str, tuple[float, ...]] = {
     "cue_based": (0.461, 0.434, 0.127, 0.156, 0.083, 0.252, 0.432),
 }
 """The paper's Table II, columns `TABLE_COLUMNS`."""
+PAPER_MODEL = {"social_mdp_replay": "social_mdp", "social_mdp": "social_mdp",
+               "inverse_planning": "inverse_planning", "cue_based": "cue_based"}
+"""The paper's model each of our observers implements (its row follows the last of ours)."""
+PAPER_TITLES = {"social_mdp": "Social MDP", "inverse_planning": "Inverse planning", "cue_based": "Cue-based"}
 FIG3_SCENARIOS = (12, 14, 21, 28, 35, 42)
 """One scenario per interaction for the Fig. 3 curves: 12 (cooperation, the one the paper's text
 names), 14 conflict, 21 competition, 28 coercion, 35 exchange (both robots share the goal in
@@ -130,7 +135,15 @@ class EvaluationSettings:
         if name == "social_mdp":
             d["levels"] = list(self.observer_levels)
             d["model"] = SOCIAL_MDP_MODEL
+        if name == "social_mdp_replay":
+            d = {"planner": asdict(self.trajectory_config()), "lapse": self.lapse,
+                 "action_tau": self.action_tau, "levels": "the episode's"}
         return json.dumps(d, sort_keys=True)
+
+    def trajectory_config(self) -> PlannerConfig:
+        """The planner settings that generate the discrete trajectories (and that the replay observer
+        replays)."""
+        return PlannerConfig(horizon=self.trajectory_horizon)
 
 
 def parse_scenarios(text: str) -> tuple[int, ...]:
@@ -160,12 +173,10 @@ def discrete_episode(number: int, settings: EvaluationSettings, out: Path) -> Ep
 
     path = out / "trajectories" / "discrete" / f"scenario_{number:02d}.json"
     scenario = paper_scenario(number)
-    config = PlannerConfig(horizon=settings.trajectory_horizon)
+    config = settings.trajectory_config()
     if path.is_file():
         data = json.loads(path.read_text())
-        made_with = {k: data.get("config", {}).get(k) for k in ("horizon", "tau", "params")}
-        if data.get("seed") == settings.seed and made_with == {
-                "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)} and \
+        if data.get("seed") == settings.seed and data.get("config") == asdict(config) and \
                 data.get("scenario", {}).get("yellow", {}).get("level") == scenario.levels[0] and \
                 data.get("scenario", {}).get("red", {}).get("level") == scenario.levels[1]:
             return Episode.from_json(data)
@@ -223,7 +234,10 @@ def make_observers(settings: EvaluationSettings, model: CueModel | None) -> list
     cache = PlannerCache(PlannerConfig(horizon=settings.observer_horizon, tau=settings.tau))
     out: list[Observer] = []
     for name in settings.observers:
-        if name == "social_mdp":
+        if name == "social_mdp_replay":
+            out.append(ReplayObserver(config=settings.trajectory_config(), lapse=settings.lapse,
+                                      action_tau=settings.action_tau))
+        elif name == "social_mdp":
             out.append(SocialMDPObserver(settings.observer_levels, lapse=settings.lapse, cache=cache,
                                          action_tau=settings.action_tau))
         elif name == "inverse_planning":
@@ -585,13 +599,17 @@ def table_markdown(rows: dict[str, dict[str, float]], paper: bool = True) -> str
     if paper:
         lines.append("| *Human (paper)* | " + " | ".join(f"*{v:.3f}*" for v in PAPER_TABLE_II["human"])
                      + " | |")
-    for name, row in rows.items():
+    names = list(rows)
+    for i, name in enumerate(names):
+        row = rows[name]
         lines.append(f"| {OBSERVER_TITLES[name]} (ours) | "
                      + " | ".join(f"**{_num(row[c])}**" for c in TABLE_COLUMNS)
                      + f" | {_num(row['neutral'])} |")
-        if paper and name in PAPER_TABLE_II:
-            lines.append(f"| {OBSERVER_TITLES[name]} (paper) | "
-                         + " | ".join(f"{v:.3f}" for v in PAPER_TABLE_II[name]) + " | |")
+        model = PAPER_MODEL.get(name)
+        last_of_model = i + 1 == len(names) or PAPER_MODEL.get(names[i + 1]) != model
+        if paper and model in PAPER_TABLE_II and last_of_model:
+            lines.append(f"| {PAPER_TITLES[model]} (paper) | "
+                         + " | ".join(f"{v:.3f}" for v in PAPER_TABLE_II[model]) + " | |")
     return "\n".join(lines) + "\n"
 
 

@@ -50,8 +50,16 @@ against the humans' top label; it does not say which robot, so this is our readi
 
 **Observers.**
 
-- *Social MDP* (`social_mdp.py`): the nested model inverted by Bayes' rule, each robot modelled at
-  level 2. Factorisation: one posterior per robot over its 36 hypotheses (goal x social goal), not
+- *Social MDP (replay)* (`replay.py`): the generator inverted exactly. For each robot and each of its 36
+  hypotheses (goal x social goal) the observer runs the Social MDP agent of that type, at the robot's
+  level and with the planner settings that generated the trajectories, through the watched episode:
+  it keeps the belief about the other robot that such a robot would hold (fed the other's observed
+  actions, Eq. 5-6) and scores the watched robot's action by that agent's `softmax(10 Q)` with lapse
+  0.05. Given the history a robot's action does not depend on the other's type, so the joint
+  posterior factorises into the two per-robot posteriors without approximation (tested: the agent
+  replayed for the true type holds the robot's recorded belief at every step).
+- *Social MDP (point estimates)* (`social_mdp.py`): the nested model inverted by Bayes' rule, each robot
+  modelled at level 2. Factorisation: one posterior per robot over its 36 hypotheses (goal x social goal), not
   the 36 x 36 joint. Robot k's hypothesis predicts k's level-2 action: Q from the nested planner
   (inside it the robots model each other with Eq. 7's softmax, tau = 2) and the watched robot's
   choice `softmax(10 Q)` (the simulated robots act greedily), with lapse 0.05. In that model k is

@@ -126,6 +126,13 @@ class SocialAgent:
                                          self.belief.hypotheses, self.belief.probs, state)
         return Q[state], predicted
 
+    def consider(self, planner: NestedPlanner) -> np.ndarray:
+        """Q values ``[A]`` at the planner's root, keeping the predictions of the other's action for
+        the next `observe` (what `act` does before it chooses; an observer replaying this robot calls
+        it without acting)."""
+        q, self._predicted = self.evaluate(planner)
+        return q
+
     def act(self, planner: NestedPlanner) -> int:
         """Choose an action at the planner's root: argmax Q, ties broken by its generator.
 
@@ -134,7 +141,7 @@ class SocialAgent:
         alone from here, the robot takes the best move instead. Keeps the predictions of the
         other's action for the next `observe`.
         """
-        q, self._predicted = self.evaluate(planner)
+        q = self.consider(planner)
         best = np.flatnonzero(q >= q.max() - 1e-9)
         margin = planner.config.noop_margin
         if margin > 0 and NOOP in best and q[NOOP] - np.delete(q, NOOP).max() <= margin \

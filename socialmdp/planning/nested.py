@@ -63,6 +63,10 @@ class PlannerConfig:
             (e.g. two robots waiting for each other) instead of trusting the leaves.
         leaf_obstacles: Values beyond the search treat the other objects as obstacles (where
             they stood at the root); False ignores them (the lone robot walks through them).
+        leaf_robot_obstacle: ... and the other robot too, in the leaves where the search left it
+            in its root cell: a robot that stands still blocks the cell it stands on beyond the
+            search as well. False lets the lone robot walk and push through it (before issue 10's
+            second round: two robots waited at each other for ever, each valuing its path as free).
         noop_margin: The near-tie rule of the acting robot: while its own goal is unfinished and
             reachable, it chooses no-op only if no-op beats its best move by more than this
             (half a no-op's cost by default; the values beyond the search are estimates, and a
@@ -77,6 +81,7 @@ class PlannerConfig:
     prune_below: float = 1e-4
     sweeps: int | None = None
     leaf_obstacles: bool = True
+    leaf_robot_obstacle: bool = False
     noop_margin: float = 0.05
 
     def __post_init__(self) -> None:
@@ -156,31 +161,37 @@ class NestedPlanner:
         """``(Vr [N], Vc [N])``: robot ``agent``'s lone pursuit of ``goal`` from every graph state.
 
         With ``config.leaf_obstacles`` the other objects that stand where they stood at the root
-        are obstacles (`single_agent`): at most 2^(objects - 1) lone solves per goal, cached
-        across decisions; an object already moved within the search is left out.
+        are obstacles (`single_agent`), and with ``config.leaf_robot_obstacle`` so is the other
+        robot where it still stands in its root cell: an entity the search left in place stays
+        there. An entity moved within the search is left out, so there are at most 2^k lone
+        solves per goal and decision for k such entities, cached across decisions.
         """
         key = (agent, goal)
-        if key not in self._lone:
-            cells = self.graph.cells
-            params = self.config.params
-            others = [o for o, name in enumerate(self.layout.objects) if name != goal.obj]
-            if not self.config.leaf_obstacles or not others:
-                gv = goal_values(self.layout, goal, params)
-                idx = gv.index(self.layout, goal, agent, cells)
-                self._lone[key] = (gv.Vr[idx], gv.Vc[idx])
-                return self._lone[key]
-            here = cells[:, [2 + o for o in others]]                          # [N, O']
-            home = here[0]
-            still = here == home[None, :]                                     # [N, O'] unmoved
-            code = still @ (1 << np.arange(len(others)))                      # [N] subset id
-            Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
-            for subset in np.unique(code):
-                rows = np.flatnonzero(code == subset)
-                blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
-                gv = goal_values(self.layout, goal, params, blocked)
-                idx = gv.index(self.layout, goal, agent, cells[rows])
-                Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
-            self._lone[key] = (Vr, Vc)
+        if key in self._lone:
+            return self._lone[key]
+        cells = self.graph.cells
+        params = self.config.params
+        columns = [2 + o for o, name in enumerate(self.layout.objects) if name != goal.obj] \
+            if self.config.leaf_obstacles else []
+        if self.config.leaf_robot_obstacle:
+            columns.append(1 - agent)
+        if not columns:
+            gv = goal_values(self.layout, goal, params)
+            idx = gv.index(self.layout, goal, agent, cells)
+            self._lone[key] = (gv.Vr[idx], gv.Vc[idx])
+            return self._lone[key]
+        here = cells[:, columns]                                          # [N, K]
+        home = here[0]
+        still = here == home[None, :]                                     # [N, K] unmoved
+        code = still @ (1 << np.arange(len(columns)))                     # [N] subset id
+        Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
+        for subset in np.unique(code):
+            rows = np.flatnonzero(code == subset)
+            blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
+            gv = goal_values(self.layout, goal, params, blocked)
+            idx = gv.index(self.layout, goal, agent, cells[rows])
+            Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
+        self._lone[key] = (Vr, Vc)
         return self._lone[key]
 
     def leaf_values(self, reward: LinearReward) -> np.ndarray:

@@ -116,7 +116,7 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
     return _goal_values(layout, goal, params, frozenset(blocked))
 
 
-@lru_cache(maxsize=4096)
+@lru_cache(maxsize=1024)
 def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
                  blocked: frozenset[int]) -> GoalValues:
     goal.validate(layout)

@@ -129,7 +129,9 @@ def test_write_results_writes_tables_confusion_and_curves(help_episode, tmp_path
     paths = write_results(run, tmp_path, curves=(1, 3))
     assert set(paths) >= {"table_md", "table_csv", "confusion_csv", "confusion_png", "curves_png"}
     assert paths["curves_png"].read_bytes()[:4] == b"\x89PNG"
-    assert "| Social MDP (ours) | **1.000** | **0.500** | **0.500** |" in paths["table_md"].read_text()
+    table = paths["table_md"].read_text()
+    assert "| Social MDP (point estimates) (ours) | **1.000** | **0.500** | **0.500** |" in table
+    assert "| Social MDP (paper) | 0.845 |" in table
     assert not list(tmp_path.glob("*.tmp*")), "a temporary file was left behind"
 
 

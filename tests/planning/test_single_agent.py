@@ -89,3 +89,27 @@ def test_planner_leaf_values_see_an_object_in_the_way():
     assert (v_seen[home] <= v_blind[home] + 1e-9).all()
     assert v_seen[0] < v_blind[0] - 1.0
     assert np.allclose(v_seen[~home], v_blind[~home])
+
+
+ROBOT_GAP = parse_layout("""
+T..#...
+...R.A.
+...#..Y
+L..#..C
+""", name="robot_gap")
+
+
+def test_planner_leaf_values_see_the_other_robot_standing_in_the_way():
+    """Red stands in the one gap the axe must pass: where the search leaves red in place, yellow's lone
+    value counts the gap as closed; where red has moved, it is the free value again."""
+    from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+
+    goal = PhysicalGoal("tree", "axe")
+    root = ROBOT_GAP.initial_cells()
+    seen = NestedPlanner(ROBOT_GAP, root, PlannerConfig(horizon=2, leaf_robot_obstacle=True))
+    blind = NestedPlanner(ROBOT_GAP, root, PlannerConfig(horizon=2))
+    v_seen, v_blind = seen.lone_values(0, goal)[0], blind.lone_values(0, goal)[0]
+    stays = seen.graph.cells[:, 1] == root[1]
+    assert v_seen[0] < v_blind[0] - 1.0
+    assert (v_seen[stays] <= v_blind[stays] + 1e-9).all()
+    assert np.allclose(v_seen[~stays], v_blind[~stays])
