@@ -196,7 +196,8 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
 
 BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0)
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
-CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig()}
+CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig(),
+              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True)}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -348,6 +348,10 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
                    help="hypotheses with less belief than this are not solved (0: solve all)")
     g.add_argument("--sweeps", type=int, default=planner.sweeps,
                    help="backups the fast solver runs on its graph (default: the depth reached)")
+    g.add_argument("--leaf-robot-obstacle", action=argparse.BooleanOptionalAction,
+                   default=planner.leaf_robot_obstacle,
+                   help="values beyond the search treat the other robot, where the search left it, "
+                        "as an obstacle")
 
 
 def _parse_delta(text: str) -> float | None:
@@ -429,7 +433,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
                           delta=args.delta)
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
-                         state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps)
+                         state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
+                         leaf_robot_obstacle=args.leaf_robot_obstacle)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

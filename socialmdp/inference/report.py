@@ -267,9 +267,15 @@ def analysis_text(run: EvaluationRun) -> str:
 NOTES = """\
 ## What bounds these numbers
 
-- The observers plan 4 steps ahead (a level-2 solve set costs about 3.5x more per extra step) and the
-  Social MDP observer factorises the joint 36 x 36 inference into two 36-hypothesis posteriors with point
-  estimates of the other's social goal (`social_mdp.py`).
+- The replay observer is the generator inverted: it knows the planner settings and levels that made the
+  trajectories, and a robot's action given the history does not depend on the other's type, so its
+  per-robot posteriors are the exact joint posterior of the model. What it cannot separate are types that
+  act alike in the episode (the ceilings below), and it is only as good as the model's fit for behaviour
+  the model did not generate (human or hand-made trajectories; the point-estimate observer is softer there).
+- The point-estimate observer and inverse planning plan with their own horizon (`--observer-horizon`; a
+  level-2 solve set costs about 3.5x more per extra step) and the former factorises the joint 36 x 36
+  inference into two 36-hypothesis posteriors with point estimates of the other's social goal
+  (`social_mdp.py`).
 - Identical Table I rewards make labels indistinguishable for any observer (the second ceiling row): at
   level 2 competition equals conflict against a conflicting or competing partner, and against a coercive
   one with another goal.

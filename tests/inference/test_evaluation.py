@@ -228,3 +228,19 @@ def test_reward_ceiling_follows_table_one(help_episode):
     from socialmdp.rewards import RewardParams
 
     assert reward_ceiling(run, RewardParams(level1_exchange="abort"))["neutral"] == 0.5   # N/A: xi = 0
+
+
+def test_the_replay_observer_replays_the_generators_planner():
+    """The replay observer is only the generator's inverse with the generator's settings: it gets the
+    trajectories' planner config, and its cache key changes with any of it."""
+    from dataclasses import replace
+
+    from socialmdp.inference.evaluation import make_observers
+    from socialmdp.inference.replay import ReplayObserver
+
+    settings = EvaluationSettings(observers=("social_mdp_replay",), trajectory_horizon=4)
+    (obs,) = make_observers(settings, None)
+    assert isinstance(obs, ReplayObserver) and obs.config == settings.trajectory_config()
+    assert obs.config.horizon == 4
+    other = replace(settings, trajectory_horizon=5)
+    assert settings.observer_key("social_mdp_replay") != other.observer_key("social_mdp_replay")
