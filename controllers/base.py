@@ -17,11 +17,13 @@ DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQVEL,
 )
 """MuJoCo warnings meaning the simulation diverged (MuJoCo then resets the data, and time goes back to 0)."""
+_DIVERGENCE_INDEX = tuple(int(w) for w in DIVERGENCE_WARNINGS)
 
 
 def diverged(data: mujoco.MjData) -> bool:
     """Whether MuJoCo has flagged a diverged state in `data.warning` since the data was made or reset."""
-    return any(data.warning[w].number > 0 for w in DIVERGENCE_WARNINGS)
+    counts = data.warning.number.tolist()  # one read of all warning counters: this runs at every update
+    return any(counts[i] > 0 for i in _DIVERGENCE_INDEX)
 
 
 class Status(enum.Enum):
@@ -124,7 +126,7 @@ class Controller(abc.ABC):
             raw = self._command(model, data)
         else:
             raw = self._rest_command(model, data)
-        return np.clip(np.asarray(raw, dtype=float), self._lo, self._hi)
+        return np.minimum(np.maximum(raw, self._lo), self._hi)  # np.clip, at a third of its call cost
 
     def actuator_ids(self, model: mujoco.MjModel) -> np.ndarray:
         """Indices into `data.ctrl` of the actuators `compute` drives, in its order; shape (n,)."""

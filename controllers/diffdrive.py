@@ -17,6 +17,11 @@ RIGHT_WHEEL = "right_wheel"
 BASE_BODY = "base"
 
 
+def _clamp(value: float, limit: float) -> float:
+    """``value`` clipped to [-limit, limit] (np.clip's result, without its per-call cost)."""
+    return min(max(value, -limit), limit)
+
+
 def wrap_angle(angle: float) -> float:
     """Wraps an angle to [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
@@ -180,7 +185,8 @@ class DiffDriveController(Controller):
         self._robot_geoms = np.flatnonzero(
             (model.geom_bodyid == self._base_id) & ((model.geom_contype | model.geom_conaffinity) != 0)
         )
-        self._last_cmd = np.zeros(2)
+        self._wheel_limit = float(np.minimum(np.abs(self._lo), np.abs(self._hi)).min())  # |ctrl| bound
+        self._last_cmd = (0.0, 0.0)
         self._last_time: float | None = None
 
     @staticmethod
@@ -206,31 +212,35 @@ class DiffDriveController(Controller):
 
     # ----------------------------------------------------------------------------------------- commands
     def _wheel_command(self, data: mujoco.MjData, v: float, omega: float) -> np.ndarray:
-        """Limits (v, omega) in size and slew, and maps them to wheel actuator commands; shape (2,)."""
+        """Limits (v, omega) in size and slew, and maps them to wheel actuator commands; shape (2,).
+
+        Scalar arithmetic (this runs at every control update; numpy's per-call cost on 2-vectors was most
+        of it): ``target = clip(clip(v, omega) - last, -a dt, a dt) + last`` per component, then
+        ``tyre = v -+ omega * track / 2`` and ``ctrl = tyre * wheel_scale``, both wheels scaled down together
+        past the actuator limit.
+        """
         g = self.gains
-        target = np.array(
-            [np.clip(v, -g.max_speed, g.max_speed), np.clip(omega, -g.max_turn_rate, g.max_turn_rate)]
-        )
-        dt = 0.0 if self._last_time is None else max(data.time - self._last_time, 0.0)
+        v, omega = _clamp(v, g.max_speed), _clamp(omega, g.max_turn_rate)
         if self._last_time is not None:
-            step = np.array([g.max_accel, g.max_turn_accel]) * dt
-            target = self._last_cmd + np.clip(target - self._last_cmd, -step, step)
-        self._last_cmd, self._last_time = target, float(data.time)
+            dt = max(data.time - self._last_time, 0.0)
+            last_v, last_omega = self._last_cmd
+            v = last_v + _clamp(v - last_v, g.max_accel * dt)
+            omega = last_omega + _clamp(omega - last_omega, g.max_turn_accel * dt)
+        self._last_cmd, self._last_time = (v, omega), float(data.time)
         half = 0.5 * self.track_width
-        tyre = np.array([target[0] - target[1] * half, target[0] + target[1] * half])
-        ctrl = tyre * self._wheel_scale
-        peak = np.abs(ctrl).max()
-        limit = np.minimum(np.abs(self._lo), np.abs(self._hi)).min()
-        if peak > limit:  # keep the curvature, slow both wheels
-            ctrl *= limit / peak
-        return ctrl
+        left, right = (v - omega * half) * self._wheel_scale[0], (v + omega * half) * self._wheel_scale[1]
+        peak = max(abs(left), abs(right))
+        if peak > self._wheel_limit:  # keep the curvature, slow both wheels
+            scale = self._wheel_limit / peak
+            left, right = left * scale, right * scale
+        return np.array([left, right])
 
     def _rest_command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        self._last_cmd, self._last_time = np.zeros(2), float(data.time)
+        self._last_cmd, self._last_time = (0.0, 0.0), float(data.time)
         return np.zeros(2)
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        self._last_cmd, self._last_time = np.zeros(2), None
+        self._last_cmd, self._last_time = (0.0, 0.0), None
 
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         raise TypeError(f"{type(self).__name__} has no control law for {type(self.task).__name__}")

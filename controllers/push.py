@@ -340,11 +340,11 @@ class PushPrimitive(WaypointTracker):
         # Steer the object back onto the line through the target, and keep it centred on the bumper.
         lateral_error = float(self._perp @ (origin - self._target))
         correction = math.atan2(-lateral_error, pg.lookahead) if self._touched else 0.0
-        desired = self._axis_yaw + float(np.clip(correction, -pg.max_correction, pg.max_correction))
+        desired = self._axis_yaw + min(max(correction, -pg.max_correction), pg.max_correction)
         bearing = math.atan2(to_com[1], to_com[0])
         heading = desired + pg.k_centre * wrap_angle(bearing - pose[2])
         omega = pg.k_steer * wrap_angle(heading - pose[2])
-        v = float(np.clip(pg.k_slowdown * remaining, pg.min_push_speed, pg.push_speed))
+        v = min(max(pg.k_slowdown * remaining, pg.min_push_speed), pg.push_speed)
         return self._wheel_command(data, v, omega)
 
     def _settle_command(

@@ -87,11 +87,19 @@ def pose_snapshot(scene: Scene, data: mujoco.MjData) -> dict[str, list[float]]:
     `POSE_DECIMALS`. Metres and radians, world frame (see `socialmdp.physical.scene`).
     """
     ids = _entity_body_ids(scene)
-    xy = data.xpos[ids, :2]                                              # [E, 2]
-    w, x, y, z = data.xquat[ids].T                                       # each [E]
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))  # as in `yaw_of`
-    poses = np.round(np.column_stack([xy, yaw]), POSE_DECIMALS) + 0.0    # + 0.0: no "-0.0" in the JSON
-    return dict(zip(scene.layout.entity_names, poses.tolist(), strict=True))
+    poses = planar_poses(data.xpos[ids, :2], data.xquat[ids]).tolist()
+    return dict(zip(scene.layout.entity_names, poses, strict=True))
+
+
+def planar_poses(xy: np.ndarray, quat: np.ndarray) -> np.ndarray:
+    """``[..., 3]`` poses ``[x, y, yaw]`` from positions ``[..., 2]`` and unit quaternions ``[..., 4]``.
+
+    ``yaw = atan2(2 (w z + x y), 1 - 2 (y^2 + z^2))`` as in `yaw_of`; rounded to `POSE_DECIMALS`.
+    """
+    w, x, y, z = np.moveaxis(quat, -1, 0)                                # each [...]
+    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    poses = np.concatenate([xy, yaw[..., None]], axis=-1)
+    return np.round(poses, POSE_DECIMALS) + 0.0                          # + 0.0: no "-0.0" in the JSON
 
 
 @functools.lru_cache(maxsize=16)
@@ -220,11 +228,13 @@ class PhysicalWorld:
         self._ids = [c.actuator_ids(self.model) for c in self.controllers]
         self.on_frame = on_frame
         self.record_frames = record_frames
-        self.frames: list[dict[str, Any]] = []
+        self._frames: list[dict[str, Any]] = []
+        self._raw_frames: list[tuple[int, float, int, np.ndarray, np.ndarray]] = []  # not yet in _frames
         self.frame_fps = float(frame_fps)
         dt = Fraction(self.timestep).limit_denominator(10**9)
         fps = Fraction(frame_fps).limit_denominator(10**6)
-        self._steps_per_frame = None if frame_fps == 0 else 1 / (fps * dt)
+        per_frame = None if frame_fps == 0 else 1 / (fps * dt)  # physics steps per frame, exactly
+        self._steps_per_frame = None if per_frame is None else (per_frame.numerator, per_frame.denominator)
         self.physics_steps = 0
         self._frame = 0
         self._next_frame_step = 0
@@ -232,21 +242,41 @@ class PhysicalWorld:
         self._maybe_frame(step_index=0)
 
     @property
+    def frames(self) -> list[dict[str, Any]]:
+        """Recorded frames, ``{"frame": k, "t": seconds, "step": index, "poses": pose_snapshot}``.
+
+        A frame only copies its bodies' positions and quaternions (this runs 30 times per simulated
+        second); they become poses here, all frames at once, with `planar_poses` as `pose_snapshot` does.
+        """
+        if self._raw_frames:
+            raw, self._raw_frames = self._raw_frames, []
+            poses = planar_poses(np.stack([r[3] for r in raw]), np.stack([r[4] for r in raw])).tolist()
+            names = self.scene.layout.entity_names
+            self._frames += [{"frame": k, "t": t, "step": step, "poses": dict(zip(names, p, strict=True))}
+                             for (k, t, step, _, _), p in zip(raw, poses, strict=True)]
+        return self._frames
+
+    @property
     def sim_time(self) -> float:
         """Simulated seconds since the start (physics steps x timestep)."""
         return self.physics_steps * self.timestep
 
     def _frame_step(self, k: int) -> int:
-        """Physics step of frame ``k``: ``round(k * steps_per_frame)``, halves rounded up, exactly."""
-        return math.floor(k * self._steps_per_frame + Fraction(1, 2))
+        """Physics step of frame ``k``: ``round(k * steps_per_frame)``, halves rounded up, exactly.
+
+        With ``steps_per_frame = p / q``: ``floor(k p / q + 1/2) = (2 k p + q) // (2 q)``, in integers.
+        """
+        p, q = self._steps_per_frame
+        return (2 * k * p + q) // (2 * q)
 
     def _maybe_frame(self, step_index: int) -> None:
         if self._steps_per_frame is None or self.physics_steps != self._next_frame_step:
             return
         t = self.sim_time
         if self.record_frames:
-            self.frames.append({"frame": self._frame, "t": round(t, 9), "step": step_index,
-                                "poses": pose_snapshot(self.scene, self.data)})
+            ids = _entity_body_ids(self.scene)
+            self._raw_frames.append((self._frame, round(t, 9), step_index, self.data.xpos[ids, :2],
+                                     self.data.xquat[ids]))  # fancy indexing copies
         if self.on_frame is not None:
             self.on_frame(Frame(self.model, self.data, self._frame, t, step_index))
         self._frame += 1
