@@ -15,9 +15,12 @@ What it measures (``python -m benchmarks.physical_bench [--part reliability|rand
   ``1 + 7 i mod 72``'s goals (both goal kinds, every social goal of yellow), 30 steps each. Same rates;
   targets >= 97 % pushes delivered, >= 98 % steps matching.
 - **baseline** (opt-in: environment variable ``PHYSICAL_BASELINE=<git ref>``, or ``--baseline REF``): the
-  reliability part once more with the code of that commit (``git archive`` into a temporary folder, run
-  with that commit's own benchmark, split over the same workers), totals only. Pushes and matches do not
-  depend on the machine's load (MuJoCo is deterministic), so the two runs compare exactly.
+  reliability part (and the random part, when it runs) once more with the code of that commit (``git
+  archive`` into a temporary folder, run with that commit's own benchmark, on the same workers), totals
+  only, with ``imperfect_episodes`` (those with a failed push, a mismatched step or a time-limit step; the
+  total rows of this run list them too). Pushes and matches do not depend on the machine's load (MuJoCo is
+  deterministic), so the two runs compare exactly. Branch ``issue13-baseline`` is the controller before
+  issue 13 (a push without release followed by a tidy-up ``GoTo``, no recovery) on this planner and bench.
 - **speed**, one `SPEED_STEPS`-step episode without rendering: simulated seconds per wall second of the
   physics loop (planning excluded, reported apart; target >= 20x), and that loop against bare ``mj_step`` over
   the same simulated time, side by side in one run (target: within 1.5x). The loop is timed by replaying
@@ -25,8 +28,10 @@ What it measures (``python -m benchmarks.physical_bench [--part reliability|rand
   discretisation: everything but planning); the bare run replays the loop's logged actuator commands with
   ``mj_step`` alone, which reproduces the same physics (checked: same final ``qpos``). Loop and bare runs
   alternate, `SPEED_REPEATS` times each; ``loop_over_bare`` is the median of the back-to-back pairs'
-  ratios (the machine is shared and its load drifts), ``realtime_factor`` uses the fastest loop, and
-  ``episode_realtime_factor`` the episode's own physics time.
+  ratios (the machine is shared and its load drifts; ``loop_over_bare_cpu`` is the same median of process
+  CPU seconds, which other processes disturb less), ``realtime_factor`` uses the fastest loop, and
+  ``episode_realtime_factor`` the episode's own physics time (its first run: frames, poses and the
+  report's records, planning excluded).
 
 Episodes run on ``workers`` processes (default `DEFAULT_WORKERS`); each row records its wall seconds, and the
 total row the machine's load average at the start and at the end.
@@ -142,7 +147,8 @@ def episode_rows(bench: str, keys: tuple[int, ...], config: PlannerConfig, steps
             print(f"[physical] {bench} {len(rows)}/{len(jobs)} {time.perf_counter() - t0:.0f} s",
                   file=sys.stderr, flush=True)
     total = totals_row(bench, rows, PUSH_TARGET if bench == "reliability" else RANDOM_PUSH_TARGET)
-    total.update({"steps_each": steps, "horizon": config.horizon, "workers": workers,
+    total.update({"imperfect_episodes": imperfect_episodes(rows), "steps_each": steps,
+                  "horizon": config.horizon, "workers": workers,
                   "wall_seconds": round(time.perf_counter() - t0, 1), "load_at_start": round(load, 1),
                   "load_at_end": round(os.getloadavg()[0], 1)})
     return rows + [total]
@@ -170,22 +176,30 @@ def totals_row(bench: str, rows: list[dict[str, Any]], push_target: float) -> di
             "faults": total("faults")}
 
 
-def baseline_rows(ref: str, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,
+def baseline_rows(ref: str, part: str = "reliability", keys: tuple[int, ...] = RELIABILITY_SCENARIOS,
                   steps: int = RELIABILITY_STEPS, workers: int = DEFAULT_WORKERS) -> list[dict[str, Any]]:
-    """The reliability totals of commit ``ref``'s code, run by that commit's own benchmark."""
+    """The totals of commit ``ref``'s code on one part, run by that commit's own benchmark.
+
+    ``part`` "reliability" runs paper scenarios ``keys``, split over ``workers`` processes (any ref with this
+    benchmark); "random" runs random layouts ``0 .. len(keys) - 1`` on that benchmark's own ``--workers``
+    pool (a ref whose benchmark has the random part).
+    """
     load = os.getloadavg()[0]
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="physical_baseline_") as tmp:
         archive = subprocess.run(["git", "-C", str(REPO), "archive", ref], check=True, capture_output=True)
         subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        base = [sys.executable, "-m", "benchmarks.physical_bench", "--part", part, "--steps", str(steps)]
+        if part == "reliability":
+            cmds = [base + ["--scenarios", *(str(n) for n in keys[k::workers])] for k in range(workers)]
+        else:
+            cmds = [base + ["--layouts", str(len(keys)), "--workers", str(workers)]]
         procs = []
-        for k in range(workers):
-            part = [str(n) for n in scenarios[k::workers]]
+        for k, cmd in enumerate(cmds):
             out = Path(tmp) / f"rows_{k}.json"
-            cmd = [sys.executable, "-m", "benchmarks.physical_bench", "--part", "reliability",
-                   "--steps", str(steps), "--scenarios", *part, "--out", str(out)]
-            procs.append((subprocess.Popen(cmd, cwd=tmp, env=dict(os.environ, PYTHONPATH=tmp),
-                                           stdout=subprocess.DEVNULL), out))
+            procs.append((subprocess.Popen([*cmd, "--out", str(out)], cwd=tmp,
+                                           env=dict(os.environ, PYTHONPATH=tmp), stdout=subprocess.DEVNULL),
+                          out))
         rows = []
         for proc, out in procs:
             if proc.wait() != 0:
@@ -193,14 +207,24 @@ def baseline_rows(ref: str, scenarios: tuple[int, ...] = RELIABILITY_SCENARIOS,
             rows += [r for r in json.loads(out.read_text()) if r.get("scenario") != "total"]
     for r in rows:
         r.setdefault("time_limit_steps", 0)
-    total = totals_row(f"baseline {ref}", rows, PUSH_TARGET)
+    total = totals_row(f"baseline {ref}" if part == "reliability" else f"baseline {ref} random", rows,
+                       PUSH_TARGET if part == "reliability" else RANDOM_PUSH_TARGET)
     total.update({"steps_each": steps, "workers": workers, "wall_seconds": round(time.perf_counter() - t0, 1),
-                  "load_at_start": round(load, 1), "load_at_end": round(os.getloadavg()[0], 1)})
+                  "load_at_start": round(load, 1), "load_at_end": round(os.getloadavg()[0], 1),
+                  "imperfect_episodes": imperfect_episodes(rows)})
     return [total]
 
 
-def _replay(scenario: Scenario, traj: Trajectory, log: list | None = None) -> tuple[PhysicalWorld, float]:
-    """Drive a fresh `PhysicalWorld` through an episode's decided actions; returns it and the wall seconds.
+def imperfect_episodes(rows: list[dict[str, Any]]) -> list[int]:
+    """Keys (scenario or layout) of the rows with a failed push, a mismatched step or a time-limit step."""
+    return [r.get("layout", r.get("scenario")) for r in rows
+            if r["pushes_delivered"] < r["pushes"] or r["matching_steps"] < r["observed_steps"]
+            or r["time_limit_steps"]]
+
+
+def _replay(scenario: Scenario, traj: Trajectory,
+            log: list | None = None) -> tuple[PhysicalWorld, float, float]:
+    """Drive a fresh `PhysicalWorld` through an episode's decided actions; returns it, wall and CPU seconds.
 
     With ``log``, every controller update's ``(physics steps, ctrl)`` is appended to it (untimed use only).
     """
@@ -215,7 +239,7 @@ def _replay(scenario: Scenario, traj: Trajectory, log: list | None = None) -> tu
             return advance(nsteps, step_index)
 
         world.advance = logged
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     cells, _, _ = observed_state(scene, world.data)
     for t, record in enumerate(traj.steps):
         tasks = tasks_for_step(scene, cells, record.actions, infeasible=p["infeasible"],
@@ -223,41 +247,46 @@ def _replay(scenario: Scenario, traj: Trajectory, log: list | None = None) -> tu
         world.execute(tasks, p["step_time_limit"], t)
         cells, _, _ = observed_state(scene, world.data)
         pose_snapshot(scene, world.data)
-    return world, time.perf_counter() - t0
+    _ = world.frames  # the frames' poses are made on first read: part of the loop's cost
+    return world, time.perf_counter() - t0, time.process_time() - c0
 
 
-def _bare(model: mujoco.MjModel, log: list) -> tuple[mujoco.MjData, float]:
-    """Bare ``mj_step`` through logged actuator commands; returns the data and the wall seconds."""
+def _bare(model: mujoco.MjModel, log: list) -> tuple[mujoco.MjData, float, float]:
+    """Bare ``mj_step`` through logged actuator commands; returns the data, wall and CPU seconds."""
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for nsteps, ctrl in log:
         data.ctrl[:] = ctrl
         mujoco.mj_step(model, data, nstep=nsteps)
-    return data, time.perf_counter() - t0
+    return data, time.perf_counter() - t0, time.process_time() - c0
 
 
 def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, steps: int = SPEED_STEPS,
                repeats: int = SPEED_REPEATS, seed: int = 0) -> list[dict[str, Any]]:
     """The speed episode: its planning time, then loop and bare stepping side by side."""
     scenario = paper_scenario(scenario_number)
+    load = os.getloadavg()[0]
     t0 = time.perf_counter()
     traj = run_physical(scenario, _settings(config, seed, steps))
     episode_wall = time.perf_counter() - t0
     sim = traj.physical["sim_time"]
     log: list = []
-    world, _ = _replay(scenario, traj, log)
+    world, _, _ = _replay(scenario, traj, log)
     same_run = world.frames == traj.frames  # the replay is the episode's physics, frame for frame
-    loop_times, bare_times = [], []
+    loop_times, bare_times, loop_cpu, bare_cpu = [], [], [], []
     same_physics = True
     for _ in range(repeats):
-        w, seconds = _replay(scenario, traj)
+        w, seconds, cpu = _replay(scenario, traj)
         loop_times.append(seconds)
-        data, seconds = _bare(w.model, log)
+        loop_cpu.append(cpu)
+        data, seconds, cpu = _bare(w.model, log)
         bare_times.append(seconds)
+        bare_cpu.append(cpu)
         same_physics &= bool(np.array_equal(data.qpos, w.data.qpos))
     loop, bare = min(loop_times), min(bare_times)
     ratio = float(np.median(np.array(loop_times) / np.array(bare_times)))  # pairs run back to back
+    cpu_ratio = float(np.median(np.array(loop_cpu) / np.array(bare_cpu)))
     return [{"bench": "speed", "scenario": scenario_number, "steps": len(traj.steps),
              "horizon": config.horizon,
              "sim_seconds": sim, "physics_steps": world.physics_steps,
@@ -269,10 +298,12 @@ def speed_rows(config: PlannerConfig, scenario_number: int = SPEED_SCENARIO, ste
              "realtime_ok": sim / loop >= SPEED_TARGET,
              "episode_realtime_factor": round(sim / sum(traj.wall_seconds), 1),
              "loop_over_bare": round(ratio, 3), "loop_over_bare_of_minima": round(loop / bare, 3),
+             "loop_over_bare_cpu": round(cpu_ratio, 3),
              "loop_over_bare_target": LOOP_OVERHEAD_TARGET, "loop_ok": ratio <= LOOP_OVERHEAD_TARGET,
              "replay_matches_episode": bool(same_run), "bare_matches_loop": same_physics,
              "loop_times": [round(x, 3) for x in loop_times],
-             "bare_times": [round(x, 3) for x in bare_times]}]
+             "bare_times": [round(x, 3) for x in bare_times],
+             "load_at_start": round(load, 1), "load_at_end": round(os.getloadavg()[0], 1)}]
 
 
 PARTS = ("reliability", "random", "speed")
@@ -291,9 +322,11 @@ def run(parts: tuple[str, ...] = PARTS, workers: int = DEFAULT_WORKERS, steps: i
     if "reliability" in parts:
         rows += episode_rows("reliability", scenarios, RELIABILITY_CONFIG, steps, workers)
         if baseline:
-            rows += baseline_rows(baseline, scenarios, steps, workers)
+            rows += baseline_rows(baseline, "reliability", scenarios, steps, workers)
     if "random" in parts:
         rows += episode_rows("random", tuple(range(layouts)), RELIABILITY_CONFIG, steps, workers)
+        if baseline:
+            rows += baseline_rows(baseline, "random", tuple(range(layouts)), steps, workers)
     if "speed" in parts:
         rows += speed_rows(SPEED_CONFIG)
     return rows
