@@ -156,6 +156,21 @@ def test_on_frame_is_called_at_evenly_spaced_sim_times_across_steps(fps):
     assert world.frames[-1]["poses"].keys() == set(scene.layout.entity_names)
 
 
+def test_recorded_frames_hold_the_poses_a_snapshot_gives_at_that_frame_read_at_any_time():
+    scene = build_scene(parse_layout(PUSH_MAP, name="push"))
+    snapshots = []
+    world = PhysicalWorld(scene, on_frame=lambda f: snapshots.append(pose_snapshot(scene, f.data)))
+    cells = scene.layout.initial_cells()
+    world.execute(tasks_for_step(scene, cells, (NOOP, UP)), time_limit=1.0, step_index=0)
+    early = [dict(f) for f in world.frames]  # read mid-episode: poses made from the raw copies so far
+    world.execute(tasks_for_step(scene, cells, (UP, NOOP)), time_limit=1.0, step_index=1)
+    frames = world.frames
+    assert len(frames) == len(snapshots) > len(early) > 1
+    assert frames[:len(early)] == early
+    assert [f["poses"] for f in frames] == snapshots
+    assert snapshots[0] != snapshots[-1]  # the robots moved: the copies are not views of the live data
+
+
 def test_a_diverging_simulation_ends_the_episode_cleanly():
     sc = scenario_of(PUSH_MAP, "push", steps=3)
 
