@@ -10,7 +10,9 @@ import numpy as np
 
 from socialmdp.inference.evaluation import (
     OBSERVER_TITLES,
+    PAPER_MODEL,
     PAPER_TABLE_II,
+    PAPER_TITLES,
     TABLE_COLUMNS,
     EvaluationRun,
     HumanRatings,
@@ -139,8 +141,9 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
            f"{_steps_text(run)} steps. "
            f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
-           f"{s.lapse}, Social MDP levels "
-           f"{tuple(s.observer_levels)}. "
+           f"{s.lapse}, Social MDP (point estimates) levels "
+           f"{tuple(s.observer_levels)}; the replay observer replays the generating planner (horizon "
+           f"{s.trajectory_horizon}) at each episode's own levels. "
            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
            f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
@@ -157,9 +160,10 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"CSV: `{rel(paths['table_csv'])}`.\n" if "table_csv" in paths else "",
            ]
     order = sorted(rows, key=lambda k: -rows[k]["overall"])
-    paper_order = sorted((k for k in rows if k in PAPER_TABLE_II), key=lambda k: -PAPER_TABLE_II[k][5])
+    paper_order = sorted({PAPER_MODEL[k] for k in rows if PAPER_MODEL.get(k) in PAPER_TABLE_II},
+                         key=lambda k: -PAPER_TABLE_II[k][5])
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
-               f"{' > '.join(OBSERVER_TITLES[k] for k in paper_order)}.\n")
+               f"{' > '.join(PAPER_TITLES[k] for k in paper_order)}.\n")
     by_robot = accuracy_by_robot(run)
     out.append(f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n")
     out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")
