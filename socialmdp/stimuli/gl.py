@@ -209,7 +209,7 @@ def select_backend(environ: MutableMapping[str, str] = os.environ) -> BackendCho
     return _choice
 
 
-def _mujoco_gl_context() -> Any:
+def mujoco_gl_context() -> Any:
     """MuJoCo's module that holds the GLContext class its Renderer uses (moved in MuJoCo 4), or None."""
     for name in ("mujoco.rendering.classic.gl_context", "mujoco.gl_context"):
         module = sys.modules.get(name)
@@ -225,7 +225,7 @@ def _choose_after_import(environ: MutableMapping[str, str]) -> BackendChoice:
     still be switched to EGL or OSMesa before the first Renderer exists: MuJoCo's Renderer takes its context
     class from its ``gl_context`` module when it is made, and PyOpenGL picks its platform when first imported.
     """
-    module = _mujoco_gl_context()
+    module = mujoco_gl_context()
     imported_with = str(getattr(module, "_MUJOCO_GL", environ.get("MUJOCO_GL", ""))).strip().lower()
     if imported_with or _has_display(environ) or not sys.platform.startswith("linux"):
         return choose_backend({**environ, "MUJOCO_GL": imported_with})

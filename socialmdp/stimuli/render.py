@@ -103,11 +103,56 @@ def camera_id(model: mujoco.MjModel, camera: str | None) -> int:
     return cam
 
 
+#: Largest share of pixels a composited frame may differ from a full render in (the check made on each
+#: camera's first composited frame) before the renderer goes back to full renders.
+COMPOSITE_TOLERANCE = 1e-4
+
+
+def composite_obstacle(model: mujoco.MjModel, preset: RenderPreset) -> str | None:
+    """Why frames of ``model`` cannot be composited over a cached static background, or None if they can.
+
+    A frame is the static geoms (bodies welded to the world: floor, walls, landmarks) and the moving ones.
+    When nothing moving changes how the static part looks, the static part is the same in every frame: it
+    can be rendered once (colour and depth) and each frame needs only the moving geoms, laid over it where
+    they are nearer. That holds without shadows (a moving body shades the floor) and reflections (the floor
+    mirrors it), with opaque geoms only (a transparent one blends with what lies behind it), and with
+    lights and cameras fixed to the world.
+
+    Returns:
+        One line naming the first obstacle, or None.
+    """
+    if preset.shadows and model.light_castshadow.any():
+        return f"preset {preset.name!r} casts shadows"
+    if preset.reflections and (model.mat_reflectance > 0).any():
+        return f"preset {preset.name!r} shows reflections"
+    materials = model.geom_matid[model.geom_matid >= 0]
+    alpha = np.concatenate([model.geom_rgba[:, 3], model.mat_rgba[materials, 3]])
+    if ((alpha > 0) & (alpha < 1)).any():
+        return "the model has transparent geoms"
+    if model.nmocap or model.nskin or model.nflex:
+        return "the model has mocap bodies, skins or flexes"
+    if (model.body_weldid[model.light_bodyid] != 0).any() or (model.light_mode != 0).any():
+        return "a light moves"
+    return None
+
+
 class FrameRenderer:
     """Renders RGB frames of a model from a named camera, with a preset; use it in a ``with`` block.
 
-    Wraps ``mujoco.Renderer``. The preset's ``shadowsize`` and ``offsamples`` are set on the model only while
-    the OpenGL context is made, then restored, so the caller's model is left as it was.
+    Owns an OpenGL context, a ``mujoco.MjrContext`` and a ``mujoco.MjvScene`` (what ``mujoco.Renderer``
+    holds). The preset's ``shadowsize`` and ``offsamples`` and an off-screen buffer of the frame's size are
+    set on the model only while the context is made, then restored, so the caller's model is left as it
+    was (MuJoCo's default buffer is the model's ``offwidth`` x ``offheight``, 1920x1080 in the arena, and
+    clearing it cost ~1.4 ms a frame on llvmpipe).
+
+    Static background: where `composite_obstacle` finds none (the fast preset on the project's scenes), each
+    fixed camera's static geoms are rendered once, colour and depth, and each frame renders only the moving
+    geoms (mjCAT_DYNAMIC), taking their pixels where they are nearer than the background. On llvmpipe that
+    halves a frame's cost: the floor and the skybox fill every pixel, and the landmarks are half the geoms.
+    The result is the full render's pixels (depth tests the same triangles), which the first composited
+    frame of each camera checks: more than `COMPOSITE_TOLERANCE` of the pixels different and the renderer
+    renders in full from then on (`composite_disabled` says why). The background is made again when a static
+    geom's colour or the scene flags change.
 
     Example:
         >>> with FrameRenderer(model, width=1280, height=720, camera="top", preset="stimulus") as frames:
@@ -122,6 +167,7 @@ class FrameRenderer:
         height: int = 480,
         camera: str | None = None,
         preset: RenderPreset | str = STIMULUS,
+        composite: bool = True,
     ) -> None:
         """Makes the OpenGL context.
 
@@ -131,6 +177,8 @@ class FrameRenderer:
             height: frame height in pixels, at most ``model.vis.global_.offheight``.
             camera: default camera name for :meth:`render`; None is MuJoCo's free camera.
             preset: a :class:`RenderPreset` or the name of one in :data:`PRESETS`.
+            composite: lay moving geoms over a cached static background where that gives the full render's
+                pixels (see the class docstring); False renders every frame in full.
 
         Raises:
             ValueError: size too large for the model, unknown camera or unknown preset.
@@ -142,29 +190,130 @@ class FrameRenderer:
         self.width, self.height = int(width), int(height)
         self.camera = camera
         self._camera_id = camera_id(model, camera)
+        self._context = self._gl = None
         choice = gl.select_backend()
         if choice.problem:
             raise gl.RenderBackendError(choice.problem)
-        quality = model.vis.quality
-        saved = (int(quality.shadowsize), int(quality.offsamples))
-        quality.shadowsize, quality.offsamples = self.preset.shadowsize, self.preset.offsamples
-        try:
-            self._renderer = mujoco.Renderer(model, self.height, self.width)
-        except ValueError:
-            raise
-        except Exception as err:  # OpenGL fails in many ways (AttributeError, FatalError, ...): name the fix
-            raise gl.RenderBackendError(
-                f"MUJOCO_GL={choice.name}: " + gl.diagnose(choice.name, f"{type(err).__name__}: {err}")
-            ) from err
-        finally:
-            quality.shadowsize, quality.offsamples = saved
-        # mujoco.Renderer leaves its context current: ask it what it is while that is cheap.
+        self._make_context(choice.name)
+        # The context is current: ask it what it is while that is cheap.
         self.backend: str = gl.describe(choice.name, gl.current_context_info())
         """The OpenGL backend in use, e.g. "egl (llvmpipe (LLVM 15.0.6, 256 bits), Mesa/X.org)"."""
-        flags = self._renderer.scene.flags
+        self._scene = mujoco.MjvScene(model, maxgeom=max(1000, 2 * model.ngeom))
+        self._option = mujoco.MjvOption()
+        self._perturb = mujoco.MjvPerturb()
+        self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
+        flags = self._scene.flags
         flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.preset.shadows
         flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = self.preset.reflections
         flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = self.preset.skybox
+        self._cameras: dict[int, mujoco.MjvCamera] = {}
+        self._backgrounds: dict[int, tuple[bytes, np.ndarray, np.ndarray]] = {}
+        self._static = model.body_weldid[model.geom_bodyid] == 0  # [ngeom] geoms that never move
+        self.composite_disabled: str | None = None if composite else "composite=False"
+        """Why frames are rendered in full (None while they are composited)."""
+        if composite:
+            self.composite_disabled = composite_obstacle(model, self.preset)
+        self._far_depth = self._empty_depth() if self.composite_disabled is None else 0.0
+
+    def _make_context(self, backend: str) -> None:
+        module = gl.mujoco_gl_context()
+        if module is None:
+            raise gl.RenderBackendError(f"MUJOCO_GL={backend}: mujoco has no GLContext module to render with")
+        quality, buffer = self.model.vis.quality, self.model.vis.global_
+        saved = (quality.shadowsize, quality.offsamples, buffer.offwidth, buffer.offheight)
+        quality.shadowsize, quality.offsamples = self.preset.shadowsize, self.preset.offsamples
+        buffer.offwidth, buffer.offheight = self.width, self.height
+        try:
+            self._gl = module.GLContext(self.width, self.height)
+            self._gl.make_current()
+            self._context = mujoco.MjrContext(self.model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+            mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._context)
+        except ValueError:
+            self.close()
+            raise
+        except Exception as err:  # OpenGL fails in many ways (AttributeError, FatalError, ...): name the fix
+            self.close()
+            raise gl.RenderBackendError(
+                f"MUJOCO_GL={backend}: " + gl.diagnose(backend, f"{type(err).__name__}: {err}")
+            ) from err
+        finally:
+            quality.shadowsize, quality.offsamples, buffer.offwidth, buffer.offheight = saved
+
+    def _camera(self, cam: int) -> mujoco.MjvCamera:
+        if cam not in self._cameras:
+            view = mujoco.MjvCamera()
+            if cam < 0:
+                view.type = mujoco.mjtCamera.mjCAMERA_FREE
+                mujoco.mjv_defaultFreeCamera(self.model, view)
+            else:
+                view.type = mujoco.mjtCamera.mjCAMERA_FIXED
+                view.fixedcamid = cam
+            self._cameras[cam] = view
+        return self._cameras[cam]
+
+    def _draw(self, data: mujoco.MjData, cam: int, categories: int, *, depth: bool = False,
+              skybox: bool | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+        """Renders the geoms of ``categories`` (``mjtCatBit``) and reads the buffer back.
+
+        Returns:
+            ``(rgb, depth)``, shapes (height, width, 3) uint8 and (height, width) float32 (None unless asked),
+            bottom row first as OpenGL reads them.
+        """
+        mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, self._camera(cam), categories,
+                               self._scene)
+        flags = self._scene.flags
+        sky = flags[mujoco.mjtRndFlag.mjRND_SKYBOX]
+        if skybox is not None:
+            flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = skybox
+        try:
+            mujoco.mjr_render(self._rect, self._scene, self._context)
+        finally:
+            flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = sky
+        rgb = np.empty((self.height, self.width, 3), dtype=np.uint8)
+        z = np.empty((self.height, self.width), dtype=np.float32) if depth else None
+        mujoco.mjr_readPixels(rgb, z, self._rect, self._context)
+        return rgb, z
+
+    def _empty_depth(self) -> float:
+        """The depth buffer's value where nothing is drawn (MuJoCo's reverse z reads it as 0 or 1)."""
+        self._gl.make_current()
+        empty = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, empty)
+        _, z = self._draw(empty, self._camera_id, 0, depth=True, skybox=False)
+        return float(z[0, 0])
+
+    def _background(self, data: mujoco.MjData, cam: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """The static geoms' colour and depth from camera ``cam`` (bottom row first), made when first needed
+        or when their colours or the scene flags changed; None when this camera cannot composite."""
+        model = self.model
+        if cam >= 0 and (model.body_weldid[model.cam_bodyid[cam]] != 0 or model.cam_mode[cam] != 0):
+            return None  # a camera that moves sees the background move
+        static = self._static
+        matid = model.geom_matid[static]
+        key = b"".join((model.geom_rgba[static].tobytes(), model.mat_rgba[matid[matid >= 0]].tobytes(),
+                        self._scene.flags.tobytes()))
+        cached = self._backgrounds.get(cam)
+        if cached is not None and cached[0] == key:
+            return cached[1], cached[2]
+        rgb, z = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_STATIC, depth=True)
+        self._backgrounds[cam] = (key, rgb, z)
+        if cached is None:  # first frame from this camera: check the composite against a full render
+            full, _ = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_ALL)
+            different = np.any(self._composite(data, cam, rgb, z) != full, axis=2).mean()
+            if different > COMPOSITE_TOLERANCE:
+                self.composite_disabled = (f"a composited frame differed from the full render in "
+                                           f"{100 * different:.3f} % of its pixels")
+                return None
+        return rgb, z
+
+    def _composite(self, data: mujoco.MjData, cam: int, background: np.ndarray,
+                   background_depth: np.ndarray) -> np.ndarray:
+        """The moving geoms over the static background, bottom row first: a moving geom's pixel wins where its
+        depth is nearer than the background's (reverse z: larger is nearer when the empty value is 0)."""
+        rgb, z = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_DYNAMIC | mujoco.mjtCatBit.mjCAT_DECOR,
+                            depth=True, skybox=False)
+        nearer = z > background_depth if self._far_depth == 0.0 else z < background_depth
+        return np.where(nearer[:, :, None], rgb, background)
 
     def render(
         self, data: mujoco.MjData, *, camera: str | None = None, caption: str | None = None
@@ -182,21 +331,34 @@ class FrameRenderer:
         Returns:
             The frame, shape (height, width, 3), dtype uint8, RGB, top row first.
         """
+        if self._context is None:
+            raise RuntimeError("render called after close")
         if not data.xmat[0].any():
             mujoco.mj_forward(self.model, data)
         cam = self._camera_id if camera is None else camera_id(self.model, camera)
-        self._renderer.update_scene(data, camera=cam)
-        frame = self._renderer.render()
+        self._gl.make_current()
+        background = None if self.composite_disabled else self._background(data, cam)
+        if background is None:
+            frame, _ = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_ALL)
+        else:
+            frame = self._composite(data, cam, *background)
+        frame = np.ascontiguousarray(frame[::-1])  # OpenGL reads the bottom row first
         if caption:
             burn_caption(frame, caption)
         return frame
 
     def close(self) -> None:
         """Frees the OpenGL context (also done by the ``with`` block)."""
-        renderer = getattr(self, "_renderer", None)
-        if renderer is not None:
-            renderer.close()
-            self._renderer = None
+        if getattr(self, "_context", None) is not None:
+            self._gl.make_current()
+            self._context.free()
+            self._context = None
+        if getattr(self, "_gl", None) is not None:
+            self._gl.free()
+            self._gl = None
+
+    def __del__(self) -> None:
+        self.close()
 
     def __enter__(self) -> FrameRenderer:
         return self

@@ -180,3 +180,61 @@ def test_short_render_makes_a_readable_video_and_matching_sidecar(model, tmp_pat
     meta = video.read_sidecar(sidecar)
     assert [record["frame"] for record in meta["frames"]] == list(range(info.frames))
     assert [record["step"] for record in meta["frames"]] == list(range(n))
+
+
+def arena_and_moved_data():
+    """The project's default arena with every free body moved and turned off its start."""
+    from socialmdp.physical.scene import build_scene
+    from socialmdp.world.layout import builtin_layout
+
+    model = build_scene(builtin_layout("default"), 0.5).model
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(3)
+    for joint in range(model.njnt):
+        if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_FREE:
+            adr = model.jnt_qposadr[joint]
+            data.qpos[adr:adr + 2] += rng.uniform(-0.4, 0.4, 2)
+            yaw = rng.uniform(-np.pi, np.pi)
+            data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+    mujoco.mj_forward(model, data)
+    return model, data
+
+
+@pytest.mark.parametrize("camera", ["stage", "top"])
+def test_composited_frames_are_the_full_render(camera):
+    model, data = arena_and_moved_data()
+    size = {"width": WIDTH, "height": HEIGHT, "camera": camera, "preset": FAST}
+    with FrameRenderer(model, **size) as fast, FrameRenderer(model, **size, composite=False) as full:
+        assert fast.composite_disabled is None and full.composite_disabled == "composite=False"
+        for _ in range(3):  # the background is reused: later frames must match too
+            np.testing.assert_array_equal(fast.render(data), full.render(data))
+            mujoco.mj_step(model, data, nstep=50)
+        assert fast.composite_disabled is None
+
+
+def test_background_is_redrawn_when_a_static_colour_changes():
+    model, data = arena_and_moved_data()
+    wall = model.geom("boundary_north").id
+    with FrameRenderer(model, width=WIDTH, height=HEIGHT, preset=FAST) as fast, \
+            FrameRenderer(model, width=WIDTH, height=HEIGHT, preset=FAST, composite=False) as full:
+        before = fast.render(data, camera="stage")
+        model.geom_matid[wall], model.geom_rgba[wall] = -1, (1.0, 0.0, 1.0, 1.0)
+        after = fast.render(data, camera="stage")
+        assert np.any(after != before)
+        np.testing.assert_array_equal(after, full.render(data, camera="stage"))
+
+
+def test_what_stops_compositing_is_named(model):
+    assert render.composite_obstacle(model, FAST) is None
+    assert "shadows" in render.composite_obstacle(model, STIMULUS)
+    glassy = mujoco.MjModel.from_xml_string(SCENE_XML.replace('rgba="1 0.85 0 1"', 'rgba="1 0.85 0 0.5"'))
+    assert "transparent" in render.composite_obstacle(glassy, FAST)
+    with FrameRenderer(glassy, width=WIDTH, height=HEIGHT, camera="top", preset=FAST) as frames:
+        assert "transparent" in frames.composite_disabled
+        assert frames.render(moving_data(glassy)).std() > 5
+
+
+def test_renderer_leaves_the_buffer_size_alone(model):
+    before = (model.vis.global_.offwidth, model.vis.global_.offheight)
+    frame_with(model, FAST)
+    assert (model.vis.global_.offwidth, model.vis.global_.offheight) == before
