@@ -39,7 +39,7 @@ from socialmdp.stimuli.batch import Job
 from socialmdp.stimuli.render import FrameRenderer, preset_by_name
 from socialmdp.stimuli.step_video import StepVideo
 from socialmdp.stimuli.timing import StepLockedTimeline
-from socialmdp.stimuli.variants import variant_stem, with_variant
+from socialmdp.stimuli.variants import check_swappable, variant_stem, with_variant
 from socialmdp.stimuli.video import VideoWriter, write_sidecar
 from socialmdp.world.layout import AGENTS
 
@@ -232,7 +232,10 @@ class VideoRecorder(Recorder):
     def start(self, episode: EpisodeStart) -> None:
         self._scenario = episode.scenario
         self._steps = episode.steps
-        self._bodies = getattr(getattr(episode.world, "scene", None), "bodies", {})
+        scene = getattr(episode.world, "scene", None)
+        self._bodies = getattr(scene, "bodies", {})
+        if "swap" in self.writers and scene is not None:  # before anything is planned or simulated
+            check_swappable(scene.model, episode.world.settings.physics.robot.kind)
 
     def _caption(self, step: int | None, sim_time: float) -> str | None:
         shown = self._steps if step is None else step

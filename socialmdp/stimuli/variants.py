@@ -136,9 +136,35 @@ def with_variant(payload: Mapping[str, Any], variant: str, original_stem: str, f
     return out
 
 
+#: The materials `swapped_paint` exchanges: each robot's ``paint``
+#: (``socialmdp.physical.scene.PAINT_MATERIAL`` under the robot's prefix); both built-in robot kinds have it.
+PAINT_MATERIALS: tuple[str, str] = ("yellow/paint", "red/paint")
+
+
+def check_swappable(model: Any, robot_kind: str, materials: tuple[str, str] = PAINT_MATERIALS) -> None:
+    """Checks that the ``swap`` variant can repaint ``model``'s robots.
+
+    Raises:
+        ValueError: naming the robot kind and the missing materials, when the model lacks either.
+    """
+    missing = [name for name in materials if not _has_material(model, name)]
+    if missing:
+        raise ValueError(f"variants=swap: robot kind {robot_kind!r} has no material {', '.join(missing)} to "
+                         "exchange (the swap variant repaints each robot's 'paint' material)")
+
+
+def _has_material(model: Any, name: str) -> bool:
+    try:
+        model.material(name)
+    except KeyError:
+        return False
+    return True
+
+
 @contextlib.contextmanager
-def swapped_paint(model: Any, materials: tuple[str, str] = ("yellow/paint", "red/paint")) -> Iterator[None]:
+def swapped_paint(model: Any, materials: tuple[str, str] = PAINT_MATERIALS) -> Iterator[None]:
     """Within the block the two robots' paint colours are exchanged in ``model`` (restored afterwards)."""
+    check_swappable(model, "of this model", materials)
     a, b = (model.material(name).id for name in materials)
     saved = model.mat_rgba[[a, b]].copy()
     model.mat_rgba[a], model.mat_rgba[b] = saved[1], saved[0]

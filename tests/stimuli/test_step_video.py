@@ -81,3 +81,41 @@ def test_steps_are_locked_and_variants_follow(tmp_path):
 
     assert yellowish(at(first, yu, yv)) and not yellowish(at(first, ru, rv))
     assert not yellowish(at(swapped, yu, yv)) and yellowish(at(swapped, ru, rv))  # paints exchanged
+
+
+def test_swap_repaints_the_arms_on_the_tabletop():
+    from socialmdp.env.robots import robot_kind
+    from socialmdp.settings import PhysicsSettings, RobotSpec
+    from socialmdp.stimuli.variants import check_swappable, swapped_paint
+    from socialmdp.world.layout import builtin_layout
+
+    physics = PhysicsSettings(robot=RobotSpec(kind="arm"))
+    model = robot_kind(physics.robot).build_scene(builtin_layout("default"), physics).model
+    check_swappable(model, "arm")  # the arm model has a 'paint' material: no error
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    with FrameRenderer(model, width=320, height=240, camera="stage", preset="fast") as renderer:
+        plain = renderer.render(data).astype(int)
+        with swapped_paint(model):
+            swapped = renderer.render(data).astype(int)
+        again = renderer.render(data).astype(int)
+    bases = [model.body(f"{agent}/base").id for agent in ("yellow", "red")]
+    (yu, _), (ru, _) = project(model, data, "stage", 320, 240, data.xpos[bases])
+    changed = np.any(plain != swapped, axis=2)
+    columns = np.arange(320)[None, :].repeat(240, axis=0)
+    on_yellow_side = np.abs(columns - yu) < np.abs(columns - ru)
+
+    def mean(frame, where):
+        return frame[where].mean(axis=0)
+
+    def yellowish(rgb):
+        return rgb[1] > 0.75 * rgb[0] and rgb[2] < 0.6 * rgb[1]
+
+    def reddish(rgb):
+        return rgb[0] > 1.5 * rgb[1]
+
+    left, right = changed & on_yellow_side, changed & ~on_yellow_side  # the pixels of each arm's paint
+    assert left.sum() > 30 and right.sum() > 30
+    assert yellowish(mean(plain, left)) and reddish(mean(plain, right))
+    assert reddish(mean(swapped, left)) and yellowish(mean(swapped, right))  # the paints exchanged
+    np.testing.assert_array_equal(again, plain)  # restored afterwards

@@ -58,3 +58,24 @@ def test_mirrored_frames_are_flipped_and_variant_names_pair():
     assert variants.parse_variants("mirror, swap") == ("mirror", "swap")
     with pytest.raises(ValueError, match="mirror, swap, top, stage"):
         variants.parse_variants("mirror,upside")
+
+
+class _Materials:
+    """A stand-in for an MjModel with only the named materials (``model.material(name)`` raises KeyError)."""
+
+    def __init__(self, *names):
+        self.names = names
+
+    def material(self, name):
+        if name not in self.names:
+            raise KeyError(name)
+        return name
+
+
+def test_swap_names_the_robot_kind_whose_model_has_no_paint():
+    variants.check_swappable(_Materials("yellow/paint", "red/paint"), "diffdrive")  # no error
+    with pytest.raises(ValueError, match=r"robot kind 'gripper' has no material red/paint"):
+        variants.check_swappable(_Materials("yellow/paint"), "gripper")
+    with pytest.raises(ValueError, match="yellow/paint, red/paint"):
+        with variants.swapped_paint(_Materials()):
+            pass
