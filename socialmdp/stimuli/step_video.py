@@ -7,6 +7,11 @@ each chosen one is put into a render-only ``MjData`` (``mj_forward``), rendered 
 video and to its variants (``mirror``: the same frame flipped; ``swap``: rendered again with the robots'
 paint exchanged; ``top`` / ``stage``: rendered again from that camera), so variants cost no planning or
 physics.
+
+A state that differs from the last rendered one by at most `STILL_QPOS` in every ``qpos`` coordinate shows
+that state's images again instead of rendering (its sidecar record keeps its own time and poses): in the
+default videos about 60 % of the frames show a scene at rest (robots holding, objects lying), whose
+coordinates move by less than 1e-9 from frame to frame, while a pixel of a 640x480 frame spans ~8 mm.
 """
 
 from __future__ import annotations
@@ -21,10 +26,14 @@ from socialmdp.stimuli import gl  # noqa: F401
 import mujoco
 import numpy as np
 
-from socialmdp.stimuli.render import FrameRenderer
+from socialmdp.stimuli.render import FrameRenderer, burn_caption
 from socialmdp.stimuli.timing import Shot, StepLockedTimeline
 from socialmdp.stimuli.variants import CAMERA_VARIANTS, mirror_frame, swapped_paint
 from socialmdp.stimuli.video import VideoWriter
+
+#: Largest change of any ``qpos`` coordinate (metres, radians, quaternion components) from the last rendered
+#: state for which a state shows that state's images again (see the module docstring).
+STILL_QPOS = 1e-6
 
 #: ``poses(data) -> {entity: [x, y, yaw]}`` for a frame's sidecar record.
 PoseReader = Callable[[mujoco.MjData], Mapping[str, list[float]]]
@@ -44,7 +53,8 @@ class StepVideo:
         caption: debugging caption, or None.
         timings: object with ``rendering``, ``encoding`` and ``after_frame`` float attributes, added to.
         after_frame: ``after_frame(model, data, record)`` after each newly rendered frame is encoded (held
-            frames repeat an image and are not reported), with the render-only data of that state.
+            frames and frames at rest, `STILL_QPOS`, repeat an image and are not reported), with the
+            render-only data of that state.
     """
 
     def __init__(self, model: mujoco.MjModel, renderer: FrameRenderer, timeline: StepLockedTimeline,
@@ -63,6 +73,8 @@ class StepVideo:
         self._scratch = mujoco.MjData(model)
         self._pending: list[tuple[float, np.ndarray]] = []
         self._step = 0
+        self._shown: np.ndarray | None = None  # qpos of the last rendered state
+        self._plain: dict[str, np.ndarray] = {}  # its images, without caption
 
     def record(self, sim_time: float, data: mujoco.MjData) -> None:
         """Keeps the state of one simulated frame of the step under way."""
@@ -86,20 +98,15 @@ class StepVideo:
         for shot in shots:
             t0 = time.perf_counter()
             fresh = shot.state is not last_state  # held frames reuse the images
+            rendered = False
             if fresh:
                 self._scratch.qpos[:] = shot.state
                 self._scratch.time = shot.time
                 mujoco.mj_forward(self.model, self._scratch)
-                caption = self.caption(shot.step, shot.time) if self.caption else None
-                images = {"": self.renderer.render(self._scratch, caption=caption)}
-                if "mirror" in self.writers:
-                    images["mirror"] = mirror_frame(images[""])
-                if "swap" in self.writers:
-                    with swapped_paint(self.model):
-                        images["swap"] = self.renderer.render(self._scratch, caption=caption)
-                for camera in CAMERA_VARIANTS:
-                    if camera in self.writers:
-                        images[camera] = self.renderer.render(self._scratch, camera=camera, caption=caption)
+                if self._shown is None or np.abs(shot.state - self._shown).max() > STILL_QPOS:
+                    self._plain = self._views()
+                    self._shown, rendered = shot.state, True
+                images = self._captioned(self.caption(shot.step, shot.time) if self.caption else None)
                 poses = self.poses(self._scratch)
                 last_state = shot.state
             record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase, "poses": poses}
@@ -107,9 +114,28 @@ class StepVideo:
             for name, writer in self.writers.items():
                 writer.append(images[name], record)
             t2 = time.perf_counter()
-            if self.after_frame is not None and fresh:
+            if self.after_frame is not None and rendered:
                 self.after_frame(self.model, self._scratch, self.writers[""].records[-1])
             if self.timings is not None:
                 self.timings.rendering += t1 - t0
                 self.timings.encoding += t2 - t1
                 self.timings.after_frame += time.perf_counter() - t2
+
+    def _views(self) -> dict[str, np.ndarray]:
+        """The scratch state's images without caption: the video's and each re-rendered variant's."""
+        views = {"": self.renderer.render(self._scratch)}
+        if "swap" in self.writers:
+            with swapped_paint(self.model):
+                views["swap"] = self.renderer.render(self._scratch)
+        for camera in CAMERA_VARIANTS:
+            if camera in self.writers:
+                views[camera] = self.renderer.render(self._scratch, camera=camera)
+        return views
+
+    def _captioned(self, caption: str | None) -> dict[str, np.ndarray]:
+        """Each writer's image: the views, ``caption`` burnt into copies, and the video's image mirrored."""
+        images = {name: burn_caption(view.copy(), caption) if caption else view
+                  for name, view in self._plain.items()}
+        if "mirror" in self.writers:
+            images["mirror"] = mirror_frame(images[""])
+        return images

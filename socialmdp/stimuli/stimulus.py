@@ -291,7 +291,8 @@ def render_stimulus(
             seed and steps. `stimulus_settings` makes them with the discrete comparison off (the default).
         after_frame: called as ``after_frame(model, data, record)`` after each newly rendered frame is
             encoded, with the frame's sidecar record (``frame``, ``time``, ``step``, ``phase``, ``poses``);
-            held frames are not reported. It must not change ``data``; its time is kept apart in the timings.
+            frames that repeat an image (held, or a scene at rest: `socialmdp.stimuli.step_video`) are not
+            reported. It must not change ``data``; its time is kept apart in the timings.
         agents: ``(yellow, red)`` policies (`socialmdp.env.Policy` or `SocialAgent`) instead of the
             scenario's Social MDP robots.
 

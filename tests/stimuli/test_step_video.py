@@ -119,3 +119,41 @@ def test_swap_repaints_the_arms_on_the_tabletop():
     assert yellowish(mean(plain, left)) and reddish(mean(plain, right))
     assert reddish(mean(swapped, left)) and yellowish(mean(swapped, right))  # the paints exchanged
     np.testing.assert_array_equal(again, plain)  # restored afterwards
+
+
+class CountingRenderer:
+    """A FrameRenderer that counts its renders."""
+
+    def __init__(self, renderer):
+        self.renderer, self.calls = renderer, 0
+
+    def render(self, data, **kwargs):
+        self.calls += 1
+        return self.renderer.render(data, **kwargs)
+
+
+def test_a_scene_at_rest_is_rendered_once_and_its_frames_keep_their_own_times(tmp_path):
+    from socialmdp.stimuli.step_video import STILL_QPOS
+
+    model = mujoco.MjModel.from_xml_string(XML)
+    data = mujoco.MjData(model)
+    timeline = StepLockedTimeline(StepTiming(step_seconds=0.5), FPS)  # 15 frames a step
+    hooked = []
+    with FrameRenderer(model, width=160, height=128, camera="top", preset="fast") as renderer, \
+            VideoWriter(tmp_path / "v.mp4", fps=FPS) as writer:
+        counting = CountingRenderer(renderer)
+        video = StepVideo(model, counting, timeline, {"": writer}, poses=lambda d: {"x": [float(d.qpos[0])]},
+                          after_frame=lambda m, d, record: hooked.append(record["frame"]))
+        renders = []
+        for nudge in (0.01, 0.0, 0.5 * STILL_QPOS, 0.01):  # moving, at rest, jitter within the bound, moving
+            for i in range(30):  # 1 s recorded, time-lapsed into 15 frames
+                data.qpos[0] += nudge if nudge > STILL_QPOS else nudge * (-1) ** i
+                data.time += 1 / FPS
+                video.record(data.time, data)
+            video.end_step()
+            renders.append(counting.calls - sum(renders))
+        records = list(writer.records)
+    assert renders == [15, 0, 0, 15]  # the scene at rest (and its jitter) shows the last rendered image
+    assert hooked == [*range(15), *range(45, 60)]  # only newly rendered frames are reported
+    times = [r["time"] for r in records[15:45]]
+    assert times == sorted(set(times))  # each repeated frame still has its own state's time
