@@ -2,10 +2,10 @@
 
 Defaults: fast preset, 640x480, stage camera, step-locked at 1 s per step, 30 steps, the default planner,
 through ``run_batch`` with two worker processes and the posters and contact sheet, exactly the jobs that
-``socialmdp render --all --levels 1,2`` makes. The whole 144 takes longer than a bench run should, so the
-default run measures 24 of them end to end (twelve scenarios, one from each block of six, each at both of
-yellow's levels), and says so; ``--videos 144`` measures the whole set. Time per stage comes from each
-video's manifest entry (planning, simulating, rendering, encoding, previews).
+``socialmdp render --all --levels 1,2`` makes. ``make bench`` (section ``stimulus_set``) measures the whole
+144 end to end; ``--videos 24`` measures a subset (twelve scenarios, one from each block of six, each at
+both of yellow's levels) and says so. Time per stage comes from each video's manifest entry (planning,
+simulating, rendering, encoding, previews); the load average and ``uptime`` are taken before and after.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
 import tempfile
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -52,14 +53,32 @@ def paper_set_jobs(numbers: Sequence[int]) -> list:
     return scenario_jobs(chosen, settings_from_args(args))
 
 
-def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int = 24,
+def _uptime() -> str:
+    try:
+        return subprocess.run(["uptime"], capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "load average {:.2f}, {:.2f}, {:.2f}".format(*os.getloadavg())
+
+
+def _commit() -> str | None:
+    try:
+        done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              timeout=10, cwd=os.path.dirname(os.path.abspath(__file__)))
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout.strip() or None
+
+
+def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int = PAPER_VIDEOS,
         workers: int = 2) -> list[dict[str, Any]]:
     """Renders ``videos`` of the set end to end and reports wall time and the share of each stage.
 
     Returns:
-        One row: videos, wall minutes, the target scaled to that many videos, per-video seconds by stage.
+        One row: videos, wall minutes, the target scaled to that many videos, per-video seconds by stage,
+        the load before and after, the commit.
     """
     backend = gl.require_backend()
+    uptime_before, load_before = _uptime(), os.getloadavg()[0]
     jobs = paper_set_jobs(subset(videos))
     with tempfile.TemporaryDirectory() as tmp:
         summary = run_batch(jobs, tmp, workers=workers, progress=False, check_backend=False)
@@ -85,7 +104,11 @@ def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int =
         "s_per_video": {k: round(v, 2) for k, v in per_video.items()},
         "share": {s: round(per_video[s] / staged, 3) for s in (*STAGES, "previews")},
         "backend": backend,
-        "load_avg_1min": round(os.getloadavg()[0], 2),
+        "load_avg_1min_before": round(load_before, 2),
+        "load_avg_1min_after": round(os.getloadavg()[0], 2),
+        "uptime_before": uptime_before,
+        "uptime_after": _uptime(),
+        "commit": _commit(),
     }
     if report is not None:
         report(row)
@@ -95,7 +118,8 @@ def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int =
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m benchmarks.stimulus_set_bench [--videos N]``: prints the row as JSON."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks.stimulus_set_bench", description=__doc__)
-    parser.add_argument("--videos", type=int, default=24, help="videos to render (144: the whole set)")
+    parser.add_argument("--videos", type=int, default=PAPER_VIDEOS,
+                        help="videos to render (default 144, the whole set; 24: a subset)")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args(argv)
     run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers)
@@ -119,12 +143,14 @@ def markdown(row: dict[str, Any]) -> str:
         "the defaults of `socialmdp render` (fast preset, 640x480, stage camera, 1 s of video per step, "
         "30 steps, default planner, posters and contact sheet). Command: "
         "`python -m benchmarks.run --only stimulus_set` (or `python -m benchmarks.stimulus_set_bench "
-        "--videos 144` for the whole set).\n\n"
-        f"{n} videos took {wall} min against {row['target_min_for_these']} min, the 30-minute target "
-        f"scaled to {n} videos: {verdict} it, at a 1-minute load average of {row['load_avg_1min']} on 2 "
-        f"cores shared with other sessions. Pro rata, the 144 would take {row['pro_rata_144_min']} min at "
-        "that load (a proportion, not a measurement). Where a video's time goes (seconds per video from the "
-        f"manifest's per-stage timings): {share}.\n\n" + table([row]))
+        "[--videos 24]`).\n\n"
+        f"{n} videos took {wall} min against {row['target_min_for_these']} min (the 30-minute target"
+        + ("" if n >= PAPER_VIDEOS else f" scaled to {n} videos") + f"): {verdict} it, on 2 cores, at commit "
+        f"{row['commit']}. Load before: `{row['uptime_before']}`; after: `{row['uptime_after']}`. "
+        + ("" if n >= PAPER_VIDEOS else f"Pro rata, the 144 would take {row['pro_rata_144_min']} min (a "
+           "proportion, not a measurement). ")
+        + f"Where a video's time goes (seconds per video from the manifest's per-stage timings): {share}.\n\n"
+        + table([row]))
 
 
 def section() -> str:
