@@ -109,6 +109,13 @@ def scenarios_section() -> str:
         table(pb.freeze_rows(pb.CANDIDATES, n_layouts=50))])
 
 
+PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_success_rate", "push_target",
+                   "observed_steps", "matching_steps", "match_rate", "match_target", "time_limit_steps",
+                   "failed_commands", "reissued_unchanged", "faults", "imperfect_episodes", "workers",
+                   "wall_seconds", "load_at_start", "load_at_end")
+"""Columns of the physical section's totals table (one row per part, baselines beside what they compare)."""
+
+
 def physical_section() -> str:
     import json
 
@@ -118,6 +125,8 @@ def physical_section() -> str:
     # given as PHYSICAL_ROWS=F1.json,F2.json instead of measuring again here.
     files = [f for f in os.environ.get("PHYSICAL_ROWS", "").split(",") if f]
     rows = [r for f in files for r in json.loads(Path(f).read_text())] if files else phb.run()
+    totals = [{k: r.get(k, "") for k in PHYSICAL_TOTALS} for r in rows if r.get("scenario") == "total"]
+    episodes = [r for r in rows if r.get("scenario") != "total"]
     return "\n".join([
         "## Physical episodes\n",
         "Closed-loop MuJoCo episodes (`benchmarks/physical_bench.py`, its docstring defines every figure): "
@@ -126,9 +135,9 @@ def physical_section() -> str:
         "its object is read in the intended cell, a step matches when the observed state equals the discrete "
         "transition's prediction from the observed start. Targets: pushes >= 99 % (72 x 30) and >= 97 % "
         "(random), steps matching >= 98 % on both, no step at the time limit on the paper's layout, episode "
-        ">= 20x real time, loop <= 1.5x bare `mj_step`. With `PHYSICAL_BASELINE=<git ref>` the 72 x 30 run "
-        "is repeated with that commit's code (a `baseline` total row).\n",
-        table(rows)])
+        ">= 20x real time, loop <= 1.5x bare `mj_step`. With `PHYSICAL_BASELINE=<git ref>` (or `--baseline`) "
+        "each part is repeated with that commit's code (a `baseline` total row).\n",
+        "Totals:\n", table(totals), "Episodes and speed:\n", table(episodes)])
 
 
 def module_section(title: str, module: str) -> Callable[[], str]:
