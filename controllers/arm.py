@@ -77,6 +77,11 @@ class ArmGains:
         max_reapproaches: Re-approaches allowed after a lost object or a short push.
         goto_timeout: Default time budget of a GoTo, simulated s.
         push_timeout: Default time budget of a Push, simulated s.
+        plane_offset: Largest sideways distance of the arm's vertical plane from its paddle, m (0: never).
+        plane_offset_width: Sideways distance of the other paddle from this arm's reach line over which
+            the offset turns from one side to the other, m.
+        plane_offset_gate: Distance beyond this paddle (along the reach line) over which the offset fades
+            out once the other paddle is farther from this arm's base than this paddle, m.
     """
 
     max_speed: float
@@ -105,12 +110,19 @@ class ArmGains:
     max_reapproaches: int
     goto_timeout: float
     push_timeout: float
+    plane_offset: float
+    plane_offset_width: float
+    plane_offset_gate: float
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
                      "damping", "position_tolerance", "goto_timeout", "push_timeout"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
+        if self.plane_offset < 0 or not self.plane_offset_width > 0 or not self.plane_offset_gate > 0:
+            raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_offset_width="
+                             f"{self.plane_offset_width!r}, plane_offset_gate={self.plane_offset_gate!r} "
+                             "must be non-negative, positive, positive")
         if self.ik_iterations < 1:
             raise ValueError(f"arm gain ik_iterations={self.ik_iterations!r} must be at least 1")
 
@@ -181,6 +193,12 @@ class ArmController(Controller):
         if not paddles:
             raise ValueError(f"arm {p!r}: body {p + PUSHER!r} has no colliding box (the paddle)")
         self._paddle_half = model.geom_size[paddles[0]].copy()   # (thickness, width, height) / 2
+        self._others = [i for i in range(model.nsite) if i != chain.site_id
+                        and model.site(i).name.rsplit("/", 1)[-1] == PUSHER]
+        scratch = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, scratch)
+        roll = model.joint(p + ARM_JOINTS[4]).id
+        self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -210,10 +228,12 @@ class ArmController(Controller):
     def reset(self) -> None:
         super().reset()
         self._retreat: np.ndarray | None = None
+        self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._task_waypoints = 0
 
     def _finish(self) -> None:
         super()._finish()
+        self._hold = None
         n = len(self.waypoint_task_done)
         self.waypoint_task_done[n - self._task_waypoints:] = [True] * self._task_waypoints
 
@@ -310,6 +330,16 @@ class ArmController(Controller):
             self._last_time = float(data.time)
             step = self.gains.max_joint_speed * dt
             self._q_ref = self._q_ref + np.clip(self._retreat - self._q_ref, -step, step)
+            return self._q_ref.copy()
+        dt = max(0.0, float(data.time) - self._last_time) if hasattr(self, "_last_time") else 0.0
+        self._last_time = float(data.time)
+        if self._hold is None:  # hold the paddle where the joint reference puts it, whatever the other arm does
+            pos, rot = self._ik.forward(self._q_ref)
+            face = rot[:2, 0] / max(float(np.linalg.norm(rot[:2, 0])), 1e-9)
+            self._hold = (pos - [0.0, 0.0, self._tilt_rise(rot)], face)
+        point, face = self._hold
+        rot, rise = self._posture(data, point[:2], face)
+        self._ik_toward(point + [0.0, 0.0, rise], rot, dt)
         return self._q_ref.copy()
 
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -337,7 +367,10 @@ class ArmController(Controller):
                       float(np.sqrt(2.0 * g.max_accel * max(remaining, 0.0))))
         self._s = min(length, self._s + self._v * dt)
         ref = leg.end if length < 1e-9 else self._leg_start + path * (self._s / length)
-        self._ik_toward(ref, tool_down_frame(leg.face), dt)
+        rot, rise = self._posture(data, ref[:2], leg.face)
+        lift = np.array([0.0, 0.0, rise])
+        ref = ref + lift
+        self._ik_toward(ref, rot, dt)
         if self._blocked(data, ref, pos):
             return
         if leg.pushing and self._lost(data):
@@ -345,7 +378,7 @@ class ArmController(Controller):
             return
         if self._s < length:
             return
-        error = float(np.linalg.norm(pos - leg.end))
+        error = float(np.linalg.norm(pos - leg.end - lift))
         if self._arrive_since is None:  # the reference has just reached the leg's end
             self._arrive_since = float(data.time)
             self.waypoint_errors.append(error)
@@ -385,6 +418,52 @@ class ArmController(Controller):
                 other = c.geom2 if mine[0] else c.geom1
                 return f" (touching {model.geom(other).name})"
         return ""
+
+    def _plane_offset(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[float, np.ndarray]:
+        """Sideways offset (m, + = right) of this arm's vertical plane from its paddle at ``xy`` (2,), and the
+        reach direction ``u`` (2,) from the base.
+
+        Two arms each in a vertical plane cannot pass when those planes coincide, so each arm moves its plane
+        aside when the other paddle lies nearer its base than its own paddle (it is in the way):
+        ``o = plane_offset * gate * clip(1 - lat / plane_offset_width, -1, 1)``, ``lat`` the other paddle's
+        distance to the right of the reach line, ``gate = clip((s_self - s_other) / plane_offset_gate + 1,
+        0, 1)`` over distances ``s`` along it. On the line (``lat = 0``) both arms keep right, so their planes
+        part; a paddle well to the right pushes the plane left, away from it.
+        """
+        base = data.xpos[self._base_id, :2]
+        u = np.asarray(xy, dtype=float) - base
+        reach = float(np.linalg.norm(u))
+        u = u / reach if reach > 1e-9 else np.array([1.0, 0.0])
+        g = self.gains
+        if g.plane_offset == 0.0 or not self._others:
+            return 0.0, u
+        right = np.array([u[1], -u[0]])
+        other = data.site_xpos[self._others, :2] - base                                    # (k, 2)
+        gate = np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
+        offset = g.plane_offset * gate * np.clip(1.0 - (other @ right) / g.plane_offset_width, -1.0, 1.0)
+        return float(offset[np.argmax(np.abs(offset))]), u
+
+    def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray) -> tuple[np.ndarray, float]:
+        """Paddle rotation (3, 3) at ``xy`` (2,) and the rise (m) that keeps its lowest corner at work height.
+
+        The tool is rolled by ``phi = asin(o / d)`` about the reach direction (``o`` from `_plane_offset`,
+        ``d`` the wrist-roll axis to paddle distance), so the wrist and every link above it stand ``o`` to the
+        side of the paddle; the face normal stays ``face`` up to that roll.
+        """
+        offset, u = self._plane_offset(data, xy)
+        rot = tool_down_frame(face)
+        if offset != 0.0:
+            phi = float(np.arcsin(np.clip(offset / self._wrist_drop, -0.6, 0.6)))
+            quat, turn = np.zeros(4), np.zeros(9)
+            mujoco.mju_axisAngle2Quat(quat, np.array([u[0], u[1], 0.0]), phi)
+            mujoco.mju_quat2Mat(turn, quat)
+            rot = turn.reshape(3, 3) @ rot
+        return rot, self._tilt_rise(rot)
+
+    def _tilt_rise(self, rot: np.ndarray) -> float:
+        """Rise (m) of the paddle's centre that keeps its lowest corner where it is untilted: the depth of a
+        box of half extents ``h`` (3,) below its centre is ``sum_i |rot[2, i]| h_i``."""
+        return float(np.abs(rot[2]) @ self._paddle_half - self._paddle_half[2])
 
     def _ik_toward(self, ref: np.ndarray, rot: np.ndarray, dt: float) -> None:
         g = self.gains

@@ -63,37 +63,37 @@
         <body name="upper_arm" pos="0 0 0.08" gravcomp="1">
           <joint name="shoulder_lift" class="big_drive" axis="0 1 0" range="-100 100"/>
           <inertial pos="0 0 0.225" mass="8.06" diaginertia="0.151 0.151 0.0114"/>
-          <geom name="upper_arm_collision" class="collision" type="capsule" size="0.045"
+          <geom name="upper_arm_collision" class="collision" type="capsule" size="0.027"
                 fromto="0 0 0.05 0 0 0.40"/>
-          <geom name="upper_arm_visual" class="visual" type="capsule" size="0.045" fromto="0 0 0.05 0 0 0.40"
+          <geom name="upper_arm_visual" class="visual" type="capsule" size="0.027" fromto="0 0 0.05 0 0 0.40"
                 material="paint"/>
-          <geom name="elbow_cap_visual" class="visual" type="cylinder" size="0.05 0.055" pos="0 0 0.45"
+          <geom name="elbow_cap_visual" class="visual" type="cylinder" size="0.032 0.04" pos="0 0 0.45"
                 euler="90 0 0" material="housing"/>
 
           <body name="forearm" pos="0 0 0.45" gravcomp="1">
             <joint name="elbow" class="big_drive" axis="0 1 0" range="-160 160"/>
             <inertial pos="0.2 0 0" mass="2.85" diaginertia="0.0034 0.042 0.042"/>
-            <geom name="forearm_collision" class="collision" type="capsule" size="0.028"
+            <geom name="forearm_collision" class="collision" type="capsule" size="0.017"
                   fromto="0.06 0 0 0.36 0 0"/>
-            <geom name="forearm_visual" class="visual" type="capsule" size="0.028" fromto="0.06 0 0 0.36 0 0"
+            <geom name="forearm_visual" class="visual" type="capsule" size="0.017" fromto="0.06 0 0 0.36 0 0"
                   material="paint"/>
-            <geom name="wrist_cap_visual" class="visual" type="cylinder" size="0.032 0.035" pos="0.4 0 0"
+            <geom name="wrist_cap_visual" class="visual" type="cylinder" size="0.02 0.025" pos="0.4 0 0"
                   euler="90 0 0" material="housing"/>
 
             <body name="wrist_1" pos="0.4 0 0" gravcomp="1">
               <joint name="wrist_pitch" class="small_drive" axis="0 1 0" range="-170 170"/>
               <inertial pos="0.04 0 0" mass="1.37" diaginertia="0.0021 0.0021 0.0021"/>
-              <geom name="wrist_1_collision" class="collision" type="capsule" size="0.026"
+              <geom name="wrist_1_collision" class="collision" type="capsule" size="0.016"
                     fromto="0.02 0 0 0.08 0 0"/>
-              <geom name="wrist_1_visual" class="visual" type="capsule" size="0.026" fromto="0.02 0 0 0.08 0 0"
+              <geom name="wrist_1_visual" class="visual" type="capsule" size="0.016" fromto="0.02 0 0 0.08 0 0"
                     material="housing"/>
 
               <body name="wrist_2" pos="0.08 0 0" gravcomp="1">
                 <joint name="wrist_roll" class="small_drive" axis="1 0 0" range="-120 120"/>
                 <inertial pos="0 0 -0.04" mass="1.3" diaginertia="0.002 0.002 0.002"/>
-                <geom name="wrist_2_collision" class="collision" type="capsule" size="0.026"
+                <geom name="wrist_2_collision" class="collision" type="capsule" size="0.016"
                       fromto="0 0 -0.01 0 0 -0.06"/>
-                <geom name="wrist_2_visual" class="visual" type="capsule" size="0.026" fromto="0 0 -0.01 0 0 -0.06"
+                <geom name="wrist_2_visual" class="visual" type="capsule" size="0.016" fromto="0 0 -0.01 0 0 -0.06"
                       material="paint"/>
 
                 <body name="tool" pos="0 0 -0.08" gravcomp="1">
@@ -101,7 +101,7 @@
                   <inertial pos="0 0 -0.05" mass="0.37" diaginertia="0.0006 0.0006 0.0002"/>
                   <geom name="tool_collision" class="collision" type="capsule" size="0.012"
                         fromto="0 0 -0.01 0 0 -0.08"/>
-                  <geom name="flange_visual" class="visual" type="cylinder" size="0.032 0.008" pos="0 0 -0.004"
+                  <geom name="flange_visual" class="visual" type="cylinder" size="0.02 0.008" pos="0 0 -0.004"
                         material="metal"/>
                   <geom name="tool_visual" class="visual" type="capsule" size="0.012" fromto="0 0 -0.01 0 0 -0.08"
                         material="metal"/>
