@@ -176,6 +176,28 @@ def test_arms_side_by_side_in_the_middle_never_touch_and_keep_within_their_limit
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
+PASSING = (((4, 2), (4, 7)), ((4, 3), (4, 6)), ((4, 4), (3, 6)), ((4, 5), (3, 5)), ((4, 6), (3, 4)),
+           ((4, 6), (4, 4)), ((4, 6), (4, 3)))
+"""(yellow, red) cells, one step each, of two arms facing each other passing on the default table's free rows 3
+and 4: they meet in the same row, pass diagonally and end in the same row in swapped order (the pose in which
+two arms in one vertical plane would have to cross)."""
+
+
+def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
+    scene = default_table
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    monitor = Monitor(model)
+    layout = scene.layout
+    for yellow, red in (((4, 1), (4, 8)), *PASSING):   # first from the start cells (3, 1), (5, 8) into row 4
+        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(*yellow)]),
+                                 "red": GoTo(*scene.cell_centers[layout.cell(*red)])}, monitor)
+        assert res.statuses == (Status.DONE, Status.DONE), [c.failure_reason for c in _run.ctrls]
+        assert discretise(scene, data).cells[:2] == (layout.cell(*yellow), layout.cell(*red))
+    assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+
+
 def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
     assert isinstance(make_controller("arm", "yellow/"), ArmController)
     with pytest.raises(ValueError, match="no_such_gain"):
