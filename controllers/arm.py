@@ -77,9 +77,10 @@ class ArmGains:
         max_reapproaches: Re-approaches allowed after a lost object or a short push.
         goto_timeout: Default time budget of a GoTo, simulated s.
         push_timeout: Default time budget of a Push, simulated s.
-        plane_offset: Largest sideways distance of the arm's vertical plane from its paddle, m (0: never).
-        plane_offset_width: Sideways distance of the other paddle from this arm's reach line over which
-            the offset turns from one side to the other, m.
+        plane_offset: Sideways distance of the arm's vertical plane from its paddle while the other paddle
+            is in the way, m (0: never).
+        plane_side_switch: Sideways distance of the other paddle from this arm's reach line beyond which
+            the plane changes side (hysteresis: between -switch and +switch it keeps its side), m.
         plane_offset_gate: Distance beyond this paddle (along the reach line) over which the offset fades
             out once the other paddle is farther from this arm's base than this paddle, m.
     """
@@ -111,7 +112,7 @@ class ArmGains:
     goto_timeout: float
     push_timeout: float
     plane_offset: float
-    plane_offset_width: float
+    plane_side_switch: float
     plane_offset_gate: float
 
     def __post_init__(self) -> None:
@@ -119,10 +120,10 @@ class ArmGains:
                      "damping", "position_tolerance", "goto_timeout", "push_timeout"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        if self.plane_offset < 0 or not self.plane_offset_width > 0 or not self.plane_offset_gate > 0:
-            raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_offset_width="
-                             f"{self.plane_offset_width!r}, plane_offset_gate={self.plane_offset_gate!r} "
-                             "must be non-negative, positive, positive")
+        if self.plane_offset < 0 or self.plane_side_switch < 0 or not self.plane_offset_gate > 0:
+            raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_side_switch="
+                             f"{self.plane_side_switch!r}, plane_offset_gate={self.plane_offset_gate!r} "
+                             "must be non-negative, non-negative, positive")
         if self.ik_iterations < 1:
             raise ValueError(f"arm gain ik_iterations={self.ik_iterations!r} must be at least 1")
 
@@ -199,6 +200,8 @@ class ArmController(Controller):
         mujoco.mj_kinematics(model, scratch)
         roll = model.joint(p + ARM_JOINTS[4]).id
         self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
+        self._other_bases = model.body_rootid[model.site_bodyid[self._others]]
+        self._sides = np.ones(len(self._others))   # +1: the plane passes right of the paddle, -1: left
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -423,12 +426,15 @@ class ArmController(Controller):
         """Sideways offset (m, + = right) of this arm's vertical plane from its paddle at ``xy`` (2,), and the
         reach direction ``u`` (2,) from the base.
 
-        Two arms each in a vertical plane cannot pass when those planes coincide, so each arm moves its plane
-        aside when the other paddle lies nearer its base than its own paddle (it is in the way):
-        ``o = plane_offset * gate * clip(1 - lat / plane_offset_width, -1, 1)``, ``lat`` the other paddle's
-        distance to the right of the reach line, ``gate = clip((s_self - s_other) / plane_offset_gate + 1,
-        0, 1)`` over distances ``s`` along it. On the line (``lat = 0``) both arms keep right, so their planes
-        part; a paddle well to the right pushes the plane left, away from it.
+        Two arms each in one vertical plane cannot pass when those planes coincide (each joins its paddle to
+        its own side of the table), so an arm moves its plane aside while the other paddle is in the way,
+        nearer its base than its own paddle: ``o = side * plane_offset * gate``, ``gate = clip((s_self -
+        s_other) / plane_offset_gate + 1, 0, 1)`` over distances ``s`` along the reach line. ``side`` is away
+        from the other paddle, ``-sign(lat)`` for its distance ``lat`` right of the reach line (the mean of
+        that distance and the other arm's view of this paddle, so both arms agree), but while
+        the other paddle is in the way it changes only once ``|lat|`` exceeds `plane_side_switch`: the
+        planes would have to cross to change sides, so they keep the side they have (in the same row, both
+        arms facing each other keep right or both keep left, and their planes part by twice the offset).
         """
         base = data.xpos[self._base_id, :2]
         u = np.asarray(xy, dtype=float) - base
@@ -440,7 +446,18 @@ class ArmController(Controller):
         right = np.array([u[1], -u[0]])
         other = data.site_xpos[self._others, :2] - base                                    # (k, 2)
         gate = np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
-        offset = g.plane_offset * gate * np.clip(1.0 - (other @ right) / g.plane_offset_width, -1.0, 1.0)
+        # How far right of each arm's reach line the other's paddle lies, averaged over both arms: both
+        # arms compute the same number, so they choose sides alike (left for one is right for the other).
+        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
+        their_u = data.site_xpos[self._others, :2] - their_base
+        their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
+        their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
+        theirs = np.einsum("kj,kj->k", (np.asarray(xy, dtype=float) - their_base), their_right)
+        lat = 0.5 * (other @ right + theirs)
+        away = np.where(lat > 0.0, -1.0, 1.0)
+        switch = np.abs(lat) > g.plane_side_switch
+        self._sides = np.where((gate == 0.0) | switch, away, self._sides)
+        offset = g.plane_offset * gate * self._sides
         return float(offset[np.argmax(np.abs(offset))]), u
 
     def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray) -> tuple[np.ndarray, float]:
