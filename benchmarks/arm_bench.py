@@ -3,7 +3,7 @@
 What it measures (``python -m benchmarks.arm_bench [--scenarios 1,4,...] [--steps 30] [--part ...]``):
 
 - **episodes**: paper scenarios in closed loop with robot kind "arm" (`socialmdp.env.MujocoWorld`, the
-  default planner and levels; `DEFAULT_SCENARIOS`, every third of the 72, unless ``--scenarios`` says
+  default planner and levels; `DEFAULT_SCENARIOS`, all 72, unless ``--scenarios`` says
   otherwise), `STEPS` steps each. Per scenario and in total: pushes the discrete transition carries out and
   how many delivered their object to the intended cell; steps whose observed state equals the discrete
   transition's prediction from the observed start; the tracking error at waypoints (the paddle's distance
@@ -30,7 +30,9 @@ from __future__ import annotations
 from socialmdp.stimuli import gl  # noqa: F401
 
 import argparse
+import functools
 import json
+import multiprocessing
 import os
 import time
 from typing import Any
@@ -48,10 +50,9 @@ from socialmdp.settings import PhysicsSettings, RenderSettings, RobotSpec, Setti
 from socialmdp.stimuli.render import PRESETS
 from socialmdp.world.layout import AGENTS, builtin_layout
 
-DEFAULT_SCENARIOS = tuple(range(1, 73, 6))
-"""Scenarios of the episodes part: every sixth of the paper's 72 (12: both goal kinds, each of yellow's six
-social goals once per goal kind), a subset chosen for the time the shared machine had (load 12-16 on 2 cores);
-``--scenarios`` runs others (all 72: ``--scenarios $(seq -s, 1 72)``)."""
+DEFAULT_SCENARIOS = tuple(n for k in (1, 4, 2, 5, 3, 6) for n in range(k, 73, 6))
+"""Scenarios of the episodes part: all 72 of the paper's, every sixth first (1, 7, ..., 67, then 4, 10, ...),
+so that a run cut short still covers both goal kinds and all of yellow's social goals evenly."""
 STEPS = 30
 """Discrete steps per episode (the scenarios' own length)."""
 MONITOR_FPS = 50.0
@@ -187,14 +188,22 @@ def totals_row(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "sim_seconds": round(total("sim_seconds"), 1), "wall_seconds": round(total("wall_seconds"), 1)}
 
 
-def episode_rows(numbers: tuple[int, ...], steps: int = STEPS) -> list[dict[str, Any]]:
-    """Rows of the episodes (one process: the machine is shared), then the total row."""
+def episode_rows(numbers: tuple[int, ...], steps: int = STEPS, workers: int = 1) -> list[dict[str, Any]]:
+    """Rows of the episodes (in ``workers`` spawned processes when more than one), then the total row."""
     load = os.getloadavg()[0]
     rows = []
-    for n in numbers:
-        rows.append(episode_row(n, steps))
-        print(f"[arm_bench] scenario {n}: {json.dumps({k: v for k, v in rows[-1].items() if k[0] != '_'})}",
-              flush=True)
+    if workers > 1:
+        pool = multiprocessing.get_context("spawn").Pool(workers)
+        results = pool.imap(functools.partial(episode_row, steps=steps), numbers)
+    else:
+        pool, results = None, (episode_row(n, steps) for n in numbers)
+    for row in results:
+        rows.append(row)
+        # The whole row, waypoint errors too, so an interrupted run's totals can be rebuilt (`totals_row`).
+        print(f"[arm_bench] scenario {row['scenario']}: {json.dumps(row)}", flush=True)
+    if pool is not None:
+        pool.close()
+        pool.join()
     total = totals_row(rows)
     total.update({"steps_each": steps, "load_at_start": round(load, 1),
                   "load_at_end": round(os.getloadavg()[0], 1)})
@@ -263,11 +272,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenarios", default=",".join(map(str, DEFAULT_SCENARIOS)),
                         help="comma-separated paper scenario numbers")
     parser.add_argument("--steps", type=int, default=STEPS)
+    parser.add_argument("--workers", type=int, default=1, help="processes for the episodes part")
     parser.add_argument("--part", choices=("all", "episodes", "speed", "render"), default="all")
     args = parser.parse_args(argv)
     numbers = tuple(int(n) for n in args.scenarios.split(",") if n.strip())
-    parts = {"episodes": lambda: episode_rows(numbers, args.steps), "speed": lambda: [speed_row()],
-             "render": lambda: [render_row()]}
+    parts = {"episodes": lambda: episode_rows(numbers, args.steps, args.workers),
+             "speed": lambda: [speed_row()], "render": lambda: [render_row()]}
     chosen = parts if args.part == "all" else {args.part: parts[args.part]}
     for part in chosen.values():
         for row in part():

@@ -20,6 +20,12 @@ the servoed arm behind its Cartesian reference, before it settles).
   `target_tolerance`. An object that slips sideways off the paddle, or a push short of the target, is
   approached again (at most `max_reapproaches` times), then the push fails.
 
+Passing the other arm: two arms each in one vertical plane cannot swap in that plane, so while another
+arm's paddle (any site named `pusher` in the model) lies nearer this arm's base than its own paddle, the
+wrist rolls so that this arm's plane passes `plane_offset` beside the paddle, on the side away from the
+other paddle (`_plane_offset`, with hysteresis so two arms keep parting sides); the paddle rises to keep
+its lowest corner at the working height (`_posture`). Holding does the same with the paddle fixed.
+
 A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
 arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
 does not arrive within `settle_timeout` of the reference reaching a leg's end. A failed arm then moves its
@@ -336,7 +342,7 @@ class ArmController(Controller):
             return self._q_ref.copy()
         dt = max(0.0, float(data.time) - self._last_time) if hasattr(self, "_last_time") else 0.0
         self._last_time = float(data.time)
-        if self._hold is None:  # hold the paddle where the joint reference puts it, whatever the other arm does
+        if self._hold is None:  # hold the paddle where the joint reference puts it, whatever the other does
             pos, rot = self._ik.forward(self._q_ref)
             face = rot[:2, 0] / max(float(np.linalg.norm(rot[:2, 0])), 1e-9)
             self._hold = (pos - [0.0, 0.0, self._tilt_rise(rot)], face)
