@@ -178,9 +178,9 @@ def test_arms_side_by_side_in_the_middle_never_touch_and_keep_within_their_limit
 
 PASSING = (((4, 2), (4, 7)), ((4, 3), (4, 6)), ((4, 4), (3, 6)), ((4, 5), (3, 5)), ((4, 6), (3, 4)),
            ((4, 6), (4, 4)), ((4, 6), (4, 3)))
-"""(yellow, red) cells, one step each, of two arms facing each other passing on the default table's free rows 3
-and 4: they meet in the same row, pass diagonally and end in the same row in swapped order (the pose in which
-two arms in one vertical plane would have to cross)."""
+"""(yellow, red) cells, one step each, of two arms facing each other passing on the default table's free
+rows 3 and 4: they meet in the same row, pass diagonally and end in the same row in swapped order (the pose
+in which two arms in one vertical plane would have to cross)."""
 
 
 def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
