@@ -254,11 +254,9 @@ def section() -> str:
     """The "arm" section of docs/PERFORMANCE.md (`benchmarks.run --only arm`)."""
     from benchmarks.run import table
 
-    numbers = ", ".join(map(str, DEFAULT_SCENARIOS))
     return ("## Arms on the tabletop (issue 14)\n\n"
-            f"Robot kind \"arm\" (`socialmdp run --physical --robot arm`): paper scenarios {numbers} (every "
-            f"sixth of the 72, a documented subset: the shared machine's time), {STEPS} steps each, default "
-            "planner and levels, one process. Tracking error: the paddle's distance from a waypoint when its "
+            f"Robot kind \"arm\" (`socialmdp run --physical --robot arm`): all {len(DEFAULT_SCENARIOS)} paper "
+            f"scenarios, {STEPS} steps each, default planner and levels, one process. Tracking error: the paddle's distance from a waypoint when its "
             "Cartesian reference reaches it (mm). Limits, contacts: counted at every control update (50 Hz). "
             "`blocked_tasks`: tasks that failed because the paddle lagged its reference (touching the other "
             "arm, mostly). Speed: the physics loop without frames against bare `mj_step`, same model and "
