@@ -255,8 +255,9 @@ def section() -> str:
     from benchmarks.run import table
 
     return ("## Arms on the tabletop (issue 14)\n\n"
-            f"Robot kind \"arm\" (`socialmdp run --physical --robot arm`): all {len(DEFAULT_SCENARIOS)} paper "
-            f"scenarios, {STEPS} steps each, default planner and levels, one process. Tracking error: the paddle's distance from a waypoint when its "
+            "Robot kind \"arm\" (`socialmdp run --physical --robot arm`): "
+            f"all {len(DEFAULT_SCENARIOS)} paper scenarios, {STEPS} steps each, default planner and levels, "
+            "one process. Tracking error: the paddle's distance from a waypoint when its "
             "Cartesian reference reaches it (mm). Limits, contacts: counted at every control update (50 Hz). "
             "`blocked_tasks`: tasks that failed because the paddle lagged its reference (touching the other "
             "arm, mostly). Speed: the physics loop without frames against bare `mj_step`, same model and "
