@@ -140,11 +140,11 @@ def physical_section() -> str:
         "Totals:\n", table(totals), "Episodes and speed:\n", table(episodes)])
 
 
-def module_section(title: str, module: str) -> Callable[[], str]:
+def module_section(title: str, module: str, intro: str = "") -> Callable[[], str]:
     def section() -> str:
         mod = __import__(module, fromlist=["run"])
         rows = mod.run()
-        return f"## {title}\n\n{table(rows)}"
+        return f"## {title}\n\n{intro + chr(10) if intro else ''}{table(rows)}"
     return section
 
 
@@ -155,7 +155,16 @@ SECTIONS: dict[str, Callable[[], str]] = {
     "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
                              "benchmarks.render_bench"),
     "physical": physical_section,
-    "pipeline": module_section("Stimulus pipeline", "benchmarks.pipeline_bench"),
+    "pipeline": module_section(
+        "Stimulus pipeline",
+        "benchmarks.pipeline_bench",
+        "`render_stimulus` end to end (scene, physics, FrameRenderer, MP4, sidecar) of scenario 35's first "
+        "step in real time (`--step-seconds physical`), against a bare `mujoco.Renderer` with the preset's "
+        "settings rendering each newly rendered state beside it. fps_pipeline counts every video frame "
+        "(frames of a scene at rest repeat the last image, `socialmdp.stimuli.step_video.STILL_QPOS`); "
+        "fps_bare is per rendered state. With the fast preset the pipeline composites moving geoms over a "
+        "cached static background (`socialmdp.stimuli.render.FrameRenderer`), hence ratios above 1; the "
+        "stimulus preset (shadows) renders every frame in full. The whole 144 end to end: `stimulus_set`.\n"),
     "stimulus_set": lambda: __import__("benchmarks.stimulus_set_bench", fromlist=["section"]).section(),
     "arm": lambda: __import__("benchmarks.arm_bench", fromlist=["section"]).section(),
 }
