@@ -81,3 +81,79 @@ def test_steps_are_locked_and_variants_follow(tmp_path):
 
     assert yellowish(at(first, yu, yv)) and not yellowish(at(first, ru, rv))
     assert not yellowish(at(swapped, yu, yv)) and yellowish(at(swapped, ru, rv))  # paints exchanged
+
+
+def test_swap_repaints_the_arms_on_the_tabletop():
+    from socialmdp.env.robots import robot_kind
+    from socialmdp.settings import PhysicsSettings, RobotSpec
+    from socialmdp.stimuli.variants import check_swappable, swapped_paint
+    from socialmdp.world.layout import builtin_layout
+
+    physics = PhysicsSettings(robot=RobotSpec(kind="arm"))
+    model = robot_kind(physics.robot).build_scene(builtin_layout("default"), physics).model
+    check_swappable(model, "arm")  # the arm model has a 'paint' material: no error
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    with FrameRenderer(model, width=320, height=240, camera="stage", preset="fast") as renderer:
+        plain = renderer.render(data).astype(int)
+        with swapped_paint(model):
+            swapped = renderer.render(data).astype(int)
+        again = renderer.render(data).astype(int)
+    bases = [model.body(f"{agent}/base").id for agent in ("yellow", "red")]
+    (yu, _), (ru, _) = project(model, data, "stage", 320, 240, data.xpos[bases])
+    changed = np.any(plain != swapped, axis=2)
+    columns = np.arange(320)[None, :].repeat(240, axis=0)
+    on_yellow_side = np.abs(columns - yu) < np.abs(columns - ru)
+
+    def mean(frame, where):
+        return frame[where].mean(axis=0)
+
+    def yellowish(rgb):
+        return rgb[1] > 0.75 * rgb[0] and rgb[2] < 0.6 * rgb[1]
+
+    def reddish(rgb):
+        return rgb[0] > 1.5 * rgb[1]
+
+    left, right = changed & on_yellow_side, changed & ~on_yellow_side  # the pixels of each arm's paint
+    assert left.sum() > 30 and right.sum() > 30
+    assert yellowish(mean(plain, left)) and reddish(mean(plain, right))
+    assert reddish(mean(swapped, left)) and yellowish(mean(swapped, right))  # the paints exchanged
+    np.testing.assert_array_equal(again, plain)  # restored afterwards
+
+
+class CountingRenderer:
+    """A FrameRenderer that counts its renders."""
+
+    def __init__(self, renderer):
+        self.renderer, self.calls = renderer, 0
+
+    def render(self, data, **kwargs):
+        self.calls += 1
+        return self.renderer.render(data, **kwargs)
+
+
+def test_a_scene_at_rest_is_rendered_once_and_its_frames_keep_their_own_times(tmp_path):
+    from socialmdp.stimuli.step_video import STILL_QPOS
+
+    model = mujoco.MjModel.from_xml_string(XML)
+    data = mujoco.MjData(model)
+    timeline = StepLockedTimeline(StepTiming(step_seconds=0.5), FPS)  # 15 frames a step
+    hooked = []
+    with FrameRenderer(model, width=160, height=128, camera="top", preset="fast") as renderer, \
+            VideoWriter(tmp_path / "v.mp4", fps=FPS) as writer:
+        counting = CountingRenderer(renderer)
+        video = StepVideo(model, counting, timeline, {"": writer}, poses=lambda d: {"x": [float(d.qpos[0])]},
+                          after_frame=lambda m, d, record: hooked.append(record["frame"]))
+        renders = []
+        for nudge in (0.01, 0.0, 0.5 * STILL_QPOS, 0.01):  # moving, at rest, jitter within the bound, moving
+            for i in range(30):  # 1 s recorded, time-lapsed into 15 frames
+                data.qpos[0] += nudge if nudge > STILL_QPOS else nudge * (-1) ** i
+                data.time += 1 / FPS
+                video.record(data.time, data)
+            video.end_step()
+            renders.append(counting.calls - sum(renders))
+        records = list(writer.records)
+    assert renders == [15, 0, 0, 15]  # the scene at rest (and its jitter) shows the last rendered image
+    assert hooked == [*range(15), *range(45, 60)]  # only newly rendered frames are reported
+    times = [r["time"] for r in records[15:45]]
+    assert times == sorted(set(times))  # each repeated frame still has its own state's time
