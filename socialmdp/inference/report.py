@@ -10,7 +10,9 @@ import numpy as np
 
 from socialmdp.inference.evaluation import (
     OBSERVER_TITLES,
+    PAPER_MODEL,
     PAPER_TABLE_II,
+    PAPER_TITLES,
     TABLE_COLUMNS,
     EvaluationRun,
     HumanRatings,
@@ -50,8 +52,16 @@ against the humans' top label; it does not say which robot, so this is our readi
 
 **Observers.**
 
-- *Social MDP* (`social_mdp.py`): the nested model inverted by Bayes' rule, each robot modelled at
-  level 2. Factorisation: one posterior per robot over its 36 hypotheses (goal x social goal), not
+- *Social MDP (replay)* (`replay.py`): the generator inverted exactly. For each robot and each of its 36
+  hypotheses (goal x social goal) the observer runs the Social MDP agent of that type, at the robot's
+  level and with the planner settings that generated the trajectories, through the watched episode:
+  it keeps the belief about the other robot that such a robot would hold (fed the other's observed
+  actions, Eq. 5-6) and scores the watched robot's action by that agent's `softmax(10 Q)` with lapse
+  0.05. Given the history a robot's action does not depend on the other's type, so the joint
+  posterior factorises into the two per-robot posteriors without approximation (tested: the agent
+  replayed for the true type holds the robot's recorded belief at every step).
+- *Social MDP (point estimates)* (`social_mdp.py`): the nested model inverted by Bayes' rule, each robot
+  modelled at level 2. Factorisation: one posterior per robot over its 36 hypotheses (goal x social goal), not
   the 36 x 36 joint. Robot k's hypothesis predicts k's level-2 action: Q from the nested planner
   (inside it the robots model each other with Eq. 7's softmax, tau = 2) and the watched robot's
   choice `softmax(10 Q)` (the simulated robots act greedily), with lapse 0.05. In that model k is
@@ -131,8 +141,9 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
            f"{_steps_text(run)} steps. "
            f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
-           f"{s.lapse}, Social MDP levels "
-           f"{tuple(s.observer_levels)}. "
+           f"{s.lapse}, Social MDP (point estimates) levels "
+           f"{tuple(s.observer_levels)}; the replay observer replays the generating planner (horizon "
+           f"{s.trajectory_horizon}) at each episode's own levels. "
            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
            f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
@@ -149,9 +160,10 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"CSV: `{rel(paths['table_csv'])}`.\n" if "table_csv" in paths else "",
            ]
     order = sorted(rows, key=lambda k: -rows[k]["overall"])
-    paper_order = sorted((k for k in rows if k in PAPER_TABLE_II), key=lambda k: -PAPER_TABLE_II[k][5])
+    paper_order = sorted({PAPER_MODEL[k] for k in rows if PAPER_MODEL.get(k) in PAPER_TABLE_II},
+                         key=lambda k: -PAPER_TABLE_II[k][5])
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
-               f"{' > '.join(OBSERVER_TITLES[k] for k in paper_order)}.\n")
+               f"{' > '.join(PAPER_TITLES[k] for k in paper_order)}.\n")
     by_robot = accuracy_by_robot(run)
     out.append(f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n")
     out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")
@@ -259,9 +271,15 @@ def analysis_text(run: EvaluationRun) -> str:
 NOTES = """\
 ## What bounds these numbers
 
-- The observers plan 4 steps ahead (a level-2 solve set costs about 3.5x more per extra step) and the
-  Social MDP observer factorises the joint 36 x 36 inference into two 36-hypothesis posteriors with point
-  estimates of the other's social goal (`social_mdp.py`).
+- The replay observer is the generator inverted: it knows the planner settings and levels that made the
+  trajectories, and a robot's action given the history does not depend on the other's type, so its
+  per-robot posteriors are the exact joint posterior of the model. What it cannot separate are types that
+  act alike in the episode (the ceilings below), and it is only as good as the model's fit for behaviour
+  the model did not generate (human or hand-made trajectories; the point-estimate observer is softer there).
+- The point-estimate observer and inverse planning plan with their own horizon (`--observer-horizon`; a
+  level-2 solve set costs about 3.5x more per extra step) and the former factorises the joint 36 x 36
+  inference into two 36-hypothesis posteriors with point estimates of the other's social goal
+  (`social_mdp.py`).
 - Identical Table I rewards make labels indistinguishable for any observer (the second ceiling row): at
   level 2 competition equals conflict against a conflicting or competing partner, and against a coercive
   one with another goal.
