@@ -162,17 +162,24 @@ def test_a_short_budget_fails_as_spent(small_table):
     assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
 
 
-def test_arms_side_by_side_in_the_middle_never_touch_and_keep_within_their_limits(default_table):
-    scene = default_table
+def _move_both(scene, moves):
+    """Both arms from the scene's start, one GoTo each per ``((yellow row, col), (red row, col))`` move;
+    every move must end done with both paddles in their cells. Returns the contact/limit monitor."""
     model, data = scene.model, mujoco.MjData(scene.model)
     mujoco.mj_forward(model, data)
     _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
     monitor = Monitor(model)
     layout = scene.layout
-    for row in (2, 5, 7):
-        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(row, 4)]),
-                                 "red": GoTo(*scene.cell_centers[layout.cell(row, 5)])}, monitor)
-        assert res.statuses == (Status.DONE, Status.DONE)
+    for yellow, red in moves:
+        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(*yellow)]),
+                                 "red": GoTo(*scene.cell_centers[layout.cell(*red)])}, monitor)
+        assert res.statuses == (Status.DONE, Status.DONE), [c.failure_reason for c in _run.ctrls]
+        assert discretise(scene, data).cells[:2] == (layout.cell(*yellow), layout.cell(*red))
+    return monitor
+
+
+def test_arms_side_by_side_in_the_middle_never_touch_and_keep_within_their_limits(default_table):
+    monitor = _move_both(default_table, [((row, 4), (row, 5)) for row in (2, 5, 7)])
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
@@ -184,17 +191,8 @@ in which two arms in one vertical plane would have to cross)."""
 
 
 def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
-    scene = default_table
-    model, data = scene.model, mujoco.MjData(scene.model)
-    mujoco.mj_forward(model, data)
-    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
-    monitor = Monitor(model)
-    layout = scene.layout
-    for yellow, red in (((4, 1), (4, 8)), *PASSING):   # first from the start cells (3, 1), (5, 8) into row 4
-        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(*yellow)]),
-                                 "red": GoTo(*scene.cell_centers[layout.cell(*red)])}, monitor)
-        assert res.statuses == (Status.DONE, Status.DONE), [c.failure_reason for c in _run.ctrls]
-        assert discretise(scene, data).cells[:2] == (layout.cell(*yellow), layout.cell(*red))
+    # first from the start cells (3, 1), (5, 8) into row 4, then the passing moves
+    monitor = _move_both(default_table, (((4, 1), (4, 8)), *PASSING))
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
