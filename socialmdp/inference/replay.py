@@ -35,6 +35,16 @@ from socialmdp.rewards import check_level
 from socialmdp.world.grid import N_ACTIONS
 
 
+def _checked_levels(levels) -> tuple[int, int]:
+    """``(yellow, red)`` levels, each in 1..MAX_LEVEL; ValueError naming the robot and the value otherwise."""
+    if len(levels) != 2:
+        raise ValueError(f"levels must be (yellow, red), got {levels!r}")
+    out = (check_level(levels[0], "yellow's level"), check_level(levels[1], "red's level"))
+    if min(out) < 1:
+        raise ValueError(f"the replay observer needs robots of level >= 1, got levels {out}")
+    return out
+
+
 class ReplayObserver(HypothesisObserver):
     """Bayesian inversion of the Social MDP by replaying one agent per hypothesis (module docstring).
 
@@ -42,7 +52,8 @@ class ReplayObserver(HypothesisObserver):
         levels: Level of each robot ``(yellow, red)``; None takes the episode's own levels.
         config: Planner settings of the replayed agents (default: the generator's defaults).
         lapse: Lapse probability of the observer's action likelihood.
-        agent_lapse: The replayed agents' own lapse in their belief updates (`SocialAgent.lapse`).
+        agent_lapse: The replayed agents' own lapse in their belief updates (None: `SocialAgent`'s default,
+            the generating robots' own).
         action_tau: Temperature of the watched robot's choice.
         prune_below: Posterior below which a hypothesis is no longer replayed.
         cache: A planner cache (its config must be ``config``).
@@ -50,17 +61,13 @@ class ReplayObserver(HypothesisObserver):
     """
 
     def __init__(self, levels: tuple[int, int] | None = None, config: PlannerConfig | None = None,
-                 lapse: float = 0.05, agent_lapse: float = 0.01, action_tau: float | None = ACTION_TAU,
+                 lapse: float = 0.05, agent_lapse: float | None = None, action_tau: float | None = ACTION_TAU,
                  prune_below: float = 1e-4, cache: PlannerCache | None = None,
                  name: str = "social_mdp_replay"):
         config = config if config is not None else (cache.config if cache is not None else PlannerConfig())
         super().__init__(config, lapse, cache, action_tau=action_tau)
         if levels is not None:
-            if len(levels) != 2:
-                raise ValueError(f"levels must be (yellow, red), got {levels!r}")
-            levels = (check_level(levels[0], "yellow's level"), check_level(levels[1], "red's level"))
-            if min(levels) < 1:
-                raise ValueError(f"the replay observer needs robots of level >= 1, got levels {levels}")
+            levels = _checked_levels(levels)
         if not 0.0 <= prune_below < 1.0:
             raise ValueError(f"prune_below must lie in [0, 1), got {prune_below}")
         self.levels = levels
@@ -75,9 +82,9 @@ class ReplayObserver(HypothesisObserver):
         levels = self.levels or episode.levels
         if levels is None:
             raise ValueError("the replay observer needs the robots' levels: the episode records none")
-        if min(levels) < 1:
-            raise ValueError(f"the replay observer needs robots of level >= 1, got levels {tuple(levels)}")
-        self.agents = [[SocialAgent(k, h, int(levels[k]), self.goals, self.config, lapse=self.agent_lapse)
+        levels = _checked_levels(levels)
+        lapse = {} if self.agent_lapse is None else {"lapse": self.agent_lapse}
+        self.agents = [[SocialAgent(k, h, levels[k], self.goals, self.config, **lapse)
                         for h in self.hypotheses] for k in (0, 1)]
         self._live = np.ones((2, len(self.hypotheses)), dtype=bool)
         return prior
