@@ -21,7 +21,8 @@ def _arm_geoms(model: mujoco.MjModel, agent: str) -> set[int]:
 
 
 class Monitor:
-    """Records, at every control update, joint-limit violations and contacts between the two arms."""
+    """Records, at every control update, joint-limit violations, contacts between the two arms, and contacts
+    of an arm geom other than a paddle with a free object (only the paddle is meant to push)."""
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model = model
@@ -29,8 +30,13 @@ class Monitor:
         self.lo = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 0]
         self.hi = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 1]
         self.yellow, self.red = _arm_geoms(model, "yellow"), _arm_geoms(model, "red")
+        paddles = {model.geom(f"{a}/paddle").id for a in AGENTS}
+        self.links = (self.yellow | self.red) - paddles
+        self.objects = {g for g in range(model.ngeom) if model.body_rootid[model.geom_bodyid[g]] != 0
+                        and model.body_weldid[model.body_rootid[model.geom_bodyid[g]]] != 0}
         self.limit_violations = 0
         self.arm_arm_contacts = 0
+        self.link_object_contacts = 0
 
     def __call__(self, data: mujoco.MjData) -> None:
         q = data.qpos[self.ids]
@@ -38,6 +44,8 @@ class Monitor:
         pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[:data.ncon]}
         self.arm_arm_contacts += sum((a in self.yellow and b in self.red)
                                      or (a in self.red and b in self.yellow) for a, b in pairs)
+        self.link_object_contacts += sum((a in self.links and b in self.objects)
+                                         or (b in self.links and a in self.objects) for a, b in pairs)
 
 
 def _run(model, data, tasks, monitor=None):
@@ -82,6 +90,7 @@ def test_a_push_delivers_the_object_one_cell_and_the_paddle_takes_its_cell(direc
     yaw_turn = 2 * np.arccos(min(1.0, abs(data.body(f"{obj}/base").xquat[0])))
     assert yaw_turn < 0.2  # the paddle keeps the object square
     assert monitor.limit_violations == 0 and monitor.arm_arm_contacts == 0
+    assert monitor.link_object_contacts == 0  # the paddle's face is taller than the tallest object
     assert all(w.number == 0 for w in data.warning)
 
 
@@ -136,7 +145,7 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     assert res.statuses == (Status.DONE, Status.DONE)
     paddle = data.site("yellow/pusher").xpos.copy()
     assert np.linalg.norm(paddle[:2] - target) < 0.004
-    assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
+    assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.021, abs=2e-3)
     assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.02
     assert _run.ctrls[0].waypoint_task_done == [True] * len(_run.ctrls[0].waypoint_errors)
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})

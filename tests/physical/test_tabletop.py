@@ -55,7 +55,7 @@ def test_scene_reads_back_the_layouts_start_state_with_the_paddles_as_the_agents
     for agent, cell in zip(AGENTS, layout.agent_cells, strict=True):
         paddle = data.site(f"{agent}/pusher").xpos
         assert np.linalg.norm(paddle[:2] - cell_center(scene, cell)) < 1e-3
-        assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=1e-3)
+        assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.021, abs=1e-3)
         assert data.site(f"{agent}/pusher").xmat[8] == pytest.approx(1.0, abs=1e-3)  # tool down
     for name in layout.objects:
         assert data.body(f"{name}/base").xpos[2] == pytest.approx(TABLE_HEIGHT)

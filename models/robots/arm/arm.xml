@@ -100,19 +100,19 @@
                   <joint name="tool_rotate" class="small_drive" axis="0 0 1" range="-180 180"/>
                   <inertial pos="0 0 -0.05" mass="0.37" diaginertia="0.0006 0.0006 0.0002"/>
                   <geom name="tool_collision" class="collision" type="capsule" size="0.012"
-                        fromto="0 0 -0.01 0 0 -0.08"/>
+                        fromto="0 0 -0.01 0 0 -0.068"/>
                   <geom name="flange_visual" class="visual" type="cylinder" size="0.02 0.008" pos="0 0 -0.004"
                         material="metal"/>
-                  <geom name="tool_visual" class="visual" type="capsule" size="0.012" fromto="0 0 -0.01 0 0 -0.08"
+                  <geom name="tool_visual" class="visual" type="capsule" size="0.012" fromto="0 0 -0.01 0 0 -0.068"
                         material="metal"/>
 
                   <!-- The end-effector: a paddle whose face normal is the body's x axis; origin at its centre. -->
                   <body name="pusher" pos="0 0 -0.1" gravcomp="1">
                     <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
-                    <geom name="paddle" class="paddle" size="0.004 0.014 0.01"/>
-                    <geom name="paddle_visual" class="visual" type="box" size="0.004 0.014 0.01" material="pad"/>
-                    <geom name="paddle_mount_visual" class="visual" type="box" size="0.006 0.006 0.01"
-                          pos="0 0 0.012" material="metal"/>
+                    <geom name="paddle" class="paddle" size="0.004 0.014 0.019"/>
+                    <geom name="paddle_visual" class="visual" type="box" size="0.004 0.014 0.019" material="pad"/>
+                    <geom name="paddle_mount_visual" class="visual" type="box" size="0.006 0.006 0.006"
+                          pos="0 0 0.023" material="metal"/>
                     <site name="pusher" size="0.005" rgba="1 0 0 0.5" group="4"/>
                   </body>
                 </body>
