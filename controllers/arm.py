@@ -89,6 +89,8 @@ class ArmGains:
             the plane changes side (hysteresis: between -switch and +switch it keeps its side), m.
         plane_offset_gate: Distance beyond this paddle (along the reach line) over which the offset fades
             out once the other paddle is farther from this arm's base than this paddle, m.
+        plane_offset_reach: Distance between the two arms' base-to-paddle segments, seen from above, beyond
+            which there is no offset (full offset within half of it), m.
     """
 
     max_speed: float
@@ -120,18 +122,44 @@ class ArmGains:
     plane_offset: float
     plane_side_switch: float
     plane_offset_gate: float
+    plane_offset_reach: float
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
                      "damping", "position_tolerance", "goto_timeout", "push_timeout"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        if self.plane_offset < 0 or self.plane_side_switch < 0 or not self.plane_offset_gate > 0:
+        if self.plane_offset < 0 or self.plane_side_switch < 0:
             raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_side_switch="
-                             f"{self.plane_side_switch!r}, plane_offset_gate={self.plane_offset_gate!r} "
-                             "must be non-negative, non-negative, positive")
+                             f"{self.plane_side_switch!r} must be non-negative")
+        for name in ("plane_offset_gate", "plane_offset_reach"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
         if self.ik_iterations < 1:
             raise ValueError(f"arm gain ik_iterations={self.ik_iterations!r} must be at least 1")
+
+
+def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
+    """Distance between the plane segment ``a0``-``a1`` ((2,) each) and each segment ``b0[k]``-``b1[k]``
+    ((k, 2) each): 0 where they cross, else the least distance of an end point from the other segment.
+
+    Returns:
+        (k,) distances.
+    """
+    a0, a1 = np.broadcast_to(a0, b0.shape), np.broadcast_to(a1, b0.shape)
+
+    def to_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
+        d = s1 - s0
+        t = np.clip(np.einsum("kj,kj->k", p - s0, d) / np.maximum(np.einsum("kj,kj->k", d, d), 1e-18), 0, 1)
+        return np.linalg.norm(p - s0 - t[:, None] * d, axis=1)
+
+    def cross(o: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:   # z of (p - o) x (q - o)
+        return (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])
+
+    crossing = ((cross(a0, a1, b0) * cross(a0, a1, b1) < 0) & (cross(b0, b1, a0) * cross(b0, b1, a1) < 0))
+    ends = np.min([to_segment(a0, b0, b1), to_segment(a1, b0, b1), to_segment(b0, a0, a1),
+                   to_segment(b1, a0, a1)], axis=0)
+    return np.where(crossing, 0.0, ends)
 
 
 @dataclass(frozen=True)
@@ -434,8 +462,11 @@ class ArmController(Controller):
 
         Two arms each in one vertical plane cannot pass when those planes coincide (each joins its paddle to
         its own side of the table), so an arm moves its plane aside while the other paddle is in the way,
-        nearer its base than its own paddle: ``o = side * plane_offset * gate``, ``gate = clip((s_self -
-        s_other) / plane_offset_gate + 1, 0, 1)`` over distances ``s`` along the reach line. ``side`` is away
+        nearer its base than its own paddle and the two arms close to each other seen from above:
+        ``o = side * plane_offset * gate``, ``gate = clip((s_self - s_other) / plane_offset_gate + 1, 0, 1)
+        * clip(2 - 2 D / plane_offset_reach, 0, 1)`` over distances ``s`` along the reach line and the
+        distance ``D`` between the two arms' base-to-paddle segments in the table plane (full within half of
+        `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see `_posture`). ``side`` is away
         from the other paddle, ``-sign(lat)`` for its distance ``lat`` right of the reach line (the mean of
         that distance and the other arm's view of this paddle, so both arms agree), but while
         the other paddle is in the way it changes only once ``|lat|`` exceeds `plane_side_switch`: the
@@ -451,10 +482,13 @@ class ArmController(Controller):
             return 0.0, u
         right = np.array([u[1], -u[0]])
         other = data.site_xpos[self._others, :2] - base                                    # (k, 2)
-        gate = np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
+        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
+        theirs_xy = data.site_xpos[self._others, :2]                                        # (k, 2)
+        apart = segment_distance(base, np.asarray(xy, dtype=float), their_base, theirs_xy)
+        gate = (np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
+                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
         # How far right of each arm's reach line the other's paddle lies, averaged over both arms: both
         # arms compute the same number, so they choose sides alike (left for one is right for the other).
-        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
         their_u = data.site_xpos[self._others, :2] - their_base
         their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
         their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from controllers import ArmController, GoTo, Hold, Push, Status, make_controller, run_tasks
-from controllers.arm import ARM_JOINTS, PUSHER
+from controllers.arm import ARM_JOINTS, PUSHER, segment_distance
 from controllers.ik import ArmChain, DifferentialIK, dls_step, rotation_error, tool_down_frame
 from socialmdp.physical.scene import discretise
 from socialmdp.physical.tabletop import TABLE_HEIGHT, build_tabletop
@@ -205,6 +205,13 @@ def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
+def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
+    a0, a1 = np.array([0.0, 0.0]), np.array([1.0, 0.0])
+    b0 = np.array([[0.5, -1.0], [2.0, 1.0], [0.5, 0.2], [-0.3, 0.4]])
+    b1 = np.array([[0.5, 1.0], [3.0, 1.0], [0.5, 1.0], [-0.3, -0.4]])
+    np.testing.assert_allclose(segment_distance(a0, a1, b0, b1), [0.0, np.sqrt(2.0), 0.2, 0.3])
+
+
 def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
     assert isinstance(make_controller("arm", "yellow/"), ArmController)
     with pytest.raises(ValueError, match="no_such_gain"):
@@ -213,3 +220,27 @@ def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
         make_controller("arm", "yellow/", max_speed=0.0)
     with pytest.raises(TypeError):
         make_controller("arm", "yellow/").set_goal("push")
+
+
+@pytest.mark.parametrize("obj", sorted(OBJECT_SYMBOLS))
+def test_a_push_far_from_the_other_arm_keeps_the_paddle_level_and_the_object_square(obj):
+    # Red's paddle is nearer yellow's base along yellow's reach line than yellow's own, but in the far row:
+    # the two arms are far apart seen from above, so yellow's wrist must not roll (a rolled paddle's bottom
+    # edge slants and meets a low object at one corner, turning it off the paddle: scenario 18's failures).
+    rows = [["."] * 10 for _ in range(10)]
+    for (r, c), symbol in {(6, 3): "Y", (6, 4): OBJECT_SYMBOLS[obj], (0, 2): "R", (9, 9): "T",
+                           (9, 0): "C"}.items():
+        rows[r][c] = symbol
+    layout = parse_layout("\n".join("".join(row) for row in rows), name="far_apart")
+    scene = build_tabletop(layout)
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    edge_slope = []   # z of the paddle's width axis: the slant of its bottom edge
+    target = scene.cell_centers[layout.cell(6, 5)]
+    push = Push(f"{obj}/base", *target, (1.0, 0.0), release=tuple(scene.cell_centers[layout.cell(6, 4)]))
+    res = _run(model, data, {"yellow": push},
+               lambda d: edge_slope.append(abs(d.site("yellow/pusher").xmat.reshape(3, 3)[2, 1])))
+    assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
+    assert max(edge_slope) < 0.02
+    assert np.linalg.norm(data.body(f"{obj}/base").xpos[:2] - target) < 0.002
