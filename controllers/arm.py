@@ -91,6 +91,12 @@ class ArmGains:
             out once the other paddle is farther from this arm's base than this paddle, m.
         plane_offset_reach: Distance between the two arms' base-to-paddle segments, seen from above, beyond
             which there is no offset (full offset within half of it), m.
+        lift_height: Least rise of the paddle above the working height on a move that lifts over the other
+            arm (`ArmController._lift_over`), m (0: never lift).
+        max_lift: Greatest such rise, m.
+        lift_footprint: Horizontal distance from the paddle's path within which the other arm's links must be
+            passed over (the rolled wrist stands `plane_offset` aside), m.
+        lift_clearance: Gap kept between the paddle's bottom and the other arm's links passed over, m.
     """
 
     max_speed: float
@@ -123,15 +129,19 @@ class ArmGains:
     plane_side_switch: float
     plane_offset_gate: float
     plane_offset_reach: float
+    lift_height: float
+    max_lift: float
+    lift_footprint: float
+    lift_clearance: float
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
                      "damping", "position_tolerance", "goto_timeout", "push_timeout"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        if self.plane_offset < 0 or self.plane_side_switch < 0:
-            raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_side_switch="
-                             f"{self.plane_side_switch!r} must be non-negative")
+        for name in ("plane_offset", "plane_side_switch", "lift_height"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be non-negative")
         for name in ("plane_offset_gate", "plane_offset_reach"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
@@ -236,6 +246,9 @@ class ArmController(Controller):
         self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
         self._other_bases = model.body_rootid[model.site_bodyid[self._others]]
         self._sides = np.ones(len(self._others))   # +1: the plane passes right of the paddle, -1: left
+        roots = model.body_rootid[model.geom_bodyid]
+        self._other_geoms = np.flatnonzero(np.isin(roots, self._other_bases)
+                                           & ((model.geom_contype != 0) | (model.geom_conaffinity != 0)))
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -288,7 +301,13 @@ class ArmController(Controller):
         self._verify_since: float | None = None
         if isinstance(self._task, GoTo):
             end = np.array([self._task.x, self._task.y, self._work_z(data)])
-            self._set_legs(data, [Leg(end, self._current_face(data), self.gains.max_speed)])
+            face, here = self._current_face(data), self._site(data)[0]
+            legs = [Leg(end, face, self.gains.max_speed)]
+            if self._lift_over(data, here[:2], end[:2]):
+                up = np.array([0.0, 0.0, self._lift(data, here[:2], end[:2])])
+                legs = [Leg(here + up, face, self.gains.max_speed), Leg(end + up, face, self.gains.max_speed),
+                        *legs]
+            self._set_legs(data, legs)
         else:
             self._object_id = model.body(self._task.body).id
             self._plan_push(model, data)
@@ -332,9 +351,11 @@ class ArmController(Controller):
         z = self._work_z(data)
         here = self._site(data)[0]
         legs = []
-        if not self._way_clear(data, here[:2], geo):
-            legs += [Leg(np.array([*here[:2], z + g.hover_height]), face, g.max_speed),
-                     Leg(np.array([*geo.prepush, z + g.hover_height]), face, g.max_speed)]
+        lift = self._lift(data, here[:2], geo.prepush) if self._lift_over(data, here[:2], geo.prepush) else \
+            0.0 if self._way_clear(data, here[:2], geo) else g.hover_height
+        if lift:
+            legs += [Leg(np.array([*here[:2], z + lift]), face, g.max_speed),
+                     Leg(np.array([*geo.prepush, z + lift]), face, g.max_speed)]
         task = self._task
         back = geo.end - geo.axis * g.retract if task.release is None else np.asarray(task.release, float)
         legs += [Leg(np.array([*geo.prepush, z]), face, g.max_speed),
@@ -456,49 +477,107 @@ class ArmController(Controller):
                 return f" (touching {model.geom(other).name})"
         return ""
 
+    def _passing(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """How this arm with its paddle at ``xy`` (2,) stands to each other arm: ``(gate, lat, u)``.
+
+        ``gate`` (k,): how much the other paddle is in the way, ``clip((s_self - s_other) /
+        plane_offset_gate + 1, 0, 1) * clip(2 - 2 D / plane_offset_reach, 0, 1)`` over distances ``s`` along
+        the reach line and the distance ``D`` between the two arms' base-to-paddle segments in the table
+        plane (full within half of `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see
+        `_posture`). ``lat`` (k,): how far right of this arm's reach line the other's paddle lies, the mean of
+        that distance and the other arm's view of this paddle (left for one is right for the other), so
+        both arms compute the same number and choose sides alike. ``u`` (2,): the reach direction.
+        """
+        xy = np.asarray(xy, dtype=float)
+        base = data.xpos[self._base_id, :2]
+        u = xy - base
+        reach = float(np.linalg.norm(u))
+        u = u / reach if reach > 1e-9 else np.array([1.0, 0.0])
+        g = self.gains
+        right = np.array([u[1], -u[0]])
+        theirs_xy = data.site_xpos[self._others, :2]                                        # (k, 2)
+        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
+        other = theirs_xy - base
+        apart = segment_distance(base, xy, their_base, theirs_xy)
+        gate = (np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
+                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
+        their_u = theirs_xy - their_base
+        their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
+        their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
+        lat = 0.5 * (other @ right + np.einsum("kj,kj->k", xy - their_base, their_right))
+        return gate, lat, u
+
     def _plane_offset(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[float, np.ndarray]:
         """Sideways offset (m, + = right) of this arm's vertical plane from its paddle at ``xy`` (2,), and the
         reach direction ``u`` (2,) from the base.
 
         Two arms each in one vertical plane cannot pass when those planes coincide (each joins its paddle to
-        its own side of the table), so an arm moves its plane aside while the other paddle is in the way,
-        nearer its base than its own paddle and the two arms close to each other seen from above:
-        ``o = side * plane_offset * gate``, ``gate = clip((s_self - s_other) / plane_offset_gate + 1, 0, 1)
-        * clip(2 - 2 D / plane_offset_reach, 0, 1)`` over distances ``s`` along the reach line and the
-        distance ``D`` between the two arms' base-to-paddle segments in the table plane (full within half of
-        `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see `_posture`). ``side`` is away
-        from the other paddle, ``-sign(lat)`` for its distance ``lat`` right of the reach line (the mean of
-        that distance and the other arm's view of this paddle, so both arms agree), but while
-        the other paddle is in the way it changes only once ``|lat|`` exceeds `plane_side_switch`: the
-        planes would have to cross to change sides, so they keep the side they have (in the same row, both
-        arms facing each other keep right or both keep left, and their planes part by twice the offset).
+        its own side of the table), so an arm moves its plane aside while the other paddle is in the way
+        (`_passing`): ``o = side * plane_offset * gate``. ``side`` is away from the other paddle,
+        ``-sign(lat)``, but while the other paddle is in the way it changes only once ``|lat|`` exceeds
+        `plane_side_switch`: the planes would have to cross to change sides, so they keep the side they have
+        (in the same row, both arms facing each other keep right or both keep left, and their planes part
+        by twice the offset). A change of side while the arms are in each other's way is what a move lifts
+        over (`_lift_over`).
         """
-        base = data.xpos[self._base_id, :2]
-        u = np.asarray(xy, dtype=float) - base
-        reach = float(np.linalg.norm(u))
-        u = u / reach if reach > 1e-9 else np.array([1.0, 0.0])
         g = self.gains
         if g.plane_offset == 0.0 or not self._others:
-            return 0.0, u
-        right = np.array([u[1], -u[0]])
-        other = data.site_xpos[self._others, :2] - base                                    # (k, 2)
-        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
-        theirs_xy = data.site_xpos[self._others, :2]                                        # (k, 2)
-        apart = segment_distance(base, np.asarray(xy, dtype=float), their_base, theirs_xy)
-        gate = (np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
-                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
-        # How far right of each arm's reach line the other's paddle lies, averaged over both arms: both
-        # arms compute the same number, so they choose sides alike (left for one is right for the other).
-        their_u = data.site_xpos[self._others, :2] - their_base
-        their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
-        their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
-        theirs = np.einsum("kj,kj->k", (np.asarray(xy, dtype=float) - their_base), their_right)
-        lat = 0.5 * (other @ right + theirs)
+            base = data.xpos[self._base_id, :2]
+            u = np.asarray(xy, dtype=float) - base
+            return 0.0, u / max(float(np.linalg.norm(u)), 1e-9)
+        gate, lat, u = self._passing(data, xy)
         away = np.where(lat > 0.0, -1.0, 1.0)
         switch = np.abs(lat) > g.plane_side_switch
         self._sides = np.where((gate == 0.0) | switch, away, self._sides)
         offset = g.plane_offset * gate * self._sides
         return float(offset[np.argmax(np.abs(offset))]), u
+
+    def _clear_height(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Height (world z, m) of the paddle's centre at which it passes over every other arm's collision geom
+        within `lift_footprint` (seen from above) of the straight path ``start``-``end`` ((2,) each), its
+        bottom `lift_clearance` above them. Each geom is taken as 25 points along its own z axis (a capsule's
+        or cylinder's segment, a box's height) with its largest radius."""
+        model, g = self._model, self.gains
+        ids = self._other_geoms
+        size = model.geom_size[ids]                                                         # (n, 3)
+        half = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_BOX, size[:, 2], size[:, 1])
+        radius = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_BOX, np.hypot(size[:, 0], size[:, 1]),
+                          size[:, 0])
+        axis = data.geom_xmat[ids].reshape(-1, 3, 3)[:, :, 2]                               # (n, 3)
+        t = np.linspace(-1.0, 1.0, 25)
+        points = data.geom_xpos[ids][:, None, :] + t[None, :, None] * (half[:, None] * axis)[:, None, :]
+        d = end - start
+        rel = points[..., :2] - start                                                        # (n, 7, 2)
+        along = np.clip(rel @ d / max(float(d @ d), 1e-12), 0.0, 1.0)
+        near = np.linalg.norm(rel - along[..., None] * d, axis=-1) < g.lift_footprint + radius[:, None]
+        top = np.where(near, points[..., 2] + radius[:, None], -np.inf)
+        return float(top.max(initial=-np.inf)) + g.lift_clearance + self._paddle_half[2]
+
+    def _lift(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Rise (m) above the working height of a lift-over from ``start`` to ``end``: clear of the other arm
+        (`_clear_height`), at least `lift_height`, at most `max_lift`."""
+        g = self.gains
+        rise = self._clear_height(data, start, end) - self._work_z(data)
+        return float(np.clip(rise, g.lift_height, g.max_lift))
+
+    def _lift_over(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> bool:
+        """Whether a move of the paddle from ``start`` to ``end`` ((2,) each, table height) must lift over.
+
+        The rule, the same for both arms: a move lifts when, with the other paddles where they are now, the
+        arms are in each other's way (`_passing` gate above 0) at its start or its end, and at its end the
+        side rule (`_plane_offset`) would put the planes on the other sides than they are now: at table
+        height the two arms would cross. The arm that moves is the arm that lifts (the other holds, or makes
+        its own move by the same rule); its paddle rises by `lift_height`, translates, and descends, so the
+        planes change sides while one arm passes above the other's wrist.
+        """
+        g = self.gains
+        if g.lift_height == 0.0 or g.plane_offset == 0.0 or not self._others:
+            return False
+        gate_start = self._passing(data, start)[0]
+        gate_end, lat_end, _ = self._passing(data, end)
+        away = np.where(lat_end > 0.0, -1.0, 1.0)
+        flips = (np.abs(lat_end) > g.plane_side_switch) & (away != self._sides)
+        return bool(np.any(flips & ((gate_start > 0.0) | (gate_end > 0.0))))
 
     def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray) -> tuple[np.ndarray, float]:
         """Paddle rotation (3, 3) at ``xy`` (2,) and the rise (m) that keeps its lowest corner at work height.

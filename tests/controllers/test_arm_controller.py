@@ -171,12 +171,12 @@ def test_a_short_budget_fails_as_spent(small_table):
     assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
 
 
-def _move_both(scene, moves):
+def _move_both(scene, moves, **gains):
     """Both arms from the scene's start, one GoTo each per ``((yellow row, col), (red row, col))`` move;
     every move must end done with both paddles in their cells. Returns the contact/limit monitor."""
     model, data = scene.model, mujoco.MjData(scene.model)
     mujoco.mj_forward(model, data)
-    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    _run.ctrls = [make_controller("arm", f"{a}/", **gains) for a in AGENTS]
     monitor = Monitor(model)
     layout = scene.layout
     for yellow, red in moves:
@@ -203,6 +203,21 @@ def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
     # first from the start cells (3, 1), (5, 8) into row 4, then the passing moves
     monitor = _move_both(default_table, (((4, 1), (4, 8)), *PASSING))
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+
+
+LEAVING = (((3, 6), (4, 4)), ((4, 6), (5, 4)))
+"""From the swapped same-row pose at the end of `PASSING` ((4, 6), (4, 4)), yellow or red leaves the row
+toward the side where the other arm's plane stands: the planes must change sides while the arms overlap."""
+
+
+@pytest.mark.parametrize("leave", LEAVING)
+def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default_table, leave):
+    moves = (((4, 1), (4, 8)), *PASSING, leave)
+    monitor = _move_both(default_table, moves)
+    assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+    with pytest.raises(AssertionError):   # at table height (no lift-over) the arms touch or block
+        flat = _move_both(default_table, moves, lift_height=0.0)
+        assert flat.arm_arm_contacts == 0
 
 
 def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
