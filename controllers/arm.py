@@ -246,6 +246,9 @@ class ArmController(Controller):
         self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
         self._other_bases = model.body_rootid[model.site_bodyid[self._others]]
         self._sides = np.ones(len(self._others))   # +1: the plane passes right of the paddle, -1: left
+        prefixes = [model.site(i).name[:-len(PUSHER)] for i in self._others]
+        self._other_rolls = np.array([model.joint(q + ARM_JOINTS[4]).id for q in prefixes], dtype=int)
+        self._follows = self._other_bases < self._base_id   # the arm mounted first leads the side choice
         roots = model.body_rootid[model.geom_bodyid]
         self._other_geoms = np.flatnonzero(np.isin(roots, self._other_bases)
                                            & ((model.geom_contype != 0) | (model.geom_conaffinity != 0)))
@@ -480,13 +483,14 @@ class ArmController(Controller):
     def _passing(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """How this arm with its paddle at ``xy`` (2,) stands to each other arm: ``(gate, lat, u)``.
 
-        ``gate`` (k,): how much the other paddle is in the way, ``clip((s_self - s_other) /
-        plane_offset_gate + 1, 0, 1) * clip(2 - 2 D / plane_offset_reach, 0, 1)`` over distances ``s`` along
-        the reach line and the distance ``D`` between the two arms' base-to-paddle segments in the table
-        plane (full within half of `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see
-        `_posture`). ``lat`` (k,): how far right of this arm's reach line the other's paddle lies, the mean of
-        that distance and the other arm's view of this paddle (left for one is right for the other), so
-        both arms compute the same number and choose sides alike. ``u`` (2,): the reach direction.
+        ``gate`` (k,): how much the other paddle is in the way, ``clip(ahead / plane_offset_gate + 1, 0, 1)
+        * clip(2 - 2 D / plane_offset_reach, 0, 1)``, where ``ahead`` is how far this paddle lies beyond the
+        other along this arm's reach line (``s_self - s_other``), averaged with the same from the other arm's
+        view, and ``D`` the distance between the two arms' base-to-paddle segments in the table plane (full
+        within half of `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see `_posture`).
+        ``lat`` (k,): how far right of this arm's reach line the other's paddle lies, the mean of that
+        distance and the other arm's view of this paddle (left for one is right for the other). Both arms
+        compute the same ``gate`` and ``lat``, so they choose sides alike. ``u`` (2,): the reach direction.
         """
         xy = np.asarray(xy, dtype=float)
         base = data.xpos[self._base_id, :2]
@@ -499,10 +503,12 @@ class ArmController(Controller):
         their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
         other = theirs_xy - base
         apart = segment_distance(base, xy, their_base, theirs_xy)
-        gate = (np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
-                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
         their_u = theirs_xy - their_base
-        their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
+        their_reach = np.linalg.norm(their_u, axis=1)
+        their_u /= np.maximum(their_reach, 1e-9)[:, None]
+        ahead = 0.5 * (reach - other @ u + their_reach - np.einsum("kj,kj->k", xy - their_base, their_u))
+        gate = (np.clip(ahead / g.plane_offset_gate + 1.0, 0.0, 1.0)
+                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
         their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
         lat = 0.5 * (other @ right + np.einsum("kj,kj->k", xy - their_base, their_right))
         return gate, lat, u
@@ -517,8 +523,10 @@ class ArmController(Controller):
         ``-sign(lat)``, but while the other paddle is in the way it changes only once ``|lat|`` exceeds
         `plane_side_switch`: the planes would have to cross to change sides, so they keep the side they have
         (in the same row, both arms facing each other keep right or both keep left, and their planes part
-        by twice the offset). A change of side while the arms are in each other's way is what a move lifts
-        over (`_lift_over`).
+        by twice the offset). Both arms compute the same numbers, but each at its own reference point and
+        moments, so the arm mounted later (larger base body id) follows: once the leader's wrist stands
+        more than half `plane_side_switch` aside, the follower takes that side. A change of side while the
+        arms are in each other's way is what a move lifts over (`_lift_over`).
         """
         g = self.gains
         if g.plane_offset == 0.0 or not self._others:
@@ -529,6 +537,11 @@ class ArmController(Controller):
         away = np.where(lat > 0.0, -1.0, 1.0)
         switch = np.abs(lat) > g.plane_side_switch
         self._sides = np.where((gate == 0.0) | switch, away, self._sides)
+        # The follower takes the side the leader's plane stands on now (seen in its wrist), so the two never
+        # disagree for longer than the follower's roll takes, whatever each saw when.
+        theirs = self._others_plane_offsets(data)
+        self._sides = np.where(self._follows & (np.abs(theirs) > g.plane_side_switch / 2), np.sign(theirs),
+                               self._sides)
         offset = g.plane_offset * gate * self._sides
         return float(offset[np.argmax(np.abs(offset))]), u
 
@@ -552,6 +565,15 @@ class ArmController(Controller):
         near = np.linalg.norm(rel - along[..., None] * d, axis=-1) < g.lift_footprint + radius[:, None]
         top = np.where(near, points[..., 2] + radius[:, None], -np.inf)
         return float(top.max(initial=-np.inf)) + g.lift_clearance + self._paddle_half[2]
+
+    def _others_plane_offsets(self, data: mujoco.MjData) -> np.ndarray:
+        """Sideways offset (m, + = right in its own frame) of each other arm's wrist-roll axis from its
+        paddle: where its vertical plane stands now, (k,)."""
+        paddle = data.site_xpos[self._others, :2]
+        u = paddle - data.xpos[self._other_bases, :2]
+        u /= np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-9)
+        right = np.stack([u[:, 1], -u[:, 0]], axis=1)
+        return np.einsum("kj,kj->k", data.xanchor[self._other_rolls, :2] - paddle, right)
 
     def _lift(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
         """Rise (m) above the working height of a lift-over from ``start`` to ``end``: clear of the other arm
