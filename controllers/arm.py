@@ -50,6 +50,8 @@ PUSHER = "pusher"
 """Name of the end-effector body and of its site."""
 BASE = "base"
 """Name of the arm's fixed root body; its origin lies on the surface the arm works on."""
+LIFT_REACH = 0.95
+"""Share of the stretched shoulder-to-wrist reach a lift-over may use (the rest keeps the IK well-posed)."""
 
 
 @dataclass(frozen=True)
@@ -244,6 +246,13 @@ class ArmController(Controller):
         mujoco.mj_kinematics(model, scratch)
         roll = model.joint(p + ARM_JOINTS[4]).id
         self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
+        # Reach of the wrist-pitch axis from the shoulder-lift axis, and where it stands from the paddle
+        # (back toward the base, up) with the tool down: the bake pose (qpos0) has the tool down.
+        axes = [scratch.xanchor[model.joint(p + j).id] for j in ARM_JOINTS[1:4]]
+        self._shoulder_joint = model.joint(p + ARM_JOINTS[1]).id
+        self._wrist_reach = float(np.linalg.norm(axes[1] - axes[0]) + np.linalg.norm(axes[2] - axes[1]))
+        wrist = axes[2] - scratch.site_xpos[chain.site_id]
+        self._wrist_back, self._wrist_up = float(np.linalg.norm(wrist[:2])), float(wrist[2])
         self._other_bases = model.body_rootid[model.site_bodyid[self._others]]
         self._sides = np.ones(len(self._others))   # +1: the plane passes right of the paddle, -1: left
         prefixes = [model.site(i).name[:-len(PUSHER)] for i in self._others]
@@ -306,8 +315,9 @@ class ArmController(Controller):
             end = np.array([self._task.x, self._task.y, self._work_z(data)])
             face, here = self._current_face(data), self._site(data)[0]
             legs = [Leg(end, face, self.gains.max_speed)]
-            if self._lift_over(data, here[:2], end[:2]):
-                up = np.array([0.0, 0.0, self._lift(data, here[:2], end[:2])])
+            rise = self._lift(data, here[:2], end[:2]) if self._lift_over(data, here[:2], end[:2]) else 0.0
+            if rise:
+                up = np.array([0.0, 0.0, rise])
                 legs = [Leg(here + up, face, self.gains.max_speed), Leg(end + up, face, self.gains.max_speed),
                         *legs]
             self._set_legs(data, legs)
@@ -354,8 +364,11 @@ class ArmController(Controller):
         z = self._work_z(data)
         here = self._site(data)[0]
         legs = []
-        lift = self._lift(data, here[:2], geo.prepush) if self._lift_over(data, here[:2], geo.prepush) else \
-            0.0 if self._way_clear(data, here[:2], geo) else g.hover_height
+        lift = 0.0
+        if self._lift_over(data, here[:2], geo.prepush):
+            lift = self._lift(data, here[:2], geo.prepush)
+        if not lift and not self._way_clear(data, here[:2], geo):
+            lift = g.hover_height
         if lift:
             legs += [Leg(np.array([*here[:2], z + lift]), face, g.max_speed),
                      Leg(np.array([*geo.prepush, z + lift]), face, g.max_speed)]
@@ -577,10 +590,20 @@ class ArmController(Controller):
 
     def _lift(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
         """Rise (m) above the working height of a lift-over from ``start`` to ``end``: clear of the other arm
-        (`_clear_height`), at least `lift_height`, at most `max_lift`."""
+        (`_clear_height`), at least `lift_height`; 0 (no lift: the move stays at table height) when that is
+        above `max_lift` or above what the arm reaches there (`_reachable_rise`)."""
         g = self.gains
-        rise = self._clear_height(data, start, end) - self._work_z(data)
-        return float(np.clip(rise, g.lift_height, g.max_lift))
+        rise = max(self._clear_height(data, start, end) - self._work_z(data), g.lift_height)
+        return rise if rise <= min(g.max_lift, self._reachable_rise(data, start, end)) else 0.0
+
+    def _reachable_rise(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Highest rise (m) above the working height at both ``start`` and ``end`` ((2,) each) with the tool
+        down and the wrist-pitch axis within `LIFT_REACH` of the arm's stretched reach from the shoulder:
+        ``z <= z_shoulder - up + sqrt((LIFT_REACH L)^2 - (r - back)^2)`` for the paddle at distance ``r``."""
+        shoulder = data.xanchor[self._shoulder_joint]
+        r = np.linalg.norm(np.stack([start, end]) - shoulder[:2], axis=1) - self._wrist_back
+        room = np.sqrt(np.maximum((LIFT_REACH * self._wrist_reach) ** 2 - r ** 2, 0.0))
+        return float(np.min(shoulder[2] - self._wrist_up + room) - self._work_z(data))
 
     def _lift_over(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> bool:
         """Whether a move of the paddle from ``start`` to ``end`` ((2,) each, table height) must lift over.

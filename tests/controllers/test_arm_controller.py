@@ -205,14 +205,15 @@ def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
-LEAVING = (((3, 6), (4, 4)), ((4, 6), (5, 4)))
-"""From the swapped same-row pose at the end of `PASSING` ((4, 6), (4, 4)), yellow or red leaves the row
-toward the side where the other arm's plane stands: the planes must change sides while the arms overlap."""
+LEAVING = ((((4, 6), (4, 4)), ((3, 6), (4, 4))), (((4, 6), (4, 4)), ((4, 6), (5, 4))),
+           (((4, 6), (5, 3)),))
+"""After `PASSING` (the arms swapped in row 4), yellow or red leaves the row toward the side where the other
+arm's plane stands, the other holding: the planes must change sides while the arms overlap."""
 
 
 @pytest.mark.parametrize("leave", LEAVING)
 def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default_table, leave):
-    moves = (((4, 1), (4, 8)), *PASSING, leave)
+    moves = (((4, 1), (4, 8)), *PASSING, *leave)
     monitor = _move_both(default_table, moves)
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
     with pytest.raises(AssertionError):   # at table height (no lift-over) the arms touch or block
