@@ -35,6 +35,7 @@ import json
 import multiprocessing
 import os
 import time
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -250,20 +251,54 @@ def run(numbers: tuple[int, ...] = DEFAULT_SCENARIOS, steps: int = STEPS) -> lis
     return [*episode_rows(numbers, steps), speed_row(), render_row()]
 
 
+def _targets_text(total: dict[str, Any], speed: dict[str, Any] | None, render: dict[str, Any] | None) -> str:
+    """One sentence per target kind, met or missed, from the rows' own figures."""
+    met, missed = [], []
+    checks = [(total.get("push_ok"), f"pushes delivered {total.get('push_rate')} (target {PUSH_TARGET})"),
+              (total.get("match_ok"), f"steps matching {total.get('match_rate')} (target {MATCH_TARGET})"),
+              (total.get("tracking_ok"), f"tracking median {total.get('tracking_median_mm')} mm and p95 "
+               f"{total.get('tracking_p95_mm')} mm (targets 10 and 20 mm)"),
+              (total.get("limit_violations") == 0, f"joint-limit violations {total.get('limit_violations')}"),
+              (total.get("episodes_with_arm_arm_contact") == 0,
+               f"episodes with arm-arm contact {total.get('episodes_with_arm_arm_contact')} of "
+               f"{total.get('episodes')} (target 0)")]
+    if speed is not None:
+        checks.append((speed["ok"], f"loop {speed['loop_realtime_factor']}x real time "
+                                    f"(target {SPEED_TARGET}x)"))
+    if render is not None:
+        checks.append((render["ok"], f"rendering {render['ratio']}x bare (target {RENDER_TARGET}x)"))
+    for ok, text in checks:
+        (met if ok else missed).append(text)
+    return (f"**Targets missed:** {'; '.join(missed) or 'none'}. Met: {'; '.join(met) or 'none'}.")
+
+
 def section() -> str:
-    """The "arm" section of docs/PERFORMANCE.md (`benchmarks.run --only arm`)."""
+    """The "arm" section of docs/PERFORMANCE.md (`benchmarks.run --only arm`).
+
+    Rows measured part by part (``python -m benchmarks.arm_bench --part P --out F.json``) may be given as
+    ``ARM_ROWS=F1.json,F2.json`` instead of measuring again here; ``ARM_NOTE`` adds a sentence (the commit,
+    the command and the load of those runs).
+    """
     from benchmarks.run import table
 
+    files = [f for f in os.environ.get("ARM_ROWS", "").split(",") if f]
+    rows = [r for f in files for r in json.loads(Path(f).read_text())] if files else run()
+    total = next((r for r in rows if r.get("scenario") == "total"), {})
+    speed = next((r for r in rows if r.get("part") == "speed"), None)
+    render = next((r for r in rows if r.get("part") == "render"), None)
+    note = os.environ.get("ARM_NOTE", "")
     return ("## Arms on the tabletop (issue 14)\n\n"
             "Robot kind \"arm\" (`socialmdp run --physical --robot arm`): "
-            f"all {len(DEFAULT_SCENARIOS)} paper scenarios, {STEPS} steps each, default planner and levels, "
-            "one process. Tracking error: the paddle's distance from a waypoint when its "
+            f"{total.get('episodes', 0)} paper scenarios, {STEPS} steps each, default planner and levels. "
+            "Tracking error: the paddle's distance from a waypoint when its "
             "Cartesian reference reaches it (mm). Limits, contacts: counted at every control update (50 Hz). "
             "`blocked_tasks`: tasks that failed because the paddle lagged its reference (touching the other "
             "arm, mostly). Speed: the physics loop without frames against bare `mj_step`, same model and "
             "simulated time. Rendering: FrameRenderer against bare `mujoco.Renderer` on the tabletop scene. "
-            "Command: `python -m benchmarks.run --only arm` (or `python -m benchmarks.arm_bench`).\n\n"
-            + table(run()))
+            "Command: `python -m benchmarks.run --only arm` (or `python -m benchmarks.arm_bench`). "
+            f"Load average {total.get('load_at_start')} at the start of the episodes and "
+            f"{total.get('load_at_end')} at the end. " + (note + " " if note else "") + "\n\n"
+            + _targets_text(total, speed, render) + "\n\n" + table(rows))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -273,14 +308,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=STEPS)
     parser.add_argument("--workers", type=int, default=1, help="processes for the episodes part")
     parser.add_argument("--part", choices=("all", "episodes", "speed", "render"), default="all")
+    parser.add_argument("--out", type=Path, help="also write the rows as a JSON list (for ARM_ROWS)")
     args = parser.parse_args(argv)
     numbers = tuple(int(n) for n in args.scenarios.split(",") if n.strip())
     parts = {"episodes": lambda: episode_rows(numbers, args.steps, args.workers),
              "speed": lambda: [speed_row()], "render": lambda: [render_row()]}
     chosen = parts if args.part == "all" else {args.part: parts[args.part]}
-    for part in chosen.values():
-        for row in part():
-            print(json.dumps(row))
+    rows = [row for part in chosen.values() for row in part()]
+    for row in rows:
+        print(json.dumps(row))
+    if args.out is not None:
+        args.out.write_text(json.dumps(rows, indent=1))
     return 0
 
 
