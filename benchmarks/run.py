@@ -181,7 +181,7 @@ def _read_sections(path: Path) -> dict[str, str]:
     for chunk in path.read_text().split(MARK)[1:]:
         name, _, body = chunk.partition(" -->\n")
         if name in SECTIONS:
-            out[name] = body
+            out[name] = body.rstrip("\n") + "\n"   # the separator "\n" is added again on writing
     return out
 
 
