@@ -18,8 +18,9 @@ def add_scenario_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", type=int, help="paper scenario number, 1-72")
     parser.add_argument("--file", type=Path, help="a scenario TOML file instead of --scenario")
     parser.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenario on")
-    parser.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default 2)")
-    parser.add_argument("--red-level", type=int, default=None, help="red's level (default 1)")
+    parser.add_argument("--yellow-level", type=int, default=None,
+                        help="yellow's level (default: the scenario's)")
+    parser.add_argument("--red-level", type=int, default=None, help="red's level (default: the scenario's)")
 
 
 def choice_from_args(args: argparse.Namespace) -> ScenarioChoice:
@@ -43,6 +44,17 @@ def _print_step(layout) -> Callable:
                   f"socially {social} ({b['social'][social]:.2f})")
         sys.stdout.flush()
     return show
+
+
+def describe_freezes(freezes) -> str:
+    """One line: the episode's freezes (`socialmdp.world.freezes`), or that there were none."""
+    from socialmdp.world.freezes import DEFAULT_K
+    from socialmdp.world.layout import AGENTS
+
+    if not freezes:
+        return f"freezes: none (no robot with an open goal waited {DEFAULT_K} steps while nothing moved)"
+    runs = ", ".join(f"{AGENTS[f.robot]} steps {f.start}-{f.start + f.length - 1}" for f in freezes)
+    return f"freezes ({DEFAULT_K}+ steps waiting with an open goal while nothing moved): {runs}"
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
@@ -72,6 +84,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         traj = run_discrete(scenario, settings, on_step=_print_step(scenario.layout))
     print("final")
     print(scenario.layout.render(traj.final_cells))
+    print(describe_freezes(traj.freezes))
     if args.out:
         path = traj.write(args.out, timings=not args.no_timings)
         print(f"trajectory written to {path}")

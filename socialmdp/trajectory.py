@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 from socialmdp.atomic import write_json_atomic
 from socialmdp.env.records import PhysicalStep
+from socialmdp.world.freezes import DEFAULT_K, Freeze
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 
@@ -64,7 +65,9 @@ class Trajectory:
 
     In the JSON: ``config`` is the planner's `PlannerConfig` (every field), ``settings`` every setting
     (`socialmdp.settings.Settings.record`: planner, physics, render, seed and the episode length ``steps``,
-    None for the scenario's), ``hypotheses`` the types the robots' beliefs range over.
+    None for the scenario's), ``hypotheses`` the types the robots' beliefs range over, ``freezes`` the
+    runs of at least ``k`` = `socialmdp.world.freezes.DEFAULT_K` steps in which a robot with an open,
+    reachable goal waited while nothing moved (`socialmdp.world.freezes`; robot, first step, length).
     """
 
     scenario: dict[str, Any]
@@ -78,6 +81,7 @@ class Trajectory:
     final_cells: tuple[int, ...] = ()
     width: int = 0
     settings: dict[str, Any] = field(default_factory=dict)
+    freezes: list[Freeze] = field(default_factory=list)
 
     @classmethod
     def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
@@ -119,7 +123,9 @@ class Trajectory:
                 "settings": self.settings, "seed": self.seed,
                 "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
-                "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)}}
+                "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
+                "freezes": {"k": DEFAULT_K, "runs": [{"robot": AGENTS[f.robot], "start": f.start,
+                                                      "length": f.length} for f in self.freezes]}}
 
     def write(self, path: str | Path, timings: bool = True) -> Path:
         """Write the JSON atomically (temporary file in the same folder, then rename)."""

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from socialmdp.env.episode import EpisodeEnd, EpisodeStart, Recorder
 from socialmdp.trajectory import StepRecord
-from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes
+from socialmdp.world.freezes import DEFAULT_K, Freeze, episode_freezes
 
 
 class FreezeRecorder(Recorder):
@@ -34,12 +32,9 @@ class FreezeRecorder(Recorder):
         self._actions.append(tuple(record.actions))
 
     def finish(self, end: EpisodeEnd) -> None:
-        if not self._actions:
-            return
         s = self._scenario
-        states = np.array(self._states + [tuple(end.final_cells)])
-        goals = (s.yellow.goal, s.red.goal)
-        self.freezes = find_freezes(s.layout, states, np.array(self._actions), goals, self.k)
+        self.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal), self._states, self._actions,
+                                       end.final_cells, self.k)
 
     def to_dict(self) -> list[dict[str, int | str]]:
         """The freezes as JSON-ready dicts: robot name, first step, length."""

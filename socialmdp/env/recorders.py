@@ -10,6 +10,7 @@ from collections.abc import Callable
 
 from socialmdp.env.episode import EpisodeEnd, EpisodeStart, Recorder
 from socialmdp.trajectory import StepRecord, Trajectory
+from socialmdp.world.freezes import episode_freezes
 
 
 class TrajectoryRecorder(Recorder):
@@ -19,15 +20,18 @@ class TrajectoryRecorder(Recorder):
         on_step: Also called with each step's record (for printing progress).
 
     Attributes:
-        trajectory: The trajectory, from `start` on.
+        trajectory: The trajectory, from `start` on; at the end it holds the episode's freezes
+            (`socialmdp.world.freezes`, k = 5).
     """
 
     def __init__(self, on_step: Callable[[StepRecord], None] | None = None) -> None:
         self.on_step_callback = on_step
         self.trajectory: Trajectory | None = None
+        self.scenario = None
 
     def start(self, episode: EpisodeStart) -> None:
         world = episode.world
+        self.scenario = episode.scenario
         base = Trajectory.start(episode.scenario, world.settings, episode.policies)
         physical = world.physical_record()
         if physical is None:
@@ -47,6 +51,10 @@ class TrajectoryRecorder(Recorder):
     def finish(self, end: EpisodeEnd) -> None:
         traj = self.trajectory
         traj.final_cells = end.final_cells
+        s = self.scenario
+        traj.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal),
+                                       [r.cells for r in traj.steps], [r.actions for r in traj.steps],
+                                       end.final_cells)
         if end.world.physical_record() is not None:
             traj.ended = end.ended
             traj.frames = end.world.frames

@@ -49,8 +49,8 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--docs", type=Path, help="also write this Markdown report (e.g. docs/EVALUATION.md), "
                    "figures in a figures/ folder beside it")
     p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
-    p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default 2)")
-    p.add_argument("--red-level", type=int, default=None, help="red's level (default 1)")
+    p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default: the scenario's)")
+    p.add_argument("--red-level", type=int, default=None, help="red's level (default: the scenario's)")
     add_settings_flags(p)  # the robots' settings in generated trajectories: every flag of `run`
     p.set_defaults(func=cmd_evaluate)
     return p

@@ -84,7 +84,7 @@ def add_render_parsers(subparsers: Any) -> None:
                    help="yellow's levels, one video each (default: 2, or the file's; 1,2 gives the paper's "
                         "144 with --all)")
     p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (same as --levels L)")
-    p.add_argument("--red-level", type=int, default=None, help="red's level (default: 1, or the file's)")
+    p.add_argument("--red-level", type=int, default=None, help="red's level (default: 2, or the file's)")
     p.add_argument("--workers", type=_workers, default=None, metavar="K",
                    help="worker processes (default: one per core; 0 renders in this process)")
     cluster = p.add_mutually_exclusive_group()

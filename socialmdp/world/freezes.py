@@ -93,3 +93,14 @@ def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
         starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
         out += [Freeze(robot, int(s), int(e - s)) for s, e in zip(starts, ends) if e - s >= k]
     return out
+
+
+def episode_freezes(layout: Layout, goals: tuple[PhysicalGoal, PhysicalGoal],
+                    cells: list[tuple[int, ...]], actions: list[tuple[int, int]],
+                    final_cells: tuple[int, ...], k: int = DEFAULT_K) -> list[Freeze]:
+    """`find_freezes` of an episode given step by step: the state before each step, the step's
+    ``(yellow, red)`` actions and the final state (the form the episode loop's records take)."""
+    if not actions:
+        return []
+    states = np.array(list(cells) + [tuple(final_cells)])
+    return find_freezes(layout, states, np.array(actions), goals, k)

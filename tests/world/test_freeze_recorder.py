@@ -6,6 +6,7 @@ from socialmdp.env.grid_world import GridWorld
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
+from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout
 
 WORLD = parse_layout("""
@@ -32,6 +33,13 @@ class Waiter:
         pass
 
 
+class Walker(Waiter):
+    """A policy that walks left and right in turn: the state changes every step, so nobody is frozen."""
+
+    def act(self, situation) -> int:
+        return 3 + situation.t % 2
+
+
 def test_two_waiting_robots_are_recorded_as_frozen():
     goal = AgentType(PhysicalGoal("tree", "axe"))
     red = AgentType(PhysicalGoal("construction_site", None))
@@ -41,3 +49,22 @@ def test_two_waiting_robots_are_recorded_as_frozen():
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
     assert [(f.robot, f.start, f.length) for f in recorder.freezes] == [(0, 0, 6), (1, 0, 6)]
     assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6}
+
+
+def test_the_trajectory_record_carries_the_freezes():
+    goal = AgentType(PhysicalGoal("tree", "axe"))
+    red = AgentType(PhysicalGoal("construction_site", None))
+    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Waiter("red")))
+    assert [(f.robot, f.start, f.length) for f in trajectory.freezes] == [(0, 0, 6), (1, 0, 6)]
+    record = trajectory.to_dict()["freezes"]
+    assert record["k"] == 5
+    assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6}
+
+
+def test_a_robot_that_moves_is_not_frozen_in_the_record():
+    goal = AgentType(PhysicalGoal("tree", "axe"))
+    red = AgentType(PhysicalGoal("construction_site", None))
+    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Walker("red")))
+    assert trajectory.to_dict()["freezes"]["runs"] == []
