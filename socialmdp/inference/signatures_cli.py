@@ -14,7 +14,7 @@ import io
 import json
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict
 from multiprocessing import get_context
@@ -36,6 +36,7 @@ from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
 from socialmdp.settings import add_planner_flags, planner_from_args
+from socialmdp.world.freezes import DEFAULT_K, find_freezes
 from socialmdp.world.layout import Layout
 
 INTERACTION_NAMES = tuple(s.value for s in SOCIAL_GOALS if s is not SocialGoal.NONE)
@@ -186,11 +187,24 @@ def plot(found: Sequence[Verdict], path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, settings: dict) -> str:
+def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[str]:
+    """The labels of the cases whose run holds a freeze (`socialmdp.world.freezes`, k = 5)."""
+    out = []
+    for label, key in cases:
+        ep = episodes[key]
+        if find_freezes(ep.layout, ep.cells, ep.actions, (key.yellow.goal, key.red.goal)):
+            out.append(label)
+    return out
+
+
+def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, settings: dict,
+           frozen: Sequence[str] = ()) -> str:
     n_cases = len(episodes)
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
              f"Distinct trajectories: {distinct_trajectories(episodes)} of {n_cases}.", "",
-             rate_table(found)]
+             f"Episodes with a freeze (a robot with an open, reachable goal waits {DEFAULT_K} steps while "
+             f"nothing moves): {len(frozen)} of {n_cases}" + (f" ({', '.join(frozen)})." if frozen else "."),
+             "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
         lines += ["Robots whose signature does not hold:", ""]
@@ -228,8 +242,8 @@ def cmd_signatures(args: argparse.Namespace) -> int:
         export_scenarios(scenarios, config, args.seed, args.steps, out)
     found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
-                "horizon": config.horizon, "tau": config.tau, "params": asdict(config.params)}
-    text = report(found, [episodes[k] for _, k in cases], title, settings)
+                "planner": asdict(config)}
+    text = report(found, [episodes[k] for _, k in cases], title, settings, frozen_labels(cases, episodes))
     atomic_write(out / "signatures.md", lambda p: p.write_text(text))
     write_csv(out / "signatures.csv", verdict_rows(found))
     plot(found, out / "signatures.png", title)

@@ -128,3 +128,16 @@ def test_a_cooperator_in_a_tiny_world_shows_its_signature():
     case = RunKey(HELP, AgentType(STAY_AT_SITE, S.COOPERATION), AgentType(AXE_TO_TREE), (1, 0))
     (v,) = verdicts([("help", case)], eps)
     assert v.holds and v.d_partner < 0 and v.helps >= 1
+
+
+def test_the_report_names_the_cases_that_froze():
+    from socialmdp.inference.signatures_cli import frozen_labels, report
+
+    waiting = RunKey(LAYOUT, AgentType(YELLOW_GOAL, S.COOPERATION), AgentType(RED_GOAL), (2, 2))
+    moving = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
+    episodes = {waiting: episode([(NOOP, NOOP)] * 6, yellow=S.COOPERATION),
+                moving: episode([(RIGHT, NOOP), (NOOP, LEFT)] * 3)}
+    frozen = frozen_labels([("w", waiting), ("m", moving)], episodes)
+    assert frozen == ["w"]
+    text = report([], list(episodes.values()), "t", {}, frozen)
+    assert "Episodes with a freeze" in text and "1 of 2 (w)" in text
