@@ -65,6 +65,17 @@ def table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(out)
 
 
+def measured_rows(variable: str, measure: Callable[[], list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """The rows of a section: measured now, or read from the JSON files named in the environment
+    variable ``variable`` (comma-separated; each the ``--json``/``--out`` of a part run on its own, e.g.
+    ``python -m benchmarks.planning_bench --part agreement --worlds small5 --json F.json``), so that a long
+    section can be measured part by part, in parallel, and written here without measuring it again."""
+    import json
+
+    files = [f for f in os.environ.get(variable, "").split(",") if f]
+    return [r for f in files for r in json.loads(Path(f).read_text())] if files else measure()
+
+
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
             "default: lone values with the other objects as obstacles and the near-tie rule (docs/MODEL.md)")
 
@@ -72,14 +83,15 @@ PLANNERS = ("baseline: the planner before issue 10 (lone values through the othe
 def decisions_section() -> str:
     from benchmarks import planning_bench as pb
 
-    rows = [{"planner": name, **row}
-            for name, config in pb.CANDIDATES.items() for row in pb.decision_rows(config)]
+    rows = measured_rows("DECISION_ROWS", lambda: [{"planner": name, **row} for name, config in
+                                                   pb.CANDIDATES.items() for row in pb.decision_rows(config)])
     return "\n".join([
         "## Planning: seconds per decision\n",
         "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
         "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
         f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
-        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB.\n",
+        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB. Rows from `DECISION_ROWS` "
+        "(`planning_bench --part decisions --json F`) when set.\n",
         table(rows)])
 
 
@@ -92,8 +104,9 @@ def agreement_section() -> str:
         "the exact joint solver from the same belief (`planning/agreement.py`). Per world and pairing, 11 "
         "episodes of 5 steps: yellow with each of the six social goals at level 2 against a neutral red "
         "at level 1, then red with each of the five social goals at level 2 against a neutral yellow at "
-        f"level 1. {PLANNERS}. Target >= 95% on each row.\n",
-        table(pb.agreement_rows(pb.CANDIDATES, steps=5))])
+        f"level 1. {PLANNERS}. Target >= 95% on each row. Rows from `AGREEMENT_ROWS` (`planning_bench "
+        "--part agreement --worlds W --json F`, one process per world) when set.\n",
+        table(measured_rows("AGREEMENT_ROWS", lambda: pb.agreement_rows(pb.CANDIDATES, steps=5)))])
 
 
 def scenarios_section() -> str:
@@ -105,8 +118,9 @@ def scenarios_section() -> str:
         "with an unfinished goal it could still reach alone no-ops 5 steps in a row while nothing moves. "
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
-        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes.\n",
-        table(pb.freeze_rows(pb.CANDIDATES, n_layouts=50))])
+        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. Rows "
+        "from `FREEZE_ROWS` (`planning_bench --part freezes --json F`) when set.\n",
+        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(pb.CANDIDATES, n_layouts=50)))])
 
 
 PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_success_rate", "push_target",
@@ -117,14 +131,11 @@ PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_succ
 
 
 def physical_section() -> str:
-    import json
-
     from benchmarks import physical_bench as phb
 
     # Rows measured part by part (`python -m benchmarks.physical_bench --part P --out F.json`) may be
     # given as PHYSICAL_ROWS=F1.json,F2.json instead of measuring again here.
-    files = [f for f in os.environ.get("PHYSICAL_ROWS", "").split(",") if f]
-    rows = [r for f in files for r in json.loads(Path(f).read_text())] if files else phb.run()
+    rows = measured_rows("PHYSICAL_ROWS", phb.run)
     totals = [{k: r.get(k, "") for k in PHYSICAL_TOTALS} for r in rows if r.get("scenario") == "total"]
     episodes = [r for r in rows if r.get("scenario") != "total"]
     return "\n".join([

@@ -1,0 +1,20 @@
+"""A benchmark section measures its rows, or takes rows measured part by part from JSON files."""
+
+import json
+
+from benchmarks.run import measured_rows, table
+
+
+def test_rows_come_from_the_named_files_when_the_variable_is_set(tmp_path, monkeypatch):
+    parts = [tmp_path / "a.json", tmp_path / "b.json"]
+    parts[0].write_text(json.dumps([{"world": "small5", "agreement": 0.5}]))
+    parts[1].write_text(json.dumps([{"world": "corridor6", "agreement": 0.75}]))
+    monkeypatch.setenv("SOME_ROWS", ",".join(map(str, parts)))
+    rows = measured_rows("SOME_ROWS", lambda: [{"measured": True}])
+    assert [r["world"] for r in rows] == ["small5", "corridor6"]
+    assert "| corridor6 | 0.75 |" in table(rows)
+
+
+def test_rows_are_measured_when_the_variable_is_unset(monkeypatch):
+    monkeypatch.delenv("SOME_ROWS", raising=False)
+    assert measured_rows("SOME_ROWS", lambda: [{"measured": True}]) == [{"measured": True}]
