@@ -76,6 +76,16 @@ def measured_rows(variable: str, measure: Callable[[], list[dict[str, Any]]]) ->
     return [r for f in files for r in json.loads(Path(f).read_text())] if files else measure()
 
 
+def rows_note(variable: str) -> str:
+    """A sentence naming when rows read from ``variable``'s files were measured (empty when measured now)."""
+    files = [Path(f) for f in os.environ.get(variable, "").split(",") if f]
+    if not files:
+        return ""
+    stamps = ", ".join(f"{f.name} {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime(f.stat().st_mtime))}"
+                       for f in files)
+    return f" These rows were measured part by part and written at: {stamps}."
+
+
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
             "default: lone values with the other objects as obstacles and the near-tie rule (docs/MODEL.md)")
 
@@ -91,7 +101,7 @@ def decisions_section() -> str:
         "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
         f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
         "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB. Rows from `DECISION_ROWS` "
-        "(`planning_bench --part decisions --json F`) when set.\n",
+        f"(`planning_bench --part decisions --json F`) when set.{rows_note('DECISION_ROWS')}\n",
         table(rows)])
 
 
@@ -105,7 +115,8 @@ def agreement_section() -> str:
         "episodes of 5 steps: yellow with each of the six social goals at level 2 against a neutral red "
         "at level 1, then red with each of the five social goals at level 2 against a neutral yellow at "
         f"level 1. {PLANNERS}. Target >= 95% on each row. Rows from `AGREEMENT_ROWS` (`planning_bench "
-        "--part agreement --worlds W --json F`, one process per world) when set.\n",
+        "--part agreement --worlds W --json F`, one process per world) when set."
+        f"{rows_note('AGREEMENT_ROWS')}\n",
         table(measured_rows("AGREEMENT_ROWS", lambda: pb.agreement_rows(pb.CANDIDATES, steps=5)))])
 
 
@@ -119,7 +130,8 @@ def scenarios_section() -> str:
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
         f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. Rows "
-        "from `FREEZE_ROWS` (`planning_bench --part freezes --json F`) when set.\n",
+        "from `FREEZE_ROWS` (`planning_bench --part freezes --json F`) when set."
+        f"{rows_note('FREEZE_ROWS')}\n",
         table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(pb.CANDIDATES, n_layouts=50)))])
 
 

@@ -18,3 +18,14 @@ def test_rows_come_from_the_named_files_when_the_variable_is_set(tmp_path, monke
 def test_rows_are_measured_when_the_variable_is_unset(monkeypatch):
     monkeypatch.delenv("SOME_ROWS", raising=False)
     assert measured_rows("SOME_ROWS", lambda: [{"measured": True}]) == [{"measured": True}]
+
+
+def test_rows_read_from_files_say_when_they_were_measured(tmp_path, monkeypatch):
+    from benchmarks.run import rows_note
+
+    part = tmp_path / "agree.json"
+    part.write_text("[]")
+    monkeypatch.setenv("SOME_ROWS", str(part))
+    assert "agree.json" in rows_note("SOME_ROWS") and "UTC" in rows_note("SOME_ROWS")
+    monkeypatch.delenv("SOME_ROWS")
+    assert rows_note("SOME_ROWS") == ""
