@@ -175,15 +175,20 @@ class SocialAgent:
 def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],
                 config: PlannerConfig = PlannerConfig(), seed: int = 0,
                 goals: tuple[PhysicalGoal, ...] | None = None,
-                socials: tuple[SocialGoal, ...] = SOCIAL_GOALS) -> tuple[SocialAgent, SocialAgent]:
+                socials: tuple[SocialGoal, ...] = SOCIAL_GOALS,
+                known_types: bool = False) -> tuple[SocialAgent, SocialAgent]:
     """The two robots of a scenario, with seeds derived from one seed.
 
     ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
-    (default: every object to every landmark, every social goal).
+    (default: every object to every landmark, every social goal). ``known_types`` instead tells each
+    robot the other's true type (its belief ranges over that one type): a diagnostic that separates
+    what the robots make of Table I from what they infer, not the paper's model.
     """
     goals = default_goals(layout) if goals is None else goals
     for t in (yellow, red):
         t.goal.validate(layout)
     seeds = np.random.SeedSequence(seed).generate_state(2)
-    return (SocialAgent(0, yellow, levels[0], goals, config, seed=int(seeds[0]), socials=socials),
-            SocialAgent(1, red, levels[1], goals, config, seed=int(seeds[1]), socials=socials))
+    hyps = [((red.goal,), (red.social,)), ((yellow.goal,), (yellow.social,))] if known_types \
+        else [(goals, socials)] * 2
+    return (SocialAgent(0, yellow, levels[0], hyps[0][0], config, seed=int(seeds[0]), socials=hyps[0][1]),
+            SocialAgent(1, red, levels[1], hyps[1][0], config, seed=int(seeds[1]), socials=hyps[1][1]))

@@ -141,3 +141,22 @@ def test_the_report_names_the_cases_that_froze():
     assert frozen == ["w"]
     text = report([], list(episodes.values()), "t", {}, frozen)
     assert "Episodes with a freeze" in text and "1 of 2 (w)" in text
+
+
+def test_known_types_tell_each_robot_the_others_true_type():
+    from socialmdp.planning.agent import make_agents
+
+    y, r = AgentType(YELLOW_GOAL, S.EXCHANGE), AgentType(RED_GOAL, S.CONFLICT)
+    yellow, red = make_agents(LAYOUT, y, r, (2, 2), known_types=True)
+    assert yellow.belief.hypotheses == [r] and red.belief.hypotheses == [y]
+    default = make_agents(LAYOUT, y, r, (2, 2))[0]
+    assert len(default.belief.hypotheses) == 4 * 6          # 2 objects x 2 landmarks, 6 social goals
+
+
+def test_known_type_runs_are_cached_apart_from_the_models_runs():
+    from socialmdp.inference.signatures_cli import run_digest
+    from socialmdp.planning.nested import PlannerConfig
+
+    key = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
+    config = PlannerConfig()
+    assert run_digest(key, config, 0, 30) != run_digest(key, config, 0, 30, known_types=True)
