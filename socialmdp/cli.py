@@ -52,9 +52,10 @@ def describe_freezes(freezes) -> str:
     from socialmdp.world.layout import AGENTS
 
     if not freezes:
-        return f"freezes: none (no robot with an open goal waited {DEFAULT_K} steps while nothing moved)"
-    runs = ", ".join(f"{AGENTS[f.robot]} steps {f.start}-{f.start + f.length - 1}" for f in freezes)
-    return f"freezes ({DEFAULT_K}+ steps waiting with an open goal while nothing moved): {runs}"
+        return f"freezes: none (no robot with an open goal waited or paced {DEFAULT_K} steps)"
+    runs = ", ".join(f"{AGENTS[f.robot]} {'waits' if f.kind == 'wait' else 'paces back and forth'} "
+                     f"steps {f.start}-{f.start + f.length - 1}" for f in freezes)
+    return f"freezes ({DEFAULT_K}+ steps with an open goal, getting nowhere): {runs}"
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:

@@ -125,7 +125,8 @@ class Trajectory:
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
                 "freezes": {"k": DEFAULT_K, "runs": [{"robot": AGENTS[f.robot], "start": f.start,
-                                                      "length": f.length} for f in self.freezes]}}
+                                                      "length": f.length, "kind": f.kind}
+                                                     for f in self.freezes]}}
 
     def write(self, path: str | Path, timings: bool = True) -> Path:
         """Write the JSON atomically (temporary file in the same folder, then rename)."""

@@ -37,7 +37,8 @@ class FreezeRecorder(Recorder):
                                        end.final_cells, self.k)
 
     def to_dict(self) -> list[dict[str, int | str]]:
-        """The freezes as JSON-ready dicts: robot name, first step, length."""
+        """The freezes as JSON-ready dicts: robot name, first step, length, kind (wait or pace)."""
         from socialmdp.world.layout import AGENTS
 
-        return [{"robot": AGENTS[f.robot], "start": f.start, "length": f.length} for f in self.freezes]
+        return [{"robot": AGENTS[f.robot], "start": f.start, "length": f.length, "kind": f.kind}
+                for f in self.freezes]

@@ -11,8 +11,15 @@ A robot is **frozen** over steps ``t .. t+k-1`` when, at each of them,
    bring its object onto its landmark from the current cells (`world.pushing`), or walk to the
    landmark for a "reach" goal.
 
-A run of at least ``k`` such steps is one `Freeze`. This is a pure function of a trajectory's
-states and actions; the benchmarks and the trajectory record call it.
+A run of at least ``k`` such steps is one `Freeze` of kind ``"wait"``. A robot that **paces** is
+frozen too (kind ``"pace"``): it moves at step ``t`` but only back and forth, the whole state
+returning to what it was two steps before (``s_{t+1} = s_{t-1}`` or ``s_{t+2} = s_t``, with
+``s_{t+1} != s_t``), no object moving, and conditions 3 and 4 hold. To a viewer it is the same
+robot that gets nowhere with its goal undone (scenario 38: yellow steps left and right beside red
+for 20 steps); the no-op rule alone would miss it.
+
+This is a pure function of a trajectory's states and actions; the benchmarks and the trajectory
+record call it.
 """
 
 from __future__ import annotations
@@ -37,11 +44,13 @@ class Freeze:
         robot: 0 for yellow, 1 for red.
         start: The first frozen step.
         length: Consecutive frozen steps (>= k).
+        kind: ``"wait"`` (no-ops while nothing moves) or ``"pace"`` (back and forth between two states).
     """
 
     robot: int
     start: int
     length: int
+    kind: str = "wait"
 
 
 def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
@@ -64,35 +73,69 @@ def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,
         actions: Int ``[T, 2]``, the ``(yellow, red)`` actions of each step.
         goals: Each robot's physical goal.
     """
+    states, actions = _checked(states, actions)
+    before = states[:-1]
+    still = (states[1:] == before).all(axis=1)                                  # [T]
+    waits = (actions == NOOP) & still[:, None]                                   # [T, 2]
+    return _open_goal(layout, states, goals, waits)
+
+
+def paced_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,
+                goals: tuple[PhysicalGoal, PhysicalGoal]) -> np.ndarray:
+    """Bool ``[T, 2]``: steps at which each robot paces (the module docstring), same arguments as
+    `frozen_steps`."""
+    states, actions = _checked(states, actions)
+    T = actions.shape[0]
+    def same(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return (states[a] == states[b]).all(axis=1)
+
+    t = np.arange(T)
+    back = np.zeros(T, dtype=bool)
+    back[1:] = same(t[1:] + 1, t[1:] - 1)                                        # s_{t+1} = s_{t-1}
+    ahead = np.zeros(T, dtype=bool)
+    ahead[:-1] = same(t[:-1] + 2, t[:-1])                                        # s_{t+2} = s_t
+    objects_still = (states[1:, 2:] == states[:-1, 2:]).all(axis=1)
+    cycle = (back | ahead) & ~same(t + 1, t) & objects_still                     # [T]
+    moved = states[1:, :2] != states[:-1, :2]                                    # [T, 2]
+    return _open_goal(layout, states, goals, cycle[:, None] & moved)
+
+
+def _checked(states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     states = np.asarray(states, dtype=np.int64)
     actions = np.asarray(actions, dtype=np.int64)
     if states.ndim != 2 or actions.ndim != 2 or states.shape[0] != actions.shape[0] + 1:
         raise ValueError(f"states must be [T + 1, E] and actions [T, 2], "
                          f"got {states.shape} and {actions.shape}")
+    return states, actions
+
+
+def _open_goal(layout: Layout, states: np.ndarray, goals: tuple[PhysicalGoal, PhysicalGoal],
+               candidate: np.ndarray) -> np.ndarray:
+    """``candidate [T, 2]`` where, before the step, the robot's goal is unfinished and reachable alone."""
     before = states[:-1]
-    still = (states[1:] == before).all(axis=1)                                  # [T]
-    out = np.zeros(actions.shape, dtype=bool)
+    out = np.zeros(candidate.shape, dtype=bool)
     for k in (0, 1):
         unfinished = goal_distance(layout, goals[k], k, before) > 0              # [T]
-        candidate = (actions[:, k] == NOOP) & still & unfinished
-        for t in np.flatnonzero(candidate):
+        for t in np.flatnonzero(candidate[:, k] & unfinished):
             out[t, k] = goal_reachable(layout, goals[k], int(before[t, k]), tuple(before[t]))
     return out
 
 
 def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
                  goals: tuple[PhysicalGoal, PhysicalGoal], k: int = DEFAULT_K) -> list[Freeze]:
-    """Runs of at least ``k`` frozen steps (see `frozen_steps`), by robot then start."""
+    """Runs of at least ``k`` waiting (`frozen_steps`) or pacing (`paced_steps`) steps, by robot, start."""
     if k < 1:
         raise ValueError(f"k must be >= 1, got {k}")
-    frozen = frozen_steps(layout, states, actions, goals)
+    kinds = {"wait": frozen_steps(layout, states, actions, goals),
+             "pace": paced_steps(layout, states, actions, goals)}
     out = []
     for robot in (0, 1):
-        padded = np.concatenate([[False], frozen[:, robot], [False]]).astype(np.int8)
-        edges = np.diff(padded)
-        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-        out += [Freeze(robot, int(s), int(e - s)) for s, e in zip(starts, ends) if e - s >= k]
-    return out
+        for kind, steps in kinds.items():
+            padded = np.concatenate([[False], steps[:, robot], [False]]).astype(np.int8)
+            edges = np.diff(padded)
+            starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+            out += [Freeze(robot, int(s), int(e - s), kind) for s, e in zip(starts, ends) if e - s >= k]
+    return sorted(out, key=lambda f: (f.robot, f.start))
 
 
 def episode_freezes(layout: Layout, goals: tuple[PhysicalGoal, PhysicalGoal],

@@ -34,10 +34,17 @@ class Waiter:
 
 
 class Walker(Waiter):
-    """A policy that walks left and right in turn: the state changes every step, so nobody is frozen."""
+    """A policy that walks left: the state changes while it can, and a bump is no wait."""
 
     def act(self, situation) -> int:
-        return 3 + situation.t % 2
+        return 3
+
+
+class Pacer(Waiter):
+    """A policy that steps up and down in turn: it moves, but gets nowhere."""
+
+    def act(self, situation) -> int:
+        return 1 + situation.t % 2
 
 
 def test_two_waiting_robots_are_recorded_as_frozen():
@@ -48,7 +55,7 @@ def test_two_waiting_robots_are_recorded_as_frozen():
     world = GridWorld(scenario, Settings(steps=6))
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
     assert [(f.robot, f.start, f.length) for f in recorder.freezes] == [(0, 0, 6), (1, 0, 6)]
-    assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6}
+    assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6, "kind": "wait"}
 
 
 def test_the_trajectory_record_carries_the_freezes():
@@ -59,7 +66,7 @@ def test_the_trajectory_record_carries_the_freezes():
     assert [(f.robot, f.start, f.length) for f in trajectory.freezes] == [(0, 0, 6), (1, 0, 6)]
     record = trajectory.to_dict()["freezes"]
     assert record["k"] == 5
-    assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6}
+    assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6, "kind": "wait"}
 
 
 def test_a_robot_that_moves_is_not_frozen_in_the_record():
@@ -68,3 +75,12 @@ def test_a_robot_that_moves_is_not_frozen_in_the_record():
     scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Walker("red")))
     assert trajectory.to_dict()["freezes"]["runs"] == []
+
+
+def test_a_robot_pacing_back_and_forth_is_recorded_as_frozen():
+    goal = AgentType(PhysicalGoal("tree", "axe"))
+    red = AgentType(PhysicalGoal("construction_site", None))
+    scenario = Scenario(0, "pace", WORLD, goal, red, (0, 0), 6)
+    trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Pacer("red")))
+    runs = trajectory.to_dict()["freezes"]["runs"]
+    assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace"}]

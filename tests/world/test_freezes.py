@@ -5,8 +5,8 @@ import pytest
 
 from socialmdp.rewards import PhysicalGoal
 from socialmdp.world import parse_layout
-from socialmdp.world.freezes import Freeze, find_freezes, frozen_steps, goal_reachable
-from socialmdp.world.grid import NOOP, RIGHT, UP
+from socialmdp.world.freezes import Freeze, find_freezes, frozen_steps, goal_reachable, paced_steps
+from socialmdp.world.grid import DOWN, NOOP, RIGHT, UP
 from socialmdp.world.transition import step
 
 WORLD = parse_layout("""
@@ -81,3 +81,24 @@ def test_bad_shapes_and_k_are_refused():
         frozen_steps(WORLD, states[:-1], actions, (AXE_TREE, REACH_SITE))
     with pytest.raises(ValueError, match="k must be"):
         find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=0)
+
+
+def test_a_robot_that_paces_back_and_forth_is_frozen_too():
+    # Yellow steps up and down beside its axe for 6 steps while red waits: the state returns every two
+    # steps, no object moves, yellow's goal is open and reachable.
+    states, actions = rollout([(UP, NOOP), (DOWN, NOOP)] * 3)
+    paced = paced_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE))
+    assert paced[:, 0].all() and not paced[:, 1].any()         # red does not move: it waits, not paces
+    found = find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=5)
+    assert Freeze(0, 0, 6, "pace") in found
+    assert [f.kind for f in found if f.robot == 1] == []       # red's no-ops never see a still world
+
+
+def test_one_turn_or_a_pushing_robot_is_not_pacing():
+    # Up twice, then down: one turn back (two steps of a cycle), not a robot pacing for k steps.
+    states, actions = rollout([(UP, NOOP)] * 2 + [(DOWN, NOOP)] * 4)
+    assert paced_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE))[:, 0].sum() == 2
+    assert find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE), k=3) == []
+    # Pushing the axe: an object moves at every step, so the state never returns.
+    states, actions = rollout([(RIGHT, NOOP)] * 3)
+    assert not paced_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE)).any()
