@@ -279,10 +279,9 @@ def section() -> str:
     ``ARM_ROWS=F1.json,F2.json`` instead of measuring again here; ``ARM_NOTE`` adds a sentence (the commit,
     the command and the load of those runs).
     """
-    from benchmarks.run import table
+    from benchmarks.run import measured_rows, rows_note, table
 
-    files = [f for f in os.environ.get("ARM_ROWS", "").split(",") if f]
-    rows = [r for f in files for r in json.loads(Path(f).read_text())] if files else run()
+    rows = measured_rows("ARM_ROWS", run)
     total = next((r for r in rows if r.get("scenario") == "total"), {})
     speed = next((r for r in rows if r.get("part") == "speed"), None)
     render = next((r for r in rows if r.get("part") == "render"), None)
@@ -297,7 +296,8 @@ def section() -> str:
             "simulated time. Rendering: FrameRenderer against bare `mujoco.Renderer` on the tabletop scene. "
             "Command: `python -m benchmarks.run --only arm` (or `python -m benchmarks.arm_bench`). "
             f"Load average {total.get('load_at_start')} at the start of the episodes and "
-            f"{total.get('load_at_end')} at the end. " + (note + " " if note else "") + "\n\n"
+            f"{total.get('load_at_end')} at the end. " + (note + " " if note else "")
+            + rows_note("ARM_ROWS") + "\n\n"
             + _targets_text(total, speed, render) + "\n\n" + table(rows))
 
 
