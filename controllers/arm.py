@@ -23,8 +23,10 @@ the servoed arm behind its Cartesian reference, before it settles).
 Passing the other arm: two arms each in one vertical plane cannot swap in that plane, so while another
 arm's paddle (any site named `pusher` in the model) lies nearer this arm's base than its own paddle, the
 wrist rolls so that this arm's plane passes `plane_offset` beside the paddle, on the side away from the
-other paddle (`_plane_offset`, with hysteresis so two arms keep parting sides); the paddle rises to keep
-its lowest corner at the working height (`_posture`). Holding does the same with the paddle fixed.
+other paddle (`_plane_offset`, with hysteresis so two arms keep parting sides; the arm mounted later
+follows the other's side); the paddle rises to keep its lowest corner at the working height (`_posture`).
+Holding does the same with the paddle fixed. A move (a GoTo, or a push's approach) that would make the
+planes change sides while the arms are in each other's way lifts over the other arm (`_lift_over`).
 
 A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
 arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
@@ -573,7 +575,7 @@ class ArmController(Controller):
         t = np.linspace(-1.0, 1.0, 25)
         points = data.geom_xpos[ids][:, None, :] + t[None, :, None] * (half[:, None] * axis)[:, None, :]
         d = end - start
-        rel = points[..., :2] - start                                                        # (n, 7, 2)
+        rel = points[..., :2] - start                                                       # (n, 25, 2)
         along = np.clip(rel @ d / max(float(d @ d), 1e-12), 0.0, 1.0)
         near = np.linalg.norm(rel - along[..., None] * d, axis=-1) < g.lift_footprint + radius[:, None]
         top = np.where(near, points[..., 2] + radius[:, None], -np.inf)
@@ -612,8 +614,8 @@ class ArmController(Controller):
         arms are in each other's way (`_passing` gate above 0) at its start or its end, and at its end the
         side rule (`_plane_offset`) would put the planes on the other sides than they are now: at table
         height the two arms would cross. The arm that moves is the arm that lifts (the other holds, or makes
-        its own move by the same rule); its paddle rises by `lift_height`, translates, and descends, so the
-        planes change sides while one arm passes above the other's wrist.
+        its own move by the same rule); its paddle rises clear of the other arm (`_lift`), translates, and
+        descends, so the planes change sides while one arm passes above the other's wrist.
         """
         g = self.gains
         if g.lift_height == 0.0 or g.plane_offset == 0.0 or not self._others:
