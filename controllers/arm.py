@@ -52,9 +52,6 @@ PUSHER = "pusher"
 """Name of the end-effector body and of its site."""
 BASE = "base"
 """Name of the arm's fixed root body; its origin lies on the surface the arm works on."""
-LIFTED = 0.08
-"""Height of a paddle above the working height above which its arm counts as lifted and leads the side (above
-the 0.05 m route over an object), m."""
 LIFT_REACH = 0.95
 """Share of the stretched shoulder-to-wrist reach a lift-over may use (the rest keeps the IK well-posed)."""
 
@@ -297,8 +294,6 @@ class ArmController(Controller):
         self._retreat: np.ndarray | None = None
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._task_waypoints = 0
-        self._forced: np.ndarray | None = None   # a push's side for the planes, taken once lifted
-        self._forced_on = False
 
     def _finish(self) -> None:
         super()._finish()
@@ -311,7 +306,6 @@ class ArmController(Controller):
         self._retreat = getattr(self, "_q_start", None)
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        self._forced, self._forced_on = None, False
         self._q_ref = self._q(data)
         self._q_start = self._q_ref.copy()
         self._lag_since: float | None = None
@@ -373,18 +367,8 @@ class ArmController(Controller):
         here = self._site(data)[0]
         legs = []
         lift = 0.0
-        on_push = self._lift_over(data, here[:2], geo.end)
-        if self._lift_over(data, here[:2], geo.prepush) or on_push:
-            # the planes must change sides on the approach or during the push: they do so while this arm
-            # is up over the pre-push point, clear of the other arm along the push's leg too, and keep the
-            # side the push's end needs (the push itself stays at table height)
+        if self._lift_over(data, here[:2], geo.prepush):
             lift = self._lift(data, here[:2], geo.prepush)
-            if on_push and lift:
-                lift = max(lift, self._lift(data, geo.prepush, geo.end)) * bool(self._lift(data, geo.prepush,
-                                                                                         geo.end))
-            if lift:
-                _, lat_end, _ = self._passing(data, geo.end)
-                self._forced, self._forced_on = np.where(lat_end > 0.0, -1.0, 1.0), False
         if not lift and not self._way_clear(data, here[:2], geo):
             lift = g.hover_height
         if lift:
@@ -556,9 +540,8 @@ class ArmController(Controller):
         (in the same row, both arms facing each other keep right or both keep left, and their planes part
         by twice the offset). Both arms compute the same numbers, but each at its own reference point and
         moments, so the arm mounted later (larger base body id) follows: once the leader's wrist stands
-        more than half `plane_side_switch` aside, the follower takes that side. An arm whose paddle is
-        `LIFTED` above the working height leads instead, and the other follows it. A change of side while
-        the arms are in each other's way is what a move lifts over (`_lift_over`).
+        more than half `plane_side_switch` aside, the follower takes that side. A change of side while the
+        arms are in each other's way is what a move lifts over (`_lift_over`).
         """
         g = self.gains
         if g.plane_offset == 0.0 or not self._others:
@@ -571,16 +554,9 @@ class ArmController(Controller):
         self._sides = np.where((gate == 0.0) | switch, away, self._sides)
         # The follower takes the side the leader's plane stands on now (seen in its wrist), so the two never
         # disagree for longer than the follower's roll takes, whatever each saw when.
-        # A lifted arm leads instead (it passes above the other, so the other's plane may change sides).
         theirs = self._others_plane_offsets(data)
-        me_up = data.site_xpos[self._chain.site_id, 2] > self._work_z(data) + LIFTED
-        them_up = data.site_xpos[self._others, 2] > data.xpos[self._other_bases, 2] + g.work_height + LIFTED
-        follow = (np.abs(theirs) > g.plane_side_switch / 2) & (them_up | (self._follows & ~me_up))
-        self._sides = np.where(follow, np.sign(theirs), self._sides)
-        if self._forced is not None:
-            self._forced_on |= bool(me_up) and self._leg >= 1   # up at the lift's height, not still rising
-            if self._forced_on:
-                self._sides = self._forced.copy()
+        self._sides = np.where(self._follows & (np.abs(theirs) > g.plane_side_switch / 2), np.sign(theirs),
+                               self._sides)
         offset = g.plane_offset * gate * self._sides
         return float(offset[np.argmax(np.abs(offset))]), u
 
@@ -639,9 +615,7 @@ class ArmController(Controller):
         side rule (`_plane_offset`) would put the planes on the other sides than they are now: at table
         height the two arms would cross. The arm that moves is the arm that lifts (the other holds, or makes
         its own move by the same rule); its paddle rises clear of the other arm (`_lift`), translates, and
-        descends, so the planes change sides while one arm passes above the other's wrist. While it is up it
-        leads the side choice (`_plane_offset`); a push whose own leg would change sides takes, once up, the
-        side its end needs and keeps it to the end of the task.
+        descends, so the planes change sides while one arm passes above the other's wrist.
         """
         g = self.gains
         if g.lift_height == 0.0 or g.plane_offset == 0.0 or not self._others:

@@ -221,33 +221,6 @@ def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default
         assert flat.arm_arm_contacts == 0
 
 
-def _swapped_push(**gains):
-    """Yellow in row 5 pushes the axe from row 4 into row 3 while red's paddle, nearer yellow's base, holds
-    in row 4 (scenario 4, step 10): the push's own leg crosses red's row. Returns (status, monitor, ctrls)."""
-    rows = [["."] * 10 for _ in range(10)]
-    for (r, c), symbol in {(5, 6): "Y", (4, 6): "A", (4, 3): "R", (9, 9): "T", (9, 0): "C"}.items():
-        rows[r][c] = symbol
-    layout = parse_layout("\n".join("".join(row) for row in rows), name="swapped_push")
-    scene = build_tabletop(layout)
-    model, data = scene.model, mujoco.MjData(scene.model)
-    mujoco.mj_forward(model, data)
-    _run.ctrls = [make_controller("arm", f"{a}/", **gains) for a in AGENTS]
-    monitor = Monitor(model)
-    _run(model, data, {"yellow": Hold(0.5), "red": Hold(0.5)}, monitor)   # the planes part first
-    push = Push("axe/base", *scene.cell_centers[layout.cell(3, 6)], (0.0, 1.0),
-                release=tuple(scene.cell_centers[layout.cell(4, 6)]))
-    res = _run(model, data, {"yellow": push}, monitor)
-    return res.statuses[0], monitor, _run.ctrls
-
-
-def test_a_push_across_the_other_arms_row_changes_sides_while_lifted_and_pushes_at_table_height():
-    status, monitor, ctrls = _swapped_push()
-    assert status is Status.DONE, ctrls[0].failure_reason
-    assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
-    status, flat, ctrls = _swapped_push(lift_height=0.0)
-    assert status is not Status.DONE or flat.arm_arm_contacts > 0
-
-
 def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
     a0, a1 = np.array([0.0, 0.0]), np.array([1.0, 0.0])
     b0 = np.array([[0.5, -1.0], [2.0, 1.0], [0.5, 0.2], [-0.3, 0.4]])
