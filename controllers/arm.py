@@ -23,8 +23,10 @@ the servoed arm behind its Cartesian reference, before it settles).
 Passing the other arm: two arms each in one vertical plane cannot swap in that plane, so while another
 arm's paddle (any site named `pusher` in the model) lies nearer this arm's base than its own paddle, the
 wrist rolls so that this arm's plane passes `plane_offset` beside the paddle, on the side away from the
-other paddle (`_plane_offset`, with hysteresis so two arms keep parting sides); the paddle rises to keep
-its lowest corner at the working height (`_posture`). Holding does the same with the paddle fixed.
+other paddle (`_plane_offset`, with hysteresis so two arms keep parting sides; the arm mounted later
+follows the other's side); the paddle rises to keep its lowest corner at the working height (`_posture`).
+Holding does the same with the paddle fixed. A move (a GoTo, or a push's approach) that would make the
+planes change sides while the arms are in each other's way lifts over the other arm (`_lift_over`).
 
 A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
 arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
@@ -50,6 +52,8 @@ PUSHER = "pusher"
 """Name of the end-effector body and of its site."""
 BASE = "base"
 """Name of the arm's fixed root body; its origin lies on the surface the arm works on."""
+LIFT_REACH = 0.95
+"""Share of the stretched shoulder-to-wrist reach a lift-over may use (the rest keeps the IK well-posed)."""
 
 
 @dataclass(frozen=True)
@@ -89,6 +93,14 @@ class ArmGains:
             the plane changes side (hysteresis: between -switch and +switch it keeps its side), m.
         plane_offset_gate: Distance beyond this paddle (along the reach line) over which the offset fades
             out once the other paddle is farther from this arm's base than this paddle, m.
+        plane_offset_reach: Distance between the two arms' base-to-paddle segments, seen from above, beyond
+            which there is no offset (full offset within half of it), m.
+        lift_height: Least rise of the paddle above the working height on a move that lifts over the other
+            arm (`ArmController._lift_over`), m (0: never lift).
+        max_lift: Greatest such rise, m.
+        lift_footprint: Horizontal distance from the paddle's path within which the other arm's links must be
+            passed over (the rolled wrist stands `plane_offset` aside), m.
+        lift_clearance: Gap kept between the paddle's bottom and the other arm's links passed over, m.
     """
 
     max_speed: float
@@ -120,18 +132,48 @@ class ArmGains:
     plane_offset: float
     plane_side_switch: float
     plane_offset_gate: float
+    plane_offset_reach: float
+    lift_height: float
+    max_lift: float
+    lift_footprint: float
+    lift_clearance: float
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
                      "damping", "position_tolerance", "goto_timeout", "push_timeout"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        if self.plane_offset < 0 or self.plane_side_switch < 0 or not self.plane_offset_gate > 0:
-            raise ValueError(f"arm gains plane_offset={self.plane_offset!r}, plane_side_switch="
-                             f"{self.plane_side_switch!r}, plane_offset_gate={self.plane_offset_gate!r} "
-                             "must be non-negative, non-negative, positive")
+        for name in ("plane_offset", "plane_side_switch", "lift_height"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be non-negative")
+        for name in ("plane_offset_gate", "plane_offset_reach"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
         if self.ik_iterations < 1:
             raise ValueError(f"arm gain ik_iterations={self.ik_iterations!r} must be at least 1")
+
+
+def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
+    """Distance between the plane segment ``a0``-``a1`` ((2,) each) and each segment ``b0[k]``-``b1[k]``
+    ((k, 2) each): 0 where they cross, else the least distance of an end point from the other segment.
+
+    Returns:
+        (k,) distances.
+    """
+    a0, a1 = np.broadcast_to(a0, b0.shape), np.broadcast_to(a1, b0.shape)
+
+    def to_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
+        d = s1 - s0
+        t = np.clip(np.einsum("kj,kj->k", p - s0, d) / np.maximum(np.einsum("kj,kj->k", d, d), 1e-18), 0, 1)
+        return np.linalg.norm(p - s0 - t[:, None] * d, axis=1)
+
+    def cross(o: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:   # z of (p - o) x (q - o)
+        return (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])
+
+    crossing = ((cross(a0, a1, b0) * cross(a0, a1, b1) < 0) & (cross(b0, b1, a0) * cross(b0, b1, a1) < 0))
+    ends = np.min([to_segment(a0, b0, b1), to_segment(a1, b0, b1), to_segment(b0, a0, a1),
+                   to_segment(b1, a0, a1)], axis=0)
+    return np.where(crossing, 0.0, ends)
 
 
 @dataclass(frozen=True)
@@ -206,8 +248,21 @@ class ArmController(Controller):
         mujoco.mj_kinematics(model, scratch)
         roll = model.joint(p + ARM_JOINTS[4]).id
         self._wrist_drop = float(np.linalg.norm(scratch.site_xpos[chain.site_id] - scratch.xanchor[roll]))
+        # Reach of the wrist-pitch axis from the shoulder-lift axis, and where it stands from the paddle
+        # (back toward the base, up) with the tool down: the bake pose (qpos0) has the tool down.
+        axes = [scratch.xanchor[model.joint(p + j).id] for j in ARM_JOINTS[1:4]]
+        self._shoulder_joint = model.joint(p + ARM_JOINTS[1]).id
+        self._wrist_reach = float(np.linalg.norm(axes[1] - axes[0]) + np.linalg.norm(axes[2] - axes[1]))
+        wrist = axes[2] - scratch.site_xpos[chain.site_id]
+        self._wrist_back, self._wrist_up = float(np.linalg.norm(wrist[:2])), float(wrist[2])
         self._other_bases = model.body_rootid[model.site_bodyid[self._others]]
         self._sides = np.ones(len(self._others))   # +1: the plane passes right of the paddle, -1: left
+        prefixes = [model.site(i).name[:-len(PUSHER)] for i in self._others]
+        self._other_rolls = np.array([model.joint(q + ARM_JOINTS[4]).id for q in prefixes], dtype=int)
+        self._follows = self._other_bases < self._base_id   # the arm mounted first leads the side choice
+        roots = model.body_rootid[model.geom_bodyid]
+        self._other_geoms = np.flatnonzero(np.isin(roots, self._other_bases)
+                                           & ((model.geom_contype != 0) | (model.geom_conaffinity != 0)))
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -260,7 +315,14 @@ class ArmController(Controller):
         self._verify_since: float | None = None
         if isinstance(self._task, GoTo):
             end = np.array([self._task.x, self._task.y, self._work_z(data)])
-            self._set_legs(data, [Leg(end, self._current_face(data), self.gains.max_speed)])
+            face, here = self._current_face(data), self._site(data)[0]
+            legs = [Leg(end, face, self.gains.max_speed)]
+            rise = self._lift(data, here[:2], end[:2]) if self._lift_over(data, here[:2], end[:2]) else 0.0
+            if rise:
+                up = np.array([0.0, 0.0, rise])
+                legs = [Leg(here + up, face, self.gains.max_speed), Leg(end + up, face, self.gains.max_speed),
+                        *legs]
+            self._set_legs(data, legs)
         else:
             self._object_id = model.body(self._task.body).id
             self._plan_push(model, data)
@@ -304,9 +366,14 @@ class ArmController(Controller):
         z = self._work_z(data)
         here = self._site(data)[0]
         legs = []
-        if not self._way_clear(data, here[:2], geo):
-            legs += [Leg(np.array([*here[:2], z + g.hover_height]), face, g.max_speed),
-                     Leg(np.array([*geo.prepush, z + g.hover_height]), face, g.max_speed)]
+        lift = 0.0
+        if self._lift_over(data, here[:2], geo.prepush):
+            lift = self._lift(data, here[:2], geo.prepush)
+        if not lift and not self._way_clear(data, here[:2], geo):
+            lift = g.hover_height
+        if lift:
+            legs += [Leg(np.array([*here[:2], z + lift]), face, g.max_speed),
+                     Leg(np.array([*geo.prepush, z + lift]), face, g.max_speed)]
         task = self._task
         back = geo.end - geo.axis * g.retract if task.release is None else np.asarray(task.release, float)
         legs += [Leg(np.array([*geo.prepush, z]), face, g.max_speed),
@@ -428,43 +495,136 @@ class ArmController(Controller):
                 return f" (touching {model.geom(other).name})"
         return ""
 
+    def _passing(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """How this arm with its paddle at ``xy`` (2,) stands to each other arm: ``(gate, lat, u)``.
+
+        ``gate`` (k,): how much the other paddle is in the way, ``clip(ahead / plane_offset_gate + 1, 0, 1)
+        * clip(2 - 2 D / plane_offset_reach, 0, 1)``, where ``ahead`` is how far this paddle lies beyond the
+        other along this arm's reach line (``s_self - s_other``), averaged with the same from the other arm's
+        view, and ``D`` the distance between the two arms' base-to-paddle segments in the table plane (full
+        within half of `plane_offset_reach`, none beyond it: a rolled paddle pushes worse, see `_posture`).
+        ``lat`` (k,): how far right of this arm's reach line the other's paddle lies, the mean of that
+        distance and the other arm's view of this paddle (left for one is right for the other). Both arms
+        compute the same ``gate`` and ``lat``, so they choose sides alike. ``u`` (2,): the reach direction.
+        """
+        xy = np.asarray(xy, dtype=float)
+        base = data.xpos[self._base_id, :2]
+        u = xy - base
+        reach = float(np.linalg.norm(u))
+        u = u / reach if reach > 1e-9 else np.array([1.0, 0.0])
+        g = self.gains
+        right = np.array([u[1], -u[0]])
+        theirs_xy = data.site_xpos[self._others, :2]                                        # (k, 2)
+        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
+        other = theirs_xy - base
+        apart = segment_distance(base, xy, their_base, theirs_xy)
+        their_u = theirs_xy - their_base
+        their_reach = np.linalg.norm(their_u, axis=1)
+        their_u /= np.maximum(their_reach, 1e-9)[:, None]
+        ahead = 0.5 * (reach - other @ u + their_reach - np.einsum("kj,kj->k", xy - their_base, their_u))
+        gate = (np.clip(ahead / g.plane_offset_gate + 1.0, 0.0, 1.0)
+                * np.clip(2.0 - 2.0 * apart / g.plane_offset_reach, 0.0, 1.0))
+        their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
+        lat = 0.5 * (other @ right + np.einsum("kj,kj->k", xy - their_base, their_right))
+        return gate, lat, u
+
     def _plane_offset(self, data: mujoco.MjData, xy: np.ndarray) -> tuple[float, np.ndarray]:
         """Sideways offset (m, + = right) of this arm's vertical plane from its paddle at ``xy`` (2,), and the
         reach direction ``u`` (2,) from the base.
 
         Two arms each in one vertical plane cannot pass when those planes coincide (each joins its paddle to
-        its own side of the table), so an arm moves its plane aside while the other paddle is in the way,
-        nearer its base than its own paddle: ``o = side * plane_offset * gate``, ``gate = clip((s_self -
-        s_other) / plane_offset_gate + 1, 0, 1)`` over distances ``s`` along the reach line. ``side`` is away
-        from the other paddle, ``-sign(lat)`` for its distance ``lat`` right of the reach line (the mean of
-        that distance and the other arm's view of this paddle, so both arms agree), but while
-        the other paddle is in the way it changes only once ``|lat|`` exceeds `plane_side_switch`: the
-        planes would have to cross to change sides, so they keep the side they have (in the same row, both
-        arms facing each other keep right or both keep left, and their planes part by twice the offset).
+        its own side of the table), so an arm moves its plane aside while the other paddle is in the way
+        (`_passing`): ``o = side * plane_offset * gate``. ``side`` is away from the other paddle,
+        ``-sign(lat)``, but while the other paddle is in the way it changes only once ``|lat|`` exceeds
+        `plane_side_switch`: the planes would have to cross to change sides, so they keep the side they have
+        (in the same row, both arms facing each other keep right or both keep left, and their planes part
+        by twice the offset). Both arms compute the same numbers, but each at its own reference point and
+        moments, so the arm mounted later (larger base body id) follows: once the leader's wrist stands
+        more than half `plane_side_switch` aside, the follower takes that side. A change of side while the
+        arms are in each other's way is what a move lifts over (`_lift_over`).
         """
-        base = data.xpos[self._base_id, :2]
-        u = np.asarray(xy, dtype=float) - base
-        reach = float(np.linalg.norm(u))
-        u = u / reach if reach > 1e-9 else np.array([1.0, 0.0])
         g = self.gains
         if g.plane_offset == 0.0 or not self._others:
-            return 0.0, u
-        right = np.array([u[1], -u[0]])
-        other = data.site_xpos[self._others, :2] - base                                    # (k, 2)
-        gate = np.clip((reach - other @ u) / g.plane_offset_gate + 1.0, 0.0, 1.0)
-        # How far right of each arm's reach line the other's paddle lies, averaged over both arms: both
-        # arms compute the same number, so they choose sides alike (left for one is right for the other).
-        their_base = data.xpos[self._other_bases, :2]                                      # (k, 2)
-        their_u = data.site_xpos[self._others, :2] - their_base
-        their_u /= np.maximum(np.linalg.norm(their_u, axis=1, keepdims=True), 1e-9)
-        their_right = np.stack([their_u[:, 1], -their_u[:, 0]], axis=1)
-        theirs = np.einsum("kj,kj->k", (np.asarray(xy, dtype=float) - their_base), their_right)
-        lat = 0.5 * (other @ right + theirs)
+            base = data.xpos[self._base_id, :2]
+            u = np.asarray(xy, dtype=float) - base
+            return 0.0, u / max(float(np.linalg.norm(u)), 1e-9)
+        gate, lat, u = self._passing(data, xy)
         away = np.where(lat > 0.0, -1.0, 1.0)
         switch = np.abs(lat) > g.plane_side_switch
         self._sides = np.where((gate == 0.0) | switch, away, self._sides)
+        # The follower takes the side the leader's plane stands on now (seen in its wrist), so the two never
+        # disagree for longer than the follower's roll takes, whatever each saw when.
+        theirs = self._others_plane_offsets(data)
+        self._sides = np.where(self._follows & (np.abs(theirs) > g.plane_side_switch / 2), np.sign(theirs),
+                               self._sides)
         offset = g.plane_offset * gate * self._sides
         return float(offset[np.argmax(np.abs(offset))]), u
+
+    def _clear_height(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Height (world z, m) of the paddle's centre at which it passes over every other arm's collision geom
+        within `lift_footprint` (seen from above) of the straight path ``start``-``end`` ((2,) each), its
+        bottom `lift_clearance` above them. Each geom is taken as 25 points along its own z axis (a capsule's
+        or cylinder's segment, a box's height) with its largest radius."""
+        model, g = self._model, self.gains
+        ids = self._other_geoms
+        size = model.geom_size[ids]                                                         # (n, 3)
+        half = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_BOX, size[:, 2], size[:, 1])
+        radius = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_BOX, np.hypot(size[:, 0], size[:, 1]),
+                          size[:, 0])
+        axis = data.geom_xmat[ids].reshape(-1, 3, 3)[:, :, 2]                               # (n, 3)
+        t = np.linspace(-1.0, 1.0, 25)
+        points = data.geom_xpos[ids][:, None, :] + t[None, :, None] * (half[:, None] * axis)[:, None, :]
+        d = end - start
+        rel = points[..., :2] - start                                                       # (n, 25, 2)
+        along = np.clip(rel @ d / max(float(d @ d), 1e-12), 0.0, 1.0)
+        near = np.linalg.norm(rel - along[..., None] * d, axis=-1) < g.lift_footprint + radius[:, None]
+        top = np.where(near, points[..., 2] + radius[:, None], -np.inf)
+        return float(top.max(initial=-np.inf)) + g.lift_clearance + self._paddle_half[2]
+
+    def _others_plane_offsets(self, data: mujoco.MjData) -> np.ndarray:
+        """Sideways offset (m, + = right in its own frame) of each other arm's wrist-roll axis from its
+        paddle: where its vertical plane stands now, (k,)."""
+        paddle = data.site_xpos[self._others, :2]
+        u = paddle - data.xpos[self._other_bases, :2]
+        u /= np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-9)
+        right = np.stack([u[:, 1], -u[:, 0]], axis=1)
+        return np.einsum("kj,kj->k", data.xanchor[self._other_rolls, :2] - paddle, right)
+
+    def _lift(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Rise (m) above the working height of a lift-over from ``start`` to ``end``: clear of the other arm
+        (`_clear_height`), at least `lift_height`; 0 (no lift: the move stays at table height) when that is
+        above `max_lift` or above what the arm reaches there (`_reachable_rise`)."""
+        g = self.gains
+        rise = max(self._clear_height(data, start, end) - self._work_z(data), g.lift_height)
+        return rise if rise <= min(g.max_lift, self._reachable_rise(data, start, end)) else 0.0
+
+    def _reachable_rise(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> float:
+        """Highest rise (m) above the working height at both ``start`` and ``end`` ((2,) each) with the tool
+        down and the wrist-pitch axis within `LIFT_REACH` of the arm's stretched reach from the shoulder:
+        ``z <= z_shoulder - up + sqrt((LIFT_REACH L)^2 - (r - back)^2)`` for the paddle at distance ``r``."""
+        shoulder = data.xanchor[self._shoulder_joint]
+        r = np.linalg.norm(np.stack([start, end]) - shoulder[:2], axis=1) - self._wrist_back
+        room = np.sqrt(np.maximum((LIFT_REACH * self._wrist_reach) ** 2 - r ** 2, 0.0))
+        return float(np.min(shoulder[2] - self._wrist_up + room) - self._work_z(data))
+
+    def _lift_over(self, data: mujoco.MjData, start: np.ndarray, end: np.ndarray) -> bool:
+        """Whether a move of the paddle from ``start`` to ``end`` ((2,) each, table height) must lift over.
+
+        The rule, the same for both arms: a move lifts when, with the other paddles where they are now, the
+        arms are in each other's way (`_passing` gate above 0) at its start or its end, and at its end the
+        side rule (`_plane_offset`) would put the planes on the other sides than they are now: at table
+        height the two arms would cross. The arm that moves is the arm that lifts (the other holds, or makes
+        its own move by the same rule); its paddle rises clear of the other arm (`_lift`), translates, and
+        descends, so the planes change sides while one arm passes above the other's wrist.
+        """
+        g = self.gains
+        if g.lift_height == 0.0 or g.plane_offset == 0.0 or not self._others:
+            return False
+        gate_start = self._passing(data, start)[0]
+        gate_end, lat_end, _ = self._passing(data, end)
+        away = np.where(lat_end > 0.0, -1.0, 1.0)
+        flips = (np.abs(lat_end) > g.plane_side_switch) & (away != self._sides)
+        return bool(np.any(flips & ((gate_start > 0.0) | (gate_end > 0.0))))
 
     def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray) -> tuple[np.ndarray, float]:
         """Paddle rotation (3, 3) at ``xy`` (2,) and the rise (m) that keeps its lowest corner at work height.

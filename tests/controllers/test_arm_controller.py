@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from controllers import ArmController, GoTo, Hold, Push, Status, make_controller, run_tasks
-from controllers.arm import ARM_JOINTS, PUSHER
+from controllers.arm import ARM_JOINTS, PUSHER, segment_distance
 from controllers.ik import ArmChain, DifferentialIK, dls_step, rotation_error, tool_down_frame
 from socialmdp.physical.scene import discretise
 from socialmdp.physical.tabletop import TABLE_HEIGHT, build_tabletop
@@ -21,7 +21,8 @@ def _arm_geoms(model: mujoco.MjModel, agent: str) -> set[int]:
 
 
 class Monitor:
-    """Records, at every control update, joint-limit violations and contacts between the two arms."""
+    """Records, at every control update, joint-limit violations, contacts between the two arms, and contacts
+    of an arm geom other than a paddle with a free object (only the paddle is meant to push)."""
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model = model
@@ -29,8 +30,13 @@ class Monitor:
         self.lo = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 0]
         self.hi = model.jnt_range[[model.joint(f"{a}/{j}").id for a in AGENTS for j in ARM_JOINTS], 1]
         self.yellow, self.red = _arm_geoms(model, "yellow"), _arm_geoms(model, "red")
+        paddles = {model.geom(f"{a}/paddle").id for a in AGENTS}
+        self.links = (self.yellow | self.red) - paddles
+        self.objects = {g for g in range(model.ngeom) if model.body_rootid[model.geom_bodyid[g]] != 0
+                        and model.body_weldid[model.body_rootid[model.geom_bodyid[g]]] != 0}
         self.limit_violations = 0
         self.arm_arm_contacts = 0
+        self.link_object_contacts = 0
 
     def __call__(self, data: mujoco.MjData) -> None:
         q = data.qpos[self.ids]
@@ -38,6 +44,8 @@ class Monitor:
         pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[:data.ncon]}
         self.arm_arm_contacts += sum((a in self.yellow and b in self.red)
                                      or (a in self.red and b in self.yellow) for a, b in pairs)
+        self.link_object_contacts += sum((a in self.links and b in self.objects)
+                                         or (b in self.links and a in self.objects) for a, b in pairs)
 
 
 def _run(model, data, tasks, monitor=None):
@@ -82,6 +90,7 @@ def test_a_push_delivers_the_object_one_cell_and_the_paddle_takes_its_cell(direc
     yaw_turn = 2 * np.arccos(min(1.0, abs(data.body(f"{obj}/base").xquat[0])))
     assert yaw_turn < 0.2  # the paddle keeps the object square
     assert monitor.limit_violations == 0 and monitor.arm_arm_contacts == 0
+    assert monitor.link_object_contacts == 0  # the paddle's face is taller than the tallest object
     assert all(w.number == 0 for w in data.warning)
 
 
@@ -136,7 +145,7 @@ def test_goto_ends_done_at_the_cell_at_working_height_and_hold_keeps_the_pose(sm
     assert res.statuses == (Status.DONE, Status.DONE)
     paddle = data.site("yellow/pusher").xpos.copy()
     assert np.linalg.norm(paddle[:2] - target) < 0.004
-    assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.012, abs=2e-3)
+    assert paddle[2] == pytest.approx(TABLE_HEIGHT + 0.021, abs=2e-3)
     assert _run.ctrls[0].waypoint_errors and max(_run.ctrls[0].waypoint_errors) < 0.02
     assert _run.ctrls[0].waypoint_task_done == [True] * len(_run.ctrls[0].waypoint_errors)
     _run(scene.model, data, {"yellow": Hold(1.0), "red": Hold(1.0)})
@@ -162,12 +171,12 @@ def test_a_short_budget_fails_as_spent(small_table):
     assert res.statuses[0] is Status.FAILED and "time budget" in _run.ctrls[0].failure_reason
 
 
-def _move_both(scene, moves):
+def _move_both(scene, moves, **gains):
     """Both arms from the scene's start, one GoTo each per ``((yellow row, col), (red row, col))`` move;
     every move must end done with both paddles in their cells. Returns the contact/limit monitor."""
     model, data = scene.model, mujoco.MjData(scene.model)
     mujoco.mj_forward(model, data)
-    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    _run.ctrls = [make_controller("arm", f"{a}/", **gains) for a in AGENTS]
     monitor = Monitor(model)
     layout = scene.layout
     for yellow, red in moves:
@@ -196,6 +205,29 @@ def test_two_arms_facing_each_other_swap_sides_without_touching(default_table):
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
 
 
+LEAVING = ((((4, 6), (4, 4)), ((3, 6), (4, 4))), (((4, 6), (4, 4)), ((4, 6), (5, 4))),
+           (((4, 6), (5, 3)),))
+"""After `PASSING` (the arms swapped in row 4), yellow or red leaves the row toward the side where the other
+arm's plane stands, the other holding: the planes must change sides while the arms overlap."""
+
+
+@pytest.mark.parametrize("leave", LEAVING)
+def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default_table, leave):
+    moves = (((4, 1), (4, 8)), *PASSING, *leave)
+    monitor = _move_both(default_table, moves)
+    assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+    with pytest.raises(AssertionError):   # at table height (no lift-over) the arms touch or block
+        flat = _move_both(default_table, moves, lift_height=0.0)
+        assert flat.arm_arm_contacts == 0
+
+
+def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
+    a0, a1 = np.array([0.0, 0.0]), np.array([1.0, 0.0])
+    b0 = np.array([[0.5, -1.0], [2.0, 1.0], [0.5, 0.2], [-0.3, 0.4]])
+    b1 = np.array([[0.5, 1.0], [3.0, 1.0], [0.5, 1.0], [-0.3, -0.4]])
+    np.testing.assert_allclose(segment_distance(a0, a1, b0, b1), [0.0, np.sqrt(2.0), 0.2, 0.3])
+
+
 def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
     assert isinstance(make_controller("arm", "yellow/"), ArmController)
     with pytest.raises(ValueError, match="no_such_gain"):
@@ -204,3 +236,27 @@ def test_arm_kind_is_built_by_the_factory_and_rejects_unknown_gains():
         make_controller("arm", "yellow/", max_speed=0.0)
     with pytest.raises(TypeError):
         make_controller("arm", "yellow/").set_goal("push")
+
+
+@pytest.mark.parametrize("obj", sorted(OBJECT_SYMBOLS))
+def test_a_push_far_from_the_other_arm_keeps_the_paddle_level_and_the_object_square(obj):
+    # Red's paddle is nearer yellow's base along yellow's reach line than yellow's own, but in the far row:
+    # the two arms are far apart seen from above, so yellow's wrist must not roll (a rolled paddle's bottom
+    # edge slants and meets a low object at one corner, turning it off the paddle: scenario 18's failures).
+    rows = [["."] * 10 for _ in range(10)]
+    for (r, c), symbol in {(6, 3): "Y", (6, 4): OBJECT_SYMBOLS[obj], (0, 2): "R", (9, 9): "T",
+                           (9, 0): "C"}.items():
+        rows[r][c] = symbol
+    layout = parse_layout("\n".join("".join(row) for row in rows), name="far_apart")
+    scene = build_tabletop(layout)
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    edge_slope = []   # z of the paddle's width axis: the slant of its bottom edge
+    target = scene.cell_centers[layout.cell(6, 5)]
+    push = Push(f"{obj}/base", *target, (1.0, 0.0), release=tuple(scene.cell_centers[layout.cell(6, 4)]))
+    res = _run(model, data, {"yellow": push},
+               lambda d: edge_slope.append(abs(d.site("yellow/pusher").xmat.reshape(3, 3)[2, 1])))
+    assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
+    assert max(edge_slope) < 0.02
+    assert np.linalg.norm(data.body(f"{obj}/base").xpos[:2] - target) < 0.002
