@@ -210,8 +210,8 @@ def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, se
     n_cases = len(episodes)
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
              f"Distinct trajectories: {distinct_trajectories(episodes)} of {n_cases}.", "",
-             f"Episodes with a freeze (a robot with an open, reachable goal waits {DEFAULT_K} steps while "
-             f"nothing moves): {len(frozen)} of {n_cases}" + (f" ({', '.join(frozen)})." if frozen else "."),
+             f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or paces "
+             f"back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}" + (f" ({', '.join(frozen)})." if frozen else "."),
              "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
