@@ -208,10 +208,11 @@ def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey,
 def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, settings: dict,
            frozen: Sequence[str] = ()) -> str:
     n_cases = len(episodes)
+    which = f" ({', '.join(frozen)})." if frozen else "."
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
              f"Distinct trajectories: {distinct_trajectories(episodes)} of {n_cases}.", "",
-             f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or paces "
-             f"back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}" + (f" ({', '.join(frozen)})." if frozen else "."),
+             f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or "
+             f"paces back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}{which}",
              "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
