@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from socialmdp.env.episode import run_episode
-from socialmdp.env.freeze_recorder import FreezeRecorder
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
@@ -125,11 +124,12 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
     t0 = time.perf_counter()
-    trajectory, frozen = TrajectoryRecorder(), FreezeRecorder(k)
+    trajectory = TrajectoryRecorder(freeze_k=k)
     agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
-    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory, frozen))
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory,))
     seconds = time.perf_counter() - t0
-    traj, freezes = trajectory.trajectory, frozen.freezes
+    traj = trajectory.trajectory
+    freezes = traj.freezes
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
             "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,

@@ -66,8 +66,9 @@ class Trajectory:
     In the JSON: ``config`` is the planner's `PlannerConfig` (every field), ``settings`` every setting
     (`socialmdp.settings.Settings.record`: planner, physics, render, seed and the episode length ``steps``,
     None for the scenario's), ``hypotheses`` the types the robots' beliefs range over, ``freezes`` the
-    runs of at least ``k`` = `socialmdp.world.freezes.DEFAULT_K` steps in which a robot with an open,
-    reachable goal waited while nothing moved (`socialmdp.world.freezes`; robot, first step, length).
+    runs of at least ``k`` (``freeze_k``, default `socialmdp.world.freezes.DEFAULT_K`) steps in which a
+    robot with an open, reachable goal got nowhere (`socialmdp.world.freezes`; robot, first step, length,
+    kind).
     """
 
     scenario: dict[str, Any]
@@ -82,6 +83,7 @@ class Trajectory:
     width: int = 0
     settings: dict[str, Any] = field(default_factory=dict)
     freezes: list[Freeze] = field(default_factory=list)
+    freeze_k: int = DEFAULT_K
 
     @classmethod
     def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
@@ -124,7 +126,7 @@ class Trajectory:
                 "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
-                "freezes": {"k": DEFAULT_K, "runs": [{"robot": AGENTS[f.robot], "start": f.start,
+                "freezes": {"k": self.freeze_k, "runs": [{"robot": AGENTS[f.robot], "start": f.start,
                                                       "length": f.length, "kind": f.kind}
                                                      for f in self.freezes]}}
 

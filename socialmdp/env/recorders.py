@@ -10,7 +10,7 @@ from collections.abc import Callable
 
 from socialmdp.env.episode import EpisodeEnd, EpisodeStart, Recorder
 from socialmdp.trajectory import StepRecord, Trajectory
-from socialmdp.world.freezes import episode_freezes
+from socialmdp.world.freezes import DEFAULT_K, episode_freezes
 
 
 class TrajectoryRecorder(Recorder):
@@ -18,14 +18,17 @@ class TrajectoryRecorder(Recorder):
 
     Args:
         on_step: Also called with each step's record (for printing progress).
+        freeze_k: Steps in a row that make a freeze in the trajectory's ``freezes``.
 
     Attributes:
         trajectory: The trajectory, from `start` on; at the end it holds the episode's freezes
             (`socialmdp.world.freezes`, k = 5).
     """
 
-    def __init__(self, on_step: Callable[[StepRecord], None] | None = None) -> None:
+    def __init__(self, on_step: Callable[[StepRecord], None] | None = None,
+                 freeze_k: int = DEFAULT_K) -> None:
         self.on_step_callback = on_step
+        self.freeze_k = freeze_k
         self.trajectory: Trajectory | None = None
         self.scenario = None
 
@@ -52,9 +55,10 @@ class TrajectoryRecorder(Recorder):
         traj = self.trajectory
         traj.final_cells = end.final_cells
         s = self.scenario
+        traj.freeze_k = self.freeze_k
         traj.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal),
                                        [r.cells for r in traj.steps], [r.actions for r in traj.steps],
-                                       end.final_cells)
+                                       end.final_cells, self.freeze_k)
         if end.world.physical_record() is not None:
             traj.ended = end.ended
             traj.frames = end.world.frames

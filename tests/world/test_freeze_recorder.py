@@ -3,6 +3,7 @@
 from socialmdp.env.episode import run_episode
 from socialmdp.env.freeze_recorder import FreezeRecorder
 from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
@@ -84,3 +85,13 @@ def test_a_robot_pacing_back_and_forth_is_recorded_as_frozen():
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Pacer("red")))
     runs = trajectory.to_dict()["freezes"]["runs"]
     assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace"}]
+
+
+def test_the_record_uses_the_recorders_k():
+    goal = AgentType(PhysicalGoal("tree", "axe"))
+    red = AgentType(PhysicalGoal("construction_site", None))
+    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    recorder = TrajectoryRecorder(freeze_k=7)
+    world = GridWorld(scenario, Settings(steps=6))
+    run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
+    assert recorder.trajectory.freezes == [] and recorder.trajectory.to_dict()["freezes"]["k"] == 7
