@@ -19,6 +19,12 @@ C.....
 """, name="freeze-world")
 
 
+def six_steps() -> Scenario:
+    """Six steps of the freeze world: yellow wants its axe on the tree, red to reach the site."""
+    return Scenario(0, "wait", WORLD, AgentType(PhysicalGoal("tree", "axe")),
+                    AgentType(PhysicalGoal("construction_site", None)), (0, 0), 6)
+
+
 class Waiter:
     """A policy that always no-ops."""
 
@@ -49,9 +55,7 @@ class Pacer(Waiter):
 
 
 def test_two_waiting_robots_are_recorded_as_frozen():
-    goal = AgentType(PhysicalGoal("tree", "axe"))
-    red = AgentType(PhysicalGoal("construction_site", None))
-    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    scenario = six_steps()
     recorder = FreezeRecorder(k=5)
     world = GridWorld(scenario, Settings(steps=6))
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
@@ -60,9 +64,7 @@ def test_two_waiting_robots_are_recorded_as_frozen():
 
 
 def test_the_trajectory_record_carries_the_freezes():
-    goal = AgentType(PhysicalGoal("tree", "axe"))
-    red = AgentType(PhysicalGoal("construction_site", None))
-    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    scenario = six_steps()
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Waiter("red")))
     assert [(f.robot, f.start, f.length) for f in trajectory.freezes] == [(0, 0, 6), (1, 0, 6)]
     record = trajectory.to_dict()["freezes"]
@@ -71,26 +73,20 @@ def test_the_trajectory_record_carries_the_freezes():
 
 
 def test_a_robot_that_moves_is_not_frozen_in_the_record():
-    goal = AgentType(PhysicalGoal("tree", "axe"))
-    red = AgentType(PhysicalGoal("construction_site", None))
-    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    scenario = six_steps()
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Walker("red")))
     assert trajectory.to_dict()["freezes"]["runs"] == []
 
 
 def test_a_robot_pacing_back_and_forth_is_recorded_as_frozen():
-    goal = AgentType(PhysicalGoal("tree", "axe"))
-    red = AgentType(PhysicalGoal("construction_site", None))
-    scenario = Scenario(0, "pace", WORLD, goal, red, (0, 0), 6)
+    scenario = six_steps()
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Pacer("red")))
     runs = trajectory.to_dict()["freezes"]["runs"]
     assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace"}]
 
 
 def test_the_record_uses_the_recorders_k():
-    goal = AgentType(PhysicalGoal("tree", "axe"))
-    red = AgentType(PhysicalGoal("construction_site", None))
-    scenario = Scenario(0, "wait", WORLD, goal, red, (0, 0), 6)
+    scenario = six_steps()
     recorder = TrajectoryRecorder(freeze_k=7)
     world = GridWorld(scenario, Settings(steps=6))
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
