@@ -72,36 +72,53 @@ def measured_rows(variable: str, measure: Callable[[], list[dict[str, Any]]]) ->
     section can be measured part by part, in parallel, and written here without measuring it again."""
     import json
 
-    files = [f for f in os.environ.get(variable, "").split(",") if f]
-    return [r for f in files for r in json.loads(Path(f).read_text())] if files else measure()
+    files = _row_files(variable)
+    return [r for f in files for r in json.loads(f.read_text())] if files else measure()
 
 
-def rows_note(variable: str) -> str:
-    """A sentence naming when rows read from ``variable``'s files were measured (empty when measured now)."""
-    files = [Path(f) for f in os.environ.get(variable, "").split(",") if f]
+def _row_files(variable: str) -> list[Path]:
+    """The JSON files named (comma-separated) in the environment variable ``variable``."""
+    return [Path(f) for f in os.environ.get(variable, "").split(",") if f]
+
+
+def rows_note(variable: str, command: str | None = None) -> str:
+    """The sentences a section adds about its rows: with ``command``, that rows may come from ``variable``
+    (the part run that writes them); when they do, when those files were written."""
+    note = f" Rows from `{variable}` (`{command}`) when set." if command else ""
+    files = _row_files(variable)
     if not files:
-        return ""
+        return note
     stamps = ", ".join(f"{f.name} {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime(f.stat().st_mtime))}"
                        for f in files)
-    return f" These rows were measured part by part and written at: {stamps}."
+    return f"{note} These rows were measured part by part and written at: {stamps}."
 
+
+SECTION_PLANNERS = ("baseline", "default")
+"""The planners the planning sections measure side by side (`PLANNERS` says what they are); the other
+candidates of `benchmarks.planning_bench` run with its ``--planners``."""
 
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
             "default: lone values with the other objects as obstacles and the near-tie rule (docs/MODEL.md)")
+
+
+def _planners() -> dict:
+    from benchmarks import planning_bench as pb
+
+    return {name: pb.CANDIDATES[name] for name in SECTION_PLANNERS}
 
 
 def decisions_section() -> str:
     from benchmarks import planning_bench as pb
 
     rows = measured_rows("DECISION_ROWS", lambda: [{"planner": name, **row} for name, config in
-                                                   pb.CANDIDATES.items() for row in pb.decision_rows(config)])
+                                                   _planners().items() for row in pb.decision_rows(config)])
     return "\n".join([
         "## Planning: seconds per decision\n",
         "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
         "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
         f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
-        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB. Rows from `DECISION_ROWS` "
-        f"(`planning_bench --part decisions --json F`) when set.{rows_note('DECISION_ROWS')}\n",
+        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB."
+        f"{rows_note('DECISION_ROWS', 'planning_bench --part decisions --json F')}\n",
         table(rows)])
 
 
@@ -114,10 +131,9 @@ def agreement_section() -> str:
         "the exact joint solver from the same belief (`planning/agreement.py`). Per world and pairing, 11 "
         "episodes of 5 steps: yellow with each of the six social goals at level 2 against a neutral red "
         "at level 1, then red with each of the five social goals at level 2 against a neutral yellow at "
-        f"level 1. {PLANNERS}. Target >= 95% on each row. Rows from `AGREEMENT_ROWS` (`planning_bench "
-        "--part agreement --worlds W --json F`, one process per world) when set."
-        f"{rows_note('AGREEMENT_ROWS')}\n",
-        table(measured_rows("AGREEMENT_ROWS", lambda: pb.agreement_rows(pb.CANDIDATES, steps=5)))])
+        f"level 1. {PLANNERS}. Target >= 95% on each row."
+        f"{rows_note('AGREEMENT_ROWS', 'planning_bench --part agreement --worlds W --json F')}\n",
+        table(measured_rows("AGREEMENT_ROWS", lambda: pb.agreement_rows(_planners(), steps=5)))])
 
 
 def scenarios_section() -> str:
@@ -130,10 +146,9 @@ def scenarios_section() -> str:
         "or paces back and forth 5 steps (the state returning every two steps, no object moving). "
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
-        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. Rows "
-        "from `FREEZE_ROWS` (`planning_bench --part freezes --json F`) when set."
-        f"{rows_note('FREEZE_ROWS')}\n",
-        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(pb.CANDIDATES, n_layouts=50)))])
+        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes."
+        f"{rows_note('FREEZE_ROWS', 'planning_bench --part freezes --json F')}\n",
+        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(_planners(), n_layouts=50)))])
 
 
 PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_success_rate", "push_target",

@@ -46,16 +46,15 @@ def _print_step(layout) -> Callable:
     return show
 
 
-def describe_freezes(freezes) -> str:
-    """One line: the episode's freezes (`socialmdp.world.freezes`), or that there were none."""
-    from socialmdp.world.freezes import DEFAULT_K
+def describe_freezes(freezes, k: int) -> str:
+    """One line: the episode's freezes (`socialmdp.world.freezes`, runs of ``k`` steps or more), or none."""
     from socialmdp.world.layout import AGENTS
 
     if not freezes:
-        return f"freezes: none (no robot with an open goal waited or paced {DEFAULT_K} steps)"
+        return f"freezes: none (no robot with an open goal waited or paced {k} steps)"
     runs = ", ".join(f"{AGENTS[f.robot]} {'waits' if f.kind == 'wait' else 'paces back and forth'} "
                      f"steps {f.start}-{f.start + f.length - 1}" for f in freezes)
-    return f"freezes ({DEFAULT_K}+ steps with an open goal, getting nowhere): {runs}"
+    return f"freezes ({k}+ steps with an open goal, getting nowhere): {runs}"
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
@@ -85,7 +84,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         traj = run_discrete(scenario, settings, on_step=_print_step(scenario.layout))
     print("final")
     print(scenario.layout.render(traj.final_cells))
-    print(describe_freezes(traj.freezes))
+    print(describe_freezes(traj.freezes, traj.freeze_k))
     if args.out:
         path = traj.write(args.out, timings=not args.no_timings)
         print(f"trajectory written to {path}")

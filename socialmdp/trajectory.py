@@ -126,9 +126,7 @@ class Trajectory:
                 "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
-                "freezes": {"k": self.freeze_k, "runs": [{"robot": AGENTS[f.robot], "start": f.start,
-                                                      "length": f.length, "kind": f.kind}
-                                                     for f in self.freezes]}}
+                "freezes": {"k": self.freeze_k, "runs": [f.to_dict() for f in self.freezes]}}
 
     def write(self, path: str | Path, timings: bool = True) -> Path:
         """Write the JSON atomically (temporary file in the same folder, then rename)."""

@@ -37,8 +37,5 @@ class FreezeRecorder(Recorder):
                                        end.final_cells, self.k)
 
     def to_dict(self) -> list[dict[str, int | str]]:
-        """The freezes as JSON-ready dicts: robot name, first step, length, kind (wait or pace)."""
-        from socialmdp.world.layout import AGENTS
-
-        return [{"robot": AGENTS[f.robot], "start": f.start, "length": f.length, "kind": f.kind}
-                for f in self.freezes]
+        """The freezes as JSON-ready dicts (`Freeze.to_dict`)."""
+        return [f.to_dict() for f in self.freezes]

@@ -22,7 +22,7 @@ class TrajectoryRecorder(Recorder):
 
     Attributes:
         trajectory: The trajectory, from `start` on; at the end it holds the episode's freezes
-            (`socialmdp.world.freezes`, k = 5).
+            (`socialmdp.world.freezes`, runs of ``freeze_k`` steps or more).
     """
 
     def __init__(self, on_step: Callable[[StepRecord], None] | None = None,

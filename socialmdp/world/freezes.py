@@ -30,7 +30,7 @@ import numpy as np
 
 from socialmdp.rewards import PhysicalGoal, goal_distance
 from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix
-from socialmdp.world.layout import Layout
+from socialmdp.world.layout import AGENTS, Layout
 from socialmdp.world.pushing import reachable_states
 
 DEFAULT_K = 5
@@ -51,6 +51,10 @@ class Freeze:
     start: int
     length: int
     kind: str = "wait"
+
+    def to_dict(self) -> dict[str, int | str]:
+        """JSON-ready: robot name, first step, length, kind."""
+        return {"robot": AGENTS[self.robot], "start": self.start, "length": self.length, "kind": self.kind}
 
 
 def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
