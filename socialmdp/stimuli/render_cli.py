@@ -94,8 +94,23 @@ def add_render_parsers(subparsers: Any) -> None:
                          help="run one Dask task per video on this scheduler's workers (they must see --out "
                               "under the same path); see the README")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
+    p.add_argument("--check-signatures", action="store_true",
+                   help="after rendering, judge whether each video shows its robots' interactions "
+                        "(docs/SIGNATURES.md, against neutral counterpart runs); report in OUT/signatures/")
     add_settings_flags(p, render_preset="fast", compare_discrete=False)
     p.set_defaults(func=cmd_render)
+
+    p = subparsers.add_parser(
+        "check", help="say whether each video of a rendered set shows its robots' interactions",
+        description="Judge every video of a rendered set (its manifest.json) by the signature rules "
+                    "of docs/SIGNATURES.md: each social robot on the video's own trajectory against a "
+                    "discrete run of its neutral counterpart (same settings, seed and steps; cached). Writes "
+                    "DIR/signatures/stimuli.md and stimuli.csv; exit status 1 when a video does not show its "
+                    "interactions.")
+    p.add_argument("folder", type=Path, metavar="DIR", help="a folder `render` or `demo` wrote")
+    p.add_argument("--workers", type=_workers, default=None, metavar="K",
+                   help="processes for the counterpart runs (default: one per core)")
+    p.set_defaults(func=cmd_check)
 
     p = subparsers.add_parser("stills", help="a PNG of the default scene from each camera",
                               description="Render the default layout's scene at its start from the top and "
@@ -108,13 +123,14 @@ def add_render_parsers(subparsers: Any) -> None:
         "demo", help="one video per social interaction, quickly (fast preset, 640x480, stage camera)",
         description="Render six paper scenarios, one per social interaction, each with both robots holding "
                     "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
-                    "exchange 35 (yellow level 2, red level 1), with the fast preset at 640x480 from the "
+                    "exchange 35 (both robots at level 2), with the fast preset at 640x480 from the "
                     "stage camera and the first 10 of 30 steps, so that all six "
-                    "take minutes (socialmdp.stimuli.stimulus.DEMO_HORIZON, DEMO_STEPS).")
+                    "take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show their "
+                    "interaction (the --check-signatures of render; report in OUT/signatures/).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",
-                   help="discrete steps per episode (default: 6; the paper's episodes have 30)")
+                   help="discrete steps per episode (default: 10; the paper's episodes have 30)")
     p.set_defaults(func=cmd_demo)
 
 
@@ -136,6 +152,23 @@ def _run(jobs: list, out: Path, workers: int | None, scheduler: str | None = Non
           f"{len(summary.failed)} failed, in {summary.seconds:.0f} s; videos, sidecars and "
           f"{summary.manifest.name} in {out}{os.sep}")
     return 0 if summary.ok else 1
+
+
+def _check_signatures(out: Path, workers: int | None) -> bool:
+    """Judges whether the rendered set's videos show their interactions and prints it; True if all do."""
+    from socialmdp.stimuli.labels import CHECK_DIR, check_stimuli, print_checks
+
+    workers = (os.cpu_count() or 1) if workers is None else max(workers, 1)
+    checks = check_stimuli(out, workers=workers)
+    print_checks(checks, out / CHECK_DIR)
+    return all(c.shows for c in checks)
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    """``socialmdp check DIR``: does each video of a rendered set show its interactions?"""
+    if not args.folder.is_dir():
+        raise ValueError(f"DIR {str(args.folder)!r} is not a folder")
+    return 0 if _check_signatures(args.folder, args.workers) else 1
 
 
 def render_choices(args: argparse.Namespace) -> list:
@@ -173,7 +206,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     jobs = scenario_jobs(choices, settings)
     print(f"rendering {len(jobs)} video(s) with {backend}", flush=True)
     in_process = len(jobs) == 1 and args.workers is None and scheduler is None
-    return _run(jobs, args.out, 0 if in_process else args.workers, scheduler)
+    status = _run(jobs, args.out, 0 if in_process else args.workers, scheduler)
+    if args.check_signatures:
+        _check_signatures(args.out, args.workers)
+    return status
 
 
 def cmd_stills(args: argparse.Namespace) -> int:
@@ -206,4 +242,5 @@ def cmd_demo(args: argparse.Namespace) -> int:
         path = args.out / f"{job.stem}.mp4"
         if path.is_file():
             print(f"  {path}")
+    _check_signatures(args.out, args.workers)
     return status

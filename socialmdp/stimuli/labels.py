@@ -1,0 +1,150 @@
+"""Whether each rendered stimulus shows the interaction it is labelled with.
+
+A stimulus is labelled with its robots' social goals (the sidecar's ``scenario``). The model does not
+always make them visible (docs/MODEL.md, "Interactions that show"), so a stimulus set is checked rather
+than trusted: each social robot is judged by the signature rules of docs/SIGNATURES.md on the stimulus's
+*own* trajectory, the discrete states its sidecar records (the discretised MuJoCo states the planner acted
+on), against the discrete run of its neutral counterpart: the same layout, goals, levels, planner
+settings, seed and number of steps, that robot's social goal set to neutral. The counterpart runs are
+cached under ``<set>/signatures/runs``, so a second check of the same set runs nothing.
+
+``socialmdp render --check-signatures`` and ``socialmdp demo`` call `check_stimuli` after rendering;
+``socialmdp signatures --stimuli DIR`` checks a set rendered before.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import defaultdict
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from socialmdp.atomic import atomic_write
+from socialmdp.inference.observer import Episode
+from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, verdicts
+from socialmdp.inference.signatures_cli import run_all, verdict_rows, write_csv
+from socialmdp.settings import Settings
+from socialmdp.stimuli.batch import load_manifest
+
+#: Sub-folder of a stimulus set holding the check's counterpart runs and its report.
+CHECK_DIR = "signatures"
+
+
+@dataclass(frozen=True)
+class StimulusCheck:
+    """The verdicts of one stimulus's social robots.
+
+    Attributes:
+        stem: The video's stem (its manifest id).
+        label: What the stimulus is labelled with, e.g. ``"yellow exchange, red exchange"``.
+        verdicts: One `Verdict` per social robot of level >= 1 (none for two neutral robots).
+    """
+
+    stem: str
+    label: str
+    verdicts: tuple[Verdict, ...]
+
+    @property
+    def shows(self) -> bool:
+        """Every social robot's signature holds (a stimulus without social robots shows its label)."""
+        return all(v.holds for v in self.verdicts)
+
+    def line(self) -> str:
+        """One line for a terminal: the stem, then each robot's verdict."""
+        if not self.verdicts:
+            return f"{self.stem}: {self.label}, no social robot to judge"
+        parts = [f"{v.robot} {v.social.value} {'shows' if v.holds else 'does NOT show'}"
+                 f"{' (acts as when neutral)' if v.identical and not v.holds else ''}" for v in self.verdicts]
+        return f"{self.stem}: {'; '.join(parts)}"
+
+
+def sidecar_episode(sidecar: Mapping[str, Any]) -> Episode:
+    """The discrete episode a stimulus sidecar records: its steps' cells and actions, its final cells and
+    the robots' true types and levels (`socialmdp.stimuli.stimulus` writes them).
+
+    Raises:
+        ValueError: naming the field the sidecar lacks.
+    """
+    scenario = sidecar.get("scenario")
+    if not isinstance(scenario, Mapping) or "layout" not in scenario:
+        raise ValueError("stimulus sidecar has no 'scenario' with a 'layout': not a socialmdp stimulus")
+    return Episode.from_json({**sidecar, "schema_version": 1, "layout": scenario["layout"]})
+
+
+def _label(episode: Episode) -> str:
+    yellow, red = episode.truth
+    return f"yellow {yellow.social.value}, red {red.social.value}"
+
+
+def _read_set(out_dir: Path) -> list[tuple[str, Episode, Settings]]:
+    """Every stimulus of a batch folder (variants excluded: they show the same episode) with its settings."""
+    entries = load_manifest(out_dir)
+    if not entries:
+        raise ValueError(f"{out_dir} has no {out_dir / 'manifest.json'} with rendered stimuli")
+    found = []
+    for stem, entry in entries.items():
+        sidecar = json.loads((out_dir / entry["sidecar"]).read_text())
+        episode = sidecar_episode(sidecar)
+        if episode.truth is None or episode.levels is None:
+            raise ValueError(f"{entry['sidecar']}: the sidecar does not say the robots' types and levels")
+        found.append((stem, episode, Settings.from_record(sidecar["settings"])))
+    return found
+
+
+def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:
+    """Judges every stimulus of a rendered set (see the module docstring) and writes the report.
+
+    Args:
+        out_dir: A batch folder (``manifest.json``, videos and sidecars).
+        workers: Processes for the counterpart runs.
+
+    Returns:
+        One `StimulusCheck` per stimulus, in manifest order. ``<out_dir>/signatures/stimuli.csv`` (a row per
+        social robot) and ``stimuli.md`` (a line per stimulus) are written.
+    """
+    out_dir = Path(out_dir)
+    stimuli = _read_set(out_dir)
+    # Counterparts are run per (planner, seed, steps): the settings a stimulus was made with.
+    groups: dict[tuple, list[int]] = defaultdict(list)
+    for i, (_, episode, settings) in enumerate(stimuli):
+        groups[(settings.planner, settings.seed, episode.n_steps)].append(i)
+    checks: dict[int, StimulusCheck] = {}
+    for (planner, seed, steps), members in groups.items():
+        cases = [(stimuli[i][0], _key(stimuli[i][1])) for i in members]
+        counterparts = list(dict.fromkeys(k for _, case in cases for k in runs_needed([case])[1:]))
+        episodes = run_all(counterparts, planner, seed, steps, out_dir / CHECK_DIR, workers)
+        for i, (stem, case) in zip(members, cases, strict=True):
+            found = verdicts([(stem, case)], {**episodes, case: stimuli[i][1]})
+            checks[i] = StimulusCheck(stem, _label(stimuli[i][1]), tuple(found))
+    result = [checks[i] for i in range(len(stimuli))]
+    write_report(result, out_dir / CHECK_DIR)
+    return result
+
+
+def _key(episode: Episode) -> RunKey:
+    return RunKey(episode.layout, *episode.truth, tuple(episode.levels))
+
+
+def write_report(checks: Sequence[StimulusCheck], folder: Path) -> tuple[Path, Path]:
+    """Writes ``stimuli.csv`` (a row per judged robot) and ``stimuli.md`` (a line per stimulus)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    csv_path, md_path = folder / "stimuli.csv", folder / "stimuli.md"
+    write_csv(csv_path, verdict_rows([v for c in checks for v in c.verdicts]))
+    shown = sum(c.shows for c in checks)
+    lines = ["# Do the stimuli show their labels?", "",
+             f"{shown} of {len(checks)} stimuli show the interaction of every social robot "
+             "(rules: docs/SIGNATURES.md; each robot against its neutral counterpart).", ""]
+    lines += [f"- {c.line()}" for c in checks]
+    atomic_write(md_path, lambda p: p.write_text("\n".join(lines) + "\n"))
+    return csv_path, md_path
+
+
+def print_checks(checks: Sequence[StimulusCheck], folder: Path) -> None:
+    """The check's outcome on the terminal, a line per stimulus, and where the report is."""
+    shown = sum(c.shows for c in checks)
+    print(f"signatures: {shown} of {len(checks)} stimuli show the interaction of every social robot")
+    for c in checks:
+        print(f"  {c.line()}")
+    print(f"  report: {folder / 'stimuli.md'}, {folder / 'stimuli.csv'}")

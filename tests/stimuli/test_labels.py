@@ -1,0 +1,123 @@
+"""Does each rendered stimulus show its label: the check reads the video's own trajectory."""
+
+import json
+import os
+import shutil
+
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
+
+from socialmdp.inference.signatures import runs_needed, verdicts  # noqa: E402
+from socialmdp.inference.signatures_cli import paper_cases, run_all  # noqa: E402
+from socialmdp.planning.nested import PlannerConfig  # noqa: E402
+from socialmdp.scenarios import paper_scenario  # noqa: E402
+from socialmdp.settings import RenderSettings, ScenarioChoice  # noqa: E402
+from socialmdp.stimuli import labels, render_cli  # noqa: E402
+from socialmdp.stimuli.batch import run_batch  # noqa: E402
+from socialmdp.stimuli.stimulus import scenario_jobs, stimulus_settings  # noqa: E402
+
+pytestmark = pytest.mark.render
+
+CONFIG = PlannerConfig(horizon=2)  # cheap decisions: these tests are about what is judged, not how well
+STEPS = 3
+SETTINGS = stimulus_settings(RenderSettings(camera="top", width=160, height=128, preset="fast"),
+                             planner=CONFIG, steps=STEPS)
+NUMBER = 35  # both robots exchange: two social robots to judge, each with its own counterpart
+MEASURES = ("robot", "holds", "identical", "d_own", "d_partner", "helps", "hinders")
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory):
+    out = tmp_path_factory.mktemp("set")
+    jobs = scenario_jobs([ScenarioChoice(number=NUMBER)], SETTINGS)
+    summary = run_batch(jobs, out, workers=0, progress=False, check_backend=False)
+    assert summary.ok, summary.failed
+    return out
+
+
+def discrete_verdicts(folder):
+    cases = paper_cases([paper_scenario(NUMBER)])
+    episodes = run_all(runs_needed(k for _, k in cases), CONFIG, seed=0, steps=STEPS, out=folder)
+    return cases, episodes, verdicts(cases, episodes)
+
+
+def copy_set(rendered, tmp_path):
+    out = tmp_path / "set"
+    shutil.copytree(rendered, out, ignore=shutil.ignore_patterns(labels.CHECK_DIR))
+    return out
+
+
+def test_a_stimulus_is_judged_as_socialmdp_signatures_judges_the_same_scenario(rendered, tmp_path):
+    (check,) = labels.check_stimuli(copy_set(rendered, tmp_path))
+    cases, episodes, expected = discrete_verdicts(tmp_path / "discrete")
+    (stem,) = json.loads((rendered / "manifest.json").read_text())["jobs"]
+    stimulus = labels.sidecar_episode(json.loads((rendered / stem["sidecar"]).read_text()))
+    # The physics carried out every step as planned, so the video's episode is the discrete one ...
+    assert (stimulus.cells == episodes[cases[0][1]].cells).all()
+    # ... and both robots get the verdicts `socialmdp signatures` gives.
+    assert [[getattr(v, m) for m in MEASURES] for v in check.verdicts] == \
+        [[getattr(v, m) for m in MEASURES] for v in expected]
+    assert check.label == "yellow exchange, red exchange" and check.shows == all(v.holds for v in expected)
+
+
+def test_the_check_reads_the_videos_trajectory_not_a_rerun(rendered, tmp_path):
+    """A sidecar whose steps are yellow's neutral counterpart's must be judged as acting as neutral."""
+    out = copy_set(rendered, tmp_path)
+    (entry,) = json.loads((out / "manifest.json").read_text())["jobs"]
+    labels.check_stimuli(out)  # runs both counterparts into the cache
+    sidecar_path = out / entry["sidecar"]
+    sidecar = json.loads(sidecar_path.read_text())
+    runs = out / labels.CHECK_DIR / "runs"
+    (path,) = [p for p in runs.glob("*.json")
+               if json.loads(p.read_text())["scenario"]["yellow"]["social"] == "neutral"]
+    document = json.loads(path.read_text())
+    sidecar["steps"] = [{**mine, "cells": theirs["cells"], "actions": theirs["actions"]}
+                        for mine, theirs in zip(sidecar["steps"], document["steps"], strict=True)]
+    sidecar["final_cells"] = document["final_cells"]
+    sidecar_path.write_text(json.dumps(sidecar))
+    (check,) = labels.check_stimuli(out)
+    yellow = next(v for v in check.verdicts if v.robot == "yellow")
+    assert yellow.identical and not yellow.holds and not check.shows
+    assert "yellow exchange does NOT show (acts as when neutral)" in check.line()
+
+
+def test_the_report_has_a_line_per_stimulus_and_a_row_per_robot(rendered, tmp_path):
+    out = copy_set(rendered, tmp_path)
+    checks = labels.check_stimuli(out)
+    md = (out / labels.CHECK_DIR / "stimuli.md").read_text()
+    rows = (out / labels.CHECK_DIR / "stimuli.csv").read_text().splitlines()
+    assert f"{sum(c.shows for c in checks)} of 1 stimuli" in md and checks[0].stem in md
+    assert len(rows) == 1 + 2  # header, yellow, red
+
+
+def test_check_command_exit_status_says_whether_every_video_shows(rendered, tmp_path, capsys):
+    out = copy_set(rendered, tmp_path)
+    top = render_cli_parser()
+    args = top.parse_args(["check", str(out), "--workers", "1"])
+    status = args.func(args)
+    shows = all(c.shows for c in labels.check_stimuli(out))
+    assert status == (0 if shows else 1)
+    assert "stimuli show the interaction of every social robot" in capsys.readouterr().out
+
+
+def test_check_refuses_a_folder_without_stimuli(tmp_path):
+    args = render_cli_parser().parse_args(["check", str(tmp_path)])
+    with pytest.raises(ValueError, match="manifest.json"):
+        args.func(args)
+    args = render_cli_parser().parse_args(["check", str(tmp_path / "nowhere")])
+    with pytest.raises(ValueError, match="not a folder"):
+        args.func(args)
+
+
+def test_a_sidecar_without_a_scenario_is_refused():
+    with pytest.raises(ValueError, match="'scenario'"):
+        labels.sidecar_episode({"steps": []})
+
+
+def render_cli_parser():
+    import argparse
+
+    top = argparse.ArgumentParser(prog="socialmdp")
+    render_cli.add_render_parsers(top.add_subparsers(dest="command", required=True))
+    return top
