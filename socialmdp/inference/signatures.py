@@ -312,3 +312,13 @@ def rates(found: Sequence[Verdict]) -> dict[str, tuple[int, int]]:
 def distinct_trajectories(episodes: Iterable[Episode]) -> int:
     """How many of the episodes differ in cells or actions from every other."""
     return len({ep.behaviour_key for ep in episodes})
+
+
+def shared_trajectories(labelled: Iterable[tuple[str, Episode]]) -> list[tuple[str, ...]]:
+    """The groups of labels whose episodes are the same trajectory (cells and actions), each group in
+    first-seen order, groups by their first label; labels with a trajectory of their own are left out.
+    Two stimuli in one group are the same video under different labels."""
+    groups: dict[bytes, list[str]] = {}
+    for label, ep in labelled:
+        groups.setdefault(ep.behaviour_key, []).append(label)
+    return [tuple(g) for g in groups.values() if len(g) > 1]

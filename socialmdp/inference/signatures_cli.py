@@ -30,6 +30,7 @@ from socialmdp.inference.signatures import (
     distinct_trajectories,
     rates,
     runs_needed,
+    shared_trajectories,
     verdicts,
 )
 from socialmdp.planning.nested import PlannerConfig
@@ -205,12 +206,16 @@ def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey,
     return out
 
 
-def report(found: Sequence[Verdict], episodes: Sequence[Episode], title: str, settings: dict,
+def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], title: str, settings: dict,
            frozen: Sequence[str] = ()) -> str:
-    n_cases = len(episodes)
+    """``signatures.md``: settings, distinct and shared trajectories, freezes, the rates, the failures."""
+    n_cases = len(labelled)
     which = f" ({', '.join(frozen)})." if frozen else "."
+    shared = shared_trajectories(labelled)
+    same = f" Cases that share one trajectory: {'; '.join(' = '.join(g) for g in shared)}." if shared else ""
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
-             f"Distinct trajectories: {distinct_trajectories(episodes)} of {n_cases}.", "",
+             f"Distinct trajectories: {distinct_trajectories(ep for _, ep in labelled)} of {n_cases}.{same}",
+             "",
              f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or "
              f"paces back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}{which}",
              "", rate_table(found)]
@@ -252,7 +257,8 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "planner": asdict(config), "known_types": args.known_types}
-    text = report(found, [episodes[k] for _, k in cases], title, settings, frozen_labels(cases, episodes))
+    text = report(found, [(label, episodes[k]) for label, k in cases], title, settings,
+                  frozen_labels(cases, episodes))
     atomic_write(out / "signatures.md", lambda p: p.write_text(text))
     write_csv(out / "signatures.csv", verdict_rows(found))
     plot(found, out / "signatures.png", title)

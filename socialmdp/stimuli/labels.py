@@ -17,13 +17,13 @@ from __future__ import annotations
 import json
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from socialmdp.atomic import atomic_write
 from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, verdicts
+from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, shared_trajectories, verdicts
 from socialmdp.inference.signatures_cli import run_all, verdict_rows, write_csv
 from socialmdp.settings import Settings
 from socialmdp.stimuli.batch import load_manifest
@@ -40,11 +40,13 @@ class StimulusCheck:
         stem: The video's stem (its manifest id).
         label: What the stimulus is labelled with, e.g. ``"yellow exchange, red exchange"``.
         verdicts: One `Verdict` per social robot of level >= 1 (none for two neutral robots).
+        same_as: The stems of the set's other stimuli that show the same trajectory.
     """
 
     stem: str
     label: str
     verdicts: tuple[Verdict, ...]
+    same_as: tuple[str, ...] = ()
 
     @property
     def shows(self) -> bool:
@@ -52,11 +54,12 @@ class StimulusCheck:
         return all(v.holds for v in self.verdicts)
 
     def line(self) -> str:
-        """One line for a terminal: the stem, then each robot's verdict."""
-        if not self.verdicts:
-            return f"{self.stem}: {self.label}, no social robot to judge"
+        """One line for a terminal: the stem, each robot's verdict, the stimuli it is the same video as."""
         parts = [f"{v.robot} {v.social.value} {'shows' if v.holds else 'does NOT show'}"
                  f"{' (acts as when neutral)' if v.identical and not v.holds else ''}" for v in self.verdicts]
+        parts = parts or [f"{self.label}, no social robot to judge"]
+        if self.same_as:
+            parts.append(f"the same trajectory as {', '.join(self.same_as)}")
         return f"{self.stem}: {'; '.join(parts)}"
 
 
@@ -118,7 +121,10 @@ def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:
         for i, (stem, case) in zip(members, cases, strict=True):
             found = verdicts([(stem, case)], {**episodes, case: stimuli[i][1]})
             checks[i] = StimulusCheck(stem, _label(stimuli[i][1]), tuple(found))
-    result = [checks[i] for i in range(len(stimuli))]
+    shared = {stem: group for group in shared_trajectories((stem, ep) for stem, ep, _ in stimuli)
+              for stem in group}
+    result = [replace(c, same_as=tuple(s for s in shared.get(c.stem, ()) if s != c.stem))
+              for c in (checks[i] for i in range(len(stimuli)))]
     write_report(result, out_dir / CHECK_DIR)
     return result
 

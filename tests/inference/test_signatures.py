@@ -139,8 +139,21 @@ def test_the_report_names_the_cases_that_froze():
                 moving: episode([(RIGHT, NOOP), (NOOP, LEFT)] * 3)}
     frozen = frozen_labels([("w", waiting), ("m", moving)], episodes)
     assert frozen == ["w"]
-    text = report([], list(episodes.values()), "t", {}, frozen)
+    text = report([], [("w", episodes[waiting]), ("m", episodes[moving])], "t", {}, frozen)
     assert "Episodes with a freeze" in text and "1 of 2 (w)" in text
+    assert "share one trajectory" not in text
+
+
+def test_the_report_names_the_cases_that_share_a_trajectory():
+    from socialmdp.inference.signatures import shared_trajectories
+    from socialmdp.inference.signatures_cli import report
+
+    a, b, c = (episode([(RIGHT, NOOP)] * 3), episode([(RIGHT, NOOP)] * 3, yellow=S.COOPERATION),
+               episode([(NOOP, LEFT)] * 3))
+    labelled = [("01", a), ("02", c), ("07", b)]
+    assert shared_trajectories(labelled) == [("01", "07")]
+    assert "Distinct trajectories: 2 of 3. Cases that share one trajectory: 01 = 07." in \
+        report([], labelled, "t", {})
 
 
 def test_known_types_tell_each_robot_the_others_true_type():

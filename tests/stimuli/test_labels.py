@@ -121,3 +121,16 @@ def render_cli_parser():
     top = argparse.ArgumentParser(prog="socialmdp")
     render_cli.add_render_parsers(top.add_subparsers(dest="command", required=True))
     return top
+
+
+def test_stimuli_that_are_the_same_video_under_two_labels_are_named(rendered, tmp_path):
+    out = copy_set(rendered, tmp_path)
+    manifest = json.loads((out / "manifest.json").read_text())
+    (entry,) = manifest["jobs"]
+    twin = {**entry, "id": "twin", "sidecar": "twin.json"}
+    shutil.copy(out / entry["sidecar"], out / "twin.json")
+    manifest["jobs"].append(twin)
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    first, second = labels.check_stimuli(out)
+    assert first.same_as == ("twin",) and second.same_as == (entry["id"],)
+    assert "the same trajectory as twin" in first.line()
