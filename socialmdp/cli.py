@@ -53,7 +53,9 @@ def describe_freezes(freezes, k: int) -> str:
     if not freezes:
         return f"freezes: none (no robot with an open goal waited or paced {k} steps)"
     runs = ", ".join(f"{AGENTS[f.robot]} {'waits' if f.kind == 'wait' else 'paces back and forth'} "
-                     f"steps {f.start}-{f.start + f.length - 1}" for f in freezes)
+                     f"steps {f.start}-{f.start + f.length - 1}"
+                     f"{f' (blocked: every way passes {AGENTS[1 - f.robot]})' if f.blocked else ''}"
+                     for f in freezes)
     return f"freezes ({k}+ steps with an open goal, getting nowhere): {runs}"
 
 

@@ -18,7 +18,7 @@ dozen vectorised gathers, and policy iteration needs no linear solve.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -91,10 +91,7 @@ def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: 
 def _lone_transitions(layout: Layout, pushing: bool, blocked: frozenset[int]) -> np.ndarray:
     """``[n_states, A]`` successors of the lone robot with ``blocked`` cells as walls."""
     if blocked:
-        walls = list(layout.walls)
-        for c in blocked:
-            walls[c] = True
-        layout = replace(layout, walls=tuple(walls))
+        layout = layout.with_walls(blocked)
     if pushing:
         return push_transitions(layout)
     nb = neighbour_table(layout)

@@ -18,6 +18,12 @@ returning to what it was two steps before (``s_{t+1} = s_{t-1}`` or ``s_{t+2} = 
 robot that gets nowhere with its goal undone (scenario 38: yellow steps left and right beside red
 for 20 steps); the no-op rule alone would miss it.
 
+A freeze is **blocked** when, at its first step, the goal could not be completed with the other robot
+standing where it stands (its cell a wall, condition 4 otherwise unchanged): every way to the goal
+passes through the other robot, so the frozen robot can only wait for it to move. A standoff with a
+blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot that waits with
+a free way round is not, and that is the planner's freeze proper.
+
 This is a pure function of a trajectory's states and actions; the benchmarks and the trajectory
 record call it.
 """
@@ -45,20 +51,26 @@ class Freeze:
         start: The first frozen step.
         length: Consecutive frozen steps (>= k).
         kind: ``"wait"`` (no-ops while nothing moves) or ``"pace"`` (back and forth between two states).
+        blocked: At its first step the goal could not be completed past the other robot (module docstring).
     """
 
     robot: int
     start: int
     length: int
     kind: str = "wait"
+    blocked: bool = False
 
-    def to_dict(self) -> dict[str, int | str]:
-        """JSON-ready: robot name, first step, length, kind."""
-        return {"robot": AGENTS[self.robot], "start": self.start, "length": self.length, "kind": self.kind}
+    def to_dict(self) -> dict[str, int | str | bool]:
+        """JSON-ready: robot name, first step, length, kind, blocked."""
+        return {"robot": AGENTS[self.robot], "start": self.start, "length": self.length, "kind": self.kind,
+                "blocked": self.blocked}
 
 
-def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
-    """Can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``?"""
+def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...],
+                   blocked: tuple[int, ...] = ()) -> bool:
+    """Can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``, with walls also on
+    the ``blocked`` cells?"""
+    layout = layout.with_walls(blocked) if blocked else layout
     target = layout.landmark_cell(goal.landmark)
     if goal.obj is None:
         return bool(distance_matrix(layout)[robot_cell, target] < UNREACHABLE)
@@ -138,8 +150,14 @@ def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
             padded = np.concatenate([[False], steps[:, robot], [False]]).astype(np.int8)
             edges = np.diff(padded)
             starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-            out += [Freeze(robot, int(s), int(e - s), kind) for s, e in zip(starts, ends) if e - s >= k]
+            out += [Freeze(robot, int(s), int(e - s), kind, _blocked(layout, goals[robot], robot, states[s]))
+                    for s, e in zip(starts, ends) if e - s >= k]
     return sorted(out, key=lambda f: (f.robot, f.start))
+
+
+def _blocked(layout: Layout, goal: PhysicalGoal, robot: int, cells: np.ndarray) -> bool:
+    cells = tuple(int(c) for c in cells)
+    return not goal_reachable(layout, goal, cells[robot], cells, blocked=(cells[1 - robot],))
 
 
 def episode_freezes(layout: Layout, goals: tuple[PhysicalGoal, PhysicalGoal],

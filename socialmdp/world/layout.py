@@ -16,7 +16,8 @@ Cells are indexed row-major, ``cell = row * width + col``, everywhere in the pac
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -79,6 +80,14 @@ class Layout:
     def wall_mask(self) -> np.ndarray:
         """Bool array ``[n_cells]``, True on walls."""
         return np.array(self.walls, dtype=bool)
+
+    def with_walls(self, cells: Iterable[int]) -> Layout:
+        """The same layout with walls also on ``cells`` (e.g. where something stands that a lone robot's
+        plan must go round)."""
+        walls = list(self.walls)
+        for c in cells:
+            walls[int(c)] = True
+        return replace(self, walls=tuple(walls))
 
     def initial_cells(self) -> tuple[int, ...]:
         """The start state as cells ``(yellow, red, *objects)``."""

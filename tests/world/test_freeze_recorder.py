@@ -60,7 +60,8 @@ def test_two_waiting_robots_are_recorded_as_frozen():
     world = GridWorld(scenario, Settings(steps=6))
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
     assert [(f.robot, f.start, f.length) for f in recorder.freezes] == [(0, 0, 6), (1, 0, 6)]
-    assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6, "kind": "wait"}
+    assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6, "kind": "wait",
+                                     "blocked": False}
 
 
 def test_the_trajectory_record_carries_the_freezes():
@@ -69,7 +70,8 @@ def test_the_trajectory_record_carries_the_freezes():
     assert [(f.robot, f.start, f.length) for f in trajectory.freezes] == [(0, 0, 6), (1, 0, 6)]
     record = trajectory.to_dict()["freezes"]
     assert record["k"] == 5
-    assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6, "kind": "wait"}
+    assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6, "kind": "wait",
+                                  "blocked": False}
 
 
 def test_a_robot_that_moves_is_not_frozen_in_the_record():
@@ -82,7 +84,7 @@ def test_a_robot_pacing_back_and_forth_is_recorded_as_frozen():
     scenario = six_steps()
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Pacer("red")))
     runs = trajectory.to_dict()["freezes"]["runs"]
-    assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace"}]
+    assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace", "blocked": False}]
 
 
 def test_the_record_uses_the_recorders_k():

@@ -102,3 +102,21 @@ def test_one_turn_or_a_pushing_robot_is_not_pacing():
     # Pushing the axe: an object moves at every step, so the state never returns.
     states, actions = rollout([(RIGHT, NOOP)] * 3)
     assert not paced_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE)).any()
+
+
+def test_a_freeze_behind_the_other_robot_is_blocked_one_with_a_way_round_is_not():
+    # A corridor: yellow must push the axe right to the site; red stands in front of the axe.
+    corridor = parse_layout("""
+######
+TYA.RC
+######
+""", name="corridor")
+    goal = PhysicalGoal("construction_site", "axe")
+    other = PhysicalGoal("tree", None)
+    states = np.array([corridor.initial_cells()] * 7)
+    actions = np.zeros((6, 2), dtype=int)
+    (yellow, *_) = find_freezes(corridor, states, actions, (goal, other))
+    assert yellow.robot == 0 and yellow.blocked and yellow.to_dict()["blocked"] is True
+    # In the open world red stands beside the axe's path, and yellow could push round: not blocked.
+    states, actions = rollout([(NOOP, NOOP)] * 6)
+    assert not any(f.blocked for f in find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE)))
