@@ -151,6 +151,54 @@ def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], w
     return out
 
 
+def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
+    """One episode's trajectory JSON (`Trajectory.to_dict` without timings), with its CPU and wall seconds."""
+    scenario, config = job
+    t0, c0 = time.perf_counter(), time.process_time()
+    recorder = TrajectoryRecorder()
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
+    return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": time.process_time() - c0,
+            "seconds": time.perf_counter() - t0, "trajectory": recorder.trajectory.to_dict(timings=False)}
+
+
+def trajectory_runs(config: PlannerConfig = PlannerConfig(), levels: tuple[int, int] = (2, 2),
+                    steps: int = 30, workers: int = 1, numbers: tuple[int, ...] | None = None,
+                    log=None) -> list[dict[str, Any]]:
+    """The 72 scenarios' (or ``numbers``') trajectories at ``levels``, seed 0 (`compare_trajectories`)."""
+    jobs = [(replace(s.with_levels(*levels), steps=steps), config) for s in paper_scenarios()
+            if numbers is None or s.number in numbers]
+    out = []
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for result in pool.map(_trajectory, jobs):
+            out.append(result)
+            if log is not None:
+                log(f"{result['name']} cpu {result['cpu_s']:.1f} s")
+    return out
+
+
+def discrete(trajectory: dict[str, Any]) -> list:
+    """The discrete part of a trajectory JSON: each step's cells and actions, and the final cells."""
+    return [[(s["cells"], s["actions"]) for s in trajectory["steps"]], trajectory["final_cells"]]
+
+
+def compare_trajectories(base: list[dict[str, Any]], new: list[dict[str, Any]]) -> dict[str, Any]:
+    """Runs of `trajectory_runs` side by side, scenario by scenario (matched by name and levels).
+
+    Returns:
+        ``scenarios`` compared, ``discrete_identical`` (same cells and actions at every step),
+        ``json_identical`` (the whole JSON equal, beliefs to the last digit), ``differ`` (the names whose
+        discrete trajectories differ), ``missing`` (in one run only), and each run's CPU seconds.
+    """
+    index = {(r["name"], tuple(r["levels"])): r for r in base}
+    pairs = [(index[key], r) for r in new if (key := (r["name"], tuple(r["levels"]))) in index]
+    differ = [b["name"] for b, n in pairs if discrete(b["trajectory"]) != discrete(n["trajectory"])]
+    return {"scenarios": len(pairs), "discrete_identical": len(pairs) - len(differ),
+            "json_identical": sum(b["trajectory"] == n["trajectory"] for b, n in pairs),
+            "differ": differ, "missing": len(base) + len(new) - 2 * len(pairs),
+            "cpu_s_base": sum(b["cpu_s"] for b, _ in pairs), "cpu_s_new": sum(n["cpu_s"] for _, n in pairs)}
+
+
 def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
     """Random layouts x the six social goals of yellow (level 2) against a neutral red (level 1).
 
@@ -202,7 +250,8 @@ CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig(),
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "freezes"), default="decisions")
+    parser.add_argument("--part", choices=("decisions", "agreement", "freezes", "trajectories"),
+                        default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
     parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
@@ -210,19 +259,35 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
-    parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
-    parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATES) + " (default: all; "
+                        "--part trajectories: one, default)")
+    parser.add_argument("--json", help="also write the rows (--part trajectories: the runs) to this file")
+    parser.add_argument("--against", help="--part trajectories: compare with the runs in this file "
+                        "(e.g. the base commit's)")
     args = parser.parse_args(argv)
-    configs = {name: CANDIDATES[name] for name in args.planners.split(",")}
+    names = args.planners or (",".join(CANDIDATES) if args.part != "trajectories" else "default")
+    configs = {name: CANDIDATES[name] for name in names.split(",")}
+    settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
+    numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
     if args.part == "decisions":
         rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
         rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
                               log=lambda line: print(line, flush=True),
                               pairings=tuple(args.pairings.split(",")))
+    elif args.part == "trajectories":
+        if len(configs) != 1 or len(settings) != 1:
+            parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
+        runs = trajectory_runs(next(iter(configs.values())), settings[0], 30, args.workers, numbers,
+                               log=lambda line: print(line, flush=True))
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(runs, f)
+        if args.against:
+            with open(args.against) as f:
+                print(compare_trajectories(json.load(f), runs), flush=True)
+        return 0
     else:
-        settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
-        numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
     for row in rows:

@@ -4,8 +4,10 @@ States are encoded as integers ``key = sum_e cells[e] * n_cells**e`` so that set
 are sorted int64 arrays. ``succ[s, a_y, a_r]`` is the index of the state that joint action
 ``(a_y, a_r)`` leads to. A graph built with a finite horizon H holds every state within H
 joint steps of the root; states first reached at depth H are *leaves* (their successors are
-not expanded and their ``succ`` rows point to themselves). With ``horizon=None`` the graph is
-the whole reachable state space and has no leaves: the exact solver works on that.
+not expanded and their ``succ`` rows point to themselves). States are stored layer by layer, so
+the expanded (*interior*) states are the first ``n_interior`` rows and the leaves the rest.
+With ``horizon=None`` the graph is the whole reachable state space and has no leaves: the exact
+solver works on that.
 """
 
 from __future__ import annotations
@@ -46,6 +48,11 @@ class StateGraph:
     @property
     def n_states(self) -> int:
         return self.cells.shape[0]
+
+    @property
+    def n_interior(self) -> int:
+        """States whose successors were expanded: rows ``0 .. n_interior - 1`` (the leaves follow)."""
+        return self.n_states - int(self.leaf.sum())
 
     def index_of(self, cells: tuple[int, ...]) -> int:
         """Index of a state in the graph; ValueError if absent."""

@@ -11,12 +11,16 @@ Two solvers share everything but the Bellman loop:
 - ``"exact"``: the graph is the whole reachable state space; infinite-horizon policy iteration.
 
 Every distinct MDP (reward coefficients, model of the other) is solved once per graph and
-cached, so hypotheses that induce the same reward share one solve.
+cached, so hypotheses that induce the same reward share one solve. Rewards, Q values and
+policies live on the graph's interior states (``[M, ...]``, rows ``0 .. M-1``, the states the
+search expands); the leaves (rows ``M .. N-1``) carry only the values beyond the search. The
+exact solver's graph has no leaves (M = N).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -25,6 +29,7 @@ from socialmdp.planning.bellman import (
     exact_q,
     expected_reward,
     finite_horizon_q,
+    row_max,
     softmax_policy,
 )
 from socialmdp.planning.graph import StateGraph, build_graph
@@ -108,6 +113,18 @@ class PlannerConfig:
 UNIFORM = "uniform"
 
 
+@lru_cache(maxsize=1 << 16)
+def model_key(level: int, agent: int, own: AgentType, other: AgentType, params: RewardParams) -> tuple:
+    """A key naming the MDP behind robot ``agent``'s level-``level`` Q, equal for MDPs that coincide:
+    ``(agent, reward, key of the modelled other)``, down to level 0's uniform other.
+
+    A pure function of its arguments (the rewards of Table I), so it is cached across decisions."""
+    reward = level_reward(level, agent, own, other, params)
+    if level == 0:
+        return (agent, reward, UNIFORM)
+    return (agent, reward, model_key(level - 1, 1 - agent, other, own, params))
+
+
 class NestedPlanner:
     """All nested policies needed for decisions at one state (the graph's root).
 
@@ -129,7 +146,9 @@ class NestedPlanner:
                 graph = build_graph(layout, tuple(root), config.horizon, state_budget=config.state_budget)
         self.graph = graph
         g = self.graph
-        self._succ = (g.succ, g.succ.transpose(0, 2, 1))          # own-first, per agent
+        self.n_interior = g.n_interior
+        inner = g.succ[:self.n_interior]
+        self._succ = (inner, inner.transpose(0, 2, 1))            # own-first, per agent
         self._costs = action_costs(config.params)
         self._features: dict[tuple[int, object], np.ndarray] = {}
         self._q_cache: dict[tuple, np.ndarray] = {}
@@ -140,17 +159,16 @@ class NestedPlanner:
 
     # ----- rewards on the graph -------------------------------------------------------------
     def _feature(self, agent: int, goal) -> np.ndarray:
-        """r(g; agent) after each joint action: ``[N, A_y, A_r]``."""
+        """r(g; agent) after each joint action from the interior states: ``[M, A_y, A_r]``."""
         key = (agent, goal)
         if key not in self._features:
             r = physical_reward(self.layout, goal, agent, self.graph.cells, self.config.params)
-            self._features[key] = r[self.graph.succ]
+            self._features[key] = r[self._succ[0]]
         return self._features[key]
 
     def reward_array(self, reward: LinearReward, agent: int) -> np.ndarray:
-        """``R[s, a_agent, a_other]`` of a linear reward (own-first axes)."""
-        n = self.graph.n_states
-        R = np.zeros((n, N_ACTIONS, N_ACTIONS))
+        """``R[s, a_agent, a_other]`` ``[M, A, A]`` of a linear reward (own-first axes)."""
+        R = np.zeros((self.n_interior, N_ACTIONS, N_ACTIONS))
         for k, goal, w in reward.goal_terms:
             R += w * self._feature(k, goal)
         ky, kr = reward.cost_weights
@@ -213,30 +231,25 @@ class NestedPlanner:
     # ----- solving ---------------------------------------------------------------------------
     def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray,
                warm: tuple | None = None) -> np.ndarray:
-        """Q ``[N, A]`` of one MDP on the graph. The exact solver starts policy iteration from the
-        values of the last solve named ``warm`` (a mixture re-solved under an updated belief
-        converges in a few iterations from there), else from the leaf estimate."""
+        """Q ``[M, A]`` of one MDP on the graph (``Rbar``, ``pi_other`` ``[M, A]``, ``leaf`` ``[N]``).
+
+        The exact solver starts policy iteration from the values of the last solve named ``warm``
+        (a mixture re-solved under an updated belief converges in a few iterations from there),
+        else from the leaf estimate."""
         self.n_solves += 1
         succ = self._succ[agent]
         gamma = self.config.params.gamma
         if self.config.solver == "exact":
             Q = exact_q(succ, Rbar, pi_other, gamma, init_values=self._warm.get(warm, leaf))
             if warm is not None:
-                self._warm[warm] = Q.max(axis=1)
+                self._warm[warm] = row_max(Q)
             return Q
         sweeps = self.config.n_sweeps(self.graph.horizon or self.config.horizon)
-        return finite_horizon_q(succ, Rbar, pi_other, self.graph.leaf, leaf, gamma, sweeps)
-
-    def _model_key(self, level: int, agent: int, own: AgentType, other: AgentType) -> tuple:
-        """A key naming the MDP behind a modelled policy, equal for MDPs that coincide."""
-        reward = level_reward(level, agent, own, other, self.config.params)
-        if level == 0:
-            return (agent, reward, UNIFORM)
-        return (agent, reward, self._model_key(level - 1, 1 - agent, other, own))
+        return finite_horizon_q(succ, Rbar, pi_other, leaf, gamma, sweeps)
 
     def q_values(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
-        """``Q[s, a]`` of robot ``agent`` at ``level`` with type ``own``, sure the other is ``other``."""
-        key = self._model_key(level, agent, own, other)
+        """``Q [M, A]`` of robot ``agent`` at ``level``, type ``own``, sure the other is ``other``."""
+        key = model_key(level, agent, own, other, self.config.params)
         if key not in self._q_cache:
             reward = key[1]
             pi_other = self.other_policy(level, agent, own, other)
@@ -245,14 +258,14 @@ class NestedPlanner:
         return self._q_cache[key]
 
     def other_policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
-        """The policy ``[N, A]`` that a level-``level`` robot attributes to the other robot."""
+        """The policy ``[M, A]`` that a level-``level`` robot attributes to the other robot."""
         if level == 0:
-            return np.full((self.graph.n_states, N_ACTIONS), 1.0 / N_ACTIONS)
+            return np.full((self.n_interior, N_ACTIONS), 1.0 / N_ACTIONS)
         return self.policy(level - 1, 1 - agent, other, own)
 
     def policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
-        """Eq. 7: the softmax policy ``[N, A]`` of a modelled robot."""
-        key = self._model_key(level, agent, own, other)
+        """Eq. 7: the softmax policy ``[M, A]`` of a modelled robot."""
+        key = model_key(level, agent, own, other, self.config.params)
         if key not in self._pi_cache:
             self._pi_cache[key] = softmax_policy(self.q_values(level, agent, own, other), self.config.tau)
         return self._pi_cache[key]
@@ -270,10 +283,10 @@ class NestedPlanner:
             own: Its type.
             hypotheses: Candidate types of the other robot.
             belief: ``[len(hypotheses)]`` probabilities.
-            state: The graph state the predictions are read at (default: the root).
+            state: The graph state the predictions are read at (default: the root); an interior one.
 
         Returns:
-            ``(Q [N, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
+            ``(Q [M, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
             the other at ``state``, for the next belief update; NaN rows for hypotheses pruned
             (belief below ``config.prune_below``).
         """
@@ -282,10 +295,12 @@ class NestedPlanner:
         belief = np.asarray(belief, dtype=float)
         if belief.shape != (len(hypotheses),) or abs(belief.sum() - 1) > 1e-6:
             raise ValueError(f"belief must be a distribution over {len(hypotheses)} hypotheses")
-        n = self.graph.n_states
-        Rbar = np.zeros((n, N_ACTIONS))
-        pi_bar = np.zeros((n, N_ACTIONS))
-        leaf = np.zeros(n)
+        if not 0 <= state < self.n_interior:
+            raise ValueError(f"state must be an interior graph state (0..{self.n_interior - 1}), got {state}")
+        m = self.n_interior
+        Rbar = np.zeros((m, N_ACTIONS))
+        pi_bar = np.zeros((m, N_ACTIONS))
+        leaf = np.zeros(self.graph.n_states)
         root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
         live = belief >= self.config.prune_below
         if not live.any():
@@ -298,8 +313,8 @@ class NestedPlanner:
                 continue
             pi_h = self.other_policy(level, agent, own, hyp)
             root_pi[h] = pi_h[state]
-            reward = level_reward(level, agent, own, hyp, self.config.params)
-            pkey = self._model_key(level - 1, 1 - agent, hyp, own)
+            reward = model_key(level, agent, own, hyp, self.config.params)[1]
+            pkey = model_key(level - 1, 1 - agent, hyp, own, self.config.params)
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
             pi_bar += b * pi_h
@@ -310,5 +325,5 @@ class NestedPlanner:
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
     def level0_q(self, agent: int, own: AgentType) -> np.ndarray:
-        """Q of a level-0 robot (plain MDP, the other uniformly random)."""
+        """Q ``[M, A]`` of a level-0 robot (plain MDP, the other uniformly random)."""
         return self.q_values(0, agent, own, own)

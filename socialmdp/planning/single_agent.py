@@ -23,6 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from socialmdp.planning.bellman import row_max
 from socialmdp.rewards import PhysicalGoal, RewardParams, action_costs, physical_reward
 from socialmdp.world.grid import neighbour_table
 from socialmdp.world.layout import Layout
@@ -81,7 +82,7 @@ def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: 
     for _ in range(max_iter):
         V = discounted_path_sum(succ[rows, policy], reward[rows, policy], gamma)
         Q = reward + gamma * V[succ]
-        better = Q.max(axis=1) > Q[rows, policy] + 1e-10
+        better = row_max(Q) > Q[rows, policy] + 1e-10
         if not better.any():
             return policy
         policy = np.where(better, Q.argmax(axis=1), policy)

@@ -21,6 +21,10 @@ def test_exact_graph_is_closed_and_fast_graph_has_leaves():
     short = build_graph(TINY, TINY.initial_cells(), horizon=2)
     assert short.leaf.any() and short.n_states < full.n_states
     assert set(short.depth.tolist()) == {0, 1, 2}
+    # the interior rows come first, the leaves after them (the solvers slice the interior off)
+    m = short.n_interior
+    assert full.n_interior == full.n_states and 0 < m < short.n_states
+    assert not short.leaf[:m].any() and short.leaf[m:].all()
 
 
 def test_fast_agrees_with_exact_on_a_tiny_world():

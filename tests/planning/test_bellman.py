@@ -9,6 +9,7 @@ from socialmdp.planning.bellman import (
     expected_reward,
     finite_horizon_q,
     policy_evaluation,
+    row_max,
     softmax_policy,
 )
 
@@ -57,24 +58,37 @@ def test_finite_horizon_converges_to_the_exact_values():
     gamma = 0.8
     Rbar = expected_reward(R, pi_j)
     exact = exact_q(succ, Rbar, pi_j, gamma)
-    no_leaf = np.zeros(succ.shape[0], dtype=bool)
-    Q = finite_horizon_q(succ, Rbar, pi_j, no_leaf, np.zeros(succ.shape[0]), gamma, sweeps=200)
+    Q = finite_horizon_q(succ, Rbar, pi_j, np.zeros(succ.shape[0]), gamma, sweeps=200)
     np.testing.assert_allclose(Q, exact, atol=1e-8)
     # one sweep from zero values is the immediate reward
-    Q1 = finite_horizon_q(succ, Rbar, pi_j, no_leaf, np.zeros(succ.shape[0]), gamma, sweeps=1)
+    Q1 = finite_horizon_q(succ, Rbar, pi_j, np.zeros(succ.shape[0]), gamma, sweeps=1)
     np.testing.assert_allclose(Q1, Rbar)
 
 
 def test_leaves_keep_their_values():
+    """The last rows are leaves: only the interior is backed up, and it sees the leaves' fixed values."""
     succ, R, pi_j = tiny_mdp(seed=1)
-    leaf = np.zeros(succ.shape[0], dtype=bool)
-    leaf[succ[0].ravel()] = True
-    leaf[0] = False
-    values = np.arange(succ.shape[0], dtype=float)
+    n, m, gamma = succ.shape[0], 4, 0.9
+    values = np.arange(n, dtype=float)
     Rbar = expected_reward(R, pi_j)
-    Q = finite_horizon_q(succ, Rbar, pi_j, leaf, values, 0.9, sweeps=1)
-    expected = Rbar[0] + 0.9 * (values[succ[0]] * pi_j[0][None, :]).sum(axis=1)
+    Q = finite_horizon_q(succ[:m], Rbar[:m], pi_j[:m], values, gamma, sweeps=1)
+    assert Q.shape == (m, succ.shape[1])
+    expected = Rbar[0] + gamma * (values[succ[0]] * pi_j[0][None, :]).sum(axis=1)
     np.testing.assert_allclose(Q[0], expected)
+    # three sweeps over the interior = three full-size sweeps with the leaves reset after each
+    V = values.copy()
+    for _ in range(3):
+        full = Rbar + gamma * np.einsum("sij,sj->si", V[succ], pi_j)
+        V = np.where(np.arange(n) < m, full.max(axis=1), values)
+    Q3 = finite_horizon_q(succ[:m], Rbar[:m], pi_j[:m], values, gamma, sweeps=3)
+    np.testing.assert_array_equal(Q3, full[:m])
+
+
+def test_row_max_is_the_row_maximum():
+    Q = np.random.default_rng(3).normal(size=(50, 5))
+    Q[7] = [-0.0, -1.0, np.inf, 2.0, 2.0]
+    np.testing.assert_array_equal(row_max(Q), Q.max(axis=1))
+    np.testing.assert_array_equal(row_max(Q[:, :1]), Q[:, 0])
 
 
 def test_softmax_policy_rows_and_temperature():

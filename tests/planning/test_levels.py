@@ -16,7 +16,8 @@ def test_each_level_solves_more_and_predicts_distributions(level):
     hyps = hypothesis_space(goals)
     planner = NestedPlanner(SWAP, SWAP.initial_cells(), PlannerConfig(horizon=3, prune_below=0.0))
     Q, predicted = planner.mixture_q(level, 0, own, hyps, np.full(len(hyps), 1 / len(hyps)))
-    assert Q.shape == (planner.graph.n_states, 5) and np.isfinite(Q).all()
+    assert Q.shape == (planner.graph.n_interior, 5) and np.isfinite(Q).all()    # leaves have no Q
+    assert 0 < planner.graph.n_interior < planner.graph.n_states
     np.testing.assert_allclose(predicted.sum(axis=1), 1.0)
     # level l needs the other's level l-1 policy for each hypothesis, which needs level l-2 ...
     lower = NestedPlanner(SWAP, SWAP.initial_cells(), PlannerConfig(horizon=3, prune_below=0.0))
