@@ -18,7 +18,7 @@ import numpy as np
 
 from socialmdp.world.grid import N_ACTIONS
 from socialmdp.world.layout import Layout
-from socialmdp.world.transition import step_batch
+from socialmdp.world.transition import step_all
 
 # Joint actions in row-major order: index = a_y * N_ACTIONS + a_r.
 JOINT_ACTIONS = np.stack(np.meshgrid(np.arange(N_ACTIONS), np.arange(N_ACTIONS), indexing="ij"),
@@ -104,8 +104,7 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
             growth = layers[-1].shape[0] / max(layers[-2].shape[0], 1)
             if seen.size + growth * frontier.shape[0] > state_budget:
                 break
-        nxt = step_batch(layout, np.repeat(frontier, n_joint, axis=0),
-                         np.tile(JOINT_ACTIONS, (frontier.shape[0], 1)))
+        nxt = step_all(layout, frontier).reshape(-1, layout.n_entities)   # rows: state, a_y, a_r
         nxt_keys = encode(layout, nxt)
         uniq, first = np.unique(nxt_keys, return_index=True)
         pos = np.searchsorted(seen, uniq)

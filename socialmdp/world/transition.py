@@ -1,7 +1,8 @@
 """The joint transition: both robots act at once; moving into an object pushes it one cell.
 
 This is the one transition function of the package: the planner, the simulator's discrete
-reference and the tests all call `step_batch` (or `step`, its one-state form).
+reference and the tests all call `step_batch` (or `step`, its one-state form, or `step_all`,
+every joint action at once, which the planner's graph uses).
 
 Rules, applied to both robots simultaneously and independently of their order:
 
@@ -23,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.world.grid import NOOP, neighbour_table
+from socialmdp.world.grid import N_ACTIONS, NOOP, neighbour_table
 from socialmdp.world.layout import Layout
 
 
@@ -45,26 +46,66 @@ def step_batch(layout: Layout, cells: np.ndarray, actions: np.ndarray) -> np.nda
     if actions.shape != (cells.shape[0], 2):
         raise ValueError(f"actions must have shape [{cells.shape[0]}, 2], got {actions.shape}")
     nb = neighbour_table(layout)
-    n = cells.shape[0]
-    rows = np.arange(n)
-    objs = cells[:, 2:]                                                  # [N, O]
+    moves = [_own_move(nb, cells, actions[:, k], k) for k in (0, 1)]
+    return _resolve(cells, *(np.stack(part) for part in zip(*moves)))
 
-    target = np.empty((2, n), dtype=np.int64)
-    beyond = np.full((2, n), -1, dtype=np.int64)
-    pushed = np.full((2, n), -1, dtype=np.int64)                         # object index or -1
-    valid = np.zeros((2, n), dtype=bool)
+
+def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
+    """Every joint action from many states: ``out[s, a_y, a_r] = step_batch(cells[s], (a_y, a_r))``.
+
+    The same rules as `step_batch`, cheaper: a robot's own move (rule 2) does not depend on the other's
+    action, so it is worked out once per state and own action and only rules 3-4 run per joint action.
+
+    Args:
+        layout: The world.
+        cells: Int array ``[N, E]`` of states.
+
+    Returns:
+        Int array ``[N, A, A, E]`` of next states.
+    """
+    cells = np.asarray(cells, dtype=np.int64)
+    if cells.ndim != 2 or cells.shape[1] != layout.n_entities:
+        raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
+    nb = neighbour_table(layout)
+    n, a = cells.shape[0], N_ACTIONS
+    each = np.repeat(cells, a, axis=0)                                   # [N*A, E], own action fastest
+    own = np.tile(np.arange(a), n)
+    parts = []
     for k in (0, 1):
-        here, other = cells[:, k], cells[:, 1 - k]
-        t = nb[here, actions[:, k]]
-        target[k] = t
-        hit = (objs == t[:, None]) & (t[:, None] >= 0)                   # [N, O]
-        has_obj = hit.any(axis=1)
-        pushed[k] = np.where(has_obj, hit.argmax(axis=1), -1)
-        b = np.where(has_obj & (t >= 0), nb[np.clip(t, 0, None), actions[:, k]], -1)
-        beyond[k] = b
-        b_free = (b >= 0) & ~(objs == b[:, None]).any(axis=1) & (b != here) & (b != other)
-        valid[k] = (actions[:, k] != NOOP) & (t >= 0) & (t != other) & (~has_obj | b_free)
+        move = [x.reshape(n, a) for x in _own_move(nb, each, own, k)]
+        # yellow's own action is the middle axis of [N, A_y, A_r], red's the last
+        shape = (n, a, 1) if k == 0 else (n, 1, a)
+        parts.append([np.broadcast_to(x.reshape(shape), (n, a, a)).ravel() for x in move])
+    joint = np.repeat(cells, a * a, axis=0)
+    out = _resolve(joint, *(np.stack(part) for part in zip(*parts)))
+    return out.reshape(n, a, a, cells.shape[1])
 
+
+def _own_move(nb: np.ndarray, cells: np.ndarray, action: np.ndarray, k: int) -> tuple[np.ndarray, ...]:
+    """Rule 2 for robot ``k`` taking ``action [N]`` in ``cells [N, E]``, whatever the other does.
+
+    Returns:
+        ``(target, beyond, pushed, valid)``, each ``[N]``: the cell it moves to (-1 off the grid or
+        into a wall), the cell its pushed object would go to (-1 if none), that object's index (-1 if
+        none), and whether the move is individually valid.
+    """
+    here, other = cells[:, k], cells[:, 1 - k]
+    objs = cells[:, 2:]                                                  # [N, O]
+    t = nb[here, action]
+    hit = (objs == t[:, None]) & (t[:, None] >= 0)                       # [N, O]
+    has_obj = hit.any(axis=1)
+    pushed = np.where(has_obj, hit.argmax(axis=1), -1)
+    b = np.where(has_obj & (t >= 0), nb[np.clip(t, 0, None), action], -1)
+    b_free = (b >= 0) & ~(objs == b[:, None]).any(axis=1) & (b != here) & (b != other)
+    valid = (action != NOOP) & (t >= 0) & (t != other) & (~has_obj | b_free)
+    return t, b, pushed, valid
+
+
+def _resolve(cells: np.ndarray, target: np.ndarray, beyond: np.ndarray, pushed: np.ndarray,
+             valid: np.ndarray) -> np.ndarray:
+    """Rules 3-4: both robots' individually valid moves ``[2, N]`` (`_own_move`), conflicts to yellow,
+    carried out on ``cells [N, E]``."""
+    rows = np.arange(cells.shape[0])
     push0, push1 = pushed[0] >= 0, pushed[1] >= 0
     conflict = valid[0] & valid[1] & (
         (target[0] == target[1])

@@ -5,6 +5,7 @@ import pytest
 
 from socialmdp.world import parse_layout, step, step_batch
 from socialmdp.world.grid import DOWN, LEFT, NOOP, RIGHT, UP
+from socialmdp.world.transition import step_all
 
 # Row 1 of this map: yellow at (1,0), axe at (1,1); red at (1,4).
 MAP = """
@@ -83,6 +84,29 @@ def test_random_batch_keeps_the_world_consistent():
     assert np.all((moved == 0) | (moved == 1) | (moved == L.width))
     for i in range(0, 2000, 97):
         assert step(L, tuple(states[i]), tuple(actions[i])) == tuple(nxt[i])
+
+
+def test_every_joint_action_at_once_is_step_batch():
+    """`step_all` (rule 2 once per own action) gives what `step_batch` gives for each joint action,
+    on a crowded map where pushes, blocked pushes and contested cells are common."""
+    crowded = parse_layout("""
+Y.A.
+.#B.
+LCR.
+T...
+""")
+    for layout in (L, crowded):
+        rng = np.random.default_rng(1)
+        free = np.flatnonzero(~layout.wall_mask)
+        states = np.array([rng.choice(free, layout.n_entities, replace=False) for _ in range(400)])
+        out = step_all(layout, states)
+        assert out.shape == (400, 5, 5, layout.n_entities)
+        for a_y in range(5):
+            for a_r in range(5):
+                actions = np.tile([a_y, a_r], (400, 1))
+                np.testing.assert_array_equal(out[:, a_y, a_r], step_batch(layout, states, actions))
+    with pytest.raises(ValueError, match="cells must have shape"):
+        step_all(L, np.zeros((2, 5), dtype=int))
 
 
 def test_shapes_are_checked():
