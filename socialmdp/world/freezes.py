@@ -25,6 +25,7 @@ record call it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -63,8 +64,19 @@ def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: t
     if goal.obj is None:
         return bool(distance_matrix(layout)[robot_cell, target] < UNREACHABLE)
     obj_cell = cells[2 + layout.object_index(goal.obj)]
+    return bool(_object_reach(layout, int(robot_cell), int(obj_cell))[target])
+
+
+@lru_cache(maxsize=4096)
+def _object_reach(layout: Layout, robot_cell: int, obj_cell: int) -> np.ndarray:
+    """Bool ``[n_cells]``: where a lone robot at ``robot_cell`` can push the object at ``obj_cell``.
+
+    Cached: a frozen robot asks the same question step after step (the agent's near-tie rule and
+    the freeze record both do)."""
     start = np.array([robot_cell * layout.n_cells + obj_cell])
-    return bool(reachable_states(layout, start)[:, target].any())
+    out = reachable_states(layout, start).any(axis=0)
+    out.setflags(write=False)
+    return out
 
 
 def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,

@@ -70,6 +70,12 @@ C....
 """)
     goal = PhysicalGoal("tree", "axe")
     assert not goal_reachable(stuck, goal, stuck.agent_cells[0], stuck.initial_cells())
+    # the log can go to the site (pushed down from above), and the answers are cached per question
+    log = PhysicalGoal("construction_site", "log")
+    yellow_above_log = stuck.cell(0, 2)
+    for _ in range(2):
+        assert goal_reachable(stuck, log, yellow_above_log, stuck.initial_cells())
+        assert not goal_reachable(stuck, goal, stuck.agent_cells[0], stuck.initial_cells())
     states = np.array([stuck.initial_cells()] * 7)
     frozen = frozen_steps(stuck, states, np.zeros((6, 2), dtype=int), (goal, goal))
     assert not frozen.any()
