@@ -4,7 +4,8 @@ Each discrete step of `run_episode`:
 
 1. every policy `act`s on the same `Situation` (layout, current cells, step index). Social MDP robots share
    one state graph and `NestedPlanner` per step (`Situation.planner`), so every MDP they have in common is
-   solved once;
+   solved once; a state the episode comes back to (robots that wait or pace) reuses its planner from a
+   recent step (`RECENT_PLANNERS`);
 2. the World (`GridWorld` or `MujocoWorld`) `step`s with both actions and reaches the next state (the joint
    transition, or MuJoCo driven by controllers and discretised back to cells);
 3. each policy `observe`s the other's action (Eq. 5-6 for a Social MDP robot);
@@ -18,6 +19,7 @@ The loop ends when the World has no agent left: truncated at the episode's step 
 from __future__ import annotations
 
 import time
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
@@ -32,6 +34,11 @@ if TYPE_CHECKING:
     from socialmdp.scenarios import Scenario
 
 
+RECENT_PLANNERS = 2
+"""Planners an episode keeps from its last states (`Situation.planner`): enough for a robot that
+waits (the same state again) and for two that pace (the state of two steps before)."""
+
+
 class Situation:
     """What the policies see when they choose one step's actions.
 
@@ -39,26 +46,47 @@ class Situation:
         layout: The world.
         cells: The current state ``(yellow, red, *objects)``.
         t: The step index.
-        graph_seconds: Seconds spent building the shared state graph (0 if no policy asked for a planner).
+        graph_seconds: Seconds spent building the shared state graph (0 if no policy asked for a
+            planner, or the planner was reused).
         graph_states: That graph's size.
+
+    Args:
+        recent: The episode's planners of its last states, by ``(config, cells)`` (`run_episode`
+            passes one across steps); a fast planner found there is reused, with its graph and every
+            solve on it, and this step's planner is added. None builds every planner afresh.
     """
 
-    def __init__(self, layout: Layout, cells: tuple[int, ...], t: int) -> None:
+    def __init__(self, layout: Layout, cells: tuple[int, ...], t: int,
+                 recent: OrderedDict[tuple, NestedPlanner] | None = None) -> None:
         self.layout = layout
         self.cells = tuple(int(c) for c in cells)
         self.t = t
         self.graph_seconds = 0.0
         self.graph_states = 0
         self._planners: dict[PlannerConfig, NestedPlanner] = {}
+        self._recent = recent
 
     def planner(self, config: PlannerConfig) -> NestedPlanner:
-        """The step's `NestedPlanner` with ``config``, built on first use and shared by every policy."""
+        """The step's `NestedPlanner` with ``config``, built on first use and shared by every policy.
+
+        A fast planner of the same state from a recent step is the same planner: its graph and its
+        cached solves depend only on the state (the beliefs enter only its mixture solves, which are
+        not cached). The exact solver warm-starts each mixture from its last one, so it is rebuilt.
+        """
         if config not in self._planners:
-            t0 = time.perf_counter()
-            planner = NestedPlanner(self.layout, self.cells, config)
-            self.graph_seconds += time.perf_counter() - t0
+            key = (config, self.cells)
+            planner = self._recent.get(key) if self._recent is not None and config.solver == "fast" else None
+            if planner is None:
+                t0 = time.perf_counter()
+                planner = NestedPlanner(self.layout, self.cells, config)
+                self.graph_seconds += time.perf_counter() - t0
             self.graph_states += planner.graph.n_states
             self._planners[config] = planner
+            if self._recent is not None:
+                self._recent[key] = planner
+                self._recent.move_to_end(key)
+                while len(self._recent) > RECENT_PLANNERS:
+                    self._recent.popitem(last=False)
         return self._planners[config]
 
 
@@ -230,9 +258,10 @@ def run_episode(scenario: Scenario, agents: Sequence[Policy | SocialAgent], worl
     try:
         world.reset()
         result = EpisodeResult()
+        recent: OrderedDict[tuple, NestedPlanner] = OrderedDict()
         while world.agents:
             cells = world.cells
-            situation = Situation(world.layout, cells, world.t)
+            situation = Situation(world.layout, cells, world.t, recent)
             decision = decide(policies, situation)
             world.step(dict(zip(AGENTS, decision.actions, strict=True)))
             observe(policies, decision.actions)
