@@ -123,16 +123,17 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
 
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     trajectory = TrajectoryRecorder(freeze_k=k)
     agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
     run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory,))
-    seconds = time.perf_counter() - t0
+    seconds, process = time.perf_counter() - t0, time.process_time() - c0
     traj = trajectory.trajectory
     freezes = traj.freezes
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
-            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,
+            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds, "process_s": process,
+            "steps": len(traj.steps),
             "max_decision_s": max(decisions)}
 
 
@@ -221,7 +222,14 @@ def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> lis
 def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
                 steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
                 log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
-    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
+    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts.
+
+    Per set and planner: ``cpu_s`` sums the episodes' seconds (wall clock inside each worker),
+    ``wall_s_all_planners`` is the set's wall time with every planner interleaved on ``workers``
+    processes, and
+    ``process_ms_per_step`` is the workers' CPU time per episode step (both robots' choices, graph
+    included), which a shared machine's load changes least.
+    """
     chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
     sets = {f"{len(chosen)} scenarios, levels {a}/{b}":
             [replace(s.with_levels(a, b), steps=steps) for s in chosen] for a, b in level_settings}
@@ -237,6 +245,8 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
             rows.append({"episodes": set_name, "planner": label, "n": len(per),
                          "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
                          "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
+                         "process_ms_per_step": 1000 * sum(p["process_s"] for p in per)
+                         / max(sum(p["steps"] for p in per), 1),
                          "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
                          "examples": ", ".join(frozen[:4]) or "-"})
     return rows

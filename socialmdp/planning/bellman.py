@@ -51,7 +51,19 @@ def expected_reward(R: np.ndarray, pi_j: np.ndarray) -> np.ndarray:
 
 def backup(V: np.ndarray, succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, gamma: float) -> np.ndarray:
     """One Bellman backup: ``Q[s, a_i] = Rbar[s, a_i] + gamma sum_j pi_j[s, a_j] V[succ[s, a_i, a_j]]``."""
-    return Rbar + gamma * np.einsum("sij,sj->si", V[succ], pi_j)
+    return Rbar + gamma * np.einsum("sij,sj->si", gather(V, succ), pi_j)
+
+
+def gather(V: np.ndarray, succ: np.ndarray) -> np.ndarray:
+    """``V[succ]`` ``[N, A, A]``, laid out in memory as ``succ`` is.
+
+    Red's own-first successors are a transposed view of the graph's; numpy gathers through such a
+    view about three times slower than through the contiguous array and gives the same array as
+    gathering through that one and transposing back, which is what this does.
+    """
+    if succ.ndim == 3 and not succ.flags.c_contiguous and succ.transpose(0, 2, 1).flags.c_contiguous:
+        return V[succ.transpose(0, 2, 1)].transpose(0, 2, 1)
+    return V[succ]
 
 
 def finite_horizon_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, leaf_values: np.ndarray,

@@ -8,6 +8,7 @@ from socialmdp.planning.bellman import (
     exact_q,
     expected_reward,
     finite_horizon_q,
+    gather,
     policy_evaluation,
     row_max,
     softmax_policy,
@@ -82,6 +83,15 @@ def test_leaves_keep_their_values():
         V = np.where(np.arange(n) < m, full.max(axis=1), values)
     Q3 = finite_horizon_q(succ[:m], Rbar[:m], pi_j[:m], values, gamma, sweeps=3)
     np.testing.assert_array_equal(Q3, full[:m])
+
+
+def test_gather_is_fancy_indexing_with_the_same_layout():
+    succ, _, _ = tiny_mdp(seed=4, n=9, a=5)
+    V = np.random.default_rng(4).normal(size=9)
+    for index in (succ, succ.transpose(0, 2, 1), succ[:4].transpose(0, 2, 1)):
+        out, ref = gather(V, index), V[index]
+        np.testing.assert_array_equal(out, ref)
+        assert out.strides == ref.strides                 # einsum sums in an order that follows strides
 
 
 def test_row_max_is_the_row_maximum():
