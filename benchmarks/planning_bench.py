@@ -8,11 +8,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,6 +37,7 @@ from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
 AGREEMENT_WORLDS = ("small5", "corridor6")
+REPO = Path(__file__).resolve().parents[1]
 LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 
@@ -194,10 +200,34 @@ def compare_trajectories(base: list[dict[str, Any]], new: list[dict[str, Any]]) 
     index = {(r["name"], tuple(r["levels"])): r for r in base}
     pairs = [(index[key], r) for r in new if (key := (r["name"], tuple(r["levels"]))) in index]
     differ = [b["name"] for b, n in pairs if discrete(b["trajectory"]) != discrete(n["trajectory"])]
+    steps = max(sum(len(n["trajectory"]["steps"]) for _, n in pairs), 1)
+    cpu_base, cpu_new = sum(b["cpu_s"] for b, _ in pairs), sum(n["cpu_s"] for _, n in pairs)
     return {"scenarios": len(pairs), "discrete_identical": len(pairs) - len(differ),
             "json_identical": sum(b["trajectory"] == n["trajectory"] for b, n in pairs),
-            "differ": differ, "missing": len(base) + len(new) - 2 * len(pairs),
-            "cpu_s_base": sum(b["cpu_s"] for b, _ in pairs), "cpu_s_new": sum(n["cpu_s"] for _, n in pairs)}
+            "differ": ", ".join(differ) or "-", "missing": len(base) + len(new) - 2 * len(pairs),
+            "cpu_s_base": cpu_base, "cpu_s_new": cpu_new, "cpu_ms_per_step_base": 1000 * cpu_base / steps,
+            "cpu_ms_per_step_new": 1000 * cpu_new / steps}
+
+
+def baseline_trajectory_runs(ref: str, levels: tuple[int, int] = (2, 2), workers: int = 1,
+                             numbers: tuple[int, ...] | None = None, planner: str = "default") -> list[dict]:
+    """`trajectory_runs` with commit ``ref``'s ``socialmdp`` (this benchmark, run on that code).
+
+    The commit is extracted with ``git archive`` into a temporary folder that goes first on the
+    path of a subprocess running this file; the planner ``planner`` is this benchmark's candidate.
+    """
+    with tempfile.TemporaryDirectory(prefix="planning_baseline_") as tmp:
+        archive = subprocess.run(["git", "-C", str(REPO), "archive", ref, "socialmdp"], check=True,
+                                 capture_output=True)
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        out = Path(tmp) / "runs.json"
+        cmd = [sys.executable, str(Path(__file__).resolve()), "--part", "trajectories", "--planners", planner,
+               "--levels", "/".join(map(str, levels)), "--workers", str(workers), "--runs", str(out)]
+        if numbers:
+            cmd += ["--numbers", ",".join(map(str, numbers))]
+        subprocess.run(cmd, check=True, cwd=tmp, env=dict(os.environ, PYTHONPATH=tmp),
+                       stdout=subprocess.DEVNULL)
+        return json.loads(out.read_text())
 
 
 def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
@@ -271,9 +301,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
     parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATES) + " (default: all; "
                         "--part trajectories: one, default)")
-    parser.add_argument("--json", help="also write the rows (--part trajectories: the runs) to this file")
-    parser.add_argument("--against", help="--part trajectories: compare with the runs in this file "
-                        "(e.g. the base commit's)")
+    parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")
+    parser.add_argument("--against", help="--part trajectories: compare with the runs in this file")
+    parser.add_argument("--baseline", help="--part trajectories: git ref whose socialmdp runs the same "
+                        "scenarios first, to compare with")
     args = parser.parse_args(argv)
     names = args.planners or (",".join(CANDIDATES) if args.part != "trajectories" else "default")
     configs = {name: CANDIDATES[name] for name in names.split(",")}
@@ -288,15 +320,23 @@ def main(argv: list[str] | None = None) -> int:
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
-        runs = trajectory_runs(next(iter(configs.values())), settings[0], 30, args.workers, numbers,
-                               log=lambda line: print(line, flush=True))
-        if args.json:
-            with open(args.json, "w") as f:
+        log = None if args.runs and not args.baseline and not args.against else print
+        t0, load = time.perf_counter(), os.getloadavg()[0]
+        base = None
+        if args.baseline:
+            base = baseline_trajectory_runs(args.baseline, settings[0], args.workers, numbers, names)
+        runs = trajectory_runs(next(iter(configs.values())), settings[0], 30, args.workers, numbers, log=log)
+        if args.runs:
+            with open(args.runs, "w") as f:
                 json.dump(runs, f)
         if args.against:
             with open(args.against) as f:
-                print(compare_trajectories(json.load(f), runs), flush=True)
-        return 0
+                base = json.load(f)
+        if base is None:
+            return 0
+        rows = [{"levels": args.levels, "planner": names, "base": args.baseline or Path(args.against).name,
+                 **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
+                 "load_at_end": round(os.getloadavg()[0], 1), "wall_s": time.perf_counter() - t0}]
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))

@@ -1,0 +1,33 @@
+"""The speed benchmark's identity check: runs of the same scenarios compared step by step."""
+
+import copy
+
+from benchmarks.planning_bench import compare_trajectories, discrete, trajectory_runs
+from socialmdp.planning.nested import PlannerConfig
+
+
+def fake_run(name: str, actions: list[str], belief: float = 0.5) -> dict:
+    steps = [{"t": t, "cells": {"yellow": [0, t], "red": [1, 0]}, "actions": {"yellow": a, "red": "noop"},
+              "beliefs": {"yellow": {"joint": [belief, 1 - belief]}, "red": None}}
+             for t, a in enumerate(actions)]
+    return {"name": name, "levels": [2, 2], "cpu_s": 2.0,
+            "trajectory": {"steps": steps, "final_cells": {"yellow": [0, len(actions)], "red": [1, 0]}}}
+
+
+def test_identical_runs_compare_identical_and_a_changed_action_is_named():
+    base = [fake_run("a", ["right", "right"]), fake_run("b", ["up", "noop"])]
+    same = compare_trajectories(base, copy.deepcopy(base))
+    assert same["scenarios"] == 2 and same["discrete_identical"] == 2 and same["json_identical"] == 2
+    assert same["differ"] == "-" and same["missing"] == 0
+    assert same["cpu_ms_per_step_base"] == 1000.0                     # 4 CPU-s over 4 steps
+    new = [fake_run("a", ["right", "noop"]), fake_run("b", ["up", "noop"], belief=0.25), fake_run("c", [])]
+    out = compare_trajectories(base, new)
+    assert out["discrete_identical"] == 1 and out["differ"] == "a"    # b differs in its belief only
+    assert out["json_identical"] == 0 and out["missing"] == 1
+
+
+def test_a_real_run_is_identical_to_itself():
+    runs = trajectory_runs(PlannerConfig(), (2, 1), steps=2, workers=1, numbers=(35,))
+    assert [r["name"] for r in runs] == ["scenario 35"] and len(runs[0]["trajectory"]["steps"]) == 2
+    assert discrete(runs[0]["trajectory"])[0][0][1] == runs[0]["trajectory"]["steps"][0]["actions"]
+    assert compare_trajectories(runs, copy.deepcopy(runs))["json_identical"] == 1
