@@ -197,6 +197,7 @@ def compare_trajectories(base: list[dict[str, Any]], new: list[dict[str, Any]]) 
         ``json_identical`` (the whole JSON equal, beliefs to the last digit), ``differ`` (the names whose
         discrete trajectories differ), ``missing`` (in one run only), and each run's CPU seconds.
     """
+    base, new = json.loads(json.dumps(base)), json.loads(json.dumps(new))   # as read back from files
     index = {(r["name"], tuple(r["levels"])): r for r in base}
     pairs = [(index[key], r) for r in new if (key := (r["name"], tuple(r["levels"]))) in index]
     differ = [b["name"] for b, n in pairs if discrete(b["trajectory"]) != discrete(n["trajectory"])]
@@ -334,7 +335,10 @@ def main(argv: list[str] | None = None) -> int:
                 base = json.load(f)
         if base is None:
             return 0
+        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()
         rows = [{"levels": args.levels, "planner": names, "base": args.baseline or Path(args.against).name,
+                 "code": code,
                  **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
                  "load_at_end": round(os.getloadavg()[0], 1), "wall_s": time.perf_counter() - t0}]
     else:

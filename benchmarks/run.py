@@ -146,9 +146,26 @@ def scenarios_section() -> str:
         "or paces back and forth 5 steps (the state returning every two steps, no object moving). "
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
-        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes."
+        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. "
+        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included)."
         f"{rows_note('FREEZE_ROWS', 'planning_bench --part freezes --json F')}\n",
-        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(_planners(), n_layouts=50)))])
+        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(_planners(), n_layouts=50))),
+        *identity_part()])
+
+
+def identity_part() -> list[str]:
+    """The speed check against an older commit, when its rows are given (`IDENTITY_ROWS`): the same
+    scenarios' trajectories under both commits' code, compared step by step, and their CPU time."""
+    if not _row_files("IDENTITY_ROWS"):
+        return []
+    return [
+        "Faster without changing a decision: the 72 scenarios (30 steps, seed 0) under a base commit's code "
+        "and this one's, one worker each, one after the other: discrete_identical counts the scenarios whose "
+        "cells and actions are the same at every step, json_identical those whose whole trajectory JSON "
+        "(beliefs to the last digit) is; cpu_ms_per_step is CPU time per step (both robots' choices, graph "
+        "included)." + rows_note("IDENTITY_ROWS", "planning_bench --part trajectories --levels 2/2 "
+                                 "--baseline REF --json F"),
+        table(measured_rows("IDENTITY_ROWS", list))]
 
 
 PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_success_rate", "push_target",

@@ -1,6 +1,7 @@
 """The speed benchmark's identity check: runs of the same scenarios compared step by step."""
 
 import copy
+import json
 
 from benchmarks.planning_bench import compare_trajectories, discrete, trajectory_runs
 from socialmdp.planning.nested import PlannerConfig
@@ -31,3 +32,5 @@ def test_a_real_run_is_identical_to_itself():
     assert [r["name"] for r in runs] == ["scenario 35"] and len(runs[0]["trajectory"]["steps"]) == 2
     assert discrete(runs[0]["trajectory"])[0][0][1] == runs[0]["trajectory"]["steps"][0]["actions"]
     assert compare_trajectories(runs, copy.deepcopy(runs))["json_identical"] == 1
+    saved = json.loads(json.dumps(runs))                              # tuples become lists in a file
+    assert compare_trajectories(saved, runs)["json_identical"] == 1
