@@ -8,11 +8,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,6 +37,7 @@ from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
 AGREEMENT_WORLDS = ("small5", "corridor6")
+REPO = Path(__file__).resolve().parents[1]
 LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 
@@ -123,16 +129,17 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
 
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     trajectory = TrajectoryRecorder(freeze_k=k)
     agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
     run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory,))
-    seconds = time.perf_counter() - t0
+    seconds, process = time.perf_counter() - t0, time.process_time() - c0
     traj = trajectory.trajectory
     freezes = traj.freezes
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
-            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds,
+            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds, "process_s": process,
+            "steps": len(traj.steps),
             "max_decision_s": max(decisions)}
 
 
@@ -149,6 +156,79 @@ def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], w
             if log is not None:
                 log(f"{label} {result}")
     return out
+
+
+def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
+    """One episode's trajectory JSON (`Trajectory.to_dict` without timings), with its CPU and wall seconds."""
+    scenario, config = job
+    t0, c0 = time.perf_counter(), time.process_time()
+    recorder = TrajectoryRecorder()
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
+    return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": time.process_time() - c0,
+            "seconds": time.perf_counter() - t0, "trajectory": recorder.trajectory.to_dict(timings=False)}
+
+
+def trajectory_runs(config: PlannerConfig = PlannerConfig(), levels: tuple[int, int] = (2, 2),
+                    steps: int = 30, workers: int = 1, numbers: tuple[int, ...] | None = None,
+                    log=None) -> list[dict[str, Any]]:
+    """The 72 scenarios' (or ``numbers``') trajectories at ``levels``, seed 0 (`compare_trajectories`)."""
+    jobs = [(replace(s.with_levels(*levels), steps=steps), config) for s in paper_scenarios()
+            if numbers is None or s.number in numbers]
+    out = []
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for result in pool.map(_trajectory, jobs):
+            out.append(result)
+            if log is not None:
+                log(f"{result['name']} cpu {result['cpu_s']:.1f} s")
+    return out
+
+
+def discrete(trajectory: dict[str, Any]) -> list:
+    """The discrete part of a trajectory JSON: each step's cells and actions, and the final cells."""
+    return [[(s["cells"], s["actions"]) for s in trajectory["steps"]], trajectory["final_cells"]]
+
+
+def compare_trajectories(base: list[dict[str, Any]], new: list[dict[str, Any]]) -> dict[str, Any]:
+    """Runs of `trajectory_runs` side by side, scenario by scenario (matched by name and levels).
+
+    Returns:
+        ``scenarios`` compared, ``discrete_identical`` (same cells and actions at every step),
+        ``json_identical`` (the whole JSON equal, beliefs to the last digit), ``differ`` (the names whose
+        discrete trajectories differ), ``missing`` (in one run only), and each run's CPU seconds.
+    """
+    base, new = json.loads(json.dumps(base)), json.loads(json.dumps(new))   # as read back from files
+    index = {(r["name"], tuple(r["levels"])): r for r in base}
+    pairs = [(index[key], r) for r in new if (key := (r["name"], tuple(r["levels"]))) in index]
+    differ = [b["name"] for b, n in pairs if discrete(b["trajectory"]) != discrete(n["trajectory"])]
+    steps = max(sum(len(n["trajectory"]["steps"]) for _, n in pairs), 1)
+    cpu_base, cpu_new = sum(b["cpu_s"] for b, _ in pairs), sum(n["cpu_s"] for _, n in pairs)
+    return {"scenarios": len(pairs), "discrete_identical": len(pairs) - len(differ),
+            "json_identical": sum(b["trajectory"] == n["trajectory"] for b, n in pairs),
+            "differ": ", ".join(differ) or "-", "missing": len(base) + len(new) - 2 * len(pairs),
+            "cpu_s_base": cpu_base, "cpu_s_new": cpu_new, "cpu_ms_per_step_base": 1000 * cpu_base / steps,
+            "cpu_ms_per_step_new": 1000 * cpu_new / steps}
+
+
+def baseline_trajectory_runs(ref: str, levels: tuple[int, int] = (2, 2), workers: int = 1,
+                             numbers: tuple[int, ...] | None = None, planner: str = "default") -> list[dict]:
+    """`trajectory_runs` with commit ``ref``'s ``socialmdp`` (this benchmark, run on that code).
+
+    The commit is extracted with ``git archive`` into a temporary folder that goes first on the
+    path of a subprocess running this file; the planner ``planner`` is this benchmark's candidate.
+    """
+    with tempfile.TemporaryDirectory(prefix="planning_baseline_") as tmp:
+        archive = subprocess.run(["git", "-C", str(REPO), "archive", ref, "socialmdp"], check=True,
+                                 capture_output=True)
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        out = Path(tmp) / "runs.json"
+        cmd = [sys.executable, str(Path(__file__).resolve()), "--part", "trajectories", "--planners", planner,
+               "--levels", "/".join(map(str, levels)), "--workers", str(workers), "--runs", str(out)]
+        if numbers:
+            cmd += ["--numbers", ",".join(map(str, numbers))]
+        subprocess.run(cmd, check=True, cwd=tmp, env=dict(os.environ, PYTHONPATH=tmp),
+                       stdout=subprocess.DEVNULL)
+        return json.loads(out.read_text())
 
 
 def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> list[Scenario]:
@@ -173,7 +253,14 @@ def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> lis
 def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
                 steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
                 log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
-    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts."""
+    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts.
+
+    Per set and planner: ``cpu_s`` sums the episodes' seconds (wall clock inside each worker),
+    ``wall_s_all_planners`` is the set's wall time with every planner interleaved on ``workers``
+    processes, and
+    ``process_ms_per_step`` is the workers' CPU time per episode step (both robots' choices, graph
+    included), which a shared machine's load changes least.
+    """
     chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
     sets = {f"{len(chosen)} scenarios, levels {a}/{b}":
             [replace(s.with_levels(a, b), steps=steps) for s in chosen] for a, b in level_settings}
@@ -189,6 +276,8 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
             rows.append({"episodes": set_name, "planner": label, "n": len(per),
                          "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
                          "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
+                         "process_ms_per_step": 1000 * sum(p["process_s"] for p in per)
+                         / max(sum(p["steps"] for p in per), 1),
                          "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
                          "examples": ", ".join(frozen[:4]) or "-"})
     return rows
@@ -202,7 +291,8 @@ CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig(),
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "freezes"), default="decisions")
+    parser.add_argument("--part", choices=("decisions", "agreement", "freezes", "trajectories"),
+                        default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
     parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
@@ -210,19 +300,48 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
-    parser.add_argument("--planners", default=",".join(CANDIDATES), help="which of " + ", ".join(CANDIDATES))
+    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATES) + " (default: all; "
+                        "--part trajectories: one, default)")
     parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")
+    parser.add_argument("--against", help="--part trajectories: compare with the runs in this file")
+    parser.add_argument("--baseline", help="--part trajectories: git ref whose socialmdp runs the same "
+                        "scenarios first, to compare with")
     args = parser.parse_args(argv)
-    configs = {name: CANDIDATES[name] for name in args.planners.split(",")}
+    names = args.planners or (",".join(CANDIDATES) if args.part != "trajectories" else "default")
+    configs = {name: CANDIDATES[name] for name in names.split(",")}
+    settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
+    numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
     if args.part == "decisions":
         rows = [{"planner": name, **row} for name, config in configs.items() for row in decision_rows(config)]
     elif args.part == "agreement":
         rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
                               log=lambda line: print(line, flush=True),
                               pairings=tuple(args.pairings.split(",")))
+    elif args.part == "trajectories":
+        if len(configs) != 1 or len(settings) != 1:
+            parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
+        log = None if args.runs and not args.baseline and not args.against else print
+        t0, load = time.perf_counter(), os.getloadavg()[0]
+        base = None
+        if args.baseline:
+            base = baseline_trajectory_runs(args.baseline, settings[0], args.workers, numbers, names)
+        runs = trajectory_runs(next(iter(configs.values())), settings[0], 30, args.workers, numbers, log=log)
+        if args.runs:
+            with open(args.runs, "w") as f:
+                json.dump(runs, f)
+        if args.against:
+            with open(args.against) as f:
+                base = json.load(f)
+        if base is None:
+            return 0
+        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()
+        rows = [{"levels": args.levels, "planner": names, "base": args.baseline or Path(args.against).name,
+                 "code": code,
+                 **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
+                 "load_at_end": round(os.getloadavg()[0], 1), "wall_s": time.perf_counter() - t0}]
     else:
-        settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
-        numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
     for row in rows:
