@@ -44,6 +44,7 @@ import numpy as np
 
 from controllers.base import Controller
 from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
+from controllers.separation import SeparationGuard
 from controllers.tasks import GoTo, Hold, Push, Task
 
 ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_pitch", "wrist_roll", "tool_rotate")
@@ -101,6 +102,13 @@ class ArmGains:
         lift_footprint: Horizontal distance from the paddle's path within which the other arm's links must be
             passed over (the rolled wrist stands `plane_offset` aside), m.
         lift_clearance: Gap kept between the paddle's bottom and the other arm's links passed over, m.
+        separation: Least distance between this arm's collision geoms and another arm's (each as the
+            capsule holding it, `controllers.separation`) that a new joint reference may bring them to;
+            a reference nearer than that, and nearer than the present one, is not sent and the arm waits
+            (`ArmController._guarded`), m (0: no guard).
+        give_way_time: How long the lowest-ranked arm held by the guard waits before it goes on without
+            it for the rest of its task; the others wait 2, 3 or 4 times as long (`ArmController._patience`),
+            s.
     """
 
     max_speed: float
@@ -137,13 +145,15 @@ class ArmGains:
     max_lift: float
     lift_footprint: float
     lift_clearance: float
+    separation: float
+    give_way_time: float
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
-                     "damping", "position_tolerance", "goto_timeout", "push_timeout"):
+                     "damping", "position_tolerance", "goto_timeout", "push_timeout", "give_way_time"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        for name in ("plane_offset", "plane_side_switch", "lift_height"):
+        for name in ("plane_offset", "plane_side_switch", "lift_height", "separation"):
             if getattr(self, name) < 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be non-negative")
         for name in ("plane_offset_gate", "plane_offset_reach"):
@@ -214,6 +224,8 @@ class ArmController(Controller):
             it, since construction; the benchmark reads it.
         waypoint_task_done: Aligned with `waypoint_errors`: whether the waypoint's task ended done (False
             while it runs and when it failed: a blocked arm's lag is in `waypoint_errors` too).
+        unguarded_tasks: Tasks, since construction, that waited `ArmController._patience` for the other arm
+            and went on without the separation guard.
     """
 
     supported_tasks = (Hold, GoTo, Push)
@@ -222,6 +234,7 @@ class ArmController(Controller):
         self.gains = gains
         self.waypoint_errors: list[float] = []
         self.waypoint_task_done: list[bool] = []
+        self.unguarded_tasks = 0
         self._q_ref: np.ndarray | None = None
         self._ik: DifferentialIK | None = None
         super().__init__(robot_prefix, ARM_JOINTS, gains.push_timeout)
@@ -263,6 +276,8 @@ class ArmController(Controller):
         roots = model.body_rootid[model.geom_bodyid]
         self._other_geoms = np.flatnonzero(np.isin(roots, self._other_bases)
                                            & ((model.geom_contype != 0) | (model.geom_conaffinity != 0)))
+        self._guard = SeparationGuard(model, self._base_id, chain.qpos_ids, self._other_bases) \
+            if self._others and g.separation > 0.0 else None
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -294,6 +309,8 @@ class ArmController(Controller):
         self._retreat: np.ndarray | None = None
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._task_waypoints = 0
+        self._wait_since: float | None = None
+        self._unguarded = False
 
     def _finish(self) -> None:
         super()._finish()
@@ -307,6 +324,7 @@ class ArmController(Controller):
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self._q_ref = self._q(data)
+        self._unguarded = False
         self._q_start = self._q_ref.copy()
         self._lag_since: float | None = None
         self._last_time = float(data.time)
@@ -405,7 +423,7 @@ class ArmController(Controller):
             dt = max(0.0, float(data.time) - self._last_time)
             self._last_time = float(data.time)
             step = self.gains.max_joint_speed * dt
-            self._q_ref = self._q_ref + np.clip(self._retreat - self._q_ref, -step, step)
+            self._guarded(data, self._q_ref + np.clip(self._retreat - self._q_ref, -step, step))
             return self._q_ref.copy()
         dt = max(0.0, float(data.time) - self._last_time) if hasattr(self, "_last_time") else 0.0
         self._last_time = float(data.time)
@@ -415,8 +433,9 @@ class ArmController(Controller):
             self._hold = (pos - [0.0, 0.0, self._tilt_rise(rot)], face)
         point, face = self._hold
         rot, rise = self._posture(data, point[:2], face)
-        self._ik_toward(point + [0.0, 0.0, rise], rot, dt)
+        self._guarded(data, self._ik_toward(point + [0.0, 0.0, rise], rot, dt))
         return self._q_ref.copy()
+
 
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         dt = max(0.0, float(data.time) - self._last_time)
@@ -438,6 +457,7 @@ class ArmController(Controller):
         path = leg.end - self._leg_start
         length = float(np.linalg.norm(path))
         remaining = length - self._s
+        s_before = self._s
         # Trapezoidal profile: v <= speed, v <= v_prev + a dt, v <= sqrt(2 a d_remaining).
         self._v = min(leg.speed, self._v + g.max_accel * dt,
                       float(np.sqrt(2.0 * g.max_accel * max(remaining, 0.0))))
@@ -446,7 +466,10 @@ class ArmController(Controller):
         rot, rise = self._posture(data, ref[:2], leg.face)
         lift = np.array([0.0, 0.0, rise])
         ref = ref + lift
-        self._ik_toward(ref, rot, dt)
+        if not self._guarded(data, self._ik_toward(ref, rot, dt)):   # the reference waits where it was
+            self._s, self._v = s_before, 0.0
+            self._wait(data)
+            return
         if self._blocked(data, ref, pos):
             return
         if leg.pushing and self._lost(data):
@@ -648,14 +671,48 @@ class ArmController(Controller):
         box of half extents ``h`` (3,) below its centre is ``sum_i |rot[2, i]| h_i``."""
         return float(np.abs(rot[2]) @ self._paddle_half - self._paddle_half[2])
 
-    def _ik_toward(self, ref: np.ndarray, rot: np.ndarray, dt: float) -> None:
+    def _ik_toward(self, ref: np.ndarray, rot: np.ndarray, dt: float) -> np.ndarray:
+        """The next joint reference (6,) toward paddle position ``ref`` (3,) and rotation ``rot`` (3, 3): IK
+        steps from the present reference, each joint's change limited to `max_joint_speed` times ``dt``."""
         g = self.gains
         q = self._q_ref
         max_rot = max(g.max_rotation_rate * dt, 1e-3)
         for _ in range(g.ik_iterations):
             q, _ = self._ik.step(q, ref, rot, max_rotation_step=max_rot)
         step = np.clip(q - self._q_ref, -g.max_joint_speed * max(dt, 1e-3), g.max_joint_speed * max(dt, 1e-3))
-        self._q_ref = self._q_ref + step
+        return self._q_ref + step
+
+    def _guarded(self, data: mujoco.MjData, q: np.ndarray) -> bool:
+        """Makes ``q`` (6,) the joint reference unless it would bring this arm nearer to another arm than
+        `separation` and nearer than the present reference does (`controllers.separation`: both arms'
+        collision geoms as capsules, the other arm where it stands and at its own reference). A refused
+        step leaves the reference where it is and starts (or continues) the wait; a step away from the other
+        arm is always taken. Returns whether ``q`` was taken."""
+        if self._guard is not None and not self._unguarded and not np.array_equal(q, self._q_ref):
+            near = self._guard.distance(data, q)
+            if near < self.gains.separation and near < self._guard.distance(data, self._q_ref):
+                if self._wait_since is None:
+                    self._wait_since = float(data.time)
+                return False
+        self._q_ref = q
+        self._wait_since = None
+        return True
+
+    def _patience(self) -> float:
+        """How long (s) this arm waits for the other before it goes on without the guard: ``give_way_time *
+        (1 + 2 pushing + leading)``, where ``pushing`` says its task is a Push and ``leading`` that it is the
+        arm mounted first. So of two arms waiting for each other the one not pushing goes first, and of two
+        alike the arm mounted later, while the other still waits."""
+        leading = not bool(np.any(self._follows))
+        return self.gains.give_way_time * (1 + 2 * isinstance(self._task, Push) + leading)
+
+    def _wait(self, data: mujoco.MjData) -> None:
+        """Once the guard has held this arm (`_guarded`) for longer than `_patience`, the rest of the task
+        goes on without it (the standoff is one the two arms cannot resolve by waiting: the other arm rests in
+        the way, or waits too), counted in `unguarded_tasks`."""
+        if float(data.time) - self._wait_since > self._patience():
+            self._unguarded = True
+            self.unguarded_tasks += 1
 
     def _lost(self, data: mujoco.MjData) -> bool:
         """Whether the object has moved sideways off the paddle's line while pushing."""
