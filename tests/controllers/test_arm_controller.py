@@ -172,18 +172,24 @@ def test_a_short_budget_fails_as_spent(small_table):
 
 
 def _move_both(scene, moves, **gains):
-    """Both arms from the scene's start, one GoTo each per ``((yellow row, col), (red row, col))`` move;
-    every move must end done with both paddles in their cells. Returns the contact/limit monitor."""
+    """Both arms from the scene's start, one task each per ``((yellow row, col), (red row, col))`` move: a
+    GoTo to the cell, or a one-second Hold for None; every move must end done with both paddles in their
+    cells. Returns the contact/limit monitor."""
     model, data = scene.model, mujoco.MjData(scene.model)
     mujoco.mj_forward(model, data)
     _run.ctrls = [make_controller("arm", f"{a}/", **gains) for a in AGENTS]
     monitor = Monitor(model)
     layout = scene.layout
-    for yellow, red in moves:
-        res = _run(model, data, {"yellow": GoTo(*scene.cell_centers[layout.cell(*yellow)]),
-                                 "red": GoTo(*scene.cell_centers[layout.cell(*red)])}, monitor)
+    cells = list(layout.agent_cells)
+    for move in moves:
+        tasks = {}
+        for k, (agent, cell) in enumerate(zip(AGENTS, move, strict=True)):
+            if cell is not None:
+                cells[k] = layout.cell(*cell)
+            tasks[agent] = Hold(1.0) if cell is None else GoTo(*scene.cell_centers[cells[k]])
+        res = _run(model, data, tasks, monitor)
         assert res.statuses == (Status.DONE, Status.DONE), [c.failure_reason for c in _run.ctrls]
-        assert discretise(scene, data).cells[:2] == (layout.cell(*yellow), layout.cell(*red))
+        assert list(discretise(scene, data).cells[:2]) == cells
     return monitor
 
 
@@ -219,6 +225,26 @@ def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default
     with pytest.raises(AssertionError):   # at table height (no lift-over) the arms touch or block
         flat = _move_both(default_table, moves, lift_height=0.0)
         assert flat.arm_arm_contacts == 0
+
+
+RESTING_CROSSED = (((2, 2), (4, 1)), ((1, 2), (3, 1)), (None, (2, 1)), (None, (2, 0)), (None, (1, 0)),
+                   (None, None), (None, None))
+"""Yellow goes up column 2 to row 1 and rests; red comes up column 1 and left into row 1, column 0, its
+forearm across yellow's; then both rest (scenarios 43 and 45 at steps 18 and 19)."""
+
+
+def test_two_resting_arms_crossed_over_each_other_do_not_roll_into_each_other():
+    # While both rest, each keeps rolling its wrist by the side rule (`_plane_offset`) as the other's paddle
+    # settles: without the separation guard those rolls press the forearms together (40-60 control updates
+    # in each of the two rests); with it no reference step goes within `separation` of the other arm.
+    rows = [["."] * 10 for _ in range(10)]
+    for (r, c), symbol in {(3, 2): "Y", (5, 1): "R", (8, 4): "A", (1, 8): "L", (8, 7): "B", (1, 1): "T",
+                           (7, 8): "C"}.items():
+        rows[r][c] = symbol
+    scene = build_tabletop(parse_layout("\n".join("".join(row) for row in rows), name="resting_crossed"))
+    guarded = _move_both(scene, RESTING_CROSSED)
+    assert guarded.arm_arm_contacts == 0 and guarded.limit_violations == 0
+    assert _move_both(scene, RESTING_CROSSED, separation=0.0).arm_arm_contacts > 0
 
 
 def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
