@@ -12,9 +12,10 @@ What it measures (``python -m benchmarks.arm_bench [--scenarios 1,4,...] [--step
   lag counts in the first); at every control update (frames at 50 Hz): joint-limit violations (any arm
   joint more than `LIMIT_TOLERANCE` past its range), updates with a contact between the two arms, updates
   with an arm link other than the paddle touching the table, and the deepest paddle-table penetration.
-- **speed**: one episode (scenario `SPEED_SCENARIO`) without frames: simulated seconds per wall second of
-  the physics loop (controllers, bridge, discretisation; planning excluded), and bare ``mj_step`` of the same
-  model over the same simulated time, alternating, `SPEED_REPEATS` times.
+- **speed**: one episode (scenario `SPEED_SCENARIO`) without frames: simulated seconds per wall second and
+  per CPU second of the physics loop (controllers, bridge, discretisation; planning excluded), and bare
+  ``mj_step`` of the same model over the same simulated time, alternating, `SPEED_REPEATS` times. The
+  target is checked on the CPU-time factor (the machine is shared).
 - **render**: `socialmdp.stimuli.render.FrameRenderer` against a bare ``mujoco.Renderer`` set up by hand the
   same way, on the tabletop scene (`benchmarks.render_bench.side_by_side`), stimulus preset, 640x480,
   camera `stage`.
@@ -30,12 +31,14 @@ from __future__ import annotations
 from socialmdp.stimuli import gl  # noqa: F401
 
 import argparse
+import contextlib
 import functools
 import json
 import multiprocessing
 import os
 import time
 from pathlib import Path
+from collections.abc import Iterator
 from typing import Any
 
 import mujoco
@@ -45,6 +48,7 @@ from benchmarks.render_bench import side_by_side
 from controllers.arm import ARM_JOINTS
 from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
+from socialmdp.physical.episode import PhysicalWorld
 from socialmdp.physical.tabletop import build_tabletop
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import PhysicsSettings, RenderSettings, RobotSpec, Settings
@@ -213,26 +217,58 @@ def episode_rows(numbers: tuple[int, ...], steps: int = STEPS, workers: int = 1)
     return rows + [total]
 
 
+@contextlib.contextmanager
+def _loop_cpu_seconds() -> Iterator[list[float]]:
+    """CPU seconds of this process spent in `PhysicalWorld.execute` (the span the episode's wall seconds
+    time: controllers, bridge, physics; planning excluded) while the block runs, in the yielded list's one
+    element (the method is wrapped for the block and restored after)."""
+    total = [0.0]
+    original = PhysicalWorld.execute
+
+    def timed(self: PhysicalWorld, *args: Any, **kwargs: Any) -> Any:
+        start = time.process_time()
+        try:
+            return original(self, *args, **kwargs)
+        finally:
+            total[0] += time.process_time() - start
+
+    PhysicalWorld.execute = timed
+    try:
+        yield total
+    finally:
+        PhysicalWorld.execute = original
+
+
 def speed_row(number: int = SPEED_SCENARIO, steps: int = SPEED_STEPS) -> dict[str, Any]:
-    """Physics loop of an arm episode against bare ``mj_step`` over the same simulated time, alternating."""
-    loop, bare = [], []
+    """Physics loop of an arm episode against bare ``mj_step`` over the same simulated time, alternating.
+
+    Simulated seconds per wall second, and per CPU second of this process (`time.process_time`: on a shared
+    machine the wall-clock factor measures the load as much as the code); the target is checked on the
+    CPU-time factor, the best of `SPEED_REPEATS`.
+    """
+    loop, bare, loop_cpu, bare_cpu = [], [], [], []
     scene = build_tabletop(paper_scenario(number).layout)
     for _ in range(SPEED_REPEATS):
-        traj = run_physical(paper_scenario(number), _settings(steps, frames=False))
+        with _loop_cpu_seconds() as cpu:
+            traj = run_physical(paper_scenario(number), _settings(steps, frames=False))
         sim, wall = traj.physical["sim_time"], sum(traj.wall_seconds)
         loop.append(sim / wall)
+        loop_cpu.append(sim / cpu[0])
         data = mujoco.MjData(scene.model)
         data.ctrl[:] = data.qpos[scene.model.jnt_qposadr[scene.model.actuator_trnid[:, 0]]]
         n = round(sim / scene.model.opt.timestep)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         mujoco.mj_step(scene.model, data, nstep=n)
         bare.append(sim / (time.perf_counter() - t0))
+        bare_cpu.append(sim / (time.process_time() - c0))
     return {"part": "speed", "scenario": number, "steps": steps, "sim_seconds": round(sim, 1),
             "loop_realtime_factor": round(max(loop), 1),
             "loop_realtime_median": round(float(np.median(loop)), 1),
+            "loop_cpu_realtime_factor": round(max(loop_cpu), 1),
             "bare_mj_step_realtime_factor": round(max(bare), 1),
             "loop_over_bare": round(float(np.median(np.array(bare) / np.array(loop))), 2),
-            "target": SPEED_TARGET, "ok": max(loop) >= SPEED_TARGET, "load": round(os.getloadavg()[0], 1)}
+            "loop_over_bare_cpu": round(float(np.median(np.array(bare_cpu) / np.array(loop_cpu))), 2),
+            "target": SPEED_TARGET, "ok": max(loop_cpu) >= SPEED_TARGET, "load": round(os.getloadavg()[0], 1)}
 
 
 def render_row(width: int = 640, height: int = 480, frames: int = 30) -> dict[str, Any]:
@@ -263,8 +299,10 @@ def _targets_text(total: dict[str, Any], speed: dict[str, Any] | None, render: d
                f"episodes with arm-arm contact {total.get('episodes_with_arm_arm_contact')} of "
                f"{total.get('episodes')} (target 0)")]
     if speed is not None:
-        checks.append((speed["ok"], f"loop {speed['loop_realtime_factor']}x real time "
-                                    f"(target {SPEED_TARGET}x)"))
+        cpu = speed.get("loop_cpu_realtime_factor")
+        per_cpu = f", {cpu}x per CPU second" if cpu is not None else ""
+        checks.append((speed["ok"], f"loop {speed['loop_realtime_factor']}x real time by the wall clock"
+                                    f"{per_cpu} (target {SPEED_TARGET}x)"))
     if render is not None:
         checks.append((render["ok"], f"rendering {render['ratio']}x bare (target {RENDER_TARGET}x)"))
     for ok, text in checks:
@@ -293,7 +331,9 @@ def section() -> str:
             "Cartesian reference reaches it (mm). Limits, contacts: counted at every control update (50 Hz). "
             "`blocked_tasks`: tasks that failed because the paddle lagged its reference (touching the other "
             "arm, mostly). Speed: the physics loop without frames against bare `mj_step`, same model and "
-            "simulated time. Rendering: FrameRenderer against bare `mujoco.Renderer` on the tabletop scene. "
+            "simulated time, by the wall clock and per CPU second of the loop (the target is checked on the "
+            "latter: the machine is shared). Rendering: FrameRenderer against bare `mujoco.Renderer` on the "
+            "tabletop scene. "
             "Command: `python -m benchmarks.run --only arm` (or `python -m benchmarks.arm_bench`). "
             f"Load average {total.get('load_at_start')} at the start of the episodes and "
             f"{total.get('load_at_end')} at the end. " + (note + " " if note else "")

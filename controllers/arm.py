@@ -28,6 +28,15 @@ follows the other's side); the paddle rises to keep its lowest corner at the wor
 Holding does the same with the paddle fixed. A move (a GoTo, or a push's approach) that would make the
 planes change sides while the arms are in each other's way lifts over the other arm (`_lift_over`).
 
+Separation guard: every new joint reference, of a task or of a resting arm, is first checked against the other
+arms (`controllers.separation`: both arms' collision geoms as capsules, the other where it stands and at its
+own joint reference, read from its servo commands). A reference that would bring the arms nearer than
+`separation`, and nearer than the present one, is not sent: the arm waits where it is (a step away is always
+taken). A task that waits longer than its patience (`_patience`: the arm not pushing, then the arm mounted
+later, waits least) goes on without the guard for the rest of the task: waiting resolves two arms moving at
+once and keeps resting arms from rolling into each other, but not a move whose path goes through a resting
+arm, which would otherwise wait until its time budget ran out.
+
 A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
 arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
 does not arrive within `settle_timeout` of the reference reaching a leg's end. A failed arm then moves its
