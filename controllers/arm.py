@@ -445,7 +445,6 @@ class ArmController(Controller):
         self._guarded(data, self._ik_toward(point + [0.0, 0.0, rise], rot, dt))
         return self._q_ref.copy()
 
-
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         dt = max(0.0, float(data.time) - self._last_time)
         self._last_time = float(data.time)
