@@ -9,7 +9,7 @@ settings, seed and number of steps, that robot's social goal set to neutral. The
 cached under ``<set>/signatures/runs``, so a second check of the same set runs nothing.
 
 ``socialmdp render --check-signatures`` and ``socialmdp demo`` call `check_stimuli` after rendering;
-``socialmdp signatures --stimuli DIR`` checks a set rendered before.
+``socialmdp check DIR`` checks a set rendered before.
 """
 
 from __future__ import annotations
