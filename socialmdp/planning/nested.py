@@ -203,7 +203,7 @@ class NestedPlanner:
         still = here == home[None, :]                                     # [N, K] unmoved
         code = still @ (1 << np.arange(len(columns)))                     # [N] subset id
         Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
-        for subset in np.unique(code):
+        for subset in np.flatnonzero(np.bincount(code, minlength=1)):     # the subsets present
             rows = np.flatnonzero(code == subset)
             blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
             gv = goal_values(self.layout, goal, params, blocked)
