@@ -2,8 +2,17 @@
 
 import copy
 import json
+import subprocess
 
-from benchmarks.planning_bench import compare_trajectories, discrete, trajectory_runs
+import pytest
+
+from benchmarks.planning_bench import (
+    REPO,
+    baseline_trajectory_runs,
+    compare_trajectories,
+    discrete,
+    trajectory_runs,
+)
 from socialmdp.planning.nested import PlannerConfig
 
 
@@ -34,3 +43,13 @@ def test_a_real_run_is_identical_to_itself():
     assert compare_trajectories(runs, copy.deepcopy(runs))["json_identical"] == 1
     saved = json.loads(json.dumps(runs))                              # tuples become lists in a file
     assert compare_trajectories(saved, runs)["json_identical"] == 1
+
+
+def test_a_commits_code_runs_the_same_scenarios_in_a_subprocess():
+    """`--baseline REF`: the committed code (HEAD) runs scenario 35 (levels 0/0) as the code here does."""
+    if subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True).returncode:
+        pytest.skip("not a git checkout")
+    base = baseline_trajectory_runs("HEAD", (0, 0), numbers=(35,))
+    here = trajectory_runs(PlannerConfig(), (0, 0), numbers=(35,))
+    assert [r["name"] for r in base] == ["scenario 35"]
+    assert compare_trajectories(base, here)["discrete_identical"] == 1

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from socialmdp.planning.agent import hypothesis_space
-from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import AgentType, SocialGoal, default_goals
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig, model_key
+from socialmdp.rewards import AgentType, RewardParams, SocialGoal, default_goals
 from tests.planning.worlds import SWAP
 
 
@@ -35,3 +35,15 @@ def test_level3_distinguishes_what_level1_cannot():
     np.testing.assert_allclose(planner.other_policy(1, 0, own, coop),
                                planner.other_policy(1, 0, own, conflict))
     assert not np.allclose(planner.other_policy(3, 0, own, coop), planner.other_policy(3, 0, own, conflict))
+
+
+def test_model_keys_name_coinciding_mdps_alike_and_are_cached():
+    goals = default_goals(SWAP)
+    own = AgentType(goals[0], SocialGoal.NONE)
+    coop, conflict = AgentType(goals[1], SocialGoal.COOPERATION), AgentType(goals[1], SocialGoal.CONFLICT)
+    params = RewardParams()
+    # a level-0 robot's social goal changes nothing (Table I), so the two level-0 models coincide
+    assert model_key(0, 1, coop, own, params) == model_key(0, 1, conflict, own, params)
+    assert model_key(0, 1, coop, own, params) is model_key(0, 1, coop, own, params)
+    assert model_key(2, 1, coop, own, params) != model_key(2, 1, conflict, own, params)
+    assert model_key(1, 0, own, coop, params)[2] == model_key(0, 1, coop, own, params)
