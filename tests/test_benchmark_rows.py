@@ -29,3 +29,15 @@ def test_rows_read_from_files_say_when_they_were_measured(tmp_path, monkeypatch)
     assert "agree.json" in rows_note("SOME_ROWS") and "UTC" in rows_note("SOME_ROWS")
     monkeypatch.delenv("SOME_ROWS")
     assert rows_note("SOME_ROWS") == ""
+
+
+def test_the_identity_table_appears_only_with_its_rows(tmp_path, monkeypatch):
+    from benchmarks.run import identity_part
+
+    monkeypatch.delenv("IDENTITY_ROWS", raising=False)
+    assert identity_part() == []
+    part = tmp_path / "identity.json"
+    part.write_text(json.dumps([{"levels": "2/2", "discrete_identical": 72, "cpu_ms_per_step_new": 54.4}]))
+    monkeypatch.setenv("IDENTITY_ROWS", str(part))
+    text = "\n".join(identity_part())
+    assert "| 2/2 | 72 | 54.4 |" in text and "identity.json" in text
