@@ -323,6 +323,8 @@ def main(argv: list[str] | None = None) -> int:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
         log = None if args.runs and not args.baseline and not args.against else print
         t0, load = time.perf_counter(), os.getloadavg()[0]
+        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()                 # the commit this code was at
         base = None
         if args.baseline:
             base = baseline_trajectory_runs(args.baseline, settings[0], args.workers, numbers, names)
@@ -335,8 +337,6 @@ def main(argv: list[str] | None = None) -> int:
                 base = json.load(f)
         if base is None:
             return 0
-        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True).stdout.strip()
         rows = [{"levels": args.levels, "planner": names, "base": args.baseline or Path(args.against).name,
                  "code": code,
                  **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
