@@ -43,25 +43,29 @@ LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
                   levels: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[dict[str, Any]]:
-    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1."""
+    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1:
+    wall clock (``*_s``) and this process's CPU time (``*_cpu_s``, which a shared machine's load changes
+    least)."""
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
         agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
-        seconds, states = [], []
+        seconds, cpu, states = [], [], []
         for _ in range(steps):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             planner = NestedPlanner(scenario.layout, cells, config)
             a_y = agents[0].act(planner)
             seconds.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             states.append(planner.graph.n_states)
             a_r = agents[1].act(planner)
             agents[0].observe(a_r)
             agents[1].observe(a_y)
             cells = step(scenario.layout, cells, (a_y, a_r))
         rows.append({"level": level, "decisions": steps, "median_s": statistics.median(seconds),
-                     "max_s": max(seconds), "first_s": seconds[0], "graph_states_max": max(states),
+                     "max_s": max(seconds), "first_s": seconds[0], "median_cpu_s": statistics.median(cpu),
+                     "max_cpu_s": max(cpu), "graph_states_max": max(states),
                      "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
     return rows
 

@@ -116,7 +116,8 @@ def decisions_section() -> str:
         "## Planning: seconds per decision\n",
         "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
         "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
-        f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
+        "includes the lone-pursuit solves. *_s: wall clock; *_cpu_s: the process's CPU time (on a shared "
+        f"machine the steadier figure). Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
         "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB."
         f"{rows_note('DECISION_ROWS', 'planning_bench --part decisions --json F')}\n",
         table(rows)])
