@@ -272,7 +272,7 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
         sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
     rows = []
     for set_name, scenarios in sets.items():
-        t0 = time.perf_counter()
+        t0, load = time.perf_counter(), os.getloadavg()[0]
         per_planner = run_episodes(scenarios, configs, workers, log=log)
         wall = time.perf_counter() - t0
         for label, per in per_planner.items():
@@ -282,7 +282,9 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
                          "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
                          "process_ms_per_step": 1000 * sum(p["process_s"] for p in per)
                          / max(sum(p["steps"] for p in per), 1),
-                         "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
+                         "workers": workers, "load_at_start": round(load, 1),
+                         "load_at_end": round(os.getloadavg()[0], 1),
+                         "max_decision_s": max(p["max_decision_s"] for p in per),
                          "examples": ", ".join(frozen[:4]) or "-"})
     return rows
 

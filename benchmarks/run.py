@@ -161,11 +161,12 @@ def identity_part() -> list[str]:
         return []
     return [
         "Faster without changing a decision: the 72 scenarios (30 steps, seed 0) under a base commit's code "
-        "and this one's, one worker each, one after the other: discrete_identical counts the scenarios whose "
-        "cells and actions are the same at every step, json_identical those whose whole trajectory JSON "
-        "(beliefs to the last digit) is; cpu_ms_per_step is CPU time per step (both robots' choices, graph "
-        "included)." + rows_note("IDENTITY_ROWS", "planning_bench --part trajectories --levels 2/2 "
-                                 "--baseline REF --json F"),
+        "and under this code (`code`, on `workers` processes; wall_s and the load are this code's run): "
+        "discrete_identical counts the scenarios whose cells and actions are the same at every step, "
+        "json_identical those whose whole trajectory JSON (beliefs to the last digit) is; cpu_ms_per_step "
+        "is CPU time per step (both robots' choices, graph included)."
+        + rows_note("IDENTITY_ROWS", "planning_bench --part trajectories --levels L --baseline REF --json F")
+        + "\n",
         table(measured_rows("IDENTITY_ROWS", list))]
 
 
