@@ -43,25 +43,29 @@ LEVEL_SETTINGS = ((2, 1), (2, 2))
 
 def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
                   levels: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[dict[str, Any]]:
-    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1."""
+    """Seconds per yellow decision (graph build included) along scenario 35, per level, red at level 1:
+    wall clock (``*_s``) and this process's CPU time (``*_cpu_s``, which a shared machine's load changes
+    least)."""
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
         agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
-        seconds, states = [], []
+        seconds, cpu, states = [], [], []
         for _ in range(steps):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             planner = NestedPlanner(scenario.layout, cells, config)
             a_y = agents[0].act(planner)
             seconds.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             states.append(planner.graph.n_states)
             a_r = agents[1].act(planner)
             agents[0].observe(a_r)
             agents[1].observe(a_y)
             cells = step(scenario.layout, cells, (a_y, a_r))
         rows.append({"level": level, "decisions": steps, "median_s": statistics.median(seconds),
-                     "max_s": max(seconds), "first_s": seconds[0], "graph_states_max": max(states),
+                     "max_s": max(seconds), "first_s": seconds[0], "median_cpu_s": statistics.median(cpu),
+                     "max_cpu_s": max(cpu), "graph_states_max": max(states),
                      "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024})
     return rows
 
@@ -268,7 +272,7 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
         sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
     rows = []
     for set_name, scenarios in sets.items():
-        t0 = time.perf_counter()
+        t0, load = time.perf_counter(), os.getloadavg()[0]
         per_planner = run_episodes(scenarios, configs, workers, log=log)
         wall = time.perf_counter() - t0
         for label, per in per_planner.items():
@@ -278,7 +282,9 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
                          "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
                          "process_ms_per_step": 1000 * sum(p["process_s"] for p in per)
                          / max(sum(p["steps"] for p in per), 1),
-                         "workers": workers, "max_decision_s": max(p["max_decision_s"] for p in per),
+                         "workers": workers, "load_at_start": round(load, 1),
+                         "load_at_end": round(os.getloadavg()[0], 1),
+                         "max_decision_s": max(p["max_decision_s"] for p in per),
                          "examples": ", ".join(frozen[:4]) or "-"})
     return rows
 
@@ -323,6 +329,8 @@ def main(argv: list[str] | None = None) -> int:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
         log = None if args.runs and not args.baseline and not args.against else print
         t0, load = time.perf_counter(), os.getloadavg()[0]
+        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()                 # the commit this code was at
         base = None
         if args.baseline:
             base = baseline_trajectory_runs(args.baseline, settings[0], args.workers, numbers, names)
@@ -335,8 +343,6 @@ def main(argv: list[str] | None = None) -> int:
                 base = json.load(f)
         if base is None:
             return 0
-        code = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True).stdout.strip()
         rows = [{"levels": args.levels, "planner": names, "base": args.baseline or Path(args.against).name,
                  "code": code,
                  **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),

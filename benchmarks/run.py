@@ -116,7 +116,8 @@ def decisions_section() -> str:
         "## Planning: seconds per decision\n",
         "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
         "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
-        f"includes the lone-pursuit solves. Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
+        "includes the lone-pursuit solves. *_s: wall clock; *_cpu_s: the process's CPU time (on a shared "
+        f"machine the steadier figure). Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
         "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB."
         f"{rows_note('DECISION_ROWS', 'planning_bench --part decisions --json F')}\n",
         table(rows)])
@@ -160,11 +161,12 @@ def identity_part() -> list[str]:
         return []
     return [
         "Faster without changing a decision: the 72 scenarios (30 steps, seed 0) under a base commit's code "
-        "and this one's, one worker each, one after the other: discrete_identical counts the scenarios whose "
-        "cells and actions are the same at every step, json_identical those whose whole trajectory JSON "
-        "(beliefs to the last digit) is; cpu_ms_per_step is CPU time per step (both robots' choices, graph "
-        "included)." + rows_note("IDENTITY_ROWS", "planning_bench --part trajectories --levels 2/2 "
-                                 "--baseline REF --json F"),
+        "and under this code (`code`, on `workers` processes; wall_s and the load are this code's run): "
+        "discrete_identical counts the scenarios whose cells and actions are the same at every step, "
+        "json_identical those whose whole trajectory JSON (beliefs to the last digit) is; cpu_ms_per_step "
+        "is CPU time per step (both robots' choices, graph included)."
+        + rows_note("IDENTITY_ROWS", "planning_bench --part trajectories --levels L --baseline REF --json F")
+        + "\n",
         table(measured_rows("IDENTITY_ROWS", list))]
 
 
