@@ -53,7 +53,7 @@ import numpy as np
 
 from controllers.base import Controller
 from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
-from controllers.separation import SeparationGuard
+from controllers.separation import SeparationGuard, segment_distances
 from controllers.tasks import GoTo, Hold, Push, Task
 
 ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_pitch", "wrist_roll", "tool_rotate")
@@ -174,25 +174,16 @@ class ArmGains:
 
 def segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
     """Distance between the plane segment ``a0``-``a1`` ((2,) each) and each segment ``b0[k]``-``b1[k]``
-    ((k, 2) each): 0 where they cross, else the least distance of an end point from the other segment.
+    ((k, 2) each): 0 where they cross (`controllers.separation.segment_distances` in the plane z = 0).
 
     Returns:
         (k,) distances.
     """
-    a0, a1 = np.broadcast_to(a0, b0.shape), np.broadcast_to(a1, b0.shape)
+    def lift(p: np.ndarray) -> np.ndarray:                      # (k, 2) -> (k, 3) at z = 0
+        p = np.broadcast_to(p, b0.shape)
+        return np.concatenate([p, np.zeros((p.shape[0], 1))], axis=1)
 
-    def to_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
-        d = s1 - s0
-        t = np.clip(np.einsum("kj,kj->k", p - s0, d) / np.maximum(np.einsum("kj,kj->k", d, d), 1e-18), 0, 1)
-        return np.linalg.norm(p - s0 - t[:, None] * d, axis=1)
-
-    def cross(o: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:   # z of (p - o) x (q - o)
-        return (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])
-
-    crossing = ((cross(a0, a1, b0) * cross(a0, a1, b1) < 0) & (cross(b0, b1, a0) * cross(b0, b1, a1) < 0))
-    ends = np.min([to_segment(a0, b0, b1), to_segment(a1, b0, b1), to_segment(b0, a0, a1),
-                   to_segment(b1, a0, a1)], axis=0)
-    return np.where(crossing, 0.0, ends)
+    return segment_distances(lift(a0), lift(a1), lift(b0), lift(b1))
 
 
 @dataclass(frozen=True)
