@@ -131,14 +131,19 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
             "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
 
 
+def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
+                   ) -> tuple[Any, float, float]:
+    """One discrete episode with a trajectory record: ``(trajectory, wall seconds, CPU seconds)``."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    recorder = TrajectoryRecorder(freeze_k=k)
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
+    return recorder.trajectory, time.perf_counter() - t0, time.process_time() - c0
+
+
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
-    t0, c0 = time.perf_counter(), time.process_time()
-    trajectory = TrajectoryRecorder(freeze_k=k)
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
-    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (trajectory,))
-    seconds, process = time.perf_counter() - t0, time.process_time() - c0
-    traj = trajectory.trajectory
+    traj, seconds, process = _timed_episode(scenario, config, k)
     freezes = traj.freezes
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
@@ -165,12 +170,9 @@ def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], w
 def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
     """One episode's trajectory JSON (`Trajectory.to_dict` without timings), with its CPU and wall seconds."""
     scenario, config = job
-    t0, c0 = time.perf_counter(), time.process_time()
-    recorder = TrajectoryRecorder()
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
-    run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
-    return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": time.process_time() - c0,
-            "seconds": time.perf_counter() - t0, "trajectory": recorder.trajectory.to_dict(timings=False)}
+    traj, seconds, process = _timed_episode(scenario, config)
+    return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": process,
+            "seconds": seconds, "trajectory": traj.to_dict(timings=False)}
 
 
 def trajectory_runs(config: PlannerConfig = PlannerConfig(), levels: tuple[int, int] = (2, 2),
