@@ -124,7 +124,7 @@ def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:
     shared = {stem: group for group in shared_trajectories((stem, ep) for stem, ep, _ in stimuli)
               for stem in group}
     result = [replace(c, same_as=tuple(s for s in shared.get(c.stem, ()) if s != c.stem))
-              for c in (checks[i] for i in range(len(stimuli)))]
+              for c in (checks[i] for i in sorted(checks))]
     write_report(result, out_dir / CHECK_DIR)
     return result
 

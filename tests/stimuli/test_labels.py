@@ -13,9 +13,10 @@ from socialmdp.inference.signatures_cli import paper_cases, run_all  # noqa: E40
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.scenarios import paper_scenario  # noqa: E402
 from socialmdp.settings import RenderSettings, ScenarioChoice  # noqa: E402
-from socialmdp.stimuli import labels, render_cli  # noqa: E402
+from socialmdp.stimuli import labels  # noqa: E402
 from socialmdp.stimuli.batch import run_batch  # noqa: E402
 from socialmdp.stimuli.stimulus import scenario_jobs, stimulus_settings  # noqa: E402
+from tests.stimuli.test_render_cli import parser  # noqa: E402
 
 pytestmark = pytest.mark.render
 
@@ -93,8 +94,7 @@ def test_the_report_has_a_line_per_stimulus_and_a_row_per_robot(rendered, tmp_pa
 
 def test_check_command_exit_status_says_whether_every_video_shows(rendered, tmp_path, capsys):
     out = copy_set(rendered, tmp_path)
-    top = render_cli_parser()
-    args = top.parse_args(["check", str(out), "--workers", "1"])
+    args = parser().parse_args(["check", str(out), "--workers", "1"])
     status = args.func(args)
     shows = all(c.shows for c in labels.check_stimuli(out))
     assert status == (0 if shows else 1)
@@ -102,10 +102,10 @@ def test_check_command_exit_status_says_whether_every_video_shows(rendered, tmp_
 
 
 def test_check_refuses_a_folder_without_stimuli(tmp_path):
-    args = render_cli_parser().parse_args(["check", str(tmp_path)])
+    args = parser().parse_args(["check", str(tmp_path)])
     with pytest.raises(ValueError, match="manifest.json"):
         args.func(args)
-    args = render_cli_parser().parse_args(["check", str(tmp_path / "nowhere")])
+    args = parser().parse_args(["check", str(tmp_path / "nowhere")])
     with pytest.raises(ValueError, match="not a folder"):
         args.func(args)
 
@@ -113,14 +113,6 @@ def test_check_refuses_a_folder_without_stimuli(tmp_path):
 def test_a_sidecar_without_a_scenario_is_refused():
     with pytest.raises(ValueError, match="'scenario'"):
         labels.sidecar_episode({"steps": []})
-
-
-def render_cli_parser():
-    import argparse
-
-    top = argparse.ArgumentParser(prog="socialmdp")
-    render_cli.add_render_parsers(top.add_subparsers(dest="command", required=True))
-    return top
 
 
 def test_stimuli_that_are_the_same_video_under_two_labels_are_named(rendered, tmp_path):
