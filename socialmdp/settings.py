@@ -352,6 +352,12 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
                    default=planner.leaf_robot_obstacle,
                    help="values beyond the search treat the other robot, where the search left it, "
                         "as an obstacle")
+    g.add_argument("--inert-hazard", type=float, default=planner.inert_hazard,
+                   help="per-step probability that the other robot stops for good, which the acting "
+                        "robot infers from its no-ops (0: the other is always as modelled)")
+    g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
+                   help="the fast solver values a state the robots leave unchanged (waiting) in closed "
+                        "form, as staying for ever, in every backup")
 
 
 def _parse_delta(text: str) -> float | None:
@@ -434,7 +440,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
                           delta=args.delta)
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
-                         leaf_robot_obstacle=args.leaf_robot_obstacle)
+                         leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
+                         closed_loops=args.closed_loops)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

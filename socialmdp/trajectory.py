@@ -28,7 +28,8 @@ class StepRecord:
         cells: State before the actions, ``(yellow, red, *objects)``.
         actions: ``(yellow, red)`` action indices.
         beliefs: Per robot name, its posterior after seeing this step's actions: ``{"social":
-            {goal: p}, "goal": {label: p}, "joint": [p per hypothesis]}``, or None at level 0.
+            {goal: p}, "goal": {label: p}, "joint": [p per hypothesis]}`` (and ``"inert"``, the posterior
+            that the other has stopped, when the planner entertains it), or None at level 0.
         seconds: Per robot, the seconds its decision took (graph building excluded).
         graph_seconds: Seconds spent building the shared state graph.
         graph_states: Size of that graph.
@@ -55,6 +56,8 @@ class StepRecord:
             beliefs[agent.name] = None if b is None else {
                 "social": b.social_marginal(), "goal": b.goal_marginal(),
                 "joint": [round(float(p), 10) for p in b.probs]}
+            if b is not None and b.inert is not None:
+                beliefs[agent.name]["inert"] = round(float(b.inert), 10)
         return cls(t, tuple(int(c) for c in cells), decision.actions, beliefs, decision.seconds,
                    decision.graph_seconds, decision.graph_states, physical)
 

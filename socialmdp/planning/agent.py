@@ -43,10 +43,13 @@ class Belief:
     Attributes:
         hypotheses: The candidate types, length H.
         probs: ``[H]`` probabilities.
+        inert: The posterior that the other has stopped for good (`PlannerConfig.inert_hazard`), None
+            when that is not entertained.
     """
 
     hypotheses: list[AgentType]
     probs: np.ndarray
+    inert: float | None = None
 
     @classmethod
     def uniform(cls, hypotheses: list[AgentType]) -> Belief:
@@ -111,6 +114,8 @@ class SocialAgent:
         self.rng = np.random.default_rng(self.seed)
         if self.level >= 1:
             self.belief = Belief.uniform(hypothesis_space(self.goals, self.socials))
+            if self.config.inert_hazard > 0:
+                self.belief.inert = self.config.inert_hazard
 
     @property
     def name(self) -> str:
@@ -123,7 +128,8 @@ class SocialAgent:
         if self.level == 0:
             return planner.level0_q(self.index, self.agent_type)[state], None
         Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
-                                         self.belief.hypotheses, self.belief.probs, state)
+                                         self.belief.hypotheses, self.belief.probs, state,
+                                         self.belief.inert or 0.0)
         return Q[state], predicted
 
     def consider(self, planner: NestedPlanner) -> np.ndarray:
@@ -169,7 +175,19 @@ class SocialAgent:
         predicted = self._predicted[:, other_action]
         floor = self.lapse / N_ACTIONS
         like = np.where(np.isnan(predicted), floor, (1 - self.lapse) * predicted + floor)
+        if self.belief.inert is not None:
+            self._update_inert(float(self.belief.probs @ like), other_action)
         self.belief.update(like)
+
+    def _update_inert(self, like_model: float, other_action: int) -> None:
+        """The posterior that the other has stopped for good, a two-state hidden Markov filter: Bayes
+        with the likelihood of its action as modelled (``like_model``, under the belief before this
+        update) against ``1[no-op]`` (a robot that has stopped never moves: one move refutes it), then
+        the switch's hazard for the next step."""
+        like_inert = float(other_action == NOOP)
+        w = self.belief.inert
+        w = w * like_inert / (w * like_inert + (1 - w) * like_model)
+        self.belief.inert = w + (1 - w) * self.config.inert_hazard
 
 
 def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],

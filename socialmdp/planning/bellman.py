@@ -66,8 +66,28 @@ def gather(V: np.ndarray, succ: np.ndarray) -> np.ndarray:
     return V[succ]
 
 
+def loop_probability(succ: np.ndarray, pi_j: np.ndarray) -> np.ndarray:
+    """``p[s, a_i] = sum_j pi_j[s, a_j] 1[succ[s, a_i, a_j] = s]``: the chance of coming back to s at once
+    (e.g. both robots waiting), ``[M, A]`` for the ``M = succ.shape[0]`` interior states."""
+    home = succ == np.arange(succ.shape[0])[:, None, None]
+    return np.einsum("sij,sj->si", home, pi_j)
+
+
+def close_loops(Q: np.ndarray, V: np.ndarray, p: np.ndarray, gamma: float) -> np.ndarray:
+    """A backup ``Q [M, A]`` with each state's self-loop solved in closed form.
+
+    ``Q[s, a] = c[s, a] + gamma p[s, a] V[s]``, where ``c`` is the rest of the backup, has the fixed point
+    ``V*(s) = max_a c[s, a] / (1 - gamma p[s, a])`` in ``V[s]``; returns ``c + gamma p V*``. A state that
+    the modelled robots leave unchanged is thus valued as staying for ever, not by a lookahead one step
+    shallower than its other actions'."""
+    m = Q.shape[0]
+    c = Q - gamma * p * V[:m, None]
+    v_star = row_max(c / (1.0 - gamma * p))
+    return c + gamma * p * v_star[:, None]
+
+
 def finite_horizon_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, leaf_values: np.ndarray,
-                     gamma: float, sweeps: int) -> np.ndarray:
+                     gamma: float, sweeps: int, closed_loops: bool = False) -> np.ndarray:
     """Q of the interior states after ``sweeps`` backups from ``V = leaf_values``, leaves held there.
 
     The states are ``N = leaf_values.size``; the first ``M = succ.shape[0]`` are interior (their
@@ -83,14 +103,20 @@ def finite_horizon_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, leaf_
         leaf_values: ``[N]`` values beyond the horizon (used as the initial V everywhere).
         gamma: Discount.
         sweeps: Number of backups (the horizon).
+        closed_loops: Solve each state's self-loop in closed form in every backup (`close_loops`).
 
     Returns:
         ``[M, A]`` Q values of the interior states.
     """
     m = succ.shape[0]
+    p = loop_probability(succ, pi_j) if closed_loops else None
     V = leaf_values.astype(float).copy()
     Q = backup(V, succ, Rbar, pi_j, gamma)
-    for _ in range(sweeps - 1):
+    for k in range(sweeps):
+        if p is not None:
+            Q = close_loops(Q, V, p, gamma)
+        if k == sweeps - 1:
+            return Q
         V[:m] = row_max(Q)
         Q = backup(V, succ, Rbar, pi_j, gamma)
     return Q

@@ -42,7 +42,7 @@ from socialmdp.rewards import (
     level_reward,
     physical_reward,
 )
-from socialmdp.world.grid import N_ACTIONS
+from socialmdp.world.grid import N_ACTIONS, NOOP
 from socialmdp.world.layout import Layout
 
 SOLVERS = ("fast", "exact")
@@ -76,6 +76,17 @@ class PlannerConfig:
             reachable, it chooses no-op only if no-op beats its best move by more than this
             (half a no-op's cost by default; the values beyond the search are estimates, and a
             no-op that wins by less is a freeze waiting to happen). 0 is the plain argmax.
+        inert_hazard: The acting robot also entertains that the other robot has stopped for good
+            ("inert"): a hidden switch it may make at any step with this probability, under which
+            the other no-ops for ever. Its posterior (`SocialAgent.inert`) rises when the other
+            no-ops where the model of it predicted a move, and falls to about the hazard at any move
+            of it; the acting robot's mixture (Eq. 4) gives that posterior to "the other stays"
+            (its no-op policy, and the other robot as an obstacle beyond the search). 0 leaves it out
+            (the paper's model: the other is always as modelled).
+        closed_loops: The fast solver solves each state's self-loop (both robots leaving the state
+            as it is, e.g. waiting) in closed form in every backup (`bellman.close_loops`): waiting
+            is valued as waiting for as long as the modelled robots keep the state, instead of by
+            a lookahead one step shallower than moving's. The Bellman fixed point is the same.
     """
 
     solver: str = "fast"
@@ -88,6 +99,8 @@ class PlannerConfig:
     leaf_obstacles: bool = True
     leaf_robot_obstacle: bool = False
     noop_margin: float = 0.05
+    inert_hazard: float = 0.0
+    closed_loops: bool = False
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -102,6 +115,8 @@ class PlannerConfig:
             raise ValueError(f"prune_below must lie in [0, 1), got {self.prune_below}")
         if self.noop_margin < 0:
             raise ValueError(f"noop_margin must be >= 0, got {self.noop_margin}")
+        if not 0.0 <= self.inert_hazard < 1.0:
+            raise ValueError(f"inert_hazard must lie in [0, 1), got {self.inert_hazard}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -175,23 +190,26 @@ class NestedPlanner:
         R += ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
         return R if agent == 0 else R.transpose(0, 2, 1)
 
-    def lone_values(self, agent: int, goal) -> tuple[np.ndarray, np.ndarray]:
+    def lone_values(self, agent: int, goal, robot_obstacle: bool | None = None
+                    ) -> tuple[np.ndarray, np.ndarray]:
         """``(Vr [N], Vc [N])``: robot ``agent``'s lone pursuit of ``goal`` from every graph state.
 
         With ``config.leaf_obstacles`` the other objects that stand where they stood at the root
-        are obstacles (`single_agent`), and with ``config.leaf_robot_obstacle`` so is the other
-        robot where it still stands in its root cell: an entity the search left in place stays
-        there. An entity moved within the search is left out, so there are at most 2^k lone
-        solves per goal and decision for k such entities, cached across decisions.
+        are obstacles (`single_agent`), and with ``robot_obstacle`` (default
+        ``config.leaf_robot_obstacle``) so is the other robot where it still stands in its root
+        cell: an entity the search left in place stays there. An entity moved within the search is
+        left out, so there are at most 2^k lone solves per goal and decision for k such entities,
+        cached across decisions.
         """
-        key = (agent, goal)
+        robot_obstacle = self.config.leaf_robot_obstacle if robot_obstacle is None else robot_obstacle
+        key = (agent, goal, robot_obstacle)
         if key in self._lone:
             return self._lone[key]
         cells = self.graph.cells
         params = self.config.params
         columns = [2 + o for o, name in enumerate(self.layout.objects) if name != goal.obj] \
             if self.config.leaf_obstacles else []
-        if self.config.leaf_robot_obstacle:
+        if robot_obstacle:
             columns.append(1 - agent)
         if not columns:
             gv = goal_values(self.layout, goal, params)
@@ -212,21 +230,33 @@ class NestedPlanner:
         self._lone[key] = (Vr, Vc)
         return self._lone[key]
 
-    def leaf_values(self, reward: LinearReward) -> np.ndarray:
+    def leaf_values(self, reward: LinearReward, still: int | None = None) -> np.ndarray:
         """Estimated value ``[N]`` beyond the horizon: each robot pursues its goal in ``reward`` alone.
 
         ``sum_k w_k Vr_{g_k}(s) + sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
-        values (`lone_values`; a robot with no goal term contributes no cost estimate).
+        values (`lone_values`; a robot with no goal term contributes no cost estimate). With
+        ``still`` = k, robot k instead stays where it is for ever (the inert hypothesis,
+        `PlannerConfig.inert_hazard`): its terms are ``r(g; k)(s) / (1 - gamma)`` and
+        ``c(no-op) / (1 - gamma)``, and the other robot's lone pursuit treats it as an obstacle
+        where the search left it in its root cell.
         """
         out = np.zeros(self.graph.n_states)
         goal_of: dict[int, object] = {}
+        around = None if still is None else True
         for k, goal, w in reward.goal_terms:
-            out += w * self.lone_values(k, goal)[0]
+            out += w * (self._stationary(k, goal) if k == still else self.lone_values(k, goal, around)[0])
             goal_of.setdefault(k, goal)
         for k, kappa in enumerate(reward.cost_weights):
-            if kappa and k in goal_of:
-                out += kappa * self.lone_values(k, goal_of[k])[1]
+            if kappa and k == still:
+                out += kappa * self._costs[NOOP] / (1.0 - self.config.params.gamma)
+            elif kappa and k in goal_of:
+                out += kappa * self.lone_values(k, goal_of[k], around)[1]
         return out
+
+    def _stationary(self, agent: int, goal) -> np.ndarray:
+        """``[N]``: r(g; agent) at every graph state, received for ever, ``r / (1 - gamma)``."""
+        r = physical_reward(self.layout, goal, agent, self.graph.cells, self.config.params)
+        return r / (1.0 - self.config.params.gamma)
 
     # ----- solving ---------------------------------------------------------------------------
     def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray,
@@ -245,7 +275,7 @@ class NestedPlanner:
                 self._warm[warm] = row_max(Q)
             return Q
         sweeps = self.config.n_sweeps(self.graph.horizon or self.config.horizon)
-        return finite_horizon_q(succ, Rbar, pi_other, leaf, gamma, sweeps)
+        return finite_horizon_q(succ, Rbar, pi_other, leaf, gamma, sweeps, self.config.closed_loops)
 
     def q_values(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
         """``Q [M, A]`` of robot ``agent`` at ``level``, type ``own``, sure the other is ``other``."""
@@ -271,11 +301,14 @@ class NestedPlanner:
         return self._pi_cache[key]
 
     def mixture_q(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
-                  belief: np.ndarray, state: int = 0) -> tuple[np.ndarray, np.ndarray]:
+                  belief: np.ndarray, state: int = 0, inert: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Q of the acting robot under its belief over the other's type (Eq. 4).
 
         ``Q[s, a_i] = sum_h b_h sum_j psi_h[s, a_j] (R_h[s, a_i, a_j] + gamma V[succ[s, a_i, a_j]])``
-        with one V for the mixture: the belief is held fixed while planning.
+        with one V for the mixture: the belief is held fixed while planning. With ``inert`` = w > 0
+        (`PlannerConfig.inert_hazard`) the other is, with probability w, a robot that stays: every
+        hypothesis' ``psi_h`` becomes ``(1 - w) psi_h + w [no-op]`` and its value beyond the search
+        ``(1 - w) leaf_h + w leaf_h(other robot an obstacle)``.
 
         Args:
             level: The acting robot's level (>= 1; level 0 has no belief).
@@ -284,6 +317,7 @@ class NestedPlanner:
             hypotheses: Candidate types of the other robot.
             belief: ``[len(hypotheses)]`` probabilities.
             state: The graph state the predictions are read at (default: the root); an interior one.
+            inert: The acting robot's posterior that the other has stopped for good (0: the model).
 
         Returns:
             ``(Q [M, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
@@ -321,8 +355,24 @@ class NestedPlanner:
             leaf += b * self.leaf_values(reward)
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
+        if inert > 0:
+            Rbar, pi_bar, leaf = self._with_inert(agent, inert, Rbar, pi_bar, leaf, grouped)
         check_policy(pi_bar, "mixture policy of the other")
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
+
+    def _with_inert(self, agent: int, w: float, Rbar: np.ndarray, pi_bar: np.ndarray, leaf: np.ndarray,
+                    grouped: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The mixture's ``(Rbar, pi_bar, leaf)`` with weight ``w`` moved to "the other stays": the
+        belief-weighted reward's column of its no-op, a no-op policy, and values beyond the search in
+        which it stays (`leaf_values` with ``still``)."""
+        total = LinearReward()
+        for _, weighted in grouped.values():
+            total = total + weighted
+        stay = np.zeros_like(pi_bar)
+        stay[:, NOOP] = 1.0
+        leaf_stay = self.leaf_values(total, still=1 - agent)
+        R_stay = self.reward_array(total, agent)[:, :, NOOP]
+        return ((1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * stay, (1 - w) * leaf + w * leaf_stay)
 
     def level0_q(self, agent: int, own: AgentType) -> np.ndarray:
         """Q ``[M, A]`` of a level-0 robot (plain MDP, the other uniformly random)."""
