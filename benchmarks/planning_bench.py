@@ -291,10 +291,12 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
     return rows
 
 
-BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0)
+BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0)
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
-CANDIDATES = {"baseline": BASELINE, "default": PlannerConfig(),
-              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True)}
+CANDIDATES = {"baseline": BASELINE, "no_inert": PlannerConfig(inert_hazard=0.0), "default": PlannerConfig(),
+              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0)}
+"""``no_inert``: the default before the belief that the other has stopped (docs/MODEL.md, "Waiting");
+``robot_obstacle``: the option measured against that default."""
 
 
 def main(argv: list[str] | None = None) -> int:

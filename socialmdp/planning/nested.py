@@ -78,11 +78,12 @@ class PlannerConfig:
             no-op that wins by less is a freeze waiting to happen). 0 is the plain argmax.
         inert_hazard: The acting robot also entertains that the other robot has stopped for good
             ("inert"): a hidden switch it may make at any step with this probability, under which
-            the other no-ops for ever. Its posterior (`SocialAgent.inert`) rises when the other
-            no-ops where the model of it predicted a move, and falls to about the hazard at any move
-            of it; the acting robot's mixture (Eq. 4) gives that posterior to "the other stays"
-            (its no-op policy, and the other robot as an obstacle beyond the search). 0 leaves it out
-            (the paper's model: the other is always as modelled).
+            the other no-ops for ever. Its posterior (`Belief.inert`) rises when the other no-ops
+            where the model of it predicted a move, and falls back to the hazard at any move of it;
+            the acting robot's mixture (Eq. 4) gives that posterior to "the other stays" (its no-op
+            policy, and beyond the search the other standing where it is). Default 0.01, the lapse
+            rate's size (docs/MODEL.md, "Waiting"); 0 leaves it out (the paper's model: the other is
+            always as modelled).
         closed_loops: The fast solver solves each state's self-loop (both robots leaving the state
             as it is, e.g. waiting) in closed form in every backup (`bellman.close_loops`): waiting
             is valued as waiting for as long as the modelled robots keep the state, instead of by
@@ -99,7 +100,7 @@ class PlannerConfig:
     leaf_obstacles: bool = True
     leaf_robot_obstacle: bool = False
     noop_margin: float = 0.05
-    inert_hazard: float = 0.0
+    inert_hazard: float = 0.01
     closed_loops: bool = False
 
     def __post_init__(self) -> None:

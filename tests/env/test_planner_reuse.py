@@ -20,7 +20,9 @@ Y.....
 ......
 C.....
 """, name="reuse-world")
-CONFIG = PlannerConfig(horizon=3)
+CONFIG = PlannerConfig(horizon=3, inert_hazard=0.0)
+"""Without the belief that the other has stopped, these robots wait and come back to states (with it they
+do not); that belief enters only the acting robots' mixture solves, which are never reused."""
 
 
 def test_a_state_seen_again_reuses_its_planner():
