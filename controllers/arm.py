@@ -32,10 +32,14 @@ Separation guard: every new joint reference, of a task or of a resting arm, is f
 arms (`controllers.separation`: both arms' collision geoms as capsules, the other where it stands and at its
 own joint reference, read from its servo commands). A reference that would bring the arms nearer than
 `separation`, and nearer than the present one, is not sent: the arm waits where it is (a step away is always
-taken). A task that waits longer than its patience (`_patience`: the arm not pushing, then the arm mounted
-later, waits least) goes on without the guard for the rest of the task: waiting resolves two arms moving at
-once and keeps resting arms from rolling into each other, but not a move whose path goes through a resting
-arm, which would otherwise wait until its time budget ran out.
+taken). Waiting resolves two arms moving at once and keeps resting arms from rolling into each other, but
+not a move whose path goes through a resting arm. So a task that waits longer than its patience
+(`_patience`: the arm not pushing, then the arm mounted later, waits least) plans a detour
+(`controllers.detour`: a collision-free joint path by RRT-connect, every configuration checked with the
+same capsules, against the other arm where it stands and at its reference, the objects and the table) to
+the end of its free move, in another posture there if the side rule's is blocked; a pushing leg, whose
+paddle must keep to the push's line, changes its arm's posture by such a detour and pushes on. With no
+detour found (the other arm rests where this one must go) the task fails as blocked by the other arm.
 
 A task also fails when the end-effector lags `blocked_error` behind its reference for `blocked_time` (the
 arm is blocked: by the other arm, a wall, an object it cannot move; the reason names the geom touched), or
@@ -52,6 +56,7 @@ import mujoco
 import numpy as np
 
 from controllers.base import Controller
+from controllers.detour import DetourPlanner, DetourSettings, chain_reach
 from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
 from controllers.separation import SeparationGuard, segment_distances
 from controllers.tasks import GoTo, Hold, Push, Task
@@ -62,6 +67,9 @@ PUSHER = "pusher"
 """Name of the end-effector body and of its site."""
 BASE = "base"
 """Name of the arm's fixed root body; its origin lies on the surface the arm works on."""
+DETOUR_SAMPLE = 0.01
+"""Spacing of the points along a pushing leg at which a new posture for it is checked, m
+(`ArmController._repose_push`)."""
 LIFT_REACH = 0.95
 """Share of the stretched shoulder-to-wrist reach a lift-over may use (the rest keeps the IK well-posed)."""
 
@@ -115,9 +123,14 @@ class ArmGains:
             capsule holding it, `controllers.separation`) that a new joint reference may bring them to;
             a reference nearer than that, and nearer than the present one, is not sent and the arm waits
             (`ArmController._guarded`), m (0: no guard).
-        give_way_time: How long the lowest-ranked arm held by the guard waits before it goes on without
-            it for the rest of its task; the others wait 2, 3 or 4 times as long (`ArmController._patience`),
-            s.
+        give_way_time: How long the lowest-ranked arm held by the guard waits before it plans a detour
+            around the other arm, or, with none found, fails; the others wait 2, 3 or 4 times as long
+            (`ArmController._patience`), s.
+        detour_clearance: Distance from the other arm and the obstacles that a detour keeps where its ends
+            allow (`controllers.detour`), m (0: no detours).
+        detour_speed: Speed of a detour along its joint path, in the detour metric (a bound on the speed of
+            every point of the arm), m/s.
+        max_detours: Detours a task may plan; once they are spent (or none is found) it fails.
     """
 
     max_speed: float
@@ -156,13 +169,18 @@ class ArmGains:
     lift_clearance: float
     separation: float
     give_way_time: float
+    detour_clearance: float
+    detour_speed: float
+    max_detours: int
 
     def __post_init__(self) -> None:
         for name in ("max_speed", "push_speed", "max_accel", "max_joint_speed", "max_rotation_rate",
-                     "damping", "position_tolerance", "goto_timeout", "push_timeout", "give_way_time"):
+                     "damping", "position_tolerance", "goto_timeout", "push_timeout", "give_way_time",
+                     "detour_speed"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be positive")
-        for name in ("plane_offset", "plane_side_switch", "lift_height", "separation"):
+        for name in ("plane_offset", "plane_side_switch", "lift_height", "separation", "detour_clearance",
+                     "max_detours"):
             if getattr(self, name) < 0:
                 raise ValueError(f"arm gain {name}={getattr(self, name)!r} must be non-negative")
         for name in ("plane_offset_gate", "plane_offset_reach"):
@@ -196,6 +214,22 @@ class Leg:
     pushing: bool = False
 
 
+@dataclass
+class _Detour:
+    """A detour under way (`ArmController._follow_detour`): the joint path ((n,) each), the metric distance
+    of each of its points from the start (len(path),), the index of the leg it ends, the planner's floor of
+    distance from the other arm (m), where along that leg it ends (m; None: at the leg's end), and the
+    reference's progress ``s`` (m) and speed ``v`` (m/s)."""
+
+    path: list[np.ndarray]
+    at: np.ndarray
+    last: int
+    floor: float
+    resume: float | None = None
+    s: float = 0.0
+    v: float = 0.0
+
+
 @dataclass(frozen=True)
 class PushGeometry:
     """Where a push starts and ends, in the world frame (metres), for the paddle's centre.
@@ -224,8 +258,10 @@ class ArmController(Controller):
             it, since construction; the benchmark reads it.
         waypoint_task_done: Aligned with `waypoint_errors`: whether the waypoint's task ended done (False
             while it runs and when it failed: a blocked arm's lag is in `waypoint_errors` too).
-        unguarded_tasks: Tasks, since construction, that waited `ArmController._patience` for the other arm
-            and went on without the separation guard.
+        standoff_failures: Tasks, since construction, that waited `ArmController._patience` for the other
+            arm and failed with no detour found.
+        detours: Detours planned and taken since construction (`ArmController._plan_detour`).
+        detour_misses: Detours asked for and not found (goal blocked, budget spent) since construction.
     """
 
     supported_tasks = (Hold, GoTo, Push)
@@ -234,7 +270,9 @@ class ArmController(Controller):
         self.gains = gains
         self.waypoint_errors: list[float] = []
         self.waypoint_task_done: list[bool] = []
-        self.unguarded_tasks = 0
+        self.standoff_failures = 0
+        self.detours = 0
+        self.detour_misses = 0
         self._q_ref: np.ndarray | None = None
         self._ik: DifferentialIK | None = None
         super().__init__(robot_prefix, ARM_JOINTS, gains.push_timeout)
@@ -278,6 +316,12 @@ class ArmController(Controller):
                                            & ((model.geom_contype != 0) | (model.geom_conaffinity != 0)))
         self._guard = SeparationGuard(model, self._base_id, chain.qpos_ids, self._other_bases) \
             if self._others and g.separation > 0.0 else None
+        self._planner = None
+        if self._guard is not None and g.detour_clearance > 0.0:
+            weights = chain_reach(model, np.array([model.joint(p + j).id for j in ARM_JOINTS]), chain.site_id,
+                                  float(np.linalg.norm(self._paddle_half)))
+            self._planner = DetourPlanner(self._guard, self._ik.lower, self._ik.upper, weights,
+                                          DetourSettings(clearance=g.detour_clearance))
         self._q_ref = None
 
     def _default_timeout(self, task: Task) -> float:
@@ -310,7 +354,8 @@ class ArmController(Controller):
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._task_waypoints = 0
         self._wait_since: float | None = None
-        self._unguarded = False
+        self._detour: _Detour | None = None
+        self._detour_offset: float | None = None
 
     def _finish(self) -> None:
         super()._finish()
@@ -324,7 +369,10 @@ class ArmController(Controller):
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self._q_ref = self._q(data)
-        self._unguarded = False
+        self._wait_since = None
+        self._detour = None
+        self._detour_offset = None
+        self._detours_left = self.gains.max_detours
         self._q_start = self._q_ref.copy()
         self._lag_since: float | None = None
         self._last_time = float(data.time)
@@ -451,7 +499,11 @@ class ArmController(Controller):
         return self._q_ref.copy()
 
     def _track(self, data: mujoco.MjData, dt: float, pos: np.ndarray, speed: float) -> None:
-        """Advances the reference along the current leg, steps the IK and moves to the next leg on arrival."""
+        """Advances the reference along the current leg (or the detour, `_follow_detour`), steps the IK and
+        moves to the next leg on arrival."""
+        if self._detour is not None:
+            self._follow_detour(data, dt)
+            return
         g, leg = self.gains, self._legs[self._leg]
         path = leg.end - self._leg_start
         length = float(np.linalg.norm(path))
@@ -648,14 +700,18 @@ class ArmController(Controller):
         flips = (np.abs(lat_end) > g.plane_side_switch) & (away != self._sides)
         return bool(np.any(flips & ((gate_start > 0.0) | (gate_end > 0.0))))
 
-    def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray) -> tuple[np.ndarray, float]:
+    def _posture(self, data: mujoco.MjData, xy: np.ndarray, face: np.ndarray,
+                 offset: float | None = None) -> tuple[np.ndarray, float]:
         """Paddle rotation (3, 3) at ``xy`` (2,) and the rise (m) that keeps its lowest corner at work height.
 
         The tool is rolled by ``phi = asin(o / d)`` about the reach direction (``o`` from `_plane_offset`,
-        ``d`` the wrist-roll axis to paddle distance), so the wrist and every link above it stand ``o`` to the
-        side of the paddle; the face normal stays ``face`` up to that roll.
+        or ``offset``, or the offset a detour chose for the rest of the task, ``d`` the wrist-roll axis to
+        paddle distance), so the wrist and every link above it stand ``o`` to the side of the paddle; the
+        face normal stays ``face`` up to that roll.
         """
-        offset, u = self._plane_offset(data, xy)
+        offset_now, u = self._plane_offset(data, xy)
+        if offset is None:
+            offset = offset_now if self._detour_offset is None else self._detour_offset
         rot = tool_down_frame(face)
         if offset != 0.0:
             phi = float(np.arcsin(np.clip(offset / self._wrist_drop, -0.6, 0.6)))
@@ -686,10 +742,13 @@ class ArmController(Controller):
         `separation` and nearer than the present reference does (`controllers.separation`: both arms'
         collision geoms as capsules, the other arm where it stands and at its own reference). A refused
         step leaves the reference where it is and starts (or continues) the wait; a step away from the other
-        arm is always taken. Returns whether ``q`` was taken."""
-        if self._guard is not None and not self._unguarded and not np.array_equal(q, self._q_ref):
+        arm is always taken. On a detour the limit is the detour's own floor where that is lower (its start
+        may already stand nearer). Returns whether ``q`` was taken."""
+        if self._guard is not None and not np.array_equal(q, self._q_ref):
             near = self._guard.distance(data, q)
-            if near < self.gains.separation and near < self._guard.distance(data, self._q_ref):
+            limit = self.gains.separation if self._detour is None else min(self.gains.separation,
+                                                                            self._detour.floor)
+            if near < limit and near < self._guard.distance(data, self._q_ref):
                 if self._wait_since is None:
                     self._wait_since = float(data.time)
                 return False
@@ -698,7 +757,7 @@ class ArmController(Controller):
         return True
 
     def _patience(self) -> float:
-        """How long (s) this arm waits for the other before it goes on without the guard: ``give_way_time *
+        """How long (s) this arm waits for the other before it plans a detour: ``give_way_time *
         (1 + 2 pushing + leading)``, where ``pushing`` says its task is a Push and ``leading`` that it is the
         arm mounted first. So of two arms waiting for each other the one not pushing goes first, and of two
         alike the arm mounted later, while the other still waits."""
@@ -706,12 +765,139 @@ class ArmController(Controller):
         return self.gains.give_way_time * (1 + 2 * isinstance(self._task, Push) + leading)
 
     def _wait(self, data: mujoco.MjData) -> None:
-        """Once the guard has held this arm (`_guarded`) for longer than `_patience`, the rest of the task
-        goes on without it (the standoff is one the two arms cannot resolve by waiting: the other arm rests in
-        the way, or waits too), counted in `unguarded_tasks`."""
-        if float(data.time) - self._wait_since > self._patience():
-            self._unguarded = True
-            self.unguarded_tasks += 1
+        """Once the guard has held this arm (`_guarded`) for longer than `_patience` (the standoff is one the
+        two arms cannot resolve by waiting: the other arm rests in the way, or waits too), the arm plans a
+        detour around the other arm (`_plan_detour`); with none found, or `max_detours` spent, the task fails
+        (and backs to where it started, guarded too), counted in `standoff_failures`."""
+        if float(data.time) - self._wait_since <= self._patience():
+            return
+        self._wait_since = None
+        if self._detours_left > 0 and self._plan_detour(data):
+            return
+        self.standoff_failures += 1
+        self._fail(f"blocked by the other arm, no detour found{self._contact_note(self._model, data)}")
+
+    def _plan_detour(self, data: mujoco.MjData) -> bool:
+        """Plans a joint-space detour (`controllers.detour`) from the present reference to the reference at
+        the end of the last of the legs from this one on that do not push (a push's pushing leg must move
+        its object along its line, so it has none): the pose of that leg's end by IK (`_detour_goal`).
+        Returns whether one was found; the arm then follows it (`_follow_detour`)."""
+        if self._planner is None:
+            return False
+        if self._legs[self._leg].pushing:
+            return self._repose_push(data)
+        self._detours_left -= 1
+        last = self._leg
+        while last + 1 < len(self._legs) and not self._legs[last + 1].pushing:
+            last += 1
+        goal, offset = self._detour_goal(data, self._legs[last])
+        if goal is None or not self._start_detour(data, goal, last, offset):
+            self.detour_misses += 1
+            return False
+        return True
+
+    def _start_detour(self, data: mujoco.MjData, goal: np.ndarray, last: int, offset: float | None,
+                      resume: float | None = None) -> bool:
+        """Plans a detour from the present reference to ``goal`` (6,) and, when one is found, starts it: it
+        ends leg ``last`` (at the leg's end, or at distance ``resume`` along it), and the plane offset
+        ``offset`` (None: the side rule's) holds for the rest of the task. Returns whether it was found."""
+        rng = np.random.default_rng([self._base_id, self.detours + self.detour_misses])
+        path = self._planner.plan(data, self._q_ref.copy(), goal, float(data.xpos[self._base_id, 2]), rng)
+        if path is None:
+            return False
+        self.detours += 1
+        self._detour_offset = offset
+        lengths = self._planner.length(np.asarray(path[:-1]), np.asarray(path[1:]))
+        self._detour = _Detour(path, np.concatenate([[0.0], np.cumsum(lengths)]), last,
+                               self._planner.floor.arms, resume)
+        return True
+
+    def _repose_push(self, data: mujoco.MjData) -> bool:
+        """A pushing leg's detour: the paddle must keep to the push's line, so only the arm's posture can
+        change. Takes the plane offset (of ``-plane_offset, -plane_offset / 2, ..., plane_offset``, nearest
+        the present one first) at which the rest of the leg, by IK every `DETOUR_SAMPLE` from the reference
+        point to the leg's end, stays `detour_clearance` from the other arm (or at its present distance where
+        that is less) and to whose pose at the reference point a detour is found (the new posture may stand
+        on the other side of the other arm's links: the way there is planned like any detour); the arm
+        follows it, keeps the offset for the rest of the task (`_posture`) and pushes on from where it
+        stopped. Returns whether one was found."""
+        g, leg = self.gains, self._legs[self._leg]
+        self._detours_left -= 1
+        path = leg.end - self._leg_start
+        length = float(np.linalg.norm(path))
+        points = self._leg_start + path * (np.linspace(self._s, length, max(2, int(np.ceil(
+            (length - self._s) / DETOUR_SAMPLE)) + 1)) / max(length, 1e-9))[:, None]          # (k, 3)
+        floor = min(g.detour_clearance, self._guard.distance(data, self._q_ref))
+        present = self._plane_offset(data, points[0, :2])[0] if self._detour_offset is None \
+            else self._detour_offset
+        offsets = np.linspace(-g.plane_offset, g.plane_offset, 5)
+        for offset in offsets[np.argsort(np.abs(offsets - present), kind="stable")]:
+            q, clear, start_q = self._q_ref, True, None
+            for point in points:
+                rot, rise = self._posture(data, point[:2], leg.face, float(offset))
+                q, converged = self._ik.solve(q, point + [0.0, 0.0, rise], rot)
+                start_q = q if start_q is None else start_q
+                if not converged or self._guard.distance(data, q) < floor:
+                    clear = False
+                    break
+            if clear and self._start_detour(data, start_q, self._leg, float(offset), resume=self._s):
+                return True
+        self.detour_misses += 1
+        return False
+
+    def _detour_goal(self, data: mujoco.MjData, leg: Leg) -> tuple[np.ndarray | None, float | None]:
+        """The joint reference (6,) at ``leg``'s end for a detour, and the plane offset (m) it keeps there.
+
+        The side rule's posture (`_posture`) when it stands `detour_clearance` from the other arm; else the
+        one of the plane offsets ``-plane_offset, -plane_offset / 2, ..., plane_offset`` that stands farthest
+        from it (the side rule judges from the paddles alone; the links may still meet on its side). The
+        chosen offset is kept for the rest of the task and the hold after it (None: the side rule's). Returns
+        ``(None, None)`` when IK reaches the leg's end in no posture.
+        """
+        g = self.gains
+        default = self._plane_offset(data, leg.end[:2])[0]
+        best, best_gap, best_offset = None, -np.inf, None
+        for k, offset in enumerate((default, *np.linspace(-g.plane_offset, g.plane_offset, 5))):
+            rot, rise = self._posture(data, leg.end[:2], leg.face, offset)
+            q, converged = self._ik.solve(self._q_ref, leg.end + [0.0, 0.0, rise], rot)
+            if not converged:
+                continue
+            gap = self._guard.distance(data, q)
+            if k == 0 and gap >= g.detour_clearance:
+                return q, None
+            if gap > best_gap:
+                best, best_gap, best_offset = q, gap, float(offset)
+        return best, best_offset
+
+    def _follow_detour(self, data: mujoco.MjData, dt: float) -> None:
+        """Moves the joint reference along the detour's path at `detour_speed` (trapezoidal profile, in the
+        detour metric; no joint faster than `max_joint_speed`), each step through the guard: held longer
+        than the patience, the arm plans again (`_wait`). At the path's end the detour's last leg resumes with
+        its reference at the leg's end."""
+        g, detour = self.gains, self._detour
+        total = float(detour.at[-1])
+        k = int(np.clip(np.searchsorted(detour.at, detour.s, side="right") - 1, 0, len(detour.path) - 2))
+        span = max(float(detour.at[k + 1] - detour.at[k]), 1e-12)
+        rate = float(np.max(np.abs(detour.path[k + 1] - detour.path[k]))) / span    # rad per metre of path
+        v = min(g.detour_speed, g.max_joint_speed / max(rate, 1e-9), detour.v + g.max_accel * dt,
+                float(np.sqrt(2.0 * g.max_accel * max(total - detour.s, 0.0))))
+        s = min(total, detour.s + v * dt, float(detour.at[k + 1]))       # one segment per update at most
+        q = detour.path[k] + (detour.path[k + 1] - detour.path[k]) * ((s - detour.at[k]) / span)
+        if not self._guarded(data, q):
+            detour.v = 0.0
+            self._wait(data)          # may replace the detour, or fail the task
+            return
+        detour.s, detour.v = s, v
+        if s < total:
+            return
+        self._detour = None
+        self._v = 0.0
+        if detour.resume is not None:           # back on the same leg, where it left it
+            self._s = detour.resume
+            return
+        self._leg = detour.last
+        self._begin_leg(data)
+        self._s = float(np.linalg.norm(self._legs[self._leg].end - self._leg_start))
 
     def _lost(self, data: mujoco.MjData) -> bool:
         """Whether the object has moved sideways off the paddle's line while pushing."""

@@ -12,9 +12,15 @@ separation is not sent. Each collision geom is taken as a capsule (a segment and
 
 The other arms' joint references are read from the commands of their position servos (``data.ctrl``:
 ctrl is the joint angle), the only thing an arm can see of where another is going.
+
+`SeparationGuard.clearance` also gives what a detour (`controllers.detour`) must keep: the distance from each
+obstacle (the other colliding geoms standing on the arm's surface, as capsules, where they are now) and the
+lowest point of each of the arm's own geoms (exact for boxes, capsules and cylinders).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -63,12 +69,45 @@ def geom_capsules(model: mujoco.MjModel, ids: np.ndarray) -> tuple[np.ndarray, n
     return axis, half, radius
 
 
+def lowest_points(model: mujoco.MjModel, data: mujoco.MjData, ids: np.ndarray) -> np.ndarray:
+    """World z (n,) of the lowest point of each geom ``ids`` (n,) in ``data``: a box's centre less
+    ``sum_i |R[2, i]| h_i``; a capsule's less ``|R[2, 2]| h + r``; a cylinder's less ``|R[2, 2]| h + r
+    sqrt(1 - R[2, 2]^2)`` (R the geom's rotation, h its half extents, r its radius)."""
+    size = model.geom_size[ids]                                                          # (n, 3)
+    up = np.abs(data.geom_xmat[ids].reshape(-1, 3, 3)[:, 2, :])                           # (n, 3): |R[2, i]|
+    kind = model.geom_type[ids]
+    box = np.sum(up * size, axis=1)
+    capsule = up[:, 2] * size[:, 1] + size[:, 0]
+    cylinder = up[:, 2] * size[:, 1] + size[:, 0] * np.sqrt(np.maximum(1.0 - up[:, 2] ** 2, 0.0))
+    depth = np.where(kind == mujoco.mjtGeom.mjGEOM_BOX, box,
+                     np.where(kind == mujoco.mjtGeom.mjGEOM_CAPSULE, capsule, cylinder))
+    return data.geom_xpos[ids, 2] - depth
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """How one arm at a joint reference stands (`SeparationGuard.clearance`).
+
+    Attributes:
+        arms: Least capsule distance from the other arms, now and at their references, m.
+        obstacles: Least capsule distance of the arm from each obstacle, (k,), m.
+        lowest: Lowest world z of each of the arm's own geoms (`SeparationGuard.own`), (n,), m.
+    """
+
+    arms: float
+    obstacles: np.ndarray
+    lowest: np.ndarray
+
+
 class SeparationGuard:
     """Distance of one arm at a candidate joint reference from the other arms (module docstring).
 
     Attributes:
         own: This arm's colliding geom ids, (n,).
         other: The other arms' colliding geom ids, (m,).
+        obstacles: Colliding geoms of neither arm that stand on the arm's surface, (k,): those boxes,
+            capsules and cylinders whose lowest point, in the model's reference pose, is not below the
+            arm's base origin (objects, walls; not the table or the floor under it).
     """
 
     def __init__(self, model: mujoco.MjModel, root_body: int, qpos_ids: np.ndarray,
@@ -87,6 +126,14 @@ class SeparationGuard:
         self.other = np.flatnonzero(colliding & np.isin(roots, other_roots))
         self._own_caps = geom_capsules(model, self.own)
         self._other_caps = geom_capsules(model, self.other)
+        rest = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, rest)
+        kinds = np.isin(model.geom_type, [mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CAPSULE,
+                                          mujoco.mjtGeom.mjGEOM_CYLINDER])
+        candidates = np.flatnonzero(colliding & kinds & (roots != root_body) & ~np.isin(roots, other_roots))
+        surface = rest.xpos[root_body, 2]
+        self.obstacles = candidates[lowest_points(model, rest, candidates) >= surface - 1e-6]
+        self._obstacle_caps = geom_capsules(model, self.obstacles)
         servos = np.flatnonzero(model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT)
         theirs = np.isin(model.body_rootid[model.jnt_bodyid[model.actuator_trnid[servos, 0]]], other_roots)
         self._other_ctrl = servos[theirs]
@@ -124,3 +171,16 @@ class SeparationGuard:
         b0, b1, rb = (np.concatenate([x, y]) for x, y in zip(now, ref, strict=True))
         i, j = self._i, self._j
         return float(np.min(segment_distances(a0[i], a1[i], b0[j], b1[j]) - ra[i] - rb[j]))
+
+    def clearance(self, data: mujoco.MjData, q: np.ndarray) -> Clearance:
+        """The `Clearance` of this arm with its joints at ``q`` (6,): from the other arms (as `distance`),
+        from each obstacle where it stands in ``data``, and the lowest point of each own geom."""
+        arms = self.distance(data, q)            # leaves this arm at q, the others at their references
+        s = self._scratch
+        a0, a1, ra = self._segments(s, self.own, self._own_caps)
+        b0, b1, rb = self._segments(data, self.obstacles, self._obstacle_caps)
+        n, k = len(self.own), len(self.obstacles)
+        i, j = np.repeat(np.arange(n), k), np.tile(np.arange(k), n)
+        gaps = (segment_distances(a0[i], a1[i], b0[j], b1[j]) - ra[i] - rb[j]).reshape(n, k)
+        return Clearance(arms, gaps.min(axis=0, initial=np.inf),
+                         lowest_points(self._model, s, self.own))
