@@ -20,7 +20,7 @@ by the weighted L1 metric ``|dq|_w = sum_i w_i |dq_i|`` (``w_i``, m/rad: the cha
 distance can fall by at most half of it. RRT-connect (Kuffner and LaValle, 2000) grows one tree from each
 end by steps of at most `step`, sampling uniformly in the joint box spanned by ``q0`` and ``q1`` widened by
 `spread` (clipped into the limits), and joins them; the path is then shortened by trying straight
-shortcuts between random pairs of its points. The random numbers come from the generator the caller
+shortcuts between random pairs of points along it. The random numbers come from the generator the caller
 passes, so a plan is the same for the same state and seed. The work is bounded by `budget` checks (about
 0.3 ms each).
 """
@@ -170,14 +170,21 @@ class DetourPlanner:
 
     def _shorten(self, data: mujoco.MjData, path: list[np.ndarray], floor: Clearance,
                  rng: np.random.Generator) -> list[np.ndarray]:
-        """Replaces the part of ``path`` between two random points of it by a straight segment where that is
-        free."""
+        """Shortcuts: between two random points of ``path`` (anywhere along it, by metric length), the
+        straight segment replaces the part of the path between them where it is free."""
         for _ in range(self.settings.shortcuts):
             if len(path) < 3 or self.checks >= self.settings.budget:
                 break
-            i, j = sorted(rng.choice(len(path), size=2, replace=False))
-            if j > i + 1 and self._segment_free(data, path[i], path[j], floor):
-                path = path[:i + 1] + path[j:]
+            points = np.asarray(path)
+            at = np.concatenate([[0.0], np.cumsum(self.length(points[:-1], points[1:]))])
+            a, b = np.sort(rng.uniform(0.0, at[-1], 2))
+            i, j = (int(np.clip(np.searchsorted(at, x, side="right") - 1, 0, len(path) - 2)) for x in (a, b))
+            if i == j:
+                continue
+            qa, qb = (points[k] + (points[k + 1] - points[k]) * ((x - at[k]) / max(at[k + 1] - at[k], 1e-12))
+                      for k, x in ((i, a), (j, b)))
+            if self._segment_free(data, qa, qb, floor):
+                path = path[:i + 1] + [qa, qb] + path[j + 1:]
         return path
 
 

@@ -222,8 +222,8 @@ def test_leaving_a_swapped_row_lifts_over_the_other_arm_without_touching(default
     moves = (((4, 1), (4, 8)), *PASSING, *leave)
     monitor = _move_both(default_table, moves)
     assert monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
-    with pytest.raises(AssertionError):   # at table height (no lift-over) the arms touch or block
-        flat = _move_both(default_table, moves, lift_height=0.0)
+    with pytest.raises(AssertionError):   # at table height (no lift-over, no detour) the arms touch or block
+        flat = _move_both(default_table, moves, lift_height=0.0, detour_clearance=0.0)
         assert flat.arm_arm_contacts == 0
 
 
