@@ -247,6 +247,38 @@ def test_two_resting_arms_crossed_over_each_other_do_not_roll_into_each_other():
     assert _move_both(scene, RESTING_CROSSED, separation=0.0).arm_arm_contacts > 0
 
 
+def _through_the_resting_arm(**gains):
+    """Red's paddle rests in cell (4, 4); yellow's goes from (2, 4) to (6, 4), two cells past it, its straight
+    path through red's paddle and tool. Returns yellow's controller and the contact monitor."""
+    rows = [["."] * 10 for _ in range(10)]
+    for (r, c), symbol in {(2, 4): "Y", (4, 4): "R", (8, 1): "A", (1, 8): "L", (8, 7): "B", (1, 1): "T",
+                           (7, 8): "C"}.items():
+        rows[r][c] = symbol
+    scene = build_tabletop(parse_layout("\n".join("".join(row) for row in rows), name="through_resting"))
+    model, data = scene.model, mujoco.MjData(scene.model)
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/", **gains) for a in AGENTS]
+    monitor = Monitor(model)
+    _run(model, data, {"yellow": Hold(0.5), "red": Hold(0.5)}, monitor)
+    across = GoTo(*scene.cell_centers[scene.layout.cell(6, 4)])
+    _run(model, data, {"yellow": across, "red": Hold(12.0)}, monitor)
+    return _run.ctrls[0], monitor
+
+
+def test_a_move_through_the_resting_arm_takes_a_detour_and_arrives_without_touching():
+    # The separation guard holds yellow in front of red's paddle; past its patience yellow plans a detour
+    # (`controllers.detour`) and follows it. Without detours the task fails (blocked by the other arm), and
+    # without the guard the arms touch.
+    yellow, monitor = _through_the_resting_arm()
+    assert yellow.status is Status.DONE, yellow.failure_reason
+    assert yellow.detours >= 1 and monitor.arm_arm_contacts == 0 and monitor.limit_violations == 0
+    assert monitor.link_object_contacts == 0
+    stuck, monitor = _through_the_resting_arm(detour_clearance=0.0)
+    assert stuck.status is Status.FAILED and "no detour" in stuck.failure_reason
+    assert monitor.arm_arm_contacts == 0
+    assert _through_the_resting_arm(separation=0.0)[1].arm_arm_contacts > 0
+
+
 def test_segment_distance_is_zero_for_crossing_segments_else_the_nearest_end_point():
     a0, a1 = np.array([0.0, 0.0]), np.array([1.0, 0.0])
     b0 = np.array([[0.5, -1.0], [2.0, 1.0], [0.5, 0.2], [-0.3, 0.4]])
