@@ -779,9 +779,10 @@ class ArmController(Controller):
 
     def _plan_detour(self, data: mujoco.MjData) -> bool:
         """Plans a joint-space detour (`controllers.detour`) from the present reference to the reference at
-        the end of the last of the legs from this one on that do not push (a push's pushing leg must move
-        its object along its line, so it has none): the pose of that leg's end by IK (`_detour_goal`).
-        Returns whether one was found; the arm then follows it (`_follow_detour`)."""
+        the end of the last of the legs from this one on that do not push: the pose of that leg's end by IK
+        (`_detour_goal`). A pushing leg must move its object along its line, so it changes only the arm's
+        posture (`_repose_push`). Returns whether one was found; the arm then follows it
+        (`_follow_detour`)."""
         if self._planner is None:
             return False
         if self._legs[self._leg].pushing:
