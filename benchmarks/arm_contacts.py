@@ -11,6 +11,10 @@ between a yellow and a red geom, records each arm's state:
 
 It prints one line per (step, states, touching geom pairs) with the number of updates, then per scenario and
 in total the updates and episodes in each mode: both resting, one moving while the other rests, both moving.
+
+``--random-layouts N`` runs each scenario's goals and levels on each of the seeded random layouts 0..N-1 of
+`socialmdp.world.random_layouts` (seed 0; with short internal walls) instead of the paper's layout: a check
+outside the 72 episodes of the benchmark.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from typing import Any
 from benchmarks.arm_bench import STEPS, ArmMonitor, _settings
 from socialmdp.env.mujoco_world import run_physical
 from socialmdp.scenarios import paper_scenario
+from socialmdp.world.random_layouts import random_layout
 
 MODES = ("both resting", "one moving, other resting", "both moving")
 
@@ -73,25 +78,38 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenarios", required=True, help="comma-separated paper scenario numbers")
     parser.add_argument("--steps", type=int, default=STEPS)
+    parser.add_argument("--random-layouts", type=int, default=0, metavar="N",
+                        help="run on random layouts 0..N-1 (seed 0) instead of the paper's layout")
     args = parser.parse_args(argv)
     total: collections.Counter = collections.Counter()
-    episodes: dict[str, set[int]] = collections.defaultdict(set)
-    for number in (int(n) for n in args.scenarios.split(",") if n.strip()):
+    episodes: dict[str, set] = collections.defaultdict(set)
+    numbers = [int(n) for n in args.scenarios.split(",") if n.strip()]
+    layouts = range(args.random_layouts) if args.random_layouts else [None]
+    runs = [(number, index) for index in layouts for number in numbers]
+    for number, index in runs:
+        layout = None if index is None else random_layout(0, index)
+        name = f"scenario {number}" + ("" if index is None else f" on random layout {index}")
         monitor = ContactModes()
-        traj = run_physical(paper_scenario(number), _settings(args.steps, frames=True), recorders=(monitor,))
+        traj = run_physical(paper_scenario(number, layout), _settings(args.steps, frames=True),
+                            recorders=(monitor,))
         tot = traj.physical_report["totals"]
-        print(f"scenario {number}: {monitor.arm_arm_frames} contact updates, pushes "
+        total.update({"episodes": 1, "contact episodes": int(monitor.arm_arm_frames > 0),
+                      "pushes": tot["pushes"], "delivered": tot["pushes_delivered"],
+                      "steps": tot["observed_steps"], "matching": tot["matching_steps"]})
+        print(f"{name}: {monitor.arm_arm_frames} contact updates, pushes "
               f"{tot['pushes_delivered']}/{tot['pushes']}, steps matching {tot['matching_steps']}/"
               f"{tot['observed_steps']}")
         per: collections.Counter = collections.Counter()
         for (step, states, pairs), count in sorted(monitor.updates.items()):
             print(f"  step {step}: {states[0]}/{states[1]} x{count} {', '.join('-'.join(p) for p in pairs)}")
             per[mode(states)] += count
-            episodes[mode(states)].add(number)
+            episodes[mode(states)].add(number if index is None else (number, index))
         total.update(per)
         print("  " + "; ".join(f"{m}: {per[m]}" for m in MODES))
     print("total: " + "; ".join(f"{m}: {total[m]} updates in {len(episodes[m])} episodes "
                                 f"{sorted(episodes[m])}" for m in MODES))
+    print(f"total: {total['contact episodes']} of {total['episodes']} episodes with contact, pushes "
+          f"{total['delivered']}/{total['pushes']}, steps matching {total['matching']}/{total['steps']}")
     return 0
 
 
