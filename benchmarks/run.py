@@ -98,7 +98,9 @@ SECTION_PLANNERS = ("baseline", "default")
 candidates of `benchmarks.planning_bench` run with its ``--planners``."""
 
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
-            "default: lone values with the other objects as obstacles and the near-tie rule (docs/MODEL.md)")
+            "no_inert: lone values with the other objects as obstacles and the near-tie rule (the default "
+            "until the third round of issue 10); default: the same and the belief that the other robot has "
+            "stopped (docs/MODEL.md, \"Waiting\")")
 
 
 def _planners() -> dict:
