@@ -308,8 +308,8 @@ class NestedPlanner:
         ``Q[s, a_i] = sum_h b_h sum_j psi_h[s, a_j] (R_h[s, a_i, a_j] + gamma V[succ[s, a_i, a_j]])``
         with one V for the mixture: the belief is held fixed while planning. With ``inert`` = w > 0
         (`PlannerConfig.inert_hazard`) the other is, with probability w, a robot that stays: every
-        hypothesis' ``psi_h`` becomes ``(1 - w) psi_h + w [no-op]`` and its value beyond the search
-        ``(1 - w) leaf_h + w leaf_h(other robot an obstacle)``.
+        hypothesis' ``psi_h`` becomes ``(1 - w) psi_h + w [no-op]``, its reward ``(1 - w) Rbar_h + w
+        R_h[:, :, no-op]`` and its value beyond the search ``(1 - w) leaf_h + w leaf_h(the other stays)``.
 
         Args:
             level: The acting robot's level (>= 1; level 0 has no belief).
