@@ -20,7 +20,7 @@ from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, paper_scenario
 pytestmark = pytest.mark.slow
 
 NOT_SHOWN = {
-    (21, "yellow"): "competition vs competition, different goals: yellow neither hinders nor helps in 10 steps",
+    (21, "yellow"): "competition vs competition, different goals: yellow neither hinders nor helps yet",
     (28, "yellow"): "coercion vs coercion: hinders, but its own goal suffers (docs/MODEL.md)",
     (28, "red"): "coercion vs coercion: hinders, but its own goal suffers (docs/MODEL.md)",
     (35, "yellow"): "exchange vs exchange: red helps, yellow acts as when neutral",
