@@ -5,9 +5,10 @@ import pytest
 
 from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.bellman import exact_q, finite_horizon_q, loop_probability
-from socialmdp.planning.nested import PlannerConfig
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.world.grid import N_ACTIONS, NOOP
+from tests.planning.worlds import AXE_TO_TREE, HELP, STAY_AT_SITE
 
 GAMMA = 0.99
 RIGHT = 4
@@ -99,9 +100,6 @@ def test_expected_no_ops_are_little_evidence_and_no_hazard_means_no_inert_belief
 
 
 def test_the_inert_mixture_is_the_model_at_zero_weight_and_lets_the_other_stay_at_full_weight():
-    from socialmdp.planning.nested import NestedPlanner
-    from tests.planning.worlds import AXE_TO_TREE, HELP, STAY_AT_SITE
-
     planner = NestedPlanner(HELP, HELP.initial_cells(), PlannerConfig())
     own, hyps = AgentType(STAY_AT_SITE), [AgentType(AXE_TO_TREE)]
     q_model, _ = planner.mixture_q(1, 0, own, hyps, np.ones(1))
