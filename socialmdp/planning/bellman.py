@@ -110,15 +110,16 @@ def finite_horizon_q(succ: np.ndarray, Rbar: np.ndarray, pi_j: np.ndarray, leaf_
     """
     m = succ.shape[0]
     p = loop_probability(succ, pi_j) if closed_loops else None
-    V = leaf_values.astype(float).copy()
-    Q = backup(V, succ, Rbar, pi_j, gamma)
-    for k in range(sweeps):
-        if p is not None:
-            Q = close_loops(Q, V, p, gamma)
-        if k == sweeps - 1:
-            return Q
-        V[:m] = row_max(Q)
+
+    def sweep(V: np.ndarray) -> np.ndarray:
         Q = backup(V, succ, Rbar, pi_j, gamma)
+        return Q if p is None else close_loops(Q, V, p, gamma)
+
+    V = leaf_values.astype(float).copy()
+    Q = sweep(V)
+    for _ in range(sweeps - 1):
+        V[:m] = row_max(Q)
+        Q = sweep(V)
     return Q
 
 

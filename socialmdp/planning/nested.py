@@ -166,6 +166,7 @@ class NestedPlanner:
         inner = g.succ[:self.n_interior]
         self._succ = (inner, inner.transpose(0, 2, 1))            # own-first, per agent
         self._costs = action_costs(config.params)
+        self._goal_rewards: dict[tuple[int, object], np.ndarray] = {}
         self._features: dict[tuple[int, object], np.ndarray] = {}
         self._q_cache: dict[tuple, np.ndarray] = {}
         self._pi_cache: dict[tuple, np.ndarray] = {}
@@ -174,12 +175,19 @@ class NestedPlanner:
         self.n_solves = 0
 
     # ----- rewards on the graph -------------------------------------------------------------
+    def _goal_reward(self, agent: int, goal) -> np.ndarray:
+        """r(g; agent) at every graph state: ``[N]``."""
+        key = (agent, goal)
+        if key not in self._goal_rewards:
+            self._goal_rewards[key] = physical_reward(self.layout, goal, agent, self.graph.cells,
+                                                      self.config.params)
+        return self._goal_rewards[key]
+
     def _feature(self, agent: int, goal) -> np.ndarray:
         """r(g; agent) after each joint action from the interior states: ``[M, A_y, A_r]``."""
         key = (agent, goal)
         if key not in self._features:
-            r = physical_reward(self.layout, goal, agent, self.graph.cells, self.config.params)
-            self._features[key] = r[self._succ[0]]
+            self._features[key] = self._goal_reward(agent, goal)[self._succ[0]]
         return self._features[key]
 
     def reward_array(self, reward: LinearReward, agent: int) -> np.ndarray:
@@ -256,8 +264,7 @@ class NestedPlanner:
 
     def _stationary(self, agent: int, goal) -> np.ndarray:
         """``[N]``: r(g; agent) at every graph state, received for ever, ``r / (1 - gamma)``."""
-        r = physical_reward(self.layout, goal, agent, self.graph.cells, self.config.params)
-        return r / (1.0 - self.config.params.gamma)
+        return self._goal_reward(agent, goal) / (1.0 - self.config.params.gamma)
 
     # ----- solving ---------------------------------------------------------------------------
     def _solve(self, agent: int, Rbar: np.ndarray, pi_other: np.ndarray, leaf: np.ndarray,
