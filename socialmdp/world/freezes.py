@@ -5,11 +5,13 @@ A robot is **frozen** over steps ``t .. t+k-1`` when, at each of them,
 1. it chose no-op,
 2. nothing moved: the state after the step equals the state before it (so the other robot
    waited, or bumped, too),
-3. its physical goal is unfinished: the agent-centric goal distance d of `rewards.goal_distance`
-   is above 0 (the object is not on the landmark with its owner next to it), and
-4. its goal is reachable: alone (the other robot and the other objects absent), it could still
-   bring its object onto its landmark from the current cells (`world.pushing`), or walk to the
-   landmark for a "reach" goal.
+3. its physical goal is unmet: its object is not on its landmark (for a "reach" goal: the robot is
+   not on the landmark). A delivered object counts as done whoever stands next to it, although the
+   agent-centric reward still pays its owner more for standing beside it: a viewer sees the goal done.
+4. its goal is reachable in the world as it is: alone (the other robot absent), it could still
+   bring its object onto its landmark, pushing the other objects from where they lie, or walk to the
+   landmark (`world.pushing.lone_reach`; a search that passes its budget undecided counts as
+   reachable, so the budget never hides a freeze). An object wedged by another, for good, is no freeze.
 
 A run of at least ``k`` such steps is one `Freeze` of kind ``"wait"``. A robot that **paces** is
 frozen too (kind ``"pace"``): it moves at step ``t`` but only back and forth, the whole state
@@ -19,7 +21,7 @@ robot that gets nowhere with its goal undone (scenario 38: yellow steps left and
 for 20 steps); the no-op rule alone would miss it.
 
 A freeze is **blocked** when, at its first step, the goal could not be completed with the other robot
-standing where it stands (its cell a wall, condition 4 otherwise unchanged): every way to the goal
+standing where it stands (its cell a wall, condition 4 otherwise unchanged; undecided is not blocked): every way to the goal
 passes through the other robot, so the frozen robot can only wait for it to move. A standoff with a
 blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot that waits with
 a free way round is not, and that is the planner's freeze proper.
@@ -35,10 +37,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from socialmdp.rewards import PhysicalGoal, goal_distance
+from socialmdp.rewards import PhysicalGoal
 from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix
 from socialmdp.world.layout import AGENTS, Layout
-from socialmdp.world.pushing import reachable_states
+from socialmdp.world.pushing import lone_reach, reachable_states
 
 DEFAULT_K = 5
 
@@ -69,14 +71,34 @@ class Freeze:
 
 def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...],
                    blocked: tuple[int, ...] = ()) -> bool:
-    """Can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``, with walls also on
-    the ``blocked`` cells?"""
+    """Can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells`` with the other
+    objects absent (walls also on the ``blocked`` cells)? The agent's near-tie rule asks this; the freeze
+    conditions ask `goal_completable`, which keeps the other objects in the way."""
     layout = layout.with_walls(blocked) if blocked else layout
     target = layout.landmark_cell(goal.landmark)
     if goal.obj is None:
         return bool(distance_matrix(layout)[robot_cell, target] < UNREACHABLE)
     obj_cell = cells[2 + layout.object_index(goal.obj)]
     return bool(_object_reach(layout, int(robot_cell), int(obj_cell))[target])
+
+
+def goal_met(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
+    """Condition 3's opposite: ``goal``'s object is on its landmark (a "reach" goal: the robot is on it)."""
+    target = layout.landmark_cell(goal.landmark)
+    if goal.obj is None:
+        return int(robot_cell) == target
+    return int(cells[2 + layout.object_index(goal.obj)]) == target
+
+
+@lru_cache(maxsize=4096)
+def goal_completable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...],
+                     blocked: tuple[int, ...] = ()) -> bool:
+    """Condition 4: can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``, pushing
+    the other objects from where they lie (walls also on the ``blocked`` cells)? Undecided counts as yes."""
+    layout = layout.with_walls(blocked) if blocked else layout
+    obj = None if goal.obj is None else layout.object_index(goal.obj)
+    objects = tuple(int(c) for c in cells[2:])
+    return lone_reach(layout, int(robot_cell), objects, obj, layout.landmark_cell(goal.landmark)) is not False
 
 
 @lru_cache(maxsize=4096)
@@ -139,13 +161,15 @@ def _checked(states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def _open_goal(layout: Layout, states: np.ndarray, goals: tuple[PhysicalGoal, PhysicalGoal],
                candidate: np.ndarray) -> np.ndarray:
-    """``candidate [T, 2]`` where, before the step, the robot's goal is unfinished and reachable alone."""
+    """``candidate [T, 2]`` where, before the step, the robot's goal is unmet and completable
+    (conditions 3 and 4)."""
     before = states[:-1]
     out = np.zeros(candidate.shape, dtype=bool)
     for k in (0, 1):
-        unfinished = goal_distance(layout, goals[k], k, before) > 0              # [T]
-        for t in np.flatnonzero(candidate[:, k] & unfinished):
-            out[t, k] = goal_reachable(layout, goals[k], int(before[t, k]), tuple(before[t]))
+        for t in np.flatnonzero(candidate[:, k]):
+            cells = tuple(int(c) for c in before[t])
+            out[t, k] = (not goal_met(layout, goals[k], cells[k], cells)
+                         and goal_completable(layout, goals[k], cells[k], cells))
     return out
 
 
@@ -169,7 +193,7 @@ def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
 
 def _blocked(layout: Layout, goal: PhysicalGoal, robot: int, cells: np.ndarray) -> bool:
     cells = tuple(int(c) for c in cells)
-    return not goal_reachable(layout, goal, cells[robot], cells, blocked=(cells[1 - robot],))
+    return not goal_completable(layout, goal, cells[robot], cells, blocked=(cells[1 - robot],))
 
 
 def episode_freezes(layout: Layout, goals: tuple[PhysicalGoal, PhysicalGoal],

@@ -6,12 +6,19 @@ single-agent values beyond its search horizon. State index ``s = robot * n_cells
 
 from __future__ import annotations
 
+import heapq
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from socialmdp.world.grid import N_ACTIONS, neighbour_table
+from socialmdp.world.grid import (
+    N_ACTIONS,
+    UNREACHABLE,
+    distance_matrix,
+    distance_to_adjacent,
+    neighbour_table,
+)
 
 if TYPE_CHECKING:  # a type only: layout.py imports this module to check its landmarks
     from socialmdp.world.layout import Layout
@@ -65,3 +72,85 @@ def pushable_cells(layout: Layout, object_index: int) -> np.ndarray:
     o0 = layout.object_cells[object_index]
     starts = np.array([a * layout.n_cells + o0 for a in layout.agent_cells], dtype=np.int64)
     return reachable_states(layout, starts).any(axis=0)
+
+
+def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
+               budget: int = 50_000) -> bool | None:
+    """Can a lone robot bring object ``obj`` onto ``target`` (or, with ``obj=None``, walk onto it), pushing
+    the other objects from where they lie?
+
+    The question `reachable_states` answers with the other objects absent, asked with them present. Other
+    objects can only get in the way (a push moves one object, never a row), so two cheap checks settle
+    most cases: unreachable with them absent means unreachable, reachable with them as walls means
+    reachable. Otherwise a best-first search on the state (robot cell, every object's cell), with the
+    joint transition's rules for one robot, ordered by the object's geodesic distance to ``target`` plus
+    the robot's steps to stand next to it.
+
+    Args:
+        layout: The world.
+        robot: The robot's cell.
+        objects: Every object's cell, in layout order.
+        obj: Index into ``objects`` of the object to deliver, or None for the robot itself.
+        target: The cell to bring it onto.
+        budget: States the search may expand before it gives up.
+
+    Returns:
+        True or False when settled; None when the search passed ``budget`` states undecided.
+    """
+    moving = robot if obj is None else objects[obj]
+    others = tuple(c for k, c in enumerate(objects) if k != obj)
+    if moving == target:
+        return True
+    nc = layout.n_cells
+    if obj is None:
+        alone = distance_matrix(layout)[robot, target] < UNREACHABLE
+        walled = distance_matrix(layout.with_walls(others))[robot, target] < UNREACHABLE if alone else False
+    else:
+        alone = bool(reachable_states(layout, np.array([robot * nc + moving])).any(axis=0)[target])
+        walled = alone and bool(reachable_states(layout.with_walls(others),
+                                                 np.array([robot * nc + moving])).any(axis=0)[target])
+    if not alone or walled:
+        return bool(alone)
+    return _search(layout, robot, objects, obj, target, budget)
+
+
+def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
+            budget: int) -> bool | None:
+    """`lone_reach`'s best-first search once the cheap checks leave the question open."""
+    nb = neighbour_table(layout)
+    D = distance_matrix(layout)
+    adjacent = distance_to_adjacent(layout)
+
+    def h(state: tuple[int, ...]) -> int:
+        if obj is None:
+            return int(D[state[0], target])
+        return int(D[state[1 + obj], target] + adjacent[state[0], state[1 + obj]])
+
+    start = (robot, *objects)
+    seen = {start}
+    heap = [(h(start), 0, start)]
+    count = 0
+    while heap:
+        _, _, state = heapq.heappop(heap)
+        if (state[0] if obj is None else state[1 + obj]) == target:
+            return True
+        count += 1
+        if count > budget:
+            return None
+        cells = state[1:]
+        for a in range(1, N_ACTIONS):
+            t = int(nb[state[0], a])
+            if t < 0:
+                continue
+            if t in cells:
+                k = cells.index(t)
+                b = int(nb[t, a])
+                if b < 0 or b in cells:
+                    continue
+                nxt = (t, *cells[:k], b, *cells[k + 1:])
+            else:
+                nxt = (t, *cells)
+            if nxt not in seen:
+                seen.add(nxt)
+                heapq.heappush(heap, (h(nxt), len(seen), nxt))
+    return False

@@ -2,9 +2,12 @@
 
 A layout is drawn as an ASCII map and parsed (so every check of `parse_layout` applies), then
 kept only if **every goal is reachable by each robot alone**: for each object and each landmark,
-the single-robot pushing MDP (`world.pushing`, the other robot and the other objects absent)
-can bring that object onto that landmark from that robot's start, and each robot can walk to
-each landmark. Walls are short straight segments (2-4 cells, horizontal or vertical), the kind
+a lone robot (the other robot absent) can bring that object onto that landmark from that robot's
+start, pushing the other objects from where they lie, and each robot can walk to each landmark
+(`world.pushing.lone_reach`; a search that passes its budget undecided rejects the draw). The
+first generator ignored the other objects, and drew layouts whose object sat wedged behind another
+from the start (seed 0: layouts 19 and 26; 5, 34 and 49 are redrawn too, their search undecided); layouts whose
+first draw passes the new check are unchanged. Walls are short straight segments (2-4 cells, horizontal or vertical), the kind
 of internal wall that makes robots go round; entities start on distinct floor cells.
 
 Layout ``i`` of seed ``S`` depends on ``(S, i)`` only, so ``random_layouts(50, S)[:10]`` equals
@@ -17,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from socialmdp.world.grid import UNREACHABLE, distance_matrix
 from socialmdp.world.layout import (
     AGENT_SYMBOLS,
     LANDMARK_SYMBOLS,
@@ -26,7 +28,7 @@ from socialmdp.world.layout import (
     Layout,
     parse_layout,
 )
-from socialmdp.world.pushing import reachable_states
+from socialmdp.world.pushing import lone_reach
 
 SIZE = 10
 ENTITIES = ("Y", "R", "A", "L", "B", "C", "T")
@@ -62,16 +64,12 @@ def layout_map(layout: Layout) -> str:
 
 
 def every_goal_reachable(layout: Layout) -> bool:
-    """True when each robot alone can bring each object to each landmark and walk to each landmark."""
-    D = distance_matrix(layout)
-    for robot in layout.agent_cells:
-        if (D[robot, list(layout.landmark_cells)] >= UNREACHABLE).any():
-            return False
-        for obj in layout.object_cells:
-            pushed = reachable_states(layout, np.array([robot * layout.n_cells + obj])).any(axis=0)
-            if not pushed[list(layout.landmark_cells)].all():
-                return False
-    return True
+    """True when each robot alone can bring each object to each landmark and walk to each landmark, the
+    other objects in the way where they start (proved within `lone_reach`'s budget)."""
+    objects = tuple(layout.object_cells)
+    return all(lone_reach(layout, robot, objects, obj, landmark) is True
+               for robot in layout.agent_cells for landmark in layout.landmark_cells
+               for obj in (None, *range(len(objects))))
 
 
 def _draw_map(rng: np.random.Generator, walls: WallSpec) -> str:

@@ -5,7 +5,15 @@ import pytest
 
 from socialmdp.rewards import PhysicalGoal
 from socialmdp.world import parse_layout
-from socialmdp.world.freezes import Freeze, find_freezes, frozen_steps, goal_reachable, paced_steps
+from socialmdp.world.freezes import (
+    Freeze,
+    find_freezes,
+    frozen_steps,
+    goal_completable,
+    goal_met,
+    goal_reachable,
+    paced_steps,
+)
 from socialmdp.world.grid import DOWN, NOOP, RIGHT, UP
 from socialmdp.world.transition import step
 
@@ -79,6 +87,49 @@ C....
     states = np.array([stuck.initial_cells()] * 7)
     frozen = frozen_steps(stuck, states, np.zeros((6, 2), dtype=int), (goal, goal))
     assert not frozen.any()
+
+
+def test_a_delivered_object_is_a_met_goal_for_its_owners_wherever_they_stand():
+    # Both robots want the axe on the tree; it is there, red beside it, yellow three cells off. The
+    # agent-centric d of yellow is still 3 (it would earn more beside the axe), but the goal is met.
+    done = parse_layout("""
+T....
+..A..
+..Y.R
+C....
+""")
+    y, r, axe = done.initial_cells()
+    cells = (y, done.cell(1, 0), done.landmark_cell("tree"))
+    assert goal_met(done, AXE_TREE, y, cells)
+    assert not goal_met(done, AXE_TREE, y, done.initial_cells())
+    states = np.array([cells] * 7)
+    assert not frozen_steps(done, states, np.zeros((6, 2), dtype=int), (AXE_TREE, AXE_TREE)).any()
+
+
+def test_an_object_wedged_by_another_is_no_freeze():
+    # The axe and the log fill a one-cell-wide pocket, open above and below: a push of either runs into
+    # the other, so neither ever moves. With the axe absent a lone robot could push the log out below
+    # and round to the tree; with the axe where it lies it never can.
+    wedged = parse_layout("""
+......
+T.#A#.
+..#L#.
+Y.#.#.
+C.....
+.....R
+""")
+    log_tree = PhysicalGoal("tree", "log")
+    y = wedged.agent_cells[0]
+    cells = wedged.initial_cells()
+    assert goal_reachable(wedged, log_tree, y, cells)            # the other objects absent
+    assert not goal_completable(wedged, log_tree, y, cells)      # the axe in the way
+    states = np.array([cells] * 7)
+    assert not frozen_steps(wedged, states, np.zeros((6, 2), dtype=int), (log_tree, log_tree)).any()
+    # with the axe out of its pocket the same wait is a freeze
+    freed = (*cells[:2], wedged.cell(0, 5), cells[3])
+    states = np.array([freed] * 7)
+    assert goal_completable(wedged, log_tree, y, freed)
+    assert frozen_steps(wedged, states, np.zeros((6, 2), dtype=int), (log_tree, log_tree))[:, 0].all()
 
 
 def test_bad_shapes_and_k_are_refused():

@@ -106,3 +106,16 @@ def test_builtin_listing(capsys):
     assert main(["layouts"]) == 0
     out = capsys.readouterr().out
     assert "; default" in out and "; small5" in out
+
+
+def test_an_object_wedged_by_another_fails_the_check():
+    # The axe and the log fill a one-cell-wide pocket: neither can ever move, though either alone could.
+    wedged = parse_layout("""
+......
+T.#A#.
+..#L#.
+Y.#.#.
+C..B..
+.....R
+""")
+    assert not every_goal_reachable(wedged)

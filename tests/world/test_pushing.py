@@ -1,0 +1,42 @@
+"""A lone robot among several objects (`world.pushing.lone_reach`)."""
+
+from socialmdp.world import parse_layout
+from socialmdp.world.pushing import lone_reach
+
+# Yellow stands at the mouth of a one-cell corridor with the bucket in it; its target is the corridor's
+# third cell. Open at the far end, the bucket can be pushed through and out; closed, it ends on the
+# target for good.
+OPEN = parse_layout("""
+#####..
+Y.B....
+#####..
+C..A..T
+......R
+""", name="corridor-open")
+CLOSED = parse_layout("""
+#####..
+Y.B.#..
+#####..
+C..A..T
+......R
+""", name="corridor-closed")
+
+
+def test_an_object_in_the_way_is_pushed_through():
+    target = OPEN.cell(1, 3)
+    assert lone_reach(OPEN, OPEN.agent_cells[0], tuple(OPEN.object_cells), None, target) is True
+
+
+def test_an_object_that_can_only_end_on_the_target_makes_it_unreachable():
+    target = CLOSED.cell(1, 3)
+    y, objects = CLOSED.agent_cells[0], tuple(CLOSED.object_cells)
+    assert lone_reach(CLOSED, y, objects, None, target) is False
+    # the bucket itself can be delivered there, and the axe along its row to the site
+    assert lone_reach(CLOSED, y, objects, CLOSED.object_index("bucket"), target) is True
+    assert lone_reach(CLOSED, CLOSED.cell(3, 4), objects, CLOSED.object_index("axe"),
+                      CLOSED.landmark_cell("construction_site")) is True
+
+
+def test_the_search_says_when_its_budget_leaves_the_question_open():
+    target = OPEN.cell(1, 3)
+    assert lone_reach(OPEN, OPEN.agent_cells[0], tuple(OPEN.object_cells), None, target, budget=1) is None
