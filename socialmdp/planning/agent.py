@@ -23,7 +23,7 @@ from socialmdp.rewards import (
     SocialGoal,
     check_level,
     default_goals,
-    goal_distance,
+    reward_distance,
 )
 from socialmdp.world.freezes import goal_reachable
 from socialmdp.world.grid import N_ACTIONS, NOOP
@@ -160,7 +160,7 @@ class SocialAgent:
         """Is the robot's own goal unfinished and reachable alone from the planner's root?"""
         cells = planner.graph.cells[:1]
         goal = self.agent_type.goal
-        if goal_distance(planner.layout, goal, self.index, cells)[0] == 0:
+        if reward_distance(planner.layout, goal, self.index, cells, planner.config.params)[0] == 0:
             return False
         return goal_reachable(planner.layout, goal, int(cells[0, self.index]), tuple(cells[0]))
 
@@ -184,9 +184,9 @@ class SocialAgent:
         with the likelihood of its action as modelled (``like_model``, under the belief before this
         update) against ``1[no-op]`` (a robot that has stopped never moves: one move refutes it), then
         the switch's hazard for the next step."""
-        like_inert = float(other_action == NOOP)
         w = self.belief.inert
-        w = w * like_inert / (w * like_inert + (1 - w) * like_model)
+        # a move refutes it outright (also when w has rounded to 1, where Bayes' rule would be 0 / 0)
+        w = w / (w + (1 - w) * like_model) if other_action == NOOP else 0.0
         self.belief.inert = w + (1 - w) * self.config.inert_hazard
 
 

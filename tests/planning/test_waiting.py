@@ -91,6 +91,14 @@ def test_no_ops_the_model_did_not_expect_make_the_other_look_inert_and_a_move_un
     predict(robot, 0.02)
     robot.observe(RIGHT)
     assert robot.belief.inert < 0.02
+    # so sure that the posterior has rounded to 1: a move still refutes it (Bayes' rule alone is 0 / 0)
+    for _ in range(40):
+        predict(robot, 0.0)
+        robot.observe(NOOP)
+    assert robot.belief.inert == 1.0
+    predict(robot, 0.0)
+    robot.observe(RIGHT)
+    assert robot.belief.inert == pytest.approx(0.01)
 
 
 def test_expected_no_ops_are_little_evidence_and_no_hazard_means_no_inert_belief():
