@@ -145,8 +145,9 @@ def scenarios_section() -> str:
     return "\n".join([
         "## Planning: freezes, and the 72 scenarios end to end\n",
         "30 steps per episode, discrete, two worker processes. A freeze (`world/freezes.py`): a robot "
-        "with an unfinished goal it could still reach alone no-ops 5 steps in a row while nothing moves, "
-        "or paces back and forth 5 steps (the state returning every two steps, no object moving). "
+        "whose object is not yet on its landmark, and which a lone robot could still bring there pushing "
+        "the other objects from where they lie, no-ops 5 steps in a row while nothing moves, or paces back "
+        "and forth 5 steps (the state returning every two steps, no object moving). "
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
         f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. "

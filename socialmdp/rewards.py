@@ -124,6 +124,11 @@ class RewardParams:
             Default ``"weak"``: with ``"abort"`` a level-1 exchanger is a neutral robot, so no level-2
             robot can ever tell an exchanger from a neutral partner and exchange never happens
             (docs/MODEL.md, "Interactions that show").
+        delivered: What a delivered object pays its owner. ``"beside"``: r(g) comes from the
+            agent-centric d alone, so the owner earns rho only while it stands next to the object on
+            its landmark. ``"anywhere"``: d = 0 once the goal is met (the object on its landmark),
+            wherever the owner stands: the paper's goal is the object on the landmark, and a partner
+            who delivers it has reached it for the owner. Measured in docs/MODEL.md.
     """
 
     rho: float = 1.25
@@ -134,6 +139,7 @@ class RewardParams:
     exchange_n: float = 0.25
     exchange_reading: str = "table"
     level1_exchange: str = "weak"
+    delivered: str = "beside"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -142,6 +148,8 @@ class RewardParams:
     def __post_init__(self) -> None:
         if self.level1_exchange not in ("abort", "weak"):
             raise ValueError(f"level1_exchange must be 'abort' or 'weak', got {self.level1_exchange!r}")
+        if self.delivered not in ("beside", "anywhere"):
+            raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
         if self.exchange_reading not in ("table", "text"):
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
         if not 0.0 < self.gamma < 1.0:
@@ -326,8 +334,25 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
     Returns:
         Float array ``[N]``.
     """
-    d = goal_distance(layout, goal, agent, cells)
+    d = reward_distance(layout, goal, agent, cells, params)
     return np.maximum(params.rho * (1.0 - d / params.delta_for(layout)), 0.0)
+
+
+def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
+                    params: RewardParams = RewardParams()) -> np.ndarray:
+    """The d of r(g): `goal_distance`, or 0 where the goal is met under ``params.delivered="anywhere"``.
+
+    Args:
+        cells: Int array ``[N, E]``.
+
+    Returns:
+        Int array ``[N]``.
+    """
+    d = goal_distance(layout, goal, agent, cells)
+    if params.delivered == "anywhere" and goal.obj is not None:
+        on = cells[:, 2 + layout.object_index(goal.obj)] == layout.landmark_cell(goal.landmark)
+        d = np.where(on, 0, d)
+    return d
 
 
 def action_costs(params: RewardParams = RewardParams()) -> np.ndarray:

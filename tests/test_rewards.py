@@ -145,6 +145,23 @@ def test_physical_reward_is_agent_centric():
     assert physical_reward(layout, goal, 1, near)[0] == pytest.approx(0.5)
 
 
+def test_a_delivered_object_pays_its_owner_wherever_it_stands_only_under_anywhere():
+    layout = parse_layout("Y.A...T\n.......\n....R..")
+    goal = PhysicalGoal("tree", "axe")
+    tree = layout.landmark_cell("tree")
+    # the axe on the tree, yellow at the far end of the row: 5 steps from standing beside it
+    far = np.array([[layout.cell(0, 0), layout.cell(2, 4), tree]])
+    assert physical_reward(layout, goal, 0, far)[0] == 0.0
+    anywhere = RewardParams(delivered="anywhere")
+    assert physical_reward(layout, goal, 0, far, anywhere)[0] == pytest.approx(1.25)
+    assert physical_reward(layout, goal, 1, far, anywhere)[0] == pytest.approx(1.25)
+    # short of the landmark nothing changes: the agent-centric d, rivals and all
+    near = np.array([[layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
+    assert physical_reward(layout, goal, 1, near, anywhere)[0] == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="'somewhere'"):
+        RewardParams(delivered="somewhere")
+
+
 def test_bad_inputs_name_the_value():
     with pytest.raises(ValueError, match="'friendship'"):
         SocialGoal.parse("friendship")
