@@ -259,7 +259,8 @@ def random_scenarios(n_layouts: int = 50, seed: int = 0, steps: int = 30) -> lis
 def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers: int = 2,
                 steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
                 log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
-    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts.
+    """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts
+    (in all, and by `pairing` of the two robots' goals).
 
     Per set and planner: ``cpu_s`` sums the episodes' seconds (wall clock inside each worker),
     ``wall_s_all_planners`` is the set's wall time with every planner interleaved on ``workers``
@@ -277,18 +278,41 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
         t0, load = time.perf_counter(), os.getloadavg()[0]
         per_planner = run_episodes(scenarios, configs, workers, log=log)
         wall = time.perf_counter() - t0
+        run = {"wall_s_all_planners": wall, "workers": workers, "load_at_start": round(load, 1),
+               "load_at_end": round(os.getloadavg()[0], 1)}
+        classes = [("", scenarios)] if set_name.startswith(f"{len(chosen)} scenarios") else \
+            [("", scenarios)] + [(f": {kind}", [s for s in scenarios if pairing(s) == kind]) for kind in PAIRINGS]
         for label, per in per_planner.items():
-            frozen = [p["name"] for p in per if p["freezes"]]
-            rows.append({"episodes": set_name, "planner": label, "n": len(per),
-                         "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
-                         "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": wall,
-                         "process_ms_per_step": 1000 * sum(p["process_s"] for p in per)
-                         / max(sum(p["steps"] for p in per), 1),
-                         "workers": workers, "load_at_start": round(load, 1),
-                         "load_at_end": round(os.getloadavg()[0], 1),
-                         "max_decision_s": max(p["max_decision_s"] for p in per),
-                         "examples": ", ".join(frozen[:4]) or "-"})
+            by_name = {p["name"]: p for p in per}
+            for suffix, members in classes:
+                part = [by_name[s.name] for s in members if s.name in by_name]
+                if part:
+                    rows.append(_freeze_row(f"{set_name}{suffix}", label, part, run))
     return rows
+
+
+PAIRINGS = ("the same goal", "different objects", "one object, two landmarks")
+"""How two robots' physical goals relate: the 72 have the first two only; random scenarios draw all three."""
+
+
+def pairing(scenario: Scenario) -> str:
+    """Which of `PAIRINGS` a scenario's two goals are."""
+    gy, gr = scenario.yellow.goal, scenario.red.goal
+    if gy == gr:
+        return PAIRINGS[0]
+    return PAIRINGS[2] if gy.obj is not None and gy.obj == gr.obj else PAIRINGS[1]
+
+
+def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str, Any]) -> dict[str, Any]:
+    """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner."""
+    frozen = [p["name"] for p in per if p["freezes"]]
+    return {"episodes": name, "planner": label, "n": len(per),
+            "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+            "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
+            "process_ms_per_step": 1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
+            "workers": run["workers"], "load_at_start": run["load_at_start"], "load_at_end": run["load_at_end"],
+            "max_decision_s": max(p["max_decision_s"] for p in per),
+            "examples": ", ".join(frozen[:4]) or "-"}
 
 
 BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0)

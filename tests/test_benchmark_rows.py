@@ -41,3 +41,21 @@ def test_the_identity_table_appears_only_with_its_rows(tmp_path, monkeypatch):
     monkeypatch.setenv("IDENTITY_ROWS", str(part))
     text = "\n".join(identity_part())
     assert "| 2/2 | 72 | 54.4 |" in text and "identity.json" in text
+
+
+def test_random_freeze_rows_split_by_how_the_two_goals_relate():
+    from benchmarks import planning_bench as pb
+
+    scenarios = pb.random_scenarios(12, steps=1)
+    kinds = {pb.pairing(s) for s in scenarios}
+    assert kinds == set(pb.PAIRINGS)                     # the draw holds all three on 12 layouts
+    for s in scenarios:
+        same_object = s.yellow.goal.obj == s.red.goal.obj
+        assert (pb.pairing(s) == "the same goal") == (s.yellow.goal == s.red.goal)
+        assert (pb.pairing(s) == "one object, two landmarks") == (same_object and s.yellow.goal != s.red.goal)
+    rows = pb.freeze_rows({"default": pb.CANDIDATES["default"]}, n_layouts=1, steps=2, workers=1,
+                          level_settings=(), numbers=())
+    total, *parts = rows
+    assert total["episodes"] == "1 random layouts x 6 social goals" and total["n"] == 6
+    assert sum(r["n"] for r in parts) == 6 and all(r["episodes"].startswith(total["episodes"] + ": ")
+                                                  for r in parts)
