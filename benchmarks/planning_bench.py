@@ -291,8 +291,11 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
     return rows
 
 
-PAIRINGS = ("the same goal", "different objects", "one object, two landmarks")
-"""How two robots' physical goals relate: the 72 have the first two only; random scenarios draw all three."""
+PAIRINGS = ("the same goal", "different objects and landmarks", "different objects, one landmark",
+            "one object, two landmarks")
+"""How two robots' physical goals relate. The 72 hold the first two only (different goals there are the
+axe and the log to different landmarks); random scenarios draw all four, and in the last two the goals
+contend for one landmark cell or one object."""
 
 
 def pairing(scenario: Scenario) -> str:
@@ -300,7 +303,9 @@ def pairing(scenario: Scenario) -> str:
     gy, gr = scenario.yellow.goal, scenario.red.goal
     if gy == gr:
         return PAIRINGS[0]
-    return PAIRINGS[2] if gy.obj is not None and gy.obj == gr.obj else PAIRINGS[1]
+    if gy.obj is not None and gy.obj == gr.obj:
+        return PAIRINGS[3]
+    return PAIRINGS[2] if gy.landmark == gr.landmark else PAIRINGS[1]
 
 
 def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str, Any]) -> dict[str, Any]:

@@ -46,13 +46,15 @@ def test_the_identity_table_appears_only_with_its_rows(tmp_path, monkeypatch):
 def test_random_freeze_rows_split_by_how_the_two_goals_relate():
     from benchmarks import planning_bench as pb
 
-    scenarios = pb.random_scenarios(12, steps=1)
+    scenarios = pb.random_scenarios(20, steps=1)
     kinds = {pb.pairing(s) for s in scenarios}
-    assert kinds == set(pb.PAIRINGS)                     # the draw holds all three on 12 layouts
+    assert kinds == set(pb.PAIRINGS)                     # the draw holds all four on 20 layouts
     for s in scenarios:
         same_object = s.yellow.goal.obj == s.red.goal.obj
         assert (pb.pairing(s) == "the same goal") == (s.yellow.goal == s.red.goal)
         assert (pb.pairing(s) == "one object, two landmarks") == (same_object and s.yellow.goal != s.red.goal)
+        assert (pb.pairing(s) == "different objects, one landmark") == (
+            not same_object and s.yellow.goal.landmark == s.red.goal.landmark)
     rows = pb.freeze_rows({"default": pb.CANDIDATES["default"]}, n_layouts=1, steps=2, workers=1,
                           level_settings=(), numbers=())
     total, *parts = rows
