@@ -26,6 +26,7 @@ import numpy as np
 
 from socialmdp.world.grid import N_ACTIONS, NOOP, distance_matrix, distance_to_adjacent
 from socialmdp.world.layout import AGENTS, Layout
+from socialmdp.world.pushing import delivery_steps
 
 
 class SocialGoal(enum.Enum):
@@ -129,6 +130,12 @@ class RewardParams:
             its landmark. ``"anywhere"``: d = 0 once the goal is met (the object on its landmark),
             wherever the owner stands: the paper's goal is the object on the landmark, and a partner
             who delivers it has reached it for the owner. Measured in docs/MODEL.md.
+        object_distance: How d measures an object goal. ``"free"``: the robot's steps to stand beside
+            the object plus the object's geodesic distance to the landmark through floor cells, as if
+            it could be pushed any way. ``"pushed"``: the lone robot's fewest steps to push it there
+            and stand beside it (`world.pushing.delivery_steps`): it counts the walks round to push
+            another way, and an object no lone robot can deliver (in a corner) is at no finite d.
+            Measured in docs/MODEL.md.
     """
 
     rho: float = 1.25
@@ -140,6 +147,7 @@ class RewardParams:
     exchange_reading: str = "table"
     level1_exchange: str = "weak"
     delivered: str = "beside"
+    object_distance: str = "free"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -148,6 +156,8 @@ class RewardParams:
     def __post_init__(self) -> None:
         if self.level1_exchange not in ("abort", "weak"):
             raise ValueError(f"level1_exchange must be 'abort' or 'weak', got {self.level1_exchange!r}")
+        if self.object_distance not in ("free", "pushed"):
+            raise ValueError(f"object_distance must be 'free' or 'pushed', got {self.object_distance!r}")
         if self.delivered not in ("beside", "anywhere"):
             raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
         if self.exchange_reading not in ("table", "text"):
@@ -340,7 +350,8 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
 
 def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
                     params: RewardParams = RewardParams()) -> np.ndarray:
-    """The d of r(g): `goal_distance`, or 0 where the goal is met under ``params.delivered="anywhere"``.
+    """The d of r(g): `goal_distance` (``params.object_distance="free"``) or the lone robot's pushing
+    steps (``"pushed"``), and 0 where the goal is met under ``params.delivered="anywhere"``.
 
     Args:
         cells: Int array ``[N, E]``.
@@ -348,7 +359,11 @@ def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
     Returns:
         Int array ``[N]``.
     """
-    d = goal_distance(layout, goal, agent, cells)
+    if params.object_distance == "pushed" and goal.obj is not None:
+        steps = delivery_steps(layout, layout.landmark_cell(goal.landmark))
+        d = steps[cells[:, agent], cells[:, 2 + layout.object_index(goal.obj)]]
+    else:
+        d = goal_distance(layout, goal, agent, cells)
     if params.delivered == "anywhere" and goal.obj is not None:
         on = cells[:, 2 + layout.object_index(goal.obj)] == layout.landmark_cell(goal.landmark)
         d = np.where(on, 0, d)

@@ -342,6 +342,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
                    help="a level-1 exchanger: Table I's N/A (abort) or the text's weak copy (default)")
     g.add_argument("--delivered", choices=("beside", "anywhere"), default=planner.params.delivered,
                    help="a delivered object pays its owner only beside it (default) or wherever it stands")
+    g.add_argument("--object-distance", choices=("free", "pushed"), default=planner.params.object_distance,
+                   help="d of an object goal: steps to its side plus its free distance (default), or the "
+                        "lone robot's pushing steps")
     g.add_argument("--delta", type=_delta, default=planner.params.delta, metavar="D|layout",
                    help="distance at which r(g) reaches 0 (paper: 5); 'layout': height + width")
     g.add_argument("--state-budget", type=int, default=planner.state_budget,
@@ -439,7 +442,8 @@ _variants = _argument_type(parse_variants)
 def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     """The `PlannerConfig` of flags added by `add_planner_flags`."""
     params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
-                          delta=args.delta, delivered=args.delivered)
+                          delta=args.delta, delivered=args.delivered,
+                          object_distance=args.object_distance)
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,

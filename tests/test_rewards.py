@@ -162,6 +162,25 @@ def test_a_delivered_object_pays_its_owner_wherever_it_stands_only_under_anywher
         RewardParams(delivered="somewhere")
 
 
+def test_pushed_distance_counts_the_walk_round_and_sees_dead_corners():
+    layout = parse_layout("T......\n.......\n...A..Y\n.......\nC....R.")
+    goal = PhysicalGoal("tree", "axe")
+    pushed = RewardParams(object_distance="pushed")
+    from socialmdp.rewards import reward_distance
+    start = np.array([layout.initial_cells()])
+    # free: yellow 2 steps to stand right of the axe, the axe 5 from the tree (2 up, 3 left) = 7; pushed:
+    # 2 + 3 pushes left, then round below it (2 steps) and 2 pushes up = 9
+    assert reward_distance(layout, goal, 0, start)[0] == 7
+    assert reward_distance(layout, goal, 0, start, pushed)[0] == 9
+    # the axe in the top-right corner can never leave it: no finite pushed distance, so r = 0 there
+    corner = np.array([[layout.cell(1, 5), layout.cell(4, 5), layout.cell(0, 6)]])
+    assert reward_distance(layout, goal, 0, corner)[0] == 1 + 6
+    assert reward_distance(layout, goal, 0, corner, pushed)[0] >= 10_000
+    assert physical_reward(layout, goal, 0, corner, pushed)[0] == 0.0
+    with pytest.raises(ValueError, match="'manhattan'"):
+        RewardParams(object_distance="manhattan")
+
+
 def test_bad_inputs_name_the_value():
     with pytest.raises(ValueError, match="'friendship'"):
         SocialGoal.parse("friendship")

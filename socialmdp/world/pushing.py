@@ -154,3 +154,32 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
                 seen.add(nxt)
                 heapq.heappush(heap, (h(nxt), len(seen), nxt))
     return False
+
+
+@lru_cache(maxsize=256)
+def delivery_steps(layout: Layout, target: int) -> np.ndarray:
+    """Int array ``[n_cells, n_cells]`` (robot, object): the fewest steps in which a lone robot brings the
+    object onto ``target`` and stands beside it, moves and pushes alike; `UNREACHABLE` where it never can
+    (an object in a corner, say).
+
+    Breadth-first search backwards from the delivered states on `push_transitions`. Where the object can
+    follow its free geodesic with the robot behind it, this is the robot's steps to stand beside the
+    object plus the object's free distance; it is more where the robot must walk round to push the other
+    way, or the route runs along a wall it cannot get behind.
+    """
+    nc = layout.n_cells
+    trans = push_transitions(layout)
+    robot, obj = np.divmod(np.arange(nc * nc), nc)
+    beside = (neighbour_table(layout)[target, 1:] >= 0)
+    done = (obj == target) & np.isin(robot, neighbour_table(layout)[target, 1:][beside]) \
+        & ~layout.wall_mask[robot]
+    dist = np.where(done, 0, UNREACHABLE).astype(np.int64)
+    while True:
+        nxt = np.minimum(dist, dist[trans[:, 1:]].min(axis=1) + 1)
+        nxt[done] = 0
+        if np.array_equal(nxt, dist):
+            break
+        dist = nxt
+    dist = np.minimum(dist, UNREACHABLE).reshape(nc, nc)
+    dist.setflags(write=False)
+    return dist
