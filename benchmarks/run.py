@@ -151,7 +151,12 @@ def scenarios_section() -> str:
         "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
         "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
         f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. "
-        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included)."
+        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included). "
+        "The random set is also split by how the two goals relate (`planning_bench.PAIRINGS`): the 72 hold "
+        "only the first two, the same goal and different objects to different landmarks; in the other two "
+        "the goals contend for one landmark cell or one object. Counted with the corrected detector and "
+        "layout generator of issue 10's fourth round (docs/MODEL.md, \"Freezes and random layouts\"); "
+        "the first detector's counts (97 of 300 random episodes for the default) are in this file's history."
         f"{rows_note('FREEZE_ROWS', 'planning_bench --part freezes --json F')}\n",
         table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(_planners(), n_layouts=50))),
         *identity_part()])
