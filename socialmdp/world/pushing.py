@@ -2,6 +2,8 @@
 
 Used to check that a landmark can be reached by some object, and by the planner for exact
 single-agent values beyond its search horizon. State index ``s = robot * n_cells + object``.
+`delivery_steps` gives its shortest deliveries; `lone_reach` asks the same robot's question with
+the other objects in the way (the freeze detector and the random layouts).
 """
 
 from __future__ import annotations
@@ -170,9 +172,8 @@ def delivery_steps(layout: Layout, target: int) -> np.ndarray:
     nc = layout.n_cells
     trans = push_transitions(layout)
     robot, obj = np.divmod(np.arange(nc * nc), nc)
-    beside = (neighbour_table(layout)[target, 1:] >= 0)
-    done = (obj == target) & np.isin(robot, neighbour_table(layout)[target, 1:][beside]) \
-        & ~layout.wall_mask[robot]
+    beside = neighbour_table(layout)[target, 1:]
+    done = (obj == target) & np.isin(robot, beside[beside >= 0]) & ~layout.wall_mask[robot]
     dist = np.where(done, 0, UNREACHABLE).astype(np.int64)
     while True:
         nxt = np.minimum(dist, dist[trans[:, 1:]].min(axis=1) + 1)
