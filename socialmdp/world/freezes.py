@@ -22,9 +22,9 @@ for 20 steps); the no-op rule alone would miss it.
 
 A freeze is **blocked** when, at its first step, the goal could not be completed with the other robot
 standing where it stands (its cell a wall, condition 4 otherwise unchanged; undecided is not blocked):
-every way to the goal passes through the other robot, so the frozen robot can only wait for it to move. A standoff with a
-blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot that waits with
-a free way round is not, and that is the planner's freeze proper.
+every way to the goal passes through the other robot, so the frozen robot can only wait for it to move.
+A standoff with a blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot
+that waits with a free way round is not, and that is the planner's freeze proper.
 
 This is a pure function of a trajectory's states and actions; the benchmarks and the trajectory
 record call it.
