@@ -40,3 +40,30 @@ def test_an_object_that_can_only_end_on_the_target_makes_it_unreachable():
 def test_the_search_says_when_its_budget_leaves_the_question_open():
     target = OPEN.cell(1, 3)
     assert lone_reach(OPEN, OPEN.agent_cells[0], tuple(OPEN.object_cells), None, target, budget=1) is None
+
+
+def test_delivery_steps_count_every_move_and_push():
+    from socialmdp.world.grid import UNREACHABLE, distance_matrix, distance_to_adjacent
+    from socialmdp.world.pushing import delivery_steps
+
+    layout = parse_layout("""
+T.....
+......
+..A..Y
+......
+C....R
+""", name="deliver")
+    tree = layout.landmark_cell("tree")
+    steps = delivery_steps(layout, tree)
+    y, axe = layout.agent_cells[0], layout.object_cells[0]
+    # 2 steps to stand right of the axe, 2 pushes left, 2 steps round below it, 2 pushes up
+    assert steps[y, axe] == 8
+    # never below the free estimate (steps to its side plus its floor distance), equal on a straight run
+    free = distance_to_adjacent(layout) + distance_matrix(layout)[None, :, tree]
+    ok = steps < UNREACHABLE
+    assert (steps[ok] >= free[ok]).all()
+    on_row = layout.cell(0, 3)
+    assert steps[layout.cell(0, 4), on_row] == free[layout.cell(0, 4), on_row] == 3
+    # delivered with the robot beside it: 0; a corner object never leaves its corner
+    assert steps[layout.cell(1, 0), tree] == 0
+    assert steps[layout.cell(1, 5), layout.cell(0, 5)] == UNREACHABLE
