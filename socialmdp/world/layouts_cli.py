@@ -50,7 +50,8 @@ def add_layouts_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
     p = subparsers.add_parser("layouts", help="print the built-in maps, or N seeded random 10x10 maps",
                               description=__doc__)
     p.add_argument("--random", type=_count, metavar="N",
-                   help="draw N random 10x10 layouts (every goal reachable by each robot alone)")
+                   help="draw N random 10x10 layouts (every goal reachable by each robot alone, the other "
+                        "objects in the way)")
     p.add_argument("--seed", type=_seed, default=0, help="seed of the random layouts (default 0)")
     p.add_argument("--out", type=Path, help="write each map to DIR/<name>.txt instead of printing it")
     p.set_defaults(func=cmd_layouts)
