@@ -271,8 +271,9 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
     chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
     sets = {f"{len(chosen)} scenarios, levels {a}/{b}":
             [replace(s.with_levels(a, b), steps=steps) for s in chosen] for a, b in level_settings}
+    random_set = f"{n_layouts} random layouts x 6 social goals"
     if n_layouts:
-        sets[f"{n_layouts} random layouts x 6 social goals"] = random_scenarios(n_layouts, steps=steps)
+        sets[random_set] = random_scenarios(n_layouts, steps=steps)
     rows = []
     for set_name, scenarios in sets.items():
         t0, load = time.perf_counter(), os.getloadavg()[0]
@@ -280,8 +281,9 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
         wall = time.perf_counter() - t0
         run = {"wall_s_all_planners": wall, "workers": workers, "load_at_start": round(load, 1),
                "load_at_end": round(os.getloadavg()[0], 1)}
-        classes = [("", scenarios)] if set_name.startswith(f"{len(chosen)} scenarios") else \
-            [("", scenarios)] + [(f": {kind}", [s for s in scenarios if pairing(s) == kind]) for kind in PAIRINGS]
+        classes = [("", scenarios)]
+        if set_name == random_set:
+            classes += [(f": {kind}", [s for s in scenarios if pairing(s) == kind]) for kind in PAIRINGS]
         for label, per in per_planner.items():
             by_name = {p["name"]: p for p in per}
             for suffix, members in classes:

@@ -38,9 +38,9 @@ from functools import lru_cache
 import numpy as np
 
 from socialmdp.rewards import PhysicalGoal
-from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix
+from socialmdp.world.grid import NOOP
 from socialmdp.world.layout import AGENTS, Layout
-from socialmdp.world.pushing import lone_reach, reachable_states
+from socialmdp.world.pushing import lone_reach, reaches_alone
 
 DEFAULT_K = 5
 
@@ -75,11 +75,8 @@ def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: t
     objects absent (walls also on the ``blocked`` cells)? The agent's near-tie rule asks this; the freeze
     conditions ask `goal_completable`, which keeps the other objects in the way."""
     layout = layout.with_walls(blocked) if blocked else layout
-    target = layout.landmark_cell(goal.landmark)
-    if goal.obj is None:
-        return bool(distance_matrix(layout)[robot_cell, target] < UNREACHABLE)
-    obj_cell = cells[2 + layout.object_index(goal.obj)]
-    return bool(_object_reach(layout, int(robot_cell), int(obj_cell))[target])
+    obj = None if goal.obj is None else int(cells[2 + layout.object_index(goal.obj)])
+    return reaches_alone(layout, int(robot_cell), obj, layout.landmark_cell(goal.landmark))
 
 
 def goal_met(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
@@ -99,18 +96,6 @@ def goal_completable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells:
     obj = None if goal.obj is None else layout.object_index(goal.obj)
     objects = tuple(int(c) for c in cells[2:])
     return lone_reach(layout, int(robot_cell), objects, obj, layout.landmark_cell(goal.landmark)) is not False
-
-
-@lru_cache(maxsize=4096)
-def _object_reach(layout: Layout, robot_cell: int, obj_cell: int) -> np.ndarray:
-    """Bool ``[n_cells]``: where a lone robot at ``robot_cell`` can push the object at ``obj_cell``.
-
-    Cached: a frozen robot asks the same question step after step (the agent's near-tie rule and
-    the freeze record both do)."""
-    start = np.array([robot_cell * layout.n_cells + obj_cell])
-    out = reachable_states(layout, start).any(axis=0)
-    out.setflags(write=False)
-    return out
 
 
 def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,

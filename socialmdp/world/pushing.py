@@ -76,6 +76,24 @@ def pushable_cells(layout: Layout, object_index: int) -> np.ndarray:
     return reachable_states(layout, starts).any(axis=0)
 
 
+@lru_cache(maxsize=4096)
+def object_reach(layout: Layout, robot: int, obj: int) -> np.ndarray:
+    """Bool ``[n_cells]``: where a lone robot at ``robot`` can push the object at ``obj``, the other
+    objects absent (`reachable_states` from one state). Cached: the freeze record and the agent's
+    near-tie rule ask the same question step after step."""
+    out = reachable_states(layout, np.array([robot * layout.n_cells + obj])).any(axis=0)
+    out.setflags(write=False)
+    return out
+
+
+def reaches_alone(layout: Layout, robot: int, obj: int | None, target: int) -> bool:
+    """Can a lone robot at ``robot`` bring the object at cell ``obj`` onto ``target`` (``obj=None``: walk
+    onto it), the other objects absent?"""
+    if obj is None:
+        return bool(distance_matrix(layout)[robot, target] < UNREACHABLE)
+    return bool(object_reach(layout, robot, obj)[target])
+
+
 def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
                budget: int = 50_000) -> bool | None:
     """Can a lone robot bring object ``obj`` onto ``target`` (or, with ``obj=None``, walk onto it), pushing
@@ -99,20 +117,14 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
     Returns:
         True or False when settled; None when the search passed ``budget`` states undecided.
     """
-    moving = robot if obj is None else objects[obj]
-    others = tuple(c for k, c in enumerate(objects) if k != obj)
-    if moving == target:
+    moving = None if obj is None else objects[obj]
+    if (robot if obj is None else moving) == target:
         return True
-    nc = layout.n_cells
-    if obj is None:
-        alone = distance_matrix(layout)[robot, target] < UNREACHABLE
-        walled = distance_matrix(layout.with_walls(others))[robot, target] < UNREACHABLE if alone else False
-    else:
-        alone = bool(reachable_states(layout, np.array([robot * nc + moving])).any(axis=0)[target])
-        walled = alone and bool(reachable_states(layout.with_walls(others),
-                                                 np.array([robot * nc + moving])).any(axis=0)[target])
-    if not alone or walled:
-        return bool(alone)
+    if not reaches_alone(layout, robot, moving, target):
+        return False
+    others = tuple(c for k, c in enumerate(objects) if k != obj)
+    if reaches_alone(layout.with_walls(others), robot, moving, target):
+        return True
     return _search(layout, robot, objects, obj, target, budget)
 
 
