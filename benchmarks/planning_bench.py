@@ -325,9 +325,11 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
 BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0)
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
 CANDIDATES = {"baseline": BASELINE, "no_inert": PlannerConfig(inert_hazard=0.0), "default": PlannerConfig(),
-              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0)}
+              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0),
+              "rollout": PlannerConfig(leaf_rollout=30)}
 """``no_inert``: the default before the belief that the other has stopped (docs/MODEL.md, "Waiting");
-``robot_obstacle``: the option measured against that default."""
+``robot_obstacle``: the option measured against that default; ``rollout``: 30 joint steps beyond the
+search before the lone values (docs/MODEL.md, "Beyond the search: both robots at once")."""
 
 
 def main(argv: list[str] | None = None) -> int:

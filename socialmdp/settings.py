@@ -363,6 +363,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
                    help="the fast solver values a state the robots leave unchanged (waiting) in closed "
                         "form, as staying for ever, in every backup")
+    g.add_argument("--leaf-rollout", type=int, default=planner.leaf_rollout, metavar="T",
+                   help="joint steps both robots play beyond the fast search, each pursuing its goal, "
+                        "before the lone values (0: the lone values at once)")
 
 
 def _parse_delta(text: str) -> float | None:
@@ -447,7 +450,7 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
-                         closed_loops=args.closed_loops)
+                         closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

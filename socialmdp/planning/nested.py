@@ -32,7 +32,7 @@ from socialmdp.planning.bellman import (
     row_max,
     softmax_policy,
 )
-from socialmdp.planning.graph import StateGraph, build_graph
+from socialmdp.planning.graph import StateGraph, build_graph, encode
 from socialmdp.planning.single_agent import goal_values
 from socialmdp.rewards import (
     AgentType,
@@ -42,8 +42,9 @@ from socialmdp.rewards import (
     level_reward,
     physical_reward,
 )
-from socialmdp.world.grid import N_ACTIONS, NOOP
+from socialmdp.world.grid import N_ACTIONS, NOOP, neighbour_table
 from socialmdp.world.layout import Layout
+from socialmdp.world.transition import step_batch
 
 SOLVERS = ("fast", "exact")
 
@@ -88,6 +89,9 @@ class PlannerConfig:
             as it is, e.g. waiting) in closed form in every backup (`bellman.close_loops`): waiting
             is valued as waiting for as long as the modelled robots keep the state, instead of by
             a lookahead one step shallower than moving's. The Bellman fixed point is the same.
+        leaf_rollout: Joint steps the fast solver plays beyond its search before the lone values
+            (`NestedPlanner.rollout_values`): both robots pursue their goals at once, so a contested
+            object or a robot in the way counts there. 0 (default) uses the lone values directly.
     """
 
     solver: str = "fast"
@@ -102,6 +106,7 @@ class PlannerConfig:
     noop_margin: float = 0.05
     inert_hazard: float = 0.01
     closed_loops: bool = False
+    leaf_rollout: int = 0
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -118,6 +123,8 @@ class PlannerConfig:
             raise ValueError(f"noop_margin must be >= 0, got {self.noop_margin}")
         if not 0.0 <= self.inert_hazard < 1.0:
             raise ValueError(f"inert_hazard must lie in [0, 1), got {self.inert_hazard}")
+        if self.leaf_rollout < 0:
+            raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -172,6 +179,9 @@ class NestedPlanner:
         self._pi_cache: dict[tuple, np.ndarray] = {}
         self._warm: dict[tuple, np.ndarray] = {}
         self._lone: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+        self._rollouts: dict[tuple, tuple[list[np.ndarray], np.ndarray]] = {}
+        self._rollout_terms: dict[tuple, np.ndarray] = {}
+        self._neighbours = neighbour_table(layout)
         self.n_solves = 0
 
     # ----- rewards on the graph -------------------------------------------------------------
@@ -212,9 +222,21 @@ class NestedPlanner:
         """
         robot_obstacle = self.config.leaf_robot_obstacle if robot_obstacle is None else robot_obstacle
         key = (agent, goal, robot_obstacle)
-        if key in self._lone:
-            return self._lone[key]
-        cells = self.graph.cells
+        if key not in self._lone:
+            self._lone[key] = self._lone_at(agent, goal, robot_obstacle, self.graph.cells)
+        return self._lone[key]
+
+    def _lone_at(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """`lone_values` at any states ``cells [n, E]`` (the obstacles are still read at the root)."""
+        Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
+        for rows, gv, idx in self._lone_tables(agent, goal, robot_obstacle, cells):
+            Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
+        return Vr, Vc
+
+    def _lone_tables(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray) -> list[tuple]:
+        """``[(rows, GoalValues, lone-state index of those rows)]``: the states ``cells [n, E]`` grouped by
+        the obstacles (`lone_values`) still in their root cells, each group with its lone solve."""
         params = self.config.params
         columns = [2 + o for o, name in enumerate(self.layout.objects) if name != goal.obj] \
             if self.config.leaf_obstacles else []
@@ -222,24 +244,20 @@ class NestedPlanner:
             columns.append(1 - agent)
         if not columns:
             gv = goal_values(self.layout, goal, params)
-            idx = gv.index(self.layout, goal, agent, cells)
-            self._lone[key] = (gv.Vr[idx], gv.Vc[idx])
-            return self._lone[key]
-        here = cells[:, columns]                                          # [N, K]
-        home = here[0]
-        still = here == home[None, :]                                     # [N, K] unmoved
-        code = still @ (1 << np.arange(len(columns)))                     # [N] subset id
-        Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
+            return [(slice(None), gv, gv.index(self.layout, goal, agent, cells))]
+        home = self.graph.cells[0, columns]
+        still = cells[:, columns] == home[None, :]                        # [n, K] unmoved
+        code = still @ (1 << np.arange(len(columns)))                     # [n] subset id
+        groups = []
         for subset in np.flatnonzero(np.bincount(code, minlength=1)):     # the subsets present
             rows = np.flatnonzero(code == subset)
             blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
             gv = goal_values(self.layout, goal, params, blocked)
-            idx = gv.index(self.layout, goal, agent, cells[rows])
-            Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
-        self._lone[key] = (Vr, Vc)
-        return self._lone[key]
+            groups.append((rows, gv, gv.index(self.layout, goal, agent, cells[rows])))
+        return groups
 
-    def leaf_values(self, reward: LinearReward, still: int | None = None) -> np.ndarray:
+    def leaf_values(self, reward: LinearReward, still: int | None = None,
+                    goals: tuple | None = None) -> np.ndarray:
         """Estimated value ``[N]`` beyond the horizon: each robot pursues its goal in ``reward`` alone.
 
         ``sum_k w_k Vr_{g_k}(s) + sum_k kappa_k Vc_{g_k}(s)``, with each robot's lone-pursuit
@@ -247,20 +265,166 @@ class NestedPlanner:
         ``still`` = k, robot k instead stays where it is for ever (the inert hypothesis,
         `PlannerConfig.inert_hazard`): its terms are ``r(g; k)(s) / (1 - gamma)`` and
         ``c(no-op) / (1 - gamma)``, and the other robot's lone pursuit treats it as an obstacle
-        where the search left it in its root cell.
+        where the search left it in its root cell. With ``config.leaf_rollout`` = T the fast solver
+        first plays T steps of both robots at once (`rollout_values`, ``goals`` the goals the model
+        gives each robot), then these values.
         """
+        if self.config.leaf_rollout and self.config.solver == "fast":
+            return self.rollout_values(reward, still, goals)
+        return self._lone_leaf(reward, still)
+
+    def _lone_leaf(self, reward: LinearReward, still: int | None) -> np.ndarray:
+        """`leaf_values` from the lone values alone."""
         out = np.zeros(self.graph.n_states)
-        goal_of: dict[int, object] = {}
+        goal_of = self._goal_of(reward)
         around = None if still is None else True
         for k, goal, w in reward.goal_terms:
             out += w * (self._stationary(k, goal) if k == still else self.lone_values(k, goal, around)[0])
-            goal_of.setdefault(k, goal)
         for k, kappa in enumerate(reward.cost_weights):
             if kappa and k == still:
                 out += kappa * self._costs[NOOP] / (1.0 - self.config.params.gamma)
             elif kappa and k in goal_of:
                 out += kappa * self.lone_values(k, goal_of[k], around)[1]
         return out
+
+    @staticmethod
+    def _goal_of(reward: LinearReward) -> dict[int, object]:
+        """``{robot: the goal it pursues beyond the search}``: its first goal term in ``reward``."""
+        goal_of: dict[int, object] = {}
+        for k, goal, _ in reward.goal_terms:
+            goal_of.setdefault(k, goal)
+        return goal_of
+
+    # ----- the joint rollout beyond the search ----------------------------------------------
+    def rollout_values(self, reward: LinearReward, still: int | None = None,
+                       goals: tuple | None = None) -> np.ndarray:
+        """`leaf_values` after a joint rollout of ``T = config.leaf_rollout`` steps from every graph state.
+
+        ``V(s) = sum_{t<T} gamma^t (sum_k w_k r(g_k; k)(s_{t+1}) + sum_k kappa_k c(a_k^t)) + gamma^T L(s_T)``
+
+        along the path on which both robots act at once under the joint transition: each robot follows
+        the greedy policy of its lone values (`_rollout`) for its goal in ``goals`` (the modelled robots'
+        physical goals; None: its first goal term in ``reward``), robot ``still`` no-ops, and a robot
+        with neither is absent (as the lone values leave it out). ``L`` is the lone estimate of
+        `leaf_values` at the state reached. Within the T steps the robots meet: a contested object
+        goes to the robot that wins the pushing, a robot stands in the other's way.
+        """
+        goal_of = self._goal_of(reward)
+        goals = (None, None) if goals is None else goals
+        plan = tuple("stay" if k == still else goals[k] if goals[k] is not None else goal_of.get(k)
+                     for k in (0, 1))
+        if None in plan:              # one robot alone: its rollout is its lone pursuit (tested)
+            return self._lone_leaf(reward, still)
+        around = self.config.leaf_robot_obstacle if still is None else True
+        out = np.zeros(self.graph.n_states)
+        for k, goal, w in reward.goal_terms:
+            out += w * self._rollout_term(plan, around, k, goal)
+        for k, kappa in enumerate(reward.cost_weights):
+            if kappa:
+                out += kappa * self._rollout_term(plan, around, k, None)
+        return out
+
+    def _rollout_term(self, plan: tuple, around: bool, k: int, goal) -> np.ndarray:
+        """``[N]`` one term of `rollout_values`: r(goal; k) summed along the rollout of ``plan`` and
+        continued at its end, or (``goal`` None) robot k's action cost; cached per decision.
+
+        A rollout that comes to rest (both robots' actions leave the state as it is: a standoff, or
+        both done) stays there for ever, the robots no-opping: from its first resting step t* on the
+        term is ``gamma^t* x(s_t*) / (1 - gamma)`` with x = r(goal; k), or c(no-op). Where it has not
+        come to rest by step T the lone values continue."""
+        key = (plan, around, k, goal)
+        if key in self._rollout_terms:
+            return self._rollout_terms[key]
+        states, nxt, actions, start = self._rollout(plan, around)
+        gamma = self.config.params.gamma
+        expanded = nxt >= 0
+        if goal is None:
+            step_x = self._costs[actions[:, k]]                           # [U] c(a_k) of each state's step
+            rest_x = np.full(states.shape[0], self._costs[NOOP])
+            lone = (np.zeros(states.shape[0]) if plan[k] == "stay"
+                    else self._lone_at(k, plan[k], around, states)[1])
+        else:
+            r = physical_reward(self.layout, goal, k, states, self.config.params)
+            step_x, rest_x = np.where(expanded, r[np.maximum(nxt, 0)], 0.0), r
+            lone = None if plan[k] == "stay" else self._lone_at(k, goal, around, states)[0]
+        resting = nxt == np.arange(states.shape[0])
+        stationary = rest_x / (1.0 - gamma)
+        tail = stationary if lone is None else np.where(resting, stationary, lone)
+        value, alive, pos = np.zeros(start.size), np.ones(start.size, dtype=bool), start
+        for t in range(self.config.leaf_rollout):
+            stop = alive & resting[pos]
+            value[stop] += gamma ** t * stationary[pos[stop]]
+            alive &= ~stop
+            value[alive] += gamma ** t * step_x[pos[alive]]
+            pos = np.where(alive, nxt[pos], pos)
+        value[alive] += gamma ** self.config.leaf_rollout * tail[pos[alive]]
+        self._rollout_terms[key] = value
+        return value
+
+    def _rollout(self, plan: tuple, around: bool) -> tuple[np.ndarray, ...]:
+        """The joint rollout of ``plan`` from every graph state, as a chain over the distinct states it
+        visits (paths from different states soon merge): ``(states [U, E], nxt [U], actions [U, 2],
+        start [N])``, ``nxt`` -1 where a state is first reached at step T (not expanded), ``start`` each
+        graph state's row. ``plan[k]`` is robot k's goal (greedy on its lone Q, a move into the other
+        robot's cell left out), ``"stay"`` (no-op) or None (absent: its cell is -1, which no move
+        meets). A state whose joint action leaves it unchanged (``nxt[u] == u``) rests there for ever.
+        """
+        key = (plan, around)
+        if key in self._rollouts:
+            return self._rollouts[key]
+        cells = self.graph.cells.copy()
+        for k, what in enumerate(plan):
+            if what is None:
+                cells[:, k] = -1
+        known_keys, first, start = np.unique(encode(self.layout, cells), return_index=True,
+                                             return_inverse=True)
+        known_index = np.arange(known_keys.size)                  # row of each (sorted) known key
+        blocks = [cells[first]]                                   # block t: states first reached at step t
+        nxt_blocks, act_blocks = [], []
+        total = known_keys.size
+        for _ in range(self.config.leaf_rollout):
+            here = blocks[-1]
+            a = np.full((here.shape[0], 2), NOOP)
+            for k, what in enumerate(plan):
+                if what is not None and what != "stay":
+                    a[:, k] = self._lone_action(k, what, around, here)
+            there = step_batch(self.layout, here, a)
+            there_keys = encode(self.layout, there)
+            pos = np.minimum(np.searchsorted(known_keys, there_keys), known_keys.size - 1)
+            hit = known_keys[pos] == there_keys
+            fresh, fresh_first, fresh_row = np.unique(there_keys[~hit], return_index=True, return_inverse=True)
+            row = np.empty(there_keys.size, dtype=np.int64)
+            row[hit] = known_index[pos[hit]]
+            row[~hit] = total + fresh_row
+            nxt_blocks.append(row)
+            act_blocks.append(a)
+            if fresh.size == 0:
+                break
+            blocks.append(there[~hit][fresh_first])
+            known_keys = np.concatenate([known_keys, fresh])
+            known_index = np.concatenate([known_index, total + np.arange(fresh.size)])
+            order = np.argsort(known_keys, kind="stable")
+            known_keys, known_index = known_keys[order], known_index[order]
+            total += fresh.size
+        states = np.concatenate(blocks)
+        nxt = np.full(total, -1, dtype=np.int64)
+        actions = np.full((total, 2), NOOP)
+        done = sum(block.shape[0] for block in blocks[:len(nxt_blocks)])
+        nxt[:done] = np.concatenate(nxt_blocks)
+        actions[:done] = np.concatenate(act_blocks)
+        self._rollouts[key] = (states, nxt, actions, start)
+        return self._rollouts[key]
+
+    def _lone_action(self, agent: int, goal, around: bool, cells: np.ndarray) -> np.ndarray:
+        """``[n]`` robot ``agent``'s greedy lone action for ``goal`` at ``cells``, never into the other robot."""
+        nb = self._neighbours
+        other = cells[:, 1 - agent]
+        into_other = (nb[cells[:, agent]] == other[:, None]) & (other[:, None] >= 0)     # [n, A]
+        action = np.empty(cells.shape[0], dtype=np.int64)
+        for rows, gv, idx in self._lone_tables(agent, goal, around, cells):
+            q = np.where(into_other[rows], -np.inf, gv.Q[idx])
+            action[rows] = q.argmax(axis=1)
+        return action
 
     def _stationary(self, agent: int, goal) -> np.ndarray:
         """``[N]``: r(g; agent) at every graph state, received for ever, ``r / (1 - gamma)``."""
@@ -292,7 +456,9 @@ class NestedPlanner:
             reward = key[1]
             pi_other = self.other_policy(level, agent, own, other)
             Rbar = expected_reward(self.reward_array(reward, agent), pi_other)
-            self._q_cache[key] = self._solve(agent, Rbar, pi_other, self.leaf_values(reward))
+            goals = [own.goal, other.goal] if level else [own.goal, None]    # level 0: the other random
+            goals = tuple(goals if agent == 0 else goals[::-1])
+            self._q_cache[key] = self._solve(agent, Rbar, pi_other, self.leaf_values(reward, goals=goals))
         return self._q_cache[key]
 
     def other_policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
@@ -360,16 +526,17 @@ class NestedPlanner:
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
             pi_bar += b * pi_h
-            leaf += b * self.leaf_values(reward)
+            goals = (own.goal, hyp.goal) if agent == 0 else (hyp.goal, own.goal)
+            leaf += b * self.leaf_values(reward, goals=goals)
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         if inert > 0:
-            Rbar, pi_bar, leaf = self._with_inert(agent, inert, Rbar, pi_bar, leaf, grouped)
+            Rbar, pi_bar, leaf = self._with_inert(agent, own.goal, inert, Rbar, pi_bar, leaf, grouped)
         check_policy(pi_bar, "mixture policy of the other")
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
-    def _with_inert(self, agent: int, w: float, Rbar: np.ndarray, pi_bar: np.ndarray, leaf: np.ndarray,
-                    grouped: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _with_inert(self, agent: int, own_goal, w: float, Rbar: np.ndarray, pi_bar: np.ndarray,
+                    leaf: np.ndarray, grouped: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The mixture's ``(Rbar, pi_bar, leaf)`` with weight ``w`` moved to "the other stays": the
         belief-weighted reward's column of its no-op, a no-op policy, and values beyond the search in
         which it stays (`leaf_values` with ``still``)."""
@@ -378,7 +545,8 @@ class NestedPlanner:
             total = total + weighted
         stay = np.zeros_like(pi_bar)
         stay[:, NOOP] = 1.0
-        leaf_stay = self.leaf_values(total, still=1 - agent)
+        goals = (own_goal, None) if agent == 0 else (None, own_goal)
+        leaf_stay = self.leaf_values(total, still=1 - agent, goals=goals)
         R_stay = self.reward_array(total, agent)[:, :, NOOP]
         return ((1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * stay, (1 - w) * leaf + w * leaf_stay)
 

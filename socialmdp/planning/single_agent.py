@@ -40,11 +40,14 @@ class GoalValues:
         Vr: ``[n_states]`` discounted sum of r(g) under the optimal policy.
         Vc: ``[n_states]`` discounted sum of c(a) under the same policy.
         pushing: True when the state is (robot, object), False when it is the robot's cell.
+        Q: ``[n_states, A]`` the lone robot's action values, ``r(g) - c(a) + gamma (Vr - Vc)`` of the
+            successor: a joint rollout beyond the search acts on them (`NestedPlanner.leaf_values`).
     """
 
     Vr: np.ndarray
     Vc: np.ndarray
     pushing: bool
+    Q: np.ndarray
 
     def index(self, layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:
         """State indices ``[N]`` of robot ``agent`` in joint states ``cells [N, E]``."""
@@ -142,4 +145,5 @@ def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
     nxt = succ[rows, policy]
     Vr = discounted_path_sum(nxt, r_after[rows, policy], params.gamma)
     Vc = discounted_path_sum(nxt, c[policy], params.gamma)
-    return GoalValues(Vr=Vr, Vc=Vc, pushing=pushing)
+    Q = r_after - c[None, :] + params.gamma * (Vr - Vc)[succ]
+    return GoalValues(Vr=Vr, Vc=Vc, pushing=pushing, Q=Q)
