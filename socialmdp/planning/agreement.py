@@ -12,6 +12,7 @@ solved once for all episodes and steps (only each robot's belief mixture is re-s
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -75,7 +76,8 @@ def exact_planner(layout: Layout, fast: PlannerConfig = PlannerConfig()) -> Nest
 def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]],
               levels: tuple[int, int] | list[tuple[int, int]], steps: int,
               fast: PlannerConfig = PlannerConfig(), seed: int = 0,
-              exact: NestedPlanner | None = None) -> AgreementResult:
+              exact: NestedPlanner | None = None,
+              make_planner: Callable[[tuple[int, ...]], NestedPlanner] | None = None) -> AgreementResult:
     """Compare fast and exact decisions along fast-planner episodes.
 
     Args:
@@ -86,8 +88,13 @@ def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]],
         fast: The fast planner's settings; the exact planner uses the same but ``solver="exact"``.
         seed: Seeds the robots' tie-breaking.
         exact: A prebuilt `exact_planner` for ``layout`` (shares its solves across calls).
+        make_planner: Builds the fast planner at a state (default: ``NestedPlanner(layout, cells, fast)``);
+            a diagnostic may swap parts of it for the exact solver's.
     """
     exact = exact_planner(layout, fast) if exact is None else exact
+    if make_planner is None:
+        def make_planner(cells: tuple[int, ...]) -> NestedPlanner:
+            return NestedPlanner(layout, cells, fast)
     per_pair = [tuple(levels)] * len(pairs) if isinstance(levels[0], int) else list(levels)
     by_social: dict[str, list[int]] = {x.value: [0, 0] for x in SocialGoal}
     by_robot = [[0, 0], [0, 0]]
@@ -96,7 +103,7 @@ def agreement(layout: Layout, pairs: list[tuple[AgentType, AgentType]],
         agents = make_agents(layout, yellow, red, lv, fast, seed)
         cells = layout.initial_cells()
         for t in range(steps):
-            planner_fast = NestedPlanner(layout, cells, fast)
+            planner_fast = make_planner(cells)
             at = exact.graph.index_of(cells)
             actions = []
             for agent in agents:

@@ -1,5 +1,7 @@
 """The fast solver against exact joint value iteration on a world small enough for both."""
 
+import numpy as np
+
 from socialmdp.planning.agreement import agreement
 from socialmdp.planning.graph import build_graph
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
@@ -43,3 +45,24 @@ def test_exact_planner_values_are_finite():
     q = p.level0_q(0, AgentType(goals[0]))
     assert q.shape == (p.graph.n_states, 5)
     assert (q < 1.25 / (1 - 0.99)).all()          # no reward exceeds rho per step
+
+
+def test_with_the_exact_models_and_leaves_the_fast_planner_is_the_exact_one():
+    """The diagnostic of benchmarks/agreement_sources.py: swapping in both exact parts leaves only the
+    fast backups, which then start at the exact fixed point, so the Q values are the exact ones; with the
+    fast parts the values differ (what the diagnostic apportions)."""
+    from benchmarks.agreement_sources import PartlyExactPlanner
+    from socialmdp.planning.agent import make_agents
+    from socialmdp.planning.agreement import exact_planner
+
+    goals = default_goals(TINY)
+    config = PlannerConfig(horizon=2)
+    exact = exact_planner(TINY, config)
+    yellow, _ = make_agents(TINY, AgentType(goals[0], SocialGoal.COOPERATION), AgentType(goals[1]), (2, 1),
+                            config)
+    cells = TINY.initial_cells()
+    q_exact, _ = yellow.evaluate(exact, exact.graph.index_of(cells))
+    both = PartlyExactPlanner(TINY, cells, config, exact, models=True, leaves=True)
+    assert np.allclose(yellow.evaluate(both)[0], q_exact, atol=1e-6)
+    fast = PartlyExactPlanner(TINY, cells, config, exact, models=False, leaves=False)
+    assert not np.allclose(yellow.evaluate(fast)[0], q_exact, atol=1e-2)

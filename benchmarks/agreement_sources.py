@@ -1,0 +1,121 @@
+"""Where the fast planner's disagreement with the exact solver comes from (a diagnostic of issue 10).
+
+The fast planner differs from the exact one in two places: the values beyond its search (its leaves,
+which also start its backups), and its models of the other robot, which are themselves fast solves.
+Swapping in the exact solver's version of one part at a time tells them apart, on the worlds and
+episodes of the agreement benchmark (`planning_bench.agreement_rows`):
+
+- ``exact_models``: every modelled policy of the other robot (each level of the nesting) is the exact
+  solver's;
+- ``exact_leaves``: every solve starts from, and holds its leaves at, the exact values of the same MDP
+  (for the acting robot's mixture: of the same mixture under the same belief);
+- ``both``: the two together. The fast backups then start at the exact fixed point, so the decisions
+  differ from the exact ones only where the near-tie rule overrides a no-op (`SocialAgent.act`).
+
+Usage: ``python -m benchmarks.agreement_sources [--worlds small5,corridor6] [--json F]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Any
+
+import numpy as np
+
+from benchmarks.planning_bench import AGREEMENT_WORLDS, _agreement_summary, agreement_pairs
+from socialmdp.planning.agreement import agreement, exact_planner
+from socialmdp.planning.bellman import expected_reward, row_max
+from socialmdp.planning.graph import encode
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig, model_key
+from socialmdp.rewards import default_goals
+from socialmdp.world import builtin_layout
+
+VARIANTS = {"fast": (False, False), "exact_models": (True, False), "exact_leaves": (False, True),
+            "both": (True, True)}
+"""``name: (exact models, exact leaves)``."""
+
+
+class PartlyExactPlanner(NestedPlanner):
+    """The fast planner with its models of the other and/or its leaf values taken from ``exact``
+    (a `socialmdp.planning.agreement.exact_planner` of the same world, whose graph holds every state)."""
+
+    def __init__(self, layout, root, config: PlannerConfig, exact: NestedPlanner, models: bool, leaves: bool):
+        super().__init__(layout, root, config)
+        self.exact, self.exact_models, self.exact_leaves = exact, models, leaves
+        keys = encode(layout, exact.graph.cells)
+        order = np.argsort(keys)
+        self._rows = order[np.searchsorted(keys[order], encode(layout, self.graph.cells))]
+        self._mixture_leaf: np.ndarray | None = None
+
+    def other_policy(self, level, agent, own, other):
+        if not self.exact_models:
+            return super().other_policy(level, agent, own, other)
+        return self.exact.other_policy(level, agent, own, other)[self._rows[:self.n_interior]]
+
+    def q_values(self, level, agent, own, other):
+        if not self.exact_leaves:
+            return super().q_values(level, agent, own, other)
+        key = model_key(level, agent, own, other, self.config.params)
+        if key not in self._q_cache:
+            pi_other = self.other_policy(level, agent, own, other)
+            Rbar = expected_reward(self.reward_array(key[1], agent), pi_other)
+            leaf = row_max(self.exact.q_values(level, agent, own, other))[self._rows]
+            self._q_cache[key] = self._solve(agent, Rbar, pi_other, leaf)
+        return self._q_cache[key]
+
+    def mixture_q(self, level, agent, own, hypotheses, belief, state=0, inert=0.0):
+        if self.exact_leaves:
+            q, _ = self.exact.mixture_q(level, agent, own, hypotheses, belief, int(self._rows[state]), inert)
+            self._mixture_leaf = row_max(q)[self._rows]
+        try:
+            return super().mixture_q(level, agent, own, hypotheses, belief, state, inert)
+        finally:
+            self._mixture_leaf = None
+
+    def _solve(self, agent, Rbar, pi_other, leaf, warm=None):
+        if warm is not None and self._mixture_leaf is not None:      # only mixture_q's solve is warm
+            leaf = self._mixture_leaf
+        return super()._solve(agent, Rbar, pi_other, leaf, warm)
+
+
+def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
+                config: PlannerConfig = PlannerConfig(), log=None) -> list[dict[str, Any]]:
+    """Agreement per world, pairing and `VARIANTS` entry, on `planning_bench.agreement_pairs`' episodes."""
+    rows = []
+    for name in worlds:
+        layout = builtin_layout(name)
+        goals = default_goals(layout)
+        exact = exact_planner(layout, config)
+        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
+            pairs, levels = agreement_pairs(goals[0], red_goal)
+            for variant, (models, leaves) in VARIANTS.items():
+                t0 = time.perf_counter()
+                def make(cells, models=models, leaves=leaves):
+                    return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
+                parts = [agreement(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
+                         for pair, lv in zip(pairs, levels)]
+                row = {"world": name, "pairing": pairing, "variant": variant, **_agreement_summary(parts),
+                       "seconds": time.perf_counter() - t0}
+                rows.append(row)
+                if log is not None:
+                    log(row)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
+    parser.add_argument("--steps", type=int, default=5)
+    parser.add_argument("--json", help="also write the rows to this file")
+    args = parser.parse_args(argv)
+    rows = source_rows(tuple(args.worlds.split(",")), args.steps, log=lambda row: print(row, flush=True))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
