@@ -100,7 +100,9 @@ candidates of `benchmarks.planning_bench` run with its ``--planners``."""
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
             "no_inert: lone values with the other objects as obstacles and the near-tie rule (the default "
             "until the third round of issue 10); default: the same and the belief that the other robot has "
-            "stopped (docs/MODEL.md, \"Waiting\")")
+            "stopped (docs/MODEL.md, \"Waiting\"); rollout: the default with 30 joint steps of both robots "
+            "beyond the search before the lone values, an option not adopted (docs/MODEL.md, \"both robots "
+            "beyond the search\")")
 
 
 def _planners() -> dict:

@@ -295,6 +295,15 @@ class NestedPlanner:
             goal_of.setdefault(k, goal)
         return goal_of
 
+    @staticmethod
+    def _acting(level: int, agent: int, own_goal, other_goal) -> tuple | None:
+        """``(yellow's goal, red's goal)`` the robots pursue in a level-``level`` model's rollout beyond the
+        search, None where the model has no goal-directed other (below level 2 the modelled other is
+        level 0, uniformly random): those models keep the lone values."""
+        if level < 2:
+            return None
+        return (own_goal, other_goal) if agent == 0 else (other_goal, own_goal)
+
     # ----- the joint rollout beyond the search ----------------------------------------------
     def rollout_values(self, reward: LinearReward, still: int | None = None,
                        goals: tuple | None = None) -> np.ndarray:
@@ -304,13 +313,15 @@ class NestedPlanner:
 
         along the path on which both robots act at once under the joint transition: each robot follows
         the greedy policy of its lone values (`_rollout`) for its goal in ``goals`` (the modelled robots'
-        physical goals; None: its first goal term in ``reward``), robot ``still`` no-ops, and a robot
-        with neither is absent (as the lone values leave it out). ``L`` is the lone estimate of
-        `leaf_values` at the state reached. Within the T steps the robots meet: a contested object
+        physical goals, `_acting`; an entry None: its first goal term in ``reward``), robot ``still``
+        no-ops, and a robot with neither is absent (as the lone values leave it out). ``goals`` None (a
+        model whose other robot is not goal-directed) keeps the lone values. ``L`` is the lone estimate
+        of `leaf_values` at the state reached. Within the T steps the robots meet: a contested object
         goes to the robot that wins the pushing, a robot stands in the other's way.
         """
+        if goals is None:
+            return self._lone_leaf(reward, still)
         goal_of = self._goal_of(reward)
-        goals = (None, None) if goals is None else goals
         plan = tuple("stay" if k == still else goals[k] if goals[k] is not None else goal_of.get(k)
                      for k in (0, 1))
         if None in plan:              # one robot alone: its rollout is its lone pursuit (tested)
@@ -456,8 +467,7 @@ class NestedPlanner:
             reward = key[1]
             pi_other = self.other_policy(level, agent, own, other)
             Rbar = expected_reward(self.reward_array(reward, agent), pi_other)
-            goals = [own.goal, other.goal] if level else [own.goal, None]    # level 0: the other random
-            goals = tuple(goals if agent == 0 else goals[::-1])
+            goals = self._acting(level, agent, own.goal, other.goal)
             self._q_cache[key] = self._solve(agent, Rbar, pi_other, self.leaf_values(reward, goals=goals))
         return self._q_cache[key]
 
@@ -526,16 +536,15 @@ class NestedPlanner:
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
             pi_bar += b * pi_h
-            goals = (own.goal, hyp.goal) if agent == 0 else (hyp.goal, own.goal)
-            leaf += b * self.leaf_values(reward, goals=goals)
+            leaf += b * self.leaf_values(reward, goals=self._acting(level, agent, own.goal, hyp.goal))
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         if inert > 0:
-            Rbar, pi_bar, leaf = self._with_inert(agent, own.goal, inert, Rbar, pi_bar, leaf, grouped)
+            Rbar, pi_bar, leaf = self._with_inert(agent, self._acting(level, agent, own.goal, None), inert, Rbar, pi_bar, leaf, grouped)
         check_policy(pi_bar, "mixture policy of the other")
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
-    def _with_inert(self, agent: int, own_goal, w: float, Rbar: np.ndarray, pi_bar: np.ndarray,
+    def _with_inert(self, agent: int, goals: tuple | None, w: float, Rbar: np.ndarray, pi_bar: np.ndarray,
                     leaf: np.ndarray, grouped: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The mixture's ``(Rbar, pi_bar, leaf)`` with weight ``w`` moved to "the other stays": the
         belief-weighted reward's column of its no-op, a no-op policy, and values beyond the search in
@@ -545,7 +554,6 @@ class NestedPlanner:
             total = total + weighted
         stay = np.zeros_like(pi_bar)
         stay[:, NOOP] = 1.0
-        goals = (own_goal, None) if agent == 0 else (None, own_goal)
         leaf_stay = self.leaf_values(total, still=1 - agent, goals=goals)
         R_stay = self.reward_array(total, agent)[:, :, NOOP]
         return ((1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * stay, (1 - w) * leaf + w * leaf_stay)

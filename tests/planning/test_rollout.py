@@ -76,3 +76,18 @@ def test_the_exact_solver_ignores_the_rollout():
 def test_leaf_rollout_must_not_be_negative():
     with pytest.raises(ValueError, match="leaf_rollout"):
         PlannerConfig(leaf_rollout=-1)
+
+
+def test_only_models_with_a_goal_directed_partner_roll_out():
+    """A level-1 model's partner is level 0, uniformly random: no goal pursuit to roll out, so its values
+    are the lone ones; a level-2 model's partner pursues its goal, and the tug of war changes its values."""
+    from socialmdp.rewards import AgentType
+
+    layout = builtin_layout("small5")
+    to_site, to_tree = default_goals(layout)[:2]
+    state = (11, 13, 12)
+    yellow, red = AgentType(to_site), AgentType(to_tree)
+    rolled = NestedPlanner(layout, state, ROLLOUT)
+    lone = NestedPlanner(layout, state, PlannerConfig(), graph=rolled.graph)
+    assert np.array_equal(rolled.q_values(1, 1, red, yellow), lone.q_values(1, 1, red, yellow))
+    assert not np.allclose(rolled.q_values(2, 1, red, yellow), lone.q_values(2, 1, red, yellow), atol=1.0)
