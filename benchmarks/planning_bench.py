@@ -326,10 +326,12 @@ BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
 CANDIDATES = {"baseline": BASELINE, "no_inert": PlannerConfig(inert_hazard=0.0), "default": PlannerConfig(),
               "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0),
-              "rollout": PlannerConfig(leaf_rollout=30)}
+              "rollout": PlannerConfig(leaf_rollout=30),
+              "rollout_contested": PlannerConfig(leaf_rollout=30, rollout_contested=True)}
 """``no_inert``: the default before the belief that the other has stopped (docs/MODEL.md, "Waiting");
 ``robot_obstacle``: the option measured against that default; ``rollout``: 30 joint steps beyond the
-search before the lone values (docs/MODEL.md, "Beyond the search: both robots at once")."""
+search before the lone values, ``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both
+robots beyond the search")."""
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -89,6 +89,13 @@ class PhysicalGoal:
         if self.obj is not None:
             layout.object_index(self.obj)
 
+    def contends(self, other: PhysicalGoal) -> bool:
+        """Can this goal and ``other`` not both hold? One object to two landmarks, or two objects onto
+        one landmark cell."""
+        if self.obj is None or other.obj is None:
+            return False
+        return (self.obj == other.obj) != (self.landmark == other.landmark)
+
 
 def default_goals(layout: Layout) -> tuple[PhysicalGoal, ...]:
     """The default goal set: every object to every landmark (3 x 2 = 6 in the paper's world)."""

@@ -366,6 +366,10 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--leaf-rollout", type=int, default=planner.leaf_rollout, metavar="T",
                    help="joint steps both robots play beyond the fast search, each pursuing its goal, "
                         "before the lone values (0: the lone values at once)")
+    g.add_argument("--rollout-contested", action=argparse.BooleanOptionalAction,
+                   default=planner.rollout_contested,
+                   help="roll out only where the two robots' goals cannot both hold (one object to two "
+                        "landmarks, two objects to one)")
 
 
 def _parse_delta(text: str) -> float | None:
@@ -450,7 +454,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
-                         closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout)
+                         closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
+                         rollout_contested=args.rollout_contested)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

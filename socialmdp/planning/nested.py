@@ -92,6 +92,9 @@ class PlannerConfig:
         leaf_rollout: Joint steps the fast solver plays beyond its search before the lone values
             (`NestedPlanner.rollout_values`): both robots pursue their goals at once, so a contested
             object or a robot in the way counts there. 0 (default) uses the lone values directly.
+        rollout_contested: ... only in models whose two goals cannot both hold (`PhysicalGoal.contends`:
+            one object to two landmarks, two objects to one landmark), where the lone values, each robot
+            getting its way, are furthest off.
     """
 
     solver: str = "fast"
@@ -107,6 +110,7 @@ class PlannerConfig:
     inert_hazard: float = 0.01
     closed_loops: bool = False
     leaf_rollout: int = 0
+    rollout_contested: bool = False
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -295,12 +299,14 @@ class NestedPlanner:
             goal_of.setdefault(k, goal)
         return goal_of
 
-    @staticmethod
-    def _acting(level: int, agent: int, own_goal, other_goal) -> tuple | None:
+    def _acting(self, level: int, agent: int, own_goal, other_goal) -> tuple | None:
         """``(yellow's goal, red's goal)`` the robots pursue in a level-``level`` model's rollout beyond the
         search, None where the model has no goal-directed other (below level 2 the modelled other is
-        level 0, uniformly random): those models keep the lone values."""
+        level 0, uniformly random), or, with ``config.rollout_contested``, where the two goals can both
+        hold (or the other stays): those models keep the lone values."""
         if level < 2:
+            return None
+        if self.config.rollout_contested and (other_goal is None or not own_goal.contends(other_goal)):
             return None
         return (own_goal, other_goal) if agent == 0 else (other_goal, own_goal)
 

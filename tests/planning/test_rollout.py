@@ -91,3 +91,28 @@ def test_only_models_with_a_goal_directed_partner_roll_out():
     lone = NestedPlanner(layout, state, PlannerConfig(), graph=rolled.graph)
     assert np.array_equal(rolled.q_values(1, 1, red, yellow), lone.q_values(1, 1, red, yellow))
     assert not np.allclose(rolled.q_values(2, 1, red, yellow), lone.q_values(2, 1, red, yellow), atol=1.0)
+
+
+def test_goals_contend_when_they_cannot_both_hold():
+    from socialmdp.rewards import PhysicalGoal
+
+    axe_tree = PhysicalGoal("tree", "axe")
+    assert axe_tree.contends(PhysicalGoal("construction_site", "axe"))      # one object, two landmarks
+    assert axe_tree.contends(PhysicalGoal("tree", "log"))                   # two objects, one landmark
+    assert not axe_tree.contends(axe_tree)
+    assert not axe_tree.contends(PhysicalGoal("construction_site", "log"))
+    assert not axe_tree.contends(PhysicalGoal("tree"))                      # reaching a landmark
+
+
+def test_rollout_contested_leaves_compatible_goals_to_the_lone_values():
+    from socialmdp.rewards import AgentType
+
+    layout = builtin_layout("small5")
+    to_site, to_tree = default_goals(layout)[:2]
+    state = (11, 13, 12)
+    contested = NestedPlanner(layout, state, PlannerConfig(leaf_rollout=30, rollout_contested=True))
+    lone = NestedPlanner(layout, state, PlannerConfig(), graph=contested.graph)
+    same = (AgentType(to_tree), AgentType(to_tree))
+    opposed = (AgentType(to_tree), AgentType(to_site))
+    assert np.array_equal(contested.q_values(2, 1, *same), lone.q_values(2, 1, *same))
+    assert not np.allclose(contested.q_values(2, 1, *opposed), lone.q_values(2, 1, *opposed), atol=1.0)
