@@ -92,7 +92,8 @@ def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
             pairs, levels = agreement_pairs(goals[0], red_goal)
             for variant, (models, leaves) in VARIANTS.items():
                 t0 = time.perf_counter()
-                def make(cells, models=models, leaves=leaves):
+
+                def make(cells, layout=layout, exact=exact, models=models, leaves=leaves):
                     return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
                 parts = [agreement(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
                          for pair, lv in zip(pairs, levels)]

@@ -316,8 +316,10 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
     return {"episodes": name, "planner": label, "n": len(per),
             "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
             "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
-            "process_ms_per_step": 1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
-            "workers": run["workers"], "load_at_start": run["load_at_start"], "load_at_end": run["load_at_end"],
+            "process_ms_per_step":
+                1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
+            "workers": run["workers"], "load_at_start": run["load_at_start"],
+            "load_at_end": run["load_at_end"],
             "max_decision_s": max(p["max_decision_s"] for p in per),
             "examples": ", ".join(frozen[:4]) or "-"}
 

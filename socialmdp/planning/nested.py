@@ -183,7 +183,7 @@ class NestedPlanner:
         self._pi_cache: dict[tuple, np.ndarray] = {}
         self._warm: dict[tuple, np.ndarray] = {}
         self._lone: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
-        self._rollouts: dict[tuple, tuple[list[np.ndarray], np.ndarray]] = {}
+        self._rollouts: dict[tuple, tuple[np.ndarray, ...]] = {}
         self._rollout_terms: dict[tuple, np.ndarray] = {}
         self._neighbours = neighbour_table(layout)
         self.n_solves = 0
@@ -358,8 +358,7 @@ class NestedPlanner:
         if goal is None:
             step_x = self._costs[actions[:, k]]                           # [U] c(a_k) of each state's step
             rest_x = np.full(states.shape[0], self._costs[NOOP])
-            lone = (np.zeros(states.shape[0]) if plan[k] == "stay"
-                    else self._lone_at(k, plan[k], around, states)[1])
+            lone = None if plan[k] == "stay" else self._lone_at(k, plan[k], around, states)[1]
         else:
             r = physical_reward(self.layout, goal, k, states, self.config.params)
             step_x, rest_x = np.where(expanded, r[np.maximum(nxt, 0)], 0.0), r
@@ -409,7 +408,8 @@ class NestedPlanner:
             there_keys = encode(self.layout, there)
             pos = np.minimum(np.searchsorted(known_keys, there_keys), known_keys.size - 1)
             hit = known_keys[pos] == there_keys
-            fresh, fresh_first, fresh_row = np.unique(there_keys[~hit], return_index=True, return_inverse=True)
+            fresh, fresh_first, fresh_row = np.unique(there_keys[~hit], return_index=True,
+                                                      return_inverse=True)
             row = np.empty(there_keys.size, dtype=np.int64)
             row[hit] = known_index[pos[hit]]
             row[~hit] = total + fresh_row
@@ -433,7 +433,8 @@ class NestedPlanner:
         return self._rollouts[key]
 
     def _lone_action(self, agent: int, goal, around: bool, cells: np.ndarray) -> np.ndarray:
-        """``[n]`` robot ``agent``'s greedy lone action for ``goal`` at ``cells``, never into the other robot."""
+        """``[n]`` robot ``agent``'s greedy lone action for ``goal`` at ``cells``, never into the other
+        robot's cell."""
         nb = self._neighbours
         other = cells[:, 1 - agent]
         into_other = (nb[cells[:, agent]] == other[:, None]) & (other[:, None] >= 0)     # [n, A]
@@ -546,7 +547,8 @@ class NestedPlanner:
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         if inert > 0:
-            Rbar, pi_bar, leaf = self._with_inert(agent, self._acting(level, agent, own.goal, None), inert, Rbar, pi_bar, leaf, grouped)
+            goals = self._acting(level, agent, own.goal, None)
+            Rbar, pi_bar, leaf = self._with_inert(agent, goals, inert, Rbar, pi_bar, leaf, grouped)
         check_policy(pi_bar, "mixture policy of the other")
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 

@@ -6,9 +6,10 @@ a lone robot (the other robot absent) can bring that object onto that landmark f
 start, pushing the other objects from where they lie, and each robot can walk to each landmark
 (`world.pushing.lone_reach`; a search that passes its budget undecided rejects the draw). The
 first generator ignored the other objects, and drew layouts whose object sat wedged behind another
-from the start (seed 0: layouts 19 and 26; 5, 34 and 49 are redrawn too, their search undecided); layouts whose
-first draw passes the new check are unchanged. Walls are short straight segments (2-4 cells, horizontal or vertical), the kind
-of internal wall that makes robots go round; entities start on distinct floor cells.
+from the start (seed 0: layouts 19 and 26; 5, 34 and 49 are redrawn too, their search undecided);
+layouts whose first draw passes the new check are unchanged. Walls are short straight segments (2-4
+cells, horizontal or vertical), the kind of internal wall that makes robots go round; entities start on
+distinct floor cells.
 
 Layout ``i`` of seed ``S`` depends on ``(S, i)`` only, so ``random_layouts(50, S)[:10]`` equals
 ``random_layouts(10, S)``.
