@@ -316,8 +316,10 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
     return {"episodes": name, "planner": label, "n": len(per),
             "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
             "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
-            "process_ms_per_step": 1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
-            "workers": run["workers"], "load_at_start": run["load_at_start"], "load_at_end": run["load_at_end"],
+            "process_ms_per_step":
+                1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
+            "workers": run["workers"], "load_at_start": run["load_at_start"],
+            "load_at_end": run["load_at_end"],
             "max_decision_s": max(p["max_decision_s"] for p in per),
             "examples": ", ".join(frozen[:4]) or "-"}
 
@@ -325,9 +327,13 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
 BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0)
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
 CANDIDATES = {"baseline": BASELINE, "no_inert": PlannerConfig(inert_hazard=0.0), "default": PlannerConfig(),
-              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0)}
+              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0),
+              "rollout": PlannerConfig(leaf_rollout=30),
+              "rollout_contested": PlannerConfig(leaf_rollout=30, rollout_contested=True)}
 """``no_inert``: the default before the belief that the other has stopped (docs/MODEL.md, "Waiting");
-``robot_obstacle``: the option measured against that default."""
+``robot_obstacle``: the option measured against that default; ``rollout``: 30 joint steps beyond the
+search before the lone values, ``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both
+robots beyond the search")."""
 
 
 def main(argv: list[str] | None = None) -> int:
