@@ -179,10 +179,15 @@ def is_finished(out_dir: Path, job: Job, entry: Mapping[str, Any] | None,
                for stem in job_stems(job))
 
 
-def _remove_partials(out_dir: Path, jobs: Sequence[Job]) -> None:
-    for stem in (stem for job in jobs for stem in job_stems(job)):
+def _remove_job_partials(out_dir: Path, job: Job) -> None:
+    for stem in job_stems(job):
         for path in (*_outputs(out_dir, stem), *_preview_paths(out_dir, stem)):
             partial_path(path).unlink(missing_ok=True)
+
+
+def _remove_partials(out_dir: Path, jobs: Sequence[Job]) -> None:
+    for job in jobs:
+        _remove_job_partials(out_dir, job)
     for name in (MANIFEST_NAME, previews_module.CONTACT_SHEET_NAME):
         partial_path(out_dir / name).unlink(missing_ok=True)
 
@@ -234,6 +239,18 @@ def _init_worker(parent_pid: int) -> None:
         os._exit(1)  # the parent died before prctl took effect
 
 
+def _kill_children() -> None:
+    """SIGKILL this process's child processes (Linux: read from /proc) and reap them."""
+    children: set[int] = set()
+    with contextlib.suppress(OSError):
+        for task in Path("/proc/self/task").iterdir():
+            children.update(int(pid) for pid in (task / "children").read_text().split())
+    for pid in children:
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+
+
 def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, Any]:
     """Runs one job in a worker and returns its manifest entry (with its poster and step strip)."""
     video, sidecar = _outputs(out_dir, job.stem)
@@ -243,7 +260,11 @@ def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, A
     except Terminated:
         if not _IN_WORKER:
             raise  # in the runner's own process: its clean-up runs on the way up
-        # The job's writers have removed their partial files on the way up; nothing useful is left to send.
+        # The job's writers have removed their partial files on the way up, but a SIGTERM that lands while
+        # a writer starts its encoder leaves that encoder behind, unknown to the writer: it would outlive
+        # this worker and write its partial file after the runner's clean-up. Stop it, then clean up here.
+        _kill_children()
+        _remove_job_partials(out_dir, job)
         os._exit(143)
     seconds = time.perf_counter() - start
     details = result if isinstance(result, Mapping) else {"frames": result}

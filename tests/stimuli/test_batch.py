@@ -294,3 +294,18 @@ def test_signal_to_the_group_with_workers_stops_cleanly(tmp_path, sig):
     assert not [p.name for p in out.iterdir() if video.is_partial(p)]
     for stem, entry in manifest_entries(out).items():  # whatever finished is whole and listed
         assert entry["sha256"] == batch.sha256_file(out / f"{stem}.mp4")
+
+
+def test_a_stopped_worker_takes_its_stray_children_with_it():
+    # A SIGTERM landing while a writer starts ffmpeg leaves that ffmpeg unknown to the writer; the worker kills
+    # its children before it exits, so none writes a partial file after the runner's clean-up.
+    script = (
+        "import subprocess, sys\n"
+        "from socialmdp.stimuli import batch\n"
+        "child = subprocess.Popen(['sleep', '60'])\n"
+        "batch._kill_children()\n"
+        "print(child.poll() is not None or child.wait(timeout=5) is not None)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60,
+                         env=dict(os.environ, PYTHONPATH=str(PACKAGE_PARENT)))
+    assert out.stdout.strip() == "True", out.stderr
