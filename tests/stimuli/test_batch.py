@@ -297,8 +297,8 @@ def test_signal_to_the_group_with_workers_stops_cleanly(tmp_path, sig):
 
 
 def test_a_stopped_worker_takes_its_stray_children_with_it():
-    # A SIGTERM landing while a writer starts ffmpeg leaves that ffmpeg unknown to the writer; the worker kills
-    # its children before it exits, so none writes a partial file after the runner's clean-up.
+    # A SIGTERM landing while a writer starts ffmpeg leaves that ffmpeg unknown to the writer; the worker
+    # kills its children before it exits, so none writes a partial file after the runner's clean-up.
     script = (
         "import subprocess, sys\n"
         "from socialmdp.stimuli import batch\n"
