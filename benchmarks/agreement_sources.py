@@ -26,9 +26,9 @@ import numpy as np
 
 from benchmarks.planning_bench import AGREEMENT_WORLDS, _agreement_summary, agreement_pairs
 from socialmdp.planning.agreement import agreement, exact_planner
-from socialmdp.planning.bellman import expected_reward, row_max
+from socialmdp.planning.bellman import row_max
 from socialmdp.planning.graph import encode
-from socialmdp.planning.nested import NestedPlanner, PlannerConfig, model_key
+from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import default_goals
 from socialmdp.world import builtin_layout
 
@@ -47,37 +47,22 @@ class PartlyExactPlanner(NestedPlanner):
         keys = encode(layout, exact.graph.cells)
         order = np.argsort(keys)
         self._rows = order[np.searchsorted(keys[order], encode(layout, self.graph.cells))]
-        self._mixture_leaf: np.ndarray | None = None
 
     def other_policy(self, level, agent, own, other):
         if not self.exact_models:
             return super().other_policy(level, agent, own, other)
         return self.exact.other_policy(level, agent, own, other)[self._rows[:self.n_interior]]
 
-    def q_values(self, level, agent, own, other):
+    def model_leaf(self, level, agent, own, other, reward):
         if not self.exact_leaves:
-            return super().q_values(level, agent, own, other)
-        key = model_key(level, agent, own, other, self.config.params)
-        if key not in self._q_cache:
-            pi_other = self.other_policy(level, agent, own, other)
-            Rbar = expected_reward(self.reward_array(key[1], agent), pi_other)
-            leaf = row_max(self.exact.q_values(level, agent, own, other))[self._rows]
-            self._q_cache[key] = self._solve(agent, Rbar, pi_other, leaf)
-        return self._q_cache[key]
+            return super().model_leaf(level, agent, own, other, reward)
+        return row_max(self.exact.q_values(level, agent, own, other))[self._rows]
 
-    def mixture_q(self, level, agent, own, hypotheses, belief, state=0, inert=0.0):
-        if self.exact_leaves:
-            q, _ = self.exact.mixture_q(level, agent, own, hypotheses, belief, int(self._rows[state]), inert)
-            self._mixture_leaf = row_max(q)[self._rows]
-        try:
-            return super().mixture_q(level, agent, own, hypotheses, belief, state, inert)
-        finally:
-            self._mixture_leaf = None
-
-    def _solve(self, agent, Rbar, pi_other, leaf, warm=None):
-        if warm is not None and self._mixture_leaf is not None:      # only mixture_q's solve is warm
-            leaf = self._mixture_leaf
-        return super()._solve(agent, Rbar, pi_other, leaf, warm)
+    def mixture_leaf(self, level, agent, own, hypotheses, belief, state, inert, leaf):
+        if not self.exact_leaves:
+            return leaf
+        q, _ = self.exact.mixture_q(level, agent, own, hypotheses, belief, int(self._rows[state]), inert)
+        return row_max(q)[self._rows]
 
 
 def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,

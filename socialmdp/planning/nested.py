@@ -474,9 +474,20 @@ class NestedPlanner:
             reward = key[1]
             pi_other = self.other_policy(level, agent, own, other)
             Rbar = expected_reward(self.reward_array(reward, agent), pi_other)
-            goals = self._acting(level, agent, own.goal, other.goal)
-            self._q_cache[key] = self._solve(agent, Rbar, pi_other, self.leaf_values(reward, goals=goals))
+            leaf = self.model_leaf(level, agent, own, other, reward)
+            self._q_cache[key] = self._solve(agent, Rbar, pi_other, leaf)
         return self._q_cache[key]
+
+    def model_leaf(self, level: int, agent: int, own: AgentType, other: AgentType,
+                   reward: LinearReward) -> np.ndarray:
+        """The values ``[N]`` beyond the search of `q_values`' MDP (``reward``, its model's goals)."""
+        return self.leaf_values(reward, goals=self._acting(level, agent, own.goal, other.goal))
+
+    def mixture_leaf(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
+                     belief: np.ndarray, state: int, inert: float, leaf: np.ndarray) -> np.ndarray:
+        """The values ``[N]`` beyond the search of `mixture_q`'s solve: ``leaf``, the belief-weighted
+        estimate it built (a diagnostic may substitute another, `benchmarks.agreement_sources`)."""
+        return leaf
 
     def other_policy(self, level: int, agent: int, own: AgentType, other: AgentType) -> np.ndarray:
         """The policy ``[M, A]`` that a level-``level`` robot attributes to the other robot."""
@@ -550,6 +561,7 @@ class NestedPlanner:
             goals = self._acting(level, agent, own.goal, None)
             Rbar, pi_bar, leaf = self._with_inert(agent, goals, inert, Rbar, pi_bar, leaf, grouped)
         check_policy(pi_bar, "mixture policy of the other")
+        leaf = self.mixture_leaf(level, agent, own, hypotheses, belief, state, inert, leaf)
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
     def _with_inert(self, agent: int, goals: tuple | None, w: float, Rbar: np.ndarray, pi_bar: np.ndarray,
