@@ -116,6 +116,9 @@ def build_parser() -> argparse.ArgumentParser:
     from socialmdp.inference.signatures_cli import add_signatures_parser
 
     add_signatures_parser(sub)
+    from socialmdp.stimuli.selection_cli import add_select_parser
+
+    add_select_parser(sub)
     add_evaluate_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)

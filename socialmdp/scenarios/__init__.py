@@ -32,13 +32,19 @@ DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
     "cooperation": 7,
     "conflict": 14,
-    "competition": 21,
-    "coercion": 28,
+    "competition": 57,
+    "coercion": 66,
     "exchange": 35,
 }
-"""One paper scenario per interaction for ``make demo``: for each interaction the first scenario in which
-both robots hold it (neutral: both hold none); tests/test_demo_signatures.py judges their signatures
-over the demo's steps."""
+"""One paper scenario per interaction for ``make demo``, chosen so that each video shows its label: the
+selection of `socialmdp.stimuli.selection` (``socialmdp select``) on the default layout with the demo's
+planner, seed and steps. Per interaction it takes the first scenario, both robots holding the interaction
+ranked before one robot with a neutral partner, whose every social robot shows its signature over the
+demo's steps. Competition is the same-goal 57 (in 21 yellow neither hinders nor helps within 10 steps);
+coercion is 66, yellow coercing a neutral red (in 28, 64, 4, 30 and 40 it does not show). No scenario
+shows an exchange, which needs both robots (in 35 and 71 red helps and yellow does not answer), so
+exchange keeps 35 and says it does not show.
+tests/test_demo_signatures.py checks both the selection and each robot's verdict."""
 DEMO_STEPS = 10
 """Discrete steps of each demo video."""
 

@@ -66,6 +66,7 @@ def add_render_parsers(subparsers: Any) -> None:
     Args:
         subparsers: what ``ArgumentParser.add_subparsers()`` returned.
     """
+    from socialmdp.scenarios import DEMO_SCENARIOS
     from socialmdp.settings import add_settings_flags
 
     p = subparsers.add_parser(
@@ -121,12 +122,12 @@ def add_render_parsers(subparsers: Any) -> None:
 
     p = subparsers.add_parser(
         "demo", help="one video per social interaction, quickly (fast preset, 640x480, stage camera)",
-        description="Render six paper scenarios, one per social interaction, each with both robots holding "
-                    "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
-                    "exchange 35 (both robots at level 2), with the fast preset at 640x480 from the "
-                    "stage camera and the first 10 of 30 steps, so that all six "
-                    "take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show their "
-                    "interaction (the --check-signatures of render; report in OUT/signatures/).")
+        description="Render six paper scenarios, one per social interaction, chosen so that each video "
+                    "shows its interaction (`socialmdp select`, docs/SIGNATURES.md): "
+                    f"{', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())} (both robots at level 2), "
+                    "with the fast preset at 640x480 from the stage camera and the first 10 of 30 steps, so "
+                    "that all six take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show "
+                    "their interaction (the --check-signatures of render; report in OUT/signatures/).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",

@@ -139,7 +139,7 @@ def test_bad_arguments_are_refused(argv, capsys):
     assert stop.value.code == 2
 
 
-def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
+def test_demo_has_one_video_per_interaction_and_no_other_interaction_in_it():
     from socialmdp.stimuli.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
 
     jobs = demo_jobs()
@@ -147,7 +147,8 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
     interactions = set()
     for job, (interaction, number) in zip(jobs, DEMO_SCENARIOS.items(), strict=True):
         scenario = paper_scenario(number)
-        assert scenario.yellow.social.value == scenario.red.social.value == interaction
+        socials = {scenario.yellow.social.value, scenario.red.social.value} - {"neutral"}
+        assert socials == ({interaction} if interaction != "neutral" else set())
         interactions.add(interaction)
         assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r2_stage"
         settings = job.params["settings"]

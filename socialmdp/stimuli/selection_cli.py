@@ -1,0 +1,91 @@
+"""``socialmdp select``: which paper scenario to render for each interaction, so that each video shows it.
+
+Runs the candidates discretely (no MuJoCo, no OpenGL), judges them by the signature rules and prints one
+line per label; writes ``OUT/selection.json`` (label -> scenario number, whether it shows, what was tried).
+The rule is `socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import asdict
+from pathlib import Path
+
+from socialmdp.atomic import atomic_write
+from socialmdp.scenarios import DEMO_STEPS
+from socialmdp.stimuli.selection import LABELS, Choice, select_showing
+
+
+def _labels(text: str) -> tuple[str, ...]:
+    labels = LABELS if text == "all" else tuple(part.strip() for part in text.split(",") if part.strip())
+    bad = [label for label in labels if label not in LABELS]
+    if bad or not labels:
+        raise argparse.ArgumentTypeError(f"--labels {text!r}: use 'all' or some of {','.join(LABELS)}")
+    return labels
+
+
+def selection_record(choices: list[Choice], settings: dict) -> dict:
+    """What ``selection.json`` holds: the settings and, per label, the scenario, whether it shows, the
+    candidates judged."""
+    return {"settings": settings,
+            "choices": {c.label: {"scenario": None if c.scenario is None else c.scenario.number,
+                                  "shows": c.shows, "tried": [list(t) for t in c.tried]} for c in choices}}
+
+
+def cmd_select(args: argparse.Namespace) -> int:
+    from socialmdp.inference.evaluation import parse_scenarios
+    from socialmdp.scenarios import paper_scenarios
+    from socialmdp.settings import planner_from_args
+    from socialmdp.world.layout import load_layout
+
+    config = planner_from_args(args)
+    layout = None if args.layout is None else load_layout(args.layout)
+    wanted = set(parse_scenarios(args.scenarios))
+    scenarios = [s for s in paper_scenarios(layout) if s.number in wanted]
+    if args.levels:
+        scenarios = [s.with_levels(*args.levels) for s in scenarios]
+    choices = select_showing(scenarios, config, steps=args.steps, seed=args.seed, labels=args.labels,
+                             out=args.out, workers=args.workers)
+    for c in choices:
+        print(c.line())
+    settings = {"scenarios": args.scenarios, "layout": None if layout is None else layout.name,
+                "levels": args.levels, "steps": args.steps, "seed": args.seed, "planner": asdict(config)}
+    path = args.out / "selection.json"
+    atomic_write(path, lambda p: p.write_text(json.dumps(selection_record(choices, settings), indent=1)))
+    shown = sum(c.shows for c in choices)
+    print(f"{shown} of {len(choices)} labels have a scenario that shows them; written: {path}")
+    return 0
+
+
+def _level_pair(text: str) -> tuple[int, int]:
+    try:
+        yellow, red = (int(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--levels {text!r}: give yellow,red, e.g. 2,2") from None
+    return yellow, red
+
+
+def add_select_parser(sub: argparse._SubParsersAction) -> None:
+    from socialmdp.settings import add_planner_flags
+
+    p = sub.add_parser(
+        "select", help="choose, per interaction, a paper scenario whose video shows it",
+        description="For each label (neutral and the five interactions) choose the scenario to render: the "
+                    "first candidate (scenarios with only that interaction, both robots holding it first; "
+                    "an exchange needs both) whose every social robot shows its signature over the "
+                    "episode's discrete steps, with a trajectory none chosen before has. Discrete runs only; "
+                    "cached under OUT/runs. Writes OUT/selection.json.")
+    p.add_argument("--scenarios", default="1-72", help="paper scenarios to choose from, e.g. 1-36")
+    p.add_argument("--layout", type=Path, default=None, help="an ASCII map file to run the scenarios on")
+    p.add_argument("--levels", type=_level_pair, default=None, metavar="Y,R",
+                   help="yellow,red levels (default: the scenarios')")
+    p.add_argument("--labels", type=_labels, default=LABELS, metavar="all|L[,L...]",
+                   help="which labels, in the order chosen (default: all)")
+    p.add_argument("--steps", type=int, default=DEMO_STEPS,
+                   help=f"discrete steps of each stimulus (default: {DEMO_STEPS}, the demo's)")
+    p.add_argument("--seed", type=int, default=0)
+    add_planner_flags(p)
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--out", type=Path, default=Path("renders/selection"))
+    p.set_defaults(func=cmd_select)
