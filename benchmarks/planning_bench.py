@@ -324,16 +324,25 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
             "examples": ", ".join(frozen[:4]) or "-"}
 
 
-BASELINE = PlannerConfig(leaf_obstacles=False, noop_margin=0.0, inert_hazard=0.0)
+BASELINE = {"leaf_obstacles": False, "noop_margin": 0.0, "inert_hazard": 0.0}
 """The planner before issue 10: lone values that walk through the other objects, plain argmax."""
-CANDIDATES = {"baseline": BASELINE, "no_inert": PlannerConfig(inert_hazard=0.0), "default": PlannerConfig(),
-              "robot_obstacle": PlannerConfig(leaf_robot_obstacle=True, inert_hazard=0.0),
-              "rollout": PlannerConfig(leaf_rollout=30),
-              "rollout_contested": PlannerConfig(leaf_rollout=30, rollout_contested=True)}
-"""``no_inert``: the default before the belief that the other has stopped (docs/MODEL.md, "Waiting");
-``robot_obstacle``: the option measured against that default; ``rollout``: 30 joint steps beyond the
-search before the lone values, ``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both
-robots beyond the search")."""
+CANDIDATE_OPTIONS: dict[str, dict] = {
+    "baseline": BASELINE, "no_inert": {"inert_hazard": 0.0}, "default": {},
+    "robot_obstacle": {"leaf_robot_obstacle": True, "inert_hazard": 0.0},
+    "rollout": {"leaf_rollout": 30}, "rollout_contested": {"leaf_rollout": 30, "rollout_contested": True}}
+"""Each candidate planner as its `PlannerConfig` options (``candidate(name)`` builds it). ``no_inert``: the
+default before the belief that the other has stopped (docs/MODEL.md, "Waiting"); ``robot_obstacle``: the
+option measured against that default; ``rollout``: 30 joint steps beyond the search before the lone values,
+``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both robots beyond the search").
+Kept as options, so that a ``--baseline`` run on an older commit's package builds only the planner it runs:
+options that commit lacks do not stop it from importing this file."""
+
+
+def candidate(name: str) -> PlannerConfig:
+    """The candidate planner ``name`` (`CANDIDATE_OPTIONS`); ValueError naming the known ones."""
+    if name not in CANDIDATE_OPTIONS:
+        raise ValueError(f"unknown planner {name!r}; known: {', '.join(CANDIDATE_OPTIONS)}")
+    return PlannerConfig(**CANDIDATE_OPTIONS[name])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -347,7 +356,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
-    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATES) + " (default: all; "
+    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + " (default: all; "
                         "--part trajectories: one, default)")
     parser.add_argument("--json", help="also write the rows to this file")
     parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")
@@ -355,8 +364,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--baseline", help="--part trajectories: git ref whose socialmdp runs the same "
                         "scenarios first, to compare with")
     args = parser.parse_args(argv)
-    names = args.planners or (",".join(CANDIDATES) if args.part != "trajectories" else "default")
-    configs = {name: CANDIDATES[name] for name in names.split(",")}
+    names = args.planners or (",".join(CANDIDATE_OPTIONS) if args.part != "trajectories" else "default")
+    configs = {name: candidate(name) for name in names.split(",")}
     settings = tuple(tuple(int(x) for x in lv.split("/")) for lv in args.levels.split(",") if lv)
     numbers = tuple(int(x) for x in args.numbers.split(",")) if args.numbers else None
     if args.part == "decisions":

@@ -109,7 +109,7 @@ PLANNERS = ("baseline: the planner before issue 10 (lone values through the othe
 def _planners() -> dict:
     from benchmarks import planning_bench as pb
 
-    return {name: pb.CANDIDATES[name] for name in SECTION_PLANNERS}
+    return {name: pb.candidate(name) for name in SECTION_PLANNERS}
 
 
 def decisions_section() -> str:

@@ -55,9 +55,46 @@ def test_random_freeze_rows_split_by_how_the_two_goals_relate():
         assert (pb.pairing(s) == "one object, two landmarks") == (same_object and s.yellow.goal != s.red.goal)
         assert (pb.pairing(s) == "different objects, one landmark") == (
             not same_object and s.yellow.goal.landmark == s.red.goal.landmark)
-    rows = pb.freeze_rows({"default": pb.CANDIDATES["default"]}, n_layouts=1, steps=2, workers=1,
+    rows = pb.freeze_rows({"default": pb.candidate("default")}, n_layouts=1, steps=2, workers=1,
                           level_settings=(), numbers=())
     total, *parts = rows
     assert total["episodes"] == "1 random layouts x 6 social goals" and total["n"] == 6
     assert sum(r["n"] for r in parts) == 6 and all(r["episodes"].startswith(total["episodes"] + ": ")
                                                   for r in parts)
+
+
+def test_an_unknown_candidate_planner_is_refused_by_name():
+    import pytest
+
+    import benchmarks.planning_bench as pb
+
+    assert pb.candidate("no_inert").inert_hazard == 0.0
+    with pytest.raises(ValueError, match="'fastest'"):
+        pb.candidate("fastest")
+
+
+def test_the_partner_predictions_diagnostic_scores_each_observed_move(capsys):
+    from benchmarks.partner_predictions import main
+
+    assert main(["--scenario", "35", "--steps", "1"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1] == "step 0: yellow down, red left"
+    red = next(line for line in out if line.startswith("  red saw down")).split("|")[0]
+    p = {k: float(v) for k, v in (part.split() for part in red.split("p under ")[1].split(", "))}
+    # docs/MODEL.md, "Why the exchange stays one-sided": red's model of an exchanger did not expect it
+    assert p["exchange"] < p["neutral"] / 5
+
+
+def test_the_hypothesis_values_diagnostic_splits_a_wait_by_hypothesis():
+    from benchmarks.hypothesis_values import hypothesis_rows
+    from socialmdp.scenarios import paper_scenario
+    from socialmdp.world.grid import ACTIONS
+
+    noop, up = ACTIONS.index("noop"), ACTIONS.index("up")
+    _, q, rows = hypothesis_rows(paper_scenario(47), step=16, robot=1, top=6)
+    assert abs(sum(p for p, *_ in rows) - 1) < 0.01
+    # docs/MODEL.md, "Waiting", fifth round: red waits below the bucket because of the conflict hypothesis
+    assert q[noop] > q[up]
+    by_social = {h.social.value: qh for _, h, qh, _ in rows}
+    assert by_social["conflict"][noop] > by_social["conflict"][up] + 1
+    assert by_social["neutral"][up] > by_social["neutral"][noop]

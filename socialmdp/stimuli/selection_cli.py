@@ -1,7 +1,9 @@
 """``socialmdp select``: which paper scenario to render for each interaction, so that each video shows it.
 
 Runs the candidates discretely (no MuJoCo, no OpenGL), judges them by the signature rules and prints one
-line per label; writes ``OUT/selection.json`` (label -> scenario number, whether it shows, what was tried).
+line per label; writes ``OUT/selection.json`` (per layout, label -> scenario number, whether it shows, what
+was tried). With ``--random N`` it does so on N seeded random layouts and says, per label, on how many a
+scenario shows it.
 The rule is `socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
 """
 
@@ -25,36 +27,67 @@ def _labels(text: str) -> tuple[str, ...]:
     return labels
 
 
-def selection_record(choices: list[Choice], settings: dict) -> dict:
-    """What ``selection.json`` holds: the settings and, per label, the scenario, whether it shows, the
-    candidates judged."""
-    return {"settings": settings,
-            "choices": {c.label: {"scenario": None if c.scenario is None else c.scenario.number,
-                                  "shows": c.shows, "tried": [list(t) for t in c.tried]} for c in choices}}
+def selection_record(choices: list[Choice]) -> dict:
+    """One layout's part of ``selection.json``: per label, the scenario, whether it shows, the candidates
+    judged."""
+    return {c.label: {"scenario": None if c.scenario is None else c.scenario.number, "shows": c.shows,
+                      "repeats": c.repeats, "tried": [list(t) for t in c.tried]} for c in choices}
+
+
+def _layouts(args: argparse.Namespace) -> list:
+    """The layouts to choose on: ``--random N`` seeded maps, else ``--layout`` (default: the paper's)."""
+    from socialmdp.world.layout import load_layout
+
+    if args.random:
+        if args.layout is not None:
+            raise ValueError("give --layout or --random, not both")
+        from socialmdp.world.random_layouts import random_layouts
+
+        return random_layouts(args.random, seed=args.layout_seed)
+    return [None if args.layout is None else load_layout(args.layout)]
+
+
+def summary_table(per_layout: dict[str, list[Choice]]) -> str:
+    """Per label, on how many layouts a scenario shows it (Markdown)."""
+    lines = ["| label | layouts where a scenario shows it |", "|---|---|"]
+    for label in next(iter(per_layout.values()), []):
+        shown = sum(c.shows for choices in per_layout.values() for c in choices if c.label == label.label)
+        lines.append(f"| {label.label} | {shown} / {len(per_layout)} |")
+    return "\n".join(lines)
 
 
 def cmd_select(args: argparse.Namespace) -> int:
     from socialmdp.inference.evaluation import parse_scenarios
     from socialmdp.scenarios import paper_scenarios
     from socialmdp.settings import planner_from_args
-    from socialmdp.world.layout import load_layout
 
     config = planner_from_args(args)
-    layout = None if args.layout is None else load_layout(args.layout)
     wanted = set(parse_scenarios(args.scenarios))
-    scenarios = [s for s in paper_scenarios(layout) if s.number in wanted]
-    if args.levels:
-        scenarios = [s.with_levels(*args.levels) for s in scenarios]
-    choices = select_showing(scenarios, config, steps=args.steps, seed=args.seed, labels=args.labels,
-                             out=args.out, workers=args.workers)
-    for c in choices:
-        print(c.line())
-    settings = {"scenarios": args.scenarios, "layout": None if layout is None else layout.name,
-                "levels": args.levels, "steps": args.steps, "seed": args.seed, "planner": asdict(config)}
+    per_layout: dict[str, list[Choice]] = {}
+    for layout in _layouts(args):
+        scenarios = [s for s in paper_scenarios(layout) if s.number in wanted]
+        if args.levels:
+            scenarios = [s.with_levels(*args.levels) for s in scenarios]
+        name = scenarios[0].layout.name if scenarios else "none"
+        choices = select_showing(scenarios, config, steps=args.steps, seed=args.seed, labels=args.labels,
+                                 out=args.out, workers=args.workers)
+        per_layout[name] = choices
+        if len(per_layout) > 1 or args.random:
+            print(f"{name}:")
+        for c in choices:
+            print(("  " if args.random else "") + c.line())
+    settings = {"scenarios": args.scenarios, "layout": None if args.layout is None else str(args.layout),
+                "random": args.random, "layout_seed": args.layout_seed, "levels": args.levels,
+                "steps": args.steps, "seed": args.seed, "planner": asdict(config)}
+    record = {"settings": settings,
+              "layouts": {name: selection_record(choices) for name, choices in per_layout.items()}}
     path = args.out / "selection.json"
-    atomic_write(path, lambda p: p.write_text(json.dumps(selection_record(choices, settings), indent=1)))
-    shown = sum(c.shows for c in choices)
-    print(f"{shown} of {len(choices)} labels have a scenario that shows them; written: {path}")
+    atomic_write(path, lambda p: p.write_text(json.dumps(record, indent=1)))
+    if args.random:
+        print(summary_table(per_layout))
+    shown = sum(c.shows for choices in per_layout.values() for c in choices)
+    total = sum(len(choices) for choices in per_layout.values())
+    print(f"{shown} of {total} labels have a scenario that shows them; written: {path}")
     return 0
 
 
@@ -78,6 +111,9 @@ def add_select_parser(sub: argparse._SubParsersAction) -> None:
                     "cached under OUT/runs. Writes OUT/selection.json.")
     p.add_argument("--scenarios", default="1-72", help="paper scenarios to choose from, e.g. 1-36")
     p.add_argument("--layout", type=Path, default=None, help="an ASCII map file to run the scenarios on")
+    p.add_argument("--random", type=int, default=0, metavar="N",
+                   help="instead, choose on each of N seeded random layouts (socialmdp layouts --random N)")
+    p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts")
     p.add_argument("--levels", type=_level_pair, default=None, metavar="Y,R",
                    help="yellow,red levels (default: the scenarios')")
     p.add_argument("--labels", type=_labels, default=LABELS, metavar="all|L[,L...]",

@@ -105,8 +105,8 @@ def test_the_command_writes_the_selection(tmp_path, capsys):
     assert main(["select", "--scenarios", "6,12", "--layout", str(layout), "--levels", "1,1", "--steps", "2",
                  "--horizon", "2", "--labels", "neutral,cooperation", "--out", str(out)]) == 0
     record = json.loads((out / "selection.json").read_text())
-    assert record["choices"]["neutral"]["scenario"] == 6
-    assert record["choices"]["cooperation"]["scenario"] == 12
+    assert record["layouts"]["tiny"]["neutral"]["scenario"] == 6
+    assert record["layouts"]["tiny"]["cooperation"]["scenario"] == 12
     assert record["settings"]["levels"] == [1, 1]
     assert "neutral: scenario 06 shows" in capsys.readouterr().out
 
@@ -116,3 +116,18 @@ def test_the_command_refuses_an_unknown_label(capsys):
         main(["select", "--labels", "neutral,bargaining"])
     assert exit_.value.code == 2
     assert "--labels 'neutral,bargaining'" in capsys.readouterr().err
+
+
+def test_the_command_chooses_on_random_layouts_and_counts_them(tmp_path, capsys):
+    out = tmp_path / "sel"
+    assert main(["select", "--random", "2", "--scenarios", "6,42", "--labels", "neutral", "--levels", "0,0",
+                 "--steps", "1", "--horizon", "1", "--out", str(out)]) == 0
+    record = json.loads((out / "selection.json").read_text())
+    assert list(record["layouts"]) == ["random-0-0", "random-0-1"]
+    assert all(layout["neutral"]["scenario"] == 6 for layout in record["layouts"].values())
+    assert "| neutral | 2 / 2 |" in capsys.readouterr().out
+
+
+def test_the_command_refuses_a_layout_with_random(tmp_path, capsys):
+    assert main(["select", "--random", "2", "--layout", str(tmp_path / "map.txt")]) == 2
+    assert "--layout or --random" in capsys.readouterr().err

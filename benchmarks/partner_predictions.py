@@ -1,0 +1,67 @@
+"""Diagnostic: what each robot's model predicted the other would do, against what it did, step by step.
+
+For a paper scenario run with the default planner, prints at every belief update (Eq. 5-6) the
+probability the observing robot's model gave the other's actual action under each social hypothesis, at
+the other's true physical goal, and the observer's social marginal after the update. It shows where an
+inference goes wrong: e.g. in scenario 35 red's level-1 model of a yellow exchanger pushes red's log at
+once (p 0.85), the real level-2 yellow, unsure whether red exchanges, walks to its own axe, and red's
+odds of exchange against neutral fall about twelvefold at step 0 (docs/MODEL.md, "Why the exchange stays
+one-sided").
+
+``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2]``
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from socialmdp.planning.agent import SocialAgent, make_agents
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.scenarios import paper_scenario
+from socialmdp.simulate import run_discrete
+from socialmdp.world.grid import ACTIONS
+
+
+def watch(observer: SocialAgent, truth, log: list[str]) -> None:
+    """Wraps ``observer.observe`` to log, before each update, the predicted probability of the other's
+    action under each social hypothesis at the other's true goal, and the social marginal after it."""
+    update = observer.observe
+
+    def observe(action: int) -> None:
+        rows = {h.social.value: observer._predicted[i] for i, h in enumerate(observer.belief.hypotheses)
+                if h.goal == truth.goal}
+        update(action)
+        marginal = observer.belief.social_marginal()
+        log.append(f"  {observer.name} saw {ACTIONS[action]}: p under "
+                   + ", ".join(f"{k} {v[action]:.2f}" for k, v in rows.items())
+                   + " | belief " + ", ".join(f"{k} {v:.2f}" for k, v in marginal.items()))
+    observer.observe = observe
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--scenario", type=int, default=35)
+    parser.add_argument("--steps", type=int, default=8)
+    parser.add_argument("--levels", default=None, help="yellow,red levels (default: the scenario's)")
+    args = parser.parse_args(argv)
+    scenario = paper_scenario(args.scenario)
+    if args.levels:
+        scenario = scenario.with_levels(*(int(x) for x in args.levels.split(",")))
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, PlannerConfig(), 0)
+    log: list[str] = []
+    for agent, other in zip(agents, (scenario.red, scenario.yellow)):
+        if agent.belief is not None:
+            watch(agent, other, log)
+
+    def show(record) -> None:
+        print(f"step {record.t}: yellow {ACTIONS[record.actions[0]]}, red {ACTIONS[record.actions[1]]}")
+        print("\n".join(log))
+        log.clear()
+
+    print(scenario.describe())
+    run_discrete(scenario, PlannerConfig(), seed=0, steps=args.steps, agents=agents, on_step=show)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
