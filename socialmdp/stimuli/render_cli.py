@@ -78,6 +78,8 @@ def add_render_parsers(subparsers: Any) -> None:
                     "Defaults: fast preset, 640x480, stage camera, 1 s of video per discrete step.")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
+    which.add_argument("--scenarios", metavar="LIST",
+                       help="some paper scenarios, e.g. 6,7,14 or 1-36 (what `socialmdp select` chose)")
     which.add_argument("--all", action="store_true", help="all 72 paper scenarios")
     which.add_argument("--file", type=Path, help="a scenario TOML file")
     p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
@@ -183,7 +185,12 @@ def render_choices(args: argparse.Namespace) -> list:
     layout = None if args.layout is None else str(args.layout)
     if file is not None:
         return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
-    numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
+    if args.scenarios:
+        from socialmdp.inference.evaluation import parse_scenarios
+
+        numbers = list(parse_scenarios(args.scenarios))
+    else:
+        numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
     return [ScenarioChoice(number=n, layout=layout, yellow_level=lv, red_level=args.red_level)
             for lv in levels for n in numbers]
 

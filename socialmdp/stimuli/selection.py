@@ -70,7 +70,8 @@ class Choice:
         label: The interaction (or "neutral").
         scenario: The chosen scenario; None when the label has no candidate among the scenarios.
         shows: Every social robot of the chosen scenario shows its signature.
-        tried: ``(scenario number, shows)`` of every candidate judged, in rank order.
+        tried: ``(scenario number, shows, own trajectory)`` of every candidate judged, in rank order (own:
+            a trajectory no scenario chosen before has).
         verdicts: The chosen scenario's verdicts, one per social robot.
         repeats: The chosen scenario's trajectory is one chosen before (every candidate's was).
     """
@@ -78,7 +79,7 @@ class Choice:
     label: str
     scenario: Scenario | None
     shows: bool
-    tried: tuple[tuple[int, bool], ...]
+    tried: tuple[tuple[int, bool, bool], ...]
     verdicts: tuple[Verdict, ...] = ()
     repeats: bool = False
 
@@ -86,7 +87,9 @@ class Choice:
         """One line for a terminal."""
         if self.scenario is None:
             return f"{self.label}: no scenario has only this interaction"
-        tried = ", ".join(f"{n:02d}{'' if ok else ' (does not show)'}" for n, ok in self.tried)
+        notes = {(True, True): "", (False, True): " (does not show)"}
+        tried = ", ".join(f"{n:02d}{notes.get((ok, own), ' (repeats a chosen video)')}"
+                          for n, ok, own in self.tried)
         state = "shows" if self.shows else "does NOT show (no candidate does)"
         if self.repeats:
             state += ", and repeats a video chosen before (every candidate does)"
@@ -108,7 +111,7 @@ def pick(labels: Sequence[str], ranked: Mapping[str, Sequence[Scenario]], episod
         for s in ranked[label]:
             own = episodes[_key(s)].behaviour_key not in seen
             shows = all(v.holds for v in judged[s.number])
-            tried.append((s.number, shows))
+            tried.append((s.number, shows, own))
             if own and first_own is None:
                 first_own = s
             if own and shows:

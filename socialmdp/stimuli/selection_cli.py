@@ -85,6 +85,12 @@ def cmd_select(args: argparse.Namespace) -> int:
     atomic_write(path, lambda p: p.write_text(json.dumps(record, indent=1)))
     if args.random:
         print(summary_table(per_layout))
+    if not args.random:
+        numbers = ",".join(str(c.scenario.number) for c in per_layout[name] if c.scenario is not None)
+        where = f" --layout {args.layout}" if args.layout is not None else ""
+        levels = f" --yellow-level {args.levels[0]} --red-level {args.levels[1]}" if args.levels else ""
+        print(f"to render them (with the same planner flags): socialmdp render --scenarios {numbers}{where}"
+              f"{levels} --steps {args.steps} --seed {args.seed} --check-signatures")
     shown = sum(c.shows for choices in per_layout.values() for c in choices)
     total = sum(len(choices) for choices in per_layout.values())
     print(f"{shown} of {total} labels have a scenario that shows them; written: {path}")

@@ -75,6 +75,18 @@ def test_render_all_with_two_levels_makes_144_jobs_with_red_at_its_scenario_leve
     assert seen["workers"] == 2
 
 
+def test_render_some_scenarios_by_list(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run",
+                        lambda jobs, out, workers, scheduler=None: seen.update(jobs=jobs) or 0)
+    args = parser().parse_args(["render", "--scenarios", "57,6-7", "--workers", "2"])
+    assert args.func(args) == 0
+    assert [j.stem for j in seen["jobs"]] == ["s06_y2_r2_stage", "s07_y2_r2_stage", "s57_y2_r2_stage"]
+    with pytest.raises(ValueError, match="scenario 99 is not between 1 and 72"):
+        render_cli.render_choices(parser().parse_args(["render", "--scenarios", "5,99"]))
+
+
 def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     seen = {}
     monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")

@@ -48,7 +48,7 @@ def test_pick_takes_the_first_candidate_that_shows():
     episodes, judged = _fakes({28: [True, False], 64: [False, False], 4: [True], 30: [True]}, {})
     (choice,) = pick(["coercion"], ranked, episodes, judged)
     assert (choice.scenario.number, choice.shows) == (4, True)
-    assert choice.tried == ((28, False), (64, False), (4, True))
+    assert choice.tried == ((28, False, True), (64, False, True), (4, True, True))
 
 
 def test_pick_skips_a_trajectory_already_chosen():
@@ -58,6 +58,8 @@ def test_pick_skips_a_trajectory_already_chosen():
     neutral, cooperation = pick(["neutral", "cooperation"], ranked, episodes, judged)
     assert neutral.scenario.number == 6 and neutral.shows
     assert (cooperation.scenario.number, cooperation.shows) == (43, True)
+    assert cooperation.tried == ((7, True, False), (43, True, True))
+    assert "07 (repeats a chosen video), 43" in cooperation.line()
 
 
 def test_when_every_candidate_repeats_a_chosen_video_the_first_is_kept_and_says_so():
@@ -108,7 +110,10 @@ def test_the_command_writes_the_selection(tmp_path, capsys):
     assert record["layouts"]["tiny"]["neutral"]["scenario"] == 6
     assert record["layouts"]["tiny"]["cooperation"]["scenario"] == 12
     assert record["settings"]["levels"] == [1, 1]
-    assert "neutral: scenario 06 shows" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "neutral: scenario 06 shows" in printed
+    render = f"socialmdp render --scenarios 6,12 --layout {layout} --yellow-level 1 --red-level 1 --steps 2"
+    assert render in printed
 
 
 def test_the_command_refuses_an_unknown_label(capsys):
