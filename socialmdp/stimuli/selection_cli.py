@@ -3,8 +3,7 @@
 Runs the candidates discretely (no MuJoCo, no OpenGL), judges them by the signature rules and prints one
 line per label; writes ``OUT/selection.json`` (per layout, label -> scenario number, whether it shows, what
 was tried). With ``--random N`` it does so on N seeded random layouts and says, per label, on how many a
-scenario shows it.
-The rule is `socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
+scenario shows it. The rule is `socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
 """
 
 from __future__ import annotations
@@ -50,9 +49,10 @@ def _layouts(args: argparse.Namespace) -> list:
 def summary_table(per_layout: dict[str, list[Choice]]) -> str:
     """Per label, on how many layouts a scenario shows it (Markdown)."""
     lines = ["| label | layouts where a scenario shows it |", "|---|---|"]
-    for label in next(iter(per_layout.values()), []):
-        shown = sum(c.shows for choices in per_layout.values() for c in choices if c.label == label.label)
-        lines.append(f"| {label.label} | {shown} / {len(per_layout)} |")
+    labels = [c.label for c in next(iter(per_layout.values()), [])]
+    for label in labels:
+        shown = sum(c.shows for choices in per_layout.values() for c in choices if c.label == label)
+        lines.append(f"| {label} | {shown} / {len(per_layout)} |")
     return "\n".join(lines)
 
 
@@ -68,11 +68,11 @@ def cmd_select(args: argparse.Namespace) -> int:
         scenarios = [s for s in paper_scenarios(layout) if s.number in wanted]
         if args.levels:
             scenarios = [s.with_levels(*args.levels) for s in scenarios]
-        name = scenarios[0].layout.name if scenarios else "none"
+        name = scenarios[0].layout.name
         choices = select_showing(scenarios, config, steps=args.steps, seed=args.seed, labels=args.labels,
                                  out=args.out, workers=args.workers)
         per_layout[name] = choices
-        if len(per_layout) > 1 or args.random:
+        if args.random:
             print(f"{name}:")
         for c in choices:
             print(("  " if args.random else "") + c.line())
