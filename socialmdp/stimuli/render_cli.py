@@ -66,6 +66,7 @@ def add_render_parsers(subparsers: Any) -> None:
     Args:
         subparsers: what ``ArgumentParser.add_subparsers()`` returned.
     """
+    from socialmdp.scenarios import DEMO_SCENARIOS
     from socialmdp.settings import add_settings_flags
 
     p = subparsers.add_parser(
@@ -77,6 +78,8 @@ def add_render_parsers(subparsers: Any) -> None:
                     "Defaults: fast preset, 640x480, stage camera, 1 s of video per discrete step.")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--scenario", type=int, metavar="N", help="one paper scenario, 1-72")
+    which.add_argument("--scenarios", metavar="LIST",
+                       help="some paper scenarios, e.g. 6,7,14 or 1-36 (what `socialmdp select` chose)")
     which.add_argument("--all", action="store_true", help="all 72 paper scenarios")
     which.add_argument("--file", type=Path, help="a scenario TOML file")
     p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
@@ -121,12 +124,12 @@ def add_render_parsers(subparsers: Any) -> None:
 
     p = subparsers.add_parser(
         "demo", help="one video per social interaction, quickly (fast preset, 640x480, stage camera)",
-        description="Render six paper scenarios, one per social interaction, each with both robots holding "
-                    "that social goal: neutral 6, cooperation 7, conflict 14, competition 21, coercion 28, "
-                    "exchange 35 (both robots at level 2), with the fast preset at 640x480 from the "
-                    "stage camera and the first 10 of 30 steps, so that all six "
-                    "take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show their "
-                    "interaction (the --check-signatures of render; report in OUT/signatures/).")
+        description="Render six paper scenarios, one per social interaction, chosen so that each video "
+                    "shows its interaction (`socialmdp select`, docs/SIGNATURES.md): "
+                    f"{', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())} (both robots at level 2), "
+                    "with the fast preset at 640x480 from the stage camera and the first 10 of 30 steps, so "
+                    "that all six take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show "
+                    "their interaction (the --check-signatures of render; report in OUT/signatures/).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
     p.add_argument("--steps", type=_positive, default=None, metavar="T",
@@ -182,7 +185,12 @@ def render_choices(args: argparse.Namespace) -> list:
     layout = None if args.layout is None else str(args.layout)
     if file is not None:
         return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
-    numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
+    if args.scenarios:
+        from socialmdp.inference.evaluation import parse_scenarios
+
+        numbers = list(parse_scenarios(args.scenarios))
+    else:
+        numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
     return [ScenarioChoice(number=n, layout=layout, yellow_level=lv, red_level=args.red_level)
             for lv in levels for n in numbers]
 

@@ -75,6 +75,18 @@ def test_render_all_with_two_levels_makes_144_jobs_with_red_at_its_scenario_leve
     assert seen["workers"] == 2
 
 
+def test_render_some_scenarios_by_list(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run",
+                        lambda jobs, out, workers, scheduler=None: seen.update(jobs=jobs) or 0)
+    args = parser().parse_args(["render", "--scenarios", "57,6-7", "--workers", "2"])
+    assert args.func(args) == 0
+    assert [j.stem for j in seen["jobs"]] == ["s06_y2_r2_stage", "s07_y2_r2_stage", "s57_y2_r2_stage"]
+    with pytest.raises(ValueError, match="scenario 99 is not between 1 and 72"):
+        render_cli.render_choices(parser().parse_args(["render", "--scenarios", "5,99"]))
+
+
 def test_one_scenario_renders_in_this_process_by_default(monkeypatch):
     seen = {}
     monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
@@ -139,7 +151,7 @@ def test_bad_arguments_are_refused(argv, capsys):
     assert stop.value.code == 2
 
 
-def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
+def test_demo_has_one_video_per_interaction_and_no_other_interaction_in_it():
     from socialmdp.stimuli.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
 
     jobs = demo_jobs()
@@ -147,7 +159,8 @@ def test_demo_has_one_video_per_interaction_where_both_robots_share_it():
     interactions = set()
     for job, (interaction, number) in zip(jobs, DEMO_SCENARIOS.items(), strict=True):
         scenario = paper_scenario(number)
-        assert scenario.yellow.social.value == scenario.red.social.value == interaction
+        socials = {scenario.yellow.social.value, scenario.red.social.value} - {"neutral"}
+        assert socials == ({interaction} if interaction != "neutral" else set())
         interactions.add(interaction)
         assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r2_stage"
         settings = job.params["settings"]
