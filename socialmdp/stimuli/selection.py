@@ -17,7 +17,9 @@ The rule (set before it was run on the paper's scenarios; docs/SIGNATURES.md, "S
   signature holds over the episode, and whose trajectory differs from every scenario chosen before, is
   taken (`Choice.shows`). When none does, the first candidate with a trajectory of its own is kept and
   reported as not showing (the first candidate, if every one repeats a chosen trajectory: `Choice.repeats`),
-  so a set always has one stimulus per interaction that has candidates, and says which fail.
+  so a set always has one stimulus per interaction that has candidates, and says which fail;
+- a study that wants k stimuli per label (``per_label``) gets, per label, the first k candidates that show
+  it with trajectories of their own, as many as there are (the fallback above only when none shows).
 """
 
 from __future__ import annotations
@@ -87,9 +89,10 @@ class Choice:
         """One line for a terminal."""
         if self.scenario is None:
             return f"{self.label}: no scenario has only this interaction"
-        notes = {(True, True): "", (False, True): " (does not show)"}
-        tried = ", ".join(f"{n:02d}{notes.get((ok, own), ' (repeats a chosen video)')}"
-                          for n, ok, own in self.tried)
+        notes = {(True, True): "", (False, True): " (does not show)",
+                 (True, False): " (repeats a chosen video)",
+                 (False, False): " (does not show; repeats a chosen video)"}
+        tried = ", ".join(f"{n:02d}{notes[ok, own]}" for n, ok, own in self.tried)
         state = "shows" if self.shows else "does NOT show (no candidate does)"
         if self.repeats:
             state += ", and repeats a video chosen before (every candidate does)"
@@ -101,36 +104,50 @@ def _key(s: Scenario) -> RunKey:
 
 
 def pick(labels: Sequence[str], ranked: Mapping[str, Sequence[Scenario]], episodes: Mapping[RunKey, Episode],
-         judged: Mapping[int, Sequence[Verdict]]) -> list[Choice]:
-    """The choice for each label from its ranked candidates, given every candidate's episode and verdicts
-    (the rule of the module docstring; a pure function, so the rule is tested without running anything)."""
+         judged: Mapping[int, Sequence[Verdict]], per_label: int = 1) -> list[Choice]:
+    """The choices for each label from its ranked candidates, given every candidate's episode and verdicts
+    (the rule of the module docstring; a pure function, so the rule is tested without running anything).
+    Up to ``per_label`` choices per label, in label order."""
+    if per_label < 1:
+        raise ValueError(f"per_label must be >= 1, got {per_label}")
     chosen: list[Choice] = []
     seen: set[bytes] = set()
     for label in labels:
-        tried, first_own, found = [], None, None
+        tried: list[tuple[int, bool, bool]] = []
+        found: list[tuple[Scenario, tuple]] = []
+        first_own, since = None, 0
         for s in ranked[label]:
-            own = episodes[_key(s)].behaviour_key not in seen
+            key = episodes[_key(s)].behaviour_key
+            own = key not in seen
             shows = all(v.holds for v in judged[s.number])
             tried.append((s.number, shows, own))
             if own and first_own is None:
                 first_own = s
             if own and shows:
-                found = s
-                break
-        scenario = found or first_own or next(iter(ranked[label]), None)
+                found.append((s, tuple(tried[since:])))  # what was judged since the choice before
+                since = len(tried)
+                seen.add(key)
+                if len(found) == per_label:
+                    break
+        if found:
+            chosen += [Choice(label, s, True, t, tuple(judged[s.number])) for s, t in found]
+            continue
+        scenario = first_own or next(iter(ranked[label]), None)
         if scenario is None:
             chosen.append(Choice(label, None, False, ()))
             continue
         key = episodes[_key(scenario)].behaviour_key
-        chosen.append(Choice(label, scenario, found is not None, tuple(tried), tuple(judged[scenario.number]),
+        chosen.append(Choice(label, scenario, False, tuple(tried), tuple(judged[scenario.number]),
                              repeats=key in seen))
         seen.add(key)
     return chosen
 
 
 def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, steps: int, seed: int = 0,
-                   labels: Sequence[str] = LABELS, out: Path, workers: int = 1) -> list[Choice]:
-    """One scenario per label whose discrete trajectory shows it over ``steps`` steps.
+                   labels: Sequence[str] = LABELS, per_label: int = 1, out: Path,
+                   workers: int = 1) -> list[Choice]:
+    """Scenarios whose discrete trajectories show their labels over ``steps`` steps, up to ``per_label``
+    per label (the module docstring's rule).
 
     Every candidate and the neutral counterparts of its social robots are run discretely with ``config``
     and ``seed`` (cached as trajectory JSON under ``out/runs``, as `socialmdp signatures` does, so an
@@ -142,11 +159,12 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
         steps: Discrete steps of each stimulus.
         seed: The episodes' seed.
         labels: Which labels to choose for, in this order (default: neutral and the five interactions).
+        per_label: How many stimuli per label, at most.
         out: Folder for the cached runs.
         workers: Processes that run the episodes.
 
     Raises:
-        ValueError: a label that is not one of `LABELS`, or two scenarios with one number.
+        ValueError: a label that is not one of `LABELS`, two scenarios with one number, or ``per_label`` < 1.
     """
     from socialmdp.inference.signatures_cli import run_all
 
@@ -160,4 +178,4 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
     judged: dict[int, list[Verdict]] = {s.number: [] for s in todo}
     for v in found:
         judged[int(v.label)].append(v)
-    return pick(labels, ranked, episodes, judged)
+    return pick(labels, ranked, episodes, judged, per_label)

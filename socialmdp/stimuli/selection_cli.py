@@ -1,9 +1,10 @@
 """``socialmdp select``: which paper scenario to render for each interaction, so that each video shows it.
 
 Runs the candidates discretely (no MuJoCo, no OpenGL), judges them by the signature rules and prints one
-line per label; writes ``OUT/selection.json`` (per layout, label -> scenario number, whether it shows, what
-was tried). With ``--random N`` it does so on N seeded random layouts and says, per label, on how many a
-scenario shows it. The rule is `socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
+line per choice; writes ``OUT/selection.json`` (per layout and label, the chosen scenarios, whether each
+shows, what was tried). ``--per-label K`` asks for K stimuli per label. With ``--random N`` it chooses on
+N seeded random layouts and says, per label, on how many a scenario shows it. The rule is
+`socialmdp.stimuli.selection`'s; docs/SIGNATURES.md ("Selecting stimuli") states it.
 """
 
 from __future__ import annotations
@@ -27,10 +28,14 @@ def _labels(text: str) -> tuple[str, ...]:
 
 
 def selection_record(choices: list[Choice]) -> dict:
-    """One layout's part of ``selection.json``: per label, the scenario, whether it shows, the candidates
-    judged."""
-    return {c.label: {"scenario": None if c.scenario is None else c.scenario.number, "shows": c.shows,
-                      "repeats": c.repeats, "tried": [list(t) for t in c.tried]} for c in choices}
+    """One layout's part of ``selection.json``: per label, a list of its choices (the scenario, whether it
+    shows, whether it repeats a chosen video, the candidates judged for it)."""
+    record: dict[str, list] = {}
+    for c in choices:
+        record.setdefault(c.label, []).append(
+            {"scenario": None if c.scenario is None else c.scenario.number, "shows": c.shows,
+             "repeats": c.repeats, "tried": [list(t) for t in c.tried]})
+    return record
 
 
 def _layouts(args: argparse.Namespace) -> list:
@@ -49,9 +54,9 @@ def _layouts(args: argparse.Namespace) -> list:
 def summary_table(per_layout: dict[str, list[Choice]]) -> str:
     """Per label, on how many layouts a scenario shows it (Markdown)."""
     lines = ["| label | layouts where a scenario shows it |", "|---|---|"]
-    labels = [c.label for c in next(iter(per_layout.values()), [])]
+    labels = dict.fromkeys(c.label for c in next(iter(per_layout.values()), []))
     for label in labels:
-        shown = sum(c.shows for choices in per_layout.values() for c in choices if c.label == label)
+        shown = sum(any(c.shows for c in choices if c.label == label) for choices in per_layout.values())
         lines.append(f"| {label} | {shown} / {len(per_layout)} |")
     return "\n".join(lines)
 
@@ -70,7 +75,7 @@ def cmd_select(args: argparse.Namespace) -> int:
             scenarios = [s.with_levels(*args.levels) for s in scenarios]
         name = scenarios[0].layout.name
         choices = select_showing(scenarios, config, steps=args.steps, seed=args.seed, labels=args.labels,
-                                 out=args.out, workers=args.workers)
+                                 per_label=args.per_label, out=args.out, workers=args.workers)
         per_layout[name] = choices
         if args.random:
             print(f"{name}:")
@@ -91,9 +96,9 @@ def cmd_select(args: argparse.Namespace) -> int:
         levels = f" --yellow-level {args.levels[0]} --red-level {args.levels[1]}" if args.levels else ""
         print(f"to render them (with the same planner flags): socialmdp render --scenarios {numbers}{where}"
               f"{levels} --steps {args.steps} --seed {args.seed} --check-signatures")
+    wanted_total = len(per_layout) * len(args.labels) * args.per_label
     shown = sum(c.shows for choices in per_layout.values() for c in choices)
-    total = sum(len(choices) for choices in per_layout.values())
-    print(f"{shown} of {total} labels have a scenario that shows them; written: {path}")
+    print(f"{shown} of {wanted_total} stimuli asked for show their label; written: {path}")
     return 0
 
 
@@ -124,6 +129,8 @@ def add_select_parser(sub: argparse._SubParsersAction) -> None:
                    help="yellow,red levels (default: the scenarios')")
     p.add_argument("--labels", type=_labels, default=LABELS, metavar="all|L[,L...]",
                    help="which labels, in the order chosen (default: all)")
+    p.add_argument("--per-label", type=int, default=1, metavar="K",
+                   help="up to K stimuli per label, each a trajectory of its own (default: 1)")
     p.add_argument("--steps", type=int, default=DEMO_STEPS,
                    help=f"discrete steps of each stimulus (default: {DEMO_STEPS}, the demo's)")
     p.add_argument("--seed", type=int, default=0)

@@ -51,6 +51,19 @@ def test_pick_takes_the_first_candidate_that_shows():
     assert choice.tried == ((28, False, True), (64, False, True), (4, True, True))
 
 
+def test_pick_takes_up_to_k_per_label_each_with_what_was_judged_since_the_last():
+    ranked = {"coercion": candidates("coercion", PAPER)}
+    episodes, judged = _fakes({28: [True, True], 64: [False, True], 4: [True], 30: [True]}, {})
+    first, second = pick(["coercion"], ranked, episodes, judged, per_label=2)
+    assert (first.scenario.number, second.scenario.number) == (28, 4)
+    assert first.tried == ((28, True, True),) and second.tried == ((64, False, True), (4, True, True))
+    only_40 = {28: [False], 64: [False], 4: [False], 30: [False], 40: [True], 66: [False]}
+    (only,) = pick(["coercion"], ranked, *_fakes(only_40, {}), per_label=3)
+    assert (only.scenario.number, only.shows) == (40, True)
+    with pytest.raises(ValueError, match="per_label"):
+        pick(["coercion"], ranked, episodes, judged, per_label=0)
+
+
 def test_pick_skips_a_trajectory_already_chosen():
     ranked = {"neutral": candidates("neutral", PAPER), "cooperation": candidates("cooperation", PAPER)}
     # scenario 7 (both cooperate) is the same video as 6 (both neutral): 43 is taken instead
@@ -107,8 +120,8 @@ def test_the_command_writes_the_selection(tmp_path, capsys):
     assert main(["select", "--scenarios", "6,12", "--layout", str(layout), "--levels", "1,1", "--steps", "2",
                  "--horizon", "2", "--labels", "neutral,cooperation", "--out", str(out)]) == 0
     record = json.loads((out / "selection.json").read_text())
-    assert record["layouts"]["tiny"]["neutral"]["scenario"] == 6
-    assert record["layouts"]["tiny"]["cooperation"]["scenario"] == 12
+    assert record["layouts"]["tiny"]["neutral"][0]["scenario"] == 6
+    assert record["layouts"]["tiny"]["cooperation"][0]["scenario"] == 12
     assert record["settings"]["levels"] == [1, 1]
     printed = capsys.readouterr().out
     assert "neutral: scenario 06 shows" in printed
@@ -129,10 +142,23 @@ def test_the_command_chooses_on_random_layouts_and_counts_them(tmp_path, capsys)
                  "--steps", "1", "--horizon", "1", "--out", str(out)]) == 0
     record = json.loads((out / "selection.json").read_text())
     assert list(record["layouts"]) == ["random-0-0", "random-0-1"]
-    assert all(layout["neutral"]["scenario"] == 6 for layout in record["layouts"].values())
+    assert all(layout["neutral"][0]["scenario"] == 6 for layout in record["layouts"].values())
     assert "| neutral | 2 / 2 |" in capsys.readouterr().out
 
 
 def test_the_command_refuses_a_layout_with_random(tmp_path, capsys):
     assert main(["select", "--random", "2", "--layout", str(tmp_path / "map.txt")]) == 2
     assert "--layout or --random" in capsys.readouterr().err
+
+
+def test_the_command_asks_for_k_per_label(tmp_path, capsys):
+    layout = tmp_path / "tiny.txt"
+    layout.write_text(TINY_MAP.strip() + "\n")
+    out = tmp_path / "sel"
+    assert main(["select", "--scenarios", "6,42", "--layout", str(layout), "--levels", "0,0", "--steps", "1",
+                 "--horizon", "1", "--labels", "neutral", "--per-label", "2", "--out", str(out)]) == 0
+    record = json.loads((out / "selection.json").read_text())
+    chosen = record["layouts"]["tiny"]["neutral"]
+    printed = capsys.readouterr().out
+    assert "of 2 stimuli asked for show their label" in printed
+    assert 1 <= len(chosen) <= 2 and chosen[0]["scenario"] == 6
