@@ -202,6 +202,7 @@ class Verdict:
         hinders_neutral: ``hinders`` on the counterpart.
         identical: The run and its counterpart are the same trajectory.
         holds: The signature holds.
+        failed: The rules that fail (`failed_rules`), empty when it holds.
     """
 
     label: str
@@ -219,10 +220,26 @@ class Verdict:
     hinders_neutral: int
     identical: bool
     holds: bool
+    failed: tuple[str, ...] = ()
+
+    @property
+    def why_not(self) -> str:
+        """Why the signature fails, in a few words ("" when it holds): the robot acts as when neutral, or
+        per failed rule what it did instead (e.g. "set the partner back" where help was expected)."""
+        if self.holds:
+            return ""
+        if self.identical:
+            return "acts as when neutral"
+        words = {"help": "set the partner back" if self.d_partner > 0 else "no help",
+                 "hinder": "helped the partner" if self.d_partner < 0 else "no hindrance",
+                 "own": "own goal farther" if self.d_own > 0 else "own goal no nearer",
+                 "abort": "gave up its own goal"}
+        return "; ".join(words[rule] for rule in self.failed)
 
 
-def judge(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> bool:
-    """Whether measured effects have the expected signs (docs/SIGNATURES.md states the same rules).
+def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> tuple[str, ...]:
+    """Which of the rules below fail: ``"help"``, ``"hinder"``, ``"own"``, ``"abort"`` (docs/SIGNATURES.md
+    states the same rules; empty when the signature holds).
 
     - help: the partner is nearer its goal over the episode (``dD_partner < 0``), or the robot pushed the
       partner's object toward its landmark more often than when neutral, never away;
@@ -233,16 +250,19 @@ def judge(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> 
     """
     d_partner = run.partner_distance - neutral.partner_distance
     d_own = run.own_distance - neutral.own_distance
-    ok = True
-    if expected.partner is Effect.HELP:
-        ok &= d_partner < 0 or (run.helps > neutral.helps and run.hinders <= neutral.hinders)
-    elif expected.partner is Effect.HINDER:
-        ok &= d_partner > 0 or run.hinders > neutral.hinders
-    if expected.own:
-        ok &= d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)
-    if expected.abort:
-        ok &= run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance
-    return bool(ok)
+    rules = {
+        "help": expected.partner is not Effect.HELP
+        or d_partner < 0 or (run.helps > neutral.helps and run.hinders <= neutral.hinders),
+        "hinder": expected.partner is not Effect.HINDER or d_partner > 0 or run.hinders > neutral.hinders,
+        "own": not expected.own or (d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)),
+        "abort": not expected.abort or run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance,
+    }
+    return tuple(name for name, ok in rules.items() if not ok)
+
+
+def judge(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> bool:
+    """Whether measured effects have the expected signs: no rule of `failed_rules` fails."""
+    return not failed_rules(expected, run, neutral)
 
 
 # ----- which runs a set of scenarios needs -------------------------------------------------------------
@@ -294,7 +314,8 @@ def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Epis
                 level=case.levels[robot], same_goal=same, expected=exp,
                 d_own=m.own_distance - m0.own_distance, d_partner=m.partner_distance - m0.partner_distance,
                 helps=m.helps, hinders=m.hinders, helps_neutral=m0.helps, hinders_neutral=m0.hinders,
-                identical=run.behaviour_key == neutral_ep.behaviour_key, holds=judge(exp, m, m0)))
+                identical=run.behaviour_key == neutral_ep.behaviour_key, holds=judge(exp, m, m0),
+                failed=failed_rules(exp, m, m0)))
     return out
 
 

@@ -146,12 +146,31 @@ def rate_table(found: Sequence[Verdict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def why_table(found: Sequence[Verdict]) -> str:
+    """Markdown: per interaction, how many robots fail for each reason (`Verdict.why_not`); "" if none
+    fail."""
+    counts: dict[str, dict[str, int]] = {}
+    for v in found:
+        if not v.holds:
+            row = counts.setdefault(v.social.value, {})
+            row[v.why_not] = row.get(v.why_not, 0) + 1
+    if not counts:
+        return ""
+    lines = ["| interaction | fails | why (robots) |", "|---|---|---|"]
+    for name in (n for n in INTERACTION_NAMES if n in counts):
+        row = counts[name]
+        reasons = ", ".join(f"{why} {n}" for why, n in sorted(row.items(), key=lambda kv: -kv[1]))
+        lines.append(f"| {name} | {sum(row.values())} | {reasons} |")
+    return "\n".join(lines) + "\n"
+
+
 def verdict_rows(found: Sequence[Verdict]) -> list[dict[str, object]]:
     return [{"case": v.label, "robot": v.robot, "level": v.level, "social": v.social.value,
              "partner": v.partner.value, "same_goal": int(v.same_goal), "expected": v.expected.row,
              "dD_own": v.d_own, "dD_partner": v.d_partner, "helps": v.helps, "hinders": v.hinders,
              "helps_neutral": v.helps_neutral, "hinders_neutral": v.hinders_neutral,
-             "identical_to_neutral": int(v.identical), "holds": int(v.holds)} for v in found]
+             "identical_to_neutral": int(v.identical), "holds": int(v.holds), "why_not": v.why_not}
+            for v in found]
 
 
 def write_csv(path: Path, rows: list[dict[str, object]]) -> None:
@@ -221,12 +240,13 @@ def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], ti
              "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
-        lines += ["Robots whose signature does not hold:", ""]
+        lines += ["Why the others fail (the rules of docs/SIGNATURES.md that fail, and which way):", "",
+                  why_table(found), "Robots whose signature does not hold:", ""]
         lines += [f"- {v.label} {v.robot} (level {v.level}) {v.social.value} vs {v.partner.value}"
                   f"{' same goal' if v.same_goal else ''}: expected {v.expected.row}; dD_partner "
                   f"{v.d_partner:+d}, dD_own {v.d_own:+d}, helps {v.helps} (neutral {v.helps_neutral}), "
                   f"hinders {v.hinders} (neutral {v.hinders_neutral})"
-                  f"{', identical to neutral' if v.identical else ''}" for v in fails]
+                  f"{', identical to neutral' if v.identical else ''} ({v.why_not})" for v in fails]
     return "\n".join(lines) + "\n"
 
 

@@ -1,5 +1,7 @@
 """Behaviour signatures: Table I's expectations, the measures on hand-made episodes, and the verdict rules."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -8,6 +10,7 @@ from socialmdp.inference.signatures import (
     Effect,
     RobotMeasures,
     RunKey,
+    Verdict,
     distinct_trajectories,
     expectation,
     judge,
@@ -173,3 +176,35 @@ def test_known_type_runs_are_cached_apart_from_the_models_runs():
     key = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
     config = PlannerConfig()
     assert run_digest(key, config, 0, 30) != run_digest(key, config, 0, 30, known_types=True)
+
+
+def test_a_failing_verdict_says_which_rule_fails_and_which_way():
+    from socialmdp.inference.signatures import failed_rules
+    from socialmdp.inference.signatures_cli import why_table
+
+    neutral = RobotMeasures(own_distance=100, partner_distance=50, helps=0, hinders=0, own_delivered=False,
+                            partner_delivered=False)
+    worse_both = replace(neutral, own_distance=120, partner_distance=60)
+    help_ = expectation(S.COOPERATION, S.NONE, False, 2)
+    coerce = expectation(S.COERCION, S.CONFLICT, False, 2)      # hinder and own goal
+    assert failed_rules(help_, worse_both, neutral) == ("help",)
+    assert failed_rules(coerce, worse_both, neutral) == ("own",)
+    assert failed_rules(coerce, replace(neutral, partner_distance=40), neutral) == ("hinder",)
+    assert failed_rules(help_, replace(neutral, partner_distance=40), neutral) == ()
+
+    def verdict(exp, run, social, identical=False):
+        rules = failed_rules(exp, run, neutral)
+        return Verdict(label="1", robot="red", social=social, partner=S.NONE, level=2, same_goal=False,
+                       expected=exp, d_own=run.own_distance - 100, d_partner=run.partner_distance - 50,
+                       helps=run.helps, hinders=run.hinders, helps_neutral=0, hinders_neutral=0,
+                       identical=identical, holds=not rules, failed=rules)
+
+    helped = replace(neutral, partner_distance=40)
+    found = [verdict(help_, worse_both, S.COOPERATION),
+             verdict(help_, neutral, S.COOPERATION, identical=True),
+             verdict(coerce, worse_both, S.COERCION), verdict(help_, helped, S.COOPERATION)]
+    assert [v.why_not for v in found] == ["set the partner back", "acts as when neutral", "own goal farther",
+                                          ""]
+    table = why_table(found)
+    assert "| cooperation | 2 | set the partner back 1, acts as when neutral 1 |" in table
+    assert "| coercion | 1 | own goal farther 1 |" in table
