@@ -360,6 +360,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--inert-hazard", type=float, default=planner.inert_hazard,
                    help="per-step probability that the other robot stops for good, which the acting "
                         "robot infers from its no-ops (0: the other is always as modelled)")
+    g.add_argument("--belief-tau", type=float, default=planner.belief_tau, metavar="T",
+                   help="temperature of the other's model when scoring its moves in the belief over types "
+                        "(default: --tau, the paper's one temperature)")
     g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
                    help="the fast solver values a state the robots leave unchanged (waiting) in closed "
                         "form, as staying for ever, in every backup")
@@ -455,7 +458,7 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
                          closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
-                         rollout_contested=args.rollout_contested)
+                         rollout_contested=args.rollout_contested, belief_tau=args.belief_tau)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

@@ -172,11 +172,15 @@ class SocialAgent:
             raise RuntimeError("observe() called before act(): no prediction to score the action")
         if not 0 <= other_action < N_ACTIONS:
             raise ValueError(f"other_action must be in 0..{N_ACTIONS - 1}, got {other_action}")
-        predicted = self._predicted[:, other_action]
         floor = self.lapse / N_ACTIONS
-        like = np.where(np.isnan(predicted), floor, (1 - self.lapse) * predicted + floor)
+        like = np.where(np.isnan(self._predicted[:, other_action]), floor,
+                        (1 - self.lapse) * self._predicted[:, other_action] + floor)
         if self.belief.inert is not None:
             self._update_inert(float(self.belief.probs @ like), other_action)
+        belief_tau = self.config.belief_tau
+        if belief_tau is not None and belief_tau != self.config.tau:
+            scored = retemper(self._predicted, belief_tau / self.config.tau)[:, other_action]
+            like = np.where(np.isnan(scored), floor, (1 - self.lapse) * scored + floor)
         self.belief.update(like)
 
     def _update_inert(self, like_model: float, other_action: int) -> None:
@@ -188,6 +192,16 @@ class SocialAgent:
         # a move refutes it outright (also when w has rounded to 1, where Bayes' rule would be 0 / 0)
         w = w / (w + (1 - w) * like_model) if other_action == NOOP else 0.0
         self.belief.inert = w + (1 - w) * self.config.inert_hazard
+
+
+def retemper(policy: np.ndarray, ratio: float) -> np.ndarray:
+    """Softmax(tau Q) rows as Softmax(ratio tau Q): ``policy ** ratio``, renormalised (NaN rows stay NaN).
+
+    Exact, since ``exp(tau Q) ** ratio = exp(ratio tau Q)``; rows of a uniformly random other (level 0)
+    stay uniform."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        powered = np.power(policy, ratio)
+        return powered / powered.sum(axis=-1, keepdims=True)
 
 
 def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],

@@ -95,6 +95,10 @@ class PlannerConfig:
         rollout_contested: ... only in models whose two goals cannot both hold (`PhysicalGoal.contends`:
             one object to two landmarks, two objects to one landmark), where the lone values, each robot
             getting its way, are furthest off.
+        belief_tau: The temperature of the other's modelled policy when the acting robot scores the
+            other's observed move in its belief over types (Eq. 5-6): ``Softmax(belief_tau Q)`` of each
+            hypothesis' model. None (default) is ``tau``, the paper's one temperature for planning and
+            inference. Planning and the inert filter always use ``tau`` (docs/MODEL.md, "Softer models").
     """
 
     solver: str = "fast"
@@ -111,6 +115,7 @@ class PlannerConfig:
     closed_loops: bool = False
     leaf_rollout: int = 0
     rollout_contested: bool = False
+    belief_tau: float | None = None
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -119,6 +124,8 @@ class PlannerConfig:
             raise ValueError(f"horizon must be >= 1, got {self.horizon}")
         if self.tau <= 0:
             raise ValueError(f"tau must be positive, got {self.tau}")
+        if self.belief_tau is not None and self.belief_tau <= 0:
+            raise ValueError(f"belief_tau must be positive (or None: tau), got {self.belief_tau}")
         if self.sweeps is not None and self.sweeps < 1:
             raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
         if not 0.0 <= self.prune_below < 1.0:

@@ -45,3 +45,38 @@ def test_level0_keeps_no_belief_and_observe_needs_a_prediction():
     b = SocialAgent(0, AgentType(AXE_TO_TREE), 1, (AXE_TO_TREE,))
     with pytest.raises(RuntimeError, match="before act"):
         b.observe(1)
+
+
+def test_retemper_is_the_softmax_at_another_temperature():
+    from socialmdp.planning.agent import retemper
+
+    q = np.array([[1.0, 0.0, -2.0, 0.5, 0.5], [0.0, 0.0, 0.0, 0.0, 0.0]])
+    soft = lambda t: np.exp(t * q) / np.exp(t * q).sum(axis=1, keepdims=True)  # noqa: E731
+    np.testing.assert_allclose(retemper(soft(2.0), 0.25), soft(0.5))
+    np.testing.assert_allclose(retemper(soft(2.0), 0.25)[1], 0.2)             # a uniform row stays uniform
+    assert np.isnan(retemper(np.full((1, 5), np.nan), 0.25)).all()
+
+
+def test_the_belief_temperature_scores_moves_softer_and_leaves_the_inert_filter_alone():
+    from dataclasses import replace
+
+    from socialmdp.planning.agent import SocialAgent, retemper
+    from socialmdp.planning.nested import PlannerConfig
+
+    config = PlannerConfig()
+    agents = {bt: SocialAgent(0, AgentType(AXE_TO_TREE), 1, (AXE_TO_TREE, STAY_AT_SITE),
+                              config=replace(config, belief_tau=bt)) for bt in (None, 2.0, 0.5)}
+    n = len(agents[None].belief.hypotheses)
+    rng = np.random.default_rng(0)
+    predicted = rng.dirichlet(np.ones(5), size=n)
+    for agent in agents.values():
+        agent._predicted = predicted
+        agent.observe(0)                                  # a no-op: the inert filter updates too
+    np.testing.assert_allclose(agents[2.0].belief.probs, agents[None].belief.probs)
+    floor = agents[0.5].lapse / 5
+    like = (1 - agents[0.5].lapse) * retemper(predicted, 0.25)[:, 0] + floor
+    np.testing.assert_allclose(agents[0.5].belief.probs, like / like.sum())
+    assert not np.allclose(agents[0.5].belief.probs, agents[None].belief.probs)
+    assert agents[0.5].belief.inert == pytest.approx(agents[None].belief.inert)
+    with pytest.raises(ValueError, match="belief_tau"):
+        PlannerConfig(belief_tau=0.0)
