@@ -172,16 +172,19 @@ class SocialAgent:
             raise RuntimeError("observe() called before act(): no prediction to score the action")
         if not 0 <= other_action < N_ACTIONS:
             raise ValueError(f"other_action must be in 0..{N_ACTIONS - 1}, got {other_action}")
-        floor = self.lapse / N_ACTIONS
-        like = np.where(np.isnan(self._predicted[:, other_action]), floor,
-                        (1 - self.lapse) * self._predicted[:, other_action] + floor)
+        like = self._likelihood(self._predicted[:, other_action])
         if self.belief.inert is not None:
             self._update_inert(float(self.belief.probs @ like), other_action)
         belief_tau = self.config.belief_tau
         if belief_tau is not None and belief_tau != self.config.tau:
-            scored = retemper(self._predicted, belief_tau / self.config.tau)[:, other_action]
-            like = np.where(np.isnan(scored), floor, (1 - self.lapse) * scored + floor)
+            like = self._likelihood(retemper(self._predicted, belief_tau / self.config.tau)[:, other_action])
         self.belief.update(like)
+
+    def _likelihood(self, predicted: np.ndarray) -> np.ndarray:
+        """Each hypothesis' probability of the observed move with the lapse rate mixed in; a pruned
+        hypothesis (NaN) gets the lapse's share only."""
+        floor = self.lapse / N_ACTIONS
+        return np.where(np.isnan(predicted), floor, (1 - self.lapse) * predicted + floor)
 
     def _update_inert(self, like_model: float, other_action: int) -> None:
         """The posterior that the other has stopped for good, a two-state hidden Markov filter: Bayes

@@ -98,7 +98,8 @@ class PlannerConfig:
         belief_tau: The temperature of the other's modelled policy when the acting robot scores the
             other's observed move in its belief over types (Eq. 5-6): ``Softmax(belief_tau Q)`` of each
             hypothesis' model. None (default) is ``tau``, the paper's one temperature for planning and
-            inference. Planning and the inert filter always use ``tau`` (docs/MODEL.md, "Softer models").
+            inference. Planning and the inert filter always use ``tau`` (docs/MODEL.md, "A softer belief
+            only").
     """
 
     solver: str = "fast"
