@@ -225,11 +225,27 @@ def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey,
     return out
 
 
+MAY_HINDER = frozenset({SocialGoal.CONFLICT, SocialGoal.COMPETITION, SocialGoal.COERCION})
+"""Social goals whose Table I rows can set the partner back: in a case with one of them, a robot waiting for
+the other to move out of its way may be the interaction rather than a planner failure."""
+
+
+def with_hinderer(cases: Sequence[tuple[str, RunKey]], labels: Sequence[str]) -> list[str]:
+    """Those of ``labels`` whose case has a robot with a social goal in `MAY_HINDER`."""
+    socials = {label: {key.yellow.social, key.red.social} for label, key in cases}
+    return [label for label in labels if socials[label] & MAY_HINDER]
+
+
 def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], title: str, settings: dict,
-           frozen: Sequence[str] = ()) -> str:
-    """``signatures.md``: settings, distinct and shared trajectories, freezes, the rates, the failures."""
+           frozen: Sequence[str] = (), frozen_hindering: Sequence[str] = ()) -> str:
+    """``signatures.md``: settings, distinct and shared trajectories, freezes (and how many of them hold a
+    robot that may hinder, `with_hinderer`), the rates, the failures."""
     n_cases = len(labelled)
-    which = f" ({', '.join(frozen)})." if frozen else "."
+    which = f" ({', '.join(frozen)})" if frozen else ""
+    if frozen:
+        which += (f"; {len(frozen_hindering)} of them hold a conflicter, competitor or coercer, whose "
+                  "partner waiting for it may be the interaction rather than a planner failure")
+    which += "."
     shared = shared_trajectories(labelled)
     same = f" Cases that share one trajectory: {'; '.join(' = '.join(g) for g in shared)}." if shared else ""
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
@@ -277,8 +293,9 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "planner": asdict(config), "known_types": args.known_types}
-    text = report(found, [(label, episodes[k]) for label, k in cases], title, settings,
-                  frozen_labels(cases, episodes))
+    frozen = frozen_labels(cases, episodes)
+    text = report(found, [(label, episodes[k]) for label, k in cases], title, settings, frozen,
+                  with_hinderer(cases, frozen))
     atomic_write(out / "signatures.md", lambda p: p.write_text(text))
     write_csv(out / "signatures.csv", verdict_rows(found))
     plot(found, out / "signatures.png", title)

@@ -147,6 +147,18 @@ def test_the_report_names_the_cases_that_froze():
     assert "share one trajectory" not in text
 
 
+def test_the_report_says_how_many_frozen_cases_hold_a_robot_that_may_hinder():
+    from socialmdp.inference.signatures_cli import report, with_hinderer
+
+    cases = [(f"{i}", RunKey(LAYOUT, AgentType(YELLOW_GOAL, ys), AgentType(RED_GOAL, rs), (2, 2)))
+             for i, (ys, rs) in enumerate([(S.COOPERATION, S.NONE), (S.NONE, S.CONFLICT),
+                                           (S.COERCION, S.EXCHANGE), (S.COMPETITION, S.NONE)])]
+    assert with_hinderer(cases, ["0", "1", "2"]) == ["1", "2"]
+    moving = episode([(RIGHT, NOOP), (NOOP, LEFT)] * 3)
+    text = report([], [("0", moving), ("1", moving)], "t", {}, ["0", "1"], ["1"])
+    assert "2 of 2 (0, 1); 1 of them hold a conflicter, competitor or coercer" in text
+
+
 def test_the_report_names_the_cases_that_share_a_trajectory():
     from socialmdp.inference.signatures import shared_trajectories
     from socialmdp.inference.signatures_cli import report
