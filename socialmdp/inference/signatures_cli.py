@@ -266,8 +266,49 @@ def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], ti
     return "\n".join(lines) + "\n"
 
 
+def read_verdicts(path: Path) -> dict[tuple[str, str], tuple[str, bool]]:
+    """``(case, robot) -> (interaction, holds)`` from a ``signatures.csv`` this command wrote."""
+    with open(path, newline="") as f:
+        return {(row["case"], row["robot"]): (row["social"], row["holds"] == "1")
+                for row in csv.DictReader(f)}
+
+
+def paired_comparison(found: Sequence[Verdict], before: Mapping[tuple[str, str], tuple[str, bool]]) -> str:
+    """Markdown: robots whose verdict changed against an earlier run of the same cases, per interaction:
+    gained (failed there, holds here), lost, and the two-sided sign test's p-value of gained against lost
+    (the robots whose verdict did not change carry no evidence either way). A robot missing from the
+    earlier run is left out and counted.
+
+    Raises:
+        ValueError: when no robot of this run is in the earlier one (not the same cases).
+    """
+    from scipy.stats import binomtest
+
+    counts: dict[str, list[int]] = {}
+    missing = 0
+    for v in found:
+        old = before.get((v.label, v.robot))
+        if old is None:
+            missing += 1
+            continue
+        for key in (v.social.value, "all"):
+            row = counts.setdefault(key, [0, 0, 0])
+            row[0 if v.holds and not old[1] else 1 if old[1] and not v.holds else 2] += 1
+    if not counts:
+        raise ValueError("--against: none of this run's robots is in the earlier run (other cases?)")
+    lines = ["| interaction | gained | lost | unchanged | sign test p |", "|---|---|---|---|---|"]
+    for name in [n for n in INTERACTION_NAMES if n in counts] + ["all"]:
+        gained, lost, same = counts[name]
+        p = binomtest(gained, gained + lost).pvalue if gained + lost else 1.0
+        lines.append(f"| {name} | {gained} | {lost} | {same} | {p:.3g} |")
+    note = f"\n{missing} robots of this run are not in the earlier one.\n" if missing else ""
+    return "\n".join(lines) + "\n" + note
+
+
 # ----- command -------------------------------------------------------------------------------------
 def cmd_signatures(args: argparse.Namespace) -> int:
+    if args.against is not None and not args.against.is_file():
+        raise ValueError(f"--against {str(args.against)!r} is not a file (give a signatures.csv)")
     config = planner_from_args(args)
     levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
     if args.random:
@@ -296,6 +337,9 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     frozen = frozen_labels(cases, episodes)
     text = report(found, [(label, episodes[k]) for label, k in cases], title, settings, frozen,
                   with_hinderer(cases, frozen))
+    if args.against is not None:
+        text += ("\n## Against " + str(args.against) + "\n\nThe same robots, verdict by verdict:\n\n"
+                 + paired_comparison(found, read_verdicts(args.against)))
     atomic_write(out / "signatures.md", lambda p: p.write_text(text))
     write_csv(out / "signatures.csv", verdict_rows(found))
     plot(found, out / "signatures.png", title)
@@ -320,4 +364,7 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
                         "the robots make of Table I from what they infer")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--out", type=Path, default=Path("renders/signatures"))
+    p.add_argument("--against", type=Path, default=None, metavar="CSV",
+                   help="the signatures.csv of an earlier run of the same cases: say, per interaction, which "
+                        "robots gained or lost their signature, with a sign test")
     p.set_defaults(func=cmd_signatures)

@@ -220,3 +220,24 @@ def test_a_failing_verdict_says_which_rule_fails_and_which_way():
     table = why_table(found)
     assert "| cooperation | 2 | set the partner back 1, acts as when neutral 1 |" in table
     assert "| coercion | 1 | own goal farther 1 |" in table
+
+
+def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_path):
+    from socialmdp.inference.signatures_cli import paired_comparison, read_verdicts, verdict_rows, write_csv
+
+    def verdict(label, holds, social=S.COOPERATION):
+        exp = expectation(social, S.NONE, False, 2)
+        return Verdict(label=label, robot="red", social=social, partner=S.NONE, level=2, same_goal=False,
+                       expected=exp, d_own=0, d_partner=-1 if holds else 1, helps=0, hinders=0,
+                       helps_neutral=0, hinders_neutral=0, identical=False, holds=holds,
+                       failed=() if holds else ("help",))
+
+    before = [verdict(str(i), i < 2) for i in range(10)]          # 2 of 10 hold
+    after = [verdict(str(i), i >= 2) for i in range(10)]          # 8 gained, 2 lost
+    write_csv(tmp_path / "before.csv", verdict_rows(before))
+    table = paired_comparison(after + [verdict("new", True)], read_verdicts(tmp_path / "before.csv"))
+    assert "| cooperation | 8 | 2 | 0 | 0.109 |" in table             # binomial(8 of 10), two-sided
+    assert "| all | 8 | 2 | 0 | 0.109 |" in table
+    assert "1 robots of this run are not in the earlier one" in table
+    with pytest.raises(ValueError, match="none of this run's robots"):
+        paired_comparison([verdict("other", True)], read_verdicts(tmp_path / "before.csv"))
