@@ -30,6 +30,7 @@ from pathlib import Path
 
 from socialmdp.inference.observer import Episode
 from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, verdicts
+from socialmdp.inference.signatures_cli import run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import Scenario
@@ -166,8 +167,6 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
     Raises:
         ValueError: a label that is not one of `LABELS`, two scenarios with one number, or ``per_label`` < 1.
     """
-    from socialmdp.inference.signatures_cli import run_all
-
     numbers = [s.number for s in scenarios]
     if len(set(numbers)) != len(numbers):
         raise ValueError("scenarios: every scenario needs its own number to be reported by it")
