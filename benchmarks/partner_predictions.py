@@ -8,7 +8,7 @@ once (p 0.85), the real level-2 yellow, unsure whether red exchanges, walks to i
 odds of exchange against neutral fall about twelvefold at step 0 (docs/MODEL.md, "Why the exchange stays
 one-sided").
 
-``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2]``
+``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2] [planner flags]``
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from __future__ import annotations
 import argparse
 
 from socialmdp.planning.agent import SocialAgent, make_agents
-from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import paper_scenario
+from socialmdp.settings import add_planner_flags, planner_from_args
 from socialmdp.simulate import run_discrete
 from socialmdp.world.grid import ACTIONS
 
@@ -27,10 +27,10 @@ def watch(observer: SocialAgent, truth, log: list[str]) -> None:
     action under each social hypothesis at the other's true goal, and the social marginal after it."""
     update = observer.observe
 
-    def observe(action: int) -> None:
+    def observe(action: int, own_action: int | None = None) -> None:
         rows = {h.social.value: observer._predicted[i] for i, h in enumerate(observer.belief.hypotheses)
                 if h.goal == truth.goal}
-        update(action)
+        update(action, own_action)
         marginal = observer.belief.social_marginal()
         log.append(f"  {observer.name} saw {ACTIONS[action]}: p under "
                    + ", ".join(f"{k} {v[action]:.2f}" for k, v in rows.items())
@@ -43,11 +43,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario", type=int, default=35)
     parser.add_argument("--steps", type=int, default=8)
     parser.add_argument("--levels", default=None, help="yellow,red levels (default: the scenario's)")
+    add_planner_flags(parser)
     args = parser.parse_args(argv)
+    config = planner_from_args(args)
     scenario = paper_scenario(args.scenario)
     if args.levels:
         scenario = scenario.with_levels(*(int(x) for x in args.levels.split(",")))
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, PlannerConfig(), 0)
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config, 0)
     log: list[str] = []
     for agent, other in zip(agents, (scenario.red, scenario.yellow)):
         if agent.belief is not None:
@@ -59,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
         log.clear()
 
     print(scenario.describe())
-    run_discrete(scenario, PlannerConfig(), seed=0, steps=args.steps, agents=agents, on_step=show)
+    run_discrete(scenario, config, seed=0, steps=args.steps, agents=agents, on_step=show)
     return 0
 
 

@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from socialmdp.planning.nested import PlannerConfig
+from socialmdp.planning.nested import PARTNER_BELIEFS, PlannerConfig
 from socialmdp.rewards import RewardParams
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.stimuli.variants import parse_variants
@@ -363,6 +363,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--belief-tau", type=float, default=planner.belief_tau, metavar="T",
                    help="temperature of the other's model when scoring its moves in the belief over types "
                         "(default: --tau, the paper's one temperature)")
+    g.add_argument("--partner-belief", choices=PARTNER_BELIEFS, default=planner.partner_belief,
+                   help="a robot of level >= 3 models the other as sure of its true type (point, the "
+                        "paper's nesting) or holding the belief it tracks for it (tracked)")
     g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
                    help="the fast solver values a state the robots leave unchanged (waiting) in closed "
                         "form, as staying for ever, in every backup")
@@ -458,7 +461,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
                          closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
-                         rollout_contested=args.rollout_contested, belief_tau=args.belief_tau)
+                         rollout_contested=args.rollout_contested, belief_tau=args.belief_tau,
+                         partner_belief=args.partner_belief)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

@@ -101,5 +101,5 @@ class ReplayObserver(HypothesisObserver):
         for k in (0, 1):
             other_action = int(self.episode.actions[t, 1 - k])
             for i in np.flatnonzero(self._live[k]):
-                self.agents[k][i].observe(other_action)
+                self.agents[k][i].observe(other_action, int(self.episode.actions[t, k]))
         return out

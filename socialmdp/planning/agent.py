@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from socialmdp.planning.bellman import softmax_policy
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import (
     SOCIAL_GOALS,
@@ -94,6 +95,14 @@ class SocialAgent:
         lapse: Probability that an observed action is a random lapse (belief robustness).
         seed: Seed of its random generator (tie-breaking among equally good actions).
         socials: The social goals it considers the other may have.
+        shadow: A robot modelled inside another's mind (`shadows`): it tracks no partner itself.
+        partner_space: ``(goals, socials)`` the other robot entertains about this one, for the shadows
+            (default: the same as this one's about the other).
+
+    With ``config.partner_belief == "tracked"`` a robot of level >= 3 keeps, for every hypothesis h
+    about the other, a *shadow*: the level-(l-1) robot of type h, fed this robot's actions, so that it
+    holds the belief about this robot that such a partner would hold. Its mixture policy replaces the
+    nested model of h (which is sure of this robot's true type) in planning and in the belief update.
     """
 
     index: int
@@ -104,8 +113,13 @@ class SocialAgent:
     lapse: float = 0.01
     seed: int = 0
     socials: tuple[SocialGoal, ...] = SOCIAL_GOALS
+    shadow: bool = False
+    partner_space: tuple[tuple[PhysicalGoal, ...], tuple[SocialGoal, ...]] | None = None
     belief: Belief | None = field(init=False, default=None)
+    shadows: list[SocialAgent | None] | None = field(init=False, default=None, repr=False)
     _predicted: np.ndarray | None = field(init=False, default=None, repr=False)
+    _shadow_predicted: dict[int, np.ndarray] = field(init=False, default_factory=dict, repr=False)
+    _chosen: int | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
         if self.index not in (0, 1):
@@ -116,6 +130,11 @@ class SocialAgent:
             self.belief = Belief.uniform(hypothesis_space(self.goals, self.socials))
             if self.config.inert_hazard > 0:
                 self.belief.inert = self.config.inert_hazard
+        if self.config.partner_belief == "tracked" and self.level >= 3 and not self.shadow:
+            goals, socials = self.partner_space or (self.goals, self.socials)
+            self.shadows = [SocialAgent(1 - self.index, h, self.level - 1, goals, self.config, self.lapse,
+                                        socials=socials, shadow=True)
+                            for h in self.belief.hypotheses]
 
     @property
     def name(self) -> str:
@@ -125,18 +144,42 @@ class SocialAgent:
         """Q values ``[A]`` of its own actions at graph state ``state`` (default: the root), and the
         predicted policy ``[H, A]`` of the other under each hypothesis there (None at level 0).
         Changes nothing."""
+        q, predicted, _ = self._evaluate(planner, state)
+        return q, predicted
+
+    def _evaluate(self, planner: NestedPlanner, state: int) -> tuple[np.ndarray, np.ndarray | None, dict]:
+        """`evaluate`, with the shadows' predictions of this robot's action (``{h: [A]}``, "tracked")."""
         if self.level == 0:
-            return planner.level0_q(self.index, self.agent_type)[state], None
+            return planner.level0_q(self.index, self.agent_type)[state], None, {}
+        policies, shadow_predicted = self._partner_models(planner)
         Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
                                          self.belief.hypotheses, self.belief.probs, state,
-                                         self.belief.inert or 0.0)
-        return Q[state], predicted
+                                         self.belief.inert or 0.0, policies)
+        return Q[state], predicted, shadow_predicted
+
+    def _partner_models(self, planner: NestedPlanner) -> tuple[dict | None, dict]:
+        """The live shadows' policies over the graph, ``{h: Softmax(tau Q_h) [M, A]}`` (Eq. 4 and 7 under
+        each shadow's own belief), and their predictions of this robot's action at the root, ``{h: [A]}``;
+        ``(None, {})`` without shadows."""
+        if self.shadows is None:
+            return None, {}
+        policies, predicted = {}, {}
+        live = self.belief.probs >= self.config.prune_below
+        for h in np.flatnonzero(live):
+            shadow = self.shadows[h]
+            if shadow is None:
+                continue
+            b = shadow.belief
+            Q, predicted[h] = planner.mixture_q(shadow.level, shadow.index, shadow.agent_type, b.hypotheses,
+                                                b.probs, 0, b.inert or 0.0)
+            policies[h] = softmax_policy(Q, self.config.tau)
+        return policies, predicted
 
     def consider(self, planner: NestedPlanner) -> np.ndarray:
-        """Q values ``[A]`` at the planner's root, keeping the predictions of the other's action for
-        the next `observe` (what `act` does before it chooses; an observer replaying this robot calls
-        it without acting)."""
-        q, self._predicted = self.evaluate(planner)
+        """Q values ``[A]`` at the planner's root, keeping the predictions of the other's action (and the
+        shadows' of this robot's) for the next `observe` (what `act` does before it chooses; an observer
+        replaying this robot calls it without acting)."""
+        q, self._predicted, self._shadow_predicted = self._evaluate(planner, 0)
         return q
 
     def act(self, planner: NestedPlanner) -> int:
@@ -154,7 +197,8 @@ class SocialAgent:
                 and self._goal_open(planner):
             moves = np.delete(np.arange(q.size), NOOP)
             best = moves[q[moves] >= q[moves].max() - 1e-9]
-        return int(best[0] if best.size == 1 else self.rng.choice(best))
+        self._chosen = int(best[0] if best.size == 1 else self.rng.choice(best))
+        return self._chosen
 
     def _goal_open(self, planner: NestedPlanner) -> bool:
         """Is the robot's own goal unfinished and reachable alone from the planner's root?"""
@@ -164,8 +208,11 @@ class SocialAgent:
             return False
         return goal_reachable(planner.layout, goal, int(cells[0, self.index]), tuple(cells[0]))
 
-    def observe(self, other_action: int) -> None:
-        """Eq. 5-6: update the belief with the other's action at the state it last planned from."""
+    def observe(self, other_action: int, own_action: int | None = None) -> None:
+        """Eq. 5-6: update the belief with the other's action at the state it last planned from.
+
+        The shadows ("tracked") update theirs with this robot's own action: ``own_action``, or the one
+        `act` chose."""
         if self.belief is None:
             return
         if self._predicted is None:
@@ -179,6 +226,22 @@ class SocialAgent:
         if belief_tau is not None and belief_tau != self.config.tau:
             like = self._likelihood(retemper(self._predicted, belief_tau / self.config.tau)[:, other_action])
         self.belief.update(like)
+        if self.shadows is not None:
+            self._observe_shadows(self._chosen if own_action is None else own_action)
+
+    def _observe_shadows(self, own_action: int | None) -> None:
+        """Each shadow scored at this step updates its belief with this robot's action; a shadow not
+        scored (its hypothesis pruned) is dropped: a dead hypothesis stays dead."""
+        if own_action is None:
+            raise RuntimeError("observe() needs this robot's own action to update its shadows")
+        for h, shadow in enumerate(self.shadows):
+            if shadow is None:
+                continue
+            if h not in self._shadow_predicted:
+                self.shadows[h] = None
+                continue
+            shadow._predicted = self._shadow_predicted[h]
+            shadow.observe(own_action)
 
     def _likelihood(self, predicted: np.ndarray) -> np.ndarray:
         """Each hypothesis' probability of the observed move with the lapse rate mixed in; a pruned
@@ -225,5 +288,5 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
     seeds = np.random.SeedSequence(seed).generate_state(2)
     hyps = [((red.goal,), (red.social,)), ((yellow.goal,), (yellow.social,))] if known_types \
         else [(goals, socials)] * 2
-    return (SocialAgent(0, yellow, levels[0], hyps[0][0], config, seed=int(seeds[0]), socials=hyps[0][1]),
-            SocialAgent(1, red, levels[1], hyps[1][0], config, seed=int(seeds[1]), socials=hyps[1][1]))
+    return tuple(SocialAgent(k, (yellow, red)[k], levels[k], hyps[k][0], config, seed=int(seeds[k]),
+                             socials=hyps[k][1], partner_space=hyps[1 - k]) for k in (0, 1))

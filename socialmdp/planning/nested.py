@@ -47,6 +47,7 @@ from socialmdp.world.layout import Layout
 from socialmdp.world.transition import step_batch
 
 SOLVERS = ("fast", "exact")
+PARTNER_BELIEFS = ("point", "tracked")
 
 
 @dataclass(frozen=True)
@@ -100,6 +101,12 @@ class PlannerConfig:
             hypothesis' model. None (default) is ``tau``, the paper's one temperature for planning and
             inference. Planning and the inert filter always use ``tau`` (docs/MODEL.md, "A softer belief
             only").
+        partner_belief: How a robot of level >= 3 models the other robot under each hypothesis h:
+            ``"point"`` (default), as the level-(l-1) robot of type h sure of the modeller's true type
+            (the nesting of Eq. 7 as the paper writes it); ``"tracked"``, as the level-(l-1) robot of type
+            h holding the belief such a robot would hold after the history, which the modeller tracks
+            (`SocialAgent.shadows`). Below level 3 the modelled other holds no belief and both are the
+            same (docs/MODEL.md, "A partner model that tracks the partner's belief").
     """
 
     solver: str = "fast"
@@ -117,6 +124,7 @@ class PlannerConfig:
     leaf_rollout: int = 0
     rollout_contested: bool = False
     belief_tau: float | None = None
+    partner_belief: str = "point"
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -137,6 +145,8 @@ class PlannerConfig:
             raise ValueError(f"inert_hazard must lie in [0, 1), got {self.inert_hazard}")
         if self.leaf_rollout < 0:
             raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
+        if self.partner_belief not in PARTNER_BELIEFS:
+            raise ValueError(f"partner_belief must be one of {PARTNER_BELIEFS}, got {self.partner_belief!r}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -511,7 +521,8 @@ class NestedPlanner:
         return self._pi_cache[key]
 
     def mixture_q(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
-                  belief: np.ndarray, state: int = 0, inert: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+                  belief: np.ndarray, state: int = 0, inert: float = 0.0,
+                  partner_policies: dict[int, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Q of the acting robot under its belief over the other's type (Eq. 4).
 
         ``Q[s, a_i] = sum_h b_h sum_j psi_h[s, a_j] (R_h[s, a_i, a_j] + gamma V[succ[s, a_i, a_j]])``
@@ -528,6 +539,9 @@ class NestedPlanner:
             belief: ``[len(hypotheses)]`` probabilities.
             state: The graph state the predictions are read at (default: the root); an interior one.
             inert: The acting robot's posterior that the other has stopped for good (0: the model).
+            partner_policies: ``{h: psi_h [M, A]}``, policies of the other that replace the nested model's
+                for those hypotheses (`PlannerConfig.partner_belief` "tracked": the other's own belief
+                about the acting robot, tracked by it).
 
         Returns:
             ``(Q [M, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of
@@ -555,10 +569,13 @@ class NestedPlanner:
         for h, (hyp, b) in enumerate(zip(hypotheses, belief)):
             if not live[h]:
                 continue
-            pi_h = self.other_policy(level, agent, own, hyp)
-            root_pi[h] = pi_h[state]
             reward = model_key(level, agent, own, hyp, self.config.params)[1]
-            pkey = model_key(level - 1, 1 - agent, hyp, own, self.config.params)
+            if partner_policies is not None and h in partner_policies:
+                pi_h, pkey = partner_policies[h], ("tracked", h)
+            else:
+                pi_h = self.other_policy(level, agent, own, hyp)
+                pkey = model_key(level - 1, 1 - agent, hyp, own, self.config.params)
+            root_pi[h] = pi_h[state]
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
             pi_bar += b * pi_h
