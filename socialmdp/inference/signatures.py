@@ -236,6 +236,36 @@ class Verdict:
                  "abort": "gave up its own goal"}
         return "; ".join(words[rule] for rule in self.failed)
 
+    @property
+    def acts_visibly(self) -> bool:
+        """Does the robot do its interaction's visible act (`VISIBLE_ACTS`) at least once (True for the
+        interactions without one)?"""
+        act = VISIBLE_ACTS.get(self.social)
+        return act is None or getattr(self, act) > 0
+
+    @property
+    def shown(self) -> bool:
+        """What a stimulus needs of the robot: its signature holds and it does its visible act."""
+        return self.holds and self.acts_visibly
+
+
+#: Acts a viewer must see from a robot, beyond its signature, where the interaction is defined by them: an
+#: exchange is each robot moving the other's object toward the other's landmark (issue 9), a push counted
+#: in ``helps``. The signature's help may hold by the partner's distance alone (stepping out of its way,
+#: clearing another object), which shows no exchange. Used by the stimulus selection and the report of
+#: mutual exchanges (`mutual_exchanges`).
+VISIBLE_ACTS = {S.EXCHANGE: "helps"}
+
+
+def mutual_exchanges(found: Sequence[Verdict]) -> tuple[list[str], list[str]]:
+    """``(cases in which both robots exchange, those of them in which each pushes the other's object toward
+    its landmark)``, by case label in first-seen order."""
+    robots: dict[str, list[Verdict]] = {}
+    for v in found:
+        robots.setdefault(v.label, []).append(v)
+    both = [label for label, vs in robots.items() if len(vs) == 2 and all(v.social is S.EXCHANGE for v in vs)]
+    return both, [label for label in both if all(v.acts_visibly for v in robots[label])]
+
 
 def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> tuple[str, ...]:
     """Which of the rules below fail: ``"help"``, ``"hinder"``, ``"own"``, ``"abort"`` (docs/SIGNATURES.md

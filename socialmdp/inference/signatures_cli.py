@@ -28,6 +28,7 @@ from socialmdp.inference.signatures import (
     RunKey,
     Verdict,
     distinct_trajectories,
+    mutual_exchanges,
     rates,
     runs_needed,
     shared_trajectories,
@@ -111,6 +112,17 @@ def export_scenarios(scenarios: Sequence[Scenario], config: PlannerConfig, seed:
 
 def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:
     return [(f"{s.number:02d}", RunKey(s.layout, s.yellow, s.red, s.levels)) for s in scenarios]
+
+
+def mutual_exchange_line(found: Sequence[Verdict]) -> str:
+    """One sentence: the cases in which both robots exchange, and in how many each robot pushes the other's
+    object toward its landmark (the exchange a viewer sees; an exchanger's verdict alone may be an abort)."""
+    both, visible = mutual_exchanges(found)
+    if not both:
+        return "Mutual exchanges: no case has two exchangers."
+    return (f"Mutual exchanges (both robots exchange): {len(both)} cases ({', '.join(both)}); in "
+            f"{len(visible)} each robot pushes the other's object toward its landmark"
+            f"{' (' + ', '.join(visible) + ')' if visible else ''}.")
 
 
 def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, int],
@@ -253,7 +265,7 @@ def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], ti
              "",
              f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or "
              f"paces back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}{which}",
-             "", rate_table(found)]
+             "", mutual_exchange_line(found), "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
         lines += ["Why the others fail (the rules of docs/SIGNATURES.md that fail, and which way):", "",

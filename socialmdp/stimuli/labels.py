@@ -50,17 +50,27 @@ class StimulusCheck:
 
     @property
     def shows(self) -> bool:
-        """Every social robot's signature holds (a stimulus without social robots shows its label)."""
-        return all(v.holds for v in self.verdicts)
+        """Every social robot's signature holds and it does its interaction's visible act (`Verdict.shown`;
+        a stimulus without social robots shows its label)."""
+        return all(v.shown for v in self.verdicts)
 
     def line(self) -> str:
         """One line for a terminal: the stem, each robot's verdict, the stimuli it is the same video as."""
-        parts = [f"{v.robot} {v.social.value} {'shows' if v.holds else 'does NOT show'}"
-                 f"{' (acts as when neutral)' if v.identical and not v.holds else ''}" for v in self.verdicts]
+        parts = [f"{v.robot} {v.social.value} {'shows' if v.shown else 'does NOT show'}{_why(v)}"
+                 for v in self.verdicts]
         parts = parts or [f"{self.label}, no social robot to judge"]
         if self.same_as:
             parts.append(f"the same trajectory as {', '.join(self.same_as)}")
         return f"{self.stem}: {'; '.join(parts)}"
+
+
+def _why(v: Verdict) -> str:
+    """Why a robot's verdict does not show, where a few words say it ("" otherwise)."""
+    if v.identical and not v.holds:
+        return " (acts as when neutral)"
+    if v.holds and not v.acts_visibly:
+        return " (its signature holds, but it never pushes the other's object toward its landmark)"
+    return ""
 
 
 def sidecar_episode(sidecar: Mapping[str, Any]) -> Episode:

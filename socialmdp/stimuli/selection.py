@@ -14,10 +14,12 @@ The rule (set before it was run on the paper's scenarios; docs/SIGNATURES.md, "S
   order. An exchange needs both robots: a lone exchanger aborts and acts as a neutral robot would,
   which is no exchange to show. "neutral" has one kind of candidate, both robots neutral;
 - interactions are chosen in the order asked; for each, the first candidate whose every social robot's
-  signature holds over the episode, and whose trajectory differs from every scenario chosen before, is
-  taken (`Choice.shows`). When none does, the first candidate with a trajectory of its own is kept and
-  reported as not showing (the first candidate, if every one repeats a chosen trajectory: `Choice.repeats`),
-  so a set always has one stimulus per interaction that has candidates, and says which fail;
+  signature holds over the episode (for an exchange, each exchanger also pushes the other's object toward
+  its landmark at least once: `Verdict.shown`), and whose trajectory differs from every scenario
+  chosen before, is taken (`Choice.shows`). When none does, the first candidate with a trajectory of its
+  own is kept and reported as not showing (the first candidate, if every one repeats a chosen trajectory:
+  `Choice.repeats`), so a set always has one stimulus per interaction that has candidates, and says which
+  fail;
 - a study that wants k stimuli per label (``per_label``) gets, per label, the first k candidates that show
   it with trajectories of their own, as many as there are (the fallback above only when none shows).
 """
@@ -37,7 +39,6 @@ from socialmdp.scenarios import Scenario
 
 #: The labels a selection can be asked for: no social goal, then the five interactions.
 LABELS = tuple(s.value for s in SOCIAL_GOALS)
-
 
 def _social(label: str) -> SocialGoal:
     if label not in LABELS:
@@ -120,7 +121,7 @@ def pick(labels: Sequence[str], ranked: Mapping[str, Sequence[Scenario]], episod
         for s in ranked[label]:
             key = episodes[_key(s)].behaviour_key
             own = key not in seen
-            shows = all(v.holds for v in judged[s.number])
+            shows = all(v.shown for v in judged[s.number])
             tried.append((s.number, shows, own))
             if own and first_own is None:
                 first_own = s

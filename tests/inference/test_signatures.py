@@ -15,6 +15,7 @@ from socialmdp.inference.signatures import (
     expectation,
     judge,
     measure,
+    mutual_exchanges,
     pushes,
     rates,
     runs_needed,
@@ -241,3 +242,24 @@ def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_
     assert "1 robots of this run are not in the earlier one" in table
     with pytest.raises(ValueError, match="none of this run's robots"):
         paired_comparison([verdict("other", True)], read_verdicts(tmp_path / "before.csv"))
+
+
+def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_object():
+    from socialmdp.inference.signatures_cli import mutual_exchange_line
+
+    def verdict(label, robot, social, helps):
+        exp = expectation(social, S.EXCHANGE, False, 2)
+        return Verdict(label=label, robot=robot, social=social, partner=S.EXCHANGE, level=2, same_goal=False,
+                       expected=exp, d_own=0, d_partner=-3, helps=helps, hinders=0, helps_neutral=0,
+                       hinders_neutral=0, identical=False, holds=True)
+
+    found = [verdict("35", "yellow", S.EXCHANGE, 0), verdict("35", "red", S.EXCHANGE, 2),   # one-sided
+             verdict("71", "yellow", S.EXCHANGE, 1), verdict("71", "red", S.EXCHANGE, 3),   # mutual
+             verdict("5", "red", S.EXCHANGE, 4)]                                          # a lone exchanger
+    assert mutual_exchanges(found) == (["35", "71"], ["71"])
+    assert not found[0].acts_visibly and found[1].acts_visibly
+    assert not found[0].shown and found[1].shown
+    assert verdict("1", "red", S.COOPERATION, 0).acts_visibly          # no visible act asked of cooperation
+    assert mutual_exchange_line(found) == ("Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 "
+                                           "each robot pushes the other's object toward its landmark (71).")
+    assert mutual_exchange_line(found[4:]) == "Mutual exchanges: no case has two exchangers."

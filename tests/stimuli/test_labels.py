@@ -126,3 +126,23 @@ def test_stimuli_that_are_the_same_video_under_two_labels_are_named(rendered, tm
     first, second = labels.check_stimuli(out)
     assert first.same_as == ("twin",) and second.same_as == (entry["id"],)
     assert "the same trajectory as twin" in first.line()
+
+
+def test_an_exchanger_that_never_pushes_the_others_object_does_not_show_an_exchange():
+    """Its signature may hold by the partner's distance alone (random-0-12, scenario 35); a viewer sees no
+    exchange, so the stimulus check says it does not show, and why."""
+    from socialmdp.inference.signatures import Verdict, expectation
+    from socialmdp.rewards import SocialGoal as S
+    from socialmdp.stimuli.labels import StimulusCheck
+
+    def verdict(robot, helps):
+        return Verdict(label="35", robot=robot, social=S.EXCHANGE, partner=S.EXCHANGE, level=2,
+                       same_goal=False, expected=expectation(S.EXCHANGE, S.EXCHANGE, False, 2), d_own=-2,
+                       d_partner=-4, helps=helps, hinders=0, helps_neutral=0, hinders_neutral=0,
+                       identical=False, holds=True)
+
+    check = StimulusCheck("s35", "yellow exchange, red exchange", (verdict("yellow", 0), verdict("red", 2)))
+    assert not check.shows
+    assert check.line() == ("s35: yellow exchange does NOT show (its signature holds, but it never pushes "
+                            "the other's object toward its landmark); red exchange shows")
+    assert StimulusCheck("s35", "", (verdict("yellow", 1), verdict("red", 2))).shows

@@ -39,7 +39,8 @@ def _fakes(shows: dict[int, list[bool]], trajectory: dict[int, str]):
 
     episodes = {_key(s): SimpleNamespace(behaviour_key=trajectory.get(s.number, str(s.number)).encode())
                 for s in PAPER}
-    judged = {s.number: [SimpleNamespace(holds=h) for h in shows.get(s.number, [])] for s in PAPER}
+    judged = {s.number: [SimpleNamespace(shown=h) for h in shows.get(s.number, [])]
+              for s in PAPER}
     return episodes, judged
 
 
@@ -162,3 +163,16 @@ def test_the_command_asks_for_k_per_label(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "of 2 stimuli asked for show their label" in printed
     assert 1 <= len(chosen) <= 2 and chosen[0]["scenario"] == 6
+
+
+def test_an_exchange_stimulus_needs_each_robot_to_push_the_others_object():
+    """35 on random-0-12 passed the exchange signature by the partner's distance alone, each robot pushing
+    only its own object: no exchange to see. The selection asks for the push (`Verdict.shown`)."""
+    ranked = {"exchange": candidates("exchange", PAPER)}
+    episodes, judged = _fakes({35: [True, True], 71: [True, True]}, {})
+    robot = lambda pushes: SimpleNamespace(shown=pushes)  # noqa: E731
+    judged[35] = [robot(False), robot(True)]
+    judged[71] = [robot(True), robot(True)]
+    (choice,) = pick(["exchange"], ranked, episodes, judged)
+    assert (choice.scenario.number, choice.shows) == (71, True)
+    assert choice.tried == ((35, False, True), (71, True, True))
