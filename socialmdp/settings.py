@@ -437,6 +437,15 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
                         "colours), top or stage (the other camera); named <stem>_<variant>, no re-planning")
 
 
+def level_pair(text: str) -> tuple[int, int]:
+    """An argparse type: ``"Y,R"``, yellow's and red's levels (each checked where the scenario takes them)."""
+    try:
+        yellow, red = (int(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--levels {text!r}: give yellow,red, e.g. 2,2") from None
+    return yellow, red
+
+
 def _argument_type(parse: Any) -> Any:
     """An argparse type from a parser that raises ValueError (argparse shows the message)."""
     def checked(text: str) -> Any:

@@ -37,7 +37,7 @@ from socialmdp.inference.signatures import (
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
-from socialmdp.settings import add_planner_flags, planner_from_args
+from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
 from socialmdp.world.freezes import DEFAULT_K, find_freezes
 from socialmdp.world.layout import Layout
 
@@ -322,7 +322,7 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     if args.against is not None and not args.against.is_file():
         raise ValueError(f"--against {str(args.against)!r} is not a file (give a signatures.csv)")
     config = planner_from_args(args)
-    levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
+    levels = args.levels
     if args.random:
         from socialmdp.world.random_layouts import random_layouts
 
@@ -363,7 +363,8 @@ def cmd_signatures(args: argparse.Namespace) -> int:
 def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("signatures", help="judge each robot's interaction signature against its neutral run")
     p.add_argument("--scenarios", default="1-72", help="paper scenarios, e.g. 1-36 or 5,35")
-    p.add_argument("--levels", default=None, help="yellow,red levels (default: the scenarios')")
+    p.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
+                   help="yellow,red levels (default: the scenarios')")
     p.add_argument("--random", type=int, default=0, metavar="N",
                    help="instead of the paper's scenarios, seeded cases on N random layouts")
     p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts and cases")

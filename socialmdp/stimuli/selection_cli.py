@@ -102,16 +102,8 @@ def cmd_select(args: argparse.Namespace) -> int:
     return 0
 
 
-def _level_pair(text: str) -> tuple[int, int]:
-    try:
-        yellow, red = (int(x) for x in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--levels {text!r}: give yellow,red, e.g. 2,2") from None
-    return yellow, red
-
-
 def add_select_parser(sub: argparse._SubParsersAction) -> None:
-    from socialmdp.settings import add_planner_flags
+    from socialmdp.settings import add_planner_flags, level_pair
 
     p = sub.add_parser(
         "select", help="choose, per interaction, a paper scenario whose video shows it",
@@ -125,7 +117,7 @@ def add_select_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--random", type=int, default=0, metavar="N",
                    help="instead, choose on each of N seeded random layouts (socialmdp layouts --random N)")
     p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts")
-    p.add_argument("--levels", type=_level_pair, default=None, metavar="Y,R",
+    p.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
                    help="yellow,red levels (default: the scenarios')")
     p.add_argument("--labels", type=_labels, default=LABELS, metavar="all|L[,L...]",
                    help="which labels, in the order chosen (default: all)")
