@@ -120,7 +120,8 @@ def mutual_exchange_line(found: Sequence[Verdict]) -> str:
     both, visible = mutual_exchanges(found)
     if not both:
         return "Mutual exchanges: no case has two exchangers."
-    return (f"Mutual exchanges (both robots exchange): {len(both)} cases ({', '.join(both)}); in "
+    cases = f"{len(both)} case{'' if len(both) == 1 else 's'}"
+    return (f"Mutual exchanges (both robots exchange): {cases} ({', '.join(both)}); in "
             f"{len(visible)} each robot pushes the other's object toward its landmark"
             f"{' (' + ', '.join(visible) + ')' if visible else ''}.")
 
