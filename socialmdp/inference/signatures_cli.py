@@ -126,14 +126,21 @@ def mutual_exchange_line(found: Sequence[Verdict]) -> str:
             f"{' (' + ', '.join(visible) + ')' if visible else ''}.")
 
 
+PARTNERS = ("drawn", "same")
+
+
 def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, int],
-                 seed: int = 0) -> list[tuple[str, RunKey]]:
+                 seed: int = 0, partners: str = "drawn") -> list[tuple[str, RunKey]]:
     """``per_layout`` seeded cases on each layout, the interactions spread evenly over them.
 
     Case ``c`` of layout ``i`` gives yellow interaction ``(per_layout * i + c) mod 5`` and red one drawn
-    from the six social goals; the goals alternate between different (yellow the axe, red the log, each
-    to a drawn landmark) and the same (the bucket to a drawn landmark), as in the paper's two halves.
+    from the six social goals (``partners="same"``: red holds yellow's interaction, so that, e.g., every
+    exchanger has an exchanging partner; the draws are the same, so the goals do not change); the goals
+    alternate between different (yellow the axe, red the log, each to a drawn landmark) and the same (the
+    bucket to a drawn landmark), as in the paper's two halves.
     """
+    if partners not in PARTNERS:
+        raise ValueError(f"partners must be one of {PARTNERS}, got {partners!r}")
     rng = np.random.default_rng(seed)
     interactions = [s for s in SOCIAL_GOALS if s is not SocialGoal.NONE]
     out = []
@@ -141,6 +148,7 @@ def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, 
         for c in range(per_layout):
             ys = interactions[(per_layout * i + c) % len(interactions)]
             rs = SOCIAL_GOALS[int(rng.integers(len(SOCIAL_GOALS)))]
+            rs = ys if partners == "same" else rs
             lm = [layout.landmarks[int(x)] for x in rng.integers(len(layout.landmarks), size=2)]
             if c % 2:
                 gy = gr = PhysicalGoal(lm[0], "bucket")
@@ -328,8 +336,10 @@ def cmd_signatures(args: argparse.Namespace) -> int:
         from socialmdp.world.random_layouts import random_layouts
 
         layouts = random_layouts(args.random, seed=args.layout_seed)
-        cases = random_cases(layouts, args.per_layout, levels or DEFAULT_LEVELS, seed=args.layout_seed)
-        title = f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed})"
+        cases = random_cases(layouts, args.per_layout, levels or DEFAULT_LEVELS, seed=args.layout_seed,
+                             partners=args.partners)
+        title = (f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed}"
+                 f"{', partners of the same interaction' if args.partners == 'same' else ''})")
     else:
         from socialmdp.inference.evaluation import parse_scenarios
 
@@ -370,6 +380,9 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
                    help="instead of the paper's scenarios, seeded cases on N random layouts")
     p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts and cases")
     p.add_argument("--per-layout", type=int, default=3, help="cases per random layout")
+    p.add_argument("--partners", choices=PARTNERS, default="drawn",
+                   help="red's social goal in the random cases: drawn from the six (default), or the same as "
+                        "yellow's (every exchanger then has an exchanging partner)")
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--seed", type=int, default=0)
     add_planner_flags(p)

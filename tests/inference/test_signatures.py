@@ -263,3 +263,20 @@ def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_objec
     assert mutual_exchange_line(found) == ("Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 "
                                            "each robot pushes the other's object toward its landmark (71).")
     assert mutual_exchange_line(found[4:]) == "Mutual exchanges: no case has two exchangers."
+
+
+def test_random_cases_with_partners_of_the_same_interaction_keep_the_draws():
+    from socialmdp.inference.signatures_cli import random_cases
+    from socialmdp.world.layout import builtin_layout
+
+    layouts = [builtin_layout("default")] * 5
+    drawn = random_cases(layouts, 2, (2, 2), seed=3)
+    same = random_cases(layouts, 2, (2, 2), seed=3, partners="same")
+    assert [label for label, _ in drawn] == [label for label, _ in same]
+    for (_, d), (_, s) in zip(drawn, same):
+        assert (d.yellow, d.red.goal) == (s.yellow, s.red.goal)        # the same draws
+        assert s.red.social is s.yellow.social
+    assert any(d.red.social is not d.yellow.social for _, d in drawn)
+    assert sum(s.yellow.social is S.EXCHANGE for _, s in same) == 2     # 10 cases, 5 interactions
+    with pytest.raises(ValueError, match="partners.*'mirror'"):
+        random_cases(layouts, 2, (2, 2), partners="mirror")
