@@ -239,9 +239,13 @@ class Verdict:
     @property
     def acts_visibly(self) -> bool:
         """Does the robot do its interaction's visible act (`VISIBLE_ACTS`) at least once (True for the
-        interactions without one)?"""
+        interactions without one)? With one goal for both robots there is no other object to exchange: a
+        push of the shared object toward the shared landmark is the robot's own pursuit, so an exchange of
+        the same goal never shows."""
         act = VISIBLE_ACTS.get(self.social)
-        return act is None or getattr(self, act) > 0
+        if act is None:
+            return True
+        return getattr(self, act) > 0 and not (self.social is S.EXCHANGE and self.same_goal)
 
     @property
     def shown(self) -> bool:
@@ -251,9 +255,9 @@ class Verdict:
 
 #: Acts a viewer must see from a robot, beyond its signature, where the interaction is defined by them: an
 #: exchange is each robot moving the other's object toward the other's landmark (issue 9), a push counted
-#: in ``helps``. The signature's help may hold by the partner's distance alone (stepping out of its way,
-#: clearing another object), which shows no exchange. Used by the stimulus selection and the report of
-#: mutual exchanges (`mutual_exchanges`).
+#: in ``helps`` (with different goals: `Verdict.acts_visibly`). The signature's help may hold by the
+#: partner's distance alone (stepping out of its way, clearing another object), which shows no exchange.
+#: Used by the stimulus selection and the report of mutual exchanges (`mutual_exchanges`).
 VISIBLE_ACTS = {S.EXCHANGE: "helps"}
 
 

@@ -247,11 +247,11 @@ def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_
 def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_object():
     from socialmdp.inference.signatures_cli import mutual_exchange_line
 
-    def verdict(label, robot, social, helps):
-        exp = expectation(social, S.EXCHANGE, False, 2)
-        return Verdict(label=label, robot=robot, social=social, partner=S.EXCHANGE, level=2, same_goal=False,
-                       expected=exp, d_own=0, d_partner=-3, helps=helps, hinders=0, helps_neutral=0,
-                       hinders_neutral=0, identical=False, holds=True)
+    def verdict(label, robot, social, helps, same_goal=False):
+        exp = expectation(social, S.EXCHANGE, same_goal, 2)
+        return Verdict(label=label, robot=robot, social=social, partner=S.EXCHANGE, level=2,
+                       same_goal=same_goal, expected=exp, d_own=0, d_partner=-3, helps=helps, hinders=0,
+                       helps_neutral=0, hinders_neutral=0, identical=False, holds=True)
 
     found = [verdict("35", "yellow", S.EXCHANGE, 0), verdict("35", "red", S.EXCHANGE, 2),   # one-sided
              verdict("71", "yellow", S.EXCHANGE, 1), verdict("71", "red", S.EXCHANGE, 3),   # mutual
@@ -263,6 +263,10 @@ def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_objec
     assert mutual_exchange_line(found) == ("Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 "
                                            "each robot pushes the other's object toward its landmark (71).")
     assert mutual_exchange_line(found[4:]) == "Mutual exchanges: no case has two exchangers."
+    # one goal for both: pushing the shared bucket toward the shared landmark is no exchange
+    shared = [verdict("72", "yellow", S.EXCHANGE, 5, same_goal=True),
+              verdict("72", "red", S.EXCHANGE, 4, same_goal=True)]
+    assert mutual_exchanges(shared) == (["72"], [])
 
 
 def test_random_cases_with_partners_of_the_same_interaction_keep_the_draws():
