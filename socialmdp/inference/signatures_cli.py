@@ -37,7 +37,7 @@ from socialmdp.inference.signatures import (
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
-from socialmdp.settings import add_planner_flags, planner_from_args
+from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
 from socialmdp.world.freezes import DEFAULT_K, find_freezes
 from socialmdp.world.layout import Layout
 
@@ -120,19 +120,27 @@ def mutual_exchange_line(found: Sequence[Verdict]) -> str:
     both, visible = mutual_exchanges(found)
     if not both:
         return "Mutual exchanges: no case has two exchangers."
-    return (f"Mutual exchanges (both robots exchange): {len(both)} cases ({', '.join(both)}); in "
+    cases = f"{len(both)} case{'' if len(both) == 1 else 's'}"
+    return (f"Mutual exchanges (both robots exchange): {cases} ({', '.join(both)}); in "
             f"{len(visible)} each robot pushes the other's object toward its landmark"
             f"{' (' + ', '.join(visible) + ')' if visible else ''}.")
 
 
+PARTNERS = ("drawn", "same")
+
+
 def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, int],
-                 seed: int = 0) -> list[tuple[str, RunKey]]:
+                 seed: int = 0, partners: str = "drawn") -> list[tuple[str, RunKey]]:
     """``per_layout`` seeded cases on each layout, the interactions spread evenly over them.
 
     Case ``c`` of layout ``i`` gives yellow interaction ``(per_layout * i + c) mod 5`` and red one drawn
-    from the six social goals; the goals alternate between different (yellow the axe, red the log, each
-    to a drawn landmark) and the same (the bucket to a drawn landmark), as in the paper's two halves.
+    from the six social goals (``partners="same"``: red holds yellow's interaction, so that, e.g., every
+    exchanger has an exchanging partner; the draws are the same, so the goals do not change); the goals
+    alternate between different (yellow the axe, red the log, each to a drawn landmark) and the same (the
+    bucket to a drawn landmark), as in the paper's two halves.
     """
+    if partners not in PARTNERS:
+        raise ValueError(f"partners must be one of {PARTNERS}, got {partners!r}")
     rng = np.random.default_rng(seed)
     interactions = [s for s in SOCIAL_GOALS if s is not SocialGoal.NONE]
     out = []
@@ -140,6 +148,7 @@ def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, 
         for c in range(per_layout):
             ys = interactions[(per_layout * i + c) % len(interactions)]
             rs = SOCIAL_GOALS[int(rng.integers(len(SOCIAL_GOALS)))]
+            rs = ys if partners == "same" else rs
             lm = [layout.landmarks[int(x)] for x in rng.integers(len(layout.landmarks), size=2)]
             if c % 2:
                 gy = gr = PhysicalGoal(lm[0], "bucket")
@@ -322,13 +331,15 @@ def cmd_signatures(args: argparse.Namespace) -> int:
     if args.against is not None and not args.against.is_file():
         raise ValueError(f"--against {str(args.against)!r} is not a file (give a signatures.csv)")
     config = planner_from_args(args)
-    levels = tuple(int(x) for x in args.levels.split(",")) if args.levels else None
+    levels = args.levels
     if args.random:
         from socialmdp.world.random_layouts import random_layouts
 
         layouts = random_layouts(args.random, seed=args.layout_seed)
-        cases = random_cases(layouts, args.per_layout, levels or DEFAULT_LEVELS, seed=args.layout_seed)
-        title = f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed})"
+        cases = random_cases(layouts, args.per_layout, levels or DEFAULT_LEVELS, seed=args.layout_seed,
+                             partners=args.partners)
+        title = (f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed}"
+                 f"{', partners of the same interaction' if args.partners == 'same' else ''})")
     else:
         from socialmdp.inference.evaluation import parse_scenarios
 
@@ -363,11 +374,15 @@ def cmd_signatures(args: argparse.Namespace) -> int:
 def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("signatures", help="judge each robot's interaction signature against its neutral run")
     p.add_argument("--scenarios", default="1-72", help="paper scenarios, e.g. 1-36 or 5,35")
-    p.add_argument("--levels", default=None, help="yellow,red levels (default: the scenarios')")
+    p.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
+                   help="yellow,red levels (default: the scenarios')")
     p.add_argument("--random", type=int, default=0, metavar="N",
                    help="instead of the paper's scenarios, seeded cases on N random layouts")
     p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts and cases")
     p.add_argument("--per-layout", type=int, default=3, help="cases per random layout")
+    p.add_argument("--partners", choices=PARTNERS, default="drawn",
+                   help="red's social goal in the random cases: drawn from the six (default), or the same as "
+                        "yellow's (every exchanger then has an exchanging partner)")
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--seed", type=int, default=0)
     add_planner_flags(p)
