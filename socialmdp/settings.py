@@ -366,6 +366,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--partner-belief", choices=PARTNER_BELIEFS, default=planner.partner_belief,
                    help="a robot of level >= 3 models the other as sure of its true type (point, the "
                         "paper's nesting) or holding the belief it tracks for it (tracked)")
+    g.add_argument("--known-types", action="store_true", default=planner.known_types,
+                   help="tell each robot the other's true type (no inference; not the paper's model): what "
+                        "the robots make of Table I when their goals are common knowledge")
     g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
                    help="the fast solver values a state the robots leave unchanged (waiting) in closed "
                         "form, as staying for ever, in every backup")
@@ -471,7 +474,7 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
                          closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
                          rollout_contested=args.rollout_contested, belief_tau=args.belief_tau,
-                         partner_belief=args.partner_belief)
+                         partner_belief=args.partner_belief, known_types=args.known_types)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

@@ -65,6 +65,9 @@ class ReplayObserver(HypothesisObserver):
                  prune_below: float = 1e-4, cache: PlannerCache | None = None,
                  name: str = "social_mdp_replay"):
         config = config if config is not None else (cache.config if cache is not None else PlannerConfig())
+        if config.known_types:
+            raise ValueError("known_types=True: the replay observer replays robots that infer each other's "
+                             "type; robots told it hold no belief to replay")
         super().__init__(config, lapse, cache, action_tau=action_tau)
         if levels is not None:
             levels = _checked_levels(levels)

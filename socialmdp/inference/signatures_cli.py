@@ -48,46 +48,41 @@ def progress(message: str) -> None:
     print(f"[signatures {time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
 
 
-def run_digest(key: RunKey, config: PlannerConfig, seed: int, steps: int, known_types: bool = False) -> str:
-    """A name for a run's file: a digest of the layout, types, levels, planner settings, seed and steps (and
-    of ``known_types``, only when set, so that earlier runs keep their names)."""
+def run_digest(key: RunKey, config: PlannerConfig, seed: int, steps: int) -> str:
+    """A name for a run's file: a digest of the layout, types, levels, planner settings, seed and steps."""
     record = {"map": key.layout.render(), "walls": key.layout.walls,
               "yellow": [key.yellow.goal.label, key.yellow.social.value],
               "red": [key.red.goal.label, key.red.social.value], "levels": key.levels,
               "config": repr(config), "seed": seed, "steps": steps}
-    if known_types:
-        record["known_types"] = True
     return hashlib.sha1(json.dumps(record, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def _run_one(key: RunKey, config: PlannerConfig, seed: int, steps: int, path: Path,
-             known_types: bool = False) -> Path:
+def _run_one(key: RunKey, config: PlannerConfig, seed: int, steps: int, path: Path) -> Path:
     from socialmdp.planning.agent import make_agents
     from socialmdp.simulate import run_discrete
 
     scenario = Scenario(0, path.stem, key.layout, key.yellow, key.red, key.levels, steps)
-    agents = make_agents(key.layout, key.yellow, key.red, key.levels, config, seed, known_types=known_types)
+    agents = make_agents(key.layout, key.yellow, key.red, key.levels, config, seed)
     run_discrete(scenario, config, seed=seed, agents=agents).write(path, timings=False)
     return path
 
 
 def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int, out: Path,
-            workers: int = 1, known_types: bool = False) -> dict[RunKey, Episode]:
-    """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes);
-    with ``known_types`` each robot is told the other's type (`socialmdp.planning.agent.make_agents`)."""
+            workers: int = 1) -> dict[RunKey, Episode]:
+    """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes)."""
     folder = out / "runs"
     folder.mkdir(parents=True, exist_ok=True)
-    paths = {k: folder / f"{run_digest(k, config, seed, steps, known_types)}.json" for k in keys}
+    paths = {k: folder / f"{run_digest(k, config, seed, steps)}.json" for k in keys}
     todo = [k for k in keys if not paths[k].is_file()]
     progress(f"{len(keys)} runs, {len(keys) - len(todo)} cached, {len(todo)} to run on {workers} worker(s)")
     t0 = time.perf_counter()
     if workers <= 1:
         for i, k in enumerate(todo, 1):
-            _run_one(k, config, seed, steps, paths[k], known_types)
+            _run_one(k, config, seed, steps, paths[k])
             progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
     elif todo:
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k], known_types) for k in todo]
+            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k]) for k in todo]
             for i, f in enumerate(as_completed(futures), 1):
                 f.result()
                 if i % 10 == 0 or i == len(todo):
@@ -96,14 +91,14 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
 
 
 def export_scenarios(scenarios: Sequence[Scenario], config: PlannerConfig, seed: int, steps: int,
-                     out: Path, known_types: bool = False) -> Path:
+                     out: Path) -> Path:
     """Copy each paper scenario's run to ``out/scenarios/scenario_NN.json`` with its number, so that
     ``socialmdp evaluate --trajectories out/scenarios`` scores the very trajectories judged here."""
     folder = out / "scenarios"
     folder.mkdir(parents=True, exist_ok=True)
     for s in scenarios:
         key = RunKey(s.layout, s.yellow, s.red, s.levels)
-        name = run_digest(key, config, seed, steps, known_types)
+        name = run_digest(key, config, seed, steps)
         data = json.loads((out / "runs" / f"{name}.json").read_text())
         data["scenario"]["number"], data["scenario"]["name"] = s.number, s.name
         atomic_write(folder / f"scenario_{s.number:02d}.json", lambda p, d=data: p.write_text(json.dumps(d)))
@@ -351,12 +346,12 @@ def cmd_signatures(args: argparse.Namespace) -> int:
         title = f"Signatures on {len(cases)} paper scenarios"
     keys = runs_needed(k for _, k in cases)
     out = Path(args.out)
-    episodes = run_all(keys, config, args.seed, args.steps, out, args.workers, args.known_types)
+    episodes = run_all(keys, config, args.seed, args.steps, out, args.workers)
     if not args.random:
-        export_scenarios(scenarios, config, args.seed, args.steps, out, args.known_types)
+        export_scenarios(scenarios, config, args.seed, args.steps, out)
     found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
-                "planner": asdict(config), "known_types": args.known_types}
+                "planner": asdict(config)}
     frozen = frozen_labels(cases, episodes)
     text = report(found, [(label, episodes[k]) for label, k in cases], title, settings, frozen,
                   with_hinderer(cases, frozen))
@@ -386,9 +381,6 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--steps", type=int, default=30)
     p.add_argument("--seed", type=int, default=0)
     add_planner_flags(p)
-    p.add_argument("--known-types", action="store_true",
-                   help="diagnostic: tell each robot the other's true type (no inference), to separate what "
-                        "the robots make of Table I from what they infer")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--out", type=Path, default=Path("renders/signatures"))
     p.add_argument("--against", type=Path, default=None, metavar="CSV",

@@ -273,20 +273,18 @@ def retemper(policy: np.ndarray, ratio: float) -> np.ndarray:
 def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple[int, int],
                 config: PlannerConfig = PlannerConfig(), seed: int = 0,
                 goals: tuple[PhysicalGoal, ...] | None = None,
-                socials: tuple[SocialGoal, ...] = SOCIAL_GOALS,
-                known_types: bool = False) -> tuple[SocialAgent, SocialAgent]:
+                socials: tuple[SocialGoal, ...] = SOCIAL_GOALS) -> tuple[SocialAgent, SocialAgent]:
     """The two robots of a scenario, with seeds derived from one seed.
 
     ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
-    (default: every object to every landmark, every social goal). ``known_types`` instead tells each
-    robot the other's true type (its belief ranges over that one type): a diagnostic that separates
-    what the robots make of Table I from what they infer, not the paper's model.
+    (default: every object to every landmark, every social goal). ``config.known_types`` instead tells each
+    robot the other's true type (its belief ranges over that one type).
     """
     goals = default_goals(layout) if goals is None else goals
     for t in (yellow, red):
         t.goal.validate(layout)
     seeds = np.random.SeedSequence(seed).generate_state(2)
-    hyps = [((red.goal,), (red.social,)), ((yellow.goal,), (yellow.social,))] if known_types \
+    hyps = [((red.goal,), (red.social,)), ((yellow.goal,), (yellow.social,))] if config.known_types \
         else [(goals, socials)] * 2
     return tuple(SocialAgent(k, (yellow, red)[k], levels[k], hyps[k][0], config, seed=int(seeds[k]),
                              socials=hyps[k][1], partner_space=hyps[1 - k]) for k in (0, 1))

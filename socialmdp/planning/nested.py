@@ -107,6 +107,11 @@ class PlannerConfig:
             h holding the belief such a robot would hold after the history, which the modeller tracks
             (`SocialAgent.shadows`). Below level 3 the modelled other holds no belief and both are the
             same (docs/MODEL.md, "A partner model that tracks the partner's belief").
+        known_types: Each robot is told the other's true type (`make_agents`: its belief ranges over that
+            one type), as when the robots' goals are common knowledge: nothing is inferred. Not the paper's
+            model; a diagnostic that separates what the robots make of Table I from what they infer, and a
+            stimulus setting for interactions the inference does not reach (docs/SIGNATURES.md, the demo's
+            exchange).
     """
 
     solver: str = "fast"
@@ -125,6 +130,7 @@ class PlannerConfig:
     rollout_contested: bool = False
     belief_tau: float | None = None
     partner_belief: str = "point"
+    known_types: bool = False
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:

@@ -65,3 +65,8 @@ def test_replay_needs_levels():
         ReplayObserver(levels=(0, 2))
     with pytest.raises(ValueError, match="red's level"):
         ReplayObserver(levels=(2, 9))
+
+
+def test_the_replay_observer_refuses_robots_told_each_others_type():
+    with pytest.raises(ValueError, match="known_types"):
+        ReplayObserver(config=PlannerConfig(known_types=True))

@@ -174,9 +174,10 @@ def test_the_report_names_the_cases_that_share_a_trajectory():
 
 def test_known_types_tell_each_robot_the_others_true_type():
     from socialmdp.planning.agent import make_agents
+    from socialmdp.planning.nested import PlannerConfig
 
     y, r = AgentType(YELLOW_GOAL, S.EXCHANGE), AgentType(RED_GOAL, S.CONFLICT)
-    yellow, red = make_agents(LAYOUT, y, r, (2, 2), known_types=True)
+    yellow, red = make_agents(LAYOUT, y, r, (2, 2), PlannerConfig(known_types=True))
     assert yellow.belief.hypotheses == [r] and red.belief.hypotheses == [y]
     default = make_agents(LAYOUT, y, r, (2, 2))[0]
     assert len(default.belief.hypotheses) == 4 * 6          # 2 objects x 2 landmarks, 6 social goals
@@ -187,8 +188,7 @@ def test_known_type_runs_are_cached_apart_from_the_models_runs():
     from socialmdp.planning.nested import PlannerConfig
 
     key = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
-    config = PlannerConfig()
-    assert run_digest(key, config, 0, 30) != run_digest(key, config, 0, 30, known_types=True)
+    assert run_digest(key, PlannerConfig(), 0, 30) != run_digest(key, PlannerConfig(known_types=True), 0, 30)
 
 
 def test_a_failing_verdict_says_which_rule_fails_and_which_way():
