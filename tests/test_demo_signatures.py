@@ -1,11 +1,13 @@
 """``make demo``: its six trajectories differ pairwise and show their interactions over the demo's steps.
 
-The demo renders `socialmdp.scenarios.DEMO_SCENARIOS` for `DEMO_STEPS` steps with the default planner;
-here the same discrete episodes (and each social robot's neutral counterpart) are run and judged by the
-signature rules of docs/SIGNATURES.md. Robots whose signature the model does not show yet are listed in
-`NOT_SHOWN`, measured, as strict expected failures: the day one starts to hold, this test says so. The
-scenarios are the stimulus selection's (`socialmdp.stimuli.selection`) on the default layout; a test here
-re-runs the selection and asks for the same scenarios, so a model change that moves it shows up.
+The demo renders `socialmdp.scenarios.DEMO_SCENARIOS` for `DEMO_STEPS` steps with the default planner (the
+labels of `DEMO_KNOWN_TYPES` with the robots told each other's type); here the same discrete episodes (and
+each social robot's neutral counterpart) are run and judged as the demo's check judges them: the signature
+rules of docs/SIGNATURES.md and, for an exchange, each robot pushing the other's object
+(`Verdict.shown`). The scenarios are the stimulus selection's (`socialmdp.stimuli.selection`) on the
+default layout; a test here re-runs the selection and asks for the same scenarios, so a model change that
+moves it shows up, and checks that with inference the exchange still does not show (the reason the
+exchange video is rendered with known types: the day it shows, this test says so).
 
 Marked slow (about 35 level-2 episodes of 10 steps, a minute or more on 2 cores; `make test-all`): the
 verdict rules are covered fast by tests/inference/test_signatures.py, the selection rule by
@@ -13,20 +15,25 @@ tests/stimuli/test_selection.py and each interaction's behaviour in tiny worlds 
 tests/planning/test_behaviour.py.
 """
 
+from dataclasses import replace
+
 import pytest
 
 from socialmdp.inference.signatures import distinct_trajectories, runs_needed, verdicts
 from socialmdp.inference.signatures_cli import paper_cases, run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SocialGoal
-from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, paper_scenario, paper_scenarios
+from socialmdp.scenarios import DEMO_KNOWN_TYPES, DEMO_SCENARIOS, DEMO_STEPS, paper_scenario, paper_scenarios
 from socialmdp.stimuli.selection import select_showing
 
 pytestmark = pytest.mark.slow
 
-NOT_SHOWN = {
-    (35, "yellow"): "exchange vs exchange: red helps, yellow does not answer (no scenario shows an exchange)",
-}
+CONFIG = PlannerConfig()
+KNOWN = replace(CONFIG, known_types=True)
+
+
+def _config(label: str) -> PlannerConfig:
+    return KNOWN if label in DEMO_KNOWN_TYPES else CONFIG
 
 
 @pytest.fixture(scope="module")
@@ -37,35 +44,39 @@ def runs(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def demo(runs):
-    scenarios = [paper_scenario(n) for n in DEMO_SCENARIOS.values()]
-    cases = paper_cases(scenarios)
-    episodes = run_all(runs_needed(k for _, k in cases), PlannerConfig(), seed=0, steps=DEMO_STEPS,
-                       out=runs, workers=2)
-    return cases, episodes
+    """Per label: its case and verdicts, and its episode, each under the label's settings."""
+    out = {}
+    for label, number in DEMO_SCENARIOS.items():
+        cases = paper_cases([paper_scenario(number)])
+        episodes = run_all(runs_needed(k for _, k in cases), _config(label), seed=0, steps=DEMO_STEPS,
+                           out=runs, workers=2)
+        out[label] = (verdicts(cases, episodes), episodes[cases[0][1]])
+    return out
 
 
 def test_the_six_demo_videos_differ_pairwise(demo):
-    cases, episodes = demo
-    assert distinct_trajectories(episodes[k] for _, k in cases) == len(DEMO_SCENARIOS)
+    assert distinct_trajectories(episode for _, episode in demo.values()) == len(DEMO_SCENARIOS)
 
 
-ROBOTS = [(n, robot) for n in DEMO_SCENARIOS.values()
+ROBOTS = [(label, robot) for label, n in DEMO_SCENARIOS.items()
           for robot, t in zip(("yellow", "red"), (paper_scenario(n).yellow, paper_scenario(n).red))
           if t.social is not SocialGoal.NONE]
 
 
-@pytest.mark.parametrize("number, robot", [
-    pytest.param(n, r, marks=pytest.mark.xfail(strict=True, reason=NOT_SHOWN[(n, r)]))
-    if (n, r) in NOT_SHOWN else (n, r) for n, r in ROBOTS])
-def test_each_demo_robot_shows_its_interaction(demo, number, robot):
-    cases, episodes = demo
-    (found,) = [v for v in verdicts(cases, episodes) if v.label == f"{number:02d}" and v.robot == robot]
-    assert found.holds, (f"{found.social.value} vs {found.partner.value}: dD_partner {found.d_partner:+d}, "
+@pytest.mark.parametrize("label, robot", ROBOTS)
+def test_each_demo_robot_shows_its_interaction(demo, label, robot):
+    (found,) = [v for v in demo[label][0] if v.robot == robot]
+    assert found.shown, (f"{found.social.value} vs {found.partner.value}: dD_partner {found.d_partner:+d}, "
                          f"dD_own {found.d_own:+d}, helps {found.helps}, hinders {found.hinders}")
 
 
 def test_the_demo_scenarios_are_the_stimulus_selection(runs):
-    choices = select_showing(paper_scenarios(), PlannerConfig(), steps=DEMO_STEPS, seed=0, out=runs,
-                             workers=2)
-    assert {c.label: c.scenario.number for c in choices} == DEMO_SCENARIOS
-    assert [c.label for c in choices if not c.shows] == ["exchange"]
+    choices = select_showing(paper_scenarios(), CONFIG, steps=DEMO_STEPS, seed=0, out=runs, workers=2)
+    chosen = {c.label: c.scenario.number for c in choices}
+    assert {k: v for k, v in chosen.items() if k not in DEMO_KNOWN_TYPES} == \
+        {k: v for k, v in DEMO_SCENARIOS.items() if k not in DEMO_KNOWN_TYPES}
+    # with inference the exchange does not show: why its video is rendered with known types
+    assert [c.label for c in choices if not c.shows] == sorted(DEMO_KNOWN_TYPES) == ["exchange"]
+    (known,) = select_showing(paper_scenarios(), KNOWN, steps=DEMO_STEPS, seed=0, labels=["exchange"],
+                              out=runs, workers=2)
+    assert (known.scenario.number, known.shows) == (DEMO_SCENARIOS["exchange"], True)

@@ -42,9 +42,16 @@ planner, seed and steps. Per interaction it takes the first scenario, both robot
 ranked before one robot with a neutral partner, whose every social robot shows its signature over the
 demo's steps. Competition is the same-goal 57 (in 21 yellow neither hinders nor helps within 10 steps);
 coercion is 66, yellow coercing a neutral red (in 28, 64, 4, 30 and 40 it does not show). No scenario
-shows an exchange, which needs both robots (in 35 and 71 red helps and yellow does not answer), so
-exchange keeps 35 and says it does not show.
+shows an exchange, which needs both robots (in 35 and 71 red helps and yellow does not answer), nor does
+any of 50 seeded random layouts, so the exchange video is the one label rendered with the robots told each
+other's type (`DEMO_KNOWN_TYPES`).
 tests/test_demo_signatures.py checks both the selection and each robot's verdict."""
+DEMO_KNOWN_TYPES: frozenset[str] = frozenset({"exchange"})
+"""The demo's labels whose video is rendered with ``PlannerConfig(known_types=True)``: each robot told the
+other's true type, nothing inferred (not the paper's model). With inference no scenario of the paper's
+layout, and none of 50 seeded random layouts, shows a visible exchange over the demo's steps; told each
+other's type, both robots of 35 push the other's object toward its landmark (steps 1-3) and then take their
+own (docs/SIGNATURES.md, "Selecting stimuli"). The video's stem says ``known_types``."""
 DEMO_STEPS = 10
 """Discrete steps of each demo video."""
 

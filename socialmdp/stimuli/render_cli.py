@@ -126,7 +126,9 @@ def add_render_parsers(subparsers: Any) -> None:
         "demo", help="one video per social interaction, quickly (fast preset, 640x480, stage camera)",
         description="Render six paper scenarios, one per social interaction, chosen so that each video "
                     "shows its interaction (`socialmdp select`, docs/SIGNATURES.md): "
-                    f"{', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())} (both robots at level 2), "
+                    f"{', '.join(f'{k} {v}' for k, v in DEMO_SCENARIOS.items())} (both robots at level 2; "
+                    "in the exchange video each robot is told the other's type, since no scenario shows an "
+                    "exchange when they infer it), "
                     "with the fast preset at 640x480 from the stage camera and the first 10 of 30 steps, so "
                     "that all six take minutes (socialmdp.scenarios.DEMO_STEPS). Then says which videos show "
                     "their interaction (the --check-signatures of render; report in OUT/signatures/).")

@@ -9,7 +9,7 @@ import platform
 import subprocess
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.episode import Frame, PhysicalTrajectory
 from socialmdp.physical.scene import ROOT_BODY
-from socialmdp.scenarios import DEMO_SCENARIOS, DEMO_STEPS, Scenario
+from socialmdp.scenarios import DEMO_KNOWN_TYPES, DEMO_SCENARIOS, DEMO_STEPS, Scenario
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.settings import (
     CAMERAS,
@@ -521,17 +521,23 @@ def demo_settings(steps: int | None = DEMO_STEPS, seed: int = 0) -> Settings:
 
 
 def demo_jobs(settings: Settings | None = None) -> list[Job]:
-    """Batch jobs of the demo: one video per social interaction (:data:`DEMO_SCENARIOS`), yellow at level 2.
+    """Batch jobs of the demo: one video per social interaction (:data:`DEMO_SCENARIOS`), yellow at level 2;
+    the labels of :data:`DEMO_KNOWN_TYPES` with the robots told each other's type.
 
     Args:
         settings: the settings of every video (default `demo_settings`).
 
-    Stems are ``demo_<interaction>_`` followed by the usual stem, e.g. ``demo_exchange_s35_y2_r2_stage``.
+    Stems are ``demo_<interaction>_`` (``demo_<interaction>_known_types_`` for those labels) followed by the
+    usual stem, e.g. ``demo_cooperation_s07_y2_r2_stage``, ``demo_exchange_known_types_s35_y2_r2_stage``.
     """
     settings = demo_settings() if settings is None else settings
     jobs = []
     for interaction, number in DEMO_SCENARIOS.items():
-        jobs += paper_jobs([number], [2], settings=settings, stem_prefix=f"demo_{interaction}_")
+        prefix, these = f"demo_{interaction}_", settings
+        if interaction in DEMO_KNOWN_TYPES:
+            prefix += "known_types_"
+            these = replace(settings, planner=replace(settings.planner, known_types=True))
+        jobs += paper_jobs([number], [2], settings=these, stem_prefix=prefix)
     return jobs
 
 

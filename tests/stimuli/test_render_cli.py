@@ -152,6 +152,7 @@ def test_bad_arguments_are_refused(argv, capsys):
 
 
 def test_demo_has_one_video_per_interaction_and_no_other_interaction_in_it():
+    from socialmdp.scenarios import DEMO_KNOWN_TYPES
     from socialmdp.stimuli.stimulus import DEMO_HORIZON, DEMO_SCENARIOS, DEMO_STEPS, demo_jobs
 
     jobs = demo_jobs()
@@ -162,8 +163,10 @@ def test_demo_has_one_video_per_interaction_and_no_other_interaction_in_it():
         socials = {scenario.yellow.social.value, scenario.red.social.value} - {"neutral"}
         assert socials == ({interaction} if interaction != "neutral" else set())
         interactions.add(interaction)
-        assert job.stem == f"demo_{interaction}_s{number:02d}_y2_r2_stage"
+        known = interaction in DEMO_KNOWN_TYPES
+        assert job.stem == f"demo_{interaction}_{'known_types_' if known else ''}s{number:02d}_y2_r2_stage"
         settings = job.params["settings"]
+        assert settings["planner"]["known_types"] is known
         render = settings["render"]
         assert (render["preset"], render["width"], render["height"]) == ("fast", 640, 480)
         assert (settings["steps"], settings["planner"]["horizon"]) == (DEMO_STEPS, DEMO_HORIZON) == (10, 6)
