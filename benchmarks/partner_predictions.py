@@ -8,7 +8,8 @@ once (p 0.85), the real level-2 yellow, unsure whether red exchanges, walks to i
 odds of exchange against neutral fall about twelvefold at step 0 (docs/MODEL.md, "Why the exchange stays
 one-sided").
 
-``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2] [planner flags]``
+``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2] [--socials S,...]``
+(and any planner flag)
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 
 from socialmdp.planning.agent import SocialAgent, make_agents
+from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import add_planner_flags, planner_from_args
 from socialmdp.simulate import run_discrete
@@ -43,13 +45,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario", type=int, default=35)
     parser.add_argument("--steps", type=int, default=8)
     parser.add_argument("--levels", default=None, help="yellow,red levels (default: the scenario's)")
+    parser.add_argument("--socials", default=None, metavar="S[,S...]",
+                        help="the social goals each robot entertains about the other (default: all six)")
     add_planner_flags(parser)
     args = parser.parse_args(argv)
     config = planner_from_args(args)
     scenario = paper_scenario(args.scenario)
     if args.levels:
         scenario = scenario.with_levels(*(int(x) for x in args.levels.split(",")))
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config, 0)
+    socials = SOCIAL_GOALS if args.socials is None else tuple(SocialGoal(x) for x in args.socials.split(","))
+    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config, 0,
+                         socials=socials)
     log: list[str] = []
     for agent, other in zip(agents, (scenario.red, scenario.yellow)):
         if agent.belief is not None:
