@@ -185,7 +185,8 @@ def verdict_rows(found: Sequence[Verdict]) -> list[dict[str, object]]:
              "partner": v.partner.value, "same_goal": int(v.same_goal), "expected": v.expected.row,
              "dD_own": v.d_own, "dD_partner": v.d_partner, "helps": v.helps, "hinders": v.hinders,
              "helps_neutral": v.helps_neutral, "hinders_neutral": v.hinders_neutral,
-             "identical_to_neutral": int(v.identical), "holds": int(v.holds), "why_not": v.why_not}
+             "identical_to_neutral": int(v.identical), "holds": int(v.holds), "shown": int(v.shown),
+             "why_not": v.why_not}
             for v in found]
 
 

@@ -245,7 +245,7 @@ def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_
 
 
 def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_object():
-    from socialmdp.inference.signatures_cli import mutual_exchange_line
+    from socialmdp.inference.signatures_cli import mutual_exchange_line, verdict_rows
 
     def verdict(label, robot, social, helps, same_goal=False):
         exp = expectation(social, S.EXCHANGE, same_goal, 2)
@@ -259,6 +259,7 @@ def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_objec
     assert mutual_exchanges(found) == (["35", "71"], ["71"])
     assert not found[0].acts_visibly and found[1].acts_visibly
     assert not found[0].shown and found[1].shown
+    assert [(r["holds"], r["shown"]) for r in verdict_rows(found[:2])] == [(1, 0), (1, 1)]
     assert verdict("1", "red", S.COOPERATION, 0).acts_visibly          # no visible act asked of cooperation
     assert mutual_exchange_line(found) == ("Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 "
                                            "each robot pushes the other's object toward its landmark (71).")
