@@ -19,7 +19,7 @@ import argparse
 from socialmdp.planning.agent import SocialAgent, make_agents
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import paper_scenario
-from socialmdp.settings import add_planner_flags, planner_from_args
+from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
 from socialmdp.simulate import run_discrete
 from socialmdp.world.grid import ACTIONS
 
@@ -44,7 +44,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--scenario", type=int, default=35)
     parser.add_argument("--steps", type=int, default=8)
-    parser.add_argument("--levels", default=None, help="yellow,red levels (default: the scenario's)")
+    parser.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
+                        help="yellow,red levels (default: the scenario's)")
     parser.add_argument("--socials", default=None, metavar="S[,S...]",
                         help="the social goals each robot entertains about the other (default: all six)")
     add_planner_flags(parser)
@@ -52,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     config = planner_from_args(args)
     scenario = paper_scenario(args.scenario)
     if args.levels:
-        scenario = scenario.with_levels(*(int(x) for x in args.levels.split(",")))
+        scenario = scenario.with_levels(*args.levels)
     socials = SOCIAL_GOALS if args.socials is None else tuple(SocialGoal(x) for x in args.socials.split(","))
     agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config, 0,
                          socials=socials)

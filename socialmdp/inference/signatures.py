@@ -239,13 +239,11 @@ class Verdict:
     @property
     def acts_visibly(self) -> bool:
         """Does the robot do its interaction's visible act (`VISIBLE_ACTS`) at least once (True for the
-        interactions without one)? With one goal for both robots there is no other object to exchange: a
-        push of the shared object toward the shared landmark is the robot's own pursuit, so an exchange of
-        the same goal never shows."""
+        interactions without one)? With one goal for both robots a push of the shared object toward the
+        shared landmark is the robot's own pursuit, not an act toward the other, so it never counts (an
+        exchange of the same goal never shows)."""
         act = VISIBLE_ACTS.get(self.social)
-        if act is None:
-            return True
-        return getattr(self, act) > 0 and not (self.social is S.EXCHANGE and self.same_goal)
+        return act is None or (getattr(self, act) > 0 and not self.same_goal)
 
     @property
     def shown(self) -> bool:

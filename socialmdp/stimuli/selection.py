@@ -40,6 +40,7 @@ from socialmdp.scenarios import Scenario
 #: The labels a selection can be asked for: no social goal, then the five interactions.
 LABELS = tuple(s.value for s in SOCIAL_GOALS)
 
+
 def _social(label: str) -> SocialGoal:
     if label not in LABELS:
         raise ValueError(f"interaction must be one of {', '.join(LABELS)}, got {label!r}")
