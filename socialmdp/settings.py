@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from socialmdp.planning.nested import PARTNER_BELIEFS, PlannerConfig
+from socialmdp.planning.nested import MIXTURES, PARTNER_BELIEFS, PlannerConfig
 from socialmdp.rewards import RewardParams
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.stimuli.variants import parse_variants
@@ -366,6 +366,10 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--partner-belief", choices=PARTNER_BELIEFS, default=planner.partner_belief,
                    help="a robot of level >= 3 models the other as sure of its true type (point, the "
                         "paper's nesting) or holding the belief it tracks for it (tracked)")
+    g.add_argument("--mixture", choices=MIXTURES, default=planner.mixture,
+                   help="how a robot mixes its hypotheses about the other: one value function with the type "
+                        "redrawn each step (shared, the paper's Eq. 4) or one per type, mixed at the state "
+                        "(qmdp)")
     g.add_argument("--known-types", action="store_true", default=planner.known_types,
                    help="tell each robot the other's true type (no inference; not the paper's model): what "
                         "the robots make of Table I when their goals are common knowledge")
@@ -474,7 +478,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
                          closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
                          rollout_contested=args.rollout_contested, belief_tau=args.belief_tau,
-                         partner_belief=args.partner_belief, known_types=args.known_types)
+                         partner_belief=args.partner_belief, known_types=args.known_types,
+                         mixture=args.mixture)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

@@ -48,6 +48,7 @@ from socialmdp.world.transition import step_batch
 
 SOLVERS = ("fast", "exact")
 PARTNER_BELIEFS = ("point", "tracked")
+MIXTURES = ("shared", "qmdp")
 
 
 @dataclass(frozen=True)
@@ -112,6 +113,13 @@ class PlannerConfig:
             model; a diagnostic that separates what the robots make of Table I from what they infer, and a
             stimulus setting for interactions the inference does not reach (docs/SIGNATURES.md, the demo's
             exchange).
+        mixture: How the acting robot's Q mixes its hypotheses about the other (Eq. 4). ``"shared"``
+            (default, the paper's Eq. 4): one value function, the expectation over the other's type
+            inside the max at every future state, as if the other's type were drawn anew at each step.
+            ``"qmdp"``: each hypothesis solved as if sure of it, ``Q = sum_h b_h Q_h`` (and the inert
+            hypothesis' Q with weight w): the other keeps its type, the standard QMDP approximation of
+            a POMDP over types (docs/MODEL.md, "One value function or one per type"). The models of the
+            other and the belief update are the same under both.
     """
 
     solver: str = "fast"
@@ -131,6 +139,7 @@ class PlannerConfig:
     belief_tau: float | None = None
     partner_belief: str = "point"
     known_types: bool = False
+    mixture: str = "shared"
 
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
@@ -153,6 +162,8 @@ class PlannerConfig:
             raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
         if self.partner_belief not in PARTNER_BELIEFS:
             raise ValueError(f"partner_belief must be one of {PARTNER_BELIEFS}, got {self.partner_belief!r}")
+        if self.mixture not in MIXTURES:
+            raise ValueError(f"mixture must be one of {MIXTURES}, got {self.mixture!r}")
         if self.state_budget < 1:
             raise ValueError(f"state_budget must be >= 1, got {self.state_budget}")
 
@@ -536,6 +547,8 @@ class NestedPlanner:
         (`PlannerConfig.inert_hazard`) the other is, with probability w, a robot that stays: every
         hypothesis' ``psi_h`` becomes ``(1 - w) psi_h + w [no-op]``, its reward ``(1 - w) Rbar_h + w
         R_h[:, :, no-op]`` and its value beyond the search ``(1 - w) leaf_h + w leaf_h(the other stays)``.
+        With ``config.mixture == "qmdp"``, one V per type instead: ``Q = (1 - w) sum_h b_h Q_h + w Q_stay``,
+        ``Q_h`` the robot's Q sure the other is h (`q_values`; a tracked policy is solved the same way).
 
         Args:
             level: The acting robot's level (>= 1; level 0 has no belief).
@@ -565,6 +578,7 @@ class NestedPlanner:
         Rbar = np.zeros((m, N_ACTIONS))
         pi_bar = np.zeros((m, N_ACTIONS))
         leaf = np.zeros(self.graph.n_states)
+        q_types = np.zeros((m, N_ACTIONS)) if self.config.mixture == "qmdp" else None
         root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
         live = belief >= self.config.prune_below
         if not live.any():
@@ -576,7 +590,8 @@ class NestedPlanner:
             if not live[h]:
                 continue
             reward = model_key(level, agent, own, hyp, self.config.params)[1]
-            if partner_policies is not None and h in partner_policies:
+            tracked = partner_policies is not None and h in partner_policies
+            if tracked:
                 pi_h, pkey = partner_policies[h], ("tracked", h)
             else:
                 pi_h = self.other_policy(level, agent, own, hyp)
@@ -585,29 +600,50 @@ class NestedPlanner:
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
             pi_bar += b * pi_h
-            leaf += b * self.leaf_values(reward, goals=self._acting(level, agent, own.goal, hyp.goal))
+            leaf_h = self.leaf_values(reward, goals=self._acting(level, agent, own.goal, hyp.goal))
+            leaf += b * leaf_h
+            if q_types is not None:
+                q_types += b * self._type_q(level, agent, own, hyp, pi_h if tracked else None, leaf_h)
+        stay = None
+        if inert > 0:
+            stay = self._stay_terms(agent, self._acting(level, agent, own.goal, None), grouped)
+        if q_types is not None:
+            if stay is None:
+                return q_types, root_pi
+            return (1 - inert) * q_types + inert * self._solve(agent, *stay), root_pi
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
-        if inert > 0:
-            goals = self._acting(level, agent, own.goal, None)
-            Rbar, pi_bar, leaf = self._with_inert(agent, goals, inert, Rbar, pi_bar, leaf, grouped)
+        if stay is not None:
+            R_stay, pi_stay, leaf_stay = stay
+            w = inert
+            Rbar, pi_bar, leaf = (1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * pi_stay, \
+                (1 - w) * leaf + w * leaf_stay
         check_policy(pi_bar, "mixture policy of the other")
         leaf = self.mixture_leaf(level, agent, own, hypotheses, belief, state, inert, leaf)
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
-    def _with_inert(self, agent: int, goals: tuple | None, w: float, Rbar: np.ndarray, pi_bar: np.ndarray,
-                    leaf: np.ndarray, grouped: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The mixture's ``(Rbar, pi_bar, leaf)`` with weight ``w`` moved to "the other stays": the
-        belief-weighted reward's column of its no-op, a no-op policy, and values beyond the search in
-        which it stays (`leaf_values` with ``still``)."""
+    def _type_q(self, level: int, agent: int, own: AgentType, other: AgentType, tracked: np.ndarray | None,
+                leaf: np.ndarray) -> np.ndarray:
+        """Q ``[M, A]`` of the acting robot sure the other is ``other`` (`q_values`), or, given the other's
+        ``tracked`` policy ``[M, A]``, that MDP solved against it (``leaf``: beyond the search)."""
+        if tracked is None:
+            return self.q_values(level, agent, own, other)
+        reward = model_key(level, agent, own, other, self.config.params)[1]
+        return self._solve(agent, expected_reward(self.reward_array(reward, agent), tracked), tracked, leaf)
+
+    def _stay_terms(self, agent: int, goals: tuple | None, grouped: dict
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Rbar, pi, leaf)`` of "the other stays" (the inert hypothesis): the belief-weighted reward's
+        column of the other's no-op, a no-op policy, and values beyond the search in which it stays
+        (`leaf_values` with ``still``)."""
         total = LinearReward()
         for _, weighted in grouped.values():
             total = total + weighted
-        stay = np.zeros_like(pi_bar)
+        stay = np.zeros((self.n_interior, N_ACTIONS))
         stay[:, NOOP] = 1.0
         leaf_stay = self.leaf_values(total, still=1 - agent, goals=goals)
         R_stay = self.reward_array(total, agent)[:, :, NOOP]
-        return ((1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * stay, (1 - w) * leaf + w * leaf_stay)
+        return R_stay, stay, leaf_stay
 
     def level0_q(self, agent: int, own: AgentType) -> np.ndarray:
         """Q ``[M, A]`` of a level-0 robot (plain MDP, the other uniformly random)."""
