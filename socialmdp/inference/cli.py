@@ -51,6 +51,13 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
     p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default: the scenario's)")
     p.add_argument("--red-level", type=int, default=None, help="red's level (default: the scenario's)")
+    p.add_argument("--signature-layouts", type=int, default=20, metavar="N",
+                   help="the targets' signature verdicts also on N seeded random layouts, 2 cases each "
+                        "(default 20; 0: the 72 only)")
+    p.add_argument("--targets", action=argparse.BooleanOptionalAction, default=True,
+                   help="measure the interactions issue's targets (distinct trajectories, signature "
+                        "verdicts, observer figures) when the 72 are run discretely on the paper's layout "
+                        "and levels")
     add_settings_flags(p)  # the robots' settings in generated trajectories: every flag of `run`
     p.set_defaults(func=cmd_evaluate)
     return p
@@ -107,6 +114,27 @@ def check_rating_steps(ratings, lengths: dict[int, int], path: Path) -> None:
                          f"({ratings.social[i].tolist()})")
 
 
+def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
+    """Whether this run is the set the targets are defined on: the 72, run discretely here, on the paper's
+    layout at the scenarios' levels."""
+    return (source == "discrete" and len(run.episodes) == 72 and args.layout is None
+            and args.yellow_level is None and args.red_level is None)
+
+
+def run_targets(run, robots: Settings, args: argparse.Namespace) -> list:
+    """The interactions issue's targets on this run (`inference.targets`); the signature runs are cached
+    under ``--out``/signatures."""
+    from socialmdp.inference.evaluation import progress, table_ii, trajectory_ceiling
+    from socialmdp.inference.targets import measure_signatures, targets
+
+    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
+    progress("targets: signature verdicts of the 72"
+             + (f" and of {args.signature_layouts} random layouts" if args.signature_layouts else ""))
+    signatures = measure_signatures(robots.planner, robots.seed, steps, args.out / "signatures", args.workers,
+                                    args.signature_layouts)
+    return targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
+
+
 def cmd_evaluate(args: argparse.Namespace) -> int:
     """Run the evaluation the arguments describe; print where results went."""
     from socialmdp.inference.evaluation import (
@@ -125,6 +153,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
     if args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    if args.signature_layouts < 0:
+        raise ValueError(f"--signature-layouts must be >= 0, got {args.signature_layouts}")
     check_output_dir(args.out)
     if args.docs is not None:
         check_output_file(args.docs, "--docs")
@@ -169,9 +199,15 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     figures = args.docs.parent / "figures" if args.docs else None
     paths = write_results(run, args.out, figures, ratings, curves)
     print(table_markdown(table_ii(run)))
+    found = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
+    if found is not None:
+        from socialmdp.inference.targets import targets_markdown
+
+        print(targets_markdown(found))
     if args.docs:
         command = "python -m socialmdp.inference.cli " + " ".join(sys.argv[1:])
-        paths["docs"] = write_report(run, args.docs, paths, ratings, command=command, extra_rows=extra)
+        paths["docs"] = write_report(run, args.docs, paths, ratings, command=command, extra_rows=extra,
+                                     targets=found)
     for kind, path in paths.items():
         progress(f"{kind}: {path}")
     progress(f"done in {run.seconds:.0f} s")

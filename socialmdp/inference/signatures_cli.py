@@ -90,6 +90,14 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
     return {k: Episode.from_json(json.loads(paths[k].read_text())) for k in keys}
 
 
+def judge_cases(cases: Sequence[tuple[str, RunKey]], config: PlannerConfig, seed: int, steps: int, out: Path,
+                workers: int = 1) -> tuple[list[Verdict], dict[RunKey, Episode]]:
+    """Every case and its neutral counterparts run (`run_all`, cached under ``out``) and each social robot
+    judged: ``(verdicts, episodes by run)``."""
+    episodes = run_all(runs_needed(k for _, k in cases), config, seed, steps, out, workers)
+    return verdicts(cases, episodes), episodes
+
+
 def export_scenarios(scenarios: Sequence[Scenario], config: PlannerConfig, seed: int, steps: int,
                      out: Path) -> Path:
     """Copy each paper scenario's run to ``out/scenarios/scenario_NN.json`` with its number, so that
@@ -345,12 +353,10 @@ def cmd_signatures(args: argparse.Namespace) -> int:
             scenarios = [s.with_levels(*levels) for s in scenarios]
         cases = paper_cases(scenarios)
         title = f"Signatures on {len(cases)} paper scenarios"
-    keys = runs_needed(k for _, k in cases)
     out = Path(args.out)
-    episodes = run_all(keys, config, args.seed, args.steps, out, args.workers)
+    found, episodes = judge_cases(cases, config, args.seed, args.steps, out, args.workers)
     if not args.random:
         export_scenarios(scenarios, config, args.seed, args.steps, out)
-    found = verdicts(cases, episodes)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "planner": asdict(config)}
     frozen = frozen_labels(cases, episodes)

@@ -1,0 +1,127 @@
+"""The interactions issue's targets, measured in one evaluation run (docs/EVALUATION.md, "Targets").
+
+Each target is stated as the issue states it, measured on this run's trajectories and settings, and
+judged met or not by a rule a reader can check in the table itself:
+
+- distinct trajectories of the 72 (at least 70);
+- signature verdicts (docs/SIGNATURES.md), per interaction: at least 90 % of the robots holding it in
+  the 72, at least 80 % on seeded random layouts (`signatures_cli.random_cases`, two cases per layout);
+- the Social MDP observer (the replay observer: the model at the levels that generated the behaviour)
+  at least the paper's 0.726 overall and 0.831 physical, first of the three observers, with inverse
+  planning above the cue model; the moonshot, within 0.05 of the identical-trajectory ceiling.
+
+Nothing here changes a number; it collects them where the issue asks for them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from socialmdp.planning.nested import PlannerConfig
+
+SOCIAL_MDP = "social_mdp_replay"
+PAPER_OVERALL, PAPER_PHYSICAL = 0.726, 0.831
+MIN_DISTINCT = 70
+MIN_SHARE_72, MIN_SHARE_RANDOM = 0.9, 0.8
+MOONSHOT_GAP = 0.05
+
+
+@dataclass(frozen=True)
+class Target:
+    """One target: what is asked, what this run measured, and whether it is met."""
+
+    name: str
+    wanted: str
+    measured: str
+    met: bool
+
+
+@dataclass(frozen=True)
+class SignatureRates:
+    """Per interaction (and ``"all"``), ``(robots whose signature holds, robots holding it)``, and where."""
+
+    where: str
+    rates: Mapping[str, tuple[int, int]]
+
+
+def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, workers: int = 1,
+                       random_layouts: int = 20, per_layout: int = 2) -> list[SignatureRates]:
+    """The signature rates of the 72 (their own levels) and, with ``random_layouts`` > 0, of that many seeded
+    random layouts (seed 0, `per_layout` cases each), under ``config``; runs cached under ``out``."""
+    from socialmdp.inference.signatures import rates
+    from socialmdp.inference.signatures_cli import judge_cases, paper_cases, random_cases
+    from socialmdp.scenarios import DEFAULT_LEVELS, paper_scenarios
+    from socialmdp.world.random_layouts import random_layouts as draw
+
+    sets = [("the 72", paper_cases(paper_scenarios()))]
+    if random_layouts > 0:
+        sets.append((f"{random_layouts} random layouts (seed 0, {per_layout} cases each)",
+                     random_cases(draw(random_layouts), per_layout, DEFAULT_LEVELS)))
+    return [SignatureRates(where, rates(judge_cases(cases, config, seed, steps, out, workers)[0]))
+            for where, cases in sets]
+
+
+def _shares(rates: Mapping[str, tuple[int, int]]) -> dict[str, float]:
+    return {k: ok / n for k, (ok, n) in rates.items() if k != "all" and n}
+
+
+def signature_target(found: SignatureRates, minimum: float) -> Target:
+    """At least ``minimum`` of the robots holding each interaction show its signature."""
+    shares = _shares(found.rates)
+    measured = ", ".join(f"{k} {ok}/{n}" for k, (ok, n) in found.rates.items())
+    return Target(f"signatures, {found.where}", f">= {minimum:.0%} per interaction", measured,
+                  bool(shares) and min(shares.values()) >= minimum)
+
+
+def targets(table: Mapping[str, Mapping[str, float]], ceiling: Mapping[str, float], n_scenarios: int,
+            signatures: Sequence[SignatureRates] = ()) -> list[Target]:
+    """The targets of this run: ``table`` is Table II (`evaluation.table_ii`), ``ceiling`` the
+    identical-trajectory ceiling (`evaluation.trajectory_ceiling`, with ``"distinct"``)."""
+    out = [Target("distinct trajectories", f">= {MIN_DISTINCT} of 72",
+                  f"{int(ceiling['distinct'])} of {n_scenarios}", n_scenarios == 72 and
+                  ceiling["distinct"] >= MIN_DISTINCT)]
+    for found, minimum in zip(signatures, (MIN_SHARE_72, MIN_SHARE_RANDOM)):
+        out.append(signature_target(found, minimum))
+    if SOCIAL_MDP in table:
+        row = table[SOCIAL_MDP]
+        out.append(Target("Social MDP observer", f"overall >= {PAPER_OVERALL}, physical >= {PAPER_PHYSICAL}",
+                          f"overall {row['overall']:.3f}, physical {row['physical']:.3f}",
+                          row["overall"] >= PAPER_OVERALL and row["physical"] >= PAPER_PHYSICAL))
+        out.append(_ordering(table))
+        gap = ceiling["overall"] - row["overall"]
+        out.append(Target("moonshot: Social MDP observer near the ceiling",
+                          f"within {MOONSHOT_GAP} of {ceiling['overall']:.3f}", f"{gap:.3f} below",
+                          gap <= MOONSHOT_GAP))
+    return out
+
+
+def _ordering(table: Mapping[str, Mapping[str, float]]) -> Target:
+    """The Social MDP observer first of the three, inverse planning above the cue model."""
+    three = [k for k in (SOCIAL_MDP, "inverse_planning", "cue_based") if k in table]
+    overall = {k: table[k]["overall"] for k in three}
+    order = sorted(three, key=lambda k: -overall[k])
+    met = len(three) == 3 and order == [SOCIAL_MDP, "inverse_planning", "cue_based"]
+    return Target("ordering of the observers", "Social MDP > inverse planning > cue-based",
+                  " > ".join(f"{k} {overall[k]:.3f}" for k in order), met)
+
+
+def targets_markdown(found: Sequence[Target]) -> str:
+    """A table: target, wanted, measured, met."""
+    lines = ["| target | wanted | measured | met |", "|---|---|---|---|"]
+    lines += [f"| {t.name} | {t.wanted} | {t.measured} | {'yes' if t.met else '**no**'} |" for t in found]
+    return "\n".join(lines) + "\n"
+
+
+SECTION_INTRO = """\
+Measured in this run, on its trajectories and settings. Signature verdicts follow docs/SIGNATURES.md, each
+social robot against its neutral counterpart (`socialmdp signatures`), on the 72 and on seeded random
+layouts the planner was not tuned on. The Social MDP observer is the replay observer, the model at the
+levels that generated the behaviour.
+"""
+
+
+def targets_section(found: Sequence[Target]) -> str:
+    """The report's section: a heading, what is measured, the table."""
+    return "## Targets (the interactions issue)\n\n" + SECTION_INTRO + "\n" + targets_markdown(found)
