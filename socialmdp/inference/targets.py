@@ -19,10 +19,11 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from socialmdp.inference.evaluation import OBSERVER_TITLES, PAPER_TABLE_II
 from socialmdp.planning.nested import PlannerConfig
 
 SOCIAL_MDP = "social_mdp_replay"
-PAPER_OVERALL, PAPER_PHYSICAL = 0.726, 0.831
+PAPER_OVERALL, PAPER_PHYSICAL = PAPER_TABLE_II["social_mdp"][5:7]     # the paper's Social MDP, Table II
 MIN_DISTINCT = 70
 MIN_SHARE_72, MIN_SHARE_RANDOM = 0.9, 0.8
 MOONSHOT_GAP = 0.05
@@ -104,7 +105,7 @@ def _ordering(table: Mapping[str, Mapping[str, float]]) -> Target:
     order = sorted(three, key=lambda k: -overall[k])
     met = len(three) == 3 and order == [SOCIAL_MDP, "inverse_planning", "cue_based"]
     return Target("ordering of the observers", "Social MDP > inverse planning > cue-based",
-                  " > ".join(f"{k} {overall[k]:.3f}" for k in order), met)
+                  " > ".join(f"{OBSERVER_TITLES[k]} {overall[k]:.3f}" for k in order), met)
 
 
 def targets_markdown(found: Sequence[Target]) -> str:

@@ -615,9 +615,9 @@ class NestedPlanner:
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         if stay is not None:
             R_stay, pi_stay, leaf_stay = stay
-            w = inert
-            Rbar, pi_bar, leaf = (1 - w) * Rbar + w * R_stay, (1 - w) * pi_bar + w * pi_stay, \
-                (1 - w) * leaf + w * leaf_stay
+            Rbar = (1 - inert) * Rbar + inert * R_stay
+            pi_bar = (1 - inert) * pi_bar + inert * pi_stay
+            leaf = (1 - inert) * leaf + inert * leaf_stay
         check_policy(pi_bar, "mixture policy of the other")
         leaf = self.mixture_leaf(level, agent, own, hypotheses, belief, state, inert, leaf)
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
