@@ -121,18 +121,19 @@ def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def run_targets(run, robots: Settings, args: argparse.Namespace) -> list:
-    """The interactions issue's targets on this run (`inference.targets`); the signature runs are cached
-    under ``--out``/signatures."""
+def run_targets(run, robots: Settings, args: argparse.Namespace) -> str:
+    """The interactions issue's targets on this run (`inference.targets`), as the report's section; the
+    signature runs are cached under ``--out``/signatures."""
     from socialmdp.inference.evaluation import progress, table_ii, trajectory_ceiling
-    from socialmdp.inference.targets import measure_signatures, targets
+    from socialmdp.inference.targets import measure_signatures, targets, targets_section
 
     steps = DEFAULT_STEPS if robots.steps is None else robots.steps
     progress("targets: signature verdicts of the 72"
              + (f" and of {args.signature_layouts} random layouts" if args.signature_layouts else ""))
     signatures = measure_signatures(robots.planner, robots.seed, steps, args.out / "signatures", args.workers,
                                     args.signature_layouts)
-    return targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
+    found = targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
+    return targets_section(found, signatures)
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
@@ -199,15 +200,13 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     figures = args.docs.parent / "figures" if args.docs else None
     paths = write_results(run, args.out, figures, ratings, curves)
     print(table_markdown(table_ii(run)))
-    found = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
-    if found is not None:
-        from socialmdp.inference.targets import targets_markdown
-
-        print(targets_markdown(found))
+    section = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
+    if section is not None:
+        print(section)
     if args.docs:
         command = "python -m socialmdp.inference.cli " + " ".join(sys.argv[1:])
         paths["docs"] = write_report(run, args.docs, paths, ratings, command=command, extra_rows=extra,
-                                     targets=found)
+                                     targets=section)
     for kind, path in paths.items():
         progress(f"{kind}: {path}")
     progress(f"done in {run.seconds:.0f} s")

@@ -109,7 +109,7 @@ def _fmt(x: float) -> str:
 
 def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings: HumanRatings | None = None,
                  command: str = COMMAND, analysis: str | None = None,
-                 extra_rows: dict[str, dict[str, float]] | None = None, targets: list | None = None) -> Path:
+                 extra_rows: dict[str, dict[str, float]] | None = None, targets: str | None = None) -> Path:
     """Write the Markdown report of ``run`` to ``path`` (figures linked relative to it).
 
     Args:
@@ -120,8 +120,8 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
         command: The command line shown at the top.
         analysis: Text of the closing sections (default: `analysis_text` of this run, then `NOTES`).
         extra_rows: Variant Table II rows by title (e.g. the Social MDP at other levels).
-        targets: The interactions issue's targets measured on this run (`inference.targets.targets`), for
-            a section of their own.
+        targets: The section of the interactions issue's targets measured with this run
+            (`inference.targets.targets_section`), placed after Table II.
     """
     path = Path(path)
     rows = table_ii(run)
@@ -167,9 +167,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
                f"{' > '.join(PAPER_TITLES[k] for k in paper_order)}.\n")
     if targets:
-        from socialmdp.inference.targets import targets_section
-
-        out.append("\n" + targets_section(targets))
+        out.append("\n" + targets)
     by_robot = accuracy_by_robot(run)
     out.append(f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n")
     out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")

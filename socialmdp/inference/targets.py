@@ -15,6 +15,7 @@ Nothing here changes a number; it collects them where the issue asks for them.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,10 +42,12 @@ class Target:
 
 @dataclass(frozen=True)
 class SignatureRates:
-    """Per interaction (and ``"all"``), ``(robots whose signature holds, robots holding it)``, and where."""
+    """Per interaction (and ``"all"``), ``(robots whose signature holds, robots holding it)``, where, and the
+    wall seconds its runs took (cached runs cost nothing)."""
 
     where: str
     rates: Mapping[str, tuple[int, int]]
+    seconds: float = 0.0
 
 
 def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, workers: int = 1,
@@ -60,8 +63,12 @@ def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, 
     if random_layouts > 0:
         sets.append((f"{random_layouts} random layouts (seed 0, {per_layout} cases each)",
                      random_cases(draw(random_layouts), per_layout, DEFAULT_LEVELS)))
-    return [SignatureRates(where, rates(judge_cases(cases, config, seed, steps, out, workers)[0]))
-            for where, cases in sets]
+    found = []
+    for where, cases in sets:
+        t0 = time.perf_counter()
+        verdicts = judge_cases(cases, config, seed, steps, out, workers)[0]
+        found.append(SignatureRates(where, rates(verdicts), time.perf_counter() - t0))
+    return found
 
 
 def _shares(rates: Mapping[str, tuple[int, int]]) -> dict[str, float]:
@@ -123,6 +130,9 @@ levels that generated the behaviour.
 """
 
 
-def targets_section(found: Sequence[Target]) -> str:
-    """The report's section: a heading, what is measured, the table."""
-    return "## Targets (the interactions issue)\n\n" + SECTION_INTRO + "\n" + targets_markdown(found)
+def targets_section(found: Sequence[Target], signatures: Sequence[SignatureRates] = ()) -> str:
+    """The report's section: a heading, what is measured, the table, and what the signature runs cost."""
+    cost = "".join(f"\nThe signature runs of {s.where} took {s.seconds:.0f} s (cached runs excluded)."
+                   for s in signatures)
+    return ("## Targets (the interactions issue)\n\n" + SECTION_INTRO + "\n" + targets_markdown(found)
+            + (cost[1:] + "\n" if cost else ""))

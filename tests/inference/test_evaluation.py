@@ -248,12 +248,12 @@ def test_the_replay_observer_replays_the_generators_planner():
 
 def test_report_carries_the_targets_it_is_given(help_episode, tmp_path):
     from socialmdp.inference.report import write_report
-    from socialmdp.inference.targets import targets
+    from socialmdp.inference.targets import targets, targets_section
 
     run = fake_run(help_episode)
     paths = write_results(run, tmp_path, tmp_path / "figures", curves=(1,))
     assert "## Targets" not in write_report(run, tmp_path / "A.md", paths).read_text()
     found = targets(table_ii(run), {"overall": 0.5, "distinct": 1.0}, len(run.episodes))
-    text = write_report(run, tmp_path / "B.md", paths, targets=found).read_text()
+    text = write_report(run, tmp_path / "B.md", paths, targets=targets_section(found)).read_text()
     assert "## Targets (the interactions issue)" in text
     assert "| distinct trajectories | >= 70 of 72 | 1 of 3 | **no** |" in text

@@ -41,7 +41,8 @@ def test_signature_targets_hold_per_interaction_not_overall():
     assert signature_target(SignatureRates("random", rates), 0.8).met
     assert "exchange 21/24" in signature_target(SignatureRates("the 72", rates), 0.9).measured
     found = targets(ROWS, CEILING, 72, [SignatureRates("the 72", rates), SignatureRates("20 layouts", rates)])
-    shown = targets_section(found)
+    shown = targets_section(found, [SignatureRates("the 72", rates, 81.6)])
     assert "| signatures, the 72 | >= 90% per interaction |" in shown
     assert "| signatures, 20 layouts | >= 80% per interaction |" in shown
     assert shown.count("**no**") == 3                            # distinct, the 72's signatures, the moonshot
+    assert "The signature runs of the 72 took 82 s (cached runs excluded)." in shown
