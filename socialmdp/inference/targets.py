@@ -86,7 +86,8 @@ def signature_target(found: SignatureRates, minimum: float) -> Target:
 def targets(table: Mapping[str, Mapping[str, float]], ceiling: Mapping[str, float], n_scenarios: int,
             signatures: Sequence[SignatureRates] = ()) -> list[Target]:
     """The targets of this run: ``table`` is Table II (`evaluation.table_ii`), ``ceiling`` the
-    identical-trajectory ceiling (`evaluation.trajectory_ceiling`, with ``"distinct"``)."""
+    identical-trajectory ceiling (`evaluation.trajectory_ceiling`, with ``"distinct"``), ``signatures`` the
+    72's rates and then the random layouts' (`measure_signatures`), judged at 90 % and 80 %."""
     out = [Target("distinct trajectories", f">= {MIN_DISTINCT} of 72",
                   f"{int(ceiling['distinct'])} of {n_scenarios}", n_scenarios == 72 and
                   ceiling["distinct"] >= MIN_DISTINCT)]
@@ -135,4 +136,4 @@ def targets_section(found: Sequence[Target], signatures: Sequence[SignatureRates
     cost = "".join(f"\nThe signature runs of {s.where} took {s.seconds:.0f} s (cached runs excluded)."
                    for s in signatures)
     return ("## Targets (the interactions issue)\n\n" + SECTION_INTRO + "\n" + targets_markdown(found)
-            + (cost[1:] + "\n" if cost else ""))
+            + ("\n" + cost[1:] + "\n" if cost else ""))
