@@ -46,3 +46,17 @@ def test_signature_targets_hold_per_interaction_not_overall():
     assert "| signatures, 20 layouts | >= 80% per interaction |" in shown
     assert shown.count("**no**") == 3                            # distinct, the 72's signatures, the moonshot
     assert "The signature runs of the 72 took 82 s (cached runs excluded)." in shown
+
+
+def test_evaluate_measures_the_targets_only_on_the_set_they_are_stated_on():
+    from types import SimpleNamespace
+
+    from socialmdp.inference.cli import _paper_set
+
+    paper = SimpleNamespace(layout=None, yellow_level=None, red_level=None)
+    run = SimpleNamespace(episodes=dict.fromkeys(range(1, 73)))
+    assert _paper_set(run, "discrete", paper)
+    assert not _paper_set(run, "physical", paper)                            # scored files, not run here
+    assert not _paper_set(SimpleNamespace(episodes=dict.fromkeys(range(1, 4))), "discrete", paper)
+    for other in ({"layout": "room.txt"}, {"yellow_level": 1}, {"red_level": 1}):
+        assert not _paper_set(run, "discrete", SimpleNamespace(**{**vars(paper), **other}))
