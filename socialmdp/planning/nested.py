@@ -599,11 +599,13 @@ class NestedPlanner:
             root_pi[h] = pi_h[state]
             _, acc = grouped.get(pkey, (pi_h, LinearReward()))
             grouped[pkey] = (pi_h, acc + b * reward)
+            goals = self._acting(level, agent, own.goal, hyp.goal)
+            if q_types is not None:           # one solve per type: q_values has its own leaves
+                tracked_leaf = self.leaf_values(reward, goals=goals) if tracked else None
+                q_types += b * self._type_q(level, agent, own, hyp, pi_h if tracked else None, tracked_leaf)
+                continue
             pi_bar += b * pi_h
-            leaf_h = self.leaf_values(reward, goals=self._acting(level, agent, own.goal, hyp.goal))
-            leaf += b * leaf_h
-            if q_types is not None:
-                q_types += b * self._type_q(level, agent, own, hyp, pi_h if tracked else None, leaf_h)
+            leaf += b * self.leaf_values(reward, goals=goals)
         stay = None
         if inert > 0:
             stay = self._stay_terms(agent, self._acting(level, agent, own.goal, None), grouped)
@@ -623,7 +625,7 @@ class NestedPlanner:
         return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
 
     def _type_q(self, level: int, agent: int, own: AgentType, other: AgentType, tracked: np.ndarray | None,
-                leaf: np.ndarray) -> np.ndarray:
+                leaf: np.ndarray | None) -> np.ndarray:
         """Q ``[M, A]`` of the acting robot sure the other is ``other`` (`q_values`), or, given the other's
         ``tracked`` policy ``[M, A]``, that MDP solved against it (``leaf``: beyond the search)."""
         if tracked is None:
