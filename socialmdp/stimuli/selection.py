@@ -31,8 +31,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, verdicts
-from socialmdp.inference.signatures_cli import run_all
+from socialmdp.inference.signatures import RunKey, Verdict
+from socialmdp.inference.signatures_cli import judge_cases
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import Scenario
@@ -174,8 +174,7 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
         raise ValueError("scenarios: every scenario needs its own number to be reported by it")
     ranked = {label: candidates(label, scenarios) for label in labels}
     todo = list({s.number: s for label in labels for s in ranked[label]}.values())
-    episodes = run_all(runs_needed(_key(s) for s in todo), config, seed, steps, out, workers)
-    found = verdicts([(str(s.number), _key(s)) for s in todo], episodes)
+    found, episodes = judge_cases([(str(s.number), _key(s)) for s in todo], config, seed, steps, out, workers)
     judged: dict[int, list[Verdict]] = {s.number: [] for s in todo}
     for v in found:
         judged[int(v.label)].append(v)
