@@ -143,6 +143,11 @@ class RewardParams:
             and stand beside it (`world.pushing.delivery_steps`): it counts the walks round to push
             another way, and an object no lone robot can deliver (in a corner) is at no finite d.
             Measured in docs/MODEL.md.
+        social_weight: The coefficient k of the social term, ``R_i^l = r(g_i) + k xi_ij^l - c(a_i)``, at
+            every level and in every nested estimate of the other's reward (paper: 1, Table I as
+            written). The original Social MDP the paper extends had such a coefficient, which
+            "determined the strength of that interaction"; measured at 2 in docs/MODEL.md, where 1
+            stays the default.
     """
 
     rho: float = 1.25
@@ -155,6 +160,7 @@ class RewardParams:
     level1_exchange: str = "weak"
     delivered: str = "beside"
     object_distance: str = "free"
+    social_weight: float = 1.0
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -169,6 +175,8 @@ class RewardParams:
             raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
         if self.exchange_reading not in ("table", "text"):
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
+        if not (np.isfinite(self.social_weight) and self.social_weight >= 0.0):
+            raise ValueError(f"social_weight must be a finite number >= 0, got {self.social_weight}")
         if not 0.0 < self.gamma < 1.0:
             raise ValueError(f"gamma must lie in (0, 1), got {self.gamma}")
         if self.delta is not None and not self.delta > 0:
@@ -318,8 +326,10 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
 
 def level_reward(level: int, agent: int, own: AgentType, estimate: AgentType,
                  params: RewardParams = RewardParams()) -> LinearReward:
-    """Eq. 2: R_i^l = r(g_i) + xi_ij^l - c(a_i), as a `LinearReward`."""
-    return (LinearReward.physical(agent, own.goal) + social_term(level, agent, own, estimate, params)
+    """Eq. 2: R_i^l = r(g_i) + k xi_ij^l - c(a_i), as a `LinearReward` (k = ``params.social_weight``, 1 in
+    the paper)."""
+    xi = social_term(level, agent, own, estimate, params)
+    return (LinearReward.physical(agent, own.goal) + params.social_weight * xi
             - LinearReward.cost(agent))
 
 

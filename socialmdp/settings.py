@@ -345,6 +345,8 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--object-distance", choices=("free", "pushed"), default=planner.params.object_distance,
                    help="d of an object goal: steps to its side plus its free distance (default), or the "
                         "lone robot's pushing steps")
+    g.add_argument("--social-weight", type=_social_weight, default=planner.params.social_weight, metavar="K",
+                   help="coefficient of the social term in every reward (paper: 1)")
     g.add_argument("--delta", type=_delta, default=planner.params.delta, metavar="D|layout",
                    help="distance at which r(g) reaches 0 (paper: 5); 'layout': height + width")
     g.add_argument("--state-budget", type=int, default=planner.state_budget,
@@ -387,6 +389,11 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
 
 def _parse_delta(text: str) -> float | None:
     return None if text.strip().lower() == "layout" else float(text)
+
+
+def _parse_social_weight(text: str) -> float:
+    """A `RewardParams.social_weight`, checked by `RewardParams` itself."""
+    return RewardParams(social_weight=float(text)).social_weight
 
 
 def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = "stimulus",
@@ -465,6 +472,7 @@ def _argument_type(parse: Any) -> Any:
 
 _step_seconds = _argument_type(StepTiming.parse_step_seconds)
 _delta = _argument_type(_parse_delta)
+_social_weight = _argument_type(_parse_social_weight)
 _variants = _argument_type(parse_variants)
 
 
@@ -472,7 +480,7 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     """The `PlannerConfig` of flags added by `add_planner_flags`."""
     params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
                           delta=args.delta, delivered=args.delivered,
-                          object_distance=args.object_distance)
+                          object_distance=args.object_distance, social_weight=args.social_weight)
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,

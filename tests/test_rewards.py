@@ -132,6 +132,20 @@ def test_level_reward_adds_own_goal_and_cost():
     assert value(level_reward(0, 0, own, AgentType(G_J))) == pytest.approx(R_I - C_I)
 
 
+def test_social_weight_scales_the_social_term_and_every_nested_estimate():
+    """R_i^l = r(g_i) + k xi - c(a_i), with j's estimated reward inside xi built with the same k."""
+    params = RewardParams(social_weight=2.0)
+    own, other = AgentType(G_I, S.COOPERATION), AgentType(G_J, S.COOPERATION)
+    assert value(level_reward(1, 0, own, other, params)) == pytest.approx(R_I + 2 * R_J - C_I)
+    rj1 = R_J + 2 * R_I - C_J                          # j, a level-1 cooperator, under the same k
+    assert value(level_reward(2, 0, own, other, params)) == pytest.approx(R_I + 2 * rj1 - C_I)
+    for level in (0, 1, 2, 3):                         # k = 1 is Table I as written
+        assert level_reward(level, 0, own, other, RewardParams(social_weight=1.0)) == \
+            level_reward(level, 0, own, other)
+    with pytest.raises(ValueError, match="social_weight must be a finite number >= 0, got -1"):
+        RewardParams(social_weight=-1.0)
+
+
 def test_physical_reward_is_agent_centric():
     layout = parse_layout("Y.A...T\n.......\n....R..")
     goal = PhysicalGoal("tree", "axe")

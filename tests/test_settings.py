@@ -61,11 +61,13 @@ def test_render_file_and_layout_make_jobs_with_every_setting(tmp_path, monkeypat
     scenario.write_text('layout = "small5"\n[yellow]\ngoal = "axe->tree"\nlevel = 1\n'
                         '[red]\ngoal = "axe->construction_site"\nlevel = 0\n')
     (job,) = captured_jobs(monkeypatch, ["render", "--file", str(scenario), "--tau", "1.5", "--solver",
-                                         "exact", "--exchange-reading", "text", "--out", str(tmp_path / "r")])
+                                         "exact", "--exchange-reading", "text", "--social-weight", "2",
+                                         "--out", str(tmp_path / "r")])
     assert job.stem == "room_y1_r0_stage" and job.params["choice"]["file"] == str(scenario)
     planner = job.params["settings"]["planner"]
-    chosen = (planner["tau"], planner["solver"], planner["params"]["exchange_reading"])
-    assert chosen == (1.5, "exact", "text")
+    chosen = (planner["tau"], planner["solver"], planner["params"]["exchange_reading"],
+              planner["params"]["social_weight"])
+    assert chosen == (1.5, "exact", "text", 2.0)
     layout = tmp_path / "map.txt"
     layout.write_text((resources.files("socialmdp.world") / "layouts" / "default.txt").read_text())
     jobs = captured_jobs(monkeypatch, ["render", "--scenario", "35", "--layout", str(layout), "--levels",
