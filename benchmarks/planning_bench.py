@@ -330,12 +330,15 @@ CANDIDATE_OPTIONS: dict[str, dict] = {
     "baseline": BASELINE, "no_inert": {"inert_hazard": 0.0}, "default": {},
     "robot_obstacle": {"leaf_robot_obstacle": True, "inert_hazard": 0.0},
     "rollout": {"leaf_rollout": 30}, "rollout_contested": {"leaf_rollout": 30, "rollout_contested": True},
-    "qmdp": {"mixture": "qmdp"}}
+    "qmdp": {"mixture": "qmdp"}, "lookahead": {"mixture": "lookahead"},
+    "lookahead_shared": {"mixture": "lookahead_shared"}}
 """Each candidate planner as its `PlannerConfig` options (``candidate(name)`` builds it). ``no_inert``: the
 default before the belief that the other has stopped (docs/MODEL.md, "Waiting"); ``robot_obstacle``: the
 option measured against that default; ``rollout``: 30 joint steps beyond the search before the lone values,
 ``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both robots beyond the search");
-``qmdp``: one value function per type (docs/MODEL.md, "One value function or one per type").
+``qmdp``: one value function per type (docs/MODEL.md, "One value function or one per type"); ``lookahead``:
+two steps in belief space before those values, ``lookahead_shared`` before the shared mixture's
+(docs/MODEL.md, "A planner that values finding out").
 Kept as options, so that a ``--baseline`` run on an older commit's package builds only the planner it runs:
 options that commit lacks do not stop it from importing this file."""
 

@@ -370,8 +370,8 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
                         "paper's nesting) or holding the belief it tracks for it (tracked)")
     g.add_argument("--mixture", choices=MIXTURES, default=planner.mixture,
                    help="how a robot mixes its hypotheses about the other: one value function with the type "
-                        "redrawn each step (shared, the paper's Eq. 4) or one per type, mixed at the state "
-                        "(qmdp)")
+                        "redrawn each step (shared, the paper's Eq. 4), one per type, mixed at the state "
+                        "(qmdp), or two steps in belief space before either (lookahead, lookahead_shared)")
     g.add_argument("--known-types", action="store_true", default=planner.known_types,
                    help="tell each robot the other's true type (no inference; not the paper's model): what "
                         "the robots make of Table I when their goals are common knowledge")

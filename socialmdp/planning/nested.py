@@ -48,7 +48,7 @@ from socialmdp.world.transition import step_batch
 
 SOLVERS = ("fast", "exact")
 PARTNER_BELIEFS = ("point", "tracked")
-MIXTURES = ("shared", "qmdp")
+MIXTURES = ("shared", "qmdp", "lookahead", "lookahead_shared")
 
 
 @dataclass(frozen=True)
@@ -118,8 +118,13 @@ class PlannerConfig:
             inside the max at every future state, as if the other's type were drawn anew at each step.
             ``"qmdp"``: each hypothesis solved as if sure of it, ``Q = sum_h b_h Q_h`` (and the inert
             hypothesis' Q with weight w): the other keeps its type, the standard QMDP approximation of
-            a POMDP over types (docs/MODEL.md, "One value function or one per type"). The models of the
-            other and the belief update are the same under both.
+            a POMDP over types (docs/MODEL.md, "One value function or one per type"). ``"lookahead"``:
+            the same values one step further on, with the belief updated on the way: at the root the robot
+            looks two joint steps ahead in belief space, Bayes-updating its belief on each predicted move
+            of the other, and values the states two steps on by QMDP under the belief it would then hold,
+            so a move that makes the other's next move telling is worth what knowing it is worth
+            (`NestedPlanner.lookahead_q`; docs/MODEL.md, "A planner that values finding out"). The models
+            of the other and the belief update are the same under all three.
     """
 
     solver: str = "fast"
@@ -239,11 +244,13 @@ class NestedPlanner:
             self._features[key] = self._goal_reward(agent, goal)[self._succ[0]]
         return self._features[key]
 
-    def reward_array(self, reward: LinearReward, agent: int) -> np.ndarray:
-        """``R[s, a_agent, a_other]`` ``[M, A, A]`` of a linear reward (own-first axes)."""
-        R = np.zeros((self.n_interior, N_ACTIONS, N_ACTIONS))
+    def reward_array(self, reward: LinearReward, agent: int, rows: np.ndarray | None = None) -> np.ndarray:
+        """``R[s, a_agent, a_other]`` ``[M, A, A]`` of a linear reward (own-first axes); only at the interior
+        states ``rows`` if given (``[len(rows), A, A]``)."""
+        R = np.zeros((self.n_interior if rows is None else len(rows), N_ACTIONS, N_ACTIONS))
         for k, goal, w in reward.goal_terms:
-            R += w * self._feature(k, goal)
+            feature = self._feature(k, goal)
+            R += w * (feature if rows is None else feature[rows])
         ky, kr = reward.cost_weights
         R += ky * self._costs[None, :, None] + kr * self._costs[None, None, :]
         return R if agent == 0 else R.transpose(0, 2, 1)
@@ -578,7 +585,8 @@ class NestedPlanner:
         Rbar = np.zeros((m, N_ACTIONS))
         pi_bar = np.zeros((m, N_ACTIONS))
         leaf = np.zeros(self.graph.n_states)
-        q_types = np.zeros((m, N_ACTIONS)) if self.config.mixture == "qmdp" else None
+        q_types = np.zeros((m, N_ACTIONS)) if self.config.mixture in ("qmdp", "lookahead") else None
+        types: list[tuple[float, np.ndarray, np.ndarray, LinearReward]] = []
         root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
         live = belief >= self.config.prune_below
         if not live.any():
@@ -602,17 +610,26 @@ class NestedPlanner:
             goals = self._acting(level, agent, own.goal, hyp.goal)
             if q_types is not None:           # one solve per type: q_values has its own leaves
                 tracked_leaf = self.leaf_values(reward, goals=goals) if tracked else None
-                q_types += b * self._type_q(level, agent, own, hyp, pi_h if tracked else None, tracked_leaf)
+                q_h = self._type_q(level, agent, own, hyp, pi_h if tracked else None, tracked_leaf)
+                q_types += b * q_h
+                types.append((b, pi_h, q_h, reward))
                 continue
             pi_bar += b * pi_h
             leaf += b * self.leaf_values(reward, goals=goals)
+            types.append((b, pi_h, None, reward))
         stay = None
         if inert > 0:
             stay = self._stay_terms(agent, self._acting(level, agent, own.goal, None), grouped)
         if q_types is not None:
-            if stay is None:
-                return q_types, root_pi
-            return (1 - inert) * q_types + inert * self._solve(agent, *stay), root_pi
+            if stay is not None:
+                q_stay = self._solve(agent, *stay)
+                q_types = (1 - inert) * q_types + inert * q_stay
+                types = self._with_stay(types, inert, stay[1], q_stay)
+            if self.config.mixture == "lookahead":
+                row = self.lookahead_q(agent, state, types)
+                if row is not None:
+                    q_types[state] = row
+            return q_types, root_pi
         for pi_h, weighted in grouped.values():
             Rbar += expected_reward(self.reward_array(weighted, agent), pi_h)
         if stay is not None:
@@ -622,7 +639,93 @@ class NestedPlanner:
             leaf = (1 - inert) * leaf + inert * leaf_stay
         check_policy(pi_bar, "mixture policy of the other")
         leaf = self.mixture_leaf(level, agent, own, hypotheses, belief, state, inert, leaf)
-        return self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own)), root_pi
+        Q = self._solve(agent, Rbar, pi_bar, leaf, warm=("mixture", level, agent, own))
+        if self.config.mixture == "lookahead_shared":
+            values = leaf.copy()
+            values[:m] = row_max(Q)
+            if stay is not None:
+                types = self._with_stay(types, inert, stay[1], None)
+            row = self.lookahead_q(agent, state, types, values)
+            if row is not None:
+                Q[state] = row
+        return Q, root_pi
+
+    @staticmethod
+    def _with_stay(types: list[tuple], inert: float, pi_stay: np.ndarray, q_stay: np.ndarray | None
+                   ) -> list[tuple]:
+        """`lookahead_q`'s types with "the other stays" among them: the hypotheses' weights times
+        ``1 - inert``, and the inert hypothesis with weight ``inert``, its no-op policy, its Q (or None) and
+        the belief-weighted reward it keeps."""
+        believed = sum((b * r for b, _, _, r in types), LinearReward())
+        return [((1 - inert) * b, pi_h, q_h, r) for b, pi_h, q_h, r in types] + \
+            [(inert, pi_stay, q_stay, believed)]
+
+    def lookahead_q(self, agent: int, state: int, types: list[tuple[float, np.ndarray, np.ndarray | None,
+                                                                    LinearReward]],
+                    values: np.ndarray | None = None) -> np.ndarray | None:
+        """Q ``[A]`` at ``state`` of a search in belief space (``mixture`` "lookahead", "lookahead_shared").
+
+        ``types``: ``(p_k, psi_k [M, A], Q_k [M, A] or None, R_k)`` per type k of the other (the live
+        hypotheses and "the other stays"): its probability, its modelled policy, the acting robot's Q sure
+        of it, and the acting robot's reward under it. With s1 = succ(s, a, a_j), s2 = succ(s1, a', a_j')
+        and s3 = succ(s2, a'', a_j''):
+
+            p1_k(a_j)  ∝ p_k psi_k(a_j | s)                       (Bayes on the other's first move)
+            p2_k(a_j') ∝ p1_k psi_k(a_j' | s1)                    (and on its second)
+            U(s2)      = max_a'' sum_k p2_k Q_k(s2, a'')                                   (values None)
+                       = max_a'' sum_k p2_k sum_j'' psi_k(a_j''|s2) [R_k(s2, a'', a_j'') + gamma V(s3)]
+            W(s1)      = max_a' sum_k p1_k sum_j' psi_k(a_j' | s1) [R_k(s1, a', a_j') + gamma U(s2)]
+            Q(s, a)    = sum_k p_k sum_j psi_k(a_j | s) [R_k(s, a, a_j) + gamma W(s1)]
+
+        The first form ends on QMDP (the type known from s2 on), the second, given ``values`` = V ``[N]``
+        of the shared mixture (the belief held fixed, Eq. 4), decides once more at s2 and then expects to
+        learn nothing. Moves are simultaneous, so the other's first move says nothing the robot's own
+        action chose; its second is made at s1, which the robot's first action shaped, and the belief it
+        leaves is acted on at s2: that is where finding out is worth something. None when s2 is not an
+        interior state of the graph (searches shallower than 3 steps): the caller keeps its own row.
+        """
+        succ = self._succ[agent]
+        s1 = succ[state]                                                 # [A, Aj]
+        if s1.max() >= self.n_interior or succ[s1].max() >= self.n_interior:
+            return None
+        s2 = succ[s1]                                                    # [A, Aj, A', Aj']
+        gamma = self.config.params.gamma
+        p = np.array([t[0] for t in types])                              # [K]
+        psi = np.stack([t[1] for t in types])                            # [K, M, Aj]
+        psi0, psi1 = psi[:, state], psi[:, s1]                           # [K, Aj], [K, A, Aj, Aj']
+        joint0 = p[:, None] * psi0                                       # [K, Aj]
+        P0 = joint0.sum(0)
+        p1 = joint0 / np.maximum(P0, 1e-300)                             # [K, Aj]
+        joint1 = p1[:, None, :, None] * psi1                             # [K, A, Aj, Aj']
+        P1 = joint1.sum(0)                                               # [A, Aj, Aj']
+        p2 = joint1 / np.maximum(P1, 1e-300)
+        if values is None:
+            Q2 = np.stack([t[2][s2] for t in types])                     # [K, A, Aj, A', Aj', A'']
+            U = np.einsum("kaij,kaibjc->aibjc", p2, Q2).max(-1)          # [A, Aj, A', Aj']
+        else:
+            U = self._decide_at(agent, s2, types, p2, psi[:, s2], values)
+        inner = (np.einsum("kaij,kaibj->aib", joint1, self._rewards_at(agent, s1, types))
+                 + gamma * np.einsum("aij,aibj->aib", P1, U))            # [A, Aj, A']
+        W = inner.max(-1)                                                # [A, Aj]
+        R0 = self._rewards_at(agent, np.array([state]), types)[:, 0]     # [K, A, Aj]
+        return np.einsum("kj,kaj->a", joint0, R0) + gamma * (P0[None, :] * W).sum(-1)
+
+    def _rewards_at(self, agent: int, rows: np.ndarray, types: list[tuple]) -> np.ndarray:
+        """Each type's reward at the interior states ``rows``: ``[K, *rows.shape, A, Aj]``."""
+        return np.stack([self.reward_array(t[3], agent, rows.ravel()).reshape(rows.shape + (N_ACTIONS,) * 2)
+                         for t in types])
+
+    def _decide_at(self, agent: int, s2: np.ndarray, types: list[tuple], p2: np.ndarray, psi2: np.ndarray,
+                   values: np.ndarray) -> np.ndarray:
+        """`lookahead_q`'s U(s2) = max_a'' sum_k p2_k sum_j'' psi_k(a_j''|s2) [R_k + gamma V(s3)], as
+        ``[A, Aj, A', Aj']`` (``p2`` ``[K, A, Aj, Aj']``, ``psi2`` ``[K, A, Aj, A', Aj', Aj'']``,
+        V = ``values`` ``[N]``)."""
+        w2 = p2[:, :, :, None, :, None] * psi2                           # [K, A, Aj, A', Aj', Aj'']
+        R2 = self._rewards_at(agent, s2, types)                          # [K, A, Aj, A', Aj', A'', Aj'']
+        V3 = values[self._succ[agent][s2]]                               # [A, Aj, A', Aj', A'', Aj'']
+        q2 = (np.einsum("kaibjl,kaibjcl->aibjc", w2, R2)
+              + self.config.params.gamma * np.einsum("aibjl,aibjcl->aibjc", w2.sum(0), V3))
+        return q2.max(-1)
 
     def _type_q(self, level: int, agent: int, own: AgentType, other: AgentType, tracked: np.ndarray | None,
                 leaf: np.ndarray | None) -> np.ndarray:
