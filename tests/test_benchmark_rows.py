@@ -98,3 +98,20 @@ def test_the_hypothesis_values_diagnostic_splits_a_wait_by_hypothesis():
     by_social = {h.social.value: qh for _, h, qh, _ in rows}
     assert by_social["conflict"][noop] > by_social["conflict"][up] + 1
     assert by_social["neutral"][up] > by_social["neutral"][noop]
+
+
+def test_the_signature_ceiling_takes_each_interactions_best_reading_per_case_set(tmp_path, capsys):
+    from benchmarks.signature_ceiling import ceiling, main
+
+    def write(name, rows):
+        lines = ["case,robot,social,holds"] + [f"{i},yellow,{s},{h}" for i, (s, h) in enumerate(rows)]
+        (tmp_path / f"{name}.csv").write_text("\n".join(lines) + "\n")
+
+    write("signatures_72", [("cooperation", 1), ("cooperation", 0), ("conflict", 1)])
+    write("signatures_72_tau1", [("cooperation", 1), ("cooperation", 1), ("conflict", 0)])
+    write("signatures_random20", [("cooperation", 0)])
+    write("signatures_random20_partners_same", [("cooperation", 1)])      # another set of cases: left out
+    best = ceiling(tmp_path)
+    assert best["the 72"] == {"cooperation": (2, 2, ["tau1"]), "conflict": (1, 1, ["default"])}
+    assert best["20 random layouts"] == {"cooperation": (0, 1, ["default"])}
+    assert main([str(tmp_path)]) == 0 and "cooperation" in capsys.readouterr().out
