@@ -122,9 +122,11 @@ class PlannerConfig:
             the same values one step further on, with the belief updated on the way: at the root the robot
             looks two joint steps ahead in belief space, Bayes-updating its belief on each predicted move
             of the other, and values the states two steps on by QMDP under the belief it would then hold,
-            so a move that makes the other's next move telling is worth what knowing it is worth
-            (`NestedPlanner.lookahead_q`; docs/MODEL.md, "A planner that values finding out"). The models
-            of the other and the belief update are the same under all three.
+            so a move that makes the other's next move telling is worth what knowing it is worth;
+            ``"lookahead_shared"``: the same search, ending instead with one more decision at those states
+            and then the shared mixture's values, which expect to learn nothing (`NestedPlanner.lookahead_q`;
+            docs/MODEL.md, "A planner that values finding out"). The models of the other and the belief
+            update are the same under all four.
     """
 
     solver: str = "fast"
@@ -586,7 +588,7 @@ class NestedPlanner:
         pi_bar = np.zeros((m, N_ACTIONS))
         leaf = np.zeros(self.graph.n_states)
         q_types = np.zeros((m, N_ACTIONS)) if self.config.mixture in ("qmdp", "lookahead") else None
-        types: list[tuple[float, np.ndarray, np.ndarray, LinearReward]] = []
+        types: list[tuple[float, np.ndarray, np.ndarray | None, LinearReward]] = []   # for the lookaheads
         root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
         live = belief >= self.config.prune_below
         if not live.any():

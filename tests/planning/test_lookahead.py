@@ -1,5 +1,6 @@
-"""The belief-space lookahead (`PlannerConfig.mixture="lookahead"`): two joint steps with the belief
-Bayes-updated on each predicted move of the other, then QMDP under the belief the robot would then hold."""
+"""The belief-space lookahead (`PlannerConfig.mixture` "lookahead" and "lookahead_shared"): two joint steps
+with the belief Bayes-updated on each predicted move of the other, then QMDP under the belief the robot
+would then hold, or one more decision and the shared mixture's values."""
 
 from dataclasses import replace
 
@@ -26,6 +27,8 @@ Y..T
 C..R
 """, name="tiny4")                                   # small enough for the exact solver
 TO_TREE, TO_SITE = default_goals(TINY)
+TINY_OWN = AgentType(TO_TREE, S.COOPERATION)
+TINY_HYPOTHESES = hypothesis_space((TO_TREE, TO_SITE), (S.NONE, S.COOPERATION, S.CONFLICT))
 
 
 def _belief(weights: dict) -> np.ndarray:
@@ -94,10 +97,6 @@ def _by_loops(planner: NestedPlanner, belief: np.ndarray, values: np.ndarray | N
 def test_the_vectorised_lookahead_is_its_equations():
     planner, q, _ = _q(FAST, SPREAD)
     np.testing.assert_allclose(q[0], _by_loops(planner, SPREAD), atol=1e-9)
-
-
-TINY_OWN = AgentType(TO_TREE, S.COOPERATION)
-TINY_HYPOTHESES = hypothesis_space((TO_TREE, TO_SITE), (S.NONE, S.COOPERATION, S.CONFLICT))
 
 
 def test_the_vectorised_lookahead_on_shared_values_is_its_equations():
