@@ -88,3 +88,10 @@ def test_missing_section(tmp_path):
     path.write_text(GOOD.split("[red]")[0])
     with pytest.raises(ValueError, match="missing field 'red'"):
         load_scenario_file(path)
+
+
+def test_a_scenario_path_that_is_not_a_file_says_which(tmp_path):
+    with pytest.raises(ValueError, match="scenario file '.*nope.toml' does not exist"):
+        load_scenario_file(tmp_path / "nope.toml")
+    with pytest.raises(ValueError, match=f"scenario file '{tmp_path}' is not a file"):
+        load_scenario_file(tmp_path)

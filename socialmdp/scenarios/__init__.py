@@ -197,7 +197,8 @@ def load_scenario_file(path: str | Path) -> Scenario:
     """
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"scenario file {str(path)!r} does not exist")
+        problem = "is not a file" if path.exists() else "does not exist"
+        raise ValueError(f"scenario file {str(path)!r} {problem}")
     try:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as e:

@@ -195,7 +195,8 @@ def load_layout(path: str | Path) -> Layout:
     """Read a map file; the layout's name is the file's stem."""
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"layout file {str(path)!r} does not exist")
+        problem = "is not a file" if path.exists() else "does not exist"
+        raise ValueError(f"layout file {str(path)!r} {problem}")
     return parse_layout(path.read_text(), name=path.stem)
 
 

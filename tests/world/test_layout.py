@@ -61,8 +61,10 @@ def test_object_in_a_corner_cannot_reach_a_landmark():
         parse_layout(text)
 
 
-def test_missing_file_and_unknown_builtin():
+def test_missing_file_and_unknown_builtin(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         load_layout("/nonexistent/map.txt")
+    with pytest.raises(ValueError, match=f"layout file '{tmp_path}' is not a file"):
+        load_layout(tmp_path)
     with pytest.raises(ValueError, match="no built-in layout 'nope'"):
         builtin_layout("nope")
