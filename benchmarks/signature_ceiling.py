@@ -11,9 +11,10 @@ signature holds in any one file, and which files give it. No one model reaches e
 from __future__ import annotations
 
 import argparse
-import csv
 from collections import defaultdict
 from pathlib import Path
+
+from socialmdp.inference.signatures_cli import read_verdicts
 
 SETS = {"signatures_72": "the 72", "signatures_random20": "20 random layouts"}
 """File-name prefixes of the case sets compared (other sets, e.g. ``--partners same``, are left out)."""
@@ -21,12 +22,12 @@ LEFT_OUT = ("partners_same",)
 
 
 def rates(path: Path) -> dict[str, tuple[int, int]]:
-    """``{interaction: (robots whose signature holds, robots)}`` of one signatures.csv."""
+    """``{interaction: (robots whose signature holds, robots)}`` of one signatures.csv
+    (`signatures_cli.read_verdicts`)."""
     counts: dict[str, list[int]] = defaultdict(lambda: [0, 0])
-    with path.open(newline="") as f:
-        for row in csv.DictReader(f):
-            counts[row["social"]][0] += int(row["holds"])
-            counts[row["social"]][1] += 1
+    for social, holds in read_verdicts(path).values():
+        counts[social][0] += holds
+        counts[social][1] += 1
     return {k: (v[0], v[1]) for k, v in counts.items()}
 
 

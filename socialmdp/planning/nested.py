@@ -618,7 +618,8 @@ class NestedPlanner:
                 continue
             pi_bar += b * pi_h
             leaf += b * self.leaf_values(reward, goals=goals)
-            types.append((b, pi_h, None, reward))
+            if self.config.mixture == "lookahead_shared":
+                types.append((b, pi_h, None, reward))
         stay = None
         if inert > 0:
             stay = self._stay_terms(agent, self._acting(level, agent, own.goal, None), grouped)
