@@ -8,12 +8,13 @@ reward, which is itself such a combination). `LinearReward` holds the coefficien
 
 (an agent's own cost enters its reward with kappa = -1)
 
-    r(s', g, k) = max(rho * (1 - d_k(s', g) / delta), 0)
+    r(s', g, k) = sum_{o in g} max(rho * (1 - d_k(s', o, L) / delta), 0)
 
-with d_k the agent-centric geodesic distance of robot k from goal g after the action:
-for "bring object o to landmark L", the steps robot k needs to stand next to o plus o's
-geodesic distance to L; for "reach landmark L", k's geodesic distance to L. Agent-centric
-distances make two robots with the same goal rivals: only the one at the object is close.
+a goal g being a landmark L and its objects (the tree: the water bucket; the construction site: the
+axe and the log), each delivered on a free cell beside L (landmarks are never entered). d is a
+geodesic distance after the action (`RewardParams.distance`): the object's way to beside L, plus, read
+agent-centrically, the steps robot k needs to stand next to it; for "reach landmark L", k's way to
+beside L.
 """
 
 from __future__ import annotations
@@ -24,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from socialmdp.world.grid import N_ACTIONS, NOOP, distance_matrix, distance_to_adjacent
-from socialmdp.world.layout import AGENTS, Layout
+from socialmdp.world.grid import N_ACTIONS, NOOP, distance_to_adjacent
+from socialmdp.world.layout import AGENTS, LANDMARK_OBJECTS, OBJECT_ORDER, Layout
 from socialmdp.world.pushing import delivery_steps
 
 
@@ -67,39 +68,116 @@ def check_level(level: int, where: str = "level") -> int:
 
 @dataclass(frozen=True, order=True)
 class PhysicalGoal:
-    """A physical goal: bring ``obj`` to ``landmark``, or, with ``obj=None``, reach ``landmark``."""
+    """A physical goal: every object of ``objects`` delivered beside ``landmark`` (on a free cell next to
+    it); with no objects, reach ``landmark`` (stand beside it).
+
+    The paper's goals are named by a landmark, which names its objects (`LANDMARK_OBJECTS`: the tree
+    the water bucket, the construction site the axe and the log): `PhysicalGoal.of_landmark`. A goal of
+    one object, ``"axe->tree"``, and a reach goal, ``"reach->tree"``, stay possible in scenario files.
+    ``objects`` is kept in `OBJECT_ORDER`; a single name is accepted for one object.
+    """
 
     landmark: str
-    obj: str | None = None
+    objects: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        objects = (self.objects,) if isinstance(self.objects, str) else tuple(self.objects)
+        unknown = [o for o in objects if o not in OBJECT_ORDER]
+        if unknown:
+            raise ValueError(f"physical goal: unknown object {unknown[0]!r} (known: {list(OBJECT_ORDER)})")
+        if len(set(objects)) != len(objects):
+            raise ValueError(f"physical goal: an object is named twice in {list(objects)}")
+        object.__setattr__(self, "objects", tuple(o for o in OBJECT_ORDER if o in objects))
+
+    @classmethod
+    def of_landmark(cls, landmark: str) -> PhysicalGoal:
+        """The goal a landmark names: its objects (`LANDMARK_OBJECTS`) beside it."""
+        if landmark not in LANDMARK_OBJECTS:
+            raise ValueError(f"unknown landmark {landmark!r} (known: {list(LANDMARK_OBJECTS)})")
+        return cls(landmark, LANDMARK_OBJECTS[landmark])
+
+    @property
+    def obj(self) -> str | None:
+        """The one object of a one-object goal, None for a reach goal.
+
+        Raises:
+            ValueError: for a goal of several objects (use `objects` or `parts`).
+        """
+        if len(self.objects) > 1:
+            raise ValueError(f"goal {self.label!r} has several objects {list(self.objects)}: use .parts")
+        return self.objects[0] if self.objects else None
+
+    @property
+    def parts(self) -> tuple[PhysicalGoal, ...]:
+        """One goal per object (a reach goal is its own one part): r(g) is the sum of its parts' r."""
+        if len(self.objects) <= 1:
+            return (self,)
+        return tuple(PhysicalGoal(self.landmark, (o,)) for o in self.objects)
+
+    @property
+    def names_landmark(self) -> bool:
+        """Whether this is the goal its landmark names (the paper's kind of goal)."""
+        return self.objects == LANDMARK_OBJECTS.get(self.landmark)
 
     @property
     def label(self) -> str:
-        return f"{self.obj}->{self.landmark}" if self.obj else f"reach->{self.landmark}"
+        if self.names_landmark:
+            return self.landmark
+        if not self.objects:
+            return f"reach->{self.landmark}"
+        return f"{'+'.join(self.objects)}->{self.landmark}"
 
     @classmethod
     def parse(cls, text: str) -> PhysicalGoal:
-        """Parse ``"axe->tree"`` or ``"reach->tree"``."""
+        """Parse ``"tree"`` (a landmark's goal), ``"axe->tree"``, ``"axe+log->construction_site"`` or
+        ``"reach->tree"``."""
         if "->" not in text:
-            raise ValueError(f"physical goal {text!r} must read 'object->landmark' or 'reach->landmark'")
-        obj, landmark = (p.strip() for p in text.split("->", 1))
-        return cls(landmark=landmark, obj=None if obj == "reach" else obj)
+            name = text.strip()
+            if name in LANDMARK_OBJECTS:
+                return cls.of_landmark(name)
+            raise ValueError(f"physical goal {text!r} must be a landmark ({', '.join(LANDMARK_OBJECTS)}), "
+                             "'object->landmark' or 'reach->landmark'")
+        what, landmark = (p.strip() for p in text.split("->", 1))
+        objects = () if what == "reach" else tuple(o.strip() for o in what.split("+"))
+        return cls(landmark=landmark, objects=objects)
 
     def validate(self, layout: Layout) -> None:
         layout.landmark_cell(self.landmark)
-        if self.obj is not None:
-            layout.object_index(self.obj)
+        for o in self.objects:
+            layout.object_index(o)
+
+    def met(self, layout: Layout, cells: np.ndarray, agent: int) -> np.ndarray:
+        """Bool ``[N]``: is the goal met in the states ``cells [N, E]``: every object beside the landmark
+        (a reach goal: robot ``agent`` beside it)."""
+        beside = np.array(layout.beside(layout.landmark_cell(self.landmark)))
+        cells = np.asarray(cells)
+        columns = [2 + layout.object_index(o) for o in self.objects] or [agent]
+        return np.isin(cells[:, columns], beside).all(axis=1)
 
     def contends(self, other: PhysicalGoal) -> bool:
-        """Can this goal and ``other`` not both hold? One object to two landmarks, or two objects onto
-        one landmark cell."""
-        if self.obj is None or other.obj is None:
-            return False
-        return (self.obj == other.obj) != (self.landmark == other.landmark)
+        """Can this goal and ``other`` not both hold? An object wanted beside two landmarks."""
+        return bool(set(self.objects) & set(other.objects)) and self.landmark != other.landmark
 
 
 def default_goals(layout: Layout) -> tuple[PhysicalGoal, ...]:
-    """The default goal set: every object to every landmark (3 x 2 = 6 in the paper's world)."""
-    return tuple(PhysicalGoal(landmark=lm, obj=o) for o in layout.objects for lm in layout.landmarks)
+    """The paper's goal set: each landmark's goal whose objects are all in ``layout`` (2 in the paper's
+    world: the tree, the construction site)."""
+    return tuple(PhysicalGoal.of_landmark(lm) for lm in layout.landmarks
+                 if all(o in layout.objects for o in LANDMARK_OBJECTS[lm]))
+
+
+def object_goals(layout: Layout) -> tuple[PhysicalGoal, ...]:
+    """Every object to every landmark (3 x 2 = 6 with the paper's objects and landmarks)."""
+    return tuple(PhysicalGoal(landmark=lm, objects=(o,)) for o in layout.objects for lm in layout.landmarks)
+
+
+def goal_space(layout: Layout, goals: tuple[PhysicalGoal, ...] = ()) -> tuple[PhysicalGoal, ...]:
+    """The goals a robot entertains for the other: the paper's landmark goals when every goal in play
+    (``goals``, the robots' own) is one of them, else every object goal and the goals in play."""
+    landmark = default_goals(layout)
+    if all(g in landmark for g in goals):
+        return landmark
+    return tuple(dict.fromkeys(object_goals(layout) + tuple(goals)))
 
 
 @dataclass(frozen=True)
@@ -148,6 +226,11 @@ class RewardParams:
             written). The original Social MDP the paper extends had such a coefficient, which
             "determined the strength of that interaction"; measured at 2 in docs/MODEL.md, where 1
             stays the default.
+        distance: What d measures for an object (the paper: "that agent's geodesic distance from the
+            goal"). ``"agent"``: the robot's steps to stand beside the object plus the object's way to
+            beside the landmark (agent-centric: two robots with one goal are rivals). ``"object"``: the
+            object's way alone, whoever pushes it (what the authors' released code measures). Decided on
+            the paper's world in docs/research/ (the paper's-world readings).
     """
 
     rho: float = 1.25
@@ -161,6 +244,7 @@ class RewardParams:
     delivered: str = "beside"
     object_distance: str = "free"
     social_weight: float = 1.0
+    distance: str = "agent"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -173,6 +257,8 @@ class RewardParams:
             raise ValueError(f"object_distance must be 'free' or 'pushed', got {self.object_distance!r}")
         if self.delivered not in ("beside", "anywhere"):
             raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
+        if self.distance not in ("agent", "object"):
+            raise ValueError(f"distance must be 'agent' or 'object', got {self.distance!r}")
         if self.exchange_reading not in ("table", "text"):
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
         if not (np.isfinite(self.social_weight) and self.social_weight >= 0.0):
@@ -197,7 +283,9 @@ class LinearReward:
 
     @staticmethod
     def physical(agent: int, goal: PhysicalGoal, weight: float = 1.0) -> LinearReward:
-        return LinearReward(((agent, goal, float(weight)),))
+        """``weight * r(goal; agent)``, one term per part of the goal (`PhysicalGoal.parts`): a goal of
+        several objects rewards each object's way to the landmark."""
+        return LinearReward(tuple(sorted((agent, part, float(weight)) for part in goal.parts)))
 
     @staticmethod
     def cost(agent: int, weight: float = 1.0) -> LinearReward:
@@ -333,8 +421,14 @@ def level_reward(level: int, agent: int, own: AgentType, estimate: AgentType,
             - LinearReward.cost(agent))
 
 
-def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:
-    """Agent-centric geodesic distance d of robot ``agent`` from ``goal``.
+def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
+                  measured: str = "agent") -> np.ndarray:
+    """Geodesic distance d of a one-object or reach goal (`PhysicalGoal.parts`) in the states ``cells``.
+
+    A landmark's cell is never entered, so every way ends beside it (``D_adj``, `distance_to_adjacent`).
+    ``measured="agent"``: robot ``agent``'s steps to stand beside the object plus the object's way to
+    the landmark (agent-centric); ``"object"``: the object's way alone. A reach goal is the robot's way
+    either way.
 
     Args:
         cells: Int array ``[N, E]`` of states.
@@ -342,18 +436,19 @@ def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndar
     Returns:
         Int array ``[N]``.
     """
-    D = distance_matrix(layout)
+    adjacent = distance_to_adjacent(layout)
     target = layout.landmark_cell(goal.landmark)
     a = cells[:, agent]
     if goal.obj is None:
-        return D[a, target]
+        return adjacent[a, target]
     o = cells[:, 2 + layout.object_index(goal.obj)]
-    return distance_to_adjacent(layout)[a, o] + D[o, target]
+    return adjacent[o, target] + (adjacent[a, o] if measured == "agent" else 0)
 
 
 def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
                     params: RewardParams = RewardParams()) -> np.ndarray:
-    """r(s, a, g) = max(rho (1 - d / delta), 0) on the states ``cells`` reached after the action.
+    """r(s, a, g) = sum over the goal's parts of max(rho (1 - d / delta), 0), on the states ``cells``
+    reached after the action (one part, one object, for the paper's tree; two for its construction site).
 
     Args:
         cells: Int array ``[N, E]``.
@@ -361,14 +456,18 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
     Returns:
         Float array ``[N]``.
     """
-    d = reward_distance(layout, goal, agent, cells, params)
-    return np.maximum(params.rho * (1.0 - d / params.delta_for(layout)), 0.0)
+    total = np.zeros(np.asarray(cells).shape[0])
+    for part in goal.parts:
+        d = reward_distance(layout, part, agent, cells, params)
+        total += np.maximum(params.rho * (1.0 - d / params.delta_for(layout)), 0.0)
+    return total
 
 
 def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
                     params: RewardParams = RewardParams()) -> np.ndarray:
-    """The d of r(g): `goal_distance` (``params.object_distance="free"``) or the lone robot's pushing
-    steps (``"pushed"``), and 0 where the goal is met under ``params.delivered="anywhere"``.
+    """The d of r(g) for a one-object or reach goal: `goal_distance` measured as ``params.distance``
+    (``params.object_distance="free"``), or the lone robot's pushing steps (``"pushed"``), and 0 where
+    the goal is met under ``params.delivered="anywhere"``.
 
     Args:
         cells: Int array ``[N, E]``.
@@ -380,10 +479,9 @@ def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
         steps = delivery_steps(layout, layout.landmark_cell(goal.landmark))
         d = steps[cells[:, agent], cells[:, 2 + layout.object_index(goal.obj)]]
     else:
-        d = goal_distance(layout, goal, agent, cells)
+        d = goal_distance(layout, goal, agent, cells, params.distance)
     if params.delivered == "anywhere" and goal.obj is not None:
-        on = cells[:, 2 + layout.object_index(goal.obj)] == layout.landmark_cell(goal.landmark)
-        d = np.where(on, 0, d)
+        d = np.where(goal.met(layout, cells, agent), 0, d)
     return d
 
 

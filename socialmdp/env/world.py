@@ -5,8 +5,9 @@ Agents ``yellow`` and ``red``; actions ``Discrete(5)`` (no-op, up, down, left, r
 ``[yellow, red, *objects]`` (``MultiDiscrete([n_cells] * E)``); each robot's reward is its own level
 reward of Table I (Eq. 2, ``socialmdp.rewards.level_reward``) with the other robot's true type as the
 estimate, evaluated on the state reached: ``R_i = sum_k w_k r(g_k, s') + kappa_y c(a_y) + kappa_r c(a_r)``.
-Episodes are truncated after the scenario's step count (or ``Settings.steps``); a MuJoCo world also
-terminates when the simulation diverges. Subclasses implement `_start` and `_transition`.
+Episodes are truncated after the scenario's step count (or ``Settings.steps``); they terminate when both
+robots' goals are met in a scenario that runs until done (the paper's 72), and a MuJoCo world also when
+the simulation diverges. Subclasses implement `_start` and `_transition`.
 """
 
 from __future__ import annotations
@@ -36,7 +37,8 @@ class SocialWorld(ParallelEnv):
         max_steps: Steps until truncation.
         cells: The current state ``(yellow, red, *objects)``.
         t: Steps taken since the reset.
-        ended: ``"steps"`` or, in MuJoCo, ``"diverged"``.
+        ended: ``"steps"`` (ran every step), ``"done"`` (both goals met, `Scenario.until_done`) or, in
+            MuJoCo, ``"diverged"``.
         last_physical: The last step's `socialmdp.env.records.PhysicalStep` (None in the grid world).
         frame_listeners: Called with every frame a MuJoCo world takes (`run_episode` sets them).
     """
@@ -115,12 +117,15 @@ class SocialWorld(ParallelEnv):
         nxt = self._transition(self.cells, (joint[0], joint[1]))
         live = list(self.agents)
         self.t += 1
-        terminated = nxt is None
-        if terminated:
+        diverged = nxt is None
+        if diverged:
             self.ended = "diverged"
         else:
             self.cells = nxt
-        rewards = dict.fromkeys(live, 0.0) if terminated else self.reward(self.cells, (joint[0], joint[1]))
+        rewards = dict.fromkeys(live, 0.0) if diverged else self.reward(self.cells, (joint[0], joint[1]))
+        terminated = diverged or (self.scenario.until_done and self.scenario.goals_met(self.cells))
+        if terminated and not diverged:
+            self.ended = "done"
         truncated = not terminated and self.t >= self.max_steps
         obs, infos = self._observations(), self._infos()
         terms = dict.fromkeys(live, terminated)

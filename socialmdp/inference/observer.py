@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, default_goals
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal, goal_space
 from socialmdp.world.grid import ACTIONS, action_index
 from socialmdp.world.layout import AGENTS, Layout, builtin_layout, parse_layout
 
@@ -189,8 +189,10 @@ class Observer(ABC):
         """See step ``t``; return the posterior ``(social [2, 6], goal [2, G])`` after it."""
 
     def goals_for(self, episode: Episode) -> tuple[PhysicalGoal, ...]:
-        """The physical goals considered (default: every object to every landmark)."""
-        return default_goals(episode.layout)
+        """The physical goals considered: `goal_space` (the paper's landmark goals, or every object goal
+        where the episode's robots pursue object goals)."""
+        truth = () if episode.truth is None else tuple(t.goal for t in episode.truth)
+        return goal_space(episode.layout, truth)
 
     def observe(self, episode: Episode) -> Posterior:
         """Posteriors at every step of ``episode``."""

@@ -23,8 +23,7 @@ from socialmdp.rewards import (
     PhysicalGoal,
     SocialGoal,
     check_level,
-    default_goals,
-    reward_distance,
+    goal_space,
 )
 from socialmdp.world.freezes import goal_reachable
 from socialmdp.world.grid import N_ACTIONS, NOOP
@@ -201,12 +200,12 @@ class SocialAgent:
         return self._chosen
 
     def _goal_open(self, planner: NestedPlanner) -> bool:
-        """Is the robot's own goal unfinished and reachable alone from the planner's root?"""
+        """Is a part of the robot's own goal (`PhysicalGoal.parts`) unmet and reachable alone from the
+        planner's root?"""
         cells = planner.graph.cells[:1]
-        goal = self.agent_type.goal
-        if reward_distance(planner.layout, goal, self.index, cells, planner.config.params)[0] == 0:
-            return False
-        return goal_reachable(planner.layout, goal, int(cells[0, self.index]), tuple(cells[0]))
+        return any(not part.met(planner.layout, cells, self.index)[0]
+                   and goal_reachable(planner.layout, part, int(cells[0, self.index]), tuple(cells[0]))
+                   for part in self.agent_type.goal.parts)
 
     def observe(self, other_action: int, own_action: int | None = None) -> None:
         """Eq. 5-6: update the belief with the other's action at the state it last planned from.
@@ -277,10 +276,10 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
     """The two robots of a scenario, with seeds derived from one seed.
 
     ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
-    (default: every object to every landmark, every social goal). ``config.known_types`` instead tells each
+    (default: `goal_space` of the robots' goals: the paper's landmark goals, every social goal). ``config.known_types`` instead tells each
     robot the other's true type (its belief ranges over that one type).
     """
-    goals = default_goals(layout) if goals is None else goals
+    goals = goal_space(layout, (yellow.goal, red.goal)) if goals is None else goals
     for t in (yellow, red):
         t.goal.validate(layout)
     seeds = np.random.SeedSequence(seed).generate_state(2)

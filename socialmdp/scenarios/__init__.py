@@ -1,14 +1,12 @@
 """The paper's 72 scenarios and scenario files (TOML) for new worlds and goals.
 
-The 72 come from the paper's project site, in its order (``data/scenarios_72.csv``): 1-36
-give the robots different physical goals, 37-72 the same one; yellow's social goal changes
-in blocks of six and red's cycles inside each block. The site leaves some landmarks blank
-and names no objects; our choices (docs/MODEL.md):
-
-- different goals: yellow brings the **axe**, red brings the **log**; in the default layout
-  red starts nearer the axe and yellow nearer the log, so an exchange pays off. A blank
-  landmark pair becomes yellow -> tree, red -> construction site.
-- same goal: both bring the **bucket** to the **tree**.
+The 72 come from the paper's project site, in its order (``data/paper/scenarios_72.csv``, read from its
+videos and its table; ``data/paper/README.md``): 1-36 give the robots different physical goals, 37-72 the
+same one; yellow's social goal changes in blocks of six and red's cycles inside each block. Each scenario
+starts from its own arrangement on the paper's 11 x 11 lattice (``data/paper/arrangements/S{N}.txt``, 29
+distinct ones; S52 with yellow at level 1 starts from ``S52_level1.txt``), and each goal is a landmark
+with its objects (the tree: the water bucket; the construction site: the axe and the log). Episodes run
+until every goal is met, at most `PAPER_STEP_CAP` steps.
 """
 
 from __future__ import annotations
@@ -20,14 +18,16 @@ from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
-from socialmdp.world.layout import Layout, builtin_layout, load_layout
+from socialmdp.world.layout import Layout, builtin_layout, load_layout, parse_layout
 
 DEFAULT_LEVELS = (2, 2)
 DEFAULT_STEPS = 30
-DIFFERENT_OBJECTS = ("axe", "log")
-BLANK_LANDMARKS = ("tree", "construction_site")
-SAME_GOAL = PhysicalGoal(landmark="tree", obj="bucket")
+PAPER_STEP_CAP = 75
+"""The most steps a paper scenario runs before it is cut: its episodes run until every goal is met, which
+took the paper's videos 13 to 74 steps (median 34); an episode a hinderer keeps from its end stops here."""
 DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
     "cooperation": 7,
@@ -67,8 +67,10 @@ class Scenario:
         yellow: Yellow's type.
         red: Red's type.
         levels: ``(yellow_level, red_level)``.
-        steps: Episode length in discrete steps.
-        same_goal: Whether both robots have the same physical goal.
+        steps: Episode length in discrete steps (with ``until_done``, the most it may run).
+        until_done: The episode ends as soon as both robots' goals are met (`goals_met`).
+        arrangements: ``((yellow level, layout), ...)``: where a scenario starts from another arrangement
+            at some level of yellow (the paper's S52 at level 1); `with_levels` picks it.
     """
 
     number: int
@@ -78,6 +80,8 @@ class Scenario:
     red: AgentType
     levels: tuple[int, int] = DEFAULT_LEVELS
     steps: int = DEFAULT_STEPS
+    until_done: bool = False
+    arrangements: tuple[tuple[int, Layout], ...] = ()
 
     @property
     def same_goal(self) -> bool:
@@ -87,34 +91,50 @@ class Scenario:
         levels = (self.levels[0] if yellow is None else yellow, self.levels[1] if red is None else red)
         for who, lv in zip(("yellow", "red"), levels):
             check_level(lv, f"{who} level")
-        return replace(self, levels=levels)
+        layout = dict(self.arrangements).get(levels[0], self.layout)
+        return replace(self, levels=levels, layout=layout)
+
+    def goals_met(self, cells: tuple[int, ...]) -> bool:
+        """Whether both robots' physical goals are met in the state ``cells``."""
+        state = np.asarray(cells, dtype=np.int64)[None]
+        return all(bool(t.goal.met(self.layout, state, k)[0]) for k, t in enumerate((self.yellow, self.red)))
 
     def describe(self) -> str:
         return (f"#{self.number:02d} yellow: {self.yellow.social.value:<11} {self.yellow.goal.label:<24}"
                 f" red: {self.red.social.value:<11} {self.red.goal.label:<24} levels {self.levels}")
 
 
+PAPER_DATA = resources.files("socialmdp.scenarios") / "data" / "paper"
+
+
+def arrangement(name: str) -> Layout:
+    """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout."""
+    path = PAPER_DATA / "arrangements" / f"{name}.txt"
+    if not path.is_file():
+        raise ValueError(f"no arrangement {name!r} of the paper's scenarios")
+    return parse_layout(path.read_text(), name=name)
+
+
 def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
-    """The 72 scenarios, in the paper's order, on ``layout`` (default: the default layout)."""
-    layout = builtin_layout("default") if layout is None else layout
-    text = (resources.files("socialmdp.scenarios") / "data" / "scenarios_72.csv").read_text()
+    """The 72 scenarios, in the paper's order, each on its own arrangement (or all on ``layout``), both
+    robots at level 2, each run until its goals are met (at most `PAPER_STEP_CAP` steps)."""
     out = []
-    for row in csv.DictReader(text.splitlines()):
+    for row in csv.DictReader((PAPER_DATA / "scenarios_72.csv").read_text().splitlines()):
         n = int(row["scenario"])
-        if row["physical_goals"] == "same":
-            gy = gr = SAME_GOAL
+        yellow = AgentType(PhysicalGoal.of_landmark(row["yellow_landmark"]), SocialGoal.parse(row["yellow_social"]))
+        red = AgentType(PhysicalGoal.of_landmark(row["red_landmark"]), SocialGoal.parse(row["red_social"]))
+        if layout is None:
+            stem = Path(row["arrangement"]).stem
+            here = arrangement(stem)
+            levels = tuple((lv, arrangement(f"{stem}_level{lv}")) for lv in (1,)
+                           if (PAPER_DATA / "arrangements" / f"{stem}_level{lv}.txt").is_file())
+            arrangements = levels + ((DEFAULT_LEVELS[0], here),) if levels else ()
         else:
-            ly = row["yellow_landmark"] or BLANK_LANDMARKS[0]
-            lr = row["red_landmark"] or BLANK_LANDMARKS[1]
-            gy = PhysicalGoal(ly, DIFFERENT_OBJECTS[0])
-            gr = PhysicalGoal(lr, DIFFERENT_OBJECTS[1])
-        yellow = AgentType(gy, SocialGoal.parse(row["yellow_social"]))
-        red = AgentType(gr, SocialGoal.parse(row["red_social"]))
+            here, arrangements = layout, ()
         for t in (yellow, red):
-            t.goal.validate(layout)
-        levels = (check_level(int(row["yellow_level"]), f"scenario {n} yellow_level"),
-                  check_level(int(row["red_level"]), f"scenario {n} red_level"))
-        out.append(Scenario(n, f"scenario {n:02d}", layout, yellow, red, levels))
+            t.goal.validate(here)
+        out.append(Scenario(n, f"scenario {n:02d}", here, yellow, red, DEFAULT_LEVELS, PAPER_STEP_CAP,
+                            until_done=True, arrangements=arrangements))
     return out
 
 
@@ -136,7 +156,7 @@ def _field(table: dict, key: str, kind: type, where: str, default=None):
     return value
 
 
-FILE_FIELDS = ("name", "layout", "steps", "yellow", "red")
+FILE_FIELDS = ("name", "layout", "steps", "until_done", "yellow", "red")
 """Top-level fields of a scenario file."""
 AGENT_FIELDS = ("goal", "social", "level")
 """Fields of a scenario file's ``[yellow]`` and ``[red]`` tables."""
@@ -154,11 +174,11 @@ def _refuse_unknown(table: dict, known: tuple[str, ...], where: str) -> None:
 def unreachable_goals(scenario: Scenario) -> list[str]:
     """What the robots cannot achieve from the start, one line each (empty when every goal is reachable).
 
-    An object goal is unreachable when no robot can push the object onto the landmark
+    An object goal is unreachable when no robot can push one of its objects beside the landmark
     (`socialmdp.world.pushing.pushable_cells`); a reach goal when no floor path joins the robot and the
     landmark. The planner would then no-op the whole episode without a word, so the CLI warns at start.
     """
-    from socialmdp.world.grid import UNREACHABLE, distance_matrix
+    from socialmdp.world.grid import UNREACHABLE, distance_to_adjacent
     from socialmdp.world.pushing import pushable_cells
 
     layout = scenario.layout
@@ -166,12 +186,14 @@ def unreachable_goals(scenario: Scenario) -> list[str]:
     for k, (who, kind) in enumerate(zip(("yellow", "red"), (scenario.yellow, scenario.red))):
         goal = kind.goal
         target = layout.landmark_cell(goal.landmark)
-        if goal.obj is None:
-            if distance_matrix(layout)[layout.agent_cells[k], target] >= UNREACHABLE:
+        beside = list(layout.beside(target))
+        if not goal.objects:
+            if distance_to_adjacent(layout)[layout.agent_cells[k], target] >= UNREACHABLE:
                 out.append(f"{who}'s goal {goal.label!r} cannot be reached: no path to the {goal.landmark}")
-        elif not pushable_cells(layout, layout.object_index(goal.obj))[target]:
-            out.append(f"{who}'s goal {goal.label!r} cannot be reached: no robot can push the {goal.obj} "
-                       f"onto the {goal.landmark} in layout {layout.name!r}")
+        for o in goal.objects:
+            if not pushable_cells(layout, layout.object_index(o))[beside].any():
+                out.append(f"{who}'s goal {goal.label!r} cannot be reached: no robot can push the {o} "
+                           f"beside the {goal.landmark} in layout {layout.name!r}")
     return out
 
 
@@ -181,10 +203,11 @@ def load_scenario_file(path: str | Path) -> Scenario:
     Format::
 
         name = "help at the tree"
-        layout = "default"            # a built-in layout name, or a map file relative to this file
-        steps = 30
+        layout = "S35"                # a paper arrangement (S1..S72), a built-in layout, or a map file
+        steps = 75
+        until_done = true             # end as soon as both goals are met (default false: run every step)
         [yellow]
-        goal = "axe->tree"            # "object->landmark" or "reach->landmark"
+        goal = "tree"                 # a landmark's goal, "object->landmark" or "reach->landmark"
         social = "cooperation"        # neutral, cooperation, conflict, competition, coercion, exchange
         level = 2
         [red]
@@ -208,10 +231,11 @@ def load_scenario_file(path: str | Path) -> Scenario:
     layout_ref = _field(data, "layout", str, where, "default")
     map_path = path.parent / layout_ref
     try:
-        layout = load_layout(map_path) if map_path.suffix == ".txt" else builtin_layout(layout_ref)
+        layout = load_layout(map_path) if map_path.suffix == ".txt" else _named_layout(layout_ref)
     except ValueError as e:
         raise ValueError(f"{where}: field 'layout' = {layout_ref!r}: {e}") from None
     steps = _field(data, "steps", int, where, DEFAULT_STEPS)
+    until_done = _field(data, "until_done", bool, where, False)
     if steps < 1:
         raise ValueError(f"{where}: field 'steps' must be >= 1, got {steps}")
     types, levels = [], []
@@ -235,4 +259,14 @@ def load_scenario_file(path: str | Path) -> Scenario:
         types.append(AgentType(goal, social))
         levels.append(level)
     name = _field(data, "name", str, where, path.stem)
-    return Scenario(0, name, layout, types[0], types[1], (levels[0], levels[1]), steps)
+    return Scenario(0, name, layout, types[0], types[1], (levels[0], levels[1]), steps, until_done)
+
+
+def _named_layout(name: str) -> Layout:
+    """A built-in layout or one of the paper's arrangements, by name."""
+    if (PAPER_DATA / "arrangements" / f"{name}.txt").is_file():
+        return arrangement(name)
+    try:
+        return builtin_layout(name)
+    except ValueError as e:
+        raise ValueError(f"{e}, nor a paper arrangement (S1 .. S72)") from None

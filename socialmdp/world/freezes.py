@@ -75,16 +75,18 @@ def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: t
     objects absent (walls also on the ``blocked`` cells)? The agent's near-tie rule asks this; the freeze
     conditions ask `goal_completable`, which keeps the other objects in the way."""
     layout = layout.with_walls(blocked) if blocked else layout
-    obj = None if goal.obj is None else int(cells[2 + layout.object_index(goal.obj)])
-    return reaches_alone(layout, int(robot_cell), obj, layout.landmark_cell(goal.landmark))
+    target = layout.landmark_cell(goal.landmark)
+    return all(reaches_alone(layout, int(robot_cell), None if part.obj is None else
+                             int(cells[2 + layout.object_index(part.obj)]), target)
+               for part in goal.parts if not goal_met(layout, part, robot_cell, cells))
 
 
 def goal_met(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
-    """Condition 3's opposite: ``goal``'s object is on its landmark (a "reach" goal: the robot is on it)."""
-    target = layout.landmark_cell(goal.landmark)
-    if goal.obj is None:
-        return int(robot_cell) == target
-    return int(cells[2 + layout.object_index(goal.obj)]) == target
+    """Condition 3's opposite: ``goal``'s objects are beside its landmark (a "reach" goal: the robot is)."""
+    beside = layout.beside(layout.landmark_cell(goal.landmark))
+    if not goal.objects:
+        return int(robot_cell) in beside
+    return all(int(cells[2 + layout.object_index(o)]) in beside for o in goal.objects)
 
 
 @lru_cache(maxsize=4096)
@@ -93,9 +95,11 @@ def goal_completable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells:
     """Condition 4: can a lone robot at ``robot_cell`` still complete ``goal`` from state ``cells``, pushing
     the other objects from where they lie (walls also on the ``blocked`` cells)? Undecided counts as yes."""
     layout = layout.with_walls(blocked) if blocked else layout
-    obj = None if goal.obj is None else layout.object_index(goal.obj)
     objects = tuple(int(c) for c in cells[2:])
-    return lone_reach(layout, int(robot_cell), objects, obj, layout.landmark_cell(goal.landmark)) is not False
+    target = layout.landmark_cell(goal.landmark)
+    return all(lone_reach(layout, int(robot_cell), objects,
+                          None if part.obj is None else layout.object_index(part.obj), target) is not False
+               for part in goal.parts if not goal_met(layout, part, robot_cell, cells))
 
 
 def frozen_steps(layout: Layout, states: np.ndarray, actions: np.ndarray,

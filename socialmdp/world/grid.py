@@ -30,18 +30,19 @@ def action_index(name: str) -> int:
 
 @lru_cache(maxsize=64)
 def neighbour_table(layout: Layout) -> np.ndarray:
-    """Int array ``[n_cells, N_ACTIONS]``: the cell each action leads to, -1 off the grid or into a wall.
+    """Int array ``[n_cells, N_ACTIONS]``: the cell each action leads to, -1 off the grid or into a
+    blocked cell (a wall or a landmark, `Layout.blocked_mask`).
 
-    ``NOOP`` maps a floor cell to itself. Wall cells map everything to -1.
+    ``NOOP`` maps a free cell to itself. Blocked cells map everything to -1.
     """
     rows, cols = np.divmod(np.arange(layout.n_cells), layout.width)
     r = rows[:, None] + ACTION_DELTAS[None, :, 0]
     c = cols[:, None] + ACTION_DELTAS[None, :, 1]
     inside = (r >= 0) & (r < layout.height) & (c >= 0) & (c < layout.width)
     target = np.where(inside, r * layout.width + c, -1)
-    walls = layout.wall_mask
-    target = np.where(inside & ~walls[np.clip(target, 0, None)], target, -1)
-    target[walls] = -1
+    blocked = layout.blocked_mask
+    target = np.where(inside & ~blocked[np.clip(target, 0, None)], target, -1)
+    target[blocked] = -1
     target.setflags(write=False)
     return target
 
@@ -66,14 +67,29 @@ def distance_matrix(layout: Layout) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-def distance_to_adjacent(layout: Layout) -> np.ndarray:
-    """Int array ``[n_cells, n_cells]``: ``D_adj[a, o]`` = steps for a robot at ``a`` to stand next to ``o``.
+def free_neighbours(layout: Layout) -> np.ndarray:
+    """Int array ``[n_cells, 4]``: each cell's free neighbours (up, down, left, right), -1 off the grid or
+    blocked; unlike `neighbour_table` also for a blocked cell (a landmark's neighbours)."""
+    rows, cols = np.divmod(np.arange(layout.n_cells), layout.width)
+    r = rows[:, None] + ACTION_DELTAS[None, 1:, 0]
+    c = cols[:, None] + ACTION_DELTAS[None, 1:, 1]
+    inside = (r >= 0) & (r < layout.height) & (c >= 0) & (c < layout.width)
+    target = np.where(inside, r * layout.width + c, 0)
+    out = np.where(inside & ~layout.blocked_mask[target], target, -1)
+    out.setflags(write=False)
+    return out
 
-    ``D_adj[a, o] = min over floor neighbours n of o of D[a, n]``; 0 when ``a`` already
-    neighbours ``o``. This is the agent-to-object part of the agent-centric goal distance.
+
+@lru_cache(maxsize=64)
+def distance_to_adjacent(layout: Layout) -> np.ndarray:
+    """Int array ``[n_cells, n_cells]``: ``D_adj[a, o]`` = steps from ``a`` to a cell next to ``o``.
+
+    ``D_adj[a, o] = min over free neighbours n of o of D[a, n]``; 0 when ``a`` already neighbours ``o``.
+    ``o`` may be blocked itself: ``D_adj[o, L]`` with L a landmark's cell is the object's way to where
+    it is delivered, ``D_adj[a, o]`` the agent-to-object part of the agent-centric goal distance.
     """
     d = distance_matrix(layout)
-    nb = neighbour_table(layout)[:, 1:]                      # [o, 4]
+    nb = free_neighbours(layout)                             # [o, 4]
     cand = np.where(nb[None, :, :] >= 0, d[:, np.clip(nb, 0, None)], UNREACHABLE)  # [a, o, 4]
     out = cand.min(axis=2)
     out.setflags(write=False)

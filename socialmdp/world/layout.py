@@ -7,9 +7,11 @@ A map is a rectangle of one-character cells, one text row per grid row (row 0 at
     A  axe                L  log               B  water bucket
     C  construction site  T  tree
 
-Landmarks are floor cells that robots and objects may enter; robots and objects start on
-floor cells. Each entity appears at most once; both robots, at least one object and at
-least one landmark are required. Lines starting with ``;`` are comments.
+Walls (``#``: walls, or the paper's cones) and landmarks are impassable: no robot or object ever
+enters them, as in the paper's videos. An object is delivered to a landmark when it stands on a
+cell next to it (`Layout.beside`). Robots and objects start on floor cells. Each entity appears at
+most once; both robots, at least one object and at least one landmark are required. Maps may have
+any size. Lines starting with ``;`` are comments.
 
 Cells are indexed row-major, ``cell = row * width + col``, everywhere in the package.
 """
@@ -24,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from socialmdp.world.grid import free_neighbours
 from socialmdp.world.pushing import pushable_cells
 
 AGENTS = ("yellow", "red")
@@ -35,6 +38,9 @@ FLOOR, WALL = ".", "#"
 # Canonical orders, so that state vectors and goal lists do not depend on map reading order.
 OBJECT_ORDER = ("axe", "log", "bucket")
 LANDMARK_ORDER = ("construction_site", "tree")
+LANDMARK_OBJECTS: dict[str, tuple[str, ...]] = {"construction_site": ("axe", "log"), "tree": ("bucket",)}
+"""What each landmark wants, as the paper's videos show it: the construction site the axe and the log,
+the tree the water bucket. A physical goal named by a landmark is its objects delivered beside it."""
 
 
 @dataclass(frozen=True)
@@ -78,8 +84,28 @@ class Layout:
 
     @cached_property
     def wall_mask(self) -> np.ndarray:
-        """Bool array ``[n_cells]``, True on walls."""
+        """Bool array ``[n_cells]``, True on walls (``#``: what a scene draws as a wall or a cone)."""
         return np.array(self.walls, dtype=bool)
+
+    @cached_property
+    def blocked_mask(self) -> np.ndarray:
+        """Bool array ``[n_cells]``, True where nothing may stand: walls and landmark cells."""
+        mask = self.wall_mask.copy()
+        mask[list(self.landmark_cells)] = True
+        mask.setflags(write=False)
+        return mask
+
+    def beside(self, cell: int) -> tuple[int, ...]:
+        """The free cells (not blocked) next to ``cell``: where an object stands delivered when ``cell`` is
+        a landmark's."""
+        return tuple(int(n) for n in free_neighbours(self)[int(cell)] if n >= 0)
+
+    def landmark_beside(self, cell: int) -> str | None:
+        """The landmark that ``cell`` stands next to (the first in `LANDMARK_ORDER`), or None."""
+        for name, lm in zip(self.landmarks, self.landmark_cells):
+            if int(cell) in self.beside(lm):
+                return name
+        return None
 
     def with_walls(self, cells: Iterable[int]) -> Layout:
         """The same layout with walls also on ``cells`` (e.g. where something stands that a lone robot's
@@ -181,9 +207,10 @@ def parse_layout(text: str, name: str = "layout") -> Layout:
 
 
 def _check_landmarks_reachable(layout: Layout) -> None:
-    """Every landmark must be a cell onto which some object can be pushed by some robot."""
+    """Every landmark must have a cell beside it onto which some object can be pushed by some robot."""
     for lm, cell in zip(layout.landmarks, layout.landmark_cells):
-        if not any(pushable_cells(layout, i)[cell] for i in range(len(layout.objects))):
+        beside = list(layout.beside(cell))
+        if not any(pushable_cells(layout, i)[beside].any() for i in range(len(layout.objects))):
             r, c = layout.rowcol(cell)
             sym = _symbol_of(LANDMARK_SYMBOLS, lm)
             raise ValueError(
@@ -210,5 +237,6 @@ def builtin_layout(name: str = "default") -> Layout:
 
 
 def default_layout() -> Layout:
-    """The paper's 10x10 world, arranged so that exchange pays off (see layouts/default.txt)."""
+    """The project's first 10x10 layout (layouts/default.txt), for work off the paper's arrangements; the
+    paper's 72 each start from their own 11x11 arrangement (`socialmdp.scenarios.arrangement`)."""
     return builtin_layout("default")

@@ -17,7 +17,6 @@ import numpy as np
 from socialmdp.world.grid import (
     N_ACTIONS,
     UNREACHABLE,
-    distance_matrix,
     distance_to_adjacent,
     neighbour_table,
 )
@@ -31,7 +30,7 @@ def push_transitions(layout: Layout) -> np.ndarray:
     """Int array ``[n_cells**2, N_ACTIONS]``: next (robot, object) state index for each action.
 
     Same rules as the joint transition with the other robot and other objects absent.
-    States with the robot or the object on a wall, or both on one cell, map to themselves.
+    States with the robot or the object on a blocked cell, or both on one cell, map to themselves.
     """
     nc = layout.n_cells
     nb = neighbour_table(layout)
@@ -45,7 +44,7 @@ def push_transitions(layout: Layout) -> np.ndarray:
         new_r = np.where(ok, t, robot)
         new_o = np.where(ok & push, b, obj)
         out[:, a] = new_r * nc + new_o
-    bad = layout.wall_mask[robot] | layout.wall_mask[obj] | (robot == obj)
+    bad = layout.blocked_mask[robot] | layout.blocked_mask[obj] | (robot == obj)
     out[bad] = np.arange(nc * nc)[bad, None]
     out.setflags(write=False)
     return out
@@ -86,17 +85,23 @@ def object_reach(layout: Layout, robot: int, obj: int) -> np.ndarray:
     return out
 
 
+def arrival_cells(layout: Layout, target: int) -> np.ndarray:
+    """Int array of the cells where something has arrived at ``target`` (a landmark's cell): the free
+    cells beside it, since a landmark itself is never entered."""
+    return np.array(layout.beside(target), dtype=np.int64)
+
+
 def reaches_alone(layout: Layout, robot: int, obj: int | None, target: int) -> bool:
-    """Can a lone robot at ``robot`` bring the object at cell ``obj`` onto ``target`` (``obj=None``: walk
-    onto it), the other objects absent?"""
+    """Can a lone robot at ``robot`` bring the object at cell ``obj`` beside ``target`` (``obj=None``: walk
+    there), the other objects absent?"""
     if obj is None:
-        return bool(distance_matrix(layout)[robot, target] < UNREACHABLE)
-    return bool(object_reach(layout, robot, obj)[target])
+        return bool(distance_to_adjacent(layout)[robot, target] < UNREACHABLE)
+    return bool(object_reach(layout, robot, obj)[arrival_cells(layout, target)].any())
 
 
 def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
                budget: int = 50_000) -> bool | None:
-    """Can a lone robot bring object ``obj`` onto ``target`` (or, with ``obj=None``, walk onto it), pushing
+    """Can a lone robot bring object ``obj`` beside ``target`` (or, with ``obj=None``, walk there), pushing
     the other objects from where they lie?
 
     The question `reachable_states` answers with the other objects absent, asked with them present. Other
@@ -111,14 +116,14 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
         robot: The robot's cell.
         objects: Every object's cell, in layout order.
         obj: Index into ``objects`` of the object to deliver, or None for the robot itself.
-        target: The cell to bring it onto.
+        target: The landmark cell to bring it beside.
         budget: States the search may expand before it gives up.
 
     Returns:
         True or False when settled; None when the search passed ``budget`` states undecided.
     """
     moving = None if obj is None else objects[obj]
-    if (robot if obj is None else moving) == target:
+    if (robot if obj is None else moving) in layout.beside(target):
         return True
     if not reaches_alone(layout, robot, moving, target):
         return False
@@ -132,13 +137,13 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
             budget: int) -> bool | None:
     """`lone_reach`'s best-first search once the cheap checks leave the question open."""
     nb = neighbour_table(layout)
-    D = distance_matrix(layout)
     adjacent = distance_to_adjacent(layout)
+    arrived = set(layout.beside(target))
 
     def h(state: tuple[int, ...]) -> int:
         if obj is None:
-            return int(D[state[0], target])
-        return int(D[state[1 + obj], target] + adjacent[state[0], state[1 + obj]])
+            return int(adjacent[state[0], target])
+        return int(adjacent[state[1 + obj], target] + adjacent[state[0], state[1 + obj]])
 
     start = (robot, *objects)
     seen = {start}
@@ -146,7 +151,7 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
     count = 0
     while heap:
         _, _, state = heapq.heappop(heap)
-        if (state[0] if obj is None else state[1 + obj]) == target:
+        if (state[0] if obj is None else state[1 + obj]) in arrived:
             return True
         count += 1
         if count > budget:
@@ -173,7 +178,8 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
 @lru_cache(maxsize=256)
 def delivery_steps(layout: Layout, target: int) -> np.ndarray:
     """Int array ``[n_cells, n_cells]`` (robot, object): the fewest steps in which a lone robot brings the
-    object onto ``target`` and stands beside it, moves and pushes alike; `UNREACHABLE` where it never can
+    object beside ``target`` (a landmark's cell) and stands beside the object, moves and pushes alike;
+    `UNREACHABLE` where it never can
     (an object in a corner, say).
 
     Breadth-first search backwards from the delivered states on `push_transitions`. Where the object can
@@ -184,8 +190,8 @@ def delivery_steps(layout: Layout, target: int) -> np.ndarray:
     nc = layout.n_cells
     trans = push_transitions(layout)
     robot, obj = np.divmod(np.arange(nc * nc), nc)
-    beside = neighbour_table(layout)[target, 1:]
-    done = (obj == target) & np.isin(robot, beside[beside >= 0]) & ~layout.wall_mask[robot]
+    done = (np.isin(obj, arrival_cells(layout, target)) & (distance_to_adjacent(layout)[robot, obj] == 0)
+            & ~layout.blocked_mask[robot] & (robot != obj))
     dist = np.where(done, 0, UNREACHABLE).astype(np.int64)
     while True:
         nxt = np.minimum(dist, dist[trans[:, 1:]].min(axis=1) + 1)
