@@ -122,6 +122,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_evaluate_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)
+    from socialmdp.inference.paper_videos_cli import add_compare_parser
+    add_compare_parser(sub)
     return parser
 
 

@@ -345,6 +345,9 @@ def add_planner_flags(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--object-distance", choices=("free", "pushed"), default=planner.params.object_distance,
                    help="d of an object goal: steps to its side plus its free distance (default), or the "
                         "lone robot's pushing steps")
+    g.add_argument("--distance", choices=("agent", "object"), default=planner.params.distance,
+                   help="what d of an object goal measures: the robot's walk to it plus its way (agent), "
+                        "or its way to the landmark alone (object)")
     g.add_argument("--social-weight", type=_social_weight, default=planner.params.social_weight, metavar="K",
                    help="coefficient of the social term in every reward (paper: 1)")
     g.add_argument("--delta", type=_delta, default=planner.params.delta, metavar="D|layout",
@@ -480,7 +483,8 @@ def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
     """The `PlannerConfig` of flags added by `add_planner_flags`."""
     params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
                           delta=args.delta, delivered=args.delivered,
-                          object_distance=args.object_distance, social_weight=args.social_weight)
+                          object_distance=args.object_distance, social_weight=args.social_weight,
+                          distance=args.distance)
     return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
                          state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
                          leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,

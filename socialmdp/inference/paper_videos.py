@@ -1,0 +1,235 @@
+"""The project's runs held against the paper's published trajectories (its site's videos, read frame by frame).
+
+The paper's trajectories of the odd-numbered scenarios ship as ``scenarios/data/paper/trajectories_odd.json``
+(``{"S35level2": {"steps": [{"yellow": [r, c], "red": ..., "axe": ..., "log": ..., "bucket": ...}, ...]}}``,
+step 0 the arrangement); the even half is held back by the project's owners. Per run, measured the same way
+on both sides:
+
+- **outcome**: for each object, the landmark it ends beside, or none;
+- **labour**: for each robot, the set of objects it pushed at least once (a push: the object moves by one cell
+  and the robot steps into the cell it left);
+- **steps**: how many steps the episode took.
+
+Over a set of scenarios, **identical groups**: pairs of scenarios whose trajectories are identical, here and
+in the paper; recall and precision of our pairs against the paper's (over the scenarios both sides have).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from itertools import combinations
+
+from socialmdp.scenarios import PAPER_DATA
+from socialmdp.world.layout import AGENTS, OBJECT_ORDER, Layout
+
+Cell = tuple[int, int]
+State = dict[str, Cell]
+"""One discrete state: every entity's ``(row, column)``."""
+
+
+@lru_cache(maxsize=1)
+def paper_trajectories() -> dict[str, list[State]]:
+    """The paper's published trajectories, ``{"S35level2": [state, ...]}`` (the odd-numbered scenarios)."""
+    raw = json.loads((PAPER_DATA / "trajectories_odd.json").read_text())
+    return {key: [{name: (int(rc[0]), int(rc[1])) for name, rc in step.items()} for step in run["steps"]]
+            for key, run in raw.items()}
+
+
+def run_key(scenario: int, yellow_level: int) -> str:
+    """The site's name of a video: ``S{N}level{L}``, L yellow's level."""
+    return f"S{scenario}level{yellow_level}"
+
+
+def states_of(layout: Layout, cells: Sequence[Sequence[int]]) -> list[State]:
+    """Our states (each ``(yellow, red, *objects)`` as cells, in the layout's entity order) as `State`s."""
+    return [{name: layout.rowcol(c) for name, c in zip(layout.entity_names, state, strict=True)}
+            for state in cells]
+
+
+def outcome(layout: Layout, states: Sequence[State]) -> dict[str, str | None]:
+    """For each object, the landmark its last cell stands beside (None: beside none)."""
+    last = states[-1]
+    return {o: layout.landmark_beside(layout.cell(*last[o])) for o in OBJECT_ORDER if o in last}
+
+
+def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
+    """For each robot, the objects it pushed at least once (moved into the cell the object left, the object
+    one cell on)."""
+    pushed: dict[str, set[str]] = {a: set() for a in AGENTS}
+    objects = [o for o in OBJECT_ORDER if o in states[0]]
+    for before, after in zip(states, states[1:]):
+        for o in objects:
+            if before[o] == after[o]:
+                continue
+            for a in AGENTS:
+                if after[a] == before[o] and before[a] != after[a]:
+                    pushed[a].add(o)
+    return {a: frozenset(v) for a, v in pushed.items()}
+
+
+@dataclass(frozen=True)
+class RunComparison:
+    """One run of ours beside the paper's run of the same scenario and yellow level.
+
+    Attributes:
+        key: ``S{N}level{L}``.
+        outcome: Ours, `outcome`.
+        paper_outcome: The paper's.
+        labour: Ours, `labour`.
+        paper_labour: The paper's.
+        steps: Our steps.
+        paper_steps: The paper's.
+    """
+
+    key: str
+    outcome: Mapping[str, str | None]
+    paper_outcome: Mapping[str, str | None]
+    labour: Mapping[str, frozenset[str]]
+    paper_labour: Mapping[str, frozenset[str]]
+    steps: int
+    paper_steps: int
+
+    @property
+    def same_outcome(self) -> bool:
+        return dict(self.outcome) == dict(self.paper_outcome)
+
+    @property
+    def same_labour(self) -> bool:
+        return dict(self.labour) == dict(self.paper_labour)
+
+    def row(self) -> dict[str, object]:
+        """A CSV row."""
+        def text(d: Mapping) -> str:
+            return "; ".join(f"{k}:{'+'.join(sorted(v)) if isinstance(v, frozenset) else v}" for k, v in d.items())
+        return {"run": self.key, "same_outcome": int(self.same_outcome), "same_labour": int(self.same_labour),
+                "steps": self.steps, "paper_steps": self.paper_steps, "outcome": text(self.outcome),
+                "paper_outcome": text(self.paper_outcome), "labour": text(self.labour),
+                "paper_labour": text(self.paper_labour)}
+
+
+def compare_run(key: str, layout: Layout, ours: Sequence[State],
+                paper: Sequence[State] | None = None) -> RunComparison:
+    """Our states of run ``key`` beside the paper's (default: its published trajectory of ``key``), measured
+    on ``layout``, the arrangement both start from."""
+    paper = paper_trajectories()[key] if paper is None else paper
+    if ours[0] != paper[0]:
+        raise ValueError(f"{key}: our run starts from {ours[0]}, the paper's from {paper[0]}")
+    return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
+                         len(ours) - 1, len(paper) - 1)
+
+
+def identical_pairs(runs: Mapping[int, Sequence[State]]) -> set[tuple[int, int]]:
+    """Pairs ``(a, b)``, a < b, of scenarios whose trajectories are identical state for state."""
+    frozen = {n: tuple(tuple(sorted(s.items())) for s in states) for n, states in runs.items()}
+    return {(a, b) for a, b in combinations(sorted(frozen), 2) if frozen[a] == frozen[b]}
+
+
+def pair_agreement(ours: set[tuple[int, int]], paper: set[tuple[int, int]]) -> tuple[float, float]:
+    """``(recall, precision)`` of our identical pairs against the paper's (1.0 where a side has none)."""
+    hit = len(ours & paper)
+    return (hit / len(paper) if paper else 1.0, hit / len(ours) if ours else 1.0)
+
+
+# ----- running the 72 beside the paper ------------------------------------------------------------------
+def _run_one(job: tuple[int, int, dict]) -> tuple[str, list[list[int]]]:
+    """Worker: scenario ``n`` with yellow at ``level`` under the settings ``record``; our states as cells."""
+    from socialmdp.scenarios import paper_scenario
+    from socialmdp.settings import Settings
+    from socialmdp.simulate import run_discrete
+
+    n, level, record = job
+    scenario = paper_scenario(n).with_levels(yellow=level)
+    trajectory = run_discrete(scenario, Settings.from_record(record))
+    cells = [list(step.cells) for step in trajectory.steps] + [list(trajectory.final_cells)]
+    return run_key(n, level), cells
+
+
+def run_paper_scenarios(numbers: Sequence[int], levels: Sequence[int], settings, out, workers: int = 1,
+                        progress=None) -> dict[str, list[list[int]]]:
+    """Our discrete runs of the paper's scenarios ``numbers`` at each yellow level in ``levels``, kept as
+    ``out/S{N}level{L}.json`` (``{"settings": ..., "cells": [...]}``) so that an interrupted set resumes:
+    a run whose file holds the same settings is not run again.
+
+    Returns:
+        ``{"S{N}level{L}": cells}``, every state as ``(yellow, red, *objects)`` cells.
+    """
+    from concurrent.futures import ProcessPoolExecutor
+
+    from socialmdp.atomic import write_json_atomic
+
+    out.mkdir(parents=True, exist_ok=True)
+    record = settings.record()
+    done: dict[str, list[list[int]]] = {}
+    jobs = []
+    for n in numbers:
+        for level in levels:
+            path = out / f"{run_key(n, level)}.json"
+            if path.is_file():
+                kept = json.loads(path.read_text())
+                if kept.get("settings") == json.loads(json.dumps(record)):
+                    done[run_key(n, level)] = kept["cells"]
+                    continue
+            jobs.append((n, level, record))
+    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+        for i, (key, cells) in enumerate(pool.map(_run_one, jobs)):
+            write_json_atomic(out / f"{key}.json", {"settings": record, "cells": cells})
+            done[key] = cells
+            if progress is not None:
+                progress(f"[{i + 1}/{len(jobs)}] {key}: {len(cells) - 1} steps")
+    return done
+
+
+@dataclass(frozen=True)
+class PaperComparison:
+    """Every compared run of one yellow level, and the identical groups.
+
+    Attributes:
+        level: Yellow's level.
+        runs: One `RunComparison` per scenario the paper published.
+        recall: Of the paper's identical pairs (among these scenarios), the share identical here too.
+        precision: Of our identical pairs, the share identical in the paper too.
+        distinct: Our distinct trajectories among these scenarios.
+        paper_distinct: The paper's.
+    """
+
+    level: int
+    runs: tuple[RunComparison, ...]
+    recall: float
+    precision: float
+    distinct: int
+    paper_distinct: int
+
+    def summary(self) -> dict[str, object]:
+        n = len(self.runs)
+        steps = sorted(r.steps for r in self.runs)
+        return {"level": self.level, "runs": n,
+                "outcome": sum(r.same_outcome for r in self.runs), "labour": sum(r.same_labour for r in self.runs),
+                "pairs_recall": round(self.recall, 3), "pairs_precision": round(self.precision, 3),
+                "distinct": self.distinct, "paper_distinct": self.paper_distinct,
+                "median_steps": steps[n // 2] if n else 0,
+                "median_paper_steps": sorted(r.paper_steps for r in self.runs)[n // 2] if n else 0}
+
+
+def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
+    """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every published run of it."""
+    from socialmdp.scenarios import paper_scenario
+
+    paper = paper_trajectories()
+    runs, mine, theirs = [], {}, {}
+    for key in sorted(paper, key=lambda k: int(k[1:].split("level")[0])):
+        n, lv = (int(x) for x in key[1:].split("level"))
+        if lv != level or key not in ours:
+            continue
+        layout = paper_scenario(n).with_levels(yellow=level).layout
+        states = states_of(layout, ours[key])
+        runs.append(compare_run(key, layout, states))
+        mine[n], theirs[n] = states, paper[key]
+    recall, precision = pair_agreement(identical_pairs(mine), identical_pairs(theirs))
+
+    def distinct(runs_: Mapping[int, Sequence[State]]) -> int:
+        return len({tuple(tuple(sorted(s.items())) for s in v) for v in runs_.values()})
+
+    return PaperComparison(level, tuple(runs), recall, precision, distinct(mine), distinct(theirs))

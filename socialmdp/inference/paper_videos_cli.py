@@ -1,0 +1,52 @@
+"""``socialmdp compare-paper``: the paper's scenarios run here and held against its published trajectories."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from socialmdp.inference.paper_videos import compare_level, paper_trajectories, run_paper_scenarios
+
+
+def _numbers(text: str) -> list[int]:
+    published = sorted({int(k[1:].split("level")[0]) for k in paper_trajectories()})
+    if text == "published":
+        return published
+    out: list[int] = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        lo, hi = int(a), int(b or a)
+        if not 1 <= lo <= hi <= 72:
+            raise argparse.ArgumentTypeError(f"scenarios {part!r}: need numbers 1-72, low before high")
+        out.extend(range(lo, hi + 1))
+    return out
+
+
+def add_compare_parser(sub: argparse._SubParsersAction) -> None:
+    from socialmdp.settings import add_settings_flags
+
+    p = sub.add_parser("compare-paper", help="run the paper's scenarios and compare them with its videos")
+    p.add_argument("--scenarios", type=_numbers, default="published",
+                   help="'published' (default: the odd-numbered half the paper's trajectories cover) or 1-72")
+    p.add_argument("--levels", default="2", help="yellow's levels, e.g. 1,2 (default 2)")
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--out", type=Path, default=Path("renders/compare_paper"))
+    add_settings_flags(p)
+    p.set_defaults(func=cmd_compare)
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from socialmdp.inference.signatures_cli import write_csv
+    from socialmdp.settings import settings_from_args
+
+    numbers = args.scenarios if isinstance(args.scenarios, list) else _numbers(args.scenarios)
+    levels = [int(x) for x in str(args.levels).split(",")]
+    settings = settings_from_args(args)
+    ours = run_paper_scenarios(numbers, levels, settings, args.out / "runs", args.workers,
+                               progress=lambda m: print(m, file=sys.stderr, flush=True))
+    for level in levels:
+        result = compare_level(level, ours)
+        write_csv(args.out / f"level{level}.csv", [r.row() for r in result.runs])
+        print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
+    return 0
