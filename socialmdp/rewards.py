@@ -74,14 +74,15 @@ class PhysicalGoal:
     The paper's goals are named by a landmark, which names its objects (`LANDMARK_OBJECTS`: the tree
     the water bucket, the construction site the axe and the log): `PhysicalGoal.of_landmark`. A goal of
     one object, ``"axe->tree"``, and a reach goal, ``"reach->tree"``, stay possible in scenario files.
-    ``objects`` is kept in `OBJECT_ORDER`; a single name is accepted for one object.
+    ``objects`` is kept in `OBJECT_ORDER`; a single name is accepted for one object, None for none.
     """
 
     landmark: str
     objects: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        objects = (self.objects,) if isinstance(self.objects, str) else tuple(self.objects)
+        objects = () if self.objects is None else (self.objects,) if isinstance(self.objects, str) \
+            else tuple(self.objects)
         unknown = [o for o in objects if o not in OBJECT_ORDER]
         if unknown:
             raise ValueError(f"physical goal: unknown object {unknown[0]!r} (known: {list(OBJECT_ORDER)})")
