@@ -322,17 +322,35 @@ class NestedPlanner:
         return self._lone_leaf(reward, still)
 
     def _lone_leaf(self, reward: LinearReward, still: int | None) -> np.ndarray:
-        """`leaf_values` from the lone values alone."""
+        """`leaf_values` from the lone values alone.
+
+        A robot whose terms name several objects (a landmark's goal of two, `PhysicalGoal.parts`) pursues
+        one of them beyond the search, the one its own lone value ranks first at that state, while the
+        others stay where they are, so that its reward and cost estimates come from one pursuit:
+
+            V_k(s) = sum_p w_p (Vr_p(s) if p = p*(s) else r_p(s) / (1 - gamma)) + kappa_k Vc_p*(s)(s)
+            p*(s)  = argmax_p  Vr_p(s) - Vc_p(s) + sum_{q != p} r_q(s) / (1 - gamma)
+        """
         out = np.zeros(self.graph.n_states)
-        goal_of = self._goal_of(reward)
         around = None if still is None else True
-        for k, goal, w in reward.goal_terms:
-            out += w * (self._stationary(k, goal) if k == still else self.lone_values(k, goal, around)[0])
-        for k, kappa in enumerate(reward.cost_weights):
-            if kappa and k == still:
+        for k in (0, 1):
+            terms = [(goal, w) for j, goal, w in reward.goal_terms if j == k]
+            kappa = reward.cost_weights[k]
+            if k == still:
+                out += sum((w * self._stationary(k, goal) for goal, w in terms), np.zeros(out.size))
                 out += kappa * self._costs[NOOP] / (1.0 - self.config.params.gamma)
-            elif kappa and k in goal_of:
-                out += kappa * self.lone_values(k, goal_of[k], around)[1]
+                continue
+            if not terms:
+                continue
+            parts = list(dict.fromkeys(goal for goal, _ in terms))
+            Vr, Vc = (np.stack(v) for v in zip(*(self.lone_values(k, g, around) for g in parts)))  # [P, N]
+            stay = np.stack([self._stationary(k, g) for g in parts])                              # [P, N]
+            chosen = (Vr - Vc + stay.sum(0) - stay).argmax(0)                                     # [N]
+            pursued = chosen[None, :] == np.arange(len(parts))[:, None]                           # [P, N]
+            values = np.where(pursued, Vr, stay)
+            for goal, w in terms:
+                out += w * values[parts.index(goal)]
+            out += kappa * np.take_along_axis(Vc, chosen[None, :], 0)[0]
         return out
 
     @staticmethod
