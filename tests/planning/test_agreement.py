@@ -5,7 +5,7 @@ import numpy as np
 from socialmdp.planning.agreement import agreement
 from socialmdp.planning.graph import build_graph
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import AgentType, SocialGoal, default_goals
+from socialmdp.rewards import AgentType, SocialGoal, object_goals
 from socialmdp.world import parse_layout
 
 TINY = parse_layout("""
@@ -30,7 +30,7 @@ def test_exact_graph_is_closed_and_fast_graph_has_leaves():
 
 
 def test_fast_agrees_with_exact_on_a_tiny_world():
-    goals = default_goals(TINY)
+    goals = object_goals(TINY)
     pairs = [(AgentType(goals[0], x), AgentType(goals[1])) for x in (SocialGoal.NONE, SocialGoal.COOPERATION)]
     result = agreement(TINY, pairs, (1, 0), steps=4, fast=PlannerConfig(horizon=6, sweeps=12))
     assert result.decisions == 2 * 2 * 4
@@ -40,7 +40,7 @@ def test_fast_agrees_with_exact_on_a_tiny_world():
 
 
 def test_exact_planner_values_are_finite():
-    goals = default_goals(TINY)
+    goals = object_goals(TINY)
     p = NestedPlanner(TINY, TINY.initial_cells(), PlannerConfig(solver="exact"))
     q = p.level0_q(0, AgentType(goals[0]))
     assert q.shape == (p.graph.n_states, 5)
@@ -55,7 +55,7 @@ def test_with_the_exact_models_and_leaves_the_fast_planner_is_the_exact_one():
     from socialmdp.planning.agent import make_agents
     from socialmdp.planning.agreement import exact_planner
 
-    goals = default_goals(TINY)
+    goals = object_goals(TINY)
     config = PlannerConfig(horizon=2)
     exact = exact_planner(TINY, config)
     yellow, _ = make_agents(TINY, AgentType(goals[0], SocialGoal.COOPERATION), AgentType(goals[1]), (2, 1),

@@ -5,13 +5,13 @@ import pytest
 
 from socialmdp.planning.agent import hypothesis_space
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig, model_key
-from socialmdp.rewards import AgentType, RewardParams, SocialGoal, default_goals
+from socialmdp.rewards import AgentType, RewardParams, SocialGoal, object_goals
 from tests.planning.worlds import SWAP
 
 
 @pytest.mark.parametrize("level", [1, 2, 3])
 def test_each_level_solves_more_and_predicts_distributions(level):
-    goals = default_goals(SWAP)
+    goals = object_goals(SWAP)
     own = AgentType(goals[0], SocialGoal.COOPERATION)
     hyps = hypothesis_space(goals)
     planner = NestedPlanner(SWAP, SWAP.initial_cells(), PlannerConfig(horizon=3, prune_below=0.0))
@@ -28,7 +28,7 @@ def test_each_level_solves_more_and_predicts_distributions(level):
 
 def test_level3_distinguishes_what_level1_cannot():
     """At level 1 the other's social goal changes nothing; at level 3 it changes the prediction."""
-    goals = default_goals(SWAP)
+    goals = object_goals(SWAP)
     own = AgentType(goals[0], SocialGoal.NONE)
     planner = NestedPlanner(SWAP, SWAP.initial_cells(), PlannerConfig(horizon=3))
     coop, conflict = AgentType(goals[1], SocialGoal.COOPERATION), AgentType(goals[1], SocialGoal.CONFLICT)
@@ -38,7 +38,7 @@ def test_level3_distinguishes_what_level1_cannot():
 
 
 def test_model_keys_name_coinciding_mdps_alike_and_are_cached():
-    goals = default_goals(SWAP)
+    goals = object_goals(SWAP)
     own = AgentType(goals[0], SocialGoal.NONE)
     coop, conflict = AgentType(goals[1], SocialGoal.COOPERATION), AgentType(goals[1], SocialGoal.CONFLICT)
     params = RewardParams()

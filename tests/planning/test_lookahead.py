@@ -9,7 +9,7 @@ import pytest
 
 from socialmdp.planning.agent import hypothesis_space
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig, model_key
-from socialmdp.rewards import AgentType, SocialGoal, default_goals
+from socialmdp.rewards import AgentType, SocialGoal, object_goals
 from socialmdp.world import parse_layout
 from socialmdp.world.grid import N_ACTIONS
 from tests.planning.worlds import RED_SWAP, SWAP, YELLOW_SWAP
@@ -26,7 +26,7 @@ Y..T
 ....
 C..R
 """, name="tiny4")                                   # small enough for the exact solver
-TO_TREE, TO_SITE = default_goals(TINY)
+TO_TREE, TO_SITE = object_goals(TINY)
 TINY_OWN = AgentType(TO_TREE, S.COOPERATION)
 TINY_HYPOTHESES = hypothesis_space((TO_TREE, TO_SITE), (S.NONE, S.COOPERATION, S.CONFLICT))
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import LinearReward, RewardParams, action_costs, default_goals, physical_reward
+from socialmdp.rewards import LinearReward, RewardParams, action_costs, object_goals, physical_reward
 from socialmdp.world import builtin_layout, default_layout
 from socialmdp.world.grid import NOOP
 
@@ -21,7 +21,7 @@ def test_a_lone_robot_rolls_out_to_its_lone_value(world):
     """The other robot absent, the rollout follows the lone optimal policy: the same values everywhere
     (so `rollout_values` takes the lone values directly where one robot has no plan)."""
     layout = builtin_layout(world) if world != "default" else default_layout()
-    goal = default_goals(layout)[0]
+    goal = object_goals(layout)[0]
     root = layout.initial_cells()
     lone = NestedPlanner(layout, root, PlannerConfig(horizon=3))
     rolled = NestedPlanner(layout, root, PlannerConfig(horizon=3, leaf_rollout=30), graph=lone.graph)
@@ -37,7 +37,7 @@ def test_a_tug_of_war_is_valued_as_the_standoff_it_is():
     other at once, so the rollout rests and values red's reward as standing there for ever, far below
     its lone value (which has red deliver the axe)."""
     layout = builtin_layout("small5")
-    to_site, to_tree = default_goals(layout)[:2]
+    to_site, to_tree = object_goals(layout)[:2]
     state = (11, 13, 12)                                   # yellow | axe | red, one row
     planner = NestedPlanner(layout, state, ROLLOUT)
     reward = own_reward(1, to_tree)
@@ -54,7 +54,7 @@ def test_an_inert_partner_stands_still_in_the_rollout():
     where it stands, received for ever (the lone reading); with yellow pushing the axe to the site, red's
     reward falls as the axe leaves the tree's side."""
     layout = builtin_layout("small5")
-    to_site, to_tree = default_goals(layout)[:2]
+    to_site, to_tree = object_goals(layout)[:2]
     state = layout.initial_cells()
     planner = NestedPlanner(layout, state, ROLLOUT)
     reward = own_reward(1, to_tree)
@@ -68,7 +68,7 @@ def test_the_exact_solver_ignores_the_rollout():
     """The rollout is an estimate beyond a search; the exact solver has no leaves, so it is not built."""
     layout = builtin_layout("small5")
     planner = NestedPlanner(layout, layout.initial_cells(), PlannerConfig(solver="exact", leaf_rollout=30))
-    goal = default_goals(layout)[0]
+    goal = object_goals(layout)[0]
     planner.leaf_values(own_reward(0, goal))
     assert not planner._rollouts
 
@@ -84,7 +84,7 @@ def test_only_models_with_a_goal_directed_partner_roll_out():
     from socialmdp.rewards import AgentType
 
     layout = builtin_layout("small5")
-    to_site, to_tree = default_goals(layout)[:2]
+    to_site, to_tree = object_goals(layout)[:2]
     state = (11, 13, 12)
     yellow, red = AgentType(to_site), AgentType(to_tree)
     rolled = NestedPlanner(layout, state, ROLLOUT)
@@ -108,7 +108,7 @@ def test_rollout_contested_leaves_compatible_goals_to_the_lone_values():
     from socialmdp.rewards import AgentType
 
     layout = builtin_layout("small5")
-    to_site, to_tree = default_goals(layout)[:2]
+    to_site, to_tree = object_goals(layout)[:2]
     state = (11, 13, 12)
     contested = NestedPlanner(layout, state, PlannerConfig(leaf_rollout=30, rollout_contested=True))
     lone = NestedPlanner(layout, state, PlannerConfig(), graph=contested.graph)
