@@ -63,7 +63,11 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
     from socialmdp.scenarios import paper_scenarios
 
     for s in paper_scenarios():
-        print(s.describe())
+        if args.scenario is not None and s.number != args.scenario:
+            continue
+        print(f"{s.describe()}  arrangement {s.layout.name}")
+        if args.scenario is not None or args.maps:
+            print(s.layout.render())
     return 0
 
 
@@ -97,7 +101,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="socialmdp", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("scenarios", help="list the paper's 72 scenarios")
+    p = sub.add_parser("scenarios", help="list the paper's 72 scenarios (goals, levels, arrangement)")
+    p.add_argument("--scenario", type=int, help="only this one, with its arrangement drawn")
+    p.add_argument("--maps", action="store_true", help="draw every scenario's arrangement")
     p.set_defaults(func=cmd_scenarios)
 
     p = sub.add_parser("run", help="run one scenario, printing the grid step by step")

@@ -87,6 +87,7 @@ class Trajectory:
     settings: dict[str, Any] = field(default_factory=dict)
     freezes: list[Freeze] = field(default_factory=list)
     freeze_k: int = DEFAULT_K
+    ended: str = "steps"
 
     @classmethod
     def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
@@ -129,6 +130,7 @@ class Trajectory:
                 "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
+                "ended": self.ended,
                 "freezes": {"k": self.freeze_k, "runs": [f.to_dict() for f in self.freezes]}}
 
     def write(self, path: str | Path, timings: bool = True) -> Path:

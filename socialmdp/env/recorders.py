@@ -59,8 +59,8 @@ class TrajectoryRecorder(Recorder):
         traj.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal),
                                        [r.cells for r in traj.steps], [r.actions for r in traj.steps],
                                        end.final_cells, self.freeze_k)
+        traj.ended = end.ended
         if end.world.physical_record() is not None:
-            traj.ended = end.ended
             traj.frames = end.world.frames
             traj.physical["sim_time"] = round(end.world.sim_time, 6)
 

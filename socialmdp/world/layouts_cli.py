@@ -1,4 +1,5 @@
-"""The ``socialmdp layouts`` command: the built-in maps, or seeded random ones (``--random N --seed S``)."""
+"""The ``socialmdp layouts`` command: the built-in maps, seeded random ones (``--random N --seed S``), or
+seeded arrangements in the paper's template (``--template N --seed S``)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,11 @@ def cmd_layouts(args: argparse.Namespace) -> int:
     from socialmdp.world.layout import builtin_layout
     from socialmdp.world.random_layouts import layout_map, random_layouts
 
-    if args.random is None:
+    if args.template is not None:
+        from socialmdp.world.arrangements import template_arrangements
+
+        layouts = template_arrangements(args.template, args.seed)
+    elif args.random is None:
         from importlib import resources
 
         files = resources.files("socialmdp.world") / "layouts"
@@ -34,7 +39,7 @@ def cmd_layouts(args: argparse.Namespace) -> int:
 def _count(text: str) -> int:
     n = int(text)
     if n < 1:
-        raise argparse.ArgumentTypeError(f"--random must be >= 1, got {n}")
+        raise argparse.ArgumentTypeError(f"need a count >= 1, got {n}")
     return n
 
 
@@ -52,6 +57,9 @@ def add_layouts_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
     p.add_argument("--random", type=_count, metavar="N",
                    help="draw N random 10x10 layouts (every goal reachable by each robot alone, the other "
                         "objects in the way)")
+    p.add_argument("--template", type=_count, metavar="N",
+                   help="draw N arrangements in the paper's template (its 11x11 frame, landmarks and cones; "
+                        "robots on the bottom rows, objects on the middle rows)")
     p.add_argument("--seed", type=_seed, default=0, help="seed of the random layouts (default 0)")
     p.add_argument("--out", type=Path, help="write each map to DIR/<name>.txt instead of printing it")
     p.set_defaults(func=cmd_layouts)

@@ -1,0 +1,136 @@
+"""The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals named
+by landmark, the 72 on their own arrangements, episodes until the work is done."""
+
+import numpy as np
+import pytest
+
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal, default_goals, physical_reward
+from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, arrangement, paper_scenario, paper_scenarios
+from socialmdp.simulate import run_discrete
+from socialmdp.world import parse_layout, step
+from socialmdp.world.arrangements import FRAME, OBJECT_ROWS, ROBOT_ROWS, template_arrangement
+from socialmdp.world.grid import action_index
+
+ROW = parse_layout("""
+.....
+.YAT.
+..R..
+C....
+""")
+
+
+def test_a_robot_never_enters_a_landmark_and_an_object_is_never_pushed_into_one():
+    y, r, axe = ROW.initial_cells()
+    right = action_index("right")
+    # yellow pushes the axe toward the tree: the cell beyond is the tree, so nothing moves
+    assert step(ROW, ROW.initial_cells(), (right, 0)) == (y, r, axe)
+    walk = parse_layout("......\n.YT...\n...R..\n......\nC...A.")
+    assert step(walk, walk.initial_cells(), (right, 0)) == walk.initial_cells()
+
+
+def test_an_object_beside_its_landmark_is_delivered():
+    goal = PhysicalGoal("tree", "axe")
+    cells = np.array([ROW.initial_cells()])
+    assert goal.met(ROW, cells, 0).tolist() == [True]          # the axe stands next to the tree
+    assert ROW.landmark_beside(ROW.initial_cells()[2]) == "tree"
+    assert not PhysicalGoal("construction_site", "axe").met(ROW, cells, 0)[0]
+
+
+def test_goals_named_by_landmark_name_its_objects():
+    tree, site = PhysicalGoal.parse("tree"), PhysicalGoal.parse("construction_site")
+    assert tree.objects == ("bucket",) and site.objects == ("axe", "log")
+    assert PhysicalGoal.parse("log+axe->construction_site") == site
+    assert site.label == "construction_site" and PhysicalGoal("tree", "axe").label == "axe->tree"
+    assert PhysicalGoal.parse(site.label) == site
+    assert [p.objects for p in site.parts] == [("axe",), ("log",)]
+    with pytest.raises(ValueError, match="several objects"):
+        _ = site.obj
+    with pytest.raises(ValueError, match="garden"):
+        PhysicalGoal.parse("garden")
+    assert default_goals(arrangement("S1")) == (site, tree)
+
+
+def test_a_two_object_goal_is_the_sum_of_its_objects_rewards():
+    layout = parse_layout("""
+.......
+.C.A...
+..L....
+.......
+....Y.R
+.....T.
+""")
+    cells = np.array([layout.initial_cells()])
+    site = PhysicalGoal.of_landmark("construction_site")
+    params = RewardParams(distance="object")
+    total = physical_reward(layout, site, 0, cells, params)
+    parts = sum(physical_reward(layout, p, 0, cells, params) for p in site.parts)
+    assert total[0] == pytest.approx(parts[0])
+    # the axe is one cell from (1, 2) beside the site, the log one from (2, 1): 2 x 1.25 (1 - 1/5)
+    assert total[0] == pytest.approx(2.0)
+
+
+def test_the_object_centric_distance_ignores_the_robot_and_the_agent_centric_counts_its_walk():
+    layout = parse_layout("""
+.......
+.C.A...
+.......
+.......
+......Y
+R....T.
+""")
+    cells = np.array([layout.initial_cells()])
+    axe = PhysicalGoal("construction_site", "axe")
+    near = physical_reward(layout, axe, 0, cells, RewardParams(distance="object"))[0]
+    far = physical_reward(layout, axe, 0, cells, RewardParams(distance="agent"))[0]
+    assert near == pytest.approx(1.25 * (1 - 1 / 5))
+    assert far == 0.0                                            # yellow is 5 steps from the side of the axe
+
+
+def test_the_72_start_from_their_own_arrangements_with_the_sites_landmarks():
+    scenarios = paper_scenarios()
+    assert len(scenarios) == 72
+    assert len({s.layout.render() for s in scenarios}) == 29
+    s35 = scenarios[34]
+    assert s35.layout.name == "S35" and (s35.layout.height, s35.layout.width) == (11, 11)
+    assert s35.yellow == AgentType(PhysicalGoal.of_landmark("tree"), SocialGoal.EXCHANGE)
+    assert s35.red.goal == PhysicalGoal.of_landmark("construction_site")
+    assert all(s.until_done and s.steps == PAPER_STEP_CAP for s in scenarios)
+    assert sum(s.same_goal for s in scenarios) == 36
+    s52 = paper_scenario(52)
+    assert s52.with_levels(yellow=1).layout.name == "S52_level1"
+    assert s52.with_levels(yellow=1).with_levels(yellow=2).layout.name == "S52"
+    assert paper_scenario(51).with_levels(yellow=1).layout.name == paper_scenario(51).layout.name
+
+
+def test_an_episode_that_runs_until_done_ends_when_both_goals_are_met():
+    layout = parse_layout("""
+.......
+.C.....
+..A....
+..Y....
+.......
+.....TR
+.......
+""")
+    goal = PhysicalGoal("construction_site", "axe")
+    both = Scenario(0, "one push", layout, AgentType(goal), AgentType(goal), (0, 0), steps=20,
+                    until_done=True)
+    trajectory = run_discrete(both, PlannerConfig())
+    assert trajectory.ended == "done"
+    assert len(trajectory.steps) == 1                            # yellow pushes the axe up, beside the site
+    assert both.goals_met(trajectory.final_cells)
+    forever = run_discrete(Scenario(0, "no end", layout, AgentType(goal), AgentType(goal), (0, 0), steps=3),
+                           PlannerConfig())
+    assert forever.ended == "steps" and len(forever.steps) == 3
+
+
+def test_template_arrangements_keep_the_papers_frame_and_rows():
+    a = template_arrangement(0, 4)
+    assert a.render() == template_arrangement(0, 4).render()
+    assert a.render() != template_arrangement(0, 5).render()
+    rows = a.render().splitlines()
+    for (r, c), symbol in FRAME.items():
+        assert rows[r][c] == symbol.lower() if symbol != "#" else rows[r][c] == "#"
+    assert all(a.rowcol(c)[0] in ROBOT_ROWS for c in a.agent_cells)
+    assert all(a.rowcol(c)[0] in OBJECT_ROWS for c in a.object_cells)
