@@ -25,7 +25,7 @@ def test_a_robot_never_enters_a_landmark_and_an_object_is_never_pushed_into_one(
     right = action_index("right")
     # yellow pushes the axe toward the tree: the cell beyond is the tree, so nothing moves
     assert step(ROW, ROW.initial_cells(), (right, 0)) == (y, r, axe)
-    walk = parse_layout("......\n.YT...\n...R..\n......\nC...A.")
+    walk = parse_layout("......\n.YT...\n...R..\n....A.\nC.....")
     assert step(walk, walk.initial_cells(), (right, 0)) == walk.initial_cells()
 
 
