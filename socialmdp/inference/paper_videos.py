@@ -1,4 +1,4 @@
-"""The project's runs held against the paper's published trajectories (its site's videos, read frame by frame).
+"""The project's runs held against the paper's published trajectories (its videos, read frame by frame).
 
 The paper's trajectories of the odd-numbered scenarios ship as ``scenarios/data/paper/trajectories_odd.json``
 (``{"S35level2": {"steps": [{"yellow": [r, c], "red": ..., "axe": ..., "log": ..., "bucket": ...}, ...]}}``,
@@ -103,7 +103,8 @@ class RunComparison:
     def row(self) -> dict[str, object]:
         """A CSV row."""
         def text(d: Mapping) -> str:
-            return "; ".join(f"{k}:{'+'.join(sorted(v)) if isinstance(v, frozenset) else v}" for k, v in d.items())
+            return "; ".join(f"{k}:{'+'.join(sorted(v)) if isinstance(v, frozenset) else v}"
+                             for k, v in d.items())
         return {"run": self.key, "same_outcome": int(self.same_outcome), "same_labour": int(self.same_labour),
                 "steps": self.steps, "paper_steps": self.paper_steps, "outcome": text(self.outcome),
                 "paper_outcome": text(self.paper_outcome), "labour": text(self.labour),
@@ -206,7 +207,8 @@ class PaperComparison:
         n = len(self.runs)
         steps = sorted(r.steps for r in self.runs)
         return {"level": self.level, "runs": n,
-                "outcome": sum(r.same_outcome for r in self.runs), "labour": sum(r.same_labour for r in self.runs),
+                "outcome": sum(r.same_outcome for r in self.runs),
+                "labour": sum(r.same_labour for r in self.runs),
                 "pairs_recall": round(self.recall, 3), "pairs_precision": round(self.precision, 3),
                 "distinct": self.distinct, "paper_distinct": self.paper_distinct,
                 "median_steps": steps[n // 2] if n else 0,
@@ -233,3 +235,76 @@ def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> Pa
         return len({tuple(tuple(sorted(s.items())) for s in v) for v in runs_.values()})
 
     return PaperComparison(level, tuple(runs), recall, precision, distinct(mine), distinct(theirs))
+
+
+COLOURS = {"yellow": "#e6b800", "red": "#d62728", "axe": "#7f7f7f", "log": "#8c564b", "bucket": "#1f77b4"}
+
+
+def plot_side_by_side(layout: Layout, ours: Sequence[State], paper: Sequence[State], path,
+                      title: str) -> None:
+    """Our trajectory beside the paper's on the arrangement both start from: each entity's path (robots
+    solid, objects dashed), its start (circle) and end (square), landmarks and cones drawn as the map has
+    them. Written as a PNG to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.8))
+    for ax, states, side in zip(axes, (ours, paper), ("here", "paper")):
+        ax.set_xlim(-0.5, layout.width - 0.5)
+        ax.set_ylim(layout.height - 0.5, -0.5)
+        ax.set_aspect("equal")
+        ax.set_xticks(range(layout.width))
+        ax.set_yticks(range(layout.height))
+        ax.grid(True, color="#dddddd", linewidth=0.5)
+        for c in (i for i, w in enumerate(layout.walls) if w):
+            r, cc = layout.rowcol(c)
+            ax.plot(cc, r, marker="^", color="#ff7f0e", markersize=11)
+        for name, c in zip(layout.landmarks, layout.landmark_cells):
+            r, cc = layout.rowcol(c)
+            ax.add_patch(plt.Rectangle((cc - 0.5, r - 0.5), 1, 1, color="#2ca02c" if name == "tree"
+                                       else "#bcbd22", alpha=0.6))
+            ax.text(cc, r, "T" if name == "tree" else "C", ha="center", va="center", fontsize=9)
+        for name, colour in COLOURS.items():
+            if name not in states[0]:
+                continue
+            rows = [s[name][0] for s in states]
+            cols = [s[name][1] for s in states]
+            style = "-" if name in AGENTS else "--"
+            ax.plot(cols, rows, style, color=colour, linewidth=1.6, alpha=0.85, label=name)
+            ax.plot(cols[0], rows[0], "o", color=colour, markersize=7)
+            ax.plot(cols[-1], rows[-1], "s", color=colour, markersize=7, markeredgecolor="black")
+        ax.set_title(f"{side}: {len(states) - 1} steps")
+    axes[1].legend(loc="lower center", bbox_to_anchor=(-0.1, -0.22), ncol=5, fontsize=8, frameon=False)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def summary_header() -> str:
+    """The Markdown table head of `summary_row`."""
+    return ("| yellow level | runs | outcome same | labour same | identical pairs: recall | precision "
+            "| distinct (paper) | median steps (paper) |\n|---|---|---|---|---|---|---|---|")
+
+
+def summary_row(result: PaperComparison) -> str:
+    """One Markdown row of a level's comparison."""
+    s = result.summary()
+    return (f"| {s['level']} | {s['runs']} | {s['outcome']} | {s['labour']} | {s['pairs_recall']:.2f} "
+            f"| {s['pairs_precision']:.2f} | {s['distinct']} ({s['paper_distinct']}) "
+            f"| {s['median_steps']} ({s['median_paper_steps']}) |")
+
+
+def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:
+    """`plot_side_by_side` for every run of ``result`` into ``folder``."""
+    from socialmdp.scenarios import paper_scenario
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for run in result.runs:
+        n = int(run.key[1:].split("level")[0])
+        layout = paper_scenario(n).with_levels(yellow=result.level).layout
+        verdict = (f"outcome {'same' if run.same_outcome else 'differs'}, "
+                   f"labour {'same' if run.same_labour else 'differs'}")
+        plot_side_by_side(layout, states_of(layout, ours[run.key]), paper_trajectories()[run.key],
+                          folder / f"{run.key}.png", f"{run.key}: {verdict}")

@@ -6,7 +6,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from socialmdp.inference.paper_videos import compare_level, paper_trajectories, run_paper_scenarios
+from socialmdp.inference.paper_videos import (
+    compare_level,
+    draw_figures,
+    paper_trajectories,
+    run_paper_scenarios,
+    summary_header,
+    summary_row,
+)
 
 
 def _numbers(text: str) -> list[int]:
@@ -32,6 +39,8 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--levels", default="2", help="yellow's levels, e.g. 1,2 (default 2)")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", type=Path, default=Path("renders/compare_paper"))
+    p.add_argument("--figures", action="store_true",
+                   help="also draw each run beside the paper's (OUT/figures/S{N}level{L}.png)")
     add_settings_flags(p)
     p.set_defaults(func=cmd_compare)
 
@@ -45,8 +54,14 @@ def cmd_compare(args: argparse.Namespace) -> int:
     settings = settings_from_args(args)
     ours = run_paper_scenarios(numbers, levels, settings, args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
+    lines = [summary_header()]
     for level in levels:
         result = compare_level(level, ours)
         write_csv(args.out / f"level{level}.csv", [r.row() for r in result.runs])
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
+        lines.append(summary_row(result))
+        if args.figures:
+            draw_figures(result, ours, args.out / "figures")
+    (args.out / "summary.md").write_text("\n".join(lines) + "\n")
+    print(args.out / "summary.md")
     return 0

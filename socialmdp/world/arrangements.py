@@ -33,7 +33,8 @@ def _draw(rng: np.random.Generator) -> str:
     object_cells = [(r, c) for r in OBJECT_ROWS for c in OBJECT_COLUMNS if grid[r, c] == FLOOR]
     for symbol, (r, c) in zip("YR", (robot_cells[i] for i in rng.choice(len(robot_cells), 2, replace=False))):
         grid[r, c] = symbol
-    for symbol, (r, c) in zip("ALB", (object_cells[i] for i in rng.choice(len(object_cells), 3, replace=False))):
+    picks = rng.choice(len(object_cells), 3, replace=False)
+    for symbol, (r, c) in zip("ALB", (object_cells[i] for i in picks)):
         grid[r, c] = symbol
     return "\n".join("".join(row) for row in grid)
 

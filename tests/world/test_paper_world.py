@@ -1,11 +1,18 @@
-"""The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals named
-by landmark, the 72 on their own arrangements, episodes until the work is done."""
+"""The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals
+named by landmark, the 72 on their own arrangements, episodes until the work is done."""
 
 import numpy as np
 import pytest
 
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal, default_goals, physical_reward
+from socialmdp.rewards import (
+    AgentType,
+    PhysicalGoal,
+    RewardParams,
+    SocialGoal,
+    default_goals,
+    physical_reward,
+)
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, arrangement, paper_scenario, paper_scenarios
 from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout, step
