@@ -15,6 +15,7 @@ import csv
 import difflib
 import tomllib
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -107,6 +108,7 @@ class Scenario:
 PAPER_DATA = resources.files("socialmdp.scenarios") / "data" / "paper"
 
 
+@lru_cache(maxsize=128)
 def arrangement(name: str) -> Layout:
     """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout."""
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
@@ -118,6 +120,12 @@ def arrangement(name: str) -> Layout:
 def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
     """The 72 scenarios, in the paper's order, each on its own arrangement (or all on ``layout``), both
     robots at level 2, each run until its goals are met (at most `PAPER_STEP_CAP` steps)."""
+    return list(_paper_scenarios(layout))
+
+
+@lru_cache(maxsize=16)
+def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
+    """`paper_scenarios`, built once per layout (the scenarios are immutable)."""
     out = []
     for row in csv.DictReader((PAPER_DATA / "scenarios_72.csv").read_text().splitlines()):
         n = int(row["scenario"])
@@ -135,7 +143,7 @@ def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
             t.goal.validate(here)
         out.append(Scenario(n, f"scenario {n:02d}", here, yellow, red, DEFAULT_LEVELS, PAPER_STEP_CAP,
                             until_done=True, arrangements=arrangements))
-    return out
+    return tuple(out)
 
 
 def paper_scenario(number: int, layout: Layout | None = None) -> Scenario:

@@ -1,0 +1,58 @@
+"""Our runs against the paper's published trajectories: outcome, labour, identical pairs."""
+
+import pytest
+
+from socialmdp.inference.paper_videos import (
+    compare_run,
+    identical_pairs,
+    labour,
+    outcome,
+    pair_agreement,
+    paper_trajectories,
+    states_of,
+)
+from socialmdp.scenarios import paper_scenario
+
+
+def test_every_published_run_starts_from_the_arrangement_its_scenario_runs_on():
+    runs = paper_trajectories()
+    assert len(runs) == 72                                # the odd half, both levels
+    for key, states in runs.items():
+        n, level = (int(x) for x in key[1:].split("level"))
+        assert n % 2 == 1
+        layout = paper_scenario(n).with_levels(yellow=level).layout
+        assert states_of(layout, [layout.initial_cells()])[0] == states[0], key
+
+
+def test_the_paper_held_against_itself_agrees_and_its_cooperator_pushes_the_others_bucket():
+    layout = paper_scenario(1).layout
+    paper = paper_trajectories()["S1level2"]
+    same = compare_run("S1level2", layout, paper)
+    assert same.same_outcome and same.same_labour and same.steps == same.paper_steps == 52
+    # S1: red cooperates with a neutral yellow at the tree; every object ends beside its landmark
+    assert outcome(layout, paper) == {"axe": "construction_site", "log": "construction_site", "bucket": "tree"}
+    assert "bucket" in labour(paper)["red"]
+
+
+def test_labour_is_a_push_an_object_moved_by_the_robot_that_steps_into_its_cell():
+    s0 = {"yellow": (5, 5), "red": (9, 9), "axe": (4, 5), "log": (7, 2), "bucket": (6, 4)}
+    s1 = {**s0, "yellow": (4, 5), "axe": (3, 5)}                        # yellow pushes the axe up
+    s2 = {**s1, "red": (8, 9)}                                          # red walks
+    assert labour([s0, s1, s2]) == {"yellow": frozenset({"axe"}), "red": frozenset()}
+    layout = paper_scenario(1).layout
+    moved = compare_run("S1level2", layout, [paper_trajectories()["S1level2"][0]] * 3)
+    assert not moved.same_outcome and not moved.same_labour and moved.steps == 2
+    with pytest.raises(ValueError, match="starts from"):
+        compare_run("S1level2", layout, [s0])
+
+
+def test_identical_pairs_and_their_recall_and_precision():
+    a = [{"yellow": (0, 0)}, {"yellow": (0, 1)}]
+    b = [{"yellow": (0, 0)}, {"yellow": (1, 0)}]
+    ours = identical_pairs({1: a, 2: a, 3: b})
+    assert ours == {(1, 2)}
+    theirs = identical_pairs({1: a, 2: b, 3: b})
+    assert theirs == {(2, 3)}
+    assert pair_agreement(ours, theirs) == (0.0, 0.0)
+    assert pair_agreement({(1, 2), (2, 3)}, {(2, 3)}) == (1.0, 0.5)
+    assert pair_agreement(set(), set()) == (1.0, 1.0)
