@@ -5,8 +5,8 @@ Agents ``yellow`` and ``red``; actions ``Discrete(5)`` (no-op, up, down, left, r
 ``[yellow, red, *objects]`` (``MultiDiscrete([n_cells] * E)``); each robot's reward is its own level
 reward of Table I (Eq. 2, ``socialmdp.rewards.level_reward``) with the other robot's true type as the
 estimate, evaluated on the state reached: ``R_i = sum_k w_k r(g_k, s') + kappa_y c(a_y) + kappa_r c(a_r)``.
-Episodes are truncated after the scenario's step count (or ``Settings.steps``); they terminate when both
-robots' goals are met in a scenario that runs until done (the paper's 72), and a MuJoCo world also when
+Episodes are truncated after the scenario's step count (or ``Settings.steps``); they terminate when the work is
+over in a scenario that runs until done (the paper's 72: both goals met, or what is left beyond reach), and a MuJoCo world also when
 the simulation diverges. Subclasses implement `_start` and `_transition`.
 """
 
@@ -37,8 +37,8 @@ class SocialWorld(ParallelEnv):
         max_steps: Steps until truncation.
         cells: The current state ``(yellow, red, *objects)``.
         t: Steps taken since the reset.
-        ended: ``"steps"`` (ran every step), ``"done"`` (both goals met, `Scenario.until_done`) or, in
-            MuJoCo, ``"diverged"``.
+        ended: ``"steps"`` (ran every step), ``"done"`` (both goals met, `Scenario.until_done`),
+            ``"impossible"`` (what is left of them beyond reach) or, in MuJoCo, ``"diverged"``.
         last_physical: The last step's `socialmdp.env.records.PhysicalStep` (None in the grid world).
         frame_listeners: Called with every frame a MuJoCo world takes (`run_episode` sets them).
     """
@@ -123,9 +123,9 @@ class SocialWorld(ParallelEnv):
         else:
             self.cells = nxt
         rewards = dict.fromkeys(live, 0.0) if diverged else self.reward(self.cells, (joint[0], joint[1]))
-        terminated = diverged or (self.scenario.until_done and self.scenario.goals_met(self.cells))
+        terminated = diverged or (self.scenario.until_done and self.scenario.work_over(self.cells))
         if terminated and not diverged:
-            self.ended = "done"
+            self.ended = "done" if self.scenario.goals_met(self.cells) else "impossible"
         truncated = not terminated and self.t >= self.max_steps
         obs, infos = self._observations(), self._infos()
         terms = dict.fromkeys(live, terminated)

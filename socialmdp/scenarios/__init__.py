@@ -69,7 +69,8 @@ class Scenario:
         red: Red's type.
         levels: ``(yellow_level, red_level)``.
         steps: Episode length in discrete steps (with ``until_done``, the most it may run).
-        until_done: The episode ends as soon as both robots' goals are met (`goals_met`).
+        until_done: The episode ends as soon as the work is over (`work_over`): both robots' goals met, or
+            what is left of them beyond either robot's reach.
         arrangements: ``((yellow level, layout), ...)``: where a scenario starts from another arrangement
             at some level of yellow (the paper's S52 at level 1); `with_levels` picks it.
     """
@@ -99,6 +100,18 @@ class Scenario:
         """Whether both robots' physical goals are met in the state ``cells``."""
         state = np.asarray(cells, dtype=np.int64)[None]
         return all(bool(t.goal.met(self.layout, state, k)[0]) for k, t in enumerate((self.yellow, self.red)))
+
+    def work_over(self, cells: tuple[int, ...]) -> bool:
+        """Whether no more of the work can be done from ``cells``: every goal met, or every unmet part of
+        either goal beyond the reach of either robot (an object pushed against the lattice's edge, say,
+        which no push brings back; `world.freezes.goal_completable`)."""
+        from socialmdp.world.freezes import goal_completable
+
+        state = np.asarray(cells, dtype=np.int64)[None]
+        open_parts = [part for k, t in enumerate((self.yellow, self.red)) for part in t.goal.parts
+                      if not part.met(self.layout, state, k)[0]]
+        return not any(goal_completable(self.layout, part, int(cells[k]), tuple(int(c) for c in cells))
+                       for part in dict.fromkeys(open_parts) for k in (0, 1))
 
     def describe(self) -> str:
         return (f"#{self.number:02d} yellow: {self.yellow.social.value:<11} {self.yellow.goal.label:<24}"

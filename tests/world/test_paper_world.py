@@ -141,3 +141,22 @@ def test_template_arrangements_keep_the_papers_frame_and_rows():
         assert rows[r][c] == symbol.lower() if symbol != "#" else rows[r][c] == "#"
     assert all(a.rowcol(c)[0] in ROBOT_ROWS for c in a.agent_cells)
     assert all(a.rowcol(c)[0] in OBJECT_ROWS for c in a.object_cells)
+
+
+def test_an_episode_ends_once_what_is_left_of_the_work_is_beyond_reach():
+    # the axe stands against the right edge: no push brings it to the construction site's side
+    layout = parse_layout("""
+......
+C.....
+..L..A
+.Y....
+R.....
+....T.
+""")
+    goal = PhysicalGoal("construction_site", "axe")
+    stuck = Scenario(0, "stuck", layout, AgentType(goal), AgentType(goal), (0, 0), steps=20, until_done=True)
+    assert stuck.work_over(layout.initial_cells()) and not stuck.goals_met(layout.initial_cells())
+    trajectory = run_discrete(stuck, PlannerConfig())
+    assert trajectory.ended == "impossible" and len(trajectory.steps) == 1
+    log = PhysicalGoal("construction_site", "log")
+    assert not Scenario(0, "open", layout, AgentType(log), AgentType(goal)).work_over(layout.initial_cells())
