@@ -230,8 +230,9 @@ class RewardParams:
         distance: What d measures for an object (the paper: "that agent's geodesic distance from the
             goal"). ``"agent"``: the robot's steps to stand beside the object plus the object's way to
             beside the landmark (agent-centric: two robots with one goal are rivals). ``"object"``: the
-            object's way alone, whoever pushes it (what the authors' released code measures). Decided on
-            the paper's world in docs/research/ (the paper's-world readings).
+            object's way alone, whoever pushes it (what the authors' released code measures): the default,
+            decided on the paper's world by its published trajectories
+            (docs/research/2026-12-23-paper-world-distance.md).
     """
 
     rho: float = 1.25
@@ -245,7 +246,7 @@ class RewardParams:
     delivered: str = "beside"
     object_distance: str = "free"
     social_weight: float = 1.0
-    distance: str = "agent"
+    distance: str = "object"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
