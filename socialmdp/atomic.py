@@ -3,14 +3,20 @@
 One mechanism for every writer in the package (trajectories, evaluation results, sidecars,
 manifests, stills): write to a temporary file in the same folder (so the rename is atomic),
 rename it over the final name, and remove the temporary file on any failure, Ctrl-C included.
-Files get the mode a plain ``open()`` would give them (0666 less the user's umask), not the 0600 of
-``tempfile.mkstemp``, so a trajectory is as readable as the video beside it.
+New files get the mode a plain ``open()`` would give them (0666 less the user's umask), not the 0600 of
+``tempfile.mkstemp``, so a trajectory is as readable as the video beside it. Only a regular file is ever
+replaced: a symlink is followed (its target is written, the link kept), an existing file keeps its mode (and,
+for root, its owner), a file with several hard links is rewritten in place once the new contents are complete
+(so every link sees them), and a FIFO, device node, socket or folder is refused (`output_target`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import shutil
+import stat
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -37,6 +43,37 @@ def default_file_mode() -> int:
     return 0o666 & ~current_umask()
 
 
+_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def file_kind(mode: int) -> str:
+    """What a ``st_mode`` is, in words: "a regular file", "a FIFO (named pipe)", "a character device", ..."""
+    for test, name in _KINDS:
+        if test(mode):
+            return name
+    return "a regular file" if stat.S_ISREG(mode) else "not a regular file"
+
+
+def output_target(path: str | os.PathLike[str]) -> Path:
+    """The file a write to ``path`` replaces: ``path``, or the file its symlinks point to.
+
+    Raises:
+        ValueError: the target exists and is not a regular file (a FIFO, a device node such as /dev/null, a
+            socket, a folder): writing must not replace it, and a rename would.
+    """
+    path = Path(path)
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    try:
+        mode = os.stat(target).st_mode
+    except (FileNotFoundError, NotADirectoryError):  # a new file (or one inside a file: the writer says so)
+        return target
+    if not stat.S_ISREG(mode):
+        via = f" (the symlink points to {str(target)!r})" if target != path else ""
+        raise ValueError(f"{str(path)!r} is {file_kind(mode)}{via}, not a regular file: give a file name")
+    return target
+
+
 def replace_durably(tmp: Path, final: Path) -> None:
     """Flush ``tmp`` to disk, then rename it over ``final``."""
     with open(tmp, "rb") as handle:
@@ -49,7 +86,8 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None], *,
     """Call ``write(temporary_path)``, then move the result to ``path``.
 
     Args:
-        path: The final file name; its folder is created.
+        path: The final file name; its folder is created. A symlink is followed; an existing file keeps its
+            mode, and one with several hard links is overwritten in place (see the module docstring).
         write: Writes the whole file at the path it is given.
         tmp: The temporary name (default: a unique name in the same folder that keeps the
             extension, since some writers pick the format from it).
@@ -57,24 +95,46 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None], *,
 
     Returns:
         ``path`` as a Path.
+
+    Raises:
+        ValueError: ``path`` is (or links to) something other than a regular file (`output_target`).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    final = output_target(path)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    existing = final.stat() if final.exists() else None
     if tmp is None:
-        fd, name = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp" + path.suffix, dir=path.parent)
-        os.fchmod(fd, default_file_mode())  # mkstemp makes 0600 whatever the umask says
+        fd, name = tempfile.mkstemp(prefix=final.name + ".", suffix=".tmp" + final.suffix, dir=final.parent)
         os.close(fd)
         tmp = Path(name)
+    elif final != path:
+        tmp = final.parent / tmp.name  # beside the file it replaces, so that the rename stays atomic
     try:
         write(tmp)
+        if existing is not None and existing.st_nlink > 1:
+            shutil.copyfile(tmp, final)  # the same inode: every hard link sees the new contents
+            tmp.unlink()
+            return path
+        _take_mode(tmp, existing)
         if durable:
-            replace_durably(tmp, path)
+            replace_durably(tmp, final)
         else:
-            os.replace(tmp, path)
+            os.replace(tmp, final)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
     return path
+
+
+def _take_mode(tmp: Path, existing: os.stat_result | None) -> None:
+    """Gives ``tmp`` the mode (and, as root, the owner) of the file it replaces, else the umask's mode."""
+    if existing is None:
+        os.chmod(tmp, default_file_mode())  # mkstemp makes 0600 whatever the umask says
+        return
+    os.chmod(tmp, stat.S_IMODE(existing.st_mode))
+    if os.geteuid() == 0:
+        with contextlib.suppress(OSError):
+            os.chown(tmp, existing.st_uid, existing.st_gid)
 
 
 def _to_json(value: Any) -> Any:

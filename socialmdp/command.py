@@ -28,7 +28,9 @@ def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) 
     """Parses ``argv`` and runs the chosen command's ``func(args)``; returns the exit status.
 
     A ``ValueError`` (bad input: the message names the field and the value) prints
-    ``<prog>: error: <message>`` on stderr and returns 2, as argparse does for bad flags.
+    ``<prog>: error: <message>`` on stderr and returns 2, as argparse does for bad flags. An ``OSError`` the
+    work runs into (a full disk, a file removed under it) is one line naming the file, and status 1: the input
+    was right, the machine failed it.
     """
     args = parser.parse_args(argv)
     try:
@@ -36,6 +38,10 @@ def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) 
     except ValueError as e:
         print(f"{parser.prog}: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:
+        where = f" {e.filename!r}" if e.filename else ""
+        print(f"{parser.prog}: error: cannot write or read{where}: {e.strerror or e}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"{parser.prog}: interrupted", file=sys.stderr)
         return 130

@@ -16,11 +16,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import tempfile
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from socialmdp.atomic import output_target
 from socialmdp.planning.nested import MIXTURES, PARTNER_BELIEFS, PlannerConfig
 from socialmdp.rewards import RewardParams
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
@@ -528,17 +530,39 @@ def _check_writable_parent(path: Path, flag: str) -> None:
 def check_output_file(path: str | os.PathLike[str], flag: str = "--out") -> Path:
     """Refuses, naming the flag and the path, an output file that cannot be written.
 
+    A symlink is checked at its target (the file a write follows it to); nothing but a regular file is ever
+    replaced (`socialmdp.atomic.output_target`).
+
     Raises:
-        ValueError: the path is a folder, lies inside a file, or its folder (or the file) is read-only.
+        ValueError: the path is a folder, a FIFO, a device node or a socket, lies inside a file, or its folder
+            (or the file) is read-only or takes no new files (e.g. under /proc).
     """
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{flag} {str(path)!r} is a folder; give a file name, "
                          f"e.g. {str(path / 'out.json')!r}")
-    _check_writable_parent(path, flag)
-    if path.exists() and not os.access(path, os.W_OK):
+    try:
+        target = output_target(path)
+    except ValueError as err:
+        raise ValueError(f"{flag} {err}") from None
+    _check_writable_parent(target, flag)
+    if target.exists() and not os.access(target, os.W_OK):
         raise ValueError(f"{flag} {str(path)!r} is read-only")
+    if target.parent.is_dir():
+        _probe_new_file(target.parent, path, flag)
     return path
+
+
+def _probe_new_file(folder: Path, path: Path, flag: str) -> None:
+    """Makes and removes an empty file in ``folder``: some folders pass `os.access` and take no files
+    (/proc, /sys, a read-only mount seen as root)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".socialmdp-probe-", dir=folder)
+    except OSError as err:
+        raise ValueError(f"{flag} {str(path)!r}: cannot create a file in {str(folder)!r} "
+                         f"({err.strerror})") from None
+    os.close(fd)
+    os.unlink(name)
 
 
 def check_output_dir(path: str | os.PathLike[str], flag: str = "--out") -> Path:

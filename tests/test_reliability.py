@@ -1,0 +1,95 @@
+"""Bad inputs and faults, tried as a new user would: one line and exit 2 for a mistake, nothing written,
+nothing replaced that is not a regular file the user named (docs/RELIABILITY.md)."""
+
+import errno
+import os
+import stat
+from pathlib import Path
+
+import pytest
+
+from socialmdp.cli import main
+
+SCENARIO = """layout = "small5"
+steps = 2
+[yellow]
+goal = "axe->tree"
+social = "cooperation"
+level = 1
+[red]
+goal = "axe->construction_site"
+level = 0
+"""
+
+
+def refused(argv: list[str], capsys, folder: Path, *words: str) -> str:
+    """Runs ``socialmdp ARGV``; checks exit 2, one stderr line with ``words``, nothing made in ``folder``."""
+    before = sorted(folder.rglob("*"))
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("socialmdp: error: "), err
+    for word in words:
+        assert word in err[0], err[0]
+    assert sorted(folder.rglob("*")) == before
+    return err[0]
+
+
+@pytest.fixture
+def tiny(tmp_path) -> list[str]:
+    """``run`` of a 2-step scenario on the 5x5 map: a second of planning."""
+    path = tmp_path / "tiny.toml"
+    path.write_text(SCENARIO)
+    return ["run", "--file", str(path), "--horizon", "2", "--no-timings"]
+
+
+# --- 1. --out replaces only a regular file ------------------------------------------------------------
+
+
+def test_run_out_refuses_a_fifo_and_leaves_it(tmp_path, capsys, tiny):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    refused([*tiny, "--out", str(fifo)], capsys, tmp_path, str(fifo), "FIFO", "not a regular file")
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="making a device node needs root")
+def test_run_out_refuses_a_device_node(tmp_path, capsys, tiny):
+    node = tmp_path / "null"
+    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    refused([*tiny, "--out", str(node)], capsys, tmp_path, "character device")
+    assert stat.S_ISCHR(os.stat(node).st_mode)
+
+
+def test_run_out_through_a_symlink_writes_its_target_and_keeps_the_link(tmp_path, tiny):
+    target = tmp_path / "data" / "run.json"
+    target.parent.mkdir()
+    target.write_text("old")
+    target.chmod(0o600)
+    link = tmp_path / "run.json"
+    link.symlink_to(target)
+    assert main([*tiny, "--out", str(link)]) == 0
+    assert link.is_symlink() and target.read_text().startswith("{")
+    assert stat.S_IMODE(target.stat().st_mode) == 0o600
+    assert sorted(p.name for p in target.parent.iterdir()) == ["run.json"]
+
+
+def test_run_out_under_proc_is_refused_at_once(tmp_path, capsys, tiny):
+    if not Path("/proc/self").is_dir():
+        pytest.skip("no /proc")
+    refused([*tiny, "--out", "/proc/socialmdp-test.json"], capsys, tmp_path, "/proc", "cannot create a file")
+
+
+def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path, capsys, tiny, monkeypatch):
+    from socialmdp import trajectory
+
+    def full(path, data, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+
+    monkeypatch.setattr(trajectory, "write_json_atomic", full)
+    out = tmp_path / "t.json"
+    capsys.readouterr()
+    assert main([*tiny, "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "No space left on device" in err[0] and str(out) in err[0], err
+    assert not out.exists()
