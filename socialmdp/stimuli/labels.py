@@ -26,7 +26,7 @@ from socialmdp.inference.observer import Episode
 from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, shared_trajectories, verdicts
 from socialmdp.inference.signatures_cli import run_all, verdict_rows, write_csv
 from socialmdp.settings import Settings
-from socialmdp.stimuli.batch import load_manifest
+from socialmdp.stimuli.batch import load_manifest, sha256_file
 
 #: Sub-folder of a stimulus set holding the check's counterpart runs and its report.
 CHECK_DIR = "signatures"
@@ -92,18 +92,46 @@ def _label(episode: Episode) -> str:
 
 
 def _read_set(out_dir: Path) -> list[tuple[str, Episode, Settings]]:
-    """Every stimulus of a batch folder (variants excluded: they show the same episode) with its settings."""
+    """Every stimulus of a batch folder with its settings, each video and sidecar the one its manifest lists.
+
+    Raises:
+        ValueError: the manifest is unreadable, or some video or sidecar is missing, does not match its
+            manifest sha256 (a file replaced or edited after rendering) or is not a stimulus sidecar; one line
+            naming every such file.
+    """
     entries = load_manifest(out_dir)
     if not entries:
         raise ValueError(f"{out_dir} has no {out_dir / 'manifest.json'} with rendered stimuli")
+    problems = [problem for entry in entries.values() if (problem := _entry_problem(out_dir, entry))]
+    if problems:
+        more = f" (and {len(problems) - 3} more)" if len(problems) > 3 else ""
+        raise ValueError(f"{out_dir}: {len(problems)} of {len(entries)} stimuli cannot be checked: "
+                         f"{'; '.join(problems[:3])}{more}; `socialmdp render` with the set's own flags redoes "
+                         "exactly these")
     found = []
     for stem, entry in entries.items():
-        sidecar = json.loads((out_dir / entry["sidecar"]).read_text())
-        episode = sidecar_episode(sidecar)
+        sidecar_path = out_dir / entry["sidecar"]
+        try:
+            sidecar = json.loads(sidecar_path.read_text(encoding="utf-8"))
+            episode = sidecar_episode(sidecar)
+            settings = Settings.from_record(sidecar["settings"])
+        except (ValueError, KeyError, TypeError) as err:
+            raise ValueError(f"{sidecar_path}: not a socialmdp stimulus sidecar ({err})") from None
         if episode.truth is None or episode.levels is None:
             raise ValueError(f"{entry['sidecar']}: the sidecar does not say the robots' types and levels")
-        found.append((stem, episode, Settings.from_record(sidecar["settings"])))
+        found.append((stem, episode, settings))
     return found
+
+
+def _entry_problem(out_dir: Path, entry: Mapping[str, Any]) -> str:
+    """What keeps a manifest entry's files from being checked ("" when they are the files it lists)."""
+    for kind, name_key, digest_key in (("video", "file", "sha256"), ("sidecar", "sidecar", "sidecar_sha256")):
+        name = entry.get(name_key)
+        if not isinstance(name, str) or not (out_dir / name).is_file():
+            return f"{entry['id']}: its {kind} {name!r} is missing"
+        if sha256_file(out_dir / name) != entry.get(digest_key):
+            return f"{entry['id']}: its {kind} {name} is not the one rendered (sha256 differs from the manifest)"
+    return ""
 
 
 def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:

@@ -14,7 +14,7 @@ from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.scenarios import paper_scenario  # noqa: E402
 from socialmdp.settings import RenderSettings, ScenarioChoice  # noqa: E402
 from socialmdp.stimuli import labels  # noqa: E402
-from socialmdp.stimuli.batch import run_batch  # noqa: E402
+from socialmdp.stimuli.batch import run_batch, sha256_file  # noqa: E402
 from socialmdp.stimuli.stimulus import scenario_jobs, stimulus_settings  # noqa: E402
 from tests.stimuli.test_render_cli import parser  # noqa: E402
 
@@ -77,6 +77,9 @@ def test_the_check_reads_the_videos_trajectory_not_a_rerun(rendered, tmp_path):
                         for mine, theirs in zip(sidecar["steps"], document["steps"], strict=True)]
     sidecar["final_cells"] = document["final_cells"]
     sidecar_path.write_text(json.dumps(sidecar))
+    manifest = json.loads((out / "manifest.json").read_text())  # as if rendered so: the manifest agrees
+    manifest["jobs"][0]["sidecar_sha256"] = sha256_file(sidecar_path)
+    (out / "manifest.json").write_text(json.dumps(manifest))
     (check,) = labels.check_stimuli(out)
     yellow = next(v for v in check.verdicts if v.robot == "yellow")
     assert yellow.identical and not yellow.holds and not check.shows
@@ -146,3 +149,32 @@ def test_an_exchanger_that_never_pushes_the_others_object_does_not_show_an_excha
     assert check.line() == ("s35: yellow exchange does NOT show (its signature holds, but it never pushes "
                             "the other's object toward its landmark); red exchange shows")
     assert StimulusCheck("s35", "", (verdict("yellow", 1), verdict("red", 2))).shows
+
+
+def test_a_sidecar_copied_from_another_stimulus_is_refused_not_judged(rendered, tmp_path, capsys):
+    """Scenario 7's sidecar over scenario 35's must not be judged as 35's: the manifest's sha256 says so."""
+    from socialmdp.cli import main
+
+    out = copy_set(rendered, tmp_path)
+    (entry,) = json.loads((out / "manifest.json").read_text())["jobs"]
+    sidecar = json.loads((out / entry["sidecar"]).read_text())
+    sidecar["scenario"]["yellow"]["social"] = "cooperation"  # another stimulus's label, a valid sidecar
+    (out / entry["sidecar"]).write_text(json.dumps(sidecar))
+    capsys.readouterr()
+    assert main(["check", str(out), "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and entry["id"] in err[0] and "sha256 differs from the manifest" in err[0], err
+    assert not (out / labels.CHECK_DIR).exists()
+
+
+@pytest.mark.parametrize("missing", ["file", "sidecar"])
+def test_a_missing_video_or_sidecar_is_one_line(rendered, tmp_path, capsys, missing):
+    from socialmdp.cli import main
+
+    out = copy_set(rendered, tmp_path)
+    (entry,) = json.loads((out / "manifest.json").read_text())["jobs"]
+    (out / entry[missing]).unlink()
+    capsys.readouterr()
+    assert main(["check", str(out), "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"{entry[missing]!r} is missing" in err[0], err
