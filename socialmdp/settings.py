@@ -174,6 +174,9 @@ class RenderSettings:
         if self.camera in self.variants:
             raise ValueError(f"variants={','.join(self.variants)!r}: {self.camera!r} is the video's own "
                              "camera")
+        if isinstance(self.fps, bool) or not (isinstance(self.fps, int | float) and self.fps > 0
+                                               and math.isfinite(self.fps)):
+            raise ValueError(f"fps={self.fps!r} must be a positive number of frames per second")
         timing = self.timing
         if not timing.physical:
             timing.frames_per_step(self.fps)  # raises when not a whole number of frames
@@ -191,9 +194,6 @@ class RenderSettings:
                 f"size {self.width}x{self.height}: both sides must be positive multiples of 16 "
                 "(H.264 macroblocks; e.g. 320x240, 640x480, 1280x720)"
             )
-        if isinstance(self.fps, bool) or not (isinstance(self.fps, int | float) and self.fps > 0
-                                               and math.isfinite(self.fps)):
-            raise ValueError(f"fps={self.fps} must be positive")
         if isinstance(self.crf, bool) or not isinstance(self.crf, int) or not 0 <= self.crf <= 51:
             raise ValueError(f"crf={self.crf!r} must be an integer in 0..51")
         if self.encoder_preset not in ENCODER_PRESETS:

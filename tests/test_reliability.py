@@ -93,3 +93,56 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path, capsys, tiny, monk
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "No space left on device" in err[0] and str(out) in err[0], err
     assert not out.exists()
+
+
+# --- 5. one line and exit 2, not a traceback ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["run", "--scenario", "7", "--fps", "0"], ("fps=0",)),
+    (["run", "--scenario", "7", "--fps", "-1"], ("fps=-1",)),
+    (["signatures", "--scenarios", "3-1"], ("'3-1' is empty", "1-3")),
+    (["select", "--scenarios", "3-1"], ("'3-1' is empty",)),
+    (["evaluate", "--scenarios", "3-1"], ("'3-1' is empty",)),
+    (["render", "--scenarios", "3-1"], ("'3-1' is empty",)),
+    (["render", "--scenario", "7", "--scheduler", "garbage"], ("--scheduler 'garbage'", "tcp://HOST:8786")),
+    (["render", "--scenario", "7", "--scheduler", "tcp://host"], ("names no port",)),
+])
+def test_a_bad_value_is_one_line(tmp_path, capsys, monkeypatch, argv, words):
+    monkeypatch.chdir(tmp_path)
+    refused(argv, capsys, tmp_path, *words)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["signatures", "--random", "1", "--per-layout", "0"], ("--per-layout", "must be >= 1")),
+    (["select", "--per-label", "0"], ("--per-label", "must be >= 1")),
+])
+def test_a_count_below_its_minimum_is_refused_by_argparse(tmp_path, capsys, monkeypatch, argv, words):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert all(w in err[-1] for w in words) and "Traceback" not in "".join(err)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_layouts_out_an_existing_file_is_refused(tmp_path, capsys):
+    blocker = tmp_path / "maps"
+    blocker.write_text("mine")
+    refused(["layouts", "--random", "2", "--out", str(blocker)], capsys, tmp_path, "is a file, not a folder")
+    assert blocker.read_text() == "mine"
+
+
+def test_a_second_render_into_a_held_folder_is_one_line(tmp_path, capsys):
+    import fcntl
+
+    from socialmdp.stimuli.batch import LOCK_NAME
+
+    out = tmp_path / "set"
+    out.mkdir()
+    with open(out / LOCK_NAME, "a") as held:  # as a running render holds it
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        refused(["render", "--scenario", "7", "--steps", "1", "--horizon", "2", "--size", "160x128",
+                 "--workers", "0", "--out", str(out)], capsys, tmp_path, "another render is writing to",
+                str(out))

@@ -152,13 +152,12 @@ def parse_scenarios(text: str) -> tuple[int, ...]:
     for part in text.split(","):
         part = part.strip()
         try:
-            if "-" in part:
-                a, b = (int(x) for x in part.split("-", 1))
-                out.extend(range(a, b + 1))
-            else:
-                out.append(int(part))
+            a, b = (int(x) for x in part.split("-", 1)) if "-" in part[1:] else (int(part), int(part))
         except ValueError:
             raise ValueError(f"bad scenario range {part!r} (use e.g. 1-72 or 3,5,10-12)") from None
+        if a > b:
+            raise ValueError(f"scenario range {part!r} is empty: give the lower number first, {b}-{a}")
+        out.extend(range(a, b + 1))
     bad = [n for n in out if not 1 <= n <= 72]
     if bad:
         raise ValueError(f"scenario {bad[0]} is not between 1 and 72")

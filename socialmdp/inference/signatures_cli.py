@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.atomic import atomic_write
+from socialmdp.command import int_at_least
 from socialmdp.inference.observer import Episode
 from socialmdp.inference.signatures import (
     RunKey,
@@ -378,17 +379,18 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenarios", default="1-72", help="paper scenarios, e.g. 1-36 or 5,35")
     p.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
                    help="yellow,red levels (default: the scenarios')")
-    p.add_argument("--random", type=int, default=0, metavar="N",
+    p.add_argument("--random", type=int_at_least(0), default=0, metavar="N",
                    help="instead of the paper's scenarios, seeded cases on N random layouts")
-    p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts and cases")
-    p.add_argument("--per-layout", type=int, default=3, help="cases per random layout")
+    p.add_argument("--layout-seed", type=int_at_least(0), default=0,
+                   help="seed of the random layouts and cases")
+    p.add_argument("--per-layout", type=int_at_least(1), default=3, help="cases per random layout")
     p.add_argument("--partners", choices=PARTNERS, default="drawn",
                    help="red's social goal in the random cases: drawn from the six (default), or the same as "
                         "yellow's (every exchanger then has an exchanging partner)")
-    p.add_argument("--steps", type=int, default=30)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--steps", type=int_at_least(1), default=30)
+    p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)
-    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--workers", type=int_at_least(1), default=1)
     p.add_argument("--out", type=Path, default=Path("renders/signatures"))
     p.add_argument("--against", type=Path, default=None, metavar="CSV",
                    help="the signatures.csv of an earlier run of the same cases: say, per interaction, which "

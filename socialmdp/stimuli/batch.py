@@ -364,19 +364,43 @@ class ProgressBar:
             self.stream.flush()
 
 
+class FolderBusy(ValueError):
+    """Another runner is writing to the folder: a user's mistake (one line and exit status 2 on the command
+    line), and nothing of the folder is touched."""
+
+
 @contextlib.contextmanager
 def _folder_lock(out_dir: Path) -> Iterator[None]:
+    """Holds ``.batch.lock`` of ``out_dir`` for the block and removes it after.
+
+    Raises:
+        FolderBusy: another process holds it.
+    """
     try:
         import fcntl
     except ImportError:  # not POSIX: no lock, one runner per folder is then the user's care
         yield
         return
-    with open(out_dir / LOCK_NAME, "w") as handle:
+    path = out_dir / LOCK_NAME
+    while True:
+        handle = open(path, "a")  # noqa: SIM115 (held for the block); "a": never truncates another's lock
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise RuntimeError(f"another batch runner is writing to {out_dir}") from None
+            handle.close()
+            raise FolderBusy(f"another render is writing to {out_dir} (it holds {path}); wait for it to end, "
+                             "or give another --out") from None
+        # The runner that held it may have removed it between our open and our lock: lock the file that is
+        # there now, or two runners would each hold a lock of their own.
+        with contextlib.suppress(FileNotFoundError):
+            if os.stat(path).st_ino == os.fstat(handle.fileno()).st_ino:
+                break
+        handle.close()
+    try:
         yield  # the kernel releases the lock when this process ends, however it ends
+    finally:
+        path.unlink(missing_ok=True)
+        handle.close()
 
 
 def _stop_workers(workers: Sequence[multiprocessing.process.BaseProcess], timeout: float) -> None:
@@ -434,7 +458,7 @@ def run_batch(
 
     Raises:
         ValueError: duplicate or unusable stems.
-        RuntimeError: another runner holds the folder.
+        FolderBusy: another runner holds the folder (a ValueError).
         gl.RenderBackendError: no OpenGL backend works (with ``check_backend``).
         KeyboardInterrupt: the run was interrupted (after cleaning up).
         Terminated: the run got SIGTERM (after cleaning up).

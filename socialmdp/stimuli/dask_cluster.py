@@ -36,6 +36,33 @@ if TYPE_CHECKING:  # the runner imports this module: no import back at run time
 
 #: What ``scheduler=`` takes for a cluster made on this machine for one run.
 LOCAL = "local"
+#: Protocols of a Dask scheduler's address.
+PROTOCOLS = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+#: How long the runner tries to reach a scheduler before it says it cannot.
+CONNECT_TIMEOUT = "10s"
+
+
+def check_scheduler(scheduler: str) -> str:
+    """Refuses an address that is neither "local" nor like tcp://HOST:8786 (checked before any work).
+
+    Raises:
+        ValueError: naming the address and the form it should have.
+    """
+    from urllib.parse import urlsplit
+
+    if scheduler == LOCAL:
+        return scheduler
+    form = "'local' or an address like tcp://HOST:8786"
+    try:
+        parts = urlsplit(scheduler)
+        port = parts.port
+    except ValueError:
+        raise ValueError(f"--scheduler {scheduler!r} must be {form} (bad port)") from None
+    if parts.scheme not in PROTOCOLS or not (parts.hostname or parts.scheme == "inproc"):
+        raise ValueError(f"--scheduler {scheduler!r} must be {form} (protocols: {', '.join(PROTOCOLS)})")
+    if parts.scheme in ("tcp", "tls") and port is None:
+        raise ValueError(f"--scheduler {scheduler!r} names no port; e.g. {parts.scheme}://{parts.hostname}:8786")
+    return scheduler
 
 
 def _run_on_worker(run: JobRunner, job: Job) -> dict[str, Any]:
@@ -51,7 +78,8 @@ def client_for(scheduler: str, workers: int | None = None) -> Any:
     """A Dask client: of a new LocalCluster of ``workers`` processes ("local"), or of a running scheduler.
 
     Raises:
-        ValueError: ``scheduler`` is neither "local" nor an address like "tcp://HOST:8786".
+        ValueError: ``scheduler`` is neither "local" nor an address like "tcp://HOST:8786", or the scheduler
+            cannot be reached within `CONNECT_TIMEOUT`.
     """
     from distributed import Client, LocalCluster
 
@@ -61,10 +89,28 @@ def client_for(scheduler: str, workers: int | None = None) -> Any:
                           silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
             yield client
         return
-    if "://" not in scheduler:
-        raise ValueError(f"scheduler {scheduler!r} must be 'local' or an address like tcp://HOST:8786")
-    with Client(scheduler, timeout="30s") as client:
+    check_scheduler(scheduler)
+    try:
+        # Its connection attempts are logged on the way (dozens of lines): the one line below says it all.
+        with _quiet("distributed"):
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"--scheduler {scheduler}: cannot reach it within {CONNECT_TIMEOUT} ({err}); is "
+                         "`dask scheduler` running there, and the port open?") from None
+    with client:
         yield client
+
+
+@contextlib.contextmanager
+def _quiet(name: str):
+    """Silences the ``name`` logger below CRITICAL within the block."""
+    log = logging.getLogger(name)
+    level = log.level
+    log.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        log.setLevel(level)
 
 
 def run_on_dask(

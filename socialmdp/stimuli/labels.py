@@ -106,8 +106,8 @@ def _read_set(out_dir: Path) -> list[tuple[str, Episode, Settings]]:
     if problems:
         more = f" (and {len(problems) - 3} more)" if len(problems) > 3 else ""
         raise ValueError(f"{out_dir}: {len(problems)} of {len(entries)} stimuli cannot be checked: "
-                         f"{'; '.join(problems[:3])}{more}; `socialmdp render` with the set's own flags redoes "
-                         "exactly these")
+                         f"{'; '.join(problems[:3])}{more}; `socialmdp render` with the set's own flags "
+                         "redoes exactly these")
     found = []
     for stem, entry in entries.items():
         sidecar_path = out_dir / entry["sidecar"]
@@ -130,7 +130,8 @@ def _entry_problem(out_dir: Path, entry: Mapping[str, Any]) -> str:
         if not isinstance(name, str) or not (out_dir / name).is_file():
             return f"{entry['id']}: its {kind} {name!r} is missing"
         if sha256_file(out_dir / name) != entry.get(digest_key):
-            return f"{entry['id']}: its {kind} {name} is not the one rendered (sha256 differs from the manifest)"
+            return (f"{entry['id']}: its {kind} {name} is not the one rendered (sha256 differs from the "
+                    "manifest)")
     return ""
 
 

@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from socialmdp.command import int_at_least
+
 # This module imports nothing heavy at the top: `socialmdp.cli` imports it to register the commands, and
 # ``socialmdp scenarios`` must not pay for (or fail on) MuJoCo and OpenGL. The commands import gl first.
 
@@ -29,21 +31,8 @@ def _levels(text: str) -> tuple[int, ...]:
     return levels
 
 
-def _int_at_least(minimum: int, meaning: str = "") -> Any:
-    """An argparse type: an integer >= ``minimum``; ``meaning`` explains the smallest value."""
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{value} must be >= {minimum}{meaning}")
-        return value
-    return parse
-
-
-_positive = _int_at_least(1)
-_workers = _int_at_least(0, " (0: render in this process)")
+_positive = int_at_least(1)
+_workers = int_at_least(0, " (0: render in this process)")
 
 
 def _add_look(parser: argparse.ArgumentParser, *, preset: str, camera: bool = True) -> None:
@@ -205,11 +194,15 @@ def cmd_render(args: argparse.Namespace) -> int:
     settings = settings_from_args(args)
     choices = render_choices(args)
     check_output_dir(args.out)
-    for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
-        warn_unreachable(choice.load())  # the paper's scenarios on their own layout are all reachable
     scheduler = args.scheduler or args.dask
     if scheduler is not None and args.workers == 0:
         raise ValueError("--workers 0 (this process) cannot be combined with --dask or --scheduler")
+    if args.scheduler is not None:
+        from socialmdp.stimuli.dask_cluster import check_scheduler
+
+        check_scheduler(args.scheduler)
+    for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
+        warn_unreachable(choice.load())  # the paper's scenarios on their own layout are all reachable
     backend = _check_backend()
     from socialmdp.stimuli.stimulus import scenario_jobs
 

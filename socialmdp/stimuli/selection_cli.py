@@ -15,6 +15,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from socialmdp.atomic import atomic_write
+from socialmdp.command import int_at_least
 from socialmdp.scenarios import DEMO_STEPS
 from socialmdp.stimuli.selection import LABELS, Choice, select_showing
 
@@ -114,19 +115,19 @@ def add_select_parser(sub: argparse._SubParsersAction) -> None:
                     "cached under OUT/runs. Writes OUT/selection.json.")
     p.add_argument("--scenarios", default="1-72", help="paper scenarios to choose from, e.g. 1-36")
     p.add_argument("--layout", type=Path, default=None, help="an ASCII map file to run the scenarios on")
-    p.add_argument("--random", type=int, default=0, metavar="N",
+    p.add_argument("--random", type=int_at_least(0), default=0, metavar="N",
                    help="instead, choose on each of N seeded random layouts (socialmdp layouts --random N)")
-    p.add_argument("--layout-seed", type=int, default=0, help="seed of the random layouts")
+    p.add_argument("--layout-seed", type=int_at_least(0), default=0, help="seed of the random layouts")
     p.add_argument("--levels", type=level_pair, default=None, metavar="Y,R",
                    help="yellow,red levels (default: the scenarios')")
     p.add_argument("--labels", type=_labels, default=LABELS, metavar="all|L[,L...]",
                    help="which labels, in the order chosen (default: all)")
-    p.add_argument("--per-label", type=int, default=1, metavar="K",
+    p.add_argument("--per-label", type=int_at_least(1), default=1, metavar="K",
                    help="up to K stimuli per label, each a trajectory of its own (default: 1)")
-    p.add_argument("--steps", type=int, default=DEMO_STEPS,
+    p.add_argument("--steps", type=int_at_least(1), default=DEMO_STEPS,
                    help=f"discrete steps of each stimulus (default: {DEMO_STEPS}, the demo's)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)
-    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--workers", type=int_at_least(1), default=1)
     p.add_argument("--out", type=Path, default=Path("renders/selection"))
     p.set_defaults(func=cmd_select)

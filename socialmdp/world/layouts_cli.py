@@ -7,9 +7,13 @@ from pathlib import Path
 
 
 def cmd_layouts(args: argparse.Namespace) -> int:
+    from socialmdp.atomic import atomic_write
+    from socialmdp.settings import check_output_dir
     from socialmdp.world.layout import builtin_layout
     from socialmdp.world.random_layouts import layout_map, random_layouts
 
+    if args.out is not None:
+        check_output_dir(args.out)
     if args.random is None:
         from importlib import resources
 
@@ -26,7 +30,7 @@ def cmd_layouts(args: argparse.Namespace) -> int:
             print(text)
         else:
             path = args.out / f"{layout.name}.txt"
-            path.write_text(text)
+            atomic_write(path, lambda p, text=text: p.write_text(text))
             print(path)
     return 0
 
