@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from socialmdp.command import run_command, warn_unreachable
+from socialmdp.env.robots import check_robot
 from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
@@ -70,6 +71,7 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     scenario = choice_from_args(args).load()
     settings = settings_from_args(args)
+    check_robot(settings.physics.robot)  # a discrete run too: the flag would be silently ignored
     if args.out:
         check_output_file(args.out)
     print(scenario.describe())

@@ -25,6 +25,7 @@ from typing import Any
 from socialmdp.atomic import output_target
 from socialmdp.planning.nested import MIXTURES, PARTNER_BELIEFS, PlannerConfig
 from socialmdp.rewards import RewardParams
+from socialmdp.scenarios import MAX_STEPS
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.stimuli.variants import parse_variants
 
@@ -50,6 +51,11 @@ ENCODER_PRESETS: tuple[str, ...] = ("ultrafast", "superfast", "veryfast", "faste
 """x264 speed presets."""
 DEFAULT_FPS = 30.0
 """Frames per second of videos, and of simulated time between two frames."""
+MAX_FRAME_SIZE = (1920, 1080)
+"""Largest frame, width by height: the scenes' off-screen buffer (``<global offwidth offheight>`` of
+models/arena/arena.xml and models/tabletop/table.xml)."""
+MAX_FPS = 240.0
+"""Most frames per second (a frame is a render and a physics record)."""
 
 
 def _positive(value: float, name: str) -> float:
@@ -177,6 +183,8 @@ class RenderSettings:
         if isinstance(self.fps, bool) or not (isinstance(self.fps, int | float) and self.fps > 0
                                                and math.isfinite(self.fps)):
             raise ValueError(f"fps={self.fps!r} must be a positive number of frames per second")
+        if self.fps > MAX_FPS:
+            raise ValueError(f"fps={self.fps!r} exceeds the limit of {MAX_FPS:g}")
         timing = self.timing
         if not timing.physical:
             timing.frames_per_step(self.fps)  # raises when not a whole number of frames
@@ -194,6 +202,9 @@ class RenderSettings:
                 f"size {self.width}x{self.height}: both sides must be positive multiples of 16 "
                 "(H.264 macroblocks; e.g. 320x240, 640x480, 1280x720)"
             )
+        if self.width > MAX_FRAME_SIZE[0] or self.height > MAX_FRAME_SIZE[1]:
+            raise ValueError(f"size {self.width}x{self.height} exceeds the largest frame the scenes render, "
+                             f"{MAX_FRAME_SIZE[0]}x{MAX_FRAME_SIZE[1]}")
         if isinstance(self.crf, bool) or not isinstance(self.crf, int) or not 0 <= self.crf <= 51:
             raise ValueError(f"crf={self.crf!r} must be an integer in 0..51")
         if self.encoder_preset not in ENCODER_PRESETS:
@@ -247,6 +258,10 @@ class Settings:
         if self.steps is not None and (isinstance(self.steps, bool) or not isinstance(self.steps, int)
                                        or self.steps < 1):
             raise ValueError(f"steps={self.steps!r} must be an integer >= 1")
+        if self.steps is not None:
+            if self.steps > MAX_STEPS:
+                raise ValueError(f"steps={self.steps} exceeds the limit of {MAX_STEPS} (docs/RELIABILITY.md)")
+            self.render.timing.check_steps(self.steps)
 
     @property
     def frame_fps(self) -> float:

@@ -146,3 +146,40 @@ def test_a_second_render_into_a_held_folder_is_one_line(tmp_path, capsys):
         refused(["render", "--scenario", "7", "--steps", "1", "--horizon", "2", "--size", "160x128",
                  "--workers", "0", "--out", str(out)], capsys, tmp_path, "another render is writing to",
                 str(out))
+
+
+# --- 6 and 8. refused at once: before any work, any folder or any file -------------------------------
+
+RENDER = ["render", "--scenario", "7", "--steps", "2"]
+
+
+@pytest.mark.parametrize("flags, words", [
+    (["--size", "4096x4096"], ("4096x4096", "1920x1080")),
+    (["--robot", "tank"], ("'tank'", "diffdrive")),
+    (["--controller", "foo"], ("'foo'", "push")),
+    (["--step-seconds", "1e9"], ("step_seconds", "limit")),
+    (["--lead-seconds", "1e9"], ("lead_seconds", "limit")),
+    (["--tail-seconds", "1e9"], ("tail_seconds", "limit")),
+    (["--tau", "nan"], ("tau", "nan")),
+    (["--fps", "-1"], ("fps=-1",)),
+    (["--steps", "1000000000"], ("steps=1000000000", "limit of 500")),
+    (["--steps", "100", "--step-seconds", "60"], ("6000 s", "3600 s")),
+    (["--total-seconds", "1"], ("total_seconds=1", "shorter than the video of 2 steps")),
+])
+def test_render_refuses_before_making_its_folder(tmp_path, capsys, flags, words):
+    refused([*RENDER, *flags, "--out", str(tmp_path / "set")], capsys, tmp_path, *words)
+
+
+@pytest.mark.parametrize("flags, words", [
+    (["--robot", "tank"], ("'tank'",)),
+    (["--steps", "1000000000"], ("limit of 500",)),
+    (["--tau", "nan"], ("tau",)),
+])
+def test_a_discrete_run_refuses_what_it_would_ignore_or_never_finish(tmp_path, capsys, tiny, flags, words):
+    refused([*tiny, *flags, "--out", str(tmp_path / "t.json")], capsys, tmp_path, *words)
+
+
+def test_a_total_seconds_shorter_than_the_scenarios_own_length_is_refused(tmp_path, capsys):
+    """Without --steps, the length is the scenario's (30 steps, 30 s): known only once it is loaded."""
+    refused(["render", "--scenario", "7", "--total-seconds", "10", "--out", str(tmp_path / "set")], capsys,
+            tmp_path, "total_seconds=10", "30 steps")

@@ -110,3 +110,16 @@ def controller_kind(spec: RobotSpec) -> str:
     if kind not in CONTROLLER_KINDS:
         raise ValueError(f"unknown controller kind {kind!r}; known kinds: {sorted(CONTROLLER_KINDS)}")
     return kind
+
+
+def check_robot(spec: RobotSpec) -> None:
+    """Refuses, before any work, a robot or controller kind that is not registered (one line naming it).
+
+    The defaults need no check (and no import of the controllers, which load MuJoCo).
+
+    Raises:
+        ValueError: naming the unknown kind and the known ones.
+    """
+    if spec.kind == RobotSpec().kind and spec.controller is None:
+        return
+    controller_kind(spec)

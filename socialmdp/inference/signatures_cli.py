@@ -37,7 +37,7 @@ from socialmdp.inference.signatures import (
 )
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
-from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
+from socialmdp.scenarios import DEFAULT_LEVELS, MAX_STEPS, Scenario, paper_scenarios
 from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
 from socialmdp.world.freezes import DEFAULT_K, find_freezes
 from socialmdp.world.layout import Layout
@@ -387,7 +387,7 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--partners", choices=PARTNERS, default="drawn",
                    help="red's social goal in the random cases: drawn from the six (default), or the same as "
                         "yellow's (every exchanger then has an exchanging partner)")
-    p.add_argument("--steps", type=int_at_least(1), default=30)
+    p.add_argument("--steps", type=int_at_least(1, maximum=MAX_STEPS), default=30)
     p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)
     p.add_argument("--workers", type=int_at_least(1), default=1)

@@ -19,6 +19,7 @@ exact solver's graph has no leaves (M = N).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -153,10 +154,11 @@ class PlannerConfig:
             raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
         if self.horizon < 1:
             raise ValueError(f"horizon must be >= 1, got {self.horizon}")
-        if self.tau <= 0:
-            raise ValueError(f"tau must be positive, got {self.tau}")
-        if self.belief_tau is not None and self.belief_tau <= 0:
-            raise ValueError(f"belief_tau must be positive (or None: tau), got {self.belief_tau}")
+        if not (math.isfinite(self.tau) and self.tau > 0):  # NaN would pass a plain `<= 0`
+            raise ValueError(f"tau must be a finite positive number, got {self.tau}")
+        if self.belief_tau is not None and not (math.isfinite(self.belief_tau) and self.belief_tau > 0):
+            raise ValueError(f"belief_tau must be a finite positive number (or None: tau), "
+                             f"got {self.belief_tau}")
         if self.sweeps is not None and self.sweeps < 1:
             raise ValueError(f"sweeps must be >= 1, got {self.sweeps}")
         if not 0.0 <= self.prune_below < 1.0:

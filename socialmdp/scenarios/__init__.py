@@ -54,6 +54,9 @@ other's type, both robots of 35 push the other's object toward its landmark (ste
 own (docs/SIGNATURES.md, "Selecting stimuli"). The video's stem says ``known_types``."""
 DEMO_STEPS = 10
 """Discrete steps of each demo video."""
+MAX_STEPS = 500
+"""Longest episode in discrete steps, in a file or on the command line (the paper's have 30; a step of the
+10x10 world takes up to a second of planning, docs/RELIABILITY.md)."""
 
 
 @dataclass(frozen=True)
@@ -212,8 +215,8 @@ def load_scenario_file(path: str | Path) -> Scenario:
     except ValueError as e:
         raise ValueError(f"{where}: field 'layout' = {layout_ref!r}: {e}") from None
     steps = _field(data, "steps", int, where, DEFAULT_STEPS)
-    if steps < 1:
-        raise ValueError(f"{where}: field 'steps' must be >= 1, got {steps}")
+    if not 1 <= steps <= MAX_STEPS:
+        raise ValueError(f"{where}: field 'steps' must be in 1..{MAX_STEPS}, got {steps}")
     types, levels = [], []
     for who in ("yellow", "red"):
         table = _field(data, who, dict, where)

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from socialmdp.command import int_at_least
+from socialmdp.scenarios import MAX_STEPS
 
 # This module imports nothing heavy at the top: `socialmdp.cli` imports it to register the commands, and
 # ``socialmdp scenarios`` must not pay for (or fail on) MuJoCo and OpenGL. The commands import gl first.
@@ -31,7 +32,7 @@ def _levels(text: str) -> tuple[int, ...]:
     return levels
 
 
-_positive = int_at_least(1)
+_positive = int_at_least(1, maximum=MAX_STEPS)
 _workers = int_at_least(0, " (0: render in this process)")
 
 
@@ -189,9 +190,11 @@ def render_choices(args: argparse.Namespace) -> list:
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: scenarios as stimulus videos."""
     from socialmdp.command import warn_unreachable
+    from socialmdp.env.robots import check_robot
     from socialmdp.settings import check_output_dir, settings_from_args
 
     settings = settings_from_args(args)
+    check_robot(settings.physics.robot)
     choices = render_choices(args)
     check_output_dir(args.out)
     scheduler = args.scheduler or args.dask

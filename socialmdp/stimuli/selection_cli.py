@@ -16,7 +16,7 @@ from pathlib import Path
 
 from socialmdp.atomic import atomic_write
 from socialmdp.command import int_at_least
-from socialmdp.scenarios import DEMO_STEPS
+from socialmdp.scenarios import DEMO_STEPS, MAX_STEPS
 from socialmdp.stimuli.selection import LABELS, Choice, select_showing
 
 
@@ -124,7 +124,7 @@ def add_select_parser(sub: argparse._SubParsersAction) -> None:
                    help="which labels, in the order chosen (default: all)")
     p.add_argument("--per-label", type=int_at_least(1), default=1, metavar="K",
                    help="up to K stimuli per label, each a trajectory of its own (default: 1)")
-    p.add_argument("--steps", type=int_at_least(1), default=DEMO_STEPS,
+    p.add_argument("--steps", type=int_at_least(1, maximum=MAX_STEPS), default=DEMO_STEPS,
                    help=f"discrete steps of each stimulus (default: {DEMO_STEPS}, the demo's)")
     p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)

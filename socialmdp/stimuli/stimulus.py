@@ -470,6 +470,7 @@ def scenario_jobs(
     jobs = []
     for choice in choices:
         scenario = choice.load()
+        settings.render.timing.check_steps(settings.episode_steps(scenario.steps))
         stem = stem_prefix + choice_stem(choice, scenario.levels, settings.render.camera)
         jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record()},
                         variants=settings.render.variants))

@@ -26,6 +26,12 @@ import numpy as np
 
 #: Phases of a video frame, as the sidecar's ``frames[i]["phase"]`` names them.
 PHASES = ("lead", "step", "tail", "pad")
+#: Longest video seconds per discrete step (a step is a move of one cell).
+MAX_STEP_SECONDS = 60.0
+#: Longest hold on the first or last frame (``lead_seconds``, ``tail_seconds``).
+MAX_HOLD_SECONDS = 600.0
+#: Longest video: ``total_seconds``, and lead + steps x step_seconds + tail.
+MAX_VIDEO_SECONDS = 3600.0
 
 
 @dataclass(frozen=True)
@@ -54,6 +60,36 @@ class StepTiming:
                 raise ValueError(f"{name}={value!r} must be a finite number >= 0")
         if self.step_seconds is not None and self.step_seconds <= 0:
             raise ValueError(f"step_seconds={self.step_seconds!r} must be > 0 (or 'physical')")
+        for name, limit in (("step_seconds", MAX_STEP_SECONDS), ("lead_seconds", MAX_HOLD_SECONDS),
+                            ("tail_seconds", MAX_HOLD_SECONDS), ("total_seconds", MAX_VIDEO_SECONDS)):
+            value = getattr(self, name)
+            if value is not None and value > limit:
+                raise ValueError(f"{name}={value!r} exceeds the limit of {limit:g} s (docs/RELIABILITY.md)")
+
+    def video_seconds(self, steps: int) -> float | None:
+        """Seconds of a video of ``steps`` steps before any padding: lead + steps x step_seconds + tail (None
+        for the physical timing, whose length the physics decides)."""
+        if self.physical:
+            return None
+        return self.lead_seconds + steps * self.step_seconds + self.tail_seconds
+
+    def check_steps(self, steps: int) -> None:
+        """Refuses an episode length whose video would be longer than `MAX_VIDEO_SECONDS`, or longer than
+        ``total_seconds`` (padding cannot shorten a video).
+
+        Raises:
+            ValueError: naming the lengths.
+        """
+        seconds = self.video_seconds(steps)
+        if seconds is None:
+            return
+        parts = f"{self.lead_seconds:g} + {steps} x {self.step_seconds:g} + {self.tail_seconds:g} s"
+        if seconds > MAX_VIDEO_SECONDS:
+            raise ValueError(f"a video of {steps} steps would last {seconds:g} s ({parts}), more than the "
+                             f"limit of {MAX_VIDEO_SECONDS:g} s (docs/RELIABILITY.md)")
+        if self.total_seconds is not None and self.total_seconds < seconds - 1e-9:
+            raise ValueError(f"total_seconds={self.total_seconds:g} is shorter than the video of {steps} "
+                             f"steps, {seconds:g} s ({parts}); padding cannot shorten it")
 
     @property
     def physical(self) -> bool:
