@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
+from socialmdp.command import warn
 from socialmdp.stimuli import dask_cluster, gl
 from socialmdp.stimuli import previews as previews_module
 from socialmdp.stimuli.variants import variant_stem
@@ -127,6 +128,15 @@ def _check_jobs(jobs: Sequence[Job]) -> None:
         seen.add(stem)
 
 
+class ManifestError(ValueError):
+    """A damaged ``manifest.json``: not JSON (cut short, overwritten), or not the layout this runner
+    writes."""
+
+
+#: What every manifest entry names.
+ENTRY_NAMES = ("id", "file", "sidecar")
+
+
 def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
     """Reads ``manifest.json`` of a batch folder.
 
@@ -134,17 +144,42 @@ def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
         Entries by job id; empty when there is no manifest yet.
 
     Raises:
-        ValueError: the manifest has another schema version.
+        ManifestError: (a ValueError) naming the file: it is not JSON, not a manifest, or an entry lacks its
+            id, file or sidecar.
+        ValueError: the manifest has another schema version (a folder of another version of this package).
     """
     path = Path(out_dir) / MANIFEST_NAME
     if not path.exists():
         return {}
-    payload = json.loads(path.read_text(encoding="utf-8"))
+    try:
+        payload = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ManifestError(f"{path} is not a manifest: not JSON ({err})") from None
+    if not isinstance(payload, dict):
+        raise ManifestError(f"{path} is not a manifest: a JSON {type(payload).__name__}, not an object")
+    jobs = payload.get("jobs")
+    if not isinstance(jobs, list):
+        raise ManifestError(f"{path} is not a manifest: no 'jobs' list")
     if payload.get("schema_version") != MANIFEST_SCHEMA_VERSION:
         raise ValueError(
             f"{path}: schema_version {payload.get('schema_version')!r}, expected {MANIFEST_SCHEMA_VERSION}"
         )
-    return {entry["id"]: entry for entry in payload["jobs"]}
+    for i, entry in enumerate(jobs):
+        if not (isinstance(entry, dict) and all(isinstance(entry.get(k), str) for k in ENTRY_NAMES)):
+            raise ManifestError(f"{path}: jobs[{i}] is not an entry (it needs 'id', 'file' and 'sidecar')")
+    return {entry["id"]: entry for entry in jobs}
+
+
+def _load_or_set_aside(out_dir: Path, warn: Callable[[str], None]) -> dict[str, dict[str, Any]]:
+    """The manifest's entries; a damaged manifest is renamed ``manifest.json.damaged`` (kept for a look) and
+    the set starts afresh: a video it listed is rendered again, since nothing else says it is complete."""
+    try:
+        return load_manifest(out_dir)
+    except ManifestError as err:
+        aside = out_dir / f"{MANIFEST_NAME}.damaged"
+        os.replace(out_dir / MANIFEST_NAME, aside)
+        warn(f"{err}; kept as {aside.name}, and every video is rendered again")
+        return {}
 
 
 def _write_manifest(out_dir: Path, entries: Mapping[str, Mapping[str, Any]]) -> None:
@@ -459,6 +494,8 @@ def run_batch(
     Raises:
         ValueError: duplicate or unusable stems.
         FolderBusy: another runner holds the folder (a ValueError).
+        ValueError: the folder's manifest has another schema version. (A damaged manifest is set aside as
+            ``manifest.json.damaged``, with a warning, and the set rendered afresh.)
         gl.RenderBackendError: no OpenGL backend works (with ``check_backend``).
         KeyboardInterrupt: the run was interrupted (after cleaning up).
         Terminated: the run got SIGTERM (after cleaning up).
@@ -469,7 +506,7 @@ def run_batch(
     start = time.perf_counter()
     with sigterm_unwinds(), _folder_lock(out):
         _remove_partials(out, jobs)
-        entries = load_manifest(out)
+        entries = _load_or_set_aside(out, warn)
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
         todo_stems = {job.stem for job in todo}
         skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)

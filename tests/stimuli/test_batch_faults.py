@@ -1,0 +1,90 @@
+"""The batch runner under faults: a damaged manifest, a worker killed mid-video, a second runner on the same
+folder. Jobs are flat-colour clips (ffmpeg only, no OpenGL), so every test here takes seconds."""
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import socialmdp
+from socialmdp.stimuli import batch, video
+
+PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
+
+
+def clip(video_path: Path, sidecar_path: Path, *, shade: int, frames: int = 8, die_in: str | None = None,
+         hang_in: str | None = None) -> int:
+    """A batch job: ``frames`` flat frames and a sidecar.
+
+    With ``die_in`` (a folder), the first attempt of this job kills its own worker outright (SIGKILL, as the
+    OOM killer does) halfway through, leaving its marker there; ``hang_in`` makes it wait, mid-video, until
+    the file ``hang_in/go`` exists, having written its pid to ``hang_in/<stem>.pid``.
+    """
+    stem = video_path.stem
+    with video.VideoWriter(video_path, encoder_preset="ultrafast") as writer:
+        for i in range(frames):
+            writer.append(np.full((32, 48, 3), (shade + 10 * i) % 256, dtype=np.uint8))
+            if i == frames // 2 and die_in and not (marker := Path(die_in) / f"{stem}.died").exists():
+                marker.write_text(str(os.getpid()))
+                os.kill(os.getpid(), signal.SIGKILL)
+            if i == frames // 2 and hang_in:
+                (Path(hang_in) / f"{stem}.pid").write_text(str(os.getpid()))
+                while not (Path(hang_in) / "go").exists():
+                    time.sleep(0.02)
+    video.write_sidecar(sidecar_path, {"shade": shade, "frames": writer.records})
+    return writer.frame_count
+
+
+def jobs_of(n: int, **params) -> list[batch.Job]:
+    return [batch.Job(f"v{i}", clip, {"shade": 30 * i, **params}) for i in range(n)]
+
+
+def assert_complete(out: Path, stems) -> None:
+    """Every stem is listed with the sha256 of its files, its video whole; nothing partial is left."""
+    entries = batch.load_manifest(out)
+    assert set(entries) == set(stems)
+    for stem in stems:
+        entry = entries[stem]
+        assert entry["sha256"] == batch.sha256_file(out / f"{stem}.mp4")
+        assert entry["sidecar_sha256"] == batch.sha256_file(out / f"{stem}.json")
+        assert video.read_video_info(out / f"{stem}.mp4").frames == entry["frames"]
+    assert not [p.name for p in out.iterdir() if video.is_partial(p) or p.name.endswith(".tmp")]
+    assert not (out / batch.LOCK_NAME).exists()
+
+
+# --- 4. a damaged manifest ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("damage", ["garbage", "[]", '{"schema_version": 1}', "cut"])
+def test_a_damaged_manifest_is_set_aside_and_the_set_completed(tmp_path, capsys, damage):
+    jobs = jobs_of(2)
+    assert batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False).ok
+    manifest = tmp_path / batch.MANIFEST_NAME
+    text = manifest.read_text()
+    manifest.write_text(text[: len(text) // 2] if damage == "cut" else damage)
+    damaged = manifest.read_text()
+    capsys.readouterr()
+    summary = batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("socialmdp: warning: ") and str(manifest) in err[0], err
+    assert sorted(summary.done) == ["v0", "v1"] and summary.ok
+    assert (tmp_path / "manifest.json.damaged").read_text() == damaged
+    assert_complete(tmp_path, ["v0", "v1"])
+
+
+@pytest.mark.parametrize("damage", ["garbage", "[]", '{"schema_version": 1}'])
+def test_check_of_a_damaged_manifest_is_one_line_naming_it(tmp_path, capsys, damage):
+    from socialmdp.cli import main
+
+    (tmp_path / batch.MANIFEST_NAME).write_text(damage)
+    capsys.readouterr()
+    assert main(["check", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(tmp_path / batch.MANIFEST_NAME) in err[0], err
