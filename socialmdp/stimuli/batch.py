@@ -14,6 +14,7 @@ import sys
 import threading
 import time
 import traceback
+from collections import Counter, deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -540,7 +541,11 @@ def run_batch(
             elif workers == 0:
                 _run_serially(todo, run, finish)
             else:
-                _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish)
+                def after_death(job: Job) -> None:
+                    _stop_stray_writers(out, job)
+                    _remove_job_partials(out, job)
+
+                _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish, after_death)
         except (KeyboardInterrupt, Terminated):
             _remove_partials(out, todo)
             raise
@@ -574,33 +579,96 @@ def _run_serially(todo: Sequence[Job], run: JobRunner, finish: Finisher) -> None
             finish(job, entry, None)
 
 
-def _run_in_pool(todo: Sequence[Job], run: JobRunner, workers: int, finish: Finisher) -> None:
+#: Times a job's worker may die while the job runs alone before the job is reported failed.
+ALONE_DEATHS = 2
+
+
+def _run_in_pool(todo: Sequence[Job], run: JobRunner, workers: int, finish: Finisher,
+                 after_death: Callable[[Job], None] = lambda job: None) -> None:
+    """Runs the jobs on ``workers`` spawned processes, one job per worker at a time.
+
+    A worker that dies (a crash, ``kill -9``, the out-of-memory killer) breaks the whole pool, and the pool
+    cannot say which job killed it. So only the jobs that were running are affected: each is run again in a
+    new pool, alone, one after the other, which tells the job that kills its worker from the others; a job
+    whose worker dies while it runs alone `ALONE_DEATHS` times is reported failed, and the other jobs go on.
+    ``after_death(job)`` cleans up after a job whose worker died, before it runs again.
+    """
     before = set(multiprocessing.active_children())
-    executor = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_worker,
-        initargs=(os.getpid(),),
-    )
+    queue: deque[Job] = deque(todo)
+    suspects: deque[Job] = deque()  # were running when a worker died: each runs again, alone
+    deaths: Counter[str] = Counter()
+    executor: ProcessPoolExecutor | None = None
     pending: dict[Future[dict[str, Any]], Job] = {}
     try:
-        pending = {executor.submit(run, job): job for job in todo}
-        while pending:
+        while queue or suspects or pending:
+            if executor is None:
+                executor = ProcessPoolExecutor(max_workers=workers,
+                                               mp_context=multiprocessing.get_context("spawn"),
+                                               initializer=_init_worker, initargs=(os.getpid(),))
+            if suspects:
+                if not pending:
+                    job = suspects.popleft()
+                    pending[executor.submit(run, job)] = job
+            else:
+                while queue and len(pending) < workers:
+                    job = queue.popleft()
+                    pending[executor.submit(run, job)] = job
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for future in finished:
-                job = pending.pop(future)
-                try:
-                    entry = future.result()
-                except BrokenProcessPool:
-                    finish(job, None, "its worker process died (crash or kill)")
-                except Exception as err:
-                    finish(job, None, error_text(err))
-                else:
-                    finish(job, entry, None)
+            broken = [job for future in finished if (job := _record(future, pending.pop(future), finish))]
+            if not broken:
+                continue
+            # The pool is broken: every job still in flight fails the same way (or finished just before).
+            finished, _ = wait(pending)
+            broken += [job for future in finished if (job := _record(future, pending.pop(future), finish))]
+            executor.shutdown(wait=True)
+            executor = None
+            for job in broken:
+                after_death(job)
+            if len(broken) == 1:  # it ran alone: its own worker died
+                (job,) = broken
+                deaths[job.stem] += 1
+                if deaths[job.stem] >= ALONE_DEATHS:
+                    finish(job, None, f"its worker process died {deaths[job.stem]} times while it ran alone "
+                                      "(a crash, a kill or out of memory)")
+                    continue
+            suspects.extend(broken)
     except BaseException:
         # No Future.cancel() here: the executor's manager thread marks every pending future broken once the
         # workers are gone, and on a cancelled one that raises InvalidStateError, whose traceback it prints.
         _stop_workers([p for p in multiprocessing.active_children() if p not in before], timeout=10.0)
-        executor.shutdown(wait=False)
+        if executor is not None:
+            executor.shutdown(wait=False)
         raise
-    executor.shutdown(wait=True)
+    if executor is not None:
+        executor.shutdown(wait=True)
+
+
+def _record(future: Future[dict[str, Any]], job: Job, finish: Finisher) -> Job | None:
+    """Records a finished future's job (entry or error); returns the job when its worker died instead."""
+    try:
+        entry = future.result()
+    except BrokenProcessPool:
+        return job
+    except Exception as err:
+        finish(job, None, error_text(err))
+    else:
+        finish(job, entry, None)
+    return None
+
+
+def _stop_stray_writers(out_dir: Path, job: Job) -> None:
+    """Kills encoders still writing a job's partial files after its worker died (Linux: from /proc).
+
+    A worker killed outright cannot stop its ffmpeg, which finishes the partial video on its own; the job's
+    next attempt would write the same file. Only processes whose command line names one of the job's partial
+    files are touched.
+    """
+    names = {str(partial_path(p)) for stem in job_stems(job) for p in _outputs(out_dir, stem)}
+    with contextlib.suppress(OSError):
+        for proc in Path("/proc").iterdir():
+            if not proc.name.isdigit() or int(proc.name) == os.getpid():
+                continue
+            with contextlib.suppress(OSError):
+                args = (proc / "cmdline").read_bytes().split(b"\0")
+                if any(a.decode(errors="replace") in names for a in args):
+                    os.kill(int(proc.name), signal.SIGKILL)

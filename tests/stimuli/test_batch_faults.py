@@ -1,12 +1,8 @@
 """The batch runner under faults: a damaged manifest, a worker killed mid-video, a second runner on the same
 folder. Jobs are flat-colour clips (ffmpeg only, no OpenGL), so every test here takes seconds."""
 
-import json
 import os
-import random
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -20,12 +16,13 @@ PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 
 
 def clip(video_path: Path, sidecar_path: Path, *, shade: int, frames: int = 8, die_in: str | None = None,
-         hang_in: str | None = None) -> int:
+         hang_in: str | None = None, die_always: bool = False) -> int:
     """A batch job: ``frames`` flat frames and a sidecar.
 
     With ``die_in`` (a folder), the first attempt of this job kills its own worker outright (SIGKILL, as the
     OOM killer does) halfway through, leaving its marker there; ``hang_in`` makes it wait, mid-video, until
-    the file ``hang_in/go`` exists, having written its pid to ``hang_in/<stem>.pid``.
+    the file ``hang_in/go`` exists, having written its pid to ``hang_in/<stem>.pid``; ``die_always`` kills
+    the worker on every attempt (a job that always runs out of memory).
     """
     stem = video_path.stem
     with video.VideoWriter(video_path, encoder_preset="ultrafast") as writer:
@@ -33,6 +30,8 @@ def clip(video_path: Path, sidecar_path: Path, *, shade: int, frames: int = 8, d
             writer.append(np.full((32, 48, 3), (shade + 10 * i) % 256, dtype=np.uint8))
             if i == frames // 2 and die_in and not (marker := Path(die_in) / f"{stem}.died").exists():
                 marker.write_text(str(os.getpid()))
+                os.kill(os.getpid(), signal.SIGKILL)
+            if i == frames // 2 and die_always:
                 os.kill(os.getpid(), signal.SIGKILL)
             if i == frames // 2 and hang_in:
                 (Path(hang_in) / f"{stem}.pid").write_text(str(os.getpid()))
@@ -88,3 +87,28 @@ def test_check_of_a_damaged_manifest_is_one_line_naming_it(tmp_path, capsys, dam
     assert main(["check", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and str(tmp_path / batch.MANIFEST_NAME) in err[0], err
+
+
+# --- 3. a dead worker fails no job but its own -------------------------------------------------------
+
+
+def test_a_worker_killed_once_costs_no_job(tmp_path):
+    out, marks = tmp_path / "set", tmp_path / "marks"
+    marks.mkdir()
+    jobs = jobs_of(4)
+    jobs[1] = batch.Job("v1", clip, {"shade": 30, "die_in": str(marks)})
+    summary = batch.run_batch(jobs, out, workers=2, progress=False, check_backend=False)
+    assert (marks / "v1.died").exists(), "v1's first attempt should have killed its worker"
+    assert summary.ok and sorted(summary.done) == ["v0", "v1", "v2", "v3"], summary.failed
+    assert_complete(out, ["v0", "v1", "v2", "v3"])
+
+
+def test_a_job_that_always_kills_its_worker_fails_alone(tmp_path):
+    out = tmp_path / "set"
+    jobs = jobs_of(4)
+    jobs[0] = batch.Job("v0", clip, {"shade": 0, "die_always": True})
+    summary = batch.run_batch(jobs, out, workers=2, progress=False, check_backend=False)
+    assert list(summary.failed) == ["v0"] and "died 2 times while it ran alone" in summary.failed["v0"]
+    assert sorted(summary.done) == ["v1", "v2", "v3"]
+    assert_complete(out, ["v1", "v2", "v3"])
+    assert not (out / "v0.mp4").exists()
