@@ -183,3 +183,13 @@ def test_a_total_seconds_shorter_than_the_scenarios_own_length_is_refused(tmp_pa
     """Without --steps, the length is the scenario's (30 steps, 30 s): known only once it is loaded."""
     refused(["render", "--scenario", "7", "--total-seconds", "10", "--out", str(tmp_path / "set")], capsys,
             tmp_path, "total_seconds=10", "30 steps")
+
+
+# --- 7. ratings ---------------------------------------------------------------------------------------
+
+
+def test_a_folder_given_as_ratings_is_called_a_folder(tmp_path, capsys):
+    folder = tmp_path / "ratings"
+    folder.mkdir()
+    refused(["evaluate", "--scenarios", "1", "--out", str(tmp_path / "evaluation"), "--human-ratings",
+             str(folder)], capsys, tmp_path, str(folder), "is a folder")

@@ -160,7 +160,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.docs is not None:
         check_output_file(args.docs, "--docs")
     if args.human_ratings is not None and not args.human_ratings.is_file():
-        raise ValueError(f"--human-ratings {str(args.human_ratings)!r} does not exist")
+        what = "is a folder, not a ratings CSV" if args.human_ratings.is_dir() else "does not exist"
+        raise ValueError(f"--human-ratings {str(args.human_ratings)!r} {what}")
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")

@@ -513,10 +513,14 @@ def read_human_ratings(path: Path | str, known: Iterable[int], text: str | None 
         known: The scenario numbers that were evaluated.
         text: The CSV's contents, to read instead of ``path``.
 
+    The file may be UTF-8 (with or without the byte-order mark Excel's "CSV UTF-8" writes) or UTF-16 with its
+    byte-order mark.
+
     Raises:
-        ValueError: naming a missing column, an unknown scenario or robot, or a bad value (with its line).
+        ValueError: naming the file and a missing column, an unknown scenario or robot, a bad or negative
+            value (with its line), or text that is not UTF-8 or UTF-16.
     """
-    text = Path(path).read_text() if text is None else text
+    text = _ratings_text(Path(path)) if text is None else text.removeprefix("\ufeff")
     reader = csv.DictReader(io.StringIO(text))
     header = [h.strip().lower() for h in (reader.fieldnames or [])]
     missing = [c for c in RATING_COLUMNS if c not in header]
@@ -543,6 +547,9 @@ def read_human_ratings(path: Path | str, known: Iterable[int], text: str | None 
             step = int(row["step"])
         except ValueError:
             raise ValueError(f"human ratings {path} line {line}: a rating or step is not a number") from None
+        if any(v < 0 for v in values):
+            raise ValueError(f"human ratings {path} line {line}: a rating is negative ({values}); "
+                             "ratings are on a non-negative scale")
         cols["scenario"].append(n)
         cols["step"].append(step)
         cols["robot"].append(AGENTS.index(robot))
@@ -551,6 +558,20 @@ def read_human_ratings(path: Path | str, known: Iterable[int], text: str | None 
         raise ValueError(f"human ratings {path}: no rows")
     return HumanRatings(np.array(cols["scenario"]), np.array(cols["step"]), np.array(cols["robot"]),
                         np.array(cols["social"], dtype=float).reshape(-1, len(SOCIALS)))
+
+
+def _ratings_text(path: Path) -> str:
+    """A ratings file's text: UTF-8 (a leading byte-order mark dropped) or UTF-16 with its byte-order mark."""
+    data = path.read_bytes()
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        encoding = "utf-16"
+    else:
+        encoding = "utf-8-sig"
+    try:
+        return data.decode(encoding)
+    except UnicodeDecodeError as err:
+        raise ValueError(f"human ratings {path}: not {encoding.removesuffix('-sig').upper()} text (byte "
+                         f"{err.start} is {data[err.start:err.start + 1]!r}); save it as CSV UTF-8") from None
 
 
 def human_correlations(run: EvaluationRun, ratings: HumanRatings) -> dict[str, dict[str, float]]:
@@ -577,9 +598,17 @@ def human_correlations(run: EvaluationRun, ratings: HumanRatings) -> dict[str, d
 
 
 def _pearson(a: np.ndarray, b: np.ndarray) -> float:
+    """Pearson r, NaN where a side is constant; each side scaled to at most 1 first (r does not change), so
+    that ratings as large as 1e308 do not overflow."""
+    a, b = _unit_scale(a), _unit_scale(b)
     if a.size < 2 or np.std(a) == 0 or np.std(b) == 0:
         return float("nan")
     return float(np.corrcoef(a, b)[0, 1])
+
+
+def _unit_scale(x: np.ndarray) -> np.ndarray:
+    top = np.max(np.abs(x)) if x.size else 0.0
+    return x / top if top > 0 else x
 
 
 def human_posteriors(ratings: HumanRatings, scenario: int, robot: int) -> tuple[np.ndarray, np.ndarray]:
@@ -587,6 +616,7 @@ def human_posteriors(ratings: HumanRatings, scenario: int, robot: int) -> tuple[
     sel = (ratings.scenario == scenario) & (ratings.robot == robot)
     order = np.argsort(ratings.step[sel])
     r = ratings.social[sel][order]
+    r = r / np.maximum(r.max(axis=1, keepdims=True), 1e-300)  # no overflow in the sum below
     return ratings.step[sel][order], r / np.maximum(r.sum(axis=1, keepdims=True), 1e-12)
 
 

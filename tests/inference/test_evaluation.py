@@ -15,6 +15,7 @@ from socialmdp.inference.evaluation import (
     confusion_matrix,
     evaluate,
     human_correlations,
+    human_posteriors,
     load_trajectories,
     parse_scenarios,
     read_human_ratings,
@@ -105,6 +106,46 @@ def test_ratings_unknown_scenario_is_rejected_by_number():
 def test_ratings_unknown_robot_is_rejected():
     with pytest.raises(ValueError, match="unknown robot 'blue'"):
         read_human_ratings("r.csv", [1], ratings_csv(["1,0,blue,1,0,0,0,0,0"]))
+
+
+def test_negative_ratings_are_refused_with_their_line():
+    with pytest.raises(ValueError, match="r.csv line 3: a rating is negative"):
+        read_human_ratings("r.csv", [1], ratings_csv(["1,0,yellow,1,0,0,0,0,0", "1,1,red,0,-1,0,0,0,0"]))
+
+
+@pytest.mark.parametrize("encoding", ["utf-8-sig", "utf-16"])
+def test_ratings_with_a_byte_order_mark_are_read(tmp_path, encoding):
+    """Excel's "CSV UTF-8" starts with a BOM; its "Unicode text" is UTF-16."""
+    path = tmp_path / "ratings.csv"
+    path.write_bytes(ratings_csv(["1,0,yellow,1,0,0,0,0,0"]).encode(encoding))
+    ratings = read_human_ratings(path, [1])
+    assert ratings.scenario.tolist() == [1] and ratings.social[0, 0] == 1
+
+
+def test_ratings_in_latin_1_are_refused_naming_the_file(tmp_path):
+    path = tmp_path / "évaluations.csv"
+    path.write_bytes(ratings_csv(["1,0,yellow,1,0,0,0,0,0"], HEADER + ",remarque").encode("utf-8")
+                     + "1,1,red,1,0,0,0,0,0,très bien\n".encode("latin-1"))
+    with pytest.raises(ValueError, match=f"{path}: not UTF-8 text .*save it as CSV UTF-8"):
+        read_human_ratings(path, [1])
+
+
+def test_huge_ratings_correlate_without_overflow(help_episode):
+    import warnings
+
+    run = fake_run(help_episode)
+    rows = []
+    for t in range(run.episodes[1].n_steps + 1):
+        for k, robot in enumerate(("yellow", "red")):
+            p = run.posteriors[1]["social_mdp"].social[t, k]
+            rows.append(f"1,{t},{robot}," + ",".join(f"{x * 1e308:.6g}" for x in p))
+    ratings = read_human_ratings("r.csv", [1, 2, 3], ratings_csv(rows))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a numpy overflow warning fails the test
+        r = human_correlations(run, ratings)["social_mdp"]
+        steps, shares = human_posteriors(ratings, 1, 0)
+    assert r["overall"] == pytest.approx(1.0, abs=1e-6)
+    assert np.isfinite(shares).all() and np.allclose(shares.sum(axis=1), 1)
 
 
 def test_correlation_with_humans_who_agree_and_who_disagree(help_episode):
