@@ -193,3 +193,31 @@ def test_a_folder_given_as_ratings_is_called_a_folder(tmp_path, capsys):
     folder.mkdir()
     refused(["evaluate", "--scenarios", "1", "--out", str(tmp_path / "evaluation"), "--human-ratings",
              str(folder)], capsys, tmp_path, str(folder), "is a folder")
+
+
+# --- 6 and 10. maps: bounded, and a map with spaces told so --------------------------------------------
+
+
+def open_map(n: int) -> str:
+    grid = [["."] * n for _ in range(n)]
+    for (r, c), ch in {(1, 1): "Y", (n - 2, n - 2): "R", (2, n // 2): "A", (n // 2, 2): "L",
+                       (0, n - 1): "T", (n - 1, 0): "C"}.items():
+        grid[r][c] = ch
+    return "\n".join("".join(row) for row in grid) + "\n"
+
+
+def test_a_map_larger_than_the_limit_is_refused_at_once(tmp_path, capsys):
+    from socialmdp.world.layout import MAX_CELLS, parse_layout
+
+    big = tmp_path / "big.txt"
+    big.write_text(open_map(60))
+    refused(["run", "--scenario", "1", "--layout", str(big), "--steps", "1"], capsys, tmp_path, "'big'",
+            "60x60", str(MAX_CELLS))
+    assert parse_layout(open_map(11)).width == 11 and parse_layout(open_map(20)).height == 20
+
+
+def test_a_map_with_spaces_between_symbols_says_so(tmp_path, capsys):
+    spaced = tmp_path / "spaced.txt"
+    spaced.write_text("\n".join(" ".join(row) for row in open_map(5).splitlines()) + "\n")
+    refused(["run", "--scenario", "1", "--layout", str(spaced)], capsys, tmp_path, "row 0", "no spaces",
+            "'....T'")

@@ -31,6 +31,9 @@ AGENT_SYMBOLS = {"Y": "yellow", "R": "red"}
 OBJECT_SYMBOLS = {"A": "axe", "L": "log", "B": "bucket"}
 LANDMARK_SYMBOLS = {"C": "construction_site", "T": "tree"}
 FLOOR, WALL = ".", "#"
+MAX_CELLS = 400
+"""Most cells of a map (e.g. 20x20; the paper's is 10x10). The planner's first decision grows with the cells
+squared and more: 5 s at 10x10, 19 s and 0.36 GB at 20x20, 40 s and 0.58 GB at 24x24 (docs/RELIABILITY.md)."""
 
 # Canonical orders, so that state vectors and goal lists do not depend on map reading order.
 OBJECT_ORDER = ("axe", "log", "bucket")
@@ -137,6 +140,13 @@ def parse_layout(text: str, name: str = "layout") -> Layout:
     rows = [r.strip() for r in rows if r.strip() and not r.strip().startswith(";")]
     if not rows:
         raise ValueError(f"layout {name!r}: the map is empty")
+    for r, line in enumerate(rows):
+        if any(ch.isspace() for ch in line):
+            raise ValueError(f"layout {name!r}: row {r} ({line!r}) has spaces between its symbols; write one "
+                             f"character per cell, no spaces, e.g. {''.join(line.split())!r}")
+    if len(rows) * max(map(len, rows)) > MAX_CELLS:
+        raise ValueError(f"layout {name!r}: {len(rows)}x{max(map(len, rows))} cells is more than the "
+                         f"{MAX_CELLS} a map may have (e.g. 20x20): planning would take minutes per step")
     width = len(rows[0])
     walls: list[bool] = []
     found: dict[str, int] = {}
@@ -197,7 +207,13 @@ def load_layout(path: str | Path) -> Layout:
     if not path.is_file():
         problem = "is not a file" if path.exists() else "does not exist"
         raise ValueError(f"layout file {str(path)!r} {problem}")
-    return parse_layout(path.read_text(), name=path.stem)
+    if path.stat().st_size > 1 << 20:  # a map of MAX_CELLS cells, with comments, is a few KB
+        raise ValueError(f"layout file {str(path)!r} is {path.stat().st_size} bytes: not a map")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise ValueError(f"layout file {str(path)!r} is not UTF-8 text (byte {err.start})") from None
+    return parse_layout(text, name=path.stem)
 
 
 def builtin_layout(name: str = "default") -> Layout:
