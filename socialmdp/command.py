@@ -62,3 +62,7 @@ def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) 
     except KeyboardInterrupt:
         print(f"{parser.prog}: interrupted", file=sys.stderr)
         return 130
+    except SystemExit as e:
+        if e.code == 143:  # socialmdp.stimuli.batch.Terminated: SIGTERM, after the clean-up
+            print(f"{parser.prog}: terminated", file=sys.stderr)
+        raise

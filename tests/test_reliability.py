@@ -221,3 +221,20 @@ def test_a_map_with_spaces_between_symbols_says_so(tmp_path, capsys):
     spaced.write_text("\n".join(" ".join(row) for row in open_map(5).splitlines()) + "\n")
     refused(["run", "--scenario", "1", "--layout", str(spaced)], capsys, tmp_path, "row 0", "no spaces",
             "'....T'")
+
+
+def test_sigterm_says_so_on_the_way_out(capsys):
+    import argparse
+
+    from socialmdp.command import run_command
+    from socialmdp.stimuli.batch import Terminated
+
+    def terminated(args):
+        raise Terminated(143)
+
+    parser = argparse.ArgumentParser(prog="socialmdp")
+    parser.set_defaults(func=terminated)
+    with pytest.raises(SystemExit) as exit_:
+        run_command(parser, [])
+    assert exit_.value.code == 143
+    assert capsys.readouterr().err.strip() == "socialmdp: terminated"

@@ -228,6 +228,26 @@ def _remove_partials(out_dir: Path, jobs: Sequence[Job]) -> None:
         partial_path(out_dir / name).unlink(missing_ok=True)
 
 
+def _remove_unlisted(out_dir: Path, jobs: Sequence[Job], entries: dict[str, dict[str, Any]]) -> None:
+    """Removes the finished-looking files of interrupted jobs that their manifest entries do not list.
+
+    A job interrupted between two of its renames (its video in place, its sidecar or poster not yet; or all
+    its files, but no manifest entry) leaves complete files that nothing lists. Files that match their entry
+    (an earlier video made with other settings, which this run would have replaced) are kept; an entry whose
+    files were replaced is dropped from the manifest.
+    """
+    dropped = False
+    for job in jobs:
+        for stem in job_stems(job):
+            if _files_match(out_dir, stem, entries.get(stem)):
+                continue
+            for path in (*_outputs(out_dir, stem), *_preview_paths(out_dir, stem)):
+                path.unlink(missing_ok=True)
+            dropped |= entries.pop(stem, None) is not None
+    if dropped:
+        _write_manifest(out_dir, entries)
+
+
 class Terminated(SystemExit):
     """Raised by SIGTERM (in the runner and in its workers), so that ``with`` blocks remove partial files.
 
@@ -511,6 +531,11 @@ def run_batch(
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
         todo_stems = {job.stem for job in todo}
         skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)
+        changed = [job.stem for job in todo if job.stem in entries
+                   and entries[job.stem].get("config") != job.fingerprint()]
+        if changed:
+            warn(f"{len(changed)} video(s) of {out} were made with other settings and are rendered again, "
+                 f"replacing them: {', '.join(changed[:3])}{', ...' if len(changed) > 3 else ''}")
         if todo and check_backend:
             gl.resolve_backend()
         stream = None if progress is False else (sys.stderr if progress is True else progress)
@@ -548,6 +573,7 @@ def run_batch(
                 _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish, after_death)
         except (KeyboardInterrupt, Terminated):
             _remove_partials(out, todo)
+            _remove_unlisted(out, [job for job in todo if job.stem not in done], entries)
             raise
         finally:
             if bar is not None:

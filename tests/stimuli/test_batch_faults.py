@@ -112,3 +112,51 @@ def test_a_job_that_always_kills_its_worker_fails_alone(tmp_path):
     assert sorted(summary.done) == ["v1", "v2", "v3"]
     assert_complete(out, ["v1", "v2", "v3"])
     assert not (out / "v0.mp4").exists()
+
+
+# --- 10. an interrupt between two renames, a set re-rendered with other settings ----------------------
+
+
+def clip_then_interrupt(video_path: Path, sidecar_path: Path, *, shade: int, after: str) -> int:
+    """Writes its video (and with ``after="sidecar"`` its sidecar), then gets Ctrl-C."""
+    frames = clip(video_path, sidecar_path, shade=shade)
+    if after == "video":
+        sidecar_path.unlink()
+    raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("after", ["video", "sidecar"])
+def test_an_interrupt_just_after_a_rename_leaves_nothing_unlisted(tmp_path, after):
+    jobs = [*jobs_of(2), batch.Job("late", clip_then_interrupt, {"shade": 99, "after": after})]
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    assert_complete(tmp_path, ["v0", "v1"])
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith("late")]
+
+
+def test_an_interrupt_while_the_poster_is_written_leaves_no_poster(tmp_path, monkeypatch):
+    from socialmdp.stimuli import previews
+
+    real = previews.write_previews
+
+    def poster_then_interrupt(video_path, sidecar_path):
+        real(video_path, sidecar_path)
+        if video_path.stem == "v1":
+            raise KeyboardInterrupt
+        return real(video_path, sidecar_path)
+
+    monkeypatch.setattr(previews, "write_previews", poster_then_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_batch(jobs_of(2), tmp_path, workers=0, progress=False, check_backend=False)
+    assert_complete(tmp_path, ["v0"])
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith("v1")]
+
+
+def test_rendering_other_settings_into_a_set_says_what_it_replaces(tmp_path, capsys):
+    assert batch.run_batch(jobs_of(2), tmp_path, workers=0, progress=False, check_backend=False).ok
+    capsys.readouterr()
+    changed = [jobs_of(2)[0], batch.Job("v1", clip, {"shade": 200})]
+    summary = batch.run_batch(changed, tmp_path, workers=0, progress=False, check_backend=False)
+    assert summary.done == ("v1",) and summary.skipped == ("v0",)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "1 video(s)" in err[0] and "other settings" in err[0] and "v1" in err[0], err
