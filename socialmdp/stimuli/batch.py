@@ -276,6 +276,44 @@ def sigterm_unwinds() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+class _InterruptLatch:
+    """Remembers a Ctrl-C, even where Python swallows the KeyboardInterrupt its handler raises.
+
+    A SIGINT that lands in an at-fork hook (``logging._releaseLock`` runs in one whenever a subprocess is
+    started, e.g. ffmpeg for a poster) or a finaliser raises there, and Python prints "Exception ignored in
+    ..." and goes on: the render would finish with exit status 0. The latch makes the run stop at the next
+    job boundary instead (`check`).
+    """
+
+    def __init__(self) -> None:
+        self.hit = False
+
+    def handler(self, signum: int, frame: Any) -> None:
+        self.hit = True
+        raise KeyboardInterrupt
+
+    def check(self) -> None:
+        """Raises KeyboardInterrupt if a Ctrl-C came (again, if it was swallowed)."""
+        if self.hit:
+            raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigint_latch() -> Iterator[_InterruptLatch]:
+    """Within the block Ctrl-C also sets the latch it yields (only where SIGINT has Python's default handler,
+    in the main thread: an ignored or custom SIGINT is left alone)."""
+    latch = _InterruptLatch()
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield latch
+        return
+    signal.signal(signal.SIGINT, latch.handler)
+    try:
+        yield latch
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 #: True in a batch worker process (set by its initializer).
 _IN_WORKER = False
 
@@ -525,7 +563,7 @@ def run_batch(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    with sigterm_unwinds(), _folder_lock(out):
+    with sigterm_unwinds(), _sigint_latch() as interrupted, _folder_lock(out):
         _remove_partials(out, jobs)
         entries = _load_or_set_aside(out, warn)
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
@@ -555,6 +593,7 @@ def run_batch(
                 failed[job.stem] = error or "unknown error"
             if bar is not None:
                 bar.advance(job.stem, ok=entry is not None)
+            interrupted.check()  # a Ctrl-C that Python swallowed while the job ran stops the run here
 
         run = functools.partial(_run_job, out_dir=out, with_previews=previews)
         try:

@@ -3,6 +3,7 @@ folder. Jobs are flat-colour clips (ffmpeg only, no OpenGL), so every test here 
 
 import os
 import signal
+import sys
 import time
 from pathlib import Path
 
@@ -160,3 +161,29 @@ def test_rendering_other_settings_into_a_set_says_what_it_replaces(tmp_path, cap
     assert summary.done == ("v1",) and summary.skipped == ("v0",)
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "1 video(s)" in err[0] and "other settings" in err[0] and "v1" in err[0], err
+
+
+class _SwallowsCtrlC:
+    """Gets Ctrl-C in its finaliser, where Python prints "Exception ignored in" and goes on."""
+
+    def __del__(self):
+        signal.raise_signal(signal.SIGINT)
+        for _ in range(1000):  # the handler runs between bytecodes, here
+            pass
+
+
+def clip_swallowing_ctrl_c(video_path: Path, sidecar_path: Path, *, shade: int) -> int:
+    _SwallowsCtrlC()  # dropped at once: its __del__ runs now
+    return clip(video_path, sidecar_path, shade=shade)
+
+
+def test_a_ctrl_c_that_python_swallowed_still_stops_the_run(tmp_path, monkeypatch):
+    swallowed = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda report: swallowed.append(report.exc_type))
+    jobs = [*jobs_of(1), batch.Job("swallowed", clip_swallowing_ctrl_c, {"shade": 50}), *jobs_of(3)[2:]]
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    assert swallowed == [KeyboardInterrupt]  # "Exception ignored in ...": the job went on
+    assert_complete(tmp_path, ["v0", "swallowed"])  # the job it landed in finished and is kept
+    assert not (tmp_path / "v2.mp4").exists()  # ... and the run stopped there
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
