@@ -1,8 +1,11 @@
 """The batch runner under faults: a damaged manifest, a worker killed mid-video, a second runner on the same
 folder. Jobs are flat-colour clips (ffmpeg only, no OpenGL), so every test here takes seconds."""
 
+import contextlib
 import os
+import random
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -17,18 +20,20 @@ PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 
 
 def clip(video_path: Path, sidecar_path: Path, *, shade: int, frames: int = 8, die_in: str | None = None,
-         hang_in: str | None = None, die_always: bool = False) -> int:
+         hang_in: str | None = None, die_always: bool = False, frame_seconds: float = 0.0) -> int:
     """A batch job: ``frames`` flat frames and a sidecar.
 
     With ``die_in`` (a folder), the first attempt of this job kills its own worker outright (SIGKILL, as the
     OOM killer does) halfway through, leaving its marker there; ``hang_in`` makes it wait, mid-video, until
     the file ``hang_in/go`` exists, having written its pid to ``hang_in/<stem>.pid``; ``die_always`` kills
-    the worker on every attempt (a job that always runs out of memory).
+    the worker on every attempt (a job that always runs out of memory); ``frame_seconds`` makes each frame
+    take that long (a job long enough to be killed in).
     """
     stem = video_path.stem
     with video.VideoWriter(video_path, encoder_preset="ultrafast") as writer:
         for i in range(frames):
             writer.append(np.full((32, 48, 3), (shade + 10 * i) % 256, dtype=np.uint8))
+            time.sleep(frame_seconds)
             if i == frames // 2 and die_in and not (marker := Path(die_in) / f"{stem}.died").exists():
                 marker.write_text(str(os.getpid()))
                 os.kill(os.getpid(), signal.SIGKILL)
@@ -120,7 +125,7 @@ def test_a_job_that_always_kills_its_worker_fails_alone(tmp_path):
 
 def clip_then_interrupt(video_path: Path, sidecar_path: Path, *, shade: int, after: str) -> int:
     """Writes its video (and with ``after="sidecar"`` its sidecar), then gets Ctrl-C."""
-    frames = clip(video_path, sidecar_path, shade=shade)
+    clip(video_path, sidecar_path, shade=shade)
     if after == "video":
         sidecar_path.unlink()
     raise KeyboardInterrupt
@@ -187,3 +192,136 @@ def test_a_ctrl_c_that_python_swallowed_still_stops_the_run(tmp_path, monkeypatc
     assert_complete(tmp_path, ["v0", "swallowed"])  # the job it landed in finished and is kept
     assert not (tmp_path / "v2.mp4").exists()  # ... and the run stopped there
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+# --- the fault-injection test: workers killed at random moments, the manifest cut short, a second runner ----
+
+HERE = Path(__file__).resolve().parent
+SLOW_JOBS = {"frames": 10, "frame_seconds": 0.06}  # most of a second a video
+
+
+def start_runner(out: Path, n: int) -> subprocess.Popen[str]:
+    """``run_batch`` of ``n`` slow clips on 2 workers in another Python, as `socialmdp render` runs it."""
+    script = (
+        "import sys\n"
+        f"sys.path.insert(0, {str(HERE)!r})\n"
+        "from test_batch_faults import SLOW_JOBS, jobs_of\n"
+        "from socialmdp.stimuli.batch import run_batch\n"
+        "if __name__ == '__main__':\n"
+        f"    summary = run_batch(jobs_of({n}, **SLOW_JOBS), {str(out)!r}, workers=2, progress=False,\n"
+        "                        check_backend=False)\n"
+        "    print('failed', *summary.failed)\n"
+    )
+    return subprocess.Popen([sys.executable, "-c", script], text=True, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, env=dict(os.environ, PYTHONPATH=str(PACKAGE_PARENT)))
+
+
+def worker_pids(runner: int) -> list[int]:
+    """The runner's pool workers (its children started by multiprocessing's spawn; not its ffmpegs, not the
+    resource tracker)."""
+    pids = []
+    for task in Path(f"/proc/{runner}/task").glob("*"):
+        with contextlib.suppress(OSError):
+            for pid in (task / "children").read_text().split():
+                with contextlib.suppress(OSError):
+                    if b"spawn_main" in Path(f"/proc/{pid}/cmdline").read_bytes():
+                        pids.append(int(pid))
+    return pids
+
+
+def inject_faults(runner: subprocess.Popen[str], out: Path, second_runner, seed: int = 31,
+                  kills: int = 3, timeout: float = 240) -> int:
+    """While ``runner`` runs: SIGKILL one of its workers at seeded random moments (up to ``kills`` times),
+    and once, with the runner and its workers stopped, run ``second_runner()`` against the same folder,
+    which must be refused, touching nothing. Returns the number of workers killed."""
+    rng = random.Random(seed)
+    killed, second_done = 0, False
+    deadline = time.monotonic() + timeout
+    while runner.poll() is None and time.monotonic() < deadline:
+        time.sleep(rng.uniform(0.2, 0.9))
+        if not second_done and (out / batch.LOCK_NAME).exists():
+            paused = [runner.pid, *worker_pids(runner.pid)]  # the folder holds still while the second tries
+            for pid in paused:
+                os.kill(pid, signal.SIGSTOP)
+            try:
+                before = sorted(p.name for p in out.iterdir())
+                second_runner()
+                assert sorted(p.name for p in out.iterdir()) == before
+            finally:
+                for pid in paused:
+                    os.kill(pid, signal.SIGCONT)
+            second_done = True
+        workers = worker_pids(runner.pid) if runner.poll() is None else []
+        if workers and killed < kills:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(rng.choice(workers), signal.SIGKILL)
+                killed += 1
+    assert second_done, "the runner ended before a second one could be tried"
+    return killed
+
+
+def assert_listed_complete(out: Path) -> None:
+    """Whatever the manifest lists is whole and hashed right; nothing half-written is anywhere."""
+    entries = batch.load_manifest(out)
+    for stem, entry in entries.items():
+        assert entry["sha256"] == batch.sha256_file(out / f"{stem}.mp4"), stem
+    assert not [p.name for p in out.iterdir() if video.is_partial(p) or p.name.endswith(".tmp")]
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="reads the runner's workers from /proc")
+def test_a_set_survives_killed_workers_a_cut_manifest_and_a_second_runner(tmp_path):
+    n, out = 6, tmp_path / "set"
+    runner = start_runner(out, n)
+
+    def second_runner():
+        with pytest.raises(batch.FolderBusy):
+            batch.run_batch(jobs_of(n, **SLOW_JOBS), out, workers=0, progress=False, check_backend=False)
+
+    killed = inject_faults(runner, out, second_runner)
+    stdout, err = runner.communicate(timeout=60)
+    assert runner.returncode == 0 and killed >= 1, err
+    assert_listed_complete(out)
+
+    # The manifest cut short (a crash while something else rewrote it): the next run sets it aside.
+    manifest = out / batch.MANIFEST_NAME
+    manifest.write_text(manifest.read_text()[:100])
+    summary = batch.run_batch(jobs_of(n, **SLOW_JOBS), out, workers=2, progress=False, check_backend=False)
+    assert summary.ok, summary.failed
+    assert_complete(out, [f"v{i}" for i in range(n)])
+    assert (out / "manifest.json.damaged").exists()
+
+
+RENDER_SIX = ["render", "--scenarios", "1-6", "--steps", "2", "--size", "160x128", "--preset", "fast",
+              "--horizon", "2", "--workers", "2"]
+
+
+def socialmdp(*argv: str, out: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen([sys.executable, "-m", "socialmdp.cli", *argv, "--out", str(out)], text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            env=dict(os.environ, PYTHONPATH=str(PACKAGE_PARENT), MUJOCO_GL="egl"))
+
+
+@pytest.mark.slow  # about a minute; the test above is the same with flat clips
+@pytest.mark.render
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="reads the runner's workers from /proc")
+def test_socialmdp_render_survives_killed_workers_a_cut_manifest_and_a_second_render(tmp_path):
+    out = tmp_path / "set"
+    runner = socialmdp(*RENDER_SIX, out=out)
+
+    def second_render():
+        other = socialmdp(*RENDER_SIX, out=out)
+        _, err = other.communicate(timeout=120)
+        assert other.returncode == 2 and err.strip().count("\n") == 0 and "another render" in err, err
+
+    inject_faults(runner, out, second_render, kills=2)
+    _, err = runner.communicate(timeout=300)
+    assert "Traceback" not in err, err
+    assert_listed_complete(out)
+    manifest = out / batch.MANIFEST_NAME
+    manifest.write_text(manifest.read_text()[:100])
+    again = socialmdp(*RENDER_SIX, out=out)
+    _, err = again.communicate(timeout=600)
+    assert again.returncode == 0, err
+    entries = batch.load_manifest(out)
+    assert len(entries) == 6
+    assert_complete(out, list(entries))
