@@ -203,7 +203,9 @@ def load_scenario_file(path: str | Path) -> Scenario:
         problem = "is not a file" if path.exists() else "does not exist"
         raise ValueError(f"scenario file {str(path)!r} {problem}")
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not UTF-8 text (byte {e.start})") from None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{path}: not valid TOML: {e}") from None
     where = str(path)
