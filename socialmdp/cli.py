@@ -7,7 +7,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from socialmdp.command import run_command, warn_unreachable
+from socialmdp.command import run_command, warn_slow, warn_unreachable
 from socialmdp.env.robots import check_robot
 from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
 from socialmdp.world.grid import ACTIONS
@@ -76,6 +76,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         check_output_file(args.out)
     print(scenario.describe())
     warn_unreachable(scenario)
+    warn_slow(scenario, settings.episode_steps(scenario.steps))
     if args.physical:
         from socialmdp.env.mujoco_world import run_physical
         from socialmdp.physical.report import summary

@@ -41,6 +41,27 @@ def warn_unreachable(scenario) -> None:
         warn(f"{line}; that robot will only wait")
 
 
+#: Measured seconds of planning per step on a 20x20 map (400 cells, `socialmdp.world.layout.MAX_CELLS`); a
+#: step costs about ``(cells / 400) ** 3.5`` of it (docs/RELIABILITY.md, "Map size").
+SECONDS_PER_STEP_AT_400_CELLS = 12.0
+#: An episode estimated to plan longer than this is warned about before it starts.
+WARN_PLANNING_SECONDS = 60.0
+
+
+def planning_estimate(cells: int, steps: int) -> float:
+    """Rough seconds of planning for ``steps`` steps on a map of ``cells`` cells (default planner)."""
+    return steps * SECONDS_PER_STEP_AT_400_CELLS * (cells / 400) ** 3.5
+
+
+def warn_slow(scenario, steps: int) -> None:
+    """Warns, before it starts, about an episode whose planning is estimated to take over a minute."""
+    layout = scenario.layout
+    seconds = planning_estimate(layout.height * layout.width, steps)
+    if seconds > WARN_PLANNING_SECONDS:
+        warn(f"a {layout.height}x{layout.width} map for {steps} steps: about {seconds / 60:.0f} minute(s) of "
+             "planning per episode (an estimate; docs/RELIABILITY.md)")
+
+
 def run_command(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
     """Parses ``argv`` and runs the chosen command's ``func(args)``; returns the exit status.
 

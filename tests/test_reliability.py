@@ -201,7 +201,7 @@ def test_a_folder_given_as_ratings_is_called_a_folder(tmp_path, capsys):
 def open_map(n: int) -> str:
     grid = [["."] * n for _ in range(n)]
     for (r, c), ch in {(1, 1): "Y", (n - 2, n - 2): "R", (2, n // 2): "A", (n // 2, 2): "L",
-                       (0, n - 1): "T", (n - 1, 0): "C"}.items():
+                       (n // 2, n - 3): "B", (0, n - 1): "T", (n - 1, 0): "C"}.items():
         grid[r][c] = ch
     return "\n".join("".join(row) for row in grid) + "\n"
 
@@ -238,3 +238,20 @@ def test_sigterm_says_so_on_the_way_out(capsys):
         run_command(parser, [])
     assert exit_.value.code == 143
     assert capsys.readouterr().err.strip() == "socialmdp: terminated"
+
+
+def test_a_long_planning_is_estimated_and_warned_about_before_it_starts(tmp_path, capsys):
+    from socialmdp import command
+    from socialmdp.scenarios import paper_scenario
+    from socialmdp.world.layout import load_layout
+
+    # The paper's 10x10 world is never warned about; a 20x20 map for 30 steps is (about 6 minutes).
+    estimate = command.planning_estimate
+    assert estimate(100, 30) < command.WARN_PLANNING_SECONDS < estimate(400, 30)
+    big = tmp_path / "big.txt"
+    big.write_text(open_map(20))
+    capsys.readouterr()
+    command.warn_slow(paper_scenario(1), 30)
+    command.warn_slow(paper_scenario(1, load_layout(big)), 30)
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith("socialmdp: warning: a 20x20 map for 30 steps: about 6 minute(s)"), line

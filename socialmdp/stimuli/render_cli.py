@@ -189,7 +189,7 @@ def render_choices(args: argparse.Namespace) -> list:
 
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: scenarios as stimulus videos."""
-    from socialmdp.command import warn_unreachable
+    from socialmdp.command import warn_slow, warn_unreachable
     from socialmdp.env.robots import check_robot
     from socialmdp.settings import check_output_dir, settings_from_args
 
@@ -205,7 +205,9 @@ def cmd_render(args: argparse.Namespace) -> int:
 
         check_scheduler(args.scheduler)
     for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
-        warn_unreachable(choice.load())  # the paper's scenarios on their own layout are all reachable
+        scenario = choice.load()
+        warn_unreachable(scenario)  # the paper's scenarios on their own layout are all reachable
+        warn_slow(scenario, settings.episode_steps(scenario.steps))
     backend = _check_backend()
     from socialmdp.stimuli.stimulus import scenario_jobs
 
