@@ -63,7 +63,10 @@ def output_target(path: str | os.PathLike[str]) -> Path:
             socket, a folder): writing must not replace it, and a rename would.
     """
     path = Path(path)
-    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    target = path
+    if path.is_symlink():
+        _refuse_process_links(path)
+        target = Path(os.path.realpath(path))
     try:
         mode = os.stat(target).st_mode
     except (FileNotFoundError, NotADirectoryError):  # a new file (or one inside a file: the writer says so)
@@ -72,6 +75,20 @@ def output_target(path: str | os.PathLike[str]) -> Path:
         via = f" (the symlink points to {str(target)!r})" if target != path else ""
         raise ValueError(f"{str(path)!r} is {file_kind(mode)}{via}, not a regular file: give a file name")
     return target
+
+
+def _refuse_process_links(path: Path) -> None:
+    """Refuses a symlink chain through /proc (``/dev/stdout`` -> ``/proc/self/fd/1``): it leads to whatever a
+    process has open (a redirected log, a terminal), which a rename would replace, not write."""
+    hop = path
+    for _ in range(40):  # the kernel's own limit on a chain
+        if not hop.is_symlink():
+            return
+        link = Path(os.readlink(hop))
+        hop = link if link.is_absolute() else hop.parent / link
+        if hop.parts[1:2] == ("proc",):
+            raise ValueError(f"{str(path)!r} leads to a process's open file ({hop}), not a regular file: "
+                             "give a file name, or leave --out out and redirect")
 
 
 def replace_durably(tmp: Path, final: Path) -> None:

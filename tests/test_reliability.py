@@ -255,3 +255,23 @@ def test_a_long_planning_is_estimated_and_warned_about_before_it_starts(tmp_path
     command.warn_slow(paper_scenario(1, load_layout(big)), 30)
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith("socialmdp: warning: a 20x20 map for 30 steps: about 6 minute(s)"), line
+
+
+def test_run_out_dev_stdout_redirected_to_a_file_keeps_that_file(tmp_path):
+    """``--out /dev/stdout > log`` would have replaced log with the trajectory (and lost what was printed)."""
+    import subprocess
+    import sys
+
+    if not Path("/dev/stdout").is_symlink():
+        pytest.skip("/dev/stdout is not a symlink here")
+    scenario = tmp_path / "tiny.toml"
+    scenario.write_text(SCENARIO)
+    log = tmp_path / "log.txt"
+    with open(log, "w") as handle:
+        done = subprocess.run([sys.executable, "-m", "socialmdp.cli", "run", "--file", str(scenario),
+                               "--horizon", "2", "--out", "/dev/stdout"], stdout=handle,
+                              stderr=subprocess.PIPE, text=True, cwd=Path(__file__).resolve().parents[1],
+                              timeout=120)
+    assert done.returncode == 2 and "process's open file" in done.stderr, done.stderr
+    assert done.stderr.count("\n") == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["log.txt", "tiny.toml"]
