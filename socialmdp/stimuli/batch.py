@@ -171,7 +171,7 @@ def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
     return {entry["id"]: entry for entry in jobs}
 
 
-def _load_or_set_aside(out_dir: Path, warn: Callable[[str], None]) -> dict[str, dict[str, Any]]:
+def _load_or_set_aside(out_dir: Path) -> dict[str, dict[str, Any]]:
     """The manifest's entries; a damaged manifest is renamed ``manifest.json.damaged`` (kept for a look) and
     the set starts afresh: a video it listed is rendered again, since nothing else says it is complete."""
     try:
@@ -565,7 +565,7 @@ def run_batch(
     start = time.perf_counter()
     with sigterm_unwinds(), _sigint_latch() as interrupted, _folder_lock(out):
         _remove_partials(out, jobs)
-        entries = _load_or_set_aside(out, warn)
+        entries = _load_or_set_aside(out)
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
         todo_stems = {job.stem for job in todo}
         skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)
@@ -610,6 +610,7 @@ def run_batch(
                     _remove_job_partials(out, job)
 
                 _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish, after_death)
+            interrupted.check()  # swallowed during the last job: still an interrupted run
         except (KeyboardInterrupt, Terminated):
             _remove_partials(out, todo)
             _remove_unlisted(out, [job for job in todo if job.stem not in done], entries)
