@@ -67,7 +67,7 @@ def assert_complete(out: Path, stems) -> None:
 # --- 4. a damaged manifest ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("damage", ["garbage", "[]", '{"schema_version": 1}', "cut"])
+@pytest.mark.parametrize("damage", ["garbage", "cut"])  # [] and no 'jobs': the check test below
 def test_a_damaged_manifest_is_set_aside_and_the_set_completed(tmp_path, capsys, damage):
     jobs = jobs_of(2)
     assert batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False).ok
@@ -98,22 +98,17 @@ def test_check_of_a_damaged_manifest_is_one_line_naming_it(tmp_path, capsys, dam
 # --- 3. a dead worker fails no job but its own -------------------------------------------------------
 
 
-def test_a_worker_killed_once_costs_no_job(tmp_path):
+def test_a_dead_worker_costs_only_the_job_that_kills_it(tmp_path):
+    """v1 kills its worker once (then works); v0 kills it every time (always out of memory). Both die in the
+    first round together; run again alone, v1 succeeds and v0 dies twice: only v0 fails, v2 and v3 (not yet
+    started when the workers died) are rendered."""
     out, marks = tmp_path / "set", tmp_path / "marks"
     marks.mkdir()
     jobs = jobs_of(4)
+    jobs[0] = batch.Job("v0", clip, {"shade": 0, "die_always": True})
     jobs[1] = batch.Job("v1", clip, {"shade": 30, "die_in": str(marks)})
     summary = batch.run_batch(jobs, out, workers=2, progress=False, check_backend=False)
     assert (marks / "v1.died").exists(), "v1's first attempt should have killed its worker"
-    assert summary.ok and sorted(summary.done) == ["v0", "v1", "v2", "v3"], summary.failed
-    assert_complete(out, ["v0", "v1", "v2", "v3"])
-
-
-def test_a_job_that_always_kills_its_worker_fails_alone(tmp_path):
-    out = tmp_path / "set"
-    jobs = jobs_of(4)
-    jobs[0] = batch.Job("v0", clip, {"shade": 0, "die_always": True})
-    summary = batch.run_batch(jobs, out, workers=2, progress=False, check_backend=False)
     assert list(summary.failed) == ["v0"] and "died 2 times while it ran alone" in summary.failed["v0"]
     assert sorted(summary.done) == ["v1", "v2", "v3"]
     assert_complete(out, ["v1", "v2", "v3"])
