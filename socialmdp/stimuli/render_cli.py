@@ -32,7 +32,7 @@ def _levels(text: str) -> tuple[int, ...]:
     return levels
 
 
-_positive = int_at_least(1, maximum=MAX_STEPS)
+_steps = int_at_least(1, maximum=MAX_STEPS)
 _workers = int_at_least(0, " (0: render in this process)")
 
 
@@ -124,7 +124,7 @@ def add_render_parsers(subparsers: Any) -> None:
                     "their interaction (the --check-signatures of render; report in OUT/signatures/).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
-    p.add_argument("--steps", type=_positive, default=None, metavar="T",
+    p.add_argument("--steps", type=_steps, default=None, metavar="T",
                    help="discrete steps per episode (default: 10; the paper's episodes have 30)")
     p.set_defaults(func=cmd_demo)
 
