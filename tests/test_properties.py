@@ -306,3 +306,42 @@ def test_a_generated_command_line_runs_or_is_refused_in_one_line(flags, out):
 def test_an_empty_selection_is_refused_not_reported_as_done(argv, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert_accepted_or_refused(argv, tmp_path, set())
+
+
+RENDER_FLAG_VALUES = {
+    **FLAG_VALUES,
+    "--scenarios": ["1,2", "3-1", "70-73", "x", "7"],
+    "--levels": ["1,2", "2", "0,0", "-1", "a"],
+    "--variants": ["mirror", "mirror,swap", "top", "stage", "upside"],
+    "--encoding": ["archive", "web"],
+    "--workers": ["0", "2", "-1"],
+    "--scheduler": ["garbage", "tcp://host", "tcp://host:8786"],
+    "--dask": ["local", "remote"],
+}
+
+
+@st.composite
+def render_command_lines(draw) -> list[str]:
+    flags = draw(st.lists(st.sampled_from(sorted(RENDER_FLAG_VALUES)), max_size=4, unique=True))
+    argv = []
+    for flag in flags:
+        argv += [flag, draw(st.sampled_from(RENDER_FLAG_VALUES[flag]))]
+    return argv if "--scenarios" in flags else ["--scenario", "7", *argv]
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(flags=render_command_lines())
+def test_a_generated_render_command_line_is_started_or_refused_in_one_line(flags):
+    """Every check `render` makes before its first video: a command line either reaches the batch runner
+    (stubbed here: nothing is rendered) or is refused with one line, before any folder is made."""
+    from unittest import mock
+
+    from socialmdp.stimuli import render_cli
+
+    with tempfile.TemporaryDirectory() as tmp, \
+            mock.patch.object(render_cli, "_check_backend", return_value="a stub backend"), \
+            mock.patch.object(render_cli, "_run", return_value=0) as run:
+        folder = Path(tmp)
+        status = assert_accepted_or_refused(["render", *flags, "--out", str(folder / "set")], folder, set())
+        event(f"status {status}")
+        assert (status == 0) == run.called
