@@ -729,7 +729,8 @@ def _stop_stray_writers(out_dir: Path, job: Job) -> None:
     next attempt would write the same file. Only processes whose command line names one of the job's partial
     files are touched.
     """
-    names = {str(partial_path(p)) for stem in job_stems(job) for p in _outputs(out_dir, stem)}
+    partials = [partial_path(p) for stem in job_stems(job) for p in _outputs(out_dir, stem)]
+    names = {str(name) for p in partials for name in (p, p.absolute(), p.resolve())}  # ffmpeg's is absolute
     with contextlib.suppress(OSError):
         for proc in Path("/proc").iterdir():
             if not proc.name.isdigit() or int(proc.name) == os.getpid():

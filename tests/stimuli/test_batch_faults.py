@@ -320,3 +320,24 @@ def test_socialmdp_render_survives_killed_workers_a_cut_manifest_and_a_second_re
     entries = batch.load_manifest(out)
     assert len(entries) == 6
     assert_complete(out, list(entries))
+
+
+def test_an_encoder_left_by_a_dead_worker_is_stopped_before_its_job_runs_again(tmp_path, monkeypatch):
+    """A worker killed outright leaves its ffmpeg writing the partial video (under an absolute path, whatever
+    the folder was called); the runner stops it, and nothing else."""
+    monkeypatch.chdir(tmp_path)
+    out = Path("set")  # a relative folder, as `--out set` gives
+    out.mkdir()
+    job = jobs_of(1)[0]
+    partial = video.partial_path((out / "v0.mp4").absolute())
+    sleeper = [sys.executable, "-c", "import time; time.sleep(60)"]
+    stray = subprocess.Popen([*sleeper, str(partial)])
+    bystander = subprocess.Popen([*sleeper, str(tmp_path / "other.partial.mp4")])
+    try:
+        batch._stop_stray_writers(out, job)
+        assert stray.wait(timeout=10) == -signal.SIGKILL
+        assert bystander.poll() is None
+    finally:
+        for proc in (stray, bystander):
+            proc.kill()
+            proc.wait()
