@@ -561,7 +561,35 @@ def run_batch(
     """
     _check_jobs(jobs)
     out = Path(out_dir)
+    with _made_for_the_run(out):
+        return _run_batch(jobs, out, workers=workers, progress=progress, check_backend=check_backend,
+                          previews=previews, scheduler=scheduler, retries=retries)
+
+
+@contextlib.contextmanager
+def _made_for_the_run(out: Path) -> Iterator[None]:
+    """Makes ``out`` (and its parents) for the block; a folder it made is removed again if the run fails
+    before writing anything into it (an unreachable scheduler, no OpenGL), so a refusal leaves nothing."""
+    missing = []
+    probe = out
+    while not probe.exists() and probe != probe.parent:
+        missing.append(probe)
+        probe = probe.parent
     out.mkdir(parents=True, exist_ok=True)
+    try:
+        yield
+    except BaseException:
+        for folder in missing:  # innermost first; stops at the first that holds something
+            try:
+                folder.rmdir()
+            except OSError:
+                break
+        raise
+
+
+def _run_batch(jobs: Sequence[Job], out: Path, *, workers: int | None, progress: bool | TextIO,
+               check_backend: bool, previews: bool, scheduler: str | None, retries: int) -> BatchSummary:
+    """`run_batch` in a folder that exists."""
     start = time.perf_counter()
     with sigterm_unwinds(), _sigint_latch() as interrupted, _folder_lock(out):
         _remove_partials(out, jobs)

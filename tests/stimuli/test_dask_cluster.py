@@ -63,11 +63,11 @@ def test_a_scheduler_address_must_look_like_one(tmp_path):
                         check_backend=False)
 
 
-def test_an_unreachable_scheduler_is_one_error_that_names_it_and_leaves_no_lock(tmp_path, monkeypatch):
+def test_an_unreachable_scheduler_is_one_error_that_names_it_and_leaves_nothing(tmp_path, monkeypatch):
     from socialmdp.stimuli import dask_cluster
 
     monkeypatch.setattr(dask_cluster, "CONNECT_TIMEOUT", "1s")
     with pytest.raises(ValueError, match=r"tcp://127.0.0.1:9: cannot reach it within 1s"):
-        batch.run_batch([batch.Job("x", clip, {"shade": 1})], tmp_path, scheduler="tcp://127.0.0.1:9",
-                        progress=False, check_backend=False)
-    assert list(tmp_path.iterdir()) == []
+        batch.run_batch([batch.Job("x", clip, {"shade": 1})], tmp_path / "renders" / "set",
+                        scheduler="tcp://127.0.0.1:9", progress=False, check_backend=False)
+    assert list(tmp_path.iterdir()) == []  # the folders made for the run are gone, no lock left
