@@ -120,6 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_select_parser(sub)
     add_evaluate_parser(sub)
+    from socialmdp.study.cli import add_study_parser
+
+    add_study_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)
     return parser

@@ -1,0 +1,117 @@
+"""A study's ratings beside the models: Table II's human row from the data, and the Fig. 2 scatter.
+
+The per-interaction correlations and the Fig. 3 curves with the humans beside the models are the
+evaluation's own (`socialmdp.inference.evaluation.human_correlations`, ``plot_curves``), fed the mean
+ratings `socialmdp.study.data.read_study_ratings` makes.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from socialmdp.atomic import atomic_write
+from socialmdp.inference.evaluation import (
+    OBSERVER_TITLES,
+    EvaluationRun,
+    HumanRatings,
+    human_correlations,
+    top_credit,
+    write_text_atomic,
+)
+from socialmdp.inference.observer import INTERACTIONS, SOCIALS
+from socialmdp.study.data import StudyRatings, ratings_csv
+
+
+def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
+    """Table II's human row: each participant's top label at each video's last step, scored as
+    `socialmdp.inference.evaluation.table_ii` scores an observer's (ties share the credit), against the
+    evaluated episodes' true goals; physical: the goal each participant chose at the last step.
+
+    Returns:
+        The columns of ``table_ii`` (accuracies and the counts ``n_<goal>``, ``n_physical``).
+    """
+    credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
+    phys: list[float] = []
+    last = data.last
+    for n, k, social, goal in zip(last["scenario"], last["robot"], last["social"], last["goal"], strict=True):
+        truth = run.episodes[int(n)].truth[int(k)]
+        credit[truth.social.value].append(top_credit(np.asarray(social, dtype=float), SOCIALS.index(truth.social)))
+        phys.append(1.0 if str(goal) == truth.goal.label() else 0.0)
+    row = {x.value: float(np.mean(credit[x.value])) if credit[x.value] else float("nan") for x in SOCIALS}
+    scored = [row[x.value] for x in INTERACTIONS if credit[x.value]]
+    row["overall"] = float(np.mean(scored)) if scored else float("nan")
+    row["physical"] = float(np.mean(phys)) if phys else float("nan")
+    for x in SOCIALS:
+        row[f"n_{x.value}"] = len(credit[x.value])
+    row["n_physical"] = len(phys)
+    return row
+
+
+def scatter_points(run: EvaluationRun, ratings: HumanRatings, observer: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(model [R, 5], human [R, 5])``: the observer's P(interaction) and the mean human rating of every rated
+    scenario, step and robot the observer has reached (the rows `human_correlations` correlates)."""
+    idx = [SOCIALS.index(x) for x in INTERACTIONS]
+    model, human = [], []
+    for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
+        post = run.posteriors[int(n)][observer]
+        if 0 <= t <= post.n_steps:
+            model.append(post.social[t, k, idx])
+            human.append(h[idx])
+    return np.array(model).reshape(-1, len(idx)), np.array(human).reshape(-1, len(idx))
+
+
+def plot_scatter(run: EvaluationRun, ratings: HumanRatings, path: Path) -> Path:
+    """Fig. 2: per interaction (columns) and observer (rows), the model's confidence against the humans'."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(run.settings.observers)
+    corr = human_correlations(run, ratings)
+    fig, axes = plt.subplots(len(names), len(INTERACTIONS), squeeze=False, sharex=True, sharey=True,
+                             figsize=(2.4 * len(INTERACTIONS), 2.3 * len(names) + 0.5))
+    for r, name in enumerate(names):
+        model, human = scatter_points(run, ratings, name)
+        for c, x in enumerate(INTERACTIONS):
+            ax = axes[r][c]
+            ax.scatter(human[:, c], model[:, c], s=9, alpha=0.6)
+            ax.set_ylim(-0.03, 1.03)
+            r_text = "n/a" if corr[name][x.value] != corr[name][x.value] else f"{corr[name][x.value]:.2f}"
+            ax.set_title(f"{x.value}: r = {r_text}", fontsize=8)
+            if c == 0:
+                ax.set_ylabel(f"{OBSERVER_TITLES[name]}\nP(interaction)", fontsize=7)
+            if r == len(names) - 1:
+                ax.set_xlabel("human confidence (mean)", fontsize=7)
+            ax.tick_params(labelsize=6)
+    fig.suptitle(f"Model against human confidence, every rated step ({len(ratings.scenario)} points)",
+                 fontsize=9)
+    fig.tight_layout()
+
+    def write(p: Path) -> None:
+        fig.savefig(p, dpi=110, format="png")
+    out = atomic_write(path, write)
+    plt.close(fig)
+    return out
+
+
+def write_study_results(run: EvaluationRun, data: StudyRatings, out: Path,
+                        figures: Path | None = None) -> dict[str, Path]:
+    """Writes the mean ratings (the existing ratings format), the human Table II row (CSV) and the Fig. 2
+    scatter; returns the paths by kind."""
+    figures = Path(out) if figures is None else Path(figures)
+    tag = run.source
+    row = human_table_row(run, data)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    cols = list(row)
+    w.writerow(["participants", *cols])
+    w.writerow([len(data.participants), *(f"{row[c]:.6g}" for c in cols)])
+    return {
+        "human_ratings_csv": write_text_atomic(Path(out) / f"human_ratings_{tag}.csv", ratings_csv(data.ratings)),
+        "human_table_csv": write_text_atomic(Path(out) / f"table2_human_{tag}.csv", buf.getvalue()),
+        "scatter_png": plot_scatter(run, data.ratings, figures / f"human_scatter_{tag}.png"),
+    }
