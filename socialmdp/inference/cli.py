@@ -151,6 +151,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     )
     from socialmdp.inference.report import write_report
     from socialmdp.settings import check_output_dir, check_output_file
+    from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
+    from socialmdp.study.evaluation import study_summary, write_study_results
 
     if args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
@@ -159,7 +161,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     check_output_dir(args.out)
     if args.docs is not None:
         check_output_file(args.docs, "--docs")
-    if args.human_ratings is not None and not args.human_ratings.is_file():
+    study = None  # a study's data folder (socialmdp.study), read beside the ratings CSV
+    if (args.human_ratings is not None and not args.human_ratings.is_file()
+            and not is_study_data(args.human_ratings)):
         raise ValueError(f"--human-ratings {str(args.human_ratings)!r} does not exist")
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
@@ -180,11 +184,16 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     ratings = None
     if args.human_ratings is not None:
         known = settings.scenarios if episodes is None else tuple(episodes)
-        ratings = read_human_ratings(args.human_ratings, known)
         steps = DEFAULT_STEPS if robots.steps is None else robots.steps
         lengths = {n: steps for n in known} if episodes is None else \
             {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
-        check_rating_steps(ratings, lengths, args.human_ratings)
+        if is_study_data(args.human_ratings):
+            study = read_study_ratings(args.human_ratings, known, args.yellow_level, args.red_level)
+            check_study_steps(study.ratings, lengths, args.human_ratings)
+            ratings = study.ratings
+        else:
+            ratings = read_human_ratings(args.human_ratings, known)
+            check_rating_steps(ratings, lengths, args.human_ratings)
     if episodes is None and not _evaluation_generates(robots, args):
         episodes = generate_episodes(settings.scenarios, robots, args)
     curves = parse_scenarios(args.curves) if args.curves else ()
@@ -200,6 +209,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     figures = args.docs.parent / "figures" if args.docs else None
     paths = write_results(run, args.out, figures, ratings, curves)
     print(table_markdown(table_ii(run)))
+    if study is not None:
+        paths.update(write_study_results(run, study, args.out, figures))
+        print(study_summary(run, study))
     section = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
     if section is not None:
         print(section)

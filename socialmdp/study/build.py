@@ -101,8 +101,8 @@ class StudyOptions:
 def check_out(out: Path) -> None:
     """Refuses an output that exists and is not an empty folder (a study is never rebuilt over its data)."""
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise ValueError(f"--out {str(out)!r} exists and is not an empty folder: choose a new one (a study is "
-                         f"never written over another, nor over its data)")
+        raise ValueError(f"--out {str(out)!r} exists and is not an empty folder: choose a new one "
+                         f"(a study is never written over another, nor over its data)")
 
 
 def build_study(stimuli: str | Path, out: str | Path, options: StudyOptions = StudyOptions()) -> Path:
@@ -123,7 +123,8 @@ def build_study(stimuli: str | Path, out: str | Path, options: StudyOptions = St
         "kind": STUDY_KIND, "schema_version": STUDY_SCHEMA_VERSION, "title": options.title,
         "scale": {"min": SCALE[0], "max": SCALE[1]}, "save": options.save, "columns": list(DATA_COLUMNS),
         "seed": options.seed, "lists": lists, "videos": [v.to_json() for v in videos],
-        "stimuli": {"folder": str(stimuli.resolve()), "manifest_sha256": sha256_file(stimuli / MANIFEST_NAME)},
+        "stimuli": {"folder": str(stimuli.resolve()),
+                    "manifest_sha256": sha256_file(stimuli / MANIFEST_NAME)},
         "software": versions,
     }
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -1,5 +1,5 @@
-"""``socialmdp study``: build a web experiment from a rendered set (``--stimuli DIR --out STUDY``), serve it for a
-pilot (``serve STUDY``), and say who has finished (``status STUDY``)."""
+"""``socialmdp study``: build a web experiment from a rendered set (``--stimuli DIR --out STUDY``), serve it
+for a pilot (``serve STUDY``), and say who has finished (``status STUDY``)."""
 
 from __future__ import annotations
 

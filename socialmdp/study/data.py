@@ -146,7 +146,8 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
             for c in SOCIAL_NAMES:
                 typed[c] = float(row[c])
         except ValueError:
-            raise ValueError(f"{where}: list, trial, step, rt_ms and the confidences must be numbers") from None
+            raise ValueError(f"{where}: list, trial, step, rt_ms and the confidences must be "
+                             f"numbers") from None
         for c in SOCIAL_NAMES:
             if not (math.isfinite(typed[c]) and lo <= typed[c] <= hi):
                 raise ValueError(f"{where}: confidence {c}={row[c]} is outside the scale {lo:g}-{hi:g}")
@@ -187,8 +188,8 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
         lacking = [(t, r) for t in range(1, video.steps + 1) for r in ROBOTS if (t, r) not in answered]
         if lacking:
             t, r = lacking[0]
-            raise ValueError(f"submission {name}: missing steps: video {vid} has no answer for {r} at step {t} "
-                             f"({len(lacking)} of {2 * video.steps} missing)")
+            raise ValueError(f"submission {name}: missing steps: video {vid} has no answer for {r} at "
+                             f"step {t} ({len(lacking)} of {2 * video.steps} missing)")
     return Submission(participant=rows[0]["participant"], list=number, rows=tuple(rows))
 
 
@@ -262,8 +263,8 @@ def read_study_ratings(data_dir: str | Path, known: Iterable[int], yellow_level:
             raise ValueError(f"--human-ratings: video {r['video']} has no scenario number (a scenario file): "
                              f"the evaluation scores the paper's scenarios")
         if r["scenario"] not in known:
-            raise ValueError(f"--human-ratings: video {r['video']} shows scenario {r['scenario']}, which is not "
-                             f"evaluated (--scenarios)")
+            raise ValueError(f"--human-ratings: video {r['video']} shows scenario {r['scenario']}, which is "
+                             f"not evaluated (--scenarios)")
         levels[r["scenario"]].add((r["yellow_level"], r["red_level"]))
     for n, pairs in levels.items():
         if len(pairs) > 1:
@@ -276,7 +277,8 @@ def read_study_ratings(data_dir: str | Path, known: Iterable[int], yellow_level:
     keys = sorted(sums)
     ratings = HumanRatings(scenario=np.array([k[0] for k in keys]), step=np.array([k[1] for k in keys]),
                            robot=np.array([k[2] for k in keys]),
-                           social=np.array([np.mean(sums[k], axis=0) for k in keys]).reshape(-1, len(SOCIAL_NAMES)))
+                           social=np.array([np.mean(sums[k], axis=0) for k in keys])
+                           .reshape(-1, len(SOCIAL_NAMES)))
     final = [r for r in rows if r["step"] == study.videos[r["video"]].steps]
     last = {"scenario": np.array([r["scenario"] for r in final]),
             "robot": np.array([ROBOTS.index(r["robot"]) for r in final]),
@@ -293,3 +295,12 @@ def ratings_csv(ratings: HumanRatings) -> str:
     for n, t, k, s in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
         w.writerow([int(n), int(t), ROBOTS[int(k)], *(f"{v:.6g}" for v in s)])
     return buf.getvalue()
+
+
+def check_study_steps(ratings: HumanRatings, lengths: dict[int, int], data_dir: Path) -> None:
+    """Refuses ratings of a step beyond the evaluated episode (a study of 30-step videos scored with
+    ``--steps 10``, say), naming the scenario and both lengths."""
+    for n, t in zip(ratings.scenario, ratings.step, strict=True):
+        if t > lengths[int(n)]:
+            raise ValueError(f"--human-ratings {str(data_dir)!r}: scenario {int(n)} is rated at step "
+                             f"{int(t)}, beyond its evaluated episode of {lengths[int(n)]} steps (--steps)")

@@ -1,4 +1,4 @@
-"""Counterbalancing: which videos each participant sees, in which variant and order, and which list an id gets.
+"""Counterbalancing: the videos each participant sees, in which variant and order, and the list an id gets.
 
 Every list holds each original video once, as one of its variants (the original, mirror, swap, ...), chosen by
 a cyclic Latin square: original ``i`` of list ``s`` is shown as variant ``(i + s) mod V``. Over any ``V``

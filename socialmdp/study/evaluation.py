@@ -39,7 +39,8 @@ def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
     last = data.last
     for n, k, social, goal in zip(last["scenario"], last["robot"], last["social"], last["goal"], strict=True):
         truth = run.episodes[int(n)].truth[int(k)]
-        credit[truth.social.value].append(top_credit(np.asarray(social, dtype=float), SOCIALS.index(truth.social)))
+        p = np.asarray(social, dtype=float)
+        credit[truth.social.value].append(top_credit(p, SOCIALS.index(truth.social)))
         phys.append(1.0 if str(goal) == truth.goal.label() else 0.0)
     row = {x.value: float(np.mean(credit[x.value])) if credit[x.value] else float("nan") for x in SOCIALS}
     scored = [row[x.value] for x in INTERACTIONS if credit[x.value]]
@@ -52,8 +53,8 @@ def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
 
 
 def scatter_points(run: EvaluationRun, ratings: HumanRatings, observer: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(model [R, 5], human [R, 5])``: the observer's P(interaction) and the mean human rating of every rated
-    scenario, step and robot the observer has reached (the rows `human_correlations` correlates)."""
+    """``(model [R, 5], human [R, 5])``: the observer's P(interaction) and the mean human rating of every
+    rated scenario, step and robot the observer has reached (the rows `human_correlations` correlates)."""
     idx = [SOCIALS.index(x) for x in INTERACTIONS]
     model, human = [], []
     for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
@@ -111,7 +112,32 @@ def write_study_results(run: EvaluationRun, data: StudyRatings, out: Path,
     w.writerow(["participants", *cols])
     w.writerow([len(data.participants), *(f"{row[c]:.6g}" for c in cols)])
     return {
-        "human_ratings_csv": write_text_atomic(Path(out) / f"human_ratings_{tag}.csv", ratings_csv(data.ratings)),
+        "human_ratings_csv": write_text_atomic(Path(out) / f"human_ratings_{tag}.csv",
+                                               ratings_csv(data.ratings)),
         "human_table_csv": write_text_atomic(Path(out) / f"table2_human_{tag}.csv", buf.getvalue()),
         "scatter_png": plot_scatter(run, data.ratings, figures / f"human_scatter_{tag}.png"),
     }
+
+
+def study_summary(run: EvaluationRun, data: StudyRatings) -> str:
+    """What the evaluation printed of a study: who, the model-human correlations per interaction, and
+    Table II's human row (beside the paper's)."""
+    from socialmdp.inference.evaluation import table_markdown
+
+    corr = human_correlations(run, data.ratings)
+    head = "| Observer | " + " | ".join(x.value for x in INTERACTIONS) + " | overall |"
+    lines = [f"Human ratings: {len(data.participants)} participant(s) ({', '.join(data.participants)}), "
+             f"{len(data.ratings.scenario)} rated scenario steps and robots",
+             "", "Correlation of model and human confidence (Pearson r; the paper's Social MDP: 0.784 "
+             "overall)", "",
+             head, "|" + "---|" * (len(INTERACTIONS) + 2)]
+    for name, row in corr.items():
+        lines.append(f"| {OBSERVER_TITLES[name]} | "
+                     + " | ".join(_num(row[x.value]) for x in INTERACTIONS) + f" | {_num(row['overall'])} |")
+    lines += ["", "Table II, human row from the data (top label at each video's last step)", "",
+              table_markdown({"human": human_table_row(run, data)})]
+    return "\n".join(lines)
+
+
+def _num(x: float) -> str:
+    return "n/a" if x != x else f"{x:.3f}"

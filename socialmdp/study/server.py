@@ -132,7 +132,8 @@ class StudyHandler(SimpleHTTPRequestHandler):
                 self._note(f"refused a submission from {participant}: {e}")
                 return
             except FileExistsError:
-                self._reply(HTTPStatus.CONFLICT, {"error": f"participant {participant} has already submitted"})
+                self._reply(HTTPStatus.CONFLICT,
+                            {"error": f"participant {participant} has already submitted"})
                 self._note(f"refused a second submission from {participant}")
                 return
             count = summary(self.study)["count"]

@@ -162,8 +162,8 @@ def _from_sidecar(entry: dict[str, Any], side: dict[str, Any], folder: Path) -> 
         raise ValueError(f"{name} is not a stimulus sidecar (kind {side.get('kind')!r})")
     encoding = (side["video"].get("encoding") or {}).get("name")
     if encoding != WEB_ENCODING:
-        raise ValueError(f"video {folder / entry['file']} is encoded {encoding!r}, not for the web: render the "
-                         f"set with --encoding web")
+        raise ValueError(f"video {folder / entry['file']} is encoded {encoding!r}, not for the web: render "
+                         f"the set with --encoding web")
     fps = float(side["video"]["fps"])
     steps = side["steps"]
     if not steps or any("last_frame" not in s or "onset" not in s for s in steps):

@@ -85,8 +85,8 @@ def jspsych_installed() -> bool:
     return True
 
 
-needs_jspsych = pytest.mark.skipif(not jspsych_installed(),
-                                   reason="jsPsych is not installed (make setup runs npm ci in socialmdp/study/web)")
+NO_JSPSYCH = "jsPsych is not installed (make setup runs npm ci in socialmdp/study/web)"
+needs_jspsych = pytest.mark.skipif(not jspsych_installed(), reason=NO_JSPSYCH)
 
 
 @pytest.fixture(scope="session")
@@ -97,5 +97,36 @@ def stimulus_set(tmp_path_factory) -> Path:
 @pytest.fixture
 def study(stimulus_set, tmp_path) -> Path:
     if not jspsych_installed():
-        pytest.skip("jsPsych is not installed (make setup runs npm ci in socialmdp/study/web)")
+        pytest.skip(NO_JSPSYCH)
     return build_study(stimulus_set, tmp_path / "study", StudyOptions(lists=3))
+
+
+def scripted(video: dict, step: int, shown: str) -> dict:
+    """A scripted participant's answer: confidences that name the video, step and robot (so that they can be
+    found again downstream), cooperation always on top, and the first goal the video offers."""
+    base = 3 * step + (0 if shown == "yellow" else 1)
+    values = {s: base + i for i, s in enumerate(SOCIAL)}
+    values["cooperation"] = 90 + step
+    values["goal"] = video["goals"][0]
+    return values
+
+
+def answers_csv(study: Path, participant: str, number: int, answer=scripted, drop: int = 0) -> str:
+    """The CSV the page would save for ``participant`` on list ``number`` (the last ``drop`` rows left out)."""
+    meta = json.loads((study / "study.json").read_text())
+    videos = {v["id"]: v for v in meta["videos"]}
+    rows = [",".join(meta["columns"])]
+    for trial, vid in enumerate(meta["lists"][number - 1], start=1):
+        v = videos[vid]
+        for step in range(1, len(v["pauses"]) + 1):
+            for shown in ("yellow", "red"):
+                a = answer(v, step, shown)
+                role = v["roles"][0 if shown == "yellow" else 1]
+                row = {"participant": participant, "list": number, "trial": trial, "video": vid,
+                       "variant": v["variant"], "scenario": v["scenario"], "yellow_level": v["levels"][0],
+                       "red_level": v["levels"][1], "step": step, "robot": role, "shown_as": shown,
+                       "rt_ms": 1000, **a}
+                rows.append(",".join(str(row[c]) for c in meta["columns"]))
+    if drop:
+        rows = rows[:-drop]
+    return "\n".join(rows) + "\n"
