@@ -134,7 +134,7 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
         except ValueError as e:
             raise ValueError(f"{where}: {e}") from None
         if participant is not None and who != participant:
-            raise ValueError(f"{where}: participant {who!r}, but the submission is {participant!r}'s")
+            raise ValueError(f"{where}: participant {who} in the submission of {participant}")
         if rows and who != rows[0]["participant"]:
             raise ValueError(f"{where}: a second participant {who!r} (one participant per submission)")
         video = study.videos.get(row["video"])

@@ -41,7 +41,7 @@ def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
         truth = run.episodes[int(n)].truth[int(k)]
         p = np.asarray(social, dtype=float)
         credit[truth.social.value].append(top_credit(p, SOCIALS.index(truth.social)))
-        phys.append(1.0 if str(goal) == truth.goal.label() else 0.0)
+        phys.append(1.0 if str(goal) == truth.goal.label else 0.0)
     row = {x.value: float(np.mean(credit[x.value])) if credit[x.value] else float("nan") for x in SOCIALS}
     scored = [row[x.value] for x in INTERACTIONS if credit[x.value]]
     row["overall"] = float(np.mean(scored)) if scored else float("nan")

@@ -112,7 +112,8 @@ def scripted(video: dict, step: int, shown: str) -> dict:
 
 
 def answers_csv(study: Path, participant: str, number: int, answer=scripted, drop: int = 0) -> str:
-    """The CSV the page would save for ``participant`` on list ``number`` (the last ``drop`` rows left out)."""
+    """The CSV the page would save for ``participant`` on list ``number`` (its last ``drop`` rows left
+    out)."""
     meta = json.loads((study / "study.json").read_text())
     videos = {v["id"]: v for v in meta["videos"]}
     rows = [",".join(meta["columns"])]

@@ -15,7 +15,8 @@ def test_the_set_gives_each_video_its_pauses_roles_and_goals(stimulus_set):
     assert len(videos) == 6
     v = videos["s01_y2_r2_stage"]
     # after step k the middle of its last frame: frames 5 and 11 at 30 fps
-    assert v.pauses == pytest.approx(((FRAMES_PER_STEP - 0.5) / FPS, (2 * FRAMES_PER_STEP - 0.5) / FPS), abs=1e-6)
+    expected = ((FRAMES_PER_STEP - 0.5) / FPS, (2 * FRAMES_PER_STEP - 0.5) / FPS)
+    assert v.pauses == pytest.approx(expected, abs=1e-6)
     assert v.steps == 2 and v.scenario == 1 and v.variant == "original" and v.original == v.id
     assert v.roles == ("yellow", "red")
     assert len(v.goals) == 6 and "axe->tree" in v.goals

@@ -1,0 +1,156 @@
+"""The study end to end in a real browser: headless Chromium (Debian's chromium and chromium-driver, through
+Selenium) plays a scripted participant through consent, instructions and two videos, answering after every
+step; the pilot server stores the submission; ``evaluate --human-ratings STUDY/data`` reports those ratings
+back. About 25 s on this project's 2-core machine, so it runs in the default suite."""
+
+from __future__ import annotations
+
+import csv
+import io
+import shutil
+import threading
+
+import pytest
+
+from socialmdp.cli import main
+from socialmdp.scenarios import paper_scenarios
+from socialmdp.study.data import load_study, read_submission
+from socialmdp.study.design import list_of
+from socialmdp.study.server import make_server
+from tests.study.conftest import NO_JSPSYCH, SOCIAL, jspsych_installed, scripted
+
+webdriver = pytest.importorskip("selenium.webdriver",
+                                reason="selenium is not installed (pip install -e '.[dev]')")
+CHROMIUM = next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if p), None)
+CHROMEDRIVER = shutil.which("chromedriver")
+pytestmark = [
+    pytest.mark.skipif(CHROMIUM is None or CHROMEDRIVER is None,
+                       reason="needs Chromium and its driver (Debian: apt-get install chromium "
+                              "chromium-driver; make setup does it as root)"),
+    pytest.mark.skipif(not jspsych_installed(), reason=NO_JSPSYCH),
+]
+PARTICIPANT = "P002"  # list_of("P002", 3) == 2: the mirror of one video and the swap of the other
+
+
+def chromium(tmp_path):
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--mute-audio",
+                 "--autoplay-policy=no-user-gesture-required", "--window-size=1280,800",
+                 f"--user-data-dir={tmp_path / 'chromium'}"):
+        options.add_argument(flag)
+    return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+
+
+@pytest.fixture
+def served(study):
+    srv = make_server(study, port=0, quiet=True)
+    thread = threading.Thread(target=srv.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{srv.server_address[1]}"
+    srv.shutdown()
+    srv.server_close()
+    thread.join(5)
+
+
+def true_goal(scenario: int, role: str) -> str:
+    s = paper_scenarios()[scenario - 1]
+    return getattr(s, role).goal.label
+
+
+def answer_for(video: dict, step: int, shown: str) -> dict:
+    """The scripted answer: `scripted` confidences; the true goal for the robot shown yellow, another for
+    red."""
+    a = scripted(video, step, shown)
+    truth = true_goal(video["scenario"], video["roles"][0 if shown == "yellow" else 1])
+    a["goal"] = truth if shown == "yellow" else next(g for g in video["goals"] if g != truth)
+    return a
+
+
+def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_back(study, served, tmp_path,
+                                                                                   capsys):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select, WebDriverWait
+
+    assert list_of(PARTICIPANT, 3) == 2
+    meta = load_study(study)
+    videos = {k: v.to_json() for k, v in meta.videos.items()}
+    order = meta.lists[1]
+    assert {videos[i]["variant"] for i in order} == {"mirror", "swap"}
+    driver = chromium(tmp_path)
+    try:
+        wait = WebDriverWait(driver, 30)
+        driver.get(f"{served}/index.html?participant={PARTICIPANT}")
+        wait.until(lambda d: d.find_elements(By.XPATH, "//button[contains(., 'I agree')]"))[0].click()
+        for _ in range(2):  # the instructions' two pages
+            wait.until(lambda d: d.find_elements(By.ID, "jspsych-instructions-next"))[0].click()
+        # the page hashes the id as Python does
+        assert driver.execute_script("return window.socialmdpStudy.list") == 2
+        for vid in order:
+            video = videos[vid]
+            play = wait.until(lambda d: [b for b in d.find_elements(By.CSS_SELECTOR, ".smdp-play")
+                                         if b.is_displayed()])
+            play[0].click()
+            for step in (1, 2):
+                asking = wait.until(lambda d: d.execute_script("return document.body.dataset.smdpAsking"))
+                assert asking == f"{vid}:{step}"
+                paused, now = driver.execute_script(
+                    "const v = document.querySelector('video.smdp-video'); return [v.paused, v.currentTime];")
+                assert paused and now == pytest.approx(video["pauses"][step - 1], abs=1e-3)
+                if step == 1:  # an empty answer is refused in the page, and the video stays paused
+                    driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
+                    assert "rate at least one" in driver.find_element(By.CSS_SELECTOR, ".smdp-error").text
+                    assert driver.execute_script("return document.body.dataset.smdpAsking") == asking
+                for shown in ("yellow", "red"):
+                    a = answer_for(video, step, shown)
+                    for name in SOCIAL:
+                        driver.execute_script(
+                            "const e = document.querySelector(`input[name='${arguments[0]}']`);"
+                            "e.value = arguments[1]; e.dispatchEvent(new Event('input', {bubbles: true}));",
+                            f"{shown}:{name}", a[name])
+                    Select(driver.find_element(By.NAME, f"{shown}:goal")).select_by_value(a["goal"])
+                driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
+                wait.until(lambda d, before=asking:
+                           d.execute_script("return document.body.dataset.smdpAsking") != before)
+        wait.until(lambda d: d.execute_script("return document.body.dataset.finished"))
+        assert driver.execute_script("return document.body.dataset.finished") == "saved"
+        assert "your answers are saved" in driver.find_element(By.TAG_NAME, "body").text
+    finally:
+        driver.quit()
+
+    stored = study / "data" / f"{PARTICIPANT}.csv"
+    sub = read_submission(stored, meta)  # what the page sent passes the same checks
+    assert sub.list == 2 and [r["video"] for r in sub.rows][::4] == list(order)
+    for r in sub.rows:
+        a = answer_for(videos[r["video"]], r["step"], r["shown_as"])
+        assert [r[c] for c in SOCIAL] == [a[c] for c in SOCIAL] and r["goal"] == a["goal"]
+
+    out = tmp_path / "evaluation"
+    assert main(["evaluate", "--scenarios", "1,2", "--steps", "2", "--observers", "social_mdp",
+                 "--no-targets", "--curves", "1,2", "--human-ratings", str(study / "data"),
+                 "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert f"1 participant(s) ({PARTICIPANT}), 8 rated scenario steps and robots" in printed
+    back = list(csv.DictReader(io.StringIO((out / "human_ratings_discrete.csv").read_text())))
+    assert len(back) == 8
+    for row in back:
+        vid = next(i for i in order if videos[i]["scenario"] == int(row["scenario"]))
+        shown = ("yellow", "red")[videos[vid]["roles"].index(row["robot"])]  # a swap exchanges them
+        a = answer_for(videos[vid], int(row["step"]), shown)
+        assert [float(row[c]) for c in SOCIAL] == [a[c] for c in SOCIAL]
+    # Table II's human row: cooperation always on top; the right goal for half of the robots
+    truths = [getattr(paper_scenarios()[videos[i]["scenario"] - 1], role).social.value
+              for i in order for role in ("yellow", "red")]
+    human = next(line for line in printed.splitlines() if line.startswith("| Human (ours)"))
+    cells = [c.strip(" *") for c in human.strip("|").split("|")]
+    columns = dict(zip(["cooperation", "conflict", "competition", "coercion", "exchange", "overall",
+                        "physical", "neutral"], cells[1:]))
+    assert columns["physical"] == "0.500"
+    assert columns["cooperation"] == ("1.000" if "cooperation" in truths else "n/a")
+    for x in ("conflict", "competition", "coercion", "exchange", "neutral"):
+        assert columns[x] == ("0.000" if x in truths else "n/a")
+    for kind in ("human_correlation_discrete.csv", "table2_human_discrete.csv", "human_scatter_discrete.png",
+                 "curves_discrete.png"):
+        assert (out / kind).is_file()
