@@ -21,7 +21,7 @@
       { name: "exchange", label: "Exchange", help: "it helps the other robot so that it helps in return" },
       { name: "neutral", label: "None of these", help: "it pursues its own goal and ignores the other robot" },
     ],
-    goal_prompt: "Which physical goal does it have?",
+    goal_prompt: "Its physical goal: which object to which place?",
     goal_labels: {},
     choose: "choose...",
     robot_names: { yellow: "Yellow robot", red: "Red robot" },

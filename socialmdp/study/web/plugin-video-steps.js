@@ -37,12 +37,13 @@ var jsPsychVideoSteps = (function (jspsych) {
   function goalLabel(question, goal) {
     if (question.goal_labels[goal]) return question.goal_labels[goal];
     const [what, where] = goal.split("->").map((part) => part.replace(/_/g, " "));
-    return what === "reach" ? `reach the ${where}` : `push the ${what} to the ${where}`;
+    return what === "reach" ? `reach the ${where}` : `${what} \u2192 ${where}`;
   }
 
   function formHtml(video, question) {
     const scale = question.scale;
-    const head = ROBOTS.map((r) => `<th class="smdp-robot smdp-${r}">${escapeHtml(question.robot_names[r])}</th>`).join("");
+    const head = ROBOTS.map((r) => `<th class="smdp-robot smdp-${r}"><span class="smdp-swatch"></span>` +
+      `${escapeHtml(question.robot_names[r])}</th>`).join("");
     const rows = question.socials.map((s) => {
       const cells = ROBOTS.map((r) => `<td><input type="range" class="smdp-rating" name="${r}:${s.name}"
           min="${scale.min}" max="${scale.max}" step="1" value="${scale.min}"
