@@ -81,3 +81,15 @@ def test_unknown_scenarios_and_empty_folders_are_refused(study):
         read_study_ratings(study / "data", known=[5])
     with pytest.raises(ValueError, match="not a study's data folder"):
         read_study_ratings(study, known=[1, 2])
+
+
+def test_a_participant_file_is_also_a_ratings_csv_of_the_existing_format(study, tmp_path):
+    from socialmdp.inference.evaluation import read_human_ratings
+
+    path = tmp_path / "P001.csv"
+    path.write_text(answers_csv(study, "P001", 2))
+    sub = parse_submission(path.read_text(), load_study(study), "P001")
+    old = read_human_ratings(path, known=range(1, 73))
+    assert old.scenario.tolist() == [r["scenario"] for r in sub.rows]
+    assert old.robot.tolist() == [["yellow", "red"].index(r["robot"]) for r in sub.rows]  # the original's
+    assert old.step.tolist() == [r["step"] for r in sub.rows]

@@ -83,22 +83,28 @@
 
   async function save(csv, participant) {
     if (study.save === "jatos") {
-      await jatos.submitResultData(csv);
-      return { ok: true, message: "" };
+      try {
+        await jatos.submitResultData(csv);
+        return { status: "saved", message: "" };
+      } catch (err) {
+        return { status: "failed", message: `JATOS did not store your answers. Please download them and send ` +
+          `them to the experimenter. ${downloadLink(csv, participant)}` };
+      }
     }
     if (study.save === "download") {
-      return { ok: true, message: downloadLink(csv, participant) };
+      return { status: "download", message: `Please download your answers and send them to the experimenter. ` +
+        downloadLink(csv, participant) };
     }
     try {
       const response = await fetch(`submit?participant=${encodeURIComponent(participant)}`, {
         method: "POST", headers: { "Content-Type": "text/csv; charset=utf-8" }, body: csv,
       });
       const reply = await response.json().catch(() => ({}));
-      if (response.ok) return { ok: true, message: "" };
-      return { ok: false, message: `The server did not store your answers (${escapeText(reply.error || response.status)}). ` +
+      if (response.ok) return { status: "saved", message: "" };
+      return { status: "failed", message: `The server did not store your answers (${escapeText(reply.error || response.status)}). ` +
         `Please download them and send them to the experimenter. ${downloadLink(csv, participant)}` };
     } catch (err) {
-      return { ok: false, message: `The server could not be reached. Please download your answers and send ` +
+      return { status: "failed", message: `The server could not be reached. Please download your answers and send ` +
         `them to the experimenter. ${downloadLink(csv, participant)}` };
     }
   }
@@ -158,11 +164,11 @@
       },
     });
     await jsPsych.run(timeline);
-    const result = state.saved || { ok: false, message: "" };
-    target.innerHTML = `<div class="smdp-end"><p>${result.ok ? "Thank you: your answers are saved." : ""}</p>
-      <p>${result.message}</p></div>`;
-    document.body.dataset.finished = result.ok ? "saved" : "not-saved";
-    if (study.save === "jatos" && result.ok) jatos.endStudy();
+    const result = state.saved || { status: "failed", message: "" };
+    const thanks = result.status === "saved" ? "Thank you: your answers are saved." : "Thank you.";
+    target.innerHTML = `<div class="smdp-end"><p>${thanks}</p><p>${result.message}</p></div>`;
+    document.body.dataset.finished = result.status; // saved, download or failed
+    if (study.save === "jatos" && result.status === "saved") jatos.endStudy();
   }
 
   function askForId() {
