@@ -1,7 +1,8 @@
 """The study end to end in a real browser: headless Chromium (Debian's chromium and chromium-driver, through
 Selenium) plays a scripted participant through consent, instructions and two videos, answering after every
 step; the pilot server stores the submission; ``evaluate --human-ratings STUDY/data`` reports those ratings
-back. About 25 s on this project's 2-core machine, so it runs in the default suite."""
+back. 23 s on this project's 2-core machine when idle (50-60 s when seven agents share it), so it runs in
+the default suite."""
 
 from __future__ import annotations
 
@@ -103,14 +104,15 @@ def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_b
                     driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
                     assert "rate at least one" in driver.find_element(By.CSS_SELECTOR, ".smdp-error").text
                     assert driver.execute_script("return document.body.dataset.smdpAsking") == asking
+                values = {f"{shown}:{name}": answer_for(video, step, shown)[name]
+                          for shown in ("yellow", "red") for name in SOCIAL}
+                driver.execute_script(  # the sliders, as dragging them would leave them
+                    "for (const [name, value] of Object.entries(arguments[0])) {"
+                    "  const e = document.querySelector(`input[name='${name}']`);"
+                    "  e.value = value; e.dispatchEvent(new Event('input', {bubbles: true})); }", values)
                 for shown in ("yellow", "red"):
-                    a = answer_for(video, step, shown)
-                    for name in SOCIAL:
-                        driver.execute_script(
-                            "const e = document.querySelector(`input[name='${arguments[0]}']`);"
-                            "e.value = arguments[1]; e.dispatchEvent(new Event('input', {bubbles: true}));",
-                            f"{shown}:{name}", a[name])
-                    Select(driver.find_element(By.NAME, f"{shown}:goal")).select_by_value(a["goal"])
+                    goal = answer_for(video, step, shown)["goal"]
+                    Select(driver.find_element(By.NAME, f"{shown}:goal")).select_by_value(goal)
                 driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
                 wait.until(lambda d, before=asking:
                            d.execute_script("return document.body.dataset.smdpAsking") != before)
@@ -129,6 +131,7 @@ def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_b
 
     out = tmp_path / "evaluation"
     assert main(["evaluate", "--scenarios", "1,2", "--steps", "2", "--observers", "social_mdp",
+                 "--horizon", "2", "--observer-horizon", "2",  # short plans: the ratings are under test
                  "--no-targets", "--curves", "1,2", "--human-ratings", str(study / "data"),
                  "--out", str(out)]) == 0
     printed = capsys.readouterr().out
