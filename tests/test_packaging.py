@@ -52,7 +52,8 @@ def test_the_wheel_holds_every_mjcf_and_data_file(wheel):
     models = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "models").rglob("*.xml"))
     assert models and {f"socialmdp/{m}" for m in models} <= names
     assert {"socialmdp/world/layouts/default.txt", "socialmdp/scenarios/data/scenarios_72.csv",
-            "controllers/gains.toml", "socialmdp/env/mujoco_world.py"} <= names
+            "controllers/gains.toml", "socialmdp/env/mujoco_world.py", "socialmdp/study/web/index.html",
+            "socialmdp/study/web/plugin-video-steps.js", "socialmdp/study/web/package-lock.json"} <= names
 
 
 @pytest.mark.slow
