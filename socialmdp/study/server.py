@@ -96,16 +96,23 @@ class StudyHandler(SimpleHTTPRequestHandler):
             with self.lock:
                 self._reply(HTTPStatus.OK, summary(self.study))
             return
-        if path == "/data" or path.startswith("/data/"):
+        if self._in_data():
             self._reply(HTTPStatus.FORBIDDEN, {"error": "the data folder is not served"})
             return
         super().do_GET()
 
     def do_HEAD(self) -> None:
-        if urlsplit(self.path).path.startswith("/data"):
+        if self._in_data():
             self.send_error(HTTPStatus.FORBIDDEN)
             return
         super().do_HEAD()
+
+    def _in_data(self) -> bool:
+        """Whether the request names the data folder or a file in it, however the path is spelled (the file
+        the base class would serve, resolved)."""
+        target = Path(self.translate_path(self.path)).resolve()
+        data = self.study.data_dir.resolve()
+        return target == data or data in target.parents
 
     def do_POST(self) -> None:
         url = urlsplit(self.path)

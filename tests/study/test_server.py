@@ -76,5 +76,7 @@ def test_the_study_is_served_and_the_data_folder_is_not(server, study):
     assert status == 200 and b"plugin-video-steps.js" in body
     status, body = get(f"{server}/lib/jspsych/jspsych.js")
     assert status == 200 and b"initJsPsych" in body
-    assert get(f"{server}/data/P009.csv")[0] == 403
-    assert get(f"{server}/data/")[0] == 403
+    for spelling in ("data/P009.csv", "data/", "data", "%64ata/P009.csv", "/data/P009.csv",
+                     "videos/../data/P009.csv", "data/./P009.csv"):
+        status, body = get(f"{server}/{spelling}")
+        assert status == 403 and b"secret" not in body, spelling
