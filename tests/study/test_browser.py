@@ -70,10 +70,50 @@ def answer_for(video: dict, step: int, shown: str) -> dict:
     return a
 
 
+def play(driver, url: str, order, videos: dict) -> None:
+    """A scripted participant: consent, instructions, then every video of ``order``, answering `answer_for`
+    after every step (and checking that the video is paused there, and that an empty answer is refused)."""
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select, WebDriverWait
+
+    wait = WebDriverWait(driver, 30)
+    driver.get(url)
+    wait.until(lambda d: d.find_elements(By.XPATH, "//button[contains(., 'I agree')]"))[0].click()
+    for _ in range(2):  # the instructions' two pages
+        wait.until(lambda d: d.find_elements(By.ID, "jspsych-instructions-next"))[0].click()
+    for vid in order:
+        video = videos[vid]
+        button = wait.until(lambda d: [b for b in d.find_elements(By.CSS_SELECTOR, ".smdp-play")
+                                       if b.is_displayed()])
+        button[0].click()
+        for step in range(1, len(video["pauses"]) + 1):
+            asking = wait.until(lambda d: d.execute_script("return document.body.dataset.smdpAsking"))
+            assert asking == f"{vid}:{step}"
+            paused, now = driver.execute_script(
+                "const v = document.querySelector('video.smdp-video'); return [v.paused, v.currentTime];")
+            assert paused and now == pytest.approx(video["pauses"][step - 1], abs=1e-3)
+            if step == 1:  # an empty answer is refused in the page, and the video stays paused
+                driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
+                assert "rate at least one" in driver.find_element(By.CSS_SELECTOR, ".smdp-error").text
+                assert driver.execute_script("return document.body.dataset.smdpAsking") == asking
+            values = {f"{shown}:{name}": answer_for(video, step, shown)[name]
+                      for shown in ("yellow", "red") for name in SOCIAL}
+            driver.execute_script(  # the sliders, as dragging them would leave them
+                "for (const [name, value] of Object.entries(arguments[0])) {"
+                "  const e = document.querySelector(`input[name='${name}']`);"
+                "  e.value = value; e.dispatchEvent(new Event('input', {bubbles: true})); }", values)
+            for shown in ("yellow", "red"):
+                goal = answer_for(video, step, shown)["goal"]
+                Select(driver.find_element(By.NAME, f"{shown}:goal")).select_by_value(goal)
+            driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
+            wait.until(lambda d, before=asking:
+                       d.execute_script("return document.body.dataset.smdpAsking") != before)
+    wait.until(lambda d: d.execute_script("return document.body.dataset.finished"))
+
+
 def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_back(study, served, tmp_path,
                                                                                    capsys):
     from selenium.webdriver.common.by import By
-    from selenium.webdriver.support.ui import Select, WebDriverWait
 
     assert list_of(PARTICIPANT, 3) == 2
     meta = load_study(study)
@@ -82,41 +122,9 @@ def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_b
     assert {videos[i]["variant"] for i in order} == {"mirror", "swap"}
     driver = chromium(tmp_path)
     try:
-        wait = WebDriverWait(driver, 30)
-        driver.get(f"{served}/index.html?participant={PARTICIPANT}")
-        wait.until(lambda d: d.find_elements(By.XPATH, "//button[contains(., 'I agree')]"))[0].click()
-        for _ in range(2):  # the instructions' two pages
-            wait.until(lambda d: d.find_elements(By.ID, "jspsych-instructions-next"))[0].click()
-        # the page hashes the id as Python does
+        play(driver, f"{served}/index.html?participant={PARTICIPANT}", order, videos)
+        # the page hashed the id as Python does
         assert driver.execute_script("return window.socialmdpStudy.list") == 2
-        for vid in order:
-            video = videos[vid]
-            play = wait.until(lambda d: [b for b in d.find_elements(By.CSS_SELECTOR, ".smdp-play")
-                                         if b.is_displayed()])
-            play[0].click()
-            for step in (1, 2):
-                asking = wait.until(lambda d: d.execute_script("return document.body.dataset.smdpAsking"))
-                assert asking == f"{vid}:{step}"
-                paused, now = driver.execute_script(
-                    "const v = document.querySelector('video.smdp-video'); return [v.paused, v.currentTime];")
-                assert paused and now == pytest.approx(video["pauses"][step - 1], abs=1e-3)
-                if step == 1:  # an empty answer is refused in the page, and the video stays paused
-                    driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
-                    assert "rate at least one" in driver.find_element(By.CSS_SELECTOR, ".smdp-error").text
-                    assert driver.execute_script("return document.body.dataset.smdpAsking") == asking
-                values = {f"{shown}:{name}": answer_for(video, step, shown)[name]
-                          for shown in ("yellow", "red") for name in SOCIAL}
-                driver.execute_script(  # the sliders, as dragging them would leave them
-                    "for (const [name, value] of Object.entries(arguments[0])) {"
-                    "  const e = document.querySelector(`input[name='${name}']`);"
-                    "  e.value = value; e.dispatchEvent(new Event('input', {bubbles: true})); }", values)
-                for shown in ("yellow", "red"):
-                    goal = answer_for(video, step, shown)["goal"]
-                    Select(driver.find_element(By.NAME, f"{shown}:goal")).select_by_value(goal)
-                driver.find_element(By.CSS_SELECTOR, ".smdp-continue").click()
-                wait.until(lambda d, before=asking:
-                           d.execute_script("return document.body.dataset.smdpAsking") != before)
-        wait.until(lambda d: d.execute_script("return document.body.dataset.finished"))
         assert driver.execute_script("return document.body.dataset.finished") == "saved"
         assert "your answers are saved" in driver.find_element(By.TAG_NAME, "body").text
     finally:
@@ -157,3 +165,40 @@ def test_a_scripted_participant_plays_the_study_and_evaluate_reads_the_ratings_b
     for kind in ("human_correlation_discrete.csv", "table2_human_discrete.csv", "human_scatter_discrete.png",
                  "curves_discrete.png"):
         assert (out / kind).is_file()
+
+
+@pytest.mark.slow
+def test_when_the_server_does_not_store_the_answers_the_page_offers_them_to_download(study, tmp_path):
+    """A static server that cannot take a POST (501): the answers are not lost, the last page offers the CSV,
+    and it is a complete submission."""
+    from functools import partial
+    from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+
+    from selenium.webdriver.common.by import By
+
+    from socialmdp.study.data import parse_submission
+
+    handler = partial(SimpleHTTPRequestHandler, directory=str(study))
+    handler.log_message = lambda *a: None
+    srv = ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=srv.serve_forever, daemon=True)
+    thread.start()
+    meta = load_study(study)
+    videos = {k: v.to_json() for k, v in meta.videos.items()}
+    driver = chromium(tmp_path)
+    try:
+        play(driver, f"http://127.0.0.1:{srv.server_address[1]}/index.html?participant=P9&list=1",
+             meta.lists[0], videos)
+        assert driver.execute_script("return document.body.dataset.finished") == "failed"
+        link = driver.find_element(By.CSS_SELECTOR, "a.smdp-download")
+        assert link.get_attribute("download") == "P9.csv"
+        text = driver.execute_async_script(
+            "fetch(arguments[0]).then(r => r.text()).then(arguments[1]);", link.get_attribute("href"))
+    finally:
+        driver.quit()
+        srv.shutdown()
+        srv.server_close()
+        thread.join(5)
+    sub = parse_submission(text, meta, "download", participant="P9")
+    assert sub.list == 1 and len(sub.rows) == 8
+    assert list((study / "data").iterdir()) == []
