@@ -94,7 +94,10 @@ class StudyHandler(SimpleHTTPRequestHandler):
         path = urlsplit(self.path).path
         if path.rstrip("/") == "/summary":
             with self.lock:
-                self._reply(HTTPStatus.OK, summary(self.study))
+                try:
+                    self._reply(HTTPStatus.OK, summary(self.study))
+                except ValueError as e:  # a file put in data/ by hand that is no submission
+                    self._reply(HTTPStatus.INTERNAL_SERVER_ERROR, {"error": str(e)})
             return
         if self._in_data():
             self._reply(HTTPStatus.FORBIDDEN, {"error": "the data folder is not served"})
@@ -143,9 +146,9 @@ class StudyHandler(SimpleHTTPRequestHandler):
                             {"error": f"participant {participant} has already submitted"})
                 self._note(f"refused a second submission from {participant}")
                 return
-            count = summary(self.study)["count"]
+            count = sum(1 for p in self.study.data_dir.glob("*.csv") if not p.name.startswith("."))
         self._reply(HTTPStatus.CREATED, {"stored": f"data/{path.name}"})
-        self._note(f"stored {path.name} ({count} finished)")
+        self._note(f"stored {path.name} ({count} stored)")
 
     def _note(self, line: str) -> None:
         if not self.quiet:
