@@ -202,3 +202,21 @@ def test_when_the_server_does_not_store_the_answers_the_page_offers_them_to_down
     sub = parse_submission(text, meta, "download", participant="P9")
     assert sub.list == 1 and len(sub.rows) == 8
     assert list((study / "data").iterdir()) == []
+
+
+@pytest.mark.slow
+def test_a_participant_who_declines_consent_sees_so_and_nothing_is_stored(study, served, tmp_path):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    driver = chromium(tmp_path)
+    try:
+        driver.get(f"{served}/index.html?participant=P003")
+        wait = WebDriverWait(driver, 30)
+        wait.until(lambda d: d.find_elements(By.XPATH, "//button[contains(., 'I do not agree')]"))[0].click()
+        wait.until(lambda d: d.execute_script("return document.body.dataset.finished"))
+        assert driver.execute_script("return document.body.dataset.finished") == "declined"
+        assert "chose not to take part" in driver.find_element(By.TAG_NAME, "body").text
+    finally:
+        driver.quit()
+    assert list((study / "data").iterdir()) == []

@@ -142,7 +142,10 @@
       type: jsPsychHtmlButtonResponse, stimulus: consent, choices: ["I agree", "I do not agree"],
       data: { page: "consent" },
       on_finish: (data) => {
-        if (data.response !== 0) jsPsych.abortExperiment("<p>You chose not to take part. You may close this page.</p>");
+        if (data.response !== 0) {
+          state.declined = true;
+          jsPsych.abortExperiment("<p>You chose not to take part. You may close this page.</p>");
+        }
       },
     });
     timeline.push({
@@ -164,6 +167,10 @@
       },
     });
     await jsPsych.run(timeline);
+    if (state.declined) {
+      document.body.dataset.finished = "declined"; // nothing is saved
+      return;
+    }
     const result = state.saved || { status: "failed", message: "" };
     const thanks = result.status === "saved" ? "Thank you: your answers are saved." : "Thank you.";
     target.innerHTML = `<div class="smdp-end"><p>${thanks}</p><p>${result.message}</p></div>`;
