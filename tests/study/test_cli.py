@@ -96,3 +96,12 @@ def test_a_study_of_longer_videos_than_the_evaluated_episodes_is_refused(study, 
     args = [a if a != "2" else "1" for a in EVALUATE]  # --steps 1
     assert main([*args, "--human-ratings", str(study / "data"), "--out", str(tmp_path / "ev")]) == 2
     assert "is rated at step 2, beyond its evaluated episode of 1 steps" in capsys.readouterr().err
+
+
+def test_status_says_who_has_finished_and_refuses_a_bad_file(study, capsys):
+    (study / "data" / "P001.csv").write_text(answers_csv(study, "P001", 2))
+    assert main(["study", "status", str(study)]) == 0
+    assert "1 finished (list 1: 0, list 2: 1, list 3: 0): P001" in capsys.readouterr().out
+    (study / "data" / "P002.csv").write_text(answers_csv(study, "P002", 1, drop=3))
+    assert main(["study", "status", str(study)]) == 2
+    assert "P002.csv: missing steps" in capsys.readouterr().err
