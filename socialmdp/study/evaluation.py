@@ -81,6 +81,7 @@ def plot_scatter(run: EvaluationRun, ratings: HumanRatings, path: Path) -> Path:
             ax = axes[r][c]
             ax.scatter(human[:, c], model[:, c], s=9, alpha=0.6)
             ax.set_ylim(-0.03, 1.03)
+            ax.set_xlim(-3, 103)  # the study's scale, 0-100
             r_text = "n/a" if corr[name][x.value] != corr[name][x.value] else f"{corr[name][x.value]:.2f}"
             ax.set_title(f"{x.value}: r = {r_text}", fontsize=8)
             if c == 0:
