@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+from socialmdp.planning.experimental.rollout import RolloutLeaf
+from socialmdp.planning.leaves import LoneLeaf
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import LinearReward, RewardParams, action_costs, default_goals, physical_reward
 from socialmdp.world import builtin_layout, default_layout
@@ -19,7 +21,7 @@ def own_reward(agent, goal):
 @pytest.mark.parametrize("world", ["small5", "default"])
 def test_a_lone_robot_rolls_out_to_its_lone_value(world):
     """The other robot absent, the rollout follows the lone optimal policy: the same values everywhere
-    (so `rollout_values` takes the lone values directly where one robot has no plan)."""
+    (so `RolloutLeaf.rollout_values` takes the lone values directly where one robot has no plan)."""
     layout = builtin_layout(world) if world != "default" else default_layout()
     goal = default_goals(layout)[0]
     root = layout.initial_cells()
@@ -27,9 +29,10 @@ def test_a_lone_robot_rolls_out_to_its_lone_value(world):
     rolled = NestedPlanner(layout, root, PlannerConfig(horizon=3, leaf_rollout=30), graph=lone.graph)
     reward = own_reward(0, goal)
     plan = (goal, None)
-    value = rolled._rollout_term(plan, False, 0, goal) - rolled._rollout_term(plan, False, 0, None)
+    assert isinstance(rolled.leaf, RolloutLeaf)
+    value = rolled.leaf.term(plan, False, 0, goal) - rolled.leaf.term(plan, False, 0, None)
     assert np.allclose(value, lone.leaf_values(reward), atol=1e-8)
-    assert np.array_equal(rolled.rollout_values(reward, goals=plan), lone.leaf_values(reward))
+    assert np.array_equal(rolled.leaf.rollout_values(reward, goals=plan), lone.leaf_values(reward))
 
 
 def test_a_tug_of_war_is_valued_as_the_standoff_it_is():
@@ -41,7 +44,7 @@ def test_a_tug_of_war_is_valued_as_the_standoff_it_is():
     state = (11, 13, 12)                                   # yellow | axe | red, one row
     planner = NestedPlanner(layout, state, ROLLOUT)
     reward = own_reward(1, to_tree)
-    rolled = planner.rollout_values(reward, goals=(to_site, to_tree))[0]
+    rolled = planner.leaf.rollout_values(reward, goals=(to_site, to_tree))[0]
     here = physical_reward(layout, to_tree, 1, np.asarray([state]))[0]
     standoff = (here - action_costs()[NOOP]) / (1 - GAMMA)
     assert rolled == pytest.approx(standoff)
@@ -58,19 +61,18 @@ def test_an_inert_partner_stands_still_in_the_rollout():
     state = layout.initial_cells()
     planner = NestedPlanner(layout, state, ROLLOUT)
     reward = own_reward(1, to_tree)
-    alone = planner.rollout_values(reward, still=1)[0]
+    alone = planner.leaf.rollout_values(reward, still=1)[0]
     r_red = physical_reward(layout, to_tree, 1, np.asarray([state]))[0]
     assert alone == pytest.approx((r_red - action_costs()[NOOP]) / (1 - GAMMA))
-    assert planner.rollout_values(reward, still=1, goals=(to_site, None))[0] < alone - 1
+    assert planner.leaf.rollout_values(reward, still=1, goals=(to_site, None))[0] < alone - 1
 
 
 def test_the_exact_solver_ignores_the_rollout():
-    """The rollout is an estimate beyond a search; the exact solver has no leaves, so it is not built."""
+    """The rollout is an estimate beyond a search; the exact solver has no leaves, so it keeps the lone
+    estimate (which starts its policy iteration)."""
     layout = builtin_layout("small5")
     planner = NestedPlanner(layout, layout.initial_cells(), PlannerConfig(solver="exact", leaf_rollout=30))
-    goal = default_goals(layout)[0]
-    planner.leaf_values(own_reward(0, goal))
-    assert not planner._rollouts
+    assert isinstance(planner.leaf, LoneLeaf) and not isinstance(planner.leaf, RolloutLeaf)
 
 
 def test_leaf_rollout_must_not_be_negative():

@@ -1,0 +1,114 @@
+"""Values beyond the search: each robot's lone pursuit of its goal (`LoneValues`, `LoneLeaf`)."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from socialmdp.planning.single_agent import goal_values
+from socialmdp.rewards import LinearReward, RewardParams
+from socialmdp.world.grid import NOOP
+from socialmdp.world.layout import Layout
+
+
+class LeafModel(NamedTuple):
+    """The model whose values beyond the search are wanted: a level-``level`` model of robot ``agent``
+    pursuing ``own`` (a `PhysicalGoal`), its partner pursuing ``other`` (None: the partner stays). The lone
+    estimate does not need it; a joint estimate (`experimental.rollout`) does."""
+
+    level: int
+    agent: int
+    own: object
+    other: object | None
+
+
+class LoneValues:
+    """``(Vr, Vc)`` of a robot's lone pursuit of a goal at any joint states, cached per graph.
+
+    Args:
+        layout: The world.
+        params: Reward constants.
+        root: Cells ``[E]`` of the graph's root: the other objects (with ``leaf_obstacles``) and, with
+            ``robot_obstacle``, the other robot are obstacles in the states where they still stand there.
+        leaf_obstacles: `PlannerConfig.leaf_obstacles`.
+    """
+
+    def __init__(self, layout: Layout, params: RewardParams, root: np.ndarray, leaf_obstacles: bool):
+        self.layout, self.params, self.root, self.leaf_obstacles = layout, params, root, leaf_obstacles
+        self._cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+
+    def on_graph(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """`at` the graph's states ``cells`` ``[N, E]``, cached by ``(agent, goal, robot_obstacle)``."""
+        key = (agent, goal, robot_obstacle)
+        if key not in self._cache:
+            self._cache[key] = self.at(agent, goal, robot_obstacle, cells)
+        return self._cache[key]
+
+    def at(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(Vr [n], Vc [n])`` at any states ``cells [n, E]`` (the obstacles are read at the root)."""
+        Vr, Vc = np.empty(cells.shape[0]), np.empty(cells.shape[0])
+        for rows, gv, idx in self.tables(agent, goal, robot_obstacle, cells):
+            Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
+        return Vr, Vc
+
+    def tables(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray) -> list[tuple]:
+        """``[(rows, GoalValues, lone-state index of those rows)]``: the states ``cells [n, E]`` grouped by
+        the obstacles still in their root cells, each group with its lone solve (at most 2^k solves for k
+        such entities, cached across decisions by `goal_values`)."""
+        columns = [2 + o for o, name in enumerate(self.layout.objects) if name != goal.obj] \
+            if self.leaf_obstacles else []
+        if robot_obstacle:
+            columns.append(1 - agent)
+        if not columns:
+            gv = goal_values(self.layout, goal, self.params)
+            return [(slice(None), gv, gv.index(self.layout, goal, agent, cells))]
+        home = self.root[columns]
+        still = cells[:, columns] == home[None, :]                        # [n, K] unmoved
+        code = still @ (1 << np.arange(len(columns)))                     # [n] subset id
+        groups = []
+        for subset in np.flatnonzero(np.bincount(code, minlength=1)):     # the subsets present
+            rows = np.flatnonzero(code == subset)
+            blocked = frozenset(int(c) for j, c in enumerate(home) if subset >> j & 1)
+            gv = goal_values(self.layout, goal, self.params, blocked)
+            groups.append((rows, gv, gv.index(self.layout, goal, agent, cells[rows])))
+        return groups
+
+
+def goal_of(reward: LinearReward) -> dict[int, object]:
+    """``{robot: the goal it pursues beyond the search}``: its first goal term in ``reward``."""
+    goals: dict[int, object] = {}
+    for k, goal, _ in reward.goal_terms:
+        goals.setdefault(k, goal)
+    return goals
+
+
+class LoneLeaf:
+    """The default values beyond the search: each robot pursues its goal in the reward alone.
+
+    ``V(s) = sum_k w_k Vr_{g_k}(s) + sum_k kappa_k Vc_{g_k}(s)`` (`NestedPlanner.lone_values`; a robot with
+    no goal term contributes no cost estimate). With ``still`` = k, robot k instead stays where it is for
+    ever (the inert hypothesis, `PlannerConfig.inert_hazard`): its terms are ``r(g; k)(s) / (1 - gamma)``
+    and ``c(no-op) / (1 - gamma)``, and the other robot's lone pursuit treats it as an obstacle where the
+    search left it in its root cell.
+    """
+
+    def __init__(self, planner):
+        self.planner = planner
+
+    def values(self, reward: LinearReward, still: int | None = None, model: LeafModel | None = None
+               ) -> np.ndarray:
+        """``[N]`` at every graph state (``model`` is not needed here)."""
+        p = self.planner
+        out = np.zeros(p.graph.n_states)
+        pursued = goal_of(reward)
+        around = None if still is None else True
+        for k, goal, w in reward.goal_terms:
+            out += w * (p.stationary(k, goal) if k == still else p.lone_values(k, goal, around)[0])
+        for k, kappa in enumerate(reward.cost_weights):
+            if kappa and k == still:
+                out += kappa * p.costs[NOOP] / (1.0 - p.config.params.gamma)
+            elif kappa and k in pursued:
+                out += kappa * p.lone_values(k, pursued[k], around)[1]
+        return out
