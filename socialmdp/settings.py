@@ -17,11 +17,12 @@ import argparse
 import math
 import os
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-from socialmdp.planning.nested import MIXTURES, PARTNER_BELIEFS, PlannerConfig
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.readings import READINGS, reading
 from socialmdp.rewards import RewardParams
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.stimuli.variants import parse_variants
@@ -330,61 +331,54 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+REWARD_FLAGS: dict[str, dict[str, Any]] = {
+    "social_weight": {"help": "coefficient of the social term in every reward (paper: 1)", "shown": True,
+                      "type": "social_weight", "metavar": "K"},
+    "delta": {"help": "distance at which r(g) reaches 0 (paper: 5); 'layout': height + width", "shown": True,
+              "type": "delta", "metavar": "D|layout"},
+    "exchange_reading": {"help": "exchange as Table I writes it (table) or as the text does (text)",
+                         "choices": ("table", "text")},
+    "level1_exchange": {"help": "a level-1 exchanger: Table I's N/A (abort) or the text's weak copy (weak)",
+                        "choices": ("abort", "weak")},
+    "delivered": {"help": "a delivered object pays its owner only beside it or wherever it stands",
+                  "choices": ("beside", "anywhere")},
+    "object_distance": {"help": "d of an object goal: steps to its side plus its free distance, or the lone "
+                        "robot's pushing steps", "choices": ("free", "pushed")},
+}
+"""The `RewardParams` fields that have a flag, with their documentation (`PlannerConfig`'s fields carry
+theirs as metadata, `socialmdp.planning.nested.setting`). ``shown`` flags are listed in ``--help``; the
+others are readings (``--reading``, docs/READINGS.md) and still parsed."""
+
+
+def _planner_fields() -> list[tuple[str, Any, dict[str, Any]]]:
+    """``(field name, default, flag documentation)`` of every planner setting with a flag: the
+    `PlannerConfig` fields (their metadata), then the `REWARD_FLAGS`."""
+    planner, params = PlannerConfig(), RewardParams()
+    out = [(f.name, getattr(planner, f.name), dict(f.metadata)) for f in fields(PlannerConfig) if f.metadata]
+    return out + [(name, getattr(params, name), dict(doc)) for name, doc in REWARD_FLAGS.items()]
+
+
 def add_planner_flags(parser: argparse.ArgumentParser) -> None:
-    """Adds the planner's flags (`PlannerConfig` and its reward readings); `planner_from_args` reads them."""
-    planner = PlannerConfig()
-    g = parser.add_argument_group("planner")
-    g.add_argument("--solver", choices=("fast", "exact"), default=planner.solver)
-    g.add_argument("--horizon", type=int, default=planner.horizon, help="fast solver's search depth")
-    g.add_argument("--tau", type=float, default=planner.tau, help="softmax temperature of modelled policies")
-    g.add_argument("--exchange-reading", choices=("table", "text"), default=planner.params.exchange_reading)
-    g.add_argument("--level1-exchange", choices=("abort", "weak"), default=planner.params.level1_exchange,
-                   help="a level-1 exchanger: Table I's N/A (abort) or the text's weak copy (default)")
-    g.add_argument("--delivered", choices=("beside", "anywhere"), default=planner.params.delivered,
-                   help="a delivered object pays its owner only beside it (default) or wherever it stands")
-    g.add_argument("--object-distance", choices=("free", "pushed"), default=planner.params.object_distance,
-                   help="d of an object goal: steps to its side plus its free distance (default), or the "
-                        "lone robot's pushing steps")
-    g.add_argument("--social-weight", type=_social_weight, default=planner.params.social_weight, metavar="K",
-                   help="coefficient of the social term in every reward (paper: 1)")
-    g.add_argument("--delta", type=_delta, default=planner.params.delta, metavar="D|layout",
-                   help="distance at which r(g) reaches 0 (paper: 5); 'layout': height + width")
-    g.add_argument("--state-budget", type=int, default=planner.state_budget,
-                   help="joint states at which the fast solver stops deepening")
-    g.add_argument("--prune-below", type=float, default=planner.prune_below,
-                   help="hypotheses with less belief than this are not solved (0: solve all)")
-    g.add_argument("--sweeps", type=int, default=planner.sweeps,
-                   help="backups the fast solver runs on its graph (default: the depth reached)")
-    g.add_argument("--leaf-robot-obstacle", action=argparse.BooleanOptionalAction,
-                   default=planner.leaf_robot_obstacle,
-                   help="values beyond the search treat the other robot, where the search left it, "
-                        "as an obstacle")
-    g.add_argument("--inert-hazard", type=float, default=planner.inert_hazard,
-                   help="per-step probability that the other robot stops for good, which the acting "
-                        "robot infers from its no-ops (0: the other is always as modelled)")
-    g.add_argument("--belief-tau", type=float, default=planner.belief_tau, metavar="T",
-                   help="temperature of the other's model when scoring its moves in the belief over types "
-                        "(default: --tau, the paper's one temperature)")
-    g.add_argument("--partner-belief", choices=PARTNER_BELIEFS, default=planner.partner_belief,
-                   help="a robot of level >= 3 models the other as sure of its true type (point, the "
-                        "paper's nesting) or holding the belief it tracks for it (tracked)")
-    g.add_argument("--mixture", choices=MIXTURES, default=planner.mixture,
-                   help="how a robot mixes its hypotheses about the other: one value function with the type "
-                        "redrawn each step (shared, the paper's Eq. 4), one per type, mixed at the state "
-                        "(qmdp), or two steps in belief space before either (lookahead, lookahead_shared)")
-    g.add_argument("--known-types", action="store_true", default=planner.known_types,
-                   help="tell each robot the other's true type (no inference; not the paper's model): what "
-                        "the robots make of Table I when their goals are common knowledge")
-    g.add_argument("--closed-loops", action=argparse.BooleanOptionalAction, default=planner.closed_loops,
-                   help="the fast solver values a state the robots leave unchanged (waiting) in closed "
-                        "form, as staying for ever, in every backup")
-    g.add_argument("--leaf-rollout", type=int, default=planner.leaf_rollout, metavar="T",
-                   help="joint steps both robots play beyond the fast search, each pursuing its goal, "
-                        "before the lone values (0: the lone values at once)")
-    g.add_argument("--rollout-contested", action=argparse.BooleanOptionalAction,
-                   default=planner.rollout_contested,
-                   help="roll out only where the two robots' goals cannot both hold (one object to two "
-                        "landmarks, two objects to one)")
+    """Adds ``--reading`` and a flag per planner setting (`_planner_fields`); `planner_from_args` reads them.
+
+    A flag not given is absent from the namespace, so that it leaves the reading's value alone."""
+    g = parser.add_argument_group("planner", "a reading sets many planner settings at once "
+                                  "(docs/READINGS.md); a flag given beside it changes that one on top")
+    g.add_argument("--reading", choices=tuple(READINGS), default="default", metavar="NAME",
+                   help=f"named bundle of planner settings: {', '.join(READINGS)} (default: default)")
+    for name, default, doc in _planner_fields():
+        kwargs: dict[str, Any] = {"default": argparse.SUPPRESS, "dest": name}
+        if isinstance(default, bool):
+            kwargs["action"] = argparse.BooleanOptionalAction
+        elif "choices" in doc:
+            kwargs["choices"] = doc["choices"]
+        else:
+            kwargs["type"] = _FLAG_TYPES.get(doc.get("type"), doc.get("type") or type(default))
+        if "metavar" in doc:
+            kwargs["metavar"] = doc["metavar"]
+        text = doc["help"] if "default" in doc["help"] else f"{doc['help']} (default: {default})"
+        kwargs["help"] = text if doc.get("shown") else argparse.SUPPRESS
+        g.add_argument("--" + name.replace("_", "-"), **kwargs)
 
 
 def _parse_delta(text: str) -> float | None:
@@ -474,20 +468,15 @@ _step_seconds = _argument_type(StepTiming.parse_step_seconds)
 _delta = _argument_type(_parse_delta)
 _social_weight = _argument_type(_parse_social_weight)
 _variants = _argument_type(parse_variants)
+_FLAG_TYPES = {"delta": _delta, "social_weight": _social_weight}
 
 
 def planner_from_args(args: argparse.Namespace) -> PlannerConfig:
-    """The `PlannerConfig` of flags added by `add_planner_flags`."""
-    params = RewardParams(exchange_reading=args.exchange_reading, level1_exchange=args.level1_exchange,
-                          delta=args.delta, delivered=args.delivered,
-                          object_distance=args.object_distance, social_weight=args.social_weight)
-    return PlannerConfig(solver=args.solver, horizon=args.horizon, tau=args.tau, params=params,
-                         state_budget=args.state_budget, prune_below=args.prune_below, sweeps=args.sweeps,
-                         leaf_robot_obstacle=args.leaf_robot_obstacle, inert_hazard=args.inert_hazard,
-                         closed_loops=args.closed_loops, leaf_rollout=args.leaf_rollout,
-                         rollout_contested=args.rollout_contested, belief_tau=args.belief_tau,
-                         partner_belief=args.partner_belief, known_types=args.known_types,
-                         mixture=args.mixture)
+    """The `PlannerConfig` of flags added by `add_planner_flags`: the reading's, with the flags given."""
+    given = {name: getattr(args, name) for name, _, _ in _planner_fields() if hasattr(args, name)}
+    params = {name: given.pop(name) for name in REWARD_FLAGS if name in given}
+    base = reading(getattr(args, "reading", "default")).config()
+    return replace(base, params=replace(base.params, **params), **given)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

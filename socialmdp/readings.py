@@ -1,0 +1,182 @@
+"""Named readings: documented bundles of planner and reward settings, one registry entry each.
+
+A reading is what a choice the paper leaves open, or a variant measured against the default, sets: a
+name, the `PlannerConfig` fields it changes (``planner``) and the `RewardParams` fields (``params``), a
+line on what it changes, its measured verdict, and a link to the record (docs/READINGS.md lists them;
+docs/research/ holds each round). ``socialmdp run --reading NAME`` starts from the reading's settings; a
+planner flag given beside it changes that one setting on top. Adding a reading is one `register` call
+here; nothing else names it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import Any
+
+from socialmdp.planning.nested import PlannerConfig
+
+
+@dataclass(frozen=True, eq=False)
+class Reading:
+    """One documented bundle of settings.
+
+    Attributes:
+        name: What ``--reading`` takes.
+        summary: What it changes, in one line.
+        verdict: ``"default"``, ``"adopted"``, ``"not adopted: <the clause that stopped it>"``, or
+            ``"diagnostic"`` / ``"reference"`` for readings that are not candidates.
+        doc: The record that measured it (a path under docs/, with an anchor).
+        planner: ``{PlannerConfig field: value}`` it sets.
+        params: ``{RewardParams field: value}`` it sets.
+    """
+
+    name: str
+    summary: str
+    verdict: str
+    doc: str
+    planner: Mapping[str, Any] = field(default_factory=dict)
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    def config(self, base: PlannerConfig = PlannerConfig()) -> PlannerConfig:
+        """``base`` with this reading's settings (each checked by the dataclasses)."""
+        return replace(base, params=replace(base.params, **self.params), **self.planner)
+
+    def changes(self) -> dict[str, Any]:
+        """``{field: value}`` it sets, reward fields as ``params.FIELD``."""
+        return {**self.planner, **{f"params.{k}": v for k, v in self.params.items()}}
+
+
+READINGS: dict[str, Reading] = {}
+"""Every reading by name, in the order registered (docs/READINGS.md has one row each)."""
+
+
+def register(name: str, summary: str, verdict: str, doc: str, *, params: Mapping[str, Any] | None = None,
+             **planner: Any) -> Reading:
+    """Adds a reading; ValueError for a name taken twice or a field `PlannerConfig` or `RewardParams` lacks
+    (or a value either refuses)."""
+    if name in READINGS:
+        raise ValueError(f"reading {name!r} is registered twice")
+    entry = Reading(name, summary, verdict, doc, MappingProxyType(dict(planner)),
+                    MappingProxyType(dict(params or {})))
+    try:
+        entry.config()
+    except TypeError as err:                        # an unknown field
+        raise ValueError(f"reading {name!r}: {err}") from None
+    READINGS[name] = entry
+    return entry
+
+
+def reading(name: str) -> Reading:
+    """The reading called ``name``; ValueError naming the known ones."""
+    if name not in READINGS:
+        raise ValueError(f"unknown reading {name!r}; known: {', '.join(READINGS)}")
+    return READINGS[name]
+
+
+def readings_of(config: PlannerConfig) -> list[str]:
+    """The names of the readings whose settings ``config`` holds exactly (``["default"]`` for the default
+    config; [] for a config no reading names)."""
+    return [r.name for r in READINGS.values() if r.config() == config]
+
+
+_RESEARCH = "docs/research/"
+_ISSUE9 = _RESEARCH + "2026-12-16-issue9-interactions.md"
+_SEARCH = _RESEARCH + "2026-12-16-issue10-search.md"
+_WAITING = _RESEARCH + "2026-12-16-issue10-waiting.md"
+_PARTNER = _RESEARCH + "2026-12-16-partner-models.md"
+_ROLLOUT = _SEARCH + "#both-robots-beyond-the-search-at-once"
+_ISSUE9_CHANGES = _ISSUE9 + "#what-kept-the-interactions-from-showing"
+_LOOKAHEAD = _PARTNER + "#a-planner-that-values-finding-out"
+
+register("default", "the project's settings: Table I with its gaps settled (docs/MODEL.md), the inert "
+         "hypothesis, the near-tie rule, lone values that see the other objects", "default",
+         "docs/MODEL.md#defaults")
+register("paper", "the paper as written where the project departs from it: Table I's N/A for a level-1 "
+         "exchanger, no inert hypothesis, the plain argmax", "reference (measured at levels 2/1 before the "
+         "inert belief: 73/120 signatures but 40 distinct trajectories of 72, no exchange can happen)",
+         _ISSUE9 + "#measured-both-readings-side-by-side", inert_hazard=0.0, noop_margin=0.0,
+         params={"level1_exchange": "abort"})
+register("before-issue-10", "the planner before issue 10: lone values walk through the other objects, "
+         "plain argmax, no inert hypothesis", "replaced (24 of the 72 freeze at 2/2, against 5)",
+         _WAITING + "#fourth-round-where-the-freezes-are", leaf_obstacles=False, noop_margin=0.0,
+         inert_hazard=0.0)
+register("no-inert", "no inert hypothesis: the other robot is always as modelled", "replaced by the inert "
+         "hypothesis (cases frozen on the 72: 25 to 6)", _WAITING + "#the-table", inert_hazard=0.0)
+register("closed-loops", "the fast solver values waiting in closed form in every backup", "not adopted: "
+         "random-layout signatures 34 against 39 of 74 (with the inert belief: distinct 50 against 51)",
+         _WAITING + "#the-table", closed_loops=True)
+register("sweeps-30", "30 backups on the search graph instead of its depth", "not adopted: random-layout "
+         "signatures 31 against 39 of 74", _SEARCH + "#solving-the-search-graph-to-convergence", sweeps=30)
+register("budget-100k", "a state budget of 100,000, so the 6-step search is cut short far less often",
+         "not adopted: random-layout signatures 35 against 39, frozen cases 19 against 14 of 40",
+         _SEARCH + "#a-search-that-reaches-its-full-depth", state_budget=100_000)
+register("robot-obstacle", "the other robot, where the search left it, is an obstacle beyond the search",
+         "not adopted: distinct trajectories 48 against 51 (measured without the inert belief)",
+         _SEARCH + "#the-other-robot-as-an-obstacle-beyond-the-search", leaf_robot_obstacle=True)
+register("rollout", "30 joint steps of both robots beyond the search, then the lone values", "not adopted: "
+         "agreement on corridor6's same-goal row falls by 0.10; distinct 53 against 57, frozen 9 against 5",
+         _ROLLOUT, leaf_rollout=30)
+register("rollout-contested", "the rollout only where the two goals cannot both hold", "not adopted: "
+         "agreement on corridor6's same-goal row falls by 0.055", _ROLLOUT,
+         leaf_rollout=30, rollout_contested=True)
+register("tau-10", "modelled policies at temperature 10", "not adopted: distinct 40 against 51 of 72",
+         _ISSUE9 + "#the-temperature-of-the-modelled-policies", tau=10.0)
+register("tau-1", "modelled policies at temperature 1", "not adopted: frozen cases of the 72 12 against 5",
+         _ISSUE9 + "#softer-models-of-the-partner", tau=1.0)
+register("tau-0.5", "modelled policies at temperature 0.5", "not adopted: frozen 11 against 5; random "
+         "signatures 36 against 39", _ISSUE9 + "#softer-models-of-the-partner", tau=0.5)
+register("belief-tau-0.5", "the belief scores the other's moves at temperature 0.5 (planning keeps tau)",
+         "not adopted: distinct 55 against 57; frozen 12 against 5", _ISSUE9 + "#a-softer-belief-only",
+         belief_tau=0.5)
+register("belief-tau-1", "the belief scores the other's moves at temperature 1", "not adopted: frozen 7 "
+         "against 5; random signatures 31 against 39", _ISSUE9 + "#a-softer-belief-only", belief_tau=1.0)
+register("delta-layout", "r(g) reaches 0 at the layout's height + width (20) instead of 5", "not adopted: "
+         "random-layout signatures 36 against 39, more freezes", _ISSUE9 + "#the-rewards-range",
+         params={"delta": None})
+register("delivered-anywhere", "a delivered object pays its owner wherever the owner stands",
+         "not adopted: distinct 55 against 57; random signatures 35 against 39",
+         _ISSUE9 + "#where-a-delivered-object-pays", params={"delivered": "anywhere"})
+register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
+         "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
+         _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})
+register("exchange-text", "exchange as the text's weak copy n r(g~_j) at every level, not Table I's",
+         "not adopted: in the swap world no exchange takes place", "docs/MODEL.md#what-exchange-does",
+         params={"exchange_reading": "text"})
+register("level1-abort", "a level-1 exchanger takes Table I's N/A (xi = 0)", "not adopted: a level-2 robot "
+         "can never tell an exchanger from a neutral partner", _ISSUE9_CHANGES,
+         params={"level1_exchange": "abort"})
+register("social-weight-2", "the social term of every reward doubled (k = 2)", "not adopted: random "
+         "signatures 35 against 39 (distinct on the 72: 65 against 57)",
+         _PARTNER + "#the-strength-of-the-social-term", params={"social_weight": 2.0})
+register("tracked-partner", "a level >= 3 robot models the other holding the belief it tracks for it",
+         "not adopted (levels 3/3): distinct 52 against 57", _PARTNER + "#a-partner-model-that-tracks",
+         partner_belief="tracked")
+register("qmdp", "one value function per type of the other, mixed at the state (QMDP)", "not adopted: "
+         "frozen 16 against 5; random signatures 36 against 39; distinct 55 against 57",
+         _PARTNER + "#one-value-function-or-one-per-type", mixture="qmdp")
+register("lookahead", "two joint steps in belief space, then QMDP", "not adopted: frozen 14 against 5; "
+         "random signatures 38 against 39", _LOOKAHEAD, mixture="lookahead")
+register("lookahead-shared", "two joint steps in belief space, then the shared mixture", "not adopted: "
+         "distinct 52 against 57; random frozen 9 against 6", _LOOKAHEAD,
+         mixture="lookahead_shared")
+register("known-types", "each robot is told the other's true type (no inference)", "diagnostic (not the "
+         "paper's model; the demo's exchange uses it)", _ISSUE9 + "#robots-told-each-others-type",
+         known_types=True)
+
+
+def markdown_table() -> str:
+    """docs/READINGS.md's table: one row per reading (its flag, what it changes, its verdict, a link);
+    ``python -m socialmdp.readings`` prints it, and a test keeps the page equal to it."""
+    rows = ["| reading | sets | what it changes | verdict | record |", "|---|---|---|---|---|"]
+    for r in READINGS.values():
+        sets = ", ".join(f"`{k}={v!r}`" for k, v in r.changes().items()) or "nothing"
+        page = r.doc.split("#")[0].removeprefix("docs/")
+        rows.append(f"| `--reading {r.name}` | {sets} | {r.summary} | {r.verdict} | "
+                    f"[{page}]({r.doc.removeprefix('docs/')}) |")
+    return "\n".join(rows) + "\n"
+
+
+if __name__ == "__main__":
+    print(markdown_table(), end="")
