@@ -119,6 +119,14 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
         if seen.size > max_states:
             raise ValueError(f"state graph exceeds max_states={max_states} ({seen.size} states) "
                              f"at depth {depth}; use a smaller horizon")
+    return _assemble(layout, layers, layer_keys, edges, horizon)
+
+
+def _assemble(layout: Layout, layers: list[np.ndarray], layer_keys: list[np.ndarray], edges: list[np.ndarray],
+              horizon: int | None) -> StateGraph:
+    """The `StateGraph` of `build_graph`'s layers (cells and keys per depth) and the successor keys of each
+    expanded layer: successors as rows, the unexpanded states self-looped leaves."""
+    n_joint = JOINT_ACTIONS.shape[0]
     cells = np.concatenate(layers)
     keys = np.concatenate(layer_keys)
     depths = np.concatenate([np.full(layer.shape[0], d) for d, layer in enumerate(layers)])
