@@ -3,7 +3,7 @@ most likely hypotheses about the other alone.
 
 Answers "why does it wait here?": e.g. in scenario 47 at step 16 red could push the bucket onto the tree,
 but a quarter of its belief says yellow is a conflicter who would push it off again, and under those
-hypotheses waiting is worth 5 more (docs/MODEL.md, "Waiting", fifth round).
+hypotheses waiting is worth 5 more (docs/research/2026-12-16-issue10-waiting.md, fifth round).
 
 ``python -m benchmarks.hypothesis_values --scenario 47 --step 16 --robot red [--top 6]``
 """

@@ -5,7 +5,8 @@ probability the observing robot's model gave the other's actual action under eac
 the other's true physical goal, and the observer's social marginal after the update. It shows where an
 inference goes wrong: e.g. in scenario 35 red's level-1 model of a yellow exchanger pushes red's log at
 once (p 0.85), the real level-2 yellow, unsure whether red exchanges, walks to its own axe, and red's
-odds of exchange against neutral fall about twelvefold at step 0 (docs/MODEL.md, "Why the exchange stays
+odds of exchange against neutral fall about twelvefold at step 0
+(docs/research/2026-12-16-issue9-interactions.md, "Why the exchange stays
 one-sided").
 
 ``python -m benchmarks.partner_predictions --scenario 35 --steps 8 [--levels 2,2] [--socials S,...]``

@@ -333,12 +333,13 @@ CANDIDATE_OPTIONS: dict[str, dict] = {
     "qmdp": {"mixture": "qmdp"}, "lookahead": {"mixture": "lookahead"},
     "lookahead_shared": {"mixture": "lookahead_shared"}}
 """Each candidate planner as its `PlannerConfig` options (``candidate(name)`` builds it). ``no_inert``: the
-default before the belief that the other has stopped (docs/MODEL.md, "Waiting"); ``robot_obstacle``: the
+default before the belief that the other has stopped (docs/research/2026-12-16-issue10-waiting.md);
+``robot_obstacle``: the
 option measured against that default; ``rollout``: 30 joint steps beyond the search before the lone values,
-``rollout_contested`` only where the two goals contend (docs/MODEL.md, "both robots beyond the search");
-``qmdp``: one value function per type (docs/MODEL.md, "One value function or one per type"); ``lookahead``:
+``rollout_contested`` only where the two goals contend (docs/research/2026-12-16-issue10-search.md);
+``qmdp``: one value function per type (docs/research/2026-12-16-partner-models.md); ``lookahead``:
 two steps in belief space before those values, ``lookahead_shared`` before the shared mixture's
-(docs/MODEL.md, "A planner that values finding out").
+(docs/research/2026-12-16-partner-models.md).
 Kept as options, so that a ``--baseline`` run on an older commit's package builds only the planner it runs:
 options that commit lacks do not stop it from importing this file."""
 

@@ -100,10 +100,11 @@ candidates of `benchmarks.planning_bench` run with its ``--planners``."""
 PLANNERS = ("baseline: the planner before issue 10 (lone values through the other objects, plain argmax); "
             "no_inert: lone values with the other objects as obstacles and the near-tie rule (the default "
             "until the third round of issue 10); default: the same and the belief that the other robot has "
-            "stopped (docs/MODEL.md, \"Waiting\"); rollout: the default with 30 joint steps of both robots "
+            "stopped (docs/research/2026-12-16-issue10-waiting.md); rollout: the default with 30 joint "
+            "steps of both robots "
             "beyond the search (level-2 models and up) before the lone values, and rollout_contested: the "
-            "same only where the two goals cannot both hold; options not adopted (docs/MODEL.md, \"both "
-            "robots beyond the search\")")
+            "same only where the two goals cannot both hold; options not adopted "
+            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\")")
 
 
 def _planners() -> dict:

@@ -1,7 +1,7 @@
 """The best signature rate any measured reading gives, interaction by interaction (a ceiling of them all).
 
 Reads every per-robot ``signatures*.csv`` that `socialmdp signatures` wrote into a folder (docs/figures
-holds one per reading measured in docs/MODEL.md), groups the files by the set of cases they judge (the
+holds one per reading of docs/READINGS.md), groups the files by the set of cases they judge (the
 paper's 72, 20 random layouts), and prints, per set and interaction, the largest share of robots whose
 signature holds in any one file, and which files give it. No one model reaches every row at once.
 

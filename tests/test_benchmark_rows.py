@@ -81,7 +81,8 @@ def test_the_partner_predictions_diagnostic_scores_each_observed_move(capsys):
     assert out[1] == "step 0: yellow down, red left"
     red = next(line for line in out if line.startswith("  red saw down")).split("|")[0]
     p = {k: float(v) for k, v in (part.split() for part in red.split("p under ")[1].split(", "))}
-    # docs/MODEL.md, "Why the exchange stays one-sided": red's model of an exchanger did not expect it
+    # docs/research/2026-12-16-issue9-interactions.md,
+    # "Why the exchange stays one-sided": red's model of an exchanger did not expect it
     assert p["exchange"] < p["neutral"] / 5
 
 
@@ -93,7 +94,8 @@ def test_the_hypothesis_values_diagnostic_splits_a_wait_by_hypothesis():
     noop, up = ACTIONS.index("noop"), ACTIONS.index("up")
     _, q, rows = hypothesis_rows(paper_scenario(47), step=16, robot=1, top=6)
     assert abs(sum(p for p, *_ in rows) - 1) < 0.01
-    # docs/MODEL.md, "Waiting", fifth round: red waits below the bucket because of the conflict hypothesis
+    # docs/research/2026-12-16-issue10-waiting.md, fifth round: red waits below the bucket because of the
+    # conflict hypothesis
     assert q[noop] > q[up]
     by_social = {h.social.value: qh for _, h, qh, _ in rows}
     assert by_social["conflict"][noop] > by_social["conflict"][up] + 1

@@ -35,7 +35,14 @@ def test_each_reading_is_a_documented_bundle_that_changes_something(name):
         assert getattr(config.params, field) == value
     page, _, anchor = entry.doc.partition("#")
     assert (REPO / page).is_file(), page
-    assert entry.summary and entry.verdict and anchor
+    assert entry.summary and entry.verdict and anchor in anchors((REPO / page).read_text()), entry.doc
+
+
+def anchors(markdown: str) -> set[str]:
+    """The anchors a page offers: ``<a id="...">`` and its headings' GitHub slugs."""
+    ids = set(re.findall(r'<a id="([^"]+)"></a>', markdown))
+    headings = re.findall(r"^#+ (.+)$", markdown, re.M)
+    return ids | {re.sub(r"[^\w\- ]", "", h.lower()).replace(" ", "-") for h in headings}
 
 
 def test_a_flag_beside_a_reading_changes_that_setting_on_top():

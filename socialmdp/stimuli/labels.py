@@ -1,7 +1,7 @@
 """Whether each rendered stimulus shows the interaction it is labelled with.
 
 A stimulus is labelled with its robots' social goals (the sidecar's ``scenario``). The model does not
-always make them visible (docs/MODEL.md, "Interactions that show"), so a stimulus set is checked rather
+always make them visible (docs/research/, issue 9), so a stimulus set is checked rather
 than trusted: each social robot is judged by the signature rules of docs/SIGNATURES.md on the stimulus's
 *own* trajectory, the discrete states its sidecar records (the discretised MuJoCo states the planner acted
 on), against the discrete run of its neutral counterpart: the same layout, goals, levels, planner

@@ -1,7 +1,7 @@
 """Stimuli that show their labels: for each interaction, a scenario whose trajectory shows it.
 
 A stimulus labelled with an interaction must show that interaction (docs/SIGNATURES.md). The model does
-not make every scenario show its robots' social goals (docs/MODEL.md, "Interactions that show"), so a
+not make every scenario show its robots' social goals (docs/research/2026-12-16-issue9-interactions.md), so a
 study's stimuli are *selected*, by the same check `socialmdp check` applies to a rendered set, before
 anything is rendered (rendering is the slow part). The selection leaves the model alone: it says which
 scenarios show what, and the model's rates stay what `socialmdp signatures` reports.
