@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from socialmdp.planning.bellman import softmax_policy
+from socialmdp.planning.experimental.tracked import TrackedPartners
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import (
     SOCIAL_GOALS,
@@ -99,10 +99,9 @@ class SocialAgent:
         partner_space: ``(goals, socials)`` the other robot entertains about this one, for the shadows
             (default: the same as this one's about the other).
 
-    With ``config.partner_belief == "tracked"`` a robot of level >= 3 keeps, for every hypothesis h
-    about the other, a *shadow*: the level-(l-1) robot of type h, fed this robot's actions, so that it
-    holds the belief about this robot that such a partner would hold. Its mixture policy replaces the
-    nested model of h (which is sure of this robot's true type) in planning and in the belief update.
+    With ``config.partner_belief == "tracked"`` a robot of level >= 3 models its partners as
+    `experimental.tracked.TrackedPartners` (``partners``: one shadow per hypothesis, holding the belief
+    such a partner would hold); otherwise as Eq. 7 does, sure of this robot's true type.
     """
 
     index: int
@@ -116,9 +115,8 @@ class SocialAgent:
     shadow: bool = False
     partner_space: tuple[tuple[PhysicalGoal, ...], tuple[SocialGoal, ...]] | None = None
     belief: Belief | None = field(init=False, default=None)
-    shadows: list[SocialAgent | None] | None = field(init=False, default=None, repr=False)
+    partners: TrackedPartners | None = field(init=False, default=None, repr=False)
     _predicted: np.ndarray | None = field(init=False, default=None, repr=False)
-    _shadow_predicted: dict[int, np.ndarray] = field(init=False, default_factory=dict, repr=False)
     _chosen: int | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
@@ -131,10 +129,12 @@ class SocialAgent:
             if self.config.inert_hazard > 0:
                 self.belief.inert = self.config.inert_hazard
         if self.config.partner_belief == "tracked" and self.level >= 3 and not self.shadow:
-            goals, socials = self.partner_space or (self.goals, self.socials)
-            self.shadows = [SocialAgent(1 - self.index, h, self.level - 1, goals, self.config, self.lapse,
-                                        socials=socials, shadow=True)
-                            for h in self.belief.hypotheses]
+            self.partners = TrackedPartners(self)
+
+    @property
+    def shadows(self) -> list[SocialAgent | None] | None:
+        """The tracked partners' shadows, one per hypothesis (None once pruned), or None."""
+        return None if self.partners is None else self.partners.shadows
 
     @property
     def name(self) -> str:
@@ -151,35 +151,19 @@ class SocialAgent:
         """`evaluate`, with the shadows' predictions of this robot's action (``{h: [A]}``, "tracked")."""
         if self.level == 0:
             return planner.level0_q(self.index, self.agent_type)[state], None, {}
-        policies, shadow_predicted = self._partner_models(planner)
+        policies, shadow_predicted = (None, {}) if self.partners is None else self.partners.models(planner)
         Q, predicted = planner.mixture_q(self.level, self.index, self.agent_type,
                                          self.belief.hypotheses, self.belief.probs, state,
                                          self.belief.inert or 0.0, policies)
         return Q[state], predicted, shadow_predicted
 
-    def _partner_models(self, planner: NestedPlanner) -> tuple[dict | None, dict]:
-        """The live shadows' policies over the graph, ``{h: Softmax(tau Q_h) [M, A]}`` (Eq. 4 and 7 under
-        each shadow's own belief), and their predictions of this robot's action at the root, ``{h: [A]}``;
-        ``(None, {})`` without shadows."""
-        if self.shadows is None:
-            return None, {}
-        policies, predicted = {}, {}
-        live = self.belief.probs >= self.config.prune_below
-        for h in np.flatnonzero(live):
-            shadow = self.shadows[h]
-            if shadow is None:
-                continue
-            b = shadow.belief
-            Q, predicted[h] = planner.mixture_q(shadow.level, shadow.index, shadow.agent_type, b.hypotheses,
-                                                b.probs, 0, b.inert or 0.0)
-            policies[h] = softmax_policy(Q, self.config.tau)
-        return policies, predicted
-
     def consider(self, planner: NestedPlanner) -> np.ndarray:
         """Q values ``[A]`` at the planner's root, keeping the predictions of the other's action (and the
         shadows' of this robot's) for the next `observe` (what `act` does before it chooses; an observer
         replaying this robot calls it without acting)."""
-        q, self._predicted, self._shadow_predicted = self._evaluate(planner, 0)
+        q, self._predicted, shadow_predicted = self._evaluate(planner, 0)
+        if self.partners is not None:
+            self.partners.predicted = shadow_predicted
         return q
 
     def act(self, planner: NestedPlanner) -> int:
@@ -226,22 +210,8 @@ class SocialAgent:
         if belief_tau is not None and belief_tau != self.config.tau:
             like = self._likelihood(retemper(self._predicted, belief_tau / self.config.tau)[:, other_action])
         self.belief.update(like)
-        if self.shadows is not None:
-            self._observe_shadows(self._chosen if own_action is None else own_action)
-
-    def _observe_shadows(self, own_action: int | None) -> None:
-        """Each shadow scored at this step updates its belief with this robot's action; a shadow not
-        scored (its hypothesis pruned) is dropped: a dead hypothesis stays dead."""
-        if own_action is None:
-            raise RuntimeError("observe() needs this robot's own action to update its shadows")
-        for h, shadow in enumerate(self.shadows):
-            if shadow is None:
-                continue
-            if h not in self._shadow_predicted:
-                self.shadows[h] = None
-                continue
-            shadow._predicted = self._shadow_predicted[h]
-            shadow.observe(own_action)
+        if self.partners is not None:
+            self.partners.observe(self._chosen if own_action is None else own_action)
 
     def _likelihood(self, predicted: np.ndarray) -> np.ndarray:
         """Each hypothesis' probability of the observed move with the lapse rate mixed in; a pruned
