@@ -91,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tree", type=Path, help="source tree to run")
     parser.add_argument("--out", type=Path, help="folder for its outputs")
     parser.add_argument("--no-demo", action="store_true", help="only the 72 discrete trajectories")
+    parser.add_argument("--demo-only", action="store_true", help="only the demo (the 72: planning_bench)")
     parser.add_argument("--compare", type=Path, nargs=2, metavar=("A", "B"))
     parser.add_argument("--named", action="store_true", help="ignore the named, intended changes")
     args = parser.parse_args(argv)
@@ -103,7 +104,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1 if differ else 0
     if args.tree is None or args.out is None:
         parser.error("give --tree and --out, or --compare A B")
-    write_outputs(args.tree.resolve(), args.out, demo=not args.no_demo)
+    scenarios = range(0) if args.demo_only else range(1, 73)
+    write_outputs(args.tree.resolve(), args.out, scenarios=scenarios, demo=not args.no_demo)
     return 0
 
 
