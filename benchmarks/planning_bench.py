@@ -345,10 +345,18 @@ options that commit lacks do not stop it from importing this file."""
 
 
 def candidate(name: str) -> PlannerConfig:
-    """The candidate planner ``name`` (`CANDIDATE_OPTIONS`); ValueError naming the known ones."""
-    if name not in CANDIDATE_OPTIONS:
-        raise ValueError(f"unknown planner {name!r}; known: {', '.join(CANDIDATE_OPTIONS)}")
-    return PlannerConfig(**CANDIDATE_OPTIONS[name])
+    """The candidate planner ``name``: one of `CANDIDATE_OPTIONS`, or a reading of `socialmdp.readings`
+    (docs/READINGS.md; a ``--baseline`` commit before issue 29 has no readings, only the options);
+    ValueError naming the known ones."""
+    if name in CANDIDATE_OPTIONS:
+        return PlannerConfig(**CANDIDATE_OPTIONS[name])
+    try:
+        from socialmdp.readings import READINGS  # imported here: older commits' packages lack it
+    except ImportError:
+        READINGS = {}
+    if name in READINGS:
+        return READINGS[name].config()
+    raise ValueError(f"unknown planner {name!r}; known: {', '.join([*CANDIDATE_OPTIONS, *READINGS])}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -362,7 +370,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
-    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + " (default: all; "
+    parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + ", or readings "
+                        "(docs/READINGS.md) (default: all options; "
                         "--part trajectories: one, default)")
     parser.add_argument("--json", help="also write the rows to this file")
     parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")

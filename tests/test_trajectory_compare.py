@@ -9,6 +9,7 @@ import pytest
 from benchmarks.planning_bench import (
     REPO,
     baseline_trajectory_runs,
+    candidate,
     compare_trajectories,
     discrete,
     trajectory_runs,
@@ -53,3 +54,10 @@ def test_a_commits_code_runs_the_same_scenarios_in_a_subprocess():
     here = trajectory_runs(PlannerConfig(), (0, 0), numbers=(35,))
     assert [r["name"] for r in base] == ["scenario 35"]
     assert compare_trajectories(base, here)["discrete_identical"] == 1
+
+
+def test_a_benchmark_planner_is_an_option_or_a_reading():
+    assert candidate("qmdp") == PlannerConfig(mixture="qmdp")
+    assert candidate("tau-1") == PlannerConfig(tau=1.0)
+    with pytest.raises(ValueError, match="unknown planner 'bogus'.*lookahead-shared"):
+        candidate("bogus")
