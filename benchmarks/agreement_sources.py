@@ -29,7 +29,7 @@ from socialmdp.planning.agreement import agreement, exact_planner
 from socialmdp.planning.bellman import row_max
 from socialmdp.planning.graph import encode
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.rewards import default_goals
+from socialmdp.rewards import object_goals
 from socialmdp.world import builtin_layout
 
 VARIANTS = {"fast": (False, False), "exact_models": (True, False), "exact_leaves": (False, True),
@@ -71,7 +71,7 @@ def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
     rows = []
     for name in worlds:
         layout = builtin_layout(name)
-        goals = default_goals(layout)
+        goals = object_goals(layout)
         exact = exact_planner(layout, config)
         for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
             pairs, levels = agreement_pairs(goals[0], red_goal)

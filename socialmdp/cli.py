@@ -7,7 +7,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from socialmdp.command import run_command, warn_unreachable
+from socialmdp.command import run_command, warn_slow, warn_unreachable
+from socialmdp.env.robots import check_robot
 from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
@@ -74,10 +75,12 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     scenario = choice_from_args(args).load()
     settings = settings_from_args(args)
+    check_robot(settings.physics.robot)  # a discrete run too: the flag would be silently ignored
     if args.out:
         check_output_file(args.out)
     print(scenario.describe())
     warn_unreachable(scenario)
+    warn_slow(scenario, settings.episode_steps(scenario.steps))
     if args.physical:
         from socialmdp.env.mujoco_world import run_physical
         from socialmdp.physical.report import summary
@@ -126,6 +129,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_select_parser(sub)
     add_evaluate_parser(sub)
+    from socialmdp.study.cli import add_study_parser
+
+    add_study_parser(sub)
     from socialmdp.world.layouts_cli import add_layouts_parser
     add_layouts_parser(sub)
     from socialmdp.inference.paper_videos_cli import add_compare_parser

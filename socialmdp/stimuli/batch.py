@@ -14,6 +14,7 @@ import sys
 import threading
 import time
 import traceback
+from collections import Counter, deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -21,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
+from socialmdp.command import warn
 from socialmdp.stimuli import dask_cluster, gl
 from socialmdp.stimuli import previews as previews_module
 from socialmdp.stimuli.variants import variant_stem
@@ -127,6 +129,15 @@ def _check_jobs(jobs: Sequence[Job]) -> None:
         seen.add(stem)
 
 
+class ManifestError(ValueError):
+    """A damaged ``manifest.json``: not JSON (cut short, overwritten), or not the layout this runner
+    writes."""
+
+
+#: What every manifest entry names.
+ENTRY_NAMES = ("id", "file", "sidecar")
+
+
 def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
     """Reads ``manifest.json`` of a batch folder.
 
@@ -134,17 +145,42 @@ def load_manifest(out_dir: Path) -> dict[str, dict[str, Any]]:
         Entries by job id; empty when there is no manifest yet.
 
     Raises:
-        ValueError: the manifest has another schema version.
+        ManifestError: (a ValueError) naming the file: it is not JSON, not a manifest, or an entry lacks its
+            id, file or sidecar.
+        ValueError: the manifest has another schema version (a folder of another version of this package).
     """
     path = Path(out_dir) / MANIFEST_NAME
     if not path.exists():
         return {}
-    payload = json.loads(path.read_text(encoding="utf-8"))
+    try:
+        payload = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ManifestError(f"{path} is not a manifest: not JSON ({err})") from None
+    if not isinstance(payload, dict):
+        raise ManifestError(f"{path} is not a manifest: a JSON {type(payload).__name__}, not an object")
+    jobs = payload.get("jobs")
+    if not isinstance(jobs, list):
+        raise ManifestError(f"{path} is not a manifest: no 'jobs' list")
     if payload.get("schema_version") != MANIFEST_SCHEMA_VERSION:
         raise ValueError(
             f"{path}: schema_version {payload.get('schema_version')!r}, expected {MANIFEST_SCHEMA_VERSION}"
         )
-    return {entry["id"]: entry for entry in payload["jobs"]}
+    for i, entry in enumerate(jobs):
+        if not (isinstance(entry, dict) and all(isinstance(entry.get(k), str) for k in ENTRY_NAMES)):
+            raise ManifestError(f"{path}: jobs[{i}] is not an entry (it needs 'id', 'file' and 'sidecar')")
+    return {entry["id"]: entry for entry in jobs}
+
+
+def _load_or_set_aside(out_dir: Path) -> dict[str, dict[str, Any]]:
+    """The manifest's entries; a damaged manifest is renamed ``manifest.json.damaged`` (kept for a look) and
+    the set starts afresh: a video it listed is rendered again, since nothing else says it is complete."""
+    try:
+        return load_manifest(out_dir)
+    except ManifestError as err:
+        aside = out_dir / f"{MANIFEST_NAME}.damaged"
+        os.replace(out_dir / MANIFEST_NAME, aside)
+        warn(f"{err}; kept as {aside.name}, and every video is rendered again")
+        return {}
 
 
 def _write_manifest(out_dir: Path, entries: Mapping[str, Mapping[str, Any]]) -> None:
@@ -192,6 +228,26 @@ def _remove_partials(out_dir: Path, jobs: Sequence[Job]) -> None:
         partial_path(out_dir / name).unlink(missing_ok=True)
 
 
+def _remove_unlisted(out_dir: Path, jobs: Sequence[Job], entries: dict[str, dict[str, Any]]) -> None:
+    """Removes the finished-looking files of interrupted jobs that their manifest entries do not list.
+
+    A job interrupted between two of its renames (its video in place, its sidecar or poster not yet; or all
+    its files, but no manifest entry) leaves complete files that nothing lists. Files that match their entry
+    (an earlier video made with other settings, which this run would have replaced) are kept; an entry whose
+    files were replaced is dropped from the manifest.
+    """
+    dropped = False
+    for job in jobs:
+        for stem in job_stems(job):
+            if _files_match(out_dir, stem, entries.get(stem)):
+                continue
+            for path in (*_outputs(out_dir, stem), *_preview_paths(out_dir, stem)):
+                path.unlink(missing_ok=True)
+            dropped |= entries.pop(stem, None) is not None
+    if dropped:
+        _write_manifest(out_dir, entries)
+
+
 class Terminated(SystemExit):
     """Raised by SIGTERM (in the runner and in its workers), so that ``with`` blocks remove partial files.
 
@@ -218,6 +274,44 @@ def sigterm_unwinds() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+class _InterruptLatch:
+    """Remembers a Ctrl-C, even where Python swallows the KeyboardInterrupt its handler raises.
+
+    A SIGINT that lands in an at-fork hook (``logging._releaseLock`` runs in one whenever a subprocess is
+    started, e.g. ffmpeg for a poster) or a finaliser raises there, and Python prints "Exception ignored in
+    ..." and goes on: the render would finish with exit status 0. The latch makes the run stop at the next
+    job boundary instead (`check`).
+    """
+
+    def __init__(self) -> None:
+        self.hit = False
+
+    def handler(self, signum: int, frame: Any) -> None:
+        self.hit = True
+        raise KeyboardInterrupt
+
+    def check(self) -> None:
+        """Raises KeyboardInterrupt if a Ctrl-C came (again, if it was swallowed)."""
+        if self.hit:
+            raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigint_latch() -> Iterator[_InterruptLatch]:
+    """Within the block Ctrl-C also sets the latch it yields (only where SIGINT has Python's default handler,
+    in the main thread: an ignored or custom SIGINT is left alone)."""
+    latch = _InterruptLatch()
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield latch
+        return
+    signal.signal(signal.SIGINT, latch.handler)
+    try:
+        yield latch
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 #: True in a batch worker process (set by its initializer).
@@ -364,19 +458,43 @@ class ProgressBar:
             self.stream.flush()
 
 
+class FolderBusy(ValueError):
+    """Another runner is writing to the folder: a user's mistake (one line and exit status 2 on the command
+    line), and nothing of the folder is touched."""
+
+
 @contextlib.contextmanager
 def _folder_lock(out_dir: Path) -> Iterator[None]:
+    """Holds ``.batch.lock`` of ``out_dir`` for the block and removes it after.
+
+    Raises:
+        FolderBusy: another process holds it.
+    """
     try:
         import fcntl
     except ImportError:  # not POSIX: no lock, one runner per folder is then the user's care
         yield
         return
-    with open(out_dir / LOCK_NAME, "w") as handle:
+    path = out_dir / LOCK_NAME
+    while True:
+        handle = open(path, "a")  # noqa: SIM115 (held for the block); "a": never truncates another's lock
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise RuntimeError(f"another batch runner is writing to {out_dir}") from None
+            handle.close()
+            raise FolderBusy(f"another render is writing to {out_dir} (it holds {path}); wait for it to end, "
+                             "or give another --out") from None
+        # The runner that held it may have removed it between our open and our lock: lock the file that is
+        # there now, or two runners would each hold a lock of their own.
+        with contextlib.suppress(FileNotFoundError):
+            if os.stat(path).st_ino == os.fstat(handle.fileno()).st_ino:
+                break
+        handle.close()
+    try:
         yield  # the kernel releases the lock when this process ends, however it ends
+    finally:
+        path.unlink(missing_ok=True)
+        handle.close()
 
 
 def _stop_workers(workers: Sequence[multiprocessing.process.BaseProcess], timeout: float) -> None:
@@ -434,21 +552,56 @@ def run_batch(
 
     Raises:
         ValueError: duplicate or unusable stems.
-        RuntimeError: another runner holds the folder.
+        FolderBusy: another runner holds the folder (a ValueError).
+        ValueError: the folder's manifest has another schema version. (A damaged manifest is set aside as
+            ``manifest.json.damaged``, with a warning, and the set rendered afresh.)
         gl.RenderBackendError: no OpenGL backend works (with ``check_backend``).
         KeyboardInterrupt: the run was interrupted (after cleaning up).
         Terminated: the run got SIGTERM (after cleaning up).
     """
     _check_jobs(jobs)
     out = Path(out_dir)
+    with _made_for_the_run(out):
+        return _run_batch(jobs, out, workers=workers, progress=progress, check_backend=check_backend,
+                          previews=previews, scheduler=scheduler, retries=retries)
+
+
+@contextlib.contextmanager
+def _made_for_the_run(out: Path) -> Iterator[None]:
+    """Makes ``out`` (and its parents) for the block; a folder it made is removed again if the run fails
+    before writing anything into it (an unreachable scheduler, no OpenGL), so a refusal leaves nothing."""
+    missing = []
+    probe = out
+    while not probe.exists() and probe != probe.parent:
+        missing.append(probe)
+        probe = probe.parent
     out.mkdir(parents=True, exist_ok=True)
+    try:
+        yield
+    except BaseException:
+        for folder in missing:  # innermost first; stops at the first that holds something
+            try:
+                folder.rmdir()
+            except OSError:
+                break
+        raise
+
+
+def _run_batch(jobs: Sequence[Job], out: Path, *, workers: int | None, progress: bool | TextIO,
+               check_backend: bool, previews: bool, scheduler: str | None, retries: int) -> BatchSummary:
+    """`run_batch` in a folder that exists."""
     start = time.perf_counter()
-    with sigterm_unwinds(), _folder_lock(out):
+    with sigterm_unwinds(), _sigint_latch() as interrupted, _folder_lock(out):
         _remove_partials(out, jobs)
-        entries = load_manifest(out)
+        entries = _load_or_set_aside(out)
         todo = [job for job in jobs if not is_finished(out, job, entries.get(job.stem), entries)]
         todo_stems = {job.stem for job in todo}
         skipped = tuple(job.stem for job in jobs if job.stem not in todo_stems)
+        changed = [job.stem for job in todo if job.stem in entries
+                   and entries[job.stem].get("config") != job.fingerprint()]
+        if changed:
+            warn(f"{len(changed)} video(s) of {out} were made with other settings and are rendered again, "
+                 f"replacing them: {', '.join(changed[:3])}{', ...' if len(changed) > 3 else ''}")
         if todo and check_backend:
             gl.resolve_backend()
         stream = None if progress is False else (sys.stderr if progress is True else progress)
@@ -468,6 +621,7 @@ def run_batch(
                 failed[job.stem] = error or "unknown error"
             if bar is not None:
                 bar.advance(job.stem, ok=entry is not None)
+            interrupted.check()  # a Ctrl-C that Python swallowed while the job ran stops the run here
 
         run = functools.partial(_run_job, out_dir=out, with_previews=previews)
         try:
@@ -479,9 +633,15 @@ def run_batch(
             elif workers == 0:
                 _run_serially(todo, run, finish)
             else:
-                _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish)
+                def after_death(job: Job) -> None:
+                    _stop_stray_writers(out, job)
+                    _remove_job_partials(out, job)
+
+                _run_in_pool(todo, run, min(workers or os.cpu_count() or 1, len(todo)), finish, after_death)
+            interrupted.check()  # swallowed during the last job: still an interrupted run
         except (KeyboardInterrupt, Terminated):
             _remove_partials(out, todo)
+            _remove_unlisted(out, [job for job in todo if job.stem not in done], entries)
             raise
         finally:
             if bar is not None:
@@ -513,33 +673,97 @@ def _run_serially(todo: Sequence[Job], run: JobRunner, finish: Finisher) -> None
             finish(job, entry, None)
 
 
-def _run_in_pool(todo: Sequence[Job], run: JobRunner, workers: int, finish: Finisher) -> None:
+#: Times a job's worker may die while the job runs alone before the job is reported failed.
+ALONE_DEATHS = 2
+
+
+def _run_in_pool(todo: Sequence[Job], run: JobRunner, workers: int, finish: Finisher,
+                 after_death: Callable[[Job], None] = lambda job: None) -> None:
+    """Runs the jobs on ``workers`` spawned processes, one job per worker at a time.
+
+    A worker that dies (a crash, ``kill -9``, the out-of-memory killer) breaks the whole pool, and the pool
+    cannot say which job killed it. So only the jobs that were running are affected: each is run again in a
+    new pool, alone, one after the other, which tells the job that kills its worker from the others; a job
+    whose worker dies while it runs alone `ALONE_DEATHS` times is reported failed, and the other jobs go on.
+    ``after_death(job)`` cleans up after a job whose worker died, before it runs again.
+    """
     before = set(multiprocessing.active_children())
-    executor = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_worker,
-        initargs=(os.getpid(),),
-    )
+    queue: deque[Job] = deque(todo)
+    suspects: deque[Job] = deque()  # were running when a worker died: each runs again, alone
+    deaths: Counter[str] = Counter()
+    executor: ProcessPoolExecutor | None = None
     pending: dict[Future[dict[str, Any]], Job] = {}
     try:
-        pending = {executor.submit(run, job): job for job in todo}
-        while pending:
+        while queue or suspects or pending:
+            if executor is None:
+                executor = ProcessPoolExecutor(max_workers=workers,
+                                               mp_context=multiprocessing.get_context("spawn"),
+                                               initializer=_init_worker, initargs=(os.getpid(),))
+            if suspects:
+                if not pending:
+                    job = suspects.popleft()
+                    pending[executor.submit(run, job)] = job
+            else:
+                while queue and len(pending) < workers:
+                    job = queue.popleft()
+                    pending[executor.submit(run, job)] = job
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for future in finished:
-                job = pending.pop(future)
-                try:
-                    entry = future.result()
-                except BrokenProcessPool:
-                    finish(job, None, "its worker process died (crash or kill)")
-                except Exception as err:
-                    finish(job, None, error_text(err))
-                else:
-                    finish(job, entry, None)
+            broken = [job for future in finished if (job := _record(future, pending.pop(future), finish))]
+            if not broken:
+                continue
+            # The pool is broken: every job still in flight fails the same way (or finished just before).
+            finished, _ = wait(pending)
+            broken += [job for future in finished if (job := _record(future, pending.pop(future), finish))]
+            executor.shutdown(wait=True)
+            executor = None
+            for job in broken:
+                after_death(job)
+            if len(broken) == 1:  # it ran alone: its own worker died
+                (job,) = broken
+                deaths[job.stem] += 1
+                if deaths[job.stem] >= ALONE_DEATHS:
+                    finish(job, None, f"its worker process died {deaths[job.stem]} times while it ran alone "
+                                      "(a crash, a kill or out of memory)")
+                    continue
+            suspects.extend(broken)
     except BaseException:
         # No Future.cancel() here: the executor's manager thread marks every pending future broken once the
         # workers are gone, and on a cancelled one that raises InvalidStateError, whose traceback it prints.
         _stop_workers([p for p in multiprocessing.active_children() if p not in before], timeout=10.0)
-        executor.shutdown(wait=False)
+        if executor is not None:
+            executor.shutdown(wait=False)
         raise
-    executor.shutdown(wait=True)
+    if executor is not None:
+        executor.shutdown(wait=True)
+
+
+def _record(future: Future[dict[str, Any]], job: Job, finish: Finisher) -> Job | None:
+    """Records a finished future's job (entry or error); returns the job when its worker died instead."""
+    try:
+        entry = future.result()
+    except BrokenProcessPool:
+        return job
+    except Exception as err:
+        finish(job, None, error_text(err))
+    else:
+        finish(job, entry, None)
+    return None
+
+
+def _stop_stray_writers(out_dir: Path, job: Job) -> None:
+    """Kills encoders still writing a job's partial files after its worker died (Linux: from /proc).
+
+    A worker killed outright cannot stop its ffmpeg, which finishes the partial video on its own; the job's
+    next attempt would write the same file. Only processes whose command line names one of the job's partial
+    files are touched.
+    """
+    partials = [partial_path(p) for stem in job_stems(job) for p in _outputs(out_dir, stem)]
+    names = {str(name) for p in partials for name in (p, p.absolute(), p.resolve())}  # ffmpeg's is absolute
+    with contextlib.suppress(OSError):
+        for proc in Path("/proc").iterdir():
+            if not proc.name.isdigit() or int(proc.name) == os.getpid():
+                continue
+            with contextlib.suppress(OSError):
+                args = (proc / "cmdline").read_bytes().split(b"\0")
+                if any(a.decode(errors="replace") in names for a in args):
+                    os.kill(int(proc.name), signal.SIGKILL)

@@ -8,6 +8,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from socialmdp.command import int_at_least
+from socialmdp.scenarios import MAX_STEPS
+
 # This module imports nothing heavy at the top: `socialmdp.cli` imports it to register the commands, and
 # ``socialmdp scenarios`` must not pay for (or fail on) MuJoCo and OpenGL. The commands import gl first.
 
@@ -29,21 +32,8 @@ def _levels(text: str) -> tuple[int, ...]:
     return levels
 
 
-def _int_at_least(minimum: int, meaning: str = "") -> Any:
-    """An argparse type: an integer >= ``minimum``; ``meaning`` explains the smallest value."""
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{value} must be >= {minimum}{meaning}")
-        return value
-    return parse
-
-
-_positive = _int_at_least(1)
-_workers = _int_at_least(0, " (0: render in this process)")
+_steps = int_at_least(1, maximum=MAX_STEPS)
+_workers = int_at_least(0, " (0: render in this process)")
 
 
 def _add_look(parser: argparse.ArgumentParser, *, preset: str, camera: bool = True) -> None:
@@ -134,7 +124,7 @@ def add_render_parsers(subparsers: Any) -> None:
                     "their interaction (the --check-signatures of render; report in OUT/signatures/).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
     p.add_argument("--workers", type=_workers, default=2, metavar="K", help="worker processes (default: 2)")
-    p.add_argument("--steps", type=_positive, default=None, metavar="T",
+    p.add_argument("--steps", type=_steps, default=None, metavar="T",
                    help="discrete steps per episode (default: 10; the paper's episodes have 30)")
     p.set_defaults(func=cmd_demo)
 
@@ -199,17 +189,25 @@ def render_choices(args: argparse.Namespace) -> list:
 
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: scenarios as stimulus videos."""
-    from socialmdp.command import warn_unreachable
+    from socialmdp.command import warn_slow, warn_unreachable
+    from socialmdp.env.robots import check_robot
     from socialmdp.settings import check_output_dir, settings_from_args
 
     settings = settings_from_args(args)
+    check_robot(settings.physics.robot)
     choices = render_choices(args)
     check_output_dir(args.out)
-    for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
-        warn_unreachable(choice.load())  # the paper's scenarios on their own layout are all reachable
     scheduler = args.scheduler or args.dask
     if scheduler is not None and args.workers == 0:
         raise ValueError("--workers 0 (this process) cannot be combined with --dask or --scheduler")
+    if args.scheduler is not None:
+        from socialmdp.stimuli.dask_cluster import check_scheduler
+
+        check_scheduler(args.scheduler)
+    for choice in {(c.file, c.layout, c.number): c for c in choices if c.file or c.layout}.values():
+        scenario = choice.load()
+        warn_unreachable(scenario)  # the paper's scenarios on their own layout are all reachable
+        warn_slow(scenario, settings.episode_steps(scenario.steps))
     backend = _check_backend()
     from socialmdp.stimuli.stimulus import scenario_jobs
 
