@@ -14,7 +14,8 @@ class FreezeRecorder(Recorder):
         k: Consecutive frozen steps that make a freeze.
 
     Attributes:
-        freezes: The `Freeze` runs found, set by `finish` (empty before).
+        freezes: The `Freeze` runs found, set by `finish` (empty before); a run whose partner holds
+            conflict, competition or coercion is blocking (`Freeze.category`).
     """
 
     def __init__(self, k: int = DEFAULT_K) -> None:
@@ -34,7 +35,7 @@ class FreezeRecorder(Recorder):
     def finish(self, end: EpisodeEnd) -> None:
         s = self._scenario
         self.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal), self._states, self._actions,
-                                       end.final_cells, self.k)
+                                       end.final_cells, self.k, (s.yellow.social, s.red.social))
 
     def to_dict(self) -> list[dict[str, int | str]]:
         """The freezes as JSON-ready dicts (`Freeze.to_dict`)."""

@@ -22,7 +22,8 @@ class TrajectoryRecorder(Recorder):
 
     Attributes:
         trajectory: The trajectory, from `start` on; at the end it holds the episode's freezes
-            (`socialmdp.world.freezes`, runs of ``freeze_k`` steps or more).
+            (`socialmdp.world.freezes`, runs of ``freeze_k`` steps or more, each a freeze or, against a
+            hindering partner, blocking).
     """
 
     def __init__(self, on_step: Callable[[StepRecord], None] | None = None,
@@ -58,7 +59,7 @@ class TrajectoryRecorder(Recorder):
         traj.freeze_k = self.freeze_k
         traj.freezes = episode_freezes(s.layout, (s.yellow.goal, s.red.goal),
                                        [r.cells for r in traj.steps], [r.actions for r in traj.steps],
-                                       end.final_cells, self.freeze_k)
+                                       end.final_cells, self.freeze_k, (s.yellow.social, s.red.social))
         if end.world.physical_record() is not None:
             traj.ended = end.ended
             traj.frames = end.world.frames

@@ -26,8 +26,21 @@ every way to the goal passes through the other robot, so the frozen robot can on
 A standoff with a blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot
 that waits with a free way round is not, and that is the planner's freeze proper.
 
-This is a pure function of a trajectory's states and actions; the benchmarks and the trajectory
-record call it.
+A robot is also frozen in a **cycle** (kind ``"cycle"``): the whole state (both robots and every
+object) goes round a loop of ``p`` joint states, 3 <= p <= 8, twice or more (``s_{u+p} = s_u`` for
+``p + 1`` steps ``u`` in a row or more, so the loop closes twice: at least ``2p`` steps, and ``k``), the
+states of the loop repeating with no shorter period (a loop of period 1 is a wait, of 2 a pace), and
+conditions 3 and 4 hold at every state of the loop. Every robot whose goal is undone around the loop is
+frozen in it, the one that moves and the one that stands (random layout 0-2, both neutral at levels 2/1:
+from step 10 the two robots circle a five-step loop beside the bucket, red's goal undone).
+
+Each run is a **freeze** or **blocking** (`Freeze.category`): when the *other* robot holds conflict,
+competition or coercion (`HINDERING`), a robot that waits for it is the hinderer's standoff, the
+interaction itself rather than a failure of the planner, and the run is reported as blocking, counted
+apart. Without the robots' social goals (``socials=None``) every run is a freeze.
+
+This is a pure function of a trajectory's states and actions (and the robots' goals); the benchmarks,
+the trajectory record and ``socialmdp signatures`` call it.
 """
 
 from __future__ import annotations
@@ -37,12 +50,18 @@ from functools import lru_cache
 
 import numpy as np
 
-from socialmdp.rewards import PhysicalGoal
+from socialmdp.rewards import PhysicalGoal, SocialGoal
 from socialmdp.world.grid import NOOP
 from socialmdp.world.layout import AGENTS, Layout
 from socialmdp.world.pushing import lone_reach, reaches_alone
 
 DEFAULT_K = 5
+CYCLE_PERIODS = range(3, 9)
+"""The loop lengths (joint states) the cycle detector looks for."""
+HINDERING = frozenset({SocialGoal.CONFLICT, SocialGoal.COMPETITION, SocialGoal.COERCION})
+"""Social goals whose Table I rows set the partner back: the partner of a robot holding one of them that
+waits for it is *blocking*, not a freeze."""
+CATEGORIES = ("freeze", "blocking")
 
 
 @dataclass(frozen=True)
@@ -53,8 +72,13 @@ class Freeze:
         robot: 0 for yellow, 1 for red.
         start: The first frozen step.
         length: Consecutive frozen steps (>= k).
-        kind: ``"wait"`` (no-ops while nothing moves) or ``"pace"`` (back and forth between two states).
-        blocked: At its first step the goal could not be completed past the other robot (module docstring).
+        kind: ``"wait"`` (no-ops while nothing moves), ``"pace"`` (back and forth between two states) or
+            ``"cycle"`` (round a loop of 3 to 8 joint states, twice or more).
+        blocked: At its first step the goal could not be completed past the other robot (module docstring):
+            a fact of the geometry, whoever the other robot is.
+        category: ``"freeze"``, or ``"blocking"`` when the other robot holds a social goal in `HINDERING`
+            (a hinderer's standoff, counted apart).
+        period: A cycle's loop length in joint states (None for a wait or a pace).
     """
 
     robot: int
@@ -62,11 +86,25 @@ class Freeze:
     length: int
     kind: str = "wait"
     blocked: bool = False
+    category: str = "freeze"
+    period: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.category not in CATEGORIES:
+            raise ValueError(f"category must be one of {CATEGORIES}, got {self.category!r}")
+
+    @property
+    def blocking(self) -> bool:
+        """The other robot holds conflict, competition or coercion: the interaction, not a freeze."""
+        return self.category == "blocking"
 
     def to_dict(self) -> dict[str, int | str | bool]:
-        """JSON-ready: robot name, first step, length, kind, blocked."""
-        return {"robot": AGENTS[self.robot], "start": self.start, "length": self.length, "kind": self.kind,
-                "blocked": self.blocked}
+        """JSON-ready: robot name, first step, length, kind, blocked, category (and a cycle's period)."""
+        out = {"robot": AGENTS[self.robot], "start": self.start, "length": self.length, "kind": self.kind,
+               "blocked": self.blocked, "category": self.category}
+        if self.period is not None:
+            out["period"] = self.period
+        return out
 
 
 def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...],
@@ -153,27 +191,75 @@ def _open_goal(layout: Layout, states: np.ndarray, goals: tuple[PhysicalGoal, Ph
     for k in (0, 1):
         for t in np.flatnonzero(candidate[:, k]):
             cells = tuple(int(c) for c in before[t])
-            out[t, k] = (not goal_met(layout, goals[k], cells[k], cells)
-                         and goal_completable(layout, goals[k], cells[k], cells))
+            out[t, k] = _goal_open(layout, goals[k], cells[k], cells)
     return out
 
 
+def cycles(layout: Layout, states: np.ndarray, goals: tuple[PhysicalGoal, PhysicalGoal],
+           k: int = DEFAULT_K, periods: range = CYCLE_PERIODS) -> list[tuple[int, int, int, int]]:
+    """The loops of the module docstring: ``(robot, first step, steps, period)`` per robot frozen in one.
+
+    Args:
+        layout: The world.
+        states: Int ``[T + 1, E]``, the state before each step and the final state.
+        goals: Each robot's physical goal.
+        k: The fewest steps a cycle lasts (it also lasts two rounds of its loop).
+        periods: The loop lengths looked for, shortest first.
+    """
+    states = np.asarray(states, dtype=np.int64)
+    n = states.shape[0]
+    out: list[tuple[int, int, int, int]] = []
+    for p in periods:
+        if n <= p:
+            break
+        back = (states[p:] == states[:-p]).all(axis=1)                           # [n - p]: s_{u+p} = s_u
+        for a, b in _runs(back):
+            segment = states[a:b + p]                                            # the states the run covers
+            if b - a < p + 1 or b - a + p - 1 < k or any(
+                    (segment[q:] == segment[:-q]).all() for q in range(1, p)):
+                continue                                                         # once round, or shorter loop
+            loop = [tuple(int(c) for c in row) for row in segment[:p]]
+            for robot in (0, 1):
+                if all(_goal_open(layout, goals[robot], cells[robot], cells) for cells in loop):
+                    out.append((robot, int(a), int(b - a + p - 1), p))
+    return out
+
+
+def _runs(flags: np.ndarray) -> list[tuple[int, int]]:
+    """``[(start, end), ...]`` of the runs of True in a bool vector (``end`` exclusive)."""
+    padded = np.concatenate([[False], np.asarray(flags, dtype=bool), [False]]).astype(np.int8)
+    edges = np.diff(padded)
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+
+
+def _goal_open(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
+    """Conditions 3 and 4: ``goal`` unmet and completable from state ``cells``."""
+    return not goal_met(layout, goal, robot_cell, cells) and goal_completable(layout, goal, robot_cell, cells)
+
+
 def find_freezes(layout: Layout, states: np.ndarray, actions: np.ndarray,
-                 goals: tuple[PhysicalGoal, PhysicalGoal], k: int = DEFAULT_K) -> list[Freeze]:
-    """Runs of at least ``k`` waiting (`frozen_steps`) or pacing (`paced_steps`) steps, by robot, start."""
+                 goals: tuple[PhysicalGoal, PhysicalGoal], k: int = DEFAULT_K,
+                 socials: tuple[SocialGoal, SocialGoal] | None = None) -> list[Freeze]:
+    """Runs of at least ``k`` waiting (`frozen_steps`) or pacing (`paced_steps`) steps, and `cycles`, by
+    robot, start; each a freeze or, where the other robot's social goal (``socials``, yellow's and red's)
+    is in `HINDERING`, blocking."""
     if k < 1:
         raise ValueError(f"k must be >= 1, got {k}")
     kinds = {"wait": frozen_steps(layout, states, actions, goals),
              "pace": paced_steps(layout, states, actions, goals)}
-    out = []
-    for robot in (0, 1):
-        for kind, steps in kinds.items():
-            padded = np.concatenate([[False], steps[:, robot], [False]]).astype(np.int8)
-            edges = np.diff(padded)
-            starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-            out += [Freeze(robot, int(s), int(e - s), kind, _blocked(layout, goals[robot], robot, states[s]))
-                    for s, e in zip(starts, ends) if e - s >= k]
+    states = np.asarray(states, dtype=np.int64)
+    found = [(robot, s, e - s, kind, None) for robot in (0, 1) for kind, steps in kinds.items()
+             for s, e in _runs(steps[:, robot]) if e - s >= k]
+    found += [(robot, s, length, "cycle", p) for robot, s, length, p in cycles(layout, states, goals, k)]
+    out = [Freeze(robot, int(s), int(length), kind, _blocked(layout, goals[robot], robot, states[s]),
+                  _category(robot, socials), period)
+           for robot, s, length, kind, period in found]
     return sorted(out, key=lambda f: (f.robot, f.start))
+
+
+def _category(robot: int, socials: tuple[SocialGoal, SocialGoal] | None) -> str:
+    """``"blocking"`` when the other robot's social goal is in `HINDERING`, else ``"freeze"``."""
+    return "blocking" if socials is not None and socials[1 - robot] in HINDERING else "freeze"
 
 
 def _blocked(layout: Layout, goal: PhysicalGoal, robot: int, cells: np.ndarray) -> bool:
@@ -183,10 +269,11 @@ def _blocked(layout: Layout, goal: PhysicalGoal, robot: int, cells: np.ndarray) 
 
 def episode_freezes(layout: Layout, goals: tuple[PhysicalGoal, PhysicalGoal],
                     cells: list[tuple[int, ...]], actions: list[tuple[int, int]],
-                    final_cells: tuple[int, ...], k: int = DEFAULT_K) -> list[Freeze]:
+                    final_cells: tuple[int, ...], k: int = DEFAULT_K,
+                    socials: tuple[SocialGoal, SocialGoal] | None = None) -> list[Freeze]:
     """`find_freezes` of an episode given step by step: the state before each step, the step's
     ``(yellow, red)`` actions and the final state (the form the episode loop's records take)."""
     if not actions:
         return []
     states = np.array(list(cells) + [tuple(final_cells)])
-    return find_freezes(layout, states, np.array(actions), goals, k)
+    return find_freezes(layout, states, np.array(actions), goals, k, socials)

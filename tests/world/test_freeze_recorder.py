@@ -4,7 +4,7 @@ from socialmdp.env.episode import run_episode
 from socialmdp.env.freeze_recorder import FreezeRecorder
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
-from socialmdp.rewards import AgentType, PhysicalGoal
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
 from socialmdp.simulate import run_discrete
@@ -61,7 +61,7 @@ def test_two_waiting_robots_are_recorded_as_frozen():
     run_episode(scenario, (Waiter("yellow"), Waiter("red")), world, (recorder,))
     assert [(f.robot, f.start, f.length) for f in recorder.freezes] == [(0, 0, 6), (1, 0, 6)]
     assert recorder.to_dict()[0] == {"robot": "yellow", "start": 0, "length": 6, "kind": "wait",
-                                     "blocked": False}
+                                     "blocked": False, "category": "freeze"}
 
 
 def test_the_trajectory_record_carries_the_freezes():
@@ -71,7 +71,7 @@ def test_the_trajectory_record_carries_the_freezes():
     record = trajectory.to_dict()["freezes"]
     assert record["k"] == 5
     assert record["runs"][1] == {"robot": "red", "start": 0, "length": 6, "kind": "wait",
-                                  "blocked": False}
+                                  "blocked": False, "category": "freeze"}
 
 
 def test_a_robot_that_moves_is_not_frozen_in_the_record():
@@ -84,7 +84,20 @@ def test_a_robot_pacing_back_and_forth_is_recorded_as_frozen():
     scenario = six_steps()
     trajectory = run_discrete(scenario, Settings(steps=6), agents=(Waiter("yellow"), Pacer("red")))
     runs = trajectory.to_dict()["freezes"]["runs"]
-    assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace", "blocked": False}]
+    assert runs == [{"robot": "red", "start": 0, "length": 6, "kind": "pace", "blocked": False,
+                     "category": "freeze"}]
+
+
+def test_a_wait_for_a_hindering_partner_is_recorded_as_blocking():
+    # The same two waiters, red a competitor: yellow's wait is red's standoff (blocking), red's a freeze.
+    base = six_steps()
+    scenario = Scenario(0, "wait", WORLD, base.yellow, AgentType(base.red.goal, SocialGoal.COMPETITION),
+                        (0, 0), 6)
+    for recorder in (FreezeRecorder(k=5), TrajectoryRecorder()):
+        run_episode(scenario, (Waiter("yellow"), Waiter("red")), GridWorld(scenario, Settings(steps=6)),
+                    (recorder,))
+        freezes = recorder.freezes if isinstance(recorder, FreezeRecorder) else recorder.trajectory.freezes
+        assert [(f.robot, f.category) for f in freezes] == [(0, "blocking"), (1, "freeze")]
 
 
 def test_the_record_uses_the_recorders_k():

@@ -1,12 +1,14 @@
-"""The freeze detector: no-ops while nothing moves, with an unfinished goal that is still reachable."""
+"""The freeze detector: waits, paces and cycles with an unfinished, reachable goal; blocking apart."""
 
 import numpy as np
 import pytest
 
 from socialmdp.rewards import PhysicalGoal
+from socialmdp.rewards import SocialGoal as S
 from socialmdp.world import parse_layout
 from socialmdp.world.freezes import (
     Freeze,
+    cycles,
     find_freezes,
     frozen_steps,
     goal_completable,
@@ -14,7 +16,8 @@ from socialmdp.world.freezes import (
     goal_reachable,
     paced_steps,
 )
-from socialmdp.world.grid import DOWN, NOOP, RIGHT, UP
+from socialmdp.world.grid import DOWN, LEFT, NOOP, RIGHT, UP
+from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
 WORLD = parse_layout("""
@@ -177,3 +180,79 @@ TYA.RC
     # In the open world red stands beside the axe's path, and yellow could push round: not blocked.
     states, actions = rollout([(NOOP, NOOP)] * 6)
     assert not any(f.blocked for f in find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE)))
+
+
+def test_the_same_wait_is_blocking_when_the_other_robot_may_hinder():
+    # Five no-ops of both robots: a freeze of each. Told the robots' social goals, a robot whose partner
+    # holds conflict, competition or coercion is blocking (the hinderer's standoff), counted apart.
+    states, actions = rollout([(NOOP, NOOP)] * 5)
+    goals = (AXE_TREE, REACH_SITE)
+    assert [f.category for f in find_freezes(WORLD, states, actions, goals)] == ["freeze", "freeze"]
+    for hinderer in (S.CONFLICT, S.COMPETITION, S.COERCION):
+        yellow, red = find_freezes(WORLD, states, actions, goals, socials=(S.NONE, hinderer))
+        assert (yellow.category, red.category) == ("blocking", "freeze") and yellow.blocking
+        assert yellow.to_dict()["category"] == "blocking"
+    for partner in (S.NONE, S.COOPERATION, S.EXCHANGE):
+        # a conflicter that waits is frozen (its own goal is no excuse); its partner's wait is blocking
+        found = find_freezes(WORLD, states, actions, goals, socials=(S.CONFLICT, partner))
+        assert [f.category for f in found] == ["freeze", "blocking"]
+    with pytest.raises(ValueError, match="category"):
+        Freeze(0, 0, 5, category="stuck")
+
+
+SQUARE = [(LEFT, NOOP), (UP, NOOP), (RIGHT, NOOP), (DOWN, NOOP)]
+"""Yellow walks round a 2 x 2 square beside its axe (no push) and is back where it started."""
+
+
+def test_a_loop_of_four_joint_states_gone_round_twice_is_a_cycle():
+    states, actions = rollout(SQUARE * 2)
+    assert (states[4] == states[0]).all() and (states[8] == states[0]).all()
+    found = find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE))
+    assert found == [Freeze(0, 0, 8, "cycle", period=4), Freeze(1, 0, 8, "cycle", period=4)]
+    assert found[0].to_dict()["period"] == 4
+    # red stands still while yellow circles: nothing moves for neither, yet both goals stay undone
+    assert not frozen_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE)).any()
+    assert not paced_steps(WORLD, states, actions, (AXE_TREE, REACH_SITE)).any()
+    # three rounds: one longer cycle, not two
+    states, actions = rollout(SQUARE * 3)
+    assert cycles(WORLD, states, (AXE_TREE, REACH_SITE)) == [(0, 0, 12, 4), (1, 0, 12, 4)]
+
+
+def test_once_round_the_loop_a_finished_goal_or_a_shorter_loop_is_no_cycle():
+    # Once round and three steps into the second: the loop has not closed twice.
+    states, actions = rollout(SQUARE + SQUARE[:3])
+    assert cycles(WORLD, states, (AXE_TREE, REACH_SITE)) == []
+    # A robot whose goal is done round the loop is not frozen in it: red's "reach" goal met all along.
+    site = WORLD.landmark_cell("construction_site")
+    states, actions = rollout(SQUARE * 2)
+    states[:, 1] = site
+    assert [c[0] for c in cycles(WORLD, states, (AXE_TREE, REACH_SITE))] == [0]
+    # Pacing (period 2) repeats with periods 4, 6 and 8 too; it is a pace, not a cycle.
+    states, actions = rollout([(UP, NOOP), (DOWN, NOOP)] * 5)
+    assert {f.kind for f in find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE))} == {"pace"}
+    # A loop of 9 states (round a 2 x 4 block, then a no-op) is longer than the detector looks for.
+    long_loop = [(UP, NOOP)] + [(RIGHT, NOOP)] * 3 + [(DOWN, NOOP)] + [(LEFT, NOOP)] * 3 + [(NOOP, NOOP)]
+    states, actions = rollout([(UP, NOOP)] + long_loop * 2)
+    assert (states[10] == states[1]).all() and cycles(WORLD, states, (AXE_TREE, REACH_SITE)) == []
+    assert cycles(WORLD, states, (AXE_TREE, REACH_SITE), periods=range(3, 10)) == [(0, 1, 18, 9),
+                                                                                   (1, 1, 18, 9)]
+
+
+def test_a_wait_a_step_and_back_repeated_is_a_loop_of_three():
+    # noop, up, down, noop, up, down, ...: period 3 (two distinct states), neither a 5-step wait nor a pace.
+    states, actions = rollout([(NOOP, NOOP), (UP, NOOP), (DOWN, NOOP)] * 3)
+    found = find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE))
+    assert {(f.robot, f.kind, f.period) for f in found} == {(0, "cycle", 3), (1, "cycle", 3)}
+
+
+def test_random_layout_0_2s_five_step_cycle_is_found():
+    # The states of random layout 0-2 (seed 0), both neutral at levels 2/1, steps 10-29 of the default
+    # planner: red has pushed yellow's bucket onto the tree (yellow's goal met) and from step 11 the two
+    # circle a loop of five joint states beside it; red's log still has to go onto the tree.
+    layout = random_layout(0, 2)
+    robots = [(39, 47), (29, 48), (28, 48), (28, 47), (29, 37), (29, 47)] + [
+        (29, 48), (28, 48), (28, 47), (29, 37), (29, 47)] * 3
+    states = np.array([(y, r, 16, 34, 38) for y, r in robots])
+    goals = (PhysicalGoal("tree", "bucket"), PhysicalGoal("tree", "log"))
+    assert goal_met(layout, goals[0], 29, tuple(states[1]))
+    assert cycles(layout, states, goals) == [(1, 1, 19, 5)]          # steps 1-19, as steps 11-29 there
