@@ -144,10 +144,12 @@ def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
     traj, seconds, process = _timed_episode(scenario, config, k)
-    freezes = traj.freezes
+    freezes = [f for f in traj.freezes if not f.blocking]
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
-            "frozen_steps": sum(f.length for f in freezes), "seconds": seconds, "process_s": process,
+            "frozen_steps": sum(f.length for f in freezes),
+            "cycles": sum(f.kind == "cycle" for f in freezes),
+            "blocking": sum(f.blocking for f in traj.freezes), "seconds": seconds, "process_s": process,
             "steps": len(traj.steps),
             "max_decision_s": max(decisions)}
 
@@ -260,7 +262,9 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
                 steps: int = 30, level_settings: tuple[tuple[int, int], ...] = LEVEL_SETTINGS,
                 log=None, numbers: tuple[int, ...] | None = None) -> list[dict[str, Any]]:
     """Freezes (`world.freezes`, k = 5) on the 72 scenarios at each level setting and on random layouts
-    (in all, and by `pairing` of the two robots' goals).
+    (in all, and by `pairing` of the two robots' goals): episodes with a freeze (waits, paces, cycles; the
+    steps they last), with a cycle among them, and with blocking (a wait for a conflicter, competitor or
+    coercer), counted apart.
 
     Per set and planner: ``cpu_s`` sums the episodes' seconds (wall clock inside each worker),
     ``wall_s_all_planners`` is the set's wall time with every planner interleaved on ``workers``
@@ -315,6 +319,8 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
     frozen = [p["name"] for p in per if p["freezes"]]
     return {"episodes": name, "planner": label, "n": len(per),
             "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+            "cycle_episodes": sum(1 for p in per if p.get("cycles")),
+            "blocking_episodes": sum(1 for p in per if p.get("blocking")),
             "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
             "process_ms_per_step":
                 1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),

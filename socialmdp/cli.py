@@ -47,16 +47,29 @@ def _print_step(layout) -> Callable:
 
 
 def describe_freezes(freezes, k: int) -> str:
-    """One line: the episode's freezes (`socialmdp.world.freezes`, runs of ``k`` steps or more), or none."""
+    """One line: the episode's freezes and blocking runs (`socialmdp.world.freezes`, runs of ``k`` steps or
+    more), or none."""
     from socialmdp.world.layout import AGENTS
 
     if not freezes:
-        return f"freezes: none (no robot with an open goal waited or paced {k} steps)"
-    runs = ", ".join(f"{AGENTS[f.robot]} {'waits' if f.kind == 'wait' else 'paces back and forth'} "
-                     f"steps {f.start}-{f.start + f.length - 1}"
-                     f"{f' (blocked: every way passes {AGENTS[1 - f.robot]})' if f.blocked else ''}"
-                     for f in freezes)
-    return f"freezes ({k}+ steps with an open goal, getting nowhere): {runs}"
+        return f"freezes: none (no robot with an open goal waited, paced or went round a loop {k}+ steps)"
+    verbs = {"wait": "waits", "pace": "paces back and forth", "cycle": "goes round a loop"}
+
+    def run(f) -> str:
+        loop = f" of {f.period} states" if f.period is not None else ""
+        why = f" (blocked: every way passes {AGENTS[1 - f.robot]})" if f.blocked else ""
+        return f"{AGENTS[f.robot]} {verbs[f.kind]}{loop} steps {f.start}-{f.start + f.length - 1}{why}"
+
+    parts = []
+    frozen = [f for f in freezes if not f.blocking]
+    if frozen:
+        parts.append(f"freezes ({k}+ steps with an open goal, getting nowhere): "
+                     + ", ".join(run(f) for f in frozen))
+    blocking = [f for f in freezes if f.blocking]
+    if blocking:
+        parts.append("blocking (the same against a conflicter, competitor or coercer, counted apart): "
+                     + ", ".join(run(f) for f in blocking))
+    return "; ".join(parts)
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:

@@ -115,3 +115,18 @@ def test_the_signature_ceiling_takes_each_interactions_best_reading_per_case_set
     assert best["the 72"] == {"cooperation": (2, 2, ["tau1"]), "conflict": (1, 1, ["default"])}
     assert best["20 random layouts"] == {"cooperation": (0, 1, ["default"])}
     assert main([str(tmp_path)]) == 0 and "cooperation" in capsys.readouterr().out
+
+
+def test_freeze_rows_count_blocking_apart_and_cycles_among_the_freezes():
+    from benchmarks import planning_bench as pb
+
+    def ep(name, freezes=0, cycles=0, blocking=0):
+        return {"name": name, "freezes": freezes, "frozen_steps": 6 * freezes, "cycles": cycles,
+                "blocking": blocking, "seconds": 1.0, "process_s": 1.0, "steps": 30, "max_decision_s": 0.1}
+
+    run = {"wall_s_all_planners": 1.0, "workers": 1, "load_at_start": 0.0, "load_at_end": 0.0}
+    row = pb._freeze_row("set", "default", [ep("a", 1), ep("b", 2, cycles=1), ep("c", blocking=1),
+                                            ep("d")], run)
+    assert (row["frozen_episodes"], row["frozen_steps"], row["cycle_episodes"], row["blocking_episodes"]) \
+        == (2, 18, 1, 1)
+    assert row["examples"] == "a, b"

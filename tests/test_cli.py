@@ -55,3 +55,14 @@ def test_a_level_above_the_maximum_is_refused_with_exit_2(capsys):
     assert main(["run", "--scenario", "3", "--yellow-level", "99", "--steps", "1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["socialmdp: error: yellow level must be an integer from 0 to 4, got 99"]
+
+
+def test_the_freeze_line_names_cycles_and_reports_blocking_apart():
+    from socialmdp.cli import describe_freezes
+    from socialmdp.world.freezes import Freeze
+
+    line = describe_freezes([Freeze(0, 3, 10, "cycle", period=5), Freeze(1, 0, 6, category="blocking")], 5)
+    frozen, blocking = line.split("; ")
+    assert frozen.startswith("freezes") and "yellow goes round a loop of 5 states steps 3-12" in frozen
+    assert blocking.startswith("blocking") and "red waits steps 0-5" in blocking
+    assert describe_freezes([], 5).startswith("freezes: none")

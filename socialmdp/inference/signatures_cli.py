@@ -38,7 +38,7 @@ from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
 from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
-from socialmdp.world.freezes import DEFAULT_K, find_freezes
+from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes
 from socialmdp.world.layout import Layout
 
 INTERACTION_NAMES = tuple(s.value for s in SOCIAL_GOALS if s is not SocialGoal.NONE)
@@ -240,45 +240,61 @@ def plot(found: Sequence[Verdict], path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[str]:
-    """The labels of the cases whose run holds a freeze (`socialmdp.world.freezes`, k = 5)."""
-    out = []
+def freeze_runs(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]
+                ) -> dict[str, list[Freeze]]:
+    """Each case's runs of the freeze detector (`socialmdp.world.freezes`, k = 5), told the robots' social
+    goals, so that a wait for a conflicter, competitor or coercer is blocking, not a freeze."""
+    out = {}
     for label, key in cases:
         ep = episodes[key]
-        if find_freezes(ep.layout, ep.cells, ep.actions, (key.yellow.goal, key.red.goal)):
-            out.append(label)
+        out[label] = find_freezes(ep.layout, ep.cells, ep.actions, (key.yellow.goal, key.red.goal),
+                                  socials=(key.yellow.social, key.red.social))
     return out
 
 
-MAY_HINDER = frozenset({SocialGoal.CONFLICT, SocialGoal.COMPETITION, SocialGoal.COERCION})
-"""Social goals whose Table I rows can set the partner back: in a case with one of them, a robot waiting for
-the other to move out of its way may be the interaction rather than a planner failure."""
+def labels_with(runs: Mapping[str, Sequence[Freeze]], category: str = "freeze", kind: str | None = None
+                ) -> list[str]:
+    """The labels (in ``runs``' order) with a run of ``category`` (and of ``kind``, if given)."""
+    return [label for label, found in runs.items()
+            if any(f.category == category and (kind is None or f.kind == kind) for f in found)]
 
 
-def with_hinderer(cases: Sequence[tuple[str, RunKey]], labels: Sequence[str]) -> list[str]:
-    """Those of ``labels`` whose case has a robot with a social goal in `MAY_HINDER`."""
-    socials = {label: {key.yellow.social, key.red.social} for label, key in cases}
-    return [label for label in labels if socials[label] & MAY_HINDER]
+def frozen_labels(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[str]:
+    """The labels of the cases whose run holds a freeze (blocking left out, `freeze_runs`)."""
+    return labels_with(freeze_runs(cases, episodes))
+
+
+def _listed(labels: Sequence[str], n: int) -> str:
+    return f"{len(labels)} of {n}" + (f" ({', '.join(labels)})" if labels else "")
+
+
+def freeze_lines(runs: Mapping[str, Sequence[Freeze]], n_cases: int) -> list[str]:
+    """The report's sentences on freezes (of them, cycles) and blocking, counted apart."""
+    frozen, cycling = labels_with(runs), labels_with(runs, kind="cycle")
+    blocking = labels_with(runs, "blocking")
+    cycles = f"; {len(cycling)} of them go round a loop ({', '.join(cycling)})" if cycling else ""
+    return [f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves or "
+            f"paces back and forth {DEFAULT_K} steps or more, or the two go round a loop of 3 to 8 joint "
+            f"states twice, its partner no conflicter, competitor or coercer): "
+            f"{_listed(frozen, n_cases)}{cycles}.",
+            "",
+            f"Episodes with blocking (the same, the partner a conflicter, competitor or coercer: its "
+            f"standoff is the interaction, counted apart): {_listed(blocking, n_cases)}."]
 
 
 def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], title: str, settings: dict,
-           frozen: Sequence[str] = (), frozen_hindering: Sequence[str] = ()) -> str:
-    """``signatures.md``: settings, distinct and shared trajectories, freezes (and how many of them hold a
-    robot that may hinder, `with_hinderer`), the rates, the failures."""
+           runs: Mapping[str, Sequence[Freeze]] | None = None) -> str:
+    """``signatures.md``: settings, distinct and shared trajectories, freezes and blocking (`freeze_lines`,
+    when ``runs`` are given), the rates, the failures."""
     n_cases = len(labelled)
-    which = f" ({', '.join(frozen)})" if frozen else ""
-    if frozen:
-        which += (f"; {len(frozen_hindering)} of them hold a conflicter, competitor or coercer, whose "
-                  "partner waiting for it may be the interaction rather than a planner failure")
-    which += "."
     shared = shared_trajectories(labelled)
     same = f" Cases that share one trajectory: {'; '.join(' = '.join(g) for g in shared)}." if shared else ""
     lines = [f"# {title}", "", f"Settings: `{json.dumps(settings, sort_keys=True)}`", "",
              f"Distinct trajectories: {distinct_trajectories(ep for _, ep in labelled)} of {n_cases}.{same}",
-             "",
-             f"Episodes with a freeze (a robot with an open, reachable goal waits while nothing moves, or "
-             f"paces back and forth, {DEFAULT_K} steps or more): {len(frozen)} of {n_cases}{which}",
-             "", mutual_exchange_line(found), "", rate_table(found)]
+             ""]
+    if runs is not None:
+        lines += [*freeze_lines(runs, n_cases), ""]
+    lines += [mutual_exchange_line(found), "", rate_table(found)]
     fails = [v for v in found if not v.holds]
     if fails:
         lines += ["Why the others fail (the rules of docs/SIGNATURES.md that fail, and which way):", "",
@@ -359,9 +375,8 @@ def cmd_signatures(args: argparse.Namespace) -> int:
         export_scenarios(scenarios, config, args.seed, args.steps, out)
     settings = {"levels": sorted({k.levels for _, k in cases}), "steps": args.steps, "seed": args.seed,
                 "planner": asdict(config)}
-    frozen = frozen_labels(cases, episodes)
-    text = report(found, [(label, episodes[k]) for label, k in cases], title, settings, frozen,
-                  with_hinderer(cases, frozen))
+    text = report(found, [(label, episodes[k]) for label, k in cases], title, settings,
+                  freeze_runs(cases, episodes))
     if args.against is not None:
         text += ("\n## Against " + str(args.against) + "\n\nThe same robots, verdict by verdict:\n\n"
                  + paired_comparison(found, read_verdicts(args.against)))

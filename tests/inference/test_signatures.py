@@ -135,29 +135,44 @@ def test_a_cooperator_in_a_tiny_world_shows_its_signature():
 
 
 def test_the_report_names_the_cases_that_froze():
-    from socialmdp.inference.signatures_cli import frozen_labels, report
+    from socialmdp.inference.signatures_cli import freeze_runs, frozen_labels, report
 
     waiting = RunKey(LAYOUT, AgentType(YELLOW_GOAL, S.COOPERATION), AgentType(RED_GOAL), (2, 2))
     moving = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
     episodes = {waiting: episode([(NOOP, NOOP)] * 6, yellow=S.COOPERATION),
                 moving: episode([(RIGHT, NOOP), (NOOP, LEFT)] * 3)}
-    frozen = frozen_labels([("w", waiting), ("m", moving)], episodes)
-    assert frozen == ["w"]
-    text = report([], [("w", episodes[waiting]), ("m", episodes[moving])], "t", {}, frozen)
-    assert "Episodes with a freeze" in text and "1 of 2 (w)" in text
+    cases = [("w", waiting), ("m", moving)]
+    assert frozen_labels(cases, episodes) == ["w"]
+    text = report([], [("w", episodes[waiting]), ("m", episodes[moving])], "t", {},
+                  freeze_runs(cases, episodes))
+    assert "Episodes with a freeze" in text and "1 of 2 (w)." in text
+    assert "Episodes with blocking" in text and "counted apart): 0 of 2." in text
     assert "share one trajectory" not in text
 
 
-def test_the_report_says_how_many_frozen_cases_hold_a_robot_that_may_hinder():
-    from socialmdp.inference.signatures_cli import report, with_hinderer
+def test_a_wait_for_a_hinderer_is_reported_as_blocking_and_a_loop_as_a_cycle():
+    from socialmdp.inference.signatures_cli import freeze_runs, frozen_labels, labels_with, report
 
-    cases = [(f"{i}", RunKey(LAYOUT, AgentType(YELLOW_GOAL, ys), AgentType(RED_GOAL, rs), (2, 2)))
-             for i, (ys, rs) in enumerate([(S.COOPERATION, S.NONE), (S.NONE, S.CONFLICT),
-                                           (S.COERCION, S.EXCHANGE), (S.COMPETITION, S.NONE)])]
-    assert with_hinderer(cases, ["0", "1", "2"]) == ["1", "2"]
-    moving = episode([(RIGHT, NOOP), (NOOP, LEFT)] * 3)
-    text = report([], [("0", moving), ("1", moving)], "t", {}, ["0", "1"], ["1"])
-    assert "2 of 2 (0, 1); 1 of them hold a conflicter, competitor or coercer" in text
+    # Both robots wait six steps (yellow's axe cannot reach the tree: only red's goal is open). Yellow a
+    # conflicter: red's wait is blocking; yellow a cooperator: a freeze; a competitor: blocking again.
+    waits = [(NOOP, NOOP)] * 6
+    keys = {label: RunKey(LAYOUT, AgentType(YELLOW_GOAL, ys), AgentType(RED_GOAL, rs), (2, 2))
+            for label, ys, rs in (("c", S.CONFLICT, S.NONE), ("k", S.COOPERATION, S.NONE),
+                                  ("b", S.COMPETITION, S.COERCION))}
+    episodes = {key: episode(waits, key.yellow.social, key.red.social) for key in keys.values()}
+    # yellow walks round a square (left of the log, no push) twice: a loop of four joint states, red's
+    # goal undone all the while
+    square = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
+    episodes[square] = episode([(DOWN, NOOP), (LEFT, NOOP), (UP, NOOP), (RIGHT, NOOP)] * 2)
+    cases = [*keys.items(), ("s", square)]
+    runs = freeze_runs(cases, episodes)
+    assert [(f.robot, f.category) for f in runs["c"]] == [(1, "blocking")]
+    assert [(f.robot, f.kind, f.period) for f in runs["s"]] == [(1, "cycle", 4)]
+    assert frozen_labels(cases, episodes) == ["k", "s"]
+    assert labels_with(runs, "blocking") == ["c", "b"] and labels_with(runs, kind="cycle") == ["s"]
+    text = report([], [(label, episodes[key]) for label, key in cases], "t", {}, runs)
+    assert "2 of 4 (k, s); 1 of them go round a loop (s)." in text
+    assert "counted apart): 2 of 4 (c, b)." in text
 
 
 def test_the_report_names_the_cases_that_share_a_trajectory():
