@@ -78,8 +78,9 @@ def test_the_exact_solver_has_no_regret_of_itself_and_the_fast_planner_some_but_
     pairs = [(AgentType(goals[0], SocialGoal.COOPERATION), AgentType(goals[1]))]
     config = PlannerConfig(noop_margin=0.0)
     exact = exact_planner(TINY, config)
+    exact_config = replace(config, solver="exact")
     same = compare_decisions(TINY, pairs, (2, 1), 3, config, exact=exact,
-                             make_planner=lambda cells: NestedPlanner(TINY, cells, replace(config, solver="exact")))
+                             make_planner=lambda cells: NestedPlanner(TINY, cells, exact_config))
     assert len(same) == 6 and all(d.regret <= 1e-6 for d in same)
     assert regret_of(same).zero == 1.0 and regret_of(same).mean < 1e-6
     fast = compare_decisions(TINY, pairs, (2, 1), 3, PlannerConfig(horizon=2), exact=exact)
