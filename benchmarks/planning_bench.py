@@ -1,4 +1,4 @@
-"""Planner benchmarks: seconds per decision by level, fast/exact agreement, freezes, the 72 scenarios.
+"""Planner benchmarks: seconds per decision by level, fast/exact agreement and regret, freezes, the 72.
 
 Every function takes the planner settings to measure, so a baseline and a candidate are measured
 side by side in one run (``--compare``). ``python -m benchmarks.planning_bench --part NAME``.
@@ -26,8 +26,9 @@ from socialmdp.env.episode import run_episode
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
-from socialmdp.planning.agreement import agreement, exact_planner
+from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.planning.regret import decision_row, regret_of
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, default_goals
 from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
@@ -79,17 +80,17 @@ def agreement_pairs(goal_y, goal_r) -> tuple[list[tuple[AgentType, AgentType]], 
     return pairs, levels
 
 
-def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
-                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
-                   pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
-    """Share of decisions where the fast action is exact-optimal, per world, pairing and planner.
+def compared_rows(configs: dict[str, PlannerConfig], steps: int = 5,
+                  worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
+                  pairings: tuple[str, ...] = ("same", "opposed")):
+    """The fast decisions of the agreement episodes with the exact Q of each (`compare_decisions`), per
+    world, pairing and planner: yields ``(world, pairing, planner, layout, decisions per episode, seconds)``.
 
     Pairings (each world has one object): ``same`` gives both robots the same goal (as scenarios
     37-72 do), ``opposed`` sends the object to different landmarks (a tug of war). Each pairing
     runs `agreement_pairs`: 11 episodes of ``steps`` steps, both robots' decisions compared.
     ``log``, if given, is called with a line per episode (progress of a long run).
     """
-    rows = []
     for name in worlds:
         layout = builtin_layout(name)
         goals = default_goals(layout)
@@ -98,21 +99,56 @@ def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
             if pairing not in pairings:
                 continue
             pairs, levels = agreement_pairs(goals[0], red_goal)
-            parts: dict[str, list] = {label: [] for label in configs}
+            parts: dict[str, list[list[Decision]]] = {label: [] for label in configs}
             seconds = dict.fromkeys(configs, 0.0)
             for pair, lv in zip(pairs, levels):
                 for label, config in configs.items():          # interleaved: partial runs stay paired
                     t0 = time.perf_counter()
-                    parts[label].append(agreement(layout, [pair], lv, steps, config, exact=exact))
+                    parts[label].append(compare_decisions(layout, [pair], lv, steps, config, exact=exact))
                     seconds[label] += time.perf_counter() - t0
                     if log is not None:
                         last = parts[label][-1]
-                        misses = [(m.t, m.robot, m.fast_action, m.exact_q) for m in last.mismatches]
+                        misses = [(d.t, d.robot, d.fast_action, round(d.regret, 4)) for d in last
+                                  if not d.optimal]
                         log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
-                            f"{last.matches}/{last.decisions} mismatches {misses}")
+                            f"{sum(d.optimal for d in last)}/{len(last)} regrets {misses}")
             for label in configs:
-                rows.append({"world": name, "pairing": pairing, "planner": label,
-                             **_agreement_summary(parts[label]), "seconds": seconds[label]})
+                yield name, pairing, label, layout, parts[label], seconds[label]
+
+
+def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
+                   worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
+                   pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
+    """Share of decisions where the fast action is exact-optimal, per world, pairing and planner, on the
+    episodes of `compared_rows`."""
+    compared = compared_rows(configs, steps, worlds, log, pairings)
+    return [{"world": name, "pairing": pairing, "planner": label,
+             **_agreement_summary([agreement_of(d) for d in parts]), "seconds": seconds}
+            for name, pairing, label, _, parts, seconds in compared]
+
+
+def regret_rows(configs: dict[str, PlannerConfig], steps: int = 5,
+                worlds: tuple[str, ...] = AGREEMENT_WORLDS, log=None,
+                pairings: tuple[str, ...] = ("same", "opposed"), worst: int = 3) -> list[dict[str, Any]]:
+    """The exact solver's regret of the fast decisions (`socialmdp.planning.regret`), in moves, per world,
+    pairing and planner, on the episodes of `compared_rows`, agreement beside it.
+
+    Each row: ``decisions``, ``agreement`` (= the share of zero regret), ``mean_regret``, ``below_1_move``
+    (the share of decisions with regret < 1 move), ``costly`` (decisions with regret >= 1 move),
+    ``max_regret``, ``costly_by_social`` (of the deciding robot's social goal), ``seconds``, and ``worst``:
+    the ``worst`` costliest decisions (`regret.decision_row`: episode, step, robot, state, actions, values).
+    """
+    rows = []
+    for name, pairing, label, layout, parts, seconds in compared_rows(configs, steps, worlds, log, pairings):
+        decisions = [d for part in parts for d in part]
+        move_cost = configs[label].params.move_cost
+        result = regret_of(decisions, move_cost, worst)
+        rows.append({"world": name, "pairing": pairing, "planner": label, "decisions": result.decisions,
+                     "agreement": result.zero, "mean_regret": result.mean, "below_1_move": result.below_one,
+                     "costly": sum(k for k, _ in result.by_social.values()), "max_regret": result.max,
+                     "costly_by_social": {k: f"{a}/{b}" for k, (a, b) in result.by_social.items()},
+                     "seconds": seconds,
+                     "worst": [decision_row(layout, result, d) for d in result.worst]})
     return rows
 
 
@@ -358,10 +394,10 @@ def candidate(name: str) -> PlannerConfig:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "freezes", "trajectories"),
+    parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "trajectories"),
                         default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
-    parser.add_argument("--steps", type=int, default=5, help="agreement episode length")
+    parser.add_argument("--steps", type=int, default=5, help="agreement and regret episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
     parser.add_argument("--pairings", default="same,opposed")
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
@@ -385,6 +421,9 @@ def main(argv: list[str] | None = None) -> int:
         rows = agreement_rows(configs, args.steps, tuple(args.worlds.split(",")),
                               log=lambda line: print(line, flush=True),
                               pairings=tuple(args.pairings.split(",")))
+    elif args.part == "regret":
+        rows = regret_rows(configs, args.steps, tuple(args.worlds.split(",")),
+                           log=lambda line: print(line, flush=True), pairings=tuple(args.pairings.split(",")))
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")

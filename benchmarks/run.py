@@ -43,8 +43,9 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-def table(rows: list[dict[str, Any]]) -> str:
-    """Markdown: one table per run of rows with the same fields; a lone wide row as field | value."""
+def table(rows: list[dict[str, Any]], lone_as_fields: bool = True) -> str:
+    """Markdown: one table per run of rows with the same fields; a lone wide row as field | value (unless
+    ``lone_as_fields`` is False: a list whose length varies keeps one shape)."""
     if not rows:
         return "(no rows)\n"
     groups: list[list[dict[str, Any]]] = []
@@ -56,7 +57,7 @@ def table(rows: list[dict[str, Any]]) -> str:
     out = []
     for group in groups:
         keys = list(group[0])
-        if len(group) == 1 and len(keys) > 8:
+        if lone_as_fields and len(group) == 1 and len(keys) > 8:
             lines = ["| field | value |", "|---|---|"] + [f"| {k} | {_fmt(v)} |" for k, v in group[0].items()]
         else:
             lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
@@ -128,18 +129,35 @@ def decisions_section() -> str:
         table(rows)])
 
 
-def agreement_section() -> str:
+def regret_section() -> str:
     from benchmarks import planning_bench as pb
 
+    rows = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
+    summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
+    worst = [{"world": r["world"], "pairing": r["pairing"], "planner": r["planner"], **w}
+             for r in rows for w in r.get("worst", [])]
     return "\n".join([
-        "## Planning: fast against exact solver\n",
-        "Share of decisions (both robots, every step) where the fast planner's action is optimal for "
-        "the exact joint solver from the same belief (`planning/agreement.py`). Per world and pairing, 11 "
-        "episodes of 5 steps: yellow with each of the six social goals at level 2 against a neutral red "
-        "at level 1, then red with each of the five social goals at level 2 against a neutral yellow at "
-        f"level 1. {PLANNERS}. Target >= 95% on each row."
-        f"{rows_note('AGREEMENT_ROWS', 'planning_bench --part agreement --worlds W --json F')}\n",
-        table(measured_rows("AGREEMENT_ROWS", lambda: pb.agreement_rows(_planners(), steps=5)))])
+        "## Planning: fast against exact solver, regret and agreement\n",
+        "At every decision of fast-planner episodes (both robots, every step), the exact joint solver's "
+        "values from the same belief at the same state (`planning/agreement.py`, `planning/regret.py`): "
+        "the regret of the fast action, Q*(best) - Q*(chosen), in units of one move's cost "
+        "(`RewardParams.move_cost`, 1), and agreement, the share of decisions whose fast action is "
+        "exact-optimal (within 1e-6), which is the share of zero regret. Per world and pairing, 11 episodes "
+        "of 5 steps: yellow with each of the six social goals at level 2 against a neutral red at level 1, "
+        "then red with each of the five social goals at level 2 against a neutral yellow at level 1. "
+        "below_1_move: the share of decisions with regret < 1 move; costly: how many have regret >= 1 "
+        "move (costly_by_social: of those decided by a robot of each social goal). "
+        f"{PLANNERS}. Targets (issue 28): on every row >= 99% of decisions below 1 move and mean regret "
+        "<= 0.05 moves; moonshot: zero regret on 99% of decisions. An 11 x 11 world with one object is "
+        "not measured: its exact solve has 121 x 120 x 119 = 1.7e6 joint states, the successors and "
+        "rewards [M, 5, 5] take 345 MB each, and every policy evaluation of every nested model and "
+        "hypothesis is a sparse direct solve of a 1.7e6-square system with up to 25 entries a row: "
+        "beyond a shared 2-core machine (small5 has 13,800 joint states, corridor6 32,736)."
+        f"{rows_note('REGRET_ROWS', 'planning_bench --part regret --worlds W --json F')}\n",
+        table(summary),
+        "The costliest decisions of each row (at most three with regret > 0; `pair` is the episode in the "
+        "order above, `t` the step, `state` each entity's row,col, `exact_q` the exact Q of each action):\n",
+        table(worst, lone_as_fields=False) if worst else "(no decision with regret)\n"])
 
 
 def scenarios_section() -> str:
@@ -223,7 +241,7 @@ def module_section(title: str, module: str, intro: str = "") -> Callable[[], str
 
 SECTIONS: dict[str, Callable[[], str]] = {
     "decisions": decisions_section,
-    "agreement": agreement_section,
+    "regret": regret_section,
     "scenarios": scenarios_section,
     "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
                              "benchmarks.render_bench"),

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from benchmarks.run import measured_rows, table
 
 
@@ -130,3 +132,40 @@ def test_freeze_rows_count_blocking_apart_and_cycles_among_the_freezes():
     assert (row["frozen_episodes"], row["frozen_steps"], row["cycle_episodes"], row["blocking_episodes"]) \
         == (2, 18, 1, 1)
     assert row["examples"] == "a, b"
+
+
+def test_the_regret_section_lists_the_rows_and_their_worst_decisions_apart(tmp_path, monkeypatch):
+    from benchmarks.run import SECTIONS, regret_section
+
+    assert "regret" in SECTIONS and "agreement" not in SECTIONS      # regret carries agreement beside it
+    worst = {"pair": 3, "t": 2, "robot": "red", "social": "conflict", "state": "yellow 2,0  red 2,4  axe 2,2",
+             "fast": "noop", "exact_best": "left", "regret_moves": 1.5, "exact_q": "noop 1.000 left 2.500"}
+    rows = [{"world": "small5", "pairing": "same", "planner": "default", "decisions": 110, "agreement": 0.9,
+             "mean_regret": 0.02, "below_1_move": 0.99, "costly": 1, "max_regret": 1.5, "seconds": 9.0,
+             "worst": [worst]},
+            {"world": "corridor6", "pairing": "same", "planner": "default", "decisions": 110,
+             "agreement": 1.0, "mean_regret": 0.0, "below_1_move": 1.0, "costly": 0, "max_regret": 0.0,
+             "seconds": 9.0, "worst": []}]
+    part = tmp_path / "regret.json"
+    part.write_text(json.dumps(rows))
+    monkeypatch.setenv("REGRET_ROWS", str(part))
+    text = regret_section()
+    assert "| world | pairing | planner | decisions | agreement | mean_regret |" in text
+    assert "| small5 | same | default | 110 | 0.9 | 0.02 | 0.99 | 1 | 1.5 | 9 |" in text
+    worst_table = text[text.index("The costliest decisions"):]
+    assert "| small5 | same | default | 3 | 2 | red | conflict | yellow 2,0  red 2,4  axe 2,2 | noop | " \
+        "left | 1.5 |" in worst_table
+    assert "corridor6" not in worst_table and "regret.json" in text
+
+
+@pytest.mark.slow
+def test_regret_rows_of_two_steps_on_the_small_world():
+    """A minute of exact solves: tests/planning/test_regret.py covers the same on a tiny world."""
+    from benchmarks import planning_bench as pb
+
+    (row,) = pb.regret_rows({"default": pb.candidate("default")}, steps=2, worlds=("small5",),
+                            pairings=("opposed",), worst=2)
+    assert row["decisions"] == 44 and 0 <= row["mean_regret"] <= row["max_regret"]
+    assert row["costly"] == round((1 - row["below_1_move"]) * 44)
+    assert len(row["worst"]) <= 2 and all(w["regret_moves"] > 0 for w in row["worst"])
+    json.dumps(row)                                            # rows go to --json files as they are
