@@ -71,7 +71,8 @@ class Trajectory:
     None for the scenario's), ``hypotheses`` the types the robots' beliefs range over, ``freezes`` the
     runs of at least ``k`` (``freeze_k``, default `socialmdp.world.freezes.DEFAULT_K`) steps in which a
     robot with an open, reachable goal got nowhere (`socialmdp.world.freezes`; robot, first step, length,
-    kind).
+    kind: wait, pace or cycle; category: freeze, or blocking when the other robot holds conflict,
+    competition or coercion).
     """
 
     scenario: dict[str, Any]
