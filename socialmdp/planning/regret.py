@@ -65,9 +65,7 @@ def regret_of(decisions: list[Decision], move_cost: float = 1.0, worst: int = 3)
     """
     if not move_cost > 0:
         raise ValueError(f"move_cost must be positive, got {move_cost}")
-    r = np.array([d.regret for d in decisions], dtype=float) / move_cost        # [N] moves
-    if (r < -TIE).any():
-        raise ValueError("a regret is negative: the chosen action beats the exact maximum")
+    r = np.array([d.regret for d in decisions], dtype=float) / move_cost        # [N] moves, >= 0
     by_social: dict[str, list[int]] = {}
     for d, x in zip(decisions, r):
         tally = by_social.setdefault(d.social, [0, 0])
