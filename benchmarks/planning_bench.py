@@ -140,7 +140,7 @@ def regret_rows(configs: dict[str, PlannerConfig], steps: int = 5,
     """
     rows = []
     for name, pairing, label, layout, parts, seconds in compared_rows(configs, steps, worlds, log, pairings):
-        decisions = [d for part in parts for d in part]
+        decisions = [replace(d, pair=i) for i, part in enumerate(parts) for d in part]   # episode i
         move_cost = configs[label].params.move_cost
         result = regret_of(decisions, move_cost, worst)
         rows.append({"world": name, "pairing": pairing, "planner": label, "decisions": result.decisions,
