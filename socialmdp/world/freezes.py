@@ -1,4 +1,4 @@
-"""Freeze detection: a robot that could make progress on its goal but stands still while nothing moves.
+"""Freeze detection: a robot that could make progress on its goal but stands still, paces or circles.
 
 A robot is **frozen** over steps ``t .. t+k-1`` when, at each of them,
 
@@ -24,7 +24,8 @@ A freeze is **blocked** when, at its first step, the goal could not be completed
 standing where it stands (its cell a wall, condition 4 otherwise unchanged; undecided is not blocked):
 every way to the goal passes through the other robot, so the frozen robot can only wait for it to move.
 A standoff with a blocker (a competitor or conflicter holding the cell a push needs) is blocked; a robot
-that waits with a free way round is not, and that is the planner's freeze proper.
+that waits with a free way round is not. ``blocked`` is a fact of the geometry; whether the run counts as a
+freeze at all is its category, below.
 
 A robot is also frozen in a **cycle** (kind ``"cycle"``): the whole state (both robots and every
 object) goes round a loop of ``p`` joint states, 3 <= p <= 8, twice or more (``s_{u+p} = s_u`` for
@@ -32,7 +33,7 @@ object) goes round a loop of ``p`` joint states, 3 <= p <= 8, twice or more (``s
 states of the loop repeating with no shorter period (a loop of period 1 is a wait, of 2 a pace), and
 conditions 3 and 4 hold at every state of the loop. Every robot whose goal is undone around the loop is
 frozen in it, the one that moves and the one that stands (random layout 0-2, both neutral at levels 2/1:
-from step 10 the two robots circle a five-step loop beside the bucket, red's goal undone).
+from step 11 the two robots circle a five-step loop beside the bucket, red's goal undone).
 
 Each run is a **freeze** or **blocking** (`Freeze.category`): when the *other* robot holds conflict,
 competition or coercion (`HINDERING`), a robot that waits for it is the hinderer's standoff, the
