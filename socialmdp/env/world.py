@@ -5,9 +5,9 @@ Agents ``yellow`` and ``red``; actions ``Discrete(5)`` (no-op, up, down, left, r
 ``[yellow, red, *objects]`` (``MultiDiscrete([n_cells] * E)``); each robot's reward is its own level
 reward of Table I (Eq. 2, ``socialmdp.rewards.level_reward``) with the other robot's true type as the
 estimate, evaluated on the state reached: ``R_i = sum_k w_k r(g_k, s') + kappa_y c(a_y) + kappa_r c(a_r)``.
-Episodes are truncated after the scenario's step count (or ``Settings.steps``); they terminate when the work is
-over in a scenario that runs until done (the paper's 72: both goals met, or what is left beyond reach), and a MuJoCo world also when
-the simulation diverges. Subclasses implement `_start` and `_transition`.
+Episodes are truncated after the scenario's step count (or ``Settings.steps``); they terminate when the
+work is over in a scenario that runs until done (the paper's 72: both goals met, or what is left beyond
+reach), and a MuJoCo world also when the simulation diverges. Subclasses implement `_start` and `_transition`.
 """
 
 from __future__ import annotations

@@ -246,8 +246,9 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
     """The two robots of a scenario, with seeds derived from one seed.
 
     ``goals`` and ``socials`` restrict the hypotheses each robot entertains about the other
-    (default: `goal_space` of the robots' goals: the paper's landmark goals, every social goal). ``config.known_types`` instead tells each
-    robot the other's true type (its belief ranges over that one type).
+    (default: `goal_space` of the robots' goals, the paper's landmark goals; every social goal).
+    ``config.known_types`` instead tells each robot the other's true type (its belief ranges over that one
+    type).
     """
     goals = goal_space(layout, (yellow.goal, red.goal)) if goals is None else goals
     for t in (yellow, red):

@@ -145,8 +145,8 @@ def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
     out = []
     for row in csv.DictReader((PAPER_DATA / "scenarios_72.csv").read_text().splitlines()):
         n = int(row["scenario"])
-        yellow = AgentType(PhysicalGoal.of_landmark(row["yellow_landmark"]), SocialGoal.parse(row["yellow_social"]))
-        red = AgentType(PhysicalGoal.of_landmark(row["red_landmark"]), SocialGoal.parse(row["red_social"]))
+        yellow, red = (AgentType(PhysicalGoal.of_landmark(row[f"{who}_landmark"]),
+                                 SocialGoal.parse(row[f"{who}_social"])) for who in ("yellow", "red"))
         if layout is None:
             stem = Path(row["arrangement"]).stem
             here = arrangement(stem)

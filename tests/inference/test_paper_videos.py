@@ -30,7 +30,8 @@ def test_the_paper_held_against_itself_agrees_and_its_cooperator_pushes_the_othe
     same = compare_run("S1level2", layout, paper)
     assert same.same_outcome and same.same_labour and same.steps == same.paper_steps == 52
     # S1: red cooperates with a neutral yellow at the tree; every object ends beside its landmark
-    assert outcome(layout, paper) == {"axe": "construction_site", "log": "construction_site", "bucket": "tree"}
+    delivered = {"axe": "construction_site", "log": "construction_site", "bucket": "tree"}
+    assert outcome(layout, paper) == delivered
     assert "bucket" in labour(paper)["red"]
 
 
