@@ -17,6 +17,7 @@ import numpy as np
 from socialmdp.world.grid import (
     N_ACTIONS,
     UNREACHABLE,
+    distance_matrix,
     distance_to_adjacent,
     neighbour_table,
 )
@@ -86,16 +87,27 @@ def object_reach(layout: Layout, robot: int, obj: int) -> np.ndarray:
 
 
 def arrival_cells(layout: Layout, target: int) -> np.ndarray:
-    """Int array of the cells where something has arrived at ``target`` (a landmark's cell): the free
-    cells beside it, since a landmark itself is never entered."""
+    """Int array of the cells where something has arrived at ``target``: the cell itself when it can be
+    entered, else (a landmark's cell, never entered) the free cells beside it."""
+    if not layout.blocked_mask[target]:
+        return np.array([target], dtype=np.int64)
     return np.array(layout.beside(target), dtype=np.int64)
+
+
+@lru_cache(maxsize=64)
+def arrival_distance(layout: Layout) -> np.ndarray:
+    """Int array ``[n_cells, n_cells]``: ``[x, target]`` the geodesic way from ``x`` to where it has arrived
+    at ``target`` (`arrival_cells`): onto a free target, beside a blocked one."""
+    out = np.where(layout.blocked_mask[None, :], distance_to_adjacent(layout), distance_matrix(layout))
+    out.setflags(write=False)
+    return out
 
 
 def reaches_alone(layout: Layout, robot: int, obj: int | None, target: int) -> bool:
     """Can a lone robot at ``robot`` bring the object at cell ``obj`` beside ``target`` (``obj=None``: walk
     there), the other objects absent?"""
     if obj is None:
-        return bool(distance_to_adjacent(layout)[robot, target] < UNREACHABLE)
+        return bool(arrival_distance(layout)[robot, target] < UNREACHABLE)
     return bool(object_reach(layout, robot, obj)[arrival_cells(layout, target)].any())
 
 
@@ -123,7 +135,7 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
         True or False when settled; None when the search passed ``budget`` states undecided.
     """
     moving = None if obj is None else objects[obj]
-    if (robot if obj is None else moving) in layout.beside(target):
+    if (robot if obj is None else moving) in arrival_cells(layout, target):
         return True
     if not reaches_alone(layout, robot, moving, target):
         return False
@@ -138,12 +150,13 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
     """`lone_reach`'s best-first search once the cheap checks leave the question open."""
     nb = neighbour_table(layout)
     adjacent = distance_to_adjacent(layout)
-    arrived = set(layout.beside(target))
+    way = arrival_distance(layout)[:, target]
+    arrived = {int(c) for c in arrival_cells(layout, target)}
 
     def h(state: tuple[int, ...]) -> int:
         if obj is None:
-            return int(adjacent[state[0], target])
-        return int(adjacent[state[1 + obj], target] + adjacent[state[0], state[1 + obj]])
+            return int(way[state[0]])
+        return int(way[state[1 + obj]] + adjacent[state[0], state[1 + obj]])
 
     start = (robot, *objects)
     seen = {start}
@@ -178,7 +191,7 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
 @lru_cache(maxsize=256)
 def delivery_steps(layout: Layout, target: int) -> np.ndarray:
     """Int array ``[n_cells, n_cells]`` (robot, object): the fewest steps in which a lone robot brings the
-    object beside ``target`` (a landmark's cell) and stands beside the object, moves and pushes alike;
+    object to ``target`` (`arrival_cells`: beside a landmark) and stands beside it, moves and pushes alike;
     `UNREACHABLE` where it never can
     (an object in a corner, say).
 

@@ -17,7 +17,6 @@ from socialmdp.world.freezes import (
     paced_steps,
 )
 from socialmdp.world.grid import DOWN, LEFT, NOOP, RIGHT, UP
-from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
 WORLD = parse_layout("""
@@ -93,8 +92,8 @@ C....
 
 
 def test_a_delivered_object_is_a_met_goal_for_its_owners_wherever_they_stand():
-    # Both robots want the axe on the tree; it is there, red beside it, yellow three cells off. The
-    # agent-centric d of yellow is still 3 (it would earn more beside the axe), but the goal is met.
+    # Both robots want the axe at the tree; it stands beside it, red next to it, yellow three cells off.
+    # The agent-centric d of yellow is still 3 (it would earn more beside the axe), but the goal is met.
     done = parse_layout("""
 T....
 ..A..
@@ -102,7 +101,7 @@ T....
 C....
 """)
     y, r, axe = done.initial_cells()
-    cells = (y, done.cell(1, 0), done.landmark_cell("tree"))
+    cells = (y, done.cell(1, 1), done.cell(0, 1))
     assert goal_met(done, AXE_TREE, y, cells)
     assert not goal_met(done, AXE_TREE, y, done.initial_cells())
     states = np.array([cells] * 7)
@@ -245,14 +244,13 @@ def test_a_wait_a_step_and_back_repeated_is_a_loop_of_three():
     assert {(f.robot, f.kind, f.period) for f in found} == {(0, "cycle", 3), (1, "cycle", 3)}
 
 
-def test_random_layout_0_2s_five_step_cycle_is_found():
-    # The states of random layout 0-2 (seed 0), both neutral at levels 2/1, steps 10-29 of the default
-    # planner: red has pushed yellow's bucket onto the tree (yellow's goal met) and from step 11 the two
-    # circle a loop of five joint states beside it; red's log still has to go onto the tree.
-    layout = random_layout(0, 2)
-    robots = [(39, 47), (29, 48), (28, 48), (28, 47), (29, 37), (29, 47)] + [
-        (29, 48), (28, 48), (28, 47), (29, 37), (29, 47)] * 3
-    states = np.array([(y, r, 16, 34, 38) for y, r in robots])
-    goals = (PhysicalGoal("tree", "bucket"), PhysicalGoal("tree", "log"))
-    assert goal_met(layout, goals[0], 29, tuple(states[1]))
-    assert cycles(layout, states, goals) == [(1, 1, 19, 5)]          # steps 1-19, as steps 11-29 there
+def test_a_five_step_loop_is_a_cycle_of_both_robots_with_work_undone():
+    # Yellow goes round a square and waits a step, over and over (the shape of the five-step cycle the
+    # default planner once circled on random layout 0-2); red stands. Both goals stay undone, so both
+    # robots are frozen in the loop, the one that stands too.
+    loop = [(UP, NOOP), (LEFT, NOOP), (DOWN, NOOP), (RIGHT, NOOP), (NOOP, NOOP)]
+    states, actions = rollout(loop * 3)
+    assert (states[5] == states[0]).all() and (states[10] == states[0]).all()
+    found = find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE))
+    assert {(f.robot, f.kind, f.period) for f in found} == {(0, "cycle", 5), (1, "cycle", 5)}
+

@@ -43,7 +43,7 @@ def test_the_search_says_when_its_budget_leaves_the_question_open():
 
 
 def test_delivery_steps_count_every_move_and_push():
-    from socialmdp.world.grid import UNREACHABLE, distance_matrix, distance_to_adjacent
+    from socialmdp.world.grid import UNREACHABLE, distance_to_adjacent
     from socialmdp.world.pushing import delivery_steps
 
     layout = parse_layout("""
@@ -56,14 +56,15 @@ C....R
     tree = layout.landmark_cell("tree")
     steps = delivery_steps(layout, tree)
     y, axe = layout.agent_cells[0], layout.object_cells[0]
-    # 2 steps to stand right of the axe, 2 pushes left, 2 steps round below it, 2 pushes up
-    assert steps[y, axe] == 8
-    # never below the free estimate (steps to its side plus its floor distance), equal on a straight run
-    free = distance_to_adjacent(layout) + distance_matrix(layout)[None, :, tree]
+    # 2 steps to stand right of the axe, 2 pushes left, 2 steps round below it, 1 push up: beside the
+    # tree, which is never entered
+    assert steps[y, axe] == 7
+    # never below the free estimate (steps to its side plus its way beside the tree), equal on a straight run
+    free = distance_to_adjacent(layout) + distance_to_adjacent(layout)[None, :, tree]
     ok = steps < UNREACHABLE
     assert (steps[ok] >= free[ok]).all()
     on_row = layout.cell(0, 3)
-    assert steps[layout.cell(0, 4), on_row] == free[layout.cell(0, 4), on_row] == 3
-    # delivered with the robot beside it: 0; a corner object never leaves its corner
-    assert steps[layout.cell(1, 0), tree] == 0
+    assert steps[layout.cell(0, 4), on_row] == free[layout.cell(0, 4), on_row] == 2
+    # delivered (beside the tree) with the robot beside it: 0; a corner object never leaves its corner
+    assert steps[layout.cell(0, 2), layout.cell(0, 1)] == 0
     assert steps[layout.cell(1, 5), layout.cell(0, 5)] == UNREACHABLE

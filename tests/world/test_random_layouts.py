@@ -35,24 +35,27 @@ def test_every_goal_is_reachable_by_each_robot(family):
 
 def test_an_unreachable_goal_is_detected():
     open_map = parse_layout("""
-..T.
-..A.
-C...
-Y..R
+..T..
+.....
+..A..
+C....
+Y...R
 """)
     assert every_goal_reachable(open_map)
     walled = parse_layout("""
-.#T.
-.#..
-.#A.
-Y#CR
+.#T..
+.#...
+.#A..
+.#...
+Y#C.R
 """)
     assert not every_goal_reachable(walled)       # yellow is cut off from everything
     corner = parse_layout("""
-L.T.
-.A..
-C...
-Y..R
+L.T..
+.....
+..A..
+C....
+Y...R
 """)
     assert not every_goal_reachable(corner)       # the log, in a corner, cannot leave it
 

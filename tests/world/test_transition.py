@@ -41,8 +41,10 @@ def test_off_grid_and_wall_moves_fail():
 def test_push_into_wall_object_or_robot_fails():
     s = cells((1, 0), (1, 2), (1, 1))                         # red right behind the axe
     assert step(L, s, (RIGHT, NOOP)) == s
-    s = cells((2, 2), (0, 0), (3, 2))                          # free cell beyond: the push goes through
-    assert step(L, s, (DOWN, NOOP)) == cells((3, 2), (0, 0), (4, 2))
+    s = cells((2, 1), (0, 0), (3, 1))                          # free cell beyond: the push goes through
+    assert step(L, s, (DOWN, NOOP)) == cells((3, 1), (0, 0), (4, 1))
+    s = cells((2, 2), (0, 0), (3, 2))
+    assert step(L, s, (DOWN, NOOP)) == s                       # beyond is the tree, never entered
     s = cells((3, 1), (0, 0), (3, 2))
     assert step(L, s, (RIGHT, NOOP)) == s                      # beyond (3, 3) is a wall
 
