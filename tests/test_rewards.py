@@ -110,10 +110,10 @@ def test_delta_none_is_the_layouts_height_plus_width():
     assert RewardParams(delta=None).delta_for(layout) == 9.0 and RewardParams().delta_for(layout) == 5.0
     cells = np.array([layout.initial_cells()])
     goal = PhysicalGoal("tree", "axe")
-    d = 1 + 3                       # yellow one step from standing next to the axe; the axe 3 from the tree
+    d = 2                           # the axe's way to a cell beside the tree (the default, object-centric d)
     assert physical_reward(layout, goal, 0, cells, RewardParams(delta=None))[0] == \
         pytest.approx(1.25 * (1 - d / 9))
-    assert physical_reward(layout, goal, 0, cells, RewardParams(delta=4))[0] == 0.0
+    assert physical_reward(layout, goal, 0, cells, RewardParams(delta=2))[0] == 0.0
     with pytest.raises(ValueError, match="delta must be positive"):
         RewardParams(delta=0)
 
@@ -146,32 +146,37 @@ def test_social_weight_scales_the_social_term_and_every_nested_estimate():
         RewardParams(social_weight=-1.0)
 
 
-def test_physical_reward_is_agent_centric():
+def test_physical_reward_agent_centric_counts_the_walk_and_object_centric_does_not():
     layout = parse_layout("Y.A...T\n.......\n....R..")
     goal = PhysicalGoal("tree", "axe")
+    agent = RewardParams(distance="agent")
     state = np.array([layout.initial_cells()])
-    # yellow: 1 step to stand next to the axe + 4 from axe to tree = 5 -> 0; red: 2 + 4 = 6 -> 0
-    assert physical_reward(layout, goal, 0, state)[0] == 0.0
+    # yellow: 1 step to stand next to the axe + 3 from the axe to beside the tree = 4 -> 0.25; red: 3 + 3
+    assert physical_reward(layout, goal, 0, state, agent)[0] == pytest.approx(0.25)
+    assert physical_reward(layout, goal, 1, state, agent)[0] == 0.0
     near = np.array([[layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
-    # yellow next to the axe (d_adj 0) with the axe 2 from the tree: 1.25 * (1 - 2/5) = 0.75
-    assert physical_reward(layout, goal, 0, near)[0] == pytest.approx(0.75)
-    # red is 1 step from standing next to it: d = 3 -> 0.5; the nearer robot gets more
-    assert physical_reward(layout, goal, 1, near)[0] == pytest.approx(0.5)
+    # yellow next to the axe (d_adj 0) with the axe 1 from beside the tree: 1.25 * (1 - 1/5) = 1.0
+    assert physical_reward(layout, goal, 0, near, agent)[0] == pytest.approx(1.0)
+    # red is 1 step from standing next to it: d = 2 -> 0.75; the nearer robot gets more
+    assert physical_reward(layout, goal, 1, near, agent)[0] == pytest.approx(0.75)
+    # the object's own way (the default): the same for both robots, wherever they stand
+    assert physical_reward(layout, goal, 0, near)[0] == physical_reward(layout, goal, 1, near)[0] == \
+        pytest.approx(1.0)
 
 
 def test_a_delivered_object_pays_its_owner_wherever_it_stands_only_under_anywhere():
     layout = parse_layout("Y.A...T\n.......\n....R..")
     goal = PhysicalGoal("tree", "axe")
-    tree = layout.landmark_cell("tree")
-    # the axe on the tree, yellow at the far end of the row: 5 steps from standing beside it
-    far = np.array([[layout.cell(0, 0), layout.cell(2, 4), tree]])
-    assert physical_reward(layout, goal, 0, far)[0] == 0.0
-    anywhere = RewardParams(delivered="anywhere")
+    # the axe delivered beside the tree, yellow in the far corner: 6 steps from standing beside it
+    far = np.array([[layout.cell(2, 0), layout.cell(2, 4), layout.cell(0, 5)]])
+    agent = RewardParams(distance="agent")
+    assert physical_reward(layout, goal, 0, far, agent)[0] == 0.0
+    anywhere = RewardParams(delivered="anywhere", distance="agent")
     assert physical_reward(layout, goal, 0, far, anywhere)[0] == pytest.approx(1.25)
     assert physical_reward(layout, goal, 1, far, anywhere)[0] == pytest.approx(1.25)
     # short of the landmark nothing changes: the agent-centric d, rivals and all
     near = np.array([[layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
-    assert physical_reward(layout, goal, 1, near, anywhere)[0] == pytest.approx(0.5)
+    assert physical_reward(layout, goal, 1, near, anywhere)[0] == pytest.approx(0.75)
     with pytest.raises(ValueError, match="'somewhere'"):
         RewardParams(delivered="somewhere")
 
@@ -179,16 +184,17 @@ def test_a_delivered_object_pays_its_owner_wherever_it_stands_only_under_anywher
 def test_pushed_distance_counts_the_walk_round_and_sees_dead_corners():
     layout = parse_layout("T......\n.......\n...A..Y\n.......\nC....R.")
     goal = PhysicalGoal("tree", "axe")
+    free = RewardParams(distance="agent")
     pushed = RewardParams(object_distance="pushed")
     from socialmdp.rewards import reward_distance
     start = np.array([layout.initial_cells()])
-    # free: yellow 2 steps to stand right of the axe, the axe 5 from the tree (2 up, 3 left) = 7; pushed:
-    # 2 + 3 pushes left, then round below it (2 steps) and 2 pushes up = 9
-    assert reward_distance(layout, goal, 0, start)[0] == 7
-    assert reward_distance(layout, goal, 0, start, pushed)[0] == 9
+    # free: yellow 2 steps to stand right of the axe, the axe 4 from beside the tree = 6; pushed: 2 + 3
+    # pushes left, then round below it (2 steps) and 1 push up, beside the tree = 8
+    assert reward_distance(layout, goal, 0, start, free)[0] == 6
+    assert reward_distance(layout, goal, 0, start, pushed)[0] == 8
     # the axe in the top-right corner can never leave it: no finite pushed distance, so r = 0 there
     corner = np.array([[layout.cell(1, 5), layout.cell(4, 5), layout.cell(0, 6)]])
-    assert reward_distance(layout, goal, 0, corner)[0] == 1 + 6
+    assert reward_distance(layout, goal, 0, corner, free)[0] == 1 + 5
     assert reward_distance(layout, goal, 0, corner, pushed)[0] >= 10_000
     assert physical_reward(layout, goal, 0, corner, pushed)[0] == 0.0
     with pytest.raises(ValueError, match="'manhattan'"):

@@ -23,7 +23,8 @@ def test_72_in_the_papers_order():
     s35 = paper_scenario(35)
     assert s35.yellow.social is s35.red.social is SocialGoal.EXCHANGE
     assert s35.levels == (2, 2)
-    assert s35.yellow.goal.obj == "axe" and s35.red.goal.obj == "log"
+    assert s35.yellow.goal.label == "tree" and s35.red.goal.label == "construction_site"
+    assert s35.red.goal.objects == ("axe", "log")
 
 
 def test_levels_are_selectable_and_checked():
