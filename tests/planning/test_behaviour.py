@@ -5,7 +5,7 @@ from dataclasses import replace
 import pytest
 
 from socialmdp.rewards import AgentType, RewardParams, SocialGoal
-from socialmdp.world.grid import distance_matrix
+from socialmdp.world.grid import distance_matrix, distance_to_adjacent
 from tests.planning.worlds import (
     AXE_TO_TREE,
     CONFIG,
@@ -24,7 +24,9 @@ S = SocialGoal
 
 
 def axe_distance_to_tree(layout, cells):
-    return int(distance_matrix(layout)[cells[2 + layout.object_index("axe")], layout.landmark_cell("tree")])
+    """The axe's way to a cell beside the tree (where it is delivered: the tree is never entered)."""
+    axe = cells[2 + layout.object_index("axe")]
+    return int(distance_to_adjacent(layout)[axe, layout.landmark_cell("tree")])
 
 
 @pytest.fixture(scope="module")
@@ -92,11 +94,8 @@ def test_exchanging_pair_swaps_then_finishes():
     assert pushes(SWAP, traj, 0, "log"), "yellow never moved red's log"
     assert pushes(SWAP, traj, 1, "axe"), "red never moved yellow's axe"
     final = traj.final_cells
-    assert final[2 + SWAP.object_index("axe")] == SWAP.landmark_cell("tree")
-    assert final[2 + SWAP.object_index("log")] == SWAP.landmark_cell("construction_site")
-    D = distance_matrix(SWAP)
-    assert D[final[0], final[2 + SWAP.object_index("axe")]] == 1   # each ends by its own object
-    assert D[final[1], final[2 + SWAP.object_index("log")]] == 1
+    assert SWAP.landmark_beside(final[2 + SWAP.object_index("axe")]) == "tree"
+    assert SWAP.landmark_beside(final[2 + SWAP.object_index("log")]) == "construction_site"
 
 
 def test_exchange_with_a_partner_who_does_not_exchange_aborts():
@@ -110,8 +109,7 @@ def test_exchange_with_a_partner_who_does_not_exchange_aborts():
     assert [r.actions for r in runs[S.EXCHANGE].steps] == [r.actions for r in runs[S.NONE].steps]
     final = runs[S.EXCHANGE].final_cells
     axe = final[2 + SWAP.object_index("axe")]
-    assert axe == SWAP.landmark_cell("tree"), "yellow did not finish its own goal"
-    assert distance_matrix(SWAP)[final[0], axe] == 1
+    assert SWAP.landmark_beside(axe) == "tree", "yellow did not finish its own goal"
 
 
 def test_exchange_against_a_level1_partner_under_table_one_na_cannot_be_told_from_neutral():

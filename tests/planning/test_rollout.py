@@ -100,7 +100,9 @@ def test_goals_contend_when_they_cannot_both_hold():
 
     axe_tree = PhysicalGoal("tree", "axe")
     assert axe_tree.contends(PhysicalGoal("construction_site", "axe"))      # one object, two landmarks
-    assert axe_tree.contends(PhysicalGoal("tree", "log"))                   # two objects, one landmark
+    assert not axe_tree.contends(PhysicalGoal("tree", "log"))    # two objects beside one landmark: room
+    site = PhysicalGoal.of_landmark("construction_site")
+    assert site.contends(PhysicalGoal("tree", "log")) and not site.contends(PhysicalGoal.of_landmark("tree"))
     assert not axe_tree.contends(axe_tree)
     assert not axe_tree.contends(PhysicalGoal("construction_site", "log"))
     assert not axe_tree.contends(PhysicalGoal("tree"))                      # reaching a landmark

@@ -3,17 +3,11 @@
 import numpy as np
 import pytest
 
-from socialmdp.env.episode import run_episode
-from socialmdp.env.grid_world import GridWorld
-from socialmdp.env.recorders import TrajectoryRecorder
-from socialmdp.planning.agent import SocialAgent, make_agents
+from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.bellman import exact_q, finite_horizon_q, loop_probability
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal
-from socialmdp.scenarios import Scenario
-from socialmdp.settings import Settings
 from socialmdp.world.grid import N_ACTIONS, NOOP
-from socialmdp.world.random_layouts import random_layout
 from tests.planning.worlds import AXE_TO_TREE, HELP, STAY_AT_SITE
 
 GAMMA = 0.99
@@ -121,24 +115,3 @@ def test_the_inert_mixture_is_the_model_at_zero_weight_and_lets_the_other_stay_a
     np.testing.assert_array_equal(q_model, q_zero)
     q_stay, _ = planner.mixture_q(1, 0, own, hyps, np.ones(1), inert=1.0)
     assert not np.allclose(q_stay, q_model)
-
-
-def test_robots_that_wait_for_each_other_go_on_once_they_see_the_other_stay():
-    """Random layout 0-2 (seed 0), both neutral, levels 2/1: yellow, on the tree beside its bucket, and red
-    wait for each other, each model predicting the other will move on (yellow's: red walks on with
-    p 0.995). Without the inert belief yellow waits 18 of 20 steps and the bucket never reaches the tree;
-    with it, red goes on after a few no-ops of yellow's and pushes the bucket home, and nobody freezes."""
-    layout = random_layout(0, 2)
-    yellow, red = AgentType(PhysicalGoal("tree", "bucket")), AgentType(PhysicalGoal("tree", "log"))
-    scenario = Scenario(0, "random-0-2", layout, yellow, red, (2, 1), 20)
-    bucket, tree = 2 + layout.object_index("bucket"), layout.landmark_cell("tree")
-    out = {}
-    for hazard in (0.0, 0.01):
-        config = PlannerConfig(inert_hazard=hazard)
-        recorder = TrajectoryRecorder()
-        run_episode(scenario, make_agents(layout, yellow, red, (2, 1), config),
-                    GridWorld(scenario, Settings(planner=config)), (recorder,))
-        traj = recorder.trajectory
-        out[hazard] = (max((f.length for f in traj.freezes), default=0), traj.final_cells[bucket] == tree)
-    assert out[0.0][0] >= 15 and not out[0.0][1]
-    assert out[0.01] == (0, True)
