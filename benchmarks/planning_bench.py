@@ -345,7 +345,7 @@ def pairing(scenario: Scenario) -> str:
     gy, gr = scenario.yellow.goal, scenario.red.goal
     if gy == gr:
         return PAIRINGS[0]
-    if gy.obj is not None and gy.obj == gr.obj:
+    if set(gy.objects) & set(gr.objects):
         return PAIRINGS[3]
     return PAIRINGS[2] if gy.landmark == gr.landmark else PAIRINGS[1]
 

@@ -22,7 +22,7 @@ from socialmdp.planning.agent import make_agents
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import PhysicsSettings, RenderSettings, Settings
 from socialmdp.stimuli.stimulus import render_stimulus
-from socialmdp.world.grid import ACTIONS, NOOP, distance_matrix, neighbour_table
+from socialmdp.world.grid import ACTIONS, NOOP, distance_to_adjacent, neighbour_table
 
 
 class WalkTo:
@@ -43,10 +43,11 @@ class WalkTo:
     def act(self, situation: Situation) -> int:
         layout = situation.layout
         here = situation.cells[self.index]
-        goal = layout.landmark_cell(self.landmark)
+        goal = layout.landmark_cell(self.landmark)                              # never entered: go beside it
+        way = distance_to_adjacent(layout)[:, goal]
         nxt = neighbour_table(layout)[here]                                     # [A] cells, -1 blocked
-        dist = np.where(nxt >= 0, distance_matrix(layout)[np.maximum(nxt, 0), goal], np.iinfo(np.int64).max)
-        dist[NOOP] = distance_matrix(layout)[here, goal] if here != goal else -1  # stay once there
+        dist = np.where(nxt >= 0, way[np.maximum(nxt, 0)], np.iinfo(np.int64).max)
+        dist[NOOP] = way[here] if way[here] else -1                             # stay once there
         return int(np.argmin(dist))
 
     def observe(self, other_action: int) -> None:

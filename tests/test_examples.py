@@ -29,12 +29,13 @@ def test_walk_to_takes_the_shortest_path_and_then_waits():
     layout = paper_scenario(7).layout
     policy = example.WalkTo("red", "tree")
     cells, goal = layout.initial_cells(), layout.landmark_cell("tree")
-    from socialmdp.world.grid import distance_matrix
+    from socialmdp.world.grid import distance_to_adjacent
 
-    start = distance_matrix(layout)[cells[1], goal]
+    start = distance_to_adjacent(layout)[cells[1], goal]          # the tree is never entered: beside it
+    assert start > 0
     for t in range(int(start)):
         cells = step(layout, cells, (NOOP, policy.act(Situation(layout, cells, t))))
-    assert cells[1] == goal
+    assert layout.landmark_beside(cells[1]) == "tree"
     assert policy.act(Situation(layout, cells, 99)) == NOOP
 
 
