@@ -1,4 +1,4 @@
-"""Every planner reading reproduces, to the last digit of the beliefs, what the code before issue 29 wrote."""
+"""Every planner reading reproduces, to the last digit of the beliefs, what the reference commit wrote."""
 
 import json
 
