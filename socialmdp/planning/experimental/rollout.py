@@ -41,12 +41,14 @@ class RolloutLeaf:
     def acting(self, model: LeafModel) -> tuple | None:
         """``(yellow's goal, red's goal)`` the robots pursue in ``model``'s rollout, or None where the model
         has no goal-directed other (below level 2 the modelled other is level 0, uniformly random), or, with
-        ``contested``, where the two goals can both hold (or the other stays)."""
+        ``contested``, where the two goals can both hold (or the other stays). A goal of several objects is
+        rolled out toward its first (this reading was measured on goals of one object only)."""
         if model.level < 2:
             return None
         if self.contested and (model.other is None or not model.own.contends(model.other)):
             return None
-        return (model.own, model.other) if model.agent == 0 else (model.other, model.own)
+        own, other = (None if g is None else g.parts[0] for g in (model.own, model.other))
+        return (own, other) if model.agent == 0 else (other, own)
 
     def rollout_values(self, reward: LinearReward, still: int | None = None, goals: tuple | None = None
                        ) -> np.ndarray:
