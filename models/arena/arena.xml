@@ -1,6 +1,6 @@
 <!--
   Arena: floor, lights, cameras and the shared look of walls and cell lines. The grid itself depends on the
-  layout, so socialmdp/physical/scene.py adds the cell lines, the wall boxes and the boundary wall with the
+  layout, so socialmdp/physical/scene.py adds the cell lines and the boundary wall with the
   classes below, sizes the floor and aims the cameras `top` and `stage` at the grid by name. The poses
   written here frame a 10x10 grid of 0.5 m cells centred at the origin, so the file also views on its own.
   World frame: z up, the grid centred at the origin, grid row 0 toward +y, column 0 toward -x. See README.md.

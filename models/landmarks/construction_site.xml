@@ -1,7 +1,9 @@
 <!--
-  Construction-site landmark: a gravel pad framed by yellow-and-black hazard stripes and an orange traffic
-  cone on each corner. Every geom is visual only (no contact), and the cones stand in the corners, so robots
-  and objects can enter the cell centre.
+  Construction-site landmark: a gravel yard fenced by a yellow-and-black hazard barrier on posts, with a stack
+  of concrete blocks, a sand heap with a shovel in it and a yellow hard hat. Landmark cells are impassable (no
+  robot or object ever enters one; an object is delivered beside its landmark), so one collision box fills
+  the cell, as a wall would, and the barrier shows where it stands. The look is visual only; there are no
+  traffic cones here (a cone is the paper's obstacle, models/obstacles/cone.xml).
   Describes only the site: the scene attaches it with the prefix "construction_site/" at the landmark's cell
   centre. Frame: origin on the ground at the cell centre; sized for 0.5 m cells. See README.md.
 -->
@@ -12,88 +14,99 @@
     <material name="gravel" rgba="0.55 0.5 0.45 1" specular="0"/>
     <material name="hazard_yellow" rgba="0.98 0.78 0.05 1" specular="0.1"/>
     <material name="hazard_black" rgba="0.08 0.08 0.08 1" specular="0.1"/>
-    <material name="cone_orange" rgba="1 0.42 0.05 1" specular="0.3"/>
-    <material name="cone_white" rgba="0.97 0.97 0.97 1" specular="0.3"/>
+    <material name="concrete" rgba="0.68 0.68 0.7 1" specular="0.05"/>
+    <material name="sand" rgba="0.86 0.72 0.47 1" specular="0"/>
+    <material name="steel" rgba="0.45 0.47 0.5 1" specular="0.5"/>
+    <material name="wood" rgba="0.55 0.38 0.2 1" specular="0.05"/>
   </asset>
 
   <default>
     <default class="construction_site">
-      <geom contype="0" conaffinity="0" group="2" density="0"/>
-      <!-- Stripes of the frame: 0.045 m squares, alternating yellow and black, 0.2 m from the centre. -->
-      <default class="stripe">
-        <geom type="box" size="0.0225 0.0225 0.002" material="hazard_yellow"/>
-        <default class="stripe_black">
-          <geom material="hazard_black"/>
+      <default class="visual">
+        <geom contype="0" conaffinity="0" group="2" density="0"/>
+        <!-- The barrier's rail: 0.05 m blocks, alternating yellow and black, 0.13 m above the ground. -->
+        <default class="stripe">
+          <geom type="box" size="0.025 0.025 0.02" material="hazard_yellow"/>
+          <default class="stripe_black">
+            <geom material="hazard_black"/>
+          </default>
+        </default>
+        <default class="post">
+          <geom type="cylinder" size="0.014 0.055" material="hazard_black"/>
+        </default>
+        <default class="block">
+          <geom type="box" size="0.05 0.025 0.025" material="concrete"/>
         </default>
       </default>
-      <default class="cone_base">
-        <geom type="box" size="0.038 0.038 0.005" material="hazard_black"/>
-      </default>
-      <default class="cone">
-        <geom type="cylinder" material="cone_orange"/>
+      <default class="collision">
+        <geom type="box" group="3" condim="3" friction="0.5 0.005 0.0001"/>
       </default>
     </default>
   </default>
 
   <worldbody>
     <body name="base" childclass="construction_site">
-      <geom name="pad" type="box" size="0.18 0.18 0.0015" pos="0 0 0.0015" material="gravel"/>
+      <geom name="collision" class="collision" size="0.25 0.25 0.1" pos="0 0 0.1"/>
+      <geom name="pad" class="visual" type="box" size="0.235 0.235 0.0015" pos="0 0 0.0015" material="gravel"/>
 
-      <!-- Hazard frame: 9 squares per side from -0.18 to +0.18 (centres), corners shared. -->
-      <geom name="stripe_n0" class="stripe_black" pos="-0.18 0.2 0.002"/>
-      <geom name="stripe_n1" class="stripe" pos="-0.135 0.2 0.002"/>
-      <geom name="stripe_n2" class="stripe_black" pos="-0.09 0.2 0.002"/>
-      <geom name="stripe_n3" class="stripe" pos="-0.045 0.2 0.002"/>
-      <geom name="stripe_n4" class="stripe_black" pos="0 0.2 0.002"/>
-      <geom name="stripe_n5" class="stripe" pos="0.045 0.2 0.002"/>
-      <geom name="stripe_n6" class="stripe_black" pos="0.09 0.2 0.002"/>
-      <geom name="stripe_n7" class="stripe" pos="0.135 0.2 0.002"/>
-      <geom name="stripe_n8" class="stripe_black" pos="0.18 0.2 0.002"/>
-      <geom name="stripe_s0" class="stripe_black" pos="-0.18 -0.2 0.002"/>
-      <geom name="stripe_s1" class="stripe" pos="-0.135 -0.2 0.002"/>
-      <geom name="stripe_s2" class="stripe_black" pos="-0.09 -0.2 0.002"/>
-      <geom name="stripe_s3" class="stripe" pos="-0.045 -0.2 0.002"/>
-      <geom name="stripe_s4" class="stripe_black" pos="0 -0.2 0.002"/>
-      <geom name="stripe_s5" class="stripe" pos="0.045 -0.2 0.002"/>
-      <geom name="stripe_s6" class="stripe_black" pos="0.09 -0.2 0.002"/>
-      <geom name="stripe_s7" class="stripe" pos="0.135 -0.2 0.002"/>
-      <geom name="stripe_s8" class="stripe_black" pos="0.18 -0.2 0.002"/>
-      <geom name="stripe_w1" class="stripe" pos="-0.2 -0.135 0.002"/>
-      <geom name="stripe_w2" class="stripe_black" pos="-0.2 -0.09 0.002"/>
-      <geom name="stripe_w3" class="stripe" pos="-0.2 -0.045 0.002"/>
-      <geom name="stripe_w4" class="stripe_black" pos="-0.2 0 0.002"/>
-      <geom name="stripe_w5" class="stripe" pos="-0.2 0.045 0.002"/>
-      <geom name="stripe_w6" class="stripe_black" pos="-0.2 0.09 0.002"/>
-      <geom name="stripe_w7" class="stripe" pos="-0.2 0.135 0.002"/>
-      <geom name="stripe_e1" class="stripe" pos="0.2 -0.135 0.002"/>
-      <geom name="stripe_e2" class="stripe_black" pos="0.2 -0.09 0.002"/>
-      <geom name="stripe_e3" class="stripe" pos="0.2 -0.045 0.002"/>
-      <geom name="stripe_e4" class="stripe_black" pos="0.2 0 0.002"/>
-      <geom name="stripe_e5" class="stripe" pos="0.2 0.045 0.002"/>
-      <geom name="stripe_e6" class="stripe_black" pos="0.2 0.09 0.002"/>
-      <geom name="stripe_e7" class="stripe" pos="0.2 0.135 0.002"/>
+      <!-- Barrier: posts at the corners and the middle of each side, a striped rail round the cell. -->
+      <geom name="post_ne" class="post" pos="0.21 0.21 0.055"/>
+      <geom name="post_nw" class="post" pos="-0.21 0.21 0.055"/>
+      <geom name="post_se" class="post" pos="0.21 -0.21 0.055"/>
+      <geom name="post_sw" class="post" pos="-0.21 -0.21 0.055"/>
+      <geom name="post_n" class="post" pos="0 0.21 0.055"/>
+      <geom name="post_s" class="post" pos="0 -0.21 0.055"/>
+      <geom name="post_e" class="post" pos="0.21 0 0.055"/>
+      <geom name="post_w" class="post" pos="-0.21 0 0.055"/>
+      <geom name="rail_n0" class="stripe_black" pos="-0.2 0.21 0.13"/>
+      <geom name="rail_n1" class="stripe" pos="-0.15 0.21 0.13"/>
+      <geom name="rail_n2" class="stripe_black" pos="-0.1 0.21 0.13"/>
+      <geom name="rail_n3" class="stripe" pos="-0.05 0.21 0.13"/>
+      <geom name="rail_n4" class="stripe_black" pos="0.0 0.21 0.13"/>
+      <geom name="rail_n5" class="stripe" pos="0.05 0.21 0.13"/>
+      <geom name="rail_n6" class="stripe_black" pos="0.1 0.21 0.13"/>
+      <geom name="rail_n7" class="stripe" pos="0.15 0.21 0.13"/>
+      <geom name="rail_n8" class="stripe_black" pos="0.2 0.21 0.13"/>
+      <geom name="rail_s0" class="stripe_black" pos="-0.2 -0.21 0.13"/>
+      <geom name="rail_s1" class="stripe" pos="-0.15 -0.21 0.13"/>
+      <geom name="rail_s2" class="stripe_black" pos="-0.1 -0.21 0.13"/>
+      <geom name="rail_s3" class="stripe" pos="-0.05 -0.21 0.13"/>
+      <geom name="rail_s4" class="stripe_black" pos="0.0 -0.21 0.13"/>
+      <geom name="rail_s5" class="stripe" pos="0.05 -0.21 0.13"/>
+      <geom name="rail_s6" class="stripe_black" pos="0.1 -0.21 0.13"/>
+      <geom name="rail_s7" class="stripe" pos="0.15 -0.21 0.13"/>
+      <geom name="rail_s8" class="stripe_black" pos="0.2 -0.21 0.13"/>
+      <geom name="rail_w1" class="stripe" pos="-0.21 -0.15 0.13"/>
+      <geom name="rail_w2" class="stripe_black" pos="-0.21 -0.1 0.13"/>
+      <geom name="rail_w3" class="stripe" pos="-0.21 -0.05 0.13"/>
+      <geom name="rail_w4" class="stripe_black" pos="-0.21 0.0 0.13"/>
+      <geom name="rail_w5" class="stripe" pos="-0.21 0.05 0.13"/>
+      <geom name="rail_w6" class="stripe_black" pos="-0.21 0.1 0.13"/>
+      <geom name="rail_w7" class="stripe" pos="-0.21 0.15 0.13"/>
+      <geom name="rail_e1" class="stripe" pos="0.21 -0.15 0.13"/>
+      <geom name="rail_e2" class="stripe_black" pos="0.21 -0.1 0.13"/>
+      <geom name="rail_e3" class="stripe" pos="0.21 -0.05 0.13"/>
+      <geom name="rail_e4" class="stripe_black" pos="0.21 0.0 0.13"/>
+      <geom name="rail_e5" class="stripe" pos="0.21 0.05 0.13"/>
+      <geom name="rail_e6" class="stripe_black" pos="0.21 0.1 0.13"/>
+      <geom name="rail_e7" class="stripe" pos="0.21 0.15 0.13"/>
 
-      <!-- Cones on the four corners: black foot, orange cone in four tapering steps, white band. -->
-      <geom name="cone_ne_base" class="cone_base" pos="0.2 0.2 0.005"/>
-      <geom name="cone_ne_0" class="cone" size="0.03 0.02" pos="0.2 0.2 0.03"/>
-      <geom name="cone_ne_1" class="cone" size="0.024 0.02" pos="0.2 0.2 0.07"/>
-      <geom name="cone_ne_band" class="cone" size="0.019 0.012" pos="0.2 0.2 0.1" material="cone_white"/>
-      <geom name="cone_ne_2" class="cone" size="0.014 0.015" pos="0.2 0.2 0.125"/>
-      <geom name="cone_nw_base" class="cone_base" pos="-0.2 0.2 0.005"/>
-      <geom name="cone_nw_0" class="cone" size="0.03 0.02" pos="-0.2 0.2 0.03"/>
-      <geom name="cone_nw_1" class="cone" size="0.024 0.02" pos="-0.2 0.2 0.07"/>
-      <geom name="cone_nw_band" class="cone" size="0.019 0.012" pos="-0.2 0.2 0.1" material="cone_white"/>
-      <geom name="cone_nw_2" class="cone" size="0.014 0.015" pos="-0.2 0.2 0.125"/>
-      <geom name="cone_se_base" class="cone_base" pos="0.2 -0.2 0.005"/>
-      <geom name="cone_se_0" class="cone" size="0.03 0.02" pos="0.2 -0.2 0.03"/>
-      <geom name="cone_se_1" class="cone" size="0.024 0.02" pos="0.2 -0.2 0.07"/>
-      <geom name="cone_se_band" class="cone" size="0.019 0.012" pos="0.2 -0.2 0.1" material="cone_white"/>
-      <geom name="cone_se_2" class="cone" size="0.014 0.015" pos="0.2 -0.2 0.125"/>
-      <geom name="cone_sw_base" class="cone_base" pos="-0.2 -0.2 0.005"/>
-      <geom name="cone_sw_0" class="cone" size="0.03 0.02" pos="-0.2 -0.2 0.03"/>
-      <geom name="cone_sw_1" class="cone" size="0.024 0.02" pos="-0.2 -0.2 0.07"/>
-      <geom name="cone_sw_band" class="cone" size="0.019 0.012" pos="-0.2 -0.2 0.1" material="cone_white"/>
-      <geom name="cone_sw_2" class="cone" size="0.014 0.015" pos="-0.2 -0.2 0.125"/>
+      <!-- Concrete blocks, two layers, in the back-left of the yard. -->
+      <geom name="block_0" class="block" pos="-0.09 0.09 0.025"/>
+      <geom name="block_1" class="block" pos="-0.09 0.04 0.025"/>
+      <geom name="block_2" class="block" pos="-0.09 0.065 0.075"/>
+      <!-- Sand heap with a shovel stuck in it, front-right. -->
+      <geom name="sand" class="visual" type="ellipsoid" size="0.11 0.1 0.07" pos="0.07 -0.06 0"
+            material="sand"/>
+      <geom name="shovel_blade" class="visual" type="box" size="0.035 0.005 0.045" pos="0.09 -0.05 0.09"
+            euler="0 20 0" material="steel"/>
+      <geom name="shovel_handle" class="visual" type="capsule" size="0.009"
+            fromto="0.105 -0.05 0.13 0.17 -0.05 0.3" material="wood"/>
+      <!-- Yellow hard hat on the blocks: a dome with a brim. -->
+      <geom name="hat_dome" class="visual" type="ellipsoid" size="0.045 0.045 0.04" pos="-0.09 0.065 0.1"
+            material="hazard_yellow"/>
+      <geom name="hat_brim" class="visual" type="cylinder" size="0.058 0.004" pos="-0.09 0.065 0.104"
+            material="hazard_yellow"/>
     </body>
   </worldbody>
 </mujoco>

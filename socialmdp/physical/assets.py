@@ -21,7 +21,7 @@ def _models_dir() -> Path:
 
 
 MODELS_DIR = _models_dir()
-"""The ``models/`` folder (robots, objects, landmarks, arena, tabletop)."""
+"""The ``models/`` folder (robots, objects, landmarks, obstacles, arena, tabletop)."""
 
 
 def model_path(*parts: str) -> Path:
@@ -78,3 +78,8 @@ def object_spec(name: str) -> mujoco.MjSpec:
 def landmark_spec(name: str) -> mujoco.MjSpec:
     """``models/landmarks/<name>.xml`` for ``name`` in ``tree``, ``construction_site``."""
     return load_spec("landmarks", f"{name}.xml")
+
+
+def obstacle_spec(name: str) -> mujoco.MjSpec:
+    """``models/obstacles/<name>.xml`` for ``name`` in ``cone`` (what a layout's ``#`` cell holds)."""
+    return load_spec("obstacles", f"{name}.xml")

@@ -151,8 +151,11 @@ def _blocked_reason(scene: Scene, cells: tuple[int, ...], k: int, action: int) -
     def free_cell(row: int, col: int) -> str | None:
         if not (0 <= row < layout.height and 0 <= col < layout.width):
             return "off the grid"
-        if layout.walls[layout.cell(row, col)]:
+        cell = layout.cell(row, col)
+        if layout.walls[cell]:
             return "a wall"
+        if cell in layout.landmark_cells:
+            return f"the {layout.landmarks[layout.landmark_cells.index(cell)].replace('_', ' ')}"
         return None
 
     where = free_cell(r + d_row, c + d_col)

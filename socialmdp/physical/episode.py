@@ -109,16 +109,16 @@ def _entity_body_ids(scene: Scene) -> np.ndarray:
 
 
 def _valid_cell(layout: Layout, cell: int, taken: set[int]) -> bool:
-    return not layout.walls[cell] and cell not in taken
+    return not layout.blocked_mask[cell] and cell not in taken
 
 
 def observed_state(scene: Scene, data: mujoco.MjData) -> tuple[tuple[int, ...], Discretised, tuple[str, ...]]:
     """The discrete state the robots see: `discretise`, made legal for the planner.
 
-    The nearest-cell reading can put an entity on a wall cell or two entities in one cell (an object
-    shoved half onto a robot's cell). The planner needs a legal state, so entities are placed in order of
-    their distance from their nearest centre, most certain first, each in its nearest cell if that is floor
-    and free, else in the nearest free floor cell to its position.
+    The nearest-cell reading can put an entity on a blocked cell (a wall or a landmark) or two entities in
+    one cell (an object shoved half onto a robot's cell). The planner needs a legal state, so entities are
+    placed in order of their distance from their nearest centre, most certain first, each in its nearest
+    cell if that is free and not taken, else in the nearest such cell to its position.
 
     Returns:
         ``(cells, discretised, repaired)``: the legal cells ``(yellow, red, *objects)``, the raw reading, and

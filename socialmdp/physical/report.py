@@ -15,8 +15,8 @@ the same seed;
   robots attempt them (``infeasible="attempt"``), with ``stayed`` or ``moved``;
 - ``time_limit_steps``: steps in which a task was still running when the step's time limit passed;
 - ``goals``: per robot its physical goal and whether it was reached (``reached``, ``first_step``: the first
-  step after which it held, ``at_end``) in the physical run and in the discrete run. An object goal is
-  reached when the object is on the landmark's cell, a reach goal when the robot is;
+  step after which it held, ``at_end``) in the physical run and in the discrete run. A goal is reached
+  when every object it names stands on a free cell beside its landmark (a reach goal: the robot does);
 - ``faults``: physics faults (`socialmdp.physical.faults`) at the step where each first appeared, with
   ``t``, ``kind``, ``entity`` and ``detail``;
 - ``recoveries``: every robot command that failed or timed out, with what came next (``next``: the next
@@ -31,6 +31,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from socialmdp.rewards import PhysicalGoal
 from socialmdp.scenarios import Scenario
 from socialmdp.trajectory import Trajectory
@@ -38,9 +40,9 @@ from socialmdp.world.layout import AGENTS, Layout
 
 
 def goal_reached(layout: Layout, goal: PhysicalGoal, agent: int, cells: tuple[int, ...]) -> bool:
-    """Whether ``goal`` holds in ``cells``: its object (for a reach goal, the robot) on the landmark."""
-    where = cells[agent] if goal.obj is None else cells[2 + layout.object_index(goal.obj)]
-    return int(where) == layout.landmark_cell(goal.landmark)
+    """Whether ``goal`` holds in ``cells``: every object it names (for a reach goal, the robot) on a free
+    cell beside its landmark (`PhysicalGoal.met`)."""
+    return bool(goal.met(layout, np.asarray(cells, dtype=np.int64)[None], agent)[0])
 
 
 def _goal_progress(layout: Layout, goal: PhysicalGoal, agent: int, traj: Trajectory) -> dict[str, Any]:

@@ -12,7 +12,10 @@ The grid action "up" (row - 1) is +y, "right" (col + 1) is +x. Robots start at t
 
 Every entity of the layout is attached from its file under ``models/`` with the prefix ``"<entity>/"``, and
 its root body is ``"<entity>/base"``: ``yellow/base``, ``red/base``, ``axe/base``, ``log/base``,
-``bucket/base``, ``tree/base``, ``construction_site/base``. Robots and objects move on a free joint
+``bucket/base``, ``tree/base``, ``construction_site/base``. Every ``#`` cell holds a traffic cone
+(``models/obstacles/cone.xml``, the paper's obstacle) attached as ``cone_r<row>_c<col>/``. Cones and
+landmarks are static bodies whose collision box fills their cell: nothing enters a blocked cell
+(`Layout.blocked_mask`), in the physics as in the discrete world. Robots and objects move on a free joint
 ``"<entity>/root"``; a robot's wheels are driven by the actuators ``"<agent>/left_wheel"`` and
 ``"<agent>/right_wheel"``.
 """
@@ -21,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import mujoco
@@ -41,7 +44,9 @@ lightness as well as hue, so that they stay apart for colour-blind viewers (pale
 UNCERTAIN_OFFSET = 0.25
 """Default distance from a cell centre, in cells, beyond which `discretise` does not trust a cell."""
 WALL_HEIGHT = 0.2
-"""Height of wall boxes and of the boundary wall, metres."""
+"""Height of the boundary wall, metres."""
+OBSTACLE = "cone"
+"""The model under ``models/obstacles/`` that every ``#`` cell of a layout holds."""
 BOUNDARY_THICKNESS = 0.1
 """Thickness of the boundary wall that surrounds the grid, metres."""
 GRID_LINE_WIDTH = 0.02
@@ -84,6 +89,7 @@ class Scene:
             origin, in the robot's own frame, metres.
         object_half_extents: Object name -> half extent ``(x, y)`` of its collision geoms about its base
             origin, in the world axes at the start, metres.
+        cones: Cell of each ``#`` -> the root body of the cone standing there (``cone_r<row>_c<col>/base``).
     """
 
     model: mujoco.MjModel
@@ -96,6 +102,7 @@ class Scene:
     robot_radius: float
     robot_half_extents: tuple[float, float]
     object_half_extents: Mapping[str, tuple[float, float]]
+    cones: Mapping[int, str] = field(default_factory=lambda: MappingProxyType({}))
 
 
 @dataclass(frozen=True)
@@ -107,7 +114,7 @@ class Discretised:
             centre is nearest (clamped to the grid).
         offsets: Distance of each entity from its cell's centre, in cells, aligned with ``cells``.
         uncertain: Names of entities whose cell cannot be trusted: farther than the tolerance from the
-            centre, outside the grid, or on a wall cell.
+            centre, outside the grid, or on a blocked cell (a wall or a landmark, `Layout.blocked_mask`).
     """
 
     cells: tuple[int, ...]
@@ -158,7 +165,7 @@ def discretise(scene: Scene, data: mujoco.MjData, tolerance: float = UNCERTAIN_O
 
     Returns:
         The nearest cell of each entity, its distance from that cell's centre, and the entities that lie
-        farther than ``tolerance`` (or off the grid, or on a wall).
+        farther than ``tolerance`` (or off the grid, or on a wall or a landmark).
     """
     layout = scene.layout
     cells, offsets, uncertain = [], [], []
@@ -171,7 +178,7 @@ def discretise(scene: Scene, data: mujoco.MjData, tolerance: float = UNCERTAIN_O
         offset = math.hypot(row - r, col - c)
         cells.append(cell)
         offsets.append(offset)
-        if offset > tolerance or layout.walls[cell]:
+        if offset > tolerance or layout.blocked_mask[cell]:
             uncertain.append(name)
     return Discretised(cells=tuple(cells), offsets=tuple(offsets), uncertain=tuple(uncertain))
 
@@ -186,10 +193,11 @@ def build_scene(
 ) -> Scene:
     """Assemble and compile the MuJoCo scene of a layout.
 
-    Loads ``models/arena/arena.xml``, adds cell lines, wall boxes and the boundary wall, attaches each
-    landmark and object present in the layout at its cell centre, attaches ``models/robots/<robot>`` once
-    per agent with prefixes ``yellow/`` and ``red/``, paints them, and aims the cameras `top` (orthographic,
-    straight down, the grid filling the frame) and `stage` (perspective from the front, -y).
+    Loads ``models/arena/arena.xml``, adds cell lines and the boundary wall, attaches a cone on each ``#``
+    cell and each landmark and object present in the layout at its cell centre, attaches
+    ``models/robots/<robot>`` once per agent with prefixes ``yellow/`` and ``red/``, paints them, and aims
+    the cameras `top` (orthographic, straight down, the grid filling the frame) and `stage` (perspective
+    from the front, -y).
 
     Args:
         layout: The grid layout.
@@ -217,8 +225,13 @@ def build_scene(
     centers = _cell_centers(layout, cell_size)
     spec = assets.arena_spec()
     spec.modelname = f"socialmdp_{layout.name}"
-    _add_grid(spec, layout, cell_size, centers)
+    _add_grid(spec, layout, cell_size)
 
+    cones: dict[int, str] = {}
+    for cell in np.flatnonzero(layout.wall_mask):
+        r, c = layout.rowcol(int(cell))
+        name = f"{OBSTACLE}_r{r}_c{c}"
+        cones[int(cell)] = _attach(spec, assets.obstacle_spec(OBSTACLE), name, centers[cell], yaw=0.0)
     bodies: dict[str, str] = {}
     for name, cell in zip(layout.landmarks, layout.landmark_cells, strict=True):
         bodies[name] = _attach(spec, assets.landmark_spec(name), name, centers[cell], yaw=0.0)
@@ -247,7 +260,7 @@ def build_scene(
     return Scene(model=model, spec=spec, layout=layout, cell_size=cell_size, cell_centers=centers,
                  bodies=MappingProxyType(bodies), robot_yaw=float(robot_yaw), robot_radius=robot_radius,
                  robot_half_extents=robot_half,
-                 object_half_extents=MappingProxyType(half_extents))
+                 object_half_extents=MappingProxyType(half_extents), cones=MappingProxyType(cones))
 
 
 def _row_col_float(scene: Scene, x: float, y: float) -> tuple[float, float]:
@@ -271,8 +284,8 @@ def _half_sizes(layout: Layout, cell_size: float) -> tuple[float, float]:
     return layout.width * cell_size / 2, layout.height * cell_size / 2
 
 
-def _add_grid(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: np.ndarray) -> None:
-    """Size the floor; add cell lines, a wall box per wall cell and the boundary wall."""
+def _add_grid(spec: mujoco.MjSpec, layout: Layout, cell_size: float) -> None:
+    """Size the floor; add cell lines and the boundary wall."""
     hx, hy = _half_sizes(layout, cell_size)
     t, h, w = BOUNDARY_THICKNESS, WALL_HEIGHT, GRID_LINE_WIDTH
     floor = spec.geom("floor")
@@ -286,13 +299,6 @@ def _add_grid(spec: mujoco.MjSpec, layout: Layout, cell_size: float, centers: np
     for j in range(layout.width + 1):
         world.add_geom(line, name=f"grid_line_col_{j}", size=[w / 2, hy + w / 2, 0.001],
                        pos=[-hx + j * cell_size, 0.0, 0.001])
-
-    wall = spec.find_default("wall")
-    for cell in np.flatnonzero(layout.wall_mask):
-        r, c = layout.rowcol(int(cell))
-        x, y = centers[cell]
-        world.add_geom(wall, name=f"wall_r{r}_c{c}", size=[cell_size / 2, cell_size / 2, h / 2],
-                       pos=[x, y, h / 2])
 
     boundary = spec.find_default("boundary")
     for name, size, pos in (

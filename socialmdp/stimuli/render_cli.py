@@ -115,10 +115,16 @@ def add_render_parsers(subparsers: Any) -> None:
                    help="processes for the counterpart runs (default: one per core)")
     p.set_defaults(func=cmd_check)
 
-    p = subparsers.add_parser("stills", help="a PNG of the default scene from each camera",
-                              description="Render the default layout's scene at its start from the top and "
-                                          "stage cameras, as still_default_<camera>.png.")
+    p = subparsers.add_parser("stills", help="a PNG of a scene's start from each camera (the paper's world)",
+                              description="Render a scene at its start from the top and stage cameras, as "
+                                          "still_<layout>_<camera>.png: by default the paper's world, "
+                                          "scenario 35's arrangement (still_S35_<camera>.png).")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default: renders/)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scenario", type=int, default=None, metavar="N",
+                       help="a paper scenario (1-72) whose arrangement to show (default: 35)")
+    where.add_argument("--layout", default=None, metavar="NAME",
+                       help="a built-in layout instead (default, corridor6, small5)")
     _add_look(p, preset="stimulus", camera=False)
     p.set_defaults(func=cmd_stills)
 
@@ -228,10 +234,18 @@ def cmd_stills(args: argparse.Namespace) -> int:
 
     check_output_dir(args.out)
     _check_backend()
+    from socialmdp.scenarios import paper_scenario
     from socialmdp.stimuli.stimulus import render_stills
+    from socialmdp.world.layout import builtin_layout
 
+    try:
+        layout = (builtin_layout(args.layout) if args.layout is not None
+                  else None if args.scenario is None else paper_scenario(args.scenario).layout)
+    except ValueError as error:
+        print(f"socialmdp stills: {error}", file=sys.stderr)
+        return 2
     width, height = args.size
-    for path in render_stills(args.out, width=width, height=height, preset=args.preset):
+    for path in render_stills(args.out, layout=layout, width=width, height=height, preset=args.preset):
         print(path)
     return 0
 

@@ -41,7 +41,7 @@ from socialmdp.stimuli.step_video import StepVideo
 from socialmdp.stimuli.timing import StepLockedTimeline
 from socialmdp.stimuli.variants import check_swappable, variant_stem, with_variant
 from socialmdp.stimuli.video import VideoWriter, write_sidecar
-from socialmdp.world.layout import AGENTS
+from socialmdp.world.layout import AGENTS, Layout
 
 __all__ = ["CAMERAS", "RenderSettings", "render_stimulus", "VideoRecorder", "paper_jobs", "demo_jobs",
            "render_stills", "stimulus_settings"]
@@ -63,6 +63,10 @@ def stimulus_settings(render: RenderSettings = RenderSettings(), **fields: Any) 
     fields.setdefault("physics", PhysicsSettings(compare_discrete=False))
     return Settings(render=render, **fields)
 
+
+#: The paper's scenario whose arrangement `render_stills` shows when given no layout (exchange, the
+#: paper's own example: both robots, three objects, both landmarks and both cones on its 11 x 11 floor).
+STILLS_SCENARIO = 35
 
 #: Settings when none are given (frozen, so one shared instance is safe).
 DEFAULT_SETTINGS = stimulus_settings()
@@ -544,17 +548,17 @@ def demo_jobs(settings: Settings | None = None) -> list[Job]:
 def render_stills(
     out_dir: str | os.PathLike[str],
     *,
-    layout: str = "default",
+    layout: Layout | None = None,
     width: int = 640,
     height: int = 480,
     preset: str = "stimulus",
     cell_size: float = DEFAULT_CELL_SIZE,
 ) -> list[Path]:
-    """Writes a PNG of a built-in layout's start from each camera: ``still_<layout>_<camera>.png``.
+    """Writes a PNG of a layout's start from each camera: ``still_<layout name>_<camera>.png``.
 
     Args:
         out_dir: folder to write to (created if needed).
-        layout: built-in layout name.
+        layout: the layout; None for the paper's world, scenario `STILLS_SCENARIO`'s arrangement (``S35``).
         width: image width in pixels.
         height: image height in pixels.
         preset: render preset name.
@@ -563,12 +567,14 @@ def render_stills(
     Returns:
         The PNG paths, one per camera of :data:`CAMERAS`.
     """
-    from socialmdp.physical.scene import build_scene
     from socialmdp.atomic import atomic_write
+    from socialmdp.physical.scene import build_scene
+    from socialmdp.scenarios import paper_scenario
     from socialmdp.stimuli.video import partial_path
-    from socialmdp.world.layout import builtin_layout
 
-    scene = build_scene(builtin_layout(layout), cell_size)
+    if layout is None:
+        layout = paper_scenario(STILLS_SCENARIO).layout
+    scene = build_scene(layout, cell_size)
     data = mujoco.MjData(scene.model)
     mujoco.mj_forward(scene.model, data)
     out = Path(out_dir)
@@ -576,7 +582,7 @@ def render_stills(
     paths = []
     with FrameRenderer(scene.model, width=width, height=height, preset=preset) as renderer:
         for camera in CAMERAS:
-            path = out / f"still_{layout}_{camera}.png"
+            path = out / f"still_{layout.name}_{camera}.png"
             frame = renderer.render(data, camera=camera)
             atomic_write(path, lambda p, frame=frame: imageio.v2.imwrite(p, frame), tmp=partial_path(path))
             paths.append(path)

@@ -9,19 +9,24 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from socialmdp.physical.scene import Scene, build_scene  # noqa: E402
+from socialmdp.scenarios import arrangement  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 
-LAYOUT_NAMES = ("default", "small5", "corridor6")
+LAYOUT_NAMES = ("S35", "default", "corridor6")
+"""The paper's world (scenario 35's 11 x 11 arrangement: cones, landmarks) and two built-in layouts (10x10
+without walls, 6x6 with walls); `scene_of` also builds ``small5`` and any other arrangement ``S<n>``."""
 
 
 @pytest.fixture(scope="session")
 def scene_of():
-    """A function ``name -> Scene`` for the built-in layouts, building each scene once."""
+    """A function ``name -> Scene`` for the built-in layouts and the paper's arrangements (``"S35"``),
+    building each scene once."""
     cache: dict[str, Scene] = {}
 
     def get(name: str) -> Scene:
         if name not in cache:
-            cache[name] = build_scene(builtin_layout(name))
+            layout = arrangement(name) if name[:1] == "S" and name[1:2].isdigit() else builtin_layout(name)
+            cache[name] = build_scene(layout)
         return cache[name]
 
     return get
@@ -29,7 +34,7 @@ def scene_of():
 
 @pytest.fixture(params=LAYOUT_NAMES)
 def scene(request, scene_of) -> Scene:
-    """Each built-in layout's scene at the default cell size."""
+    """Each of `LAYOUT_NAMES`' scenes at the default cell size."""
     return scene_of(request.param)
 
 

@@ -10,9 +10,8 @@ from socialmdp.physical import assets
 
 OBJECTS = ("axe", "log", "bucket")
 LANDMARKS = ("tree", "construction_site")
+OBSTACLES = ("cone",)
 CELL = 0.5  # the default cell size the models are designed for
-CENTRE_CLEARANCE = 0.20  # landmark props lower than ROBOT_HEIGHT keep this far from the cell centre
-ROBOT_HEIGHT = 0.35  # robots and objects are lower; props above may overhang the centre (a tree's crown)
 
 FLOOR_XML = """
 <mujoco>
@@ -25,7 +24,8 @@ FLOOR_XML = """
 def _on_floor(kind: str, name: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """A model file attached at the origin above a plain floor, after mj_forward."""
     spec = mujoco.MjSpec.from_string(FLOOR_XML)
-    child = assets.object_spec(name) if kind == "objects" else assets.landmark_spec(name)
+    load = {"objects": assets.object_spec, "landmarks": assets.landmark_spec, "obstacles": assets.obstacle_spec}
+    child = load[kind](name)
     spec.attach(child, prefix=f"{name}/", frame=spec.worldbody.add_frame())
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -51,7 +51,8 @@ def _world_box(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> tuple[np.n
 
 
 @pytest.mark.parametrize("parts", [("arena", "arena.xml"), *(("objects", f"{o}.xml") for o in OBJECTS),
-                                   *(("landmarks", f"{lm}.xml") for lm in LANDMARKS)])
+                                   *(("landmarks", f"{lm}.xml") for lm in LANDMARKS),
+                                   *(("obstacles", f"{o}.xml") for o in OBSTACLES)])
 def test_each_file_compiles_alone_with_every_element_named(parts):
     model = mujoco.MjModel.from_xml_path(str(assets.model_path(*parts)))
     kinds = {"body": (model.nbody, model.body), "geom": (model.ngeom, model.geom),
@@ -144,26 +145,46 @@ def test_object_pushed_along_a_grid_axis_slides_about_a_cell_and_stops_upright(n
     assert all(w.number == 0 for w in data.warning)
 
 
-@pytest.mark.parametrize("name", LANDMARKS)
-def test_landmark_is_visual_only_and_leaves_the_cell_centre_free(name):
-    model, data = _on_floor("landmarks", name)
+@pytest.mark.parametrize(("kind", "name"), [*(("landmarks", lm) for lm in LANDMARKS),
+                                            *(("obstacles", o) for o in OBSTACLES)])
+def test_landmark_or_cone_is_static_and_blocks_its_whole_cell(kind, name):
+    """Landmark and cone cells are impassable: one static collision box fills the cell (as a wall box
+    did), so robots and objects cannot enter it; everything seen stays inside the cell, so nothing hides
+    a neighbour where an object stands delivered."""
+    model, data = _on_floor(kind, name)
+    body = model.body(f"{name}/base")
+    assert body.jntnum == 0, "a landmark or a cone does not move"
     geoms = _geoms(model, f"{name}/base")
-    assert geoms
-    assert [model.geom(g).name for g in geoms if _collides(model, g)] == []
-    assert [model.geom(g).name for g in geoms if model.geom_group[g] not in (1, 2)] == []
-    assert model.body(f"{name}/base").jntnum == 0, "a landmark does not move"
-    blocking = []
-    for g in geoms:
-        low, high = _world_box(model, data, g)
-        if high[2] <= 0.01 or low[2] >= ROBOT_HEIGHT:
-            continue  # a ground marking, or high above robots and objects
-        nearest = np.clip([0.0, 0.0], low[:2], high[:2])  # nearest point of its bounds to the centre
-        if np.linalg.norm(nearest) < CENTRE_CLEARANCE:
-            blocking.append(model.geom(g).name)
-    assert blocking == []
-    # Everything stays inside the cell, but a crown may overhang its corner.
-    for g in geoms:
-        low, high = _world_box(model, data, g)
-        if high[2] < ROBOT_HEIGHT:
-            assert np.all(np.abs(low[:2]) <= CELL / 2) and np.all(np.abs(high[:2]) <= CELL / 2), \
-                model.geom(g).name
+    collision = [g for g in geoms if _collides(model, g)]
+    visual = [g for g in geoms if not _collides(model, g)]
+    assert len(collision) == 1 and visual
+    box = collision[0]
+    assert model.geom_type[box] == mujoco.mjtGeom.mjGEOM_BOX and model.geom_group[box] == 3
+    low, high = _world_box(model, data, box)
+    assert low[:2] == pytest.approx([-CELL / 2, -CELL / 2], abs=1e-6)
+    assert high[:2] == pytest.approx([CELL / 2, CELL / 2], abs=1e-6)
+    assert low[2] == pytest.approx(0, abs=1e-6) and high[2] >= 0.15, "robots and objects meet it, not ride over"
+    assert [model.geom(g).name for g in visual if model.geom_group[g] not in (1, 2)] == []
+    for g in visual:
+        v_low, v_high = _world_box(model, data, g)
+        assert np.all(np.abs(v_low[:2]) <= CELL / 2) and np.all(np.abs(v_high[:2]) <= CELL / 2), \
+            model.geom(g).name
+    # Its footprint shows: something seen stands on the cell's edge (a kerb, a barrier, a cone's foot).
+    reach = max(np.max(np.abs(np.concatenate(_world_box(model, data, g))[[0, 1, 3, 4]])) for g in visual)
+    assert reach >= 0.9 * CELL / 2
+
+
+def test_cone_is_a_tapered_tower_a_person_reads_as_a_traffic_cone():
+    """Narrower as it rises, taller than the robots, with light bands on it."""
+    model, data = _on_floor("obstacles", "cone")
+    body = model.geom("cone/body").id
+    low, high = _world_box(model, data, body)
+    assert high[2] >= 0.45
+    vertices = model.mesh_vert[model.mesh_vertadr[model.geom_dataid[body]]:][:model.mesh_vertnum[
+        model.geom_dataid[body]]]
+    z = vertices[:, 2]
+    radius = np.linalg.norm(vertices[:, :2], axis=1)
+    assert radius[z < z.min() + 0.01].min() > 3 * radius[z > z.max() - 0.01].max()
+    bands = [g for g in range(model.ngeom) if model.geom(g).name.startswith("cone/band")]
+    assert len(bands) >= 2
+    assert all(model.mat_rgba[model.geom_matid[g]][:3].min() > 0.9 for g in bands)

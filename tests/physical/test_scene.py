@@ -267,11 +267,88 @@ def test_a_robot_driving_straight_pushes_each_object_into_the_next_cell(symbol, 
     assert _warnings(data) == {}
 
 
-def test_an_entity_on_a_wall_cell_is_not_trusted(scene_of, fresh_data):
-    scene = scene_of("corridor6")
-    wall = int(np.flatnonzero(scene.layout.wall_mask)[0])
+@pytest.mark.parametrize("name, blocked", [("corridor6", "wall"), ("S35", "wall"), ("S35", "tree")])
+def test_an_entity_on_a_blocked_cell_is_not_trusted(scene_of, fresh_data, name, blocked):
+    scene = scene_of(name)
+    layout = scene.layout
+    cell = (int(np.flatnonzero(layout.wall_mask)[0]) if blocked == "wall"
+            else layout.landmark_cell(blocked))
     data = fresh_data(scene)
-    data.joint("red/root").qpos[:2] = cell_center(scene, wall)
+    data.joint("red/root").qpos[:2] = cell_center(scene, cell)
     mujoco.mj_forward(scene.model, data)
     observed = discretise(scene, data)
-    assert observed.cells[1] == wall and observed.uncertain == ("red",)
+    assert observed.cells[1] == cell and observed.uncertain == ("red",)
+
+
+def test_the_paper_world_has_a_cone_on_each_hash_cell_and_static_colliding_landmarks(scene_of, fresh_data):
+    scene = scene_of("S35")
+    model, layout = scene.model, scene.layout
+    assert (layout.height, layout.width) == (11, 11)
+    walls = [int(c) for c in np.flatnonzero(layout.wall_mask)]
+    assert [layout.rowcol(c) for c in walls] == [(3, 2), (3, 8)]
+    assert dict(scene.cones) == {c: f"cone_r{r}_c{k}/base" for c in walls for r, k in [layout.rowcol(c)]}
+    assert not [model.geom(g).name for g in range(model.ngeom) if model.geom(g).name.startswith("wall_")]
+    data = fresh_data(scene)
+    static = [*scene.cones.values(), scene.bodies["tree"], scene.bodies["construction_site"]]
+    cells = [*scene.cones, layout.landmark_cell("tree"), layout.landmark_cell("construction_site")]
+    for body, cell in zip(static, cells, strict=True):
+        b = model.body(body)
+        assert b.jntnum == 0 and b.parentid == 0, body  # fixed to the world
+        assert data.body(body).xpos[:2] == pytest.approx(cell_center(scene, cell)), body
+        colliding = [g for g in range(model.ngeom) if model.geom_bodyid[g] == b.id
+                     and (model.geom_contype[g] or model.geom_conaffinity[g])]
+        assert len(colliding) == 1, body
+
+
+@pytest.mark.parametrize("obstacle", ["#", "T", "C"])
+@pytest.mark.parametrize("pushing", [False, True], ids=["robot", "object"])
+def test_driving_at_a_cone_or_a_landmark_stops_outside_its_cell(obstacle, pushing):
+    """Landmark and cone cells are impassable in the physics too: a robot driving flat out at one, alone or
+    pushing an object ahead of it, stops with everything in the cells before it."""
+    rows = [f"Y{'A' if pushing else '.'}.{obstacle}...", ".......", "...B...",
+            f"R.....{'T' if obstacle == '#' else '.'}"]
+    layout = parse_layout("\n".join(rows), name=f"into_{obstacle}")
+    scene = build_scene(layout)
+    model = scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    data.actuator("yellow/left_wheel").ctrl = 6.0
+    data.actuator("yellow/right_wheel").ctrl = 6.0
+    front = "axe" if pushing else "yellow"
+    edge = cell_center(scene, layout.cell(0, 3))[0] - scene.cell_size / 2  # the blocked cell's near side
+    reach = scene.object_half_extents["axe"][0] if pushing else scene.robot_half_extents[0]
+    furthest, highest = -math.inf, 0.0
+    for _ in range(1500):  # 6 s: long enough to cross both free cells twice over
+        mujoco.mj_step(model, data, nstep=2)
+        furthest = max(furthest, data.body(scene.bodies[front]).xpos[0])
+        highest = max(highest, data.body("yellow/base").xpos[2], data.body(scene.bodies[front]).xpos[2])
+    assert furthest > edge - reach - 0.05, "it got to the blocked cell"
+    assert furthest + reach < edge + 0.01, (furthest, edge)
+    assert highest < 0.01, "climbed over"
+    observed = discretise(scene, data)
+    assert observed.cells[layout.entity_names.index(front)] == layout.cell(0, 2)
+    assert _warnings(data) == {}
+
+
+@pytest.mark.render
+def test_cones_and_landmarks_show_in_the_top_view(scene_of, fresh_data, projector):
+    scene = scene_of("S35")
+    data = fresh_data(scene)
+    width, height = 320, 240
+    with mujoco.Renderer(scene.model, height, width) as renderer:
+        renderer.update_scene(data, camera="top")
+        image = renderer.render().astype(int)
+
+    def seen(cell: int, dx: float = 0.0, dy: float = 0.0) -> np.ndarray:
+        x, y = cell_center(scene, cell)
+        u, v = np.round(projector(scene.model, data, "top", np.array([x + dx, y + dy, 0.5]), width,
+                                  height)[0]).astype(int)
+        return image[v - 1:v + 2, u - 1:u + 2].reshape(-1, 3).mean(axis=0)
+
+    for cell in scene.cones:
+        r, g, b = seen(cell, 0.13, 0.0)  # the cone's flank below its bands
+        assert r > 90 and 0.5 * r < g < 0.8 * r and b < 0.45 * r, (cell, (r, g, b))  # orange, shaded
+        r, g, b = seen(cell, 0.17, 0.17)  # the black foot, beside the cone
+        assert max(r, g, b) < 70, (cell, (r, g, b))
+    r, g, b = seen(scene.layout.landmark_cell("tree"))  # the crown
+    assert g > r + 30 and g > b + 30, (r, g, b)
