@@ -24,7 +24,8 @@ FLOOR_XML = """
 def _on_floor(kind: str, name: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """A model file attached at the origin above a plain floor, after mj_forward."""
     spec = mujoco.MjSpec.from_string(FLOOR_XML)
-    load = {"objects": assets.object_spec, "landmarks": assets.landmark_spec, "obstacles": assets.obstacle_spec}
+    load = {"objects": assets.object_spec, "landmarks": assets.landmark_spec,
+            "obstacles": assets.obstacle_spec}
     child = load[kind](name)
     spec.attach(child, prefix=f"{name}/", frame=spec.worldbody.add_frame())
     model = spec.compile()
@@ -163,7 +164,8 @@ def test_landmark_or_cone_is_static_and_blocks_its_whole_cell(kind, name):
     low, high = _world_box(model, data, box)
     assert low[:2] == pytest.approx([-CELL / 2, -CELL / 2], abs=1e-6)
     assert high[:2] == pytest.approx([CELL / 2, CELL / 2], abs=1e-6)
-    assert low[2] == pytest.approx(0, abs=1e-6) and high[2] >= 0.15, "robots and objects meet it, not ride over"
+    assert low[2] == pytest.approx(0, abs=1e-6)
+    assert high[2] >= 0.15, "robots and objects meet it, not ride over it"
     assert [model.geom(g).name for g in visual if model.geom_group[g] not in (1, 2)] == []
     for g in visual:
         v_low, v_high = _world_box(model, data, g)
