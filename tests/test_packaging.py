@@ -74,7 +74,7 @@ def test_a_fresh_venv_with_the_wheel_renders_stills(wheel, tmp_path):
                            "--preset", "fast"], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=600)
     assert done.returncode == 0, done.stderr
-    assert sorted(p.name for p in out.glob("*.png")) == ["still_default_stage.png", "still_default_top.png"]
+    assert sorted(p.name for p in out.glob("*.png")) == ["still_S35_stage.png", "still_S35_top.png"]
     where = subprocess.run([str(py), "-c", "import socialmdp.physical.assets as a; print(a.MODELS_DIR)"],
                            cwd=tmp_path, env=env, capture_output=True, text=True, check=True).stdout
     assert str(venv) in where  # the packaged models, not the checkout's

@@ -192,13 +192,34 @@ def test_stills_are_one_picture_per_camera(tmp_path, capsys):
     args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast"])
     assert args.func(args) == 0
     paths = sorted(tmp_path.glob("*.png"))
-    assert [p.name for p in paths] == ["still_default_stage.png", "still_default_top.png"]
+    assert [p.name for p in paths] == ["still_S35_stage.png", "still_S35_top.png"]  # the paper's world
     images = [imageio.imread(p) for p in paths]
     for image in images:
         assert image.shape == (128, 160, 3)
         assert image.std() > 10  # a scene, not a blank frame
     assert np.abs(images[0].astype(int) - images[1].astype(int)).mean() > 5  # two different views
     assert str(paths[0]) in capsys.readouterr().out
+
+
+@pytest.mark.render
+def test_stills_show_the_layout_asked_for_and_refuse_an_unknown_one(tmp_path, capsys):
+    import imageio.v2 as imageio
+
+    args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast",
+                                "--layout", "small5"])
+    assert args.func(args) == 0
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["still_small5_stage.png", "still_small5_top.png"]
+    args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast",
+                                "--scenario", "63"])
+    assert args.func(args) == 0
+    s63, s35 = paper_scenario(63).layout, paper_scenario(35).layout
+    assert s63.name != s35.name and (tmp_path / f"still_{s63.name}_top.png").is_file()
+    assert imageio.imread(tmp_path / f"still_{s63.name}_top.png").shape == (128, 160, 3)
+    for bad in (["--layout", "nowhere"], ["--scenario", "73"]):
+        args = parser().parse_args(["stills", "--out", str(tmp_path / "bad"), *bad])
+        assert args.func(args) == 2
+        assert "stills:" in capsys.readouterr().err
+    assert not list((tmp_path / "bad").glob("*.png"))
 
 
 @pytest.mark.slow  # fast cover: CLI-to-jobs tests above, real renders (test_stimulus), batch resume
