@@ -208,7 +208,8 @@ def test_stills_show_the_layout_asked_for_and_refuse_an_unknown_one(tmp_path, ca
     args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast",
                                 "--layout", "small5"])
     assert args.func(args) == 0
-    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["still_small5_stage.png", "still_small5_top.png"]
+    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert names == ["still_small5_stage.png", "still_small5_top.png"]
     args = parser().parse_args(["stills", "--out", str(tmp_path), "--size", "160x128", "--preset", "fast",
                                 "--scenario", "63"])
     assert args.func(args) == 0
