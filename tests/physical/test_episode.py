@@ -43,10 +43,10 @@ YA.T.
 C....
 """
 
-# Yellow one push from bringing the axe to the tree; red too far to get in the way.
+# Yellow one push from bringing the axe beside the tree; red too far to get in the way.
 GOAL_MAP = """
 .....
-YAT..
+YA.T.
 .....
 C...R
 """

@@ -33,16 +33,23 @@ def _arm_settings(steps: int) -> Settings:
 
 
 def test_an_arm_episode_of_a_few_steps_runs_through_mujoco_world_like_the_wheeled_one():
-    traj = run_physical(paper_scenario(1), _arm_settings(3))
+    # On the 10x10 default layout: the paper's 11 x 11 lattice puts its far corners beyond the arms' reach
+    # at 0.07 m cells (`build_tabletop` refuses it, test_the_paper_world_is_beyond_the_arms_reach).
+    traj = run_physical(paper_scenario(1, builtin_layout("default")), _arm_settings(3))
     assert traj.physical["controller"] == "arm" and traj.physical["cell_size"] == pytest.approx(0.07)
     totals = traj.physical_report["totals"]
     assert totals["steps"] == 3 and totals["observed_steps"] == 3
     assert totals["matching_steps"] == 3 and totals["time_limit_steps"] == 0
-    # The first steps of scenario 1 (red pushes the axe at step 1): every task done, cells as planned.
+    # The first steps of scenario 1: every task done, cells as planned.
     for rec in traj.steps:
         outcomes = {task.outcome for task in rec.physical.tasks}
         assert outcomes == {"done"}
     assert traj.final_cells == tuple(traj.steps[-1].physical.observed)
+
+
+def test_the_paper_world_is_beyond_the_arms_reach():
+    with pytest.raises(ValueError, match=r"11x11 grid of layout 'S1' puts cells 0\.966 m from the yellow arm"):
+        build_tabletop(paper_scenario(1).layout)
 
 
 def test_run_and_a_scenario_file_take_robot_arm_on_the_command_line(tmp_path, capsys):
