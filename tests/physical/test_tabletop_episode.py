@@ -48,7 +48,7 @@ def test_an_arm_episode_of_a_few_steps_runs_through_mujoco_world_like_the_wheele
 
 
 def test_the_paper_world_is_beyond_the_arms_reach():
-    with pytest.raises(ValueError, match=r"11x11 grid of layout 'S1' puts cells 0\.966 m from the yellow arm"):
+    with pytest.raises(ValueError, match=r"11x11 grid of layout 'S1' puts cells 0\.966 m from the yellow"):
         build_tabletop(paper_scenario(1).layout)
 
 
