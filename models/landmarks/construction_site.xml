@@ -1,9 +1,10 @@
 <!--
-  Construction-site landmark: a gravel yard fenced by a yellow-and-black hazard barrier on posts, with a stack
-  of concrete blocks, a sand heap with a shovel in it and a yellow hard hat. Landmark cells are impassable (no
-  robot or object ever enters one; an object is delivered beside its landmark), so one collision box fills
-  the cell, as a wall would, and the barrier shows where it stands. The look is visual only; there are no
-  traffic cones here (a cone is the paper's obstacle, models/obstacles/cone.xml).
+  Construction-site landmark: a gravel yard fenced by a yellow-and-black hazard barrier on posts, with a
+  small yellow tower crane, a stack of concrete blocks, a sand heap with a shovel in it and a yellow hard
+  hat. Landmark cells are impassable (no robot or object ever enters one; an object is delivered beside
+  its landmark), so one collision box fills the cell, as a wall would, and the barrier shows where it
+  stands. The look is visual only; there are no traffic cones here (a cone is the paper's obstacle,
+  models/obstacles/cone.xml).
   Describes only the site: the scene attaches it with the prefix "construction_site/" at the landmark's cell
   centre. Frame: origin on the ground at the cell centre; sized for 0.5 m cells. See README.md.
 -->
@@ -102,6 +103,22 @@
             euler="0 20 0" material="steel"/>
       <geom name="shovel_handle" class="visual" type="capsule" size="0.009"
             fromto="0.105 -0.05 0.13 0.17 -0.05 0.3" material="wood"/>
+      <!-- A small tower crane in the back-left corner, its jib along the diagonal over the yard (all within
+           the cell): the mark that reads as a building site from far away, as the tree's crown does. -->
+      <geom name="crane_foot" class="visual" type="box" size="0.035 0.035 0.01" pos="-0.17 0.17 0.01"
+            material="hazard_black"/>
+      <geom name="crane_mast" class="visual" type="box" size="0.018 0.018 0.4" pos="-0.17 0.17 0.42"
+            material="hazard_yellow"/>
+      <geom name="crane_cab" class="visual" type="box" size="0.03 0.03 0.025" pos="-0.17 0.17 0.845"
+            material="hazard_black"/>
+      <geom name="crane_jib" class="visual" type="capsule" size="0.014"
+            fromto="-0.215 0.215 0.885 0.19 -0.19 0.885" material="hazard_yellow"/>
+      <geom name="crane_counterweight" class="visual" type="box" size="0.025 0.025 0.02"
+            pos="-0.205 0.205 0.86" material="concrete"/>
+      <geom name="crane_cable" class="visual" type="capsule" size="0.003"
+            fromto="0.12 -0.12 0.88 0.12 -0.12 0.5" material="hazard_black"/>
+      <geom name="crane_load" class="visual" type="box" size="0.035 0.02 0.02" pos="0.12 -0.12 0.48"
+            material="wood"/>
       <!-- Yellow hard hat on the blocks: a dome with a brim. -->
       <geom name="hat_dome" class="visual" type="ellipsoid" size="0.045 0.045 0.04" pos="-0.09 0.065 0.1"
             material="hazard_yellow"/>
