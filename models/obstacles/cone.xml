@@ -1,6 +1,6 @@
 <!--
   Traffic cone: the paper's obstacle, drawn for every "#" cell of a layout. A black square foot filling most
-  of the cell, an orange cone 0.5 m tall with two white reflective bands. The look is visual only; one
+  of the cell, a blue cone 0.5 m tall with two white reflective bands. The look is visual only; one
   collision box fills the cell (as the old wall box did), so robots and objects cannot enter it.
   Describes only the cone: the scene attaches it with the prefix "cone_r<row>_c<col>/" at the cell centre.
   Frame: origin on the ground at the cell centre; sized for 0.5 m cells. See README.md.
@@ -9,8 +9,10 @@
   <compiler angle="degree" autolimits="true"/>
 
   <asset>
-    <!-- Safety orange, lighter and yellower than the red robot's vermillion (palette: models/README.md). -->
-    <material name="orange" rgba="1 0.55 0.1 1" specular="0.3" shininess="0.4"/>
+    <!-- Deep blue, not the usual safety orange: orange sits 7-11 CIELAB units from the red robot's
+         vermillion after H.264 (the palette asks 20); blue is 30+ from every entity for every kind of
+         colour vision (palette: models/README.md). The shape and the white bands say "traffic cone". -->
+    <material name="shell" rgba="0.1 0.25 0.75 1" specular="0.3" shininess="0.4"/>
     <material name="reflective" rgba="0.97 0.97 0.97 1" specular="0.6" shininess="0.6"/>
     <material name="rubber" rgba="0.1 0.1 0.1 1" specular="0.05"/>
     <!-- Convex hulls of two rings of 20 points: a frustum each. -->
@@ -55,7 +57,7 @@
   <default>
     <default class="cone">
       <default class="visual">
-        <geom type="mesh" contype="0" conaffinity="0" group="2" density="0" material="orange"/>
+        <geom type="mesh" contype="0" conaffinity="0" group="2" density="0" material="shell"/>
       </default>
       <default class="collision">
         <geom type="box" group="3" condim="3" friction="0.5 0.005 0.0001"/>

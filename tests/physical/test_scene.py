@@ -347,7 +347,7 @@ def test_cones_and_landmarks_show_in_the_top_view(scene_of, fresh_data, projecto
 
     for cell in scene.cones:
         r, g, b = seen(cell, 0.13, 0.0)  # the cone's flank below its bands
-        assert r > 90 and 0.5 * r < g < 0.8 * r and b < 0.45 * r, (cell, (r, g, b))  # orange, shaded
+        assert b > 70 and b > 1.6 * r and b > 1.3 * g, (cell, (r, g, b))  # blue, shaded
         r, g, b = seen(cell, 0.17, 0.17)  # the black foot, beside the cone
         assert max(r, g, b) < 70, (cell, (r, g, b))
     r, g, b = seen(scene.layout.landmark_cell("tree"))  # the crown

@@ -13,6 +13,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 import mujoco  # noqa: E402
 
 from socialmdp.physical.scene import build_scene  # noqa: E402
+from socialmdp.scenarios import arrangement  # noqa: E402
 from socialmdp.stimuli import legibility, video  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 from tests.physical.conftest import project as independent_projection  # noqa: E402
@@ -24,7 +25,8 @@ LAYOUTS = ("default", "corridor6", "small5")
 
 
 def start(layout_name: str):
-    scene = build_scene(builtin_layout(layout_name))
+    layout = arrangement(layout_name) if layout_name[:1] == "S" else builtin_layout(layout_name)
+    scene = build_scene(layout)
     data = mujoco.MjData(scene.model)
     mujoco.mj_forward(scene.model, data)
     return scene, data
@@ -106,13 +108,18 @@ def key_pixels(segmentation: np.ndarray, entity_geoms: set[int], key_geoms: set[
     return erode(np.isin(ids, list(key_geoms)), 1) & erode(np.isin(ids, list(entity_geoms)), 2)
 
 
-@pytest.mark.render
-def test_palette_stays_apart_after_h264_for_colour_blind_viewers(tmp_path):
-    scene, data = start("default")
+def _palette(tmp_path, layout_name):
+    """Median colour of each entity's key material in a `stage` frame after `web` H.264 encoding."""
+    scene, data = start(layout_name)
     model = scene.model
-    # Each entity by its dominant material; the floor too, since everything is seen against it.
+    # Each entity by its dominant material; the floor too, since everything is seen against it; in the
+    # paper's world also a cone, which stands among them.
     key_materials = {"yellow": "yellow/paint", "red": "red/paint", "axe": "axe/head", "log": "log/bark",
                      "bucket": "bucket/pail", "floor": "floor"}
+    bodies = dict(scene.bodies)
+    for cone in list(scene.cones.values())[:1]:
+        prefix = cone.removesuffix("base")
+        key_materials["cone"], bodies["cone"] = f"{prefix}shell", cone
     with mujoco.Renderer(model, HEIGHT, WIDTH) as renderer:
         flags = renderer.scene.flags
         flags[mujoco.mjtRndFlag.mjRND_SHADOW] = flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
@@ -132,16 +139,40 @@ def test_palette_stays_apart_after_h264_for_colour_blind_viewers(tmp_path):
         if name == "floor":
             entity = key
         else:
-            entity = set(legibility.visible_geoms(model, scene.bodies[name]).tolist())
+            entity = set(legibility.visible_geoms(model, bodies[name]).tolist())
         mask = key_pixels(segmentation, entity, key)
         assert mask.sum() >= 20, (name, mask.sum())
         colours[name] = np.median(decoded[mask], axis=0)
+    return colours
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("layout_name", [
+    "default",
+    pytest.param("S35", marks=pytest.mark.xfail(
+        strict=True, reason="measured 2026-12-23: yellow robot against the floor 14.8 for tritanopes at "
+                            "S35's start (23.4 at the default's); the cone passes "
+                            "(test_a_cone_stays_apart_...)")),
+])
+def test_palette_stays_apart_after_h264_for_colour_blind_viewers(tmp_path, layout_name):
+    colours = _palette(tmp_path, layout_name)
     worst = {}
     for kind in legibility.CVD_MATRICES:
         seen = {name: legibility.simulate_cvd(c, kind) for name, c in colours.items()}
         worst[kind] = min((float(legibility.delta_e(seen[a], seen[b])), a, b)
                           for a, b in itertools.combinations(seen, 2))
     assert all(value >= 20 for value, _, _ in worst.values()), worst
+
+
+@pytest.mark.render
+def test_a_cone_stays_apart_from_every_entity_after_h264_for_colour_blind_viewers(tmp_path):
+    colours = _palette(tmp_path, "S35")
+    assert "cone" in colours
+    worst = {}
+    for kind in legibility.CVD_MATRICES:
+        seen = {name: legibility.simulate_cvd(c, kind) for name, c in colours.items()}
+        worst[kind] = min((float(legibility.delta_e(seen["cone"], seen[b])), b) for b in seen if b != "cone")
+    assert all(value >= 20 for value, _ in worst.values()), worst
 
 
 def test_colour_blindness_simulation_has_known_answers():
