@@ -11,7 +11,7 @@ from socialmdp.env.episode import Recorder
 from socialmdp.env.mujoco_world import run_physical
 from socialmdp.physical.bridge import tasks_for_step
 from socialmdp.physical.episode import PhysicalWorld, observed_state, pose_snapshot
-from socialmdp.physical.report import physical_report, summary
+from socialmdp.physical.report import goal_reached, physical_report, summary
 from socialmdp.physical.scene import build_scene
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import PlannerConfig
@@ -259,3 +259,23 @@ def test_report_goals_in_both_runs_and_push_results():
     assert partial["totals"]["match_rate"] == 0.5 and partial["totals"]["push_success_rate"] == 0.0
     assert "partial push at step 0: yellow pushed the axe from (1, 1) toward (1, 2)" in summary(partial)
     assert with_axe_observed_at([1, 1])["pushes"][0]["result"] == "failed"
+
+
+def test_a_goal_is_reached_when_every_object_it_names_stands_beside_its_landmark():
+    layout = parse_layout(".C...\n.....\nYAL.R\n...B.\n....T", name="beside")
+    site, tree = PhysicalGoal.of_landmark("construction_site"), PhysicalGoal.of_landmark("tree")
+    start = layout.initial_cells()  # yellow, red, axe, log, bucket
+
+    def cells(**moved):
+        out = list(start)
+        for name, (r, c) in moved.items():
+            out[layout.entity_names.index(name)] = layout.cell(r, c)
+        return tuple(out)
+
+    assert not goal_reached(layout, site, 0, start)
+    assert not goal_reached(layout, site, 0, cells(axe=(1, 1)))  # the axe beside, the log not yet
+    assert goal_reached(layout, site, 0, cells(axe=(1, 1), log=(0, 2)))
+    assert not goal_reached(layout, site, 0, cells(axe=(1, 1), log=(1, 2)))  # diagonal is not beside
+    assert goal_reached(layout, tree, 1, cells(bucket=(3, 4)))
+    assert goal_reached(layout, PhysicalGoal("tree"), 1, cells(red=(4, 3)))  # a reach goal: the robot
+    assert not goal_reached(layout, PhysicalGoal("tree"), 0, cells(red=(4, 3)))
