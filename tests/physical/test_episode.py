@@ -231,6 +231,22 @@ def test_observed_state_makes_an_illegal_reading_legal():
     assert pose_snapshot(scene, data)["axe"][:2] == pytest.approx([x + 0.05, y + 0.02])
 
 
+def test_observed_state_takes_an_entity_off_a_landmark_cell():
+    layout = parse_layout(WALL_MAP, name="landmark")
+    scene = build_scene(layout)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    tree = layout.landmark_cell("tree")  # (0, 4), above the axe
+    x, y = scene.cell_centers[tree]
+    qadr = scene.model.joint("axe/root").qposadr[0]
+    data.qpos[qadr:qadr + 2] = (x - 0.06, y)  # the axe read back on the tree's cell, a little to its west
+    mujoco.mj_forward(scene.model, data)
+    cells, disc, repaired = observed_state(scene, data)
+    assert disc.cells[2] == tree and "axe" in disc.uncertain and repaired == ("axe",)
+    assert cells[2] == layout.cell(0, 3)  # the free cell nearest the axe's position
+    assert not layout.blocked_mask[list(cells)].any() and len(set(cells)) == len(cells)
+
+
 def test_report_goals_in_both_runs_and_push_results():
     sc = scenario_of(GOAL_MAP, "goal", steps=2)
     traj = run_physical(sc, settings(seed=3, frames=False))
