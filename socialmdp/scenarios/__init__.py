@@ -15,6 +15,7 @@ import csv
 import difflib
 import tomllib
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -68,7 +69,8 @@ class Scenario:
         red: Red's type.
         levels: ``(yellow_level, red_level)``.
         steps: Episode length in discrete steps (with ``until_done``, the most it may run).
-        until_done: The episode ends as soon as both robots' goals are met (`goals_met`).
+        until_done: The episode ends as soon as the work is over (`work_over`): both robots' goals met, or
+            what is left of them beyond either robot's reach.
         arrangements: ``((yellow level, layout), ...)``: where a scenario starts from another arrangement
             at some level of yellow (the paper's S52 at level 1); `with_levels` picks it.
     """
@@ -99,6 +101,18 @@ class Scenario:
         state = np.asarray(cells, dtype=np.int64)[None]
         return all(bool(t.goal.met(self.layout, state, k)[0]) for k, t in enumerate((self.yellow, self.red)))
 
+    def work_over(self, cells: tuple[int, ...]) -> bool:
+        """Whether no more of the work can be done from ``cells``: every goal met, or every unmet part of
+        either goal beyond the reach of either robot (an object pushed against the lattice's edge, say,
+        which no push brings back; `world.freezes.goal_completable`)."""
+        from socialmdp.world.freezes import goal_completable
+
+        state = np.asarray(cells, dtype=np.int64)[None]
+        open_parts = [part for k, t in enumerate((self.yellow, self.red)) for part in t.goal.parts
+                      if not part.met(self.layout, state, k)[0]]
+        return not any(goal_completable(self.layout, part, int(cells[k]), tuple(int(c) for c in cells))
+                       for part in dict.fromkeys(open_parts) for k in (0, 1))
+
     def describe(self) -> str:
         return (f"#{self.number:02d} yellow: {self.yellow.social.value:<11} {self.yellow.goal.label:<24}"
                 f" red: {self.red.social.value:<11} {self.red.goal.label:<24} levels {self.levels}")
@@ -107,6 +121,7 @@ class Scenario:
 PAPER_DATA = resources.files("socialmdp.scenarios") / "data" / "paper"
 
 
+@lru_cache(maxsize=128)
 def arrangement(name: str) -> Layout:
     """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout."""
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
@@ -118,6 +133,12 @@ def arrangement(name: str) -> Layout:
 def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
     """The 72 scenarios, in the paper's order, each on its own arrangement (or all on ``layout``), both
     robots at level 2, each run until its goals are met (at most `PAPER_STEP_CAP` steps)."""
+    return list(_paper_scenarios(layout))
+
+
+@lru_cache(maxsize=16)
+def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
+    """`paper_scenarios`, built once per layout (the scenarios are immutable)."""
     out = []
     for row in csv.DictReader((PAPER_DATA / "scenarios_72.csv").read_text().splitlines()):
         n = int(row["scenario"])
@@ -135,7 +156,7 @@ def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
             t.goal.validate(here)
         out.append(Scenario(n, f"scenario {n:02d}", here, yellow, red, DEFAULT_LEVELS, PAPER_STEP_CAP,
                             until_done=True, arrangements=arrangements))
-    return out
+    return tuple(out)
 
 
 def paper_scenario(number: int, layout: Layout | None = None) -> Scenario:

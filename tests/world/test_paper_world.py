@@ -1,11 +1,18 @@
-"""The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals named
-by landmark, the 72 on their own arrangements, episodes until the work is done."""
+"""The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals
+named by landmark, the 72 on their own arrangements, episodes until the work is done."""
 
 import numpy as np
 import pytest
 
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal, default_goals, physical_reward
+from socialmdp.rewards import (
+    AgentType,
+    PhysicalGoal,
+    RewardParams,
+    SocialGoal,
+    default_goals,
+    physical_reward,
+)
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, arrangement, paper_scenario, paper_scenarios
 from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout, step
@@ -134,3 +141,22 @@ def test_template_arrangements_keep_the_papers_frame_and_rows():
         assert rows[r][c] == symbol.lower() if symbol != "#" else rows[r][c] == "#"
     assert all(a.rowcol(c)[0] in ROBOT_ROWS for c in a.agent_cells)
     assert all(a.rowcol(c)[0] in OBJECT_ROWS for c in a.object_cells)
+
+
+def test_an_episode_ends_once_what_is_left_of_the_work_is_beyond_reach():
+    # the axe stands against the right edge: no push brings it to the construction site's side
+    layout = parse_layout("""
+......
+C.....
+..L..A
+.Y....
+R.....
+....T.
+""")
+    goal = PhysicalGoal("construction_site", "axe")
+    stuck = Scenario(0, "stuck", layout, AgentType(goal), AgentType(goal), (0, 0), steps=20, until_done=True)
+    assert stuck.work_over(layout.initial_cells()) and not stuck.goals_met(layout.initial_cells())
+    trajectory = run_discrete(stuck, PlannerConfig())
+    assert trajectory.ended == "impossible" and len(trajectory.steps) == 1
+    log = PhysicalGoal("construction_site", "log")
+    assert not Scenario(0, "open", layout, AgentType(log), AgentType(goal)).work_over(layout.initial_cells())
