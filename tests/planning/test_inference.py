@@ -1,19 +1,24 @@
 """Belief updates (Eq. 5-6): watching a cooperator lifts cooperation and finds its goal."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from socialmdp.planning.agent import Belief, hypothesis_space
-from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
-from tests.planning.worlds import AXE_TO_TREE, HELP, STAY_AT_SITE, run
+from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
+from tests.planning.worlds import AXE_TO_TREE, CONFIG, HELP, STAY_AT_SITE, run
 
 S = SocialGoal
 HYPOTHESES = [STAY_AT_SITE, PhysicalGoal("tree", None), AXE_TO_TREE, PhysicalGoal("construction_site", "axe")]
 
 
 def test_watching_a_level1_cooperator():
+    # Agent-centric d: with the object's own way (the default) a neutral yellow whose goal were the axe at
+    # the tree would push it there just as the cooperator does, and three steps could not tell them apart.
+    agent_d = replace(CONFIG, params=RewardParams(distance="agent"))
     traj, agents = run(HELP, AgentType(STAY_AT_SITE, S.COOPERATION), AgentType(AXE_TO_TREE), (1, 2), 3,
-                       yellow_hyp=[AXE_TO_TREE], red_hyp=HYPOTHESES)
+                       yellow_hyp=[AXE_TO_TREE], red_hyp=HYPOTHESES, config=agent_d)
     red = agents[1].belief
     social, goal = red.social_marginal(), red.goal_marginal()
     assert social["cooperation"] > 1 / 6
