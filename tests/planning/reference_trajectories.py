@@ -7,10 +7,11 @@ on purpose, and they were written again from the first commit of that world (the
 this tree), so that they go on guarding every reading against changes nobody meant. The sample runs a
 few steps of a few paper scenarios under the default and under each planner reading kept as an option, so
 that moving a reading out of the main path is checked as well as the default's 72
-(`python -m benchmarks.planning_bench --part trajectories --baseline REF --levels 2/2`). Written from a source tree (any commit; it needs only
-`benchmarks.planning_bench.trajectory_runs` and `PlannerConfig` keyword options)::
+(`python -m benchmarks.planning_bench --part trajectories --baseline REF --levels 2/2`). Written from a
+source tree (any commit; it needs only `benchmarks.planning_bench.trajectory_runs` and `PlannerConfig`
+keyword options)::
 
-    git archive cc3ae70 socialmdp benchmarks tests/planning | tar -x -C /tmp/ref
+    git archive REF socialmdp benchmarks tests/planning | tar -x -C /tmp/ref
     (cd /tmp/ref && PYTHONPATH=/tmp/ref python -m tests.planning.reference_trajectories OUT.json)
 """
 
