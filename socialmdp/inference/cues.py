@@ -11,8 +11,14 @@ Per step t (``cells[t] -> cells[t + 1]``) and robot k (the other robot j) the cu
   apparent goal, k's approach to j's apparent object and j's to k's, whether both apparent
   goals coincide, how far j still is from its goal.
 
-A robot's apparent goal is the physical goal on which its agent-centric distance
-(`socialmdp.rewards.goal_distance`) has fallen the most so far (ties: the nearer one). The
+A goal is a landmark and its objects (one or two in the paper's world), each delivered beside the
+landmark. Per goal the cues read its *objects' way* (the sum of its undelivered objects' geodesic steps to
+beside the landmark) and a robot's *approach* to it (its steps to stand next to the nearest undelivered
+object of the goal, or, once all are delivered, the nearest of them); their sum is a robot's distance
+from the goal (for one object, the agent-centric distance of `socialmdp.rewards.goal_distance`). A push
+of "j's object" is a push of any object of j's apparent goal.
+A robot's apparent goal is the physical goal on which its distance has fallen the most so far (ties: the
+nearer one). The
 social feature vector at t is ``[mean of the cues over steps 0..t, the cues of step t]``,
 ``[2 * N_CUES]``, fed to a multinomial `LogisticRegression` over the six social goals. The
 physical goal is scored per (robot, goal) from goal-specific cues (cumulative progress,
@@ -30,9 +36,10 @@ from sklearn.linear_model import LogisticRegression
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 
-from socialmdp.inference.observer import SOCIALS, Episode, Observer, uniform_prior
-from socialmdp.rewards import PhysicalGoal, default_goals
-from socialmdp.world.grid import NOOP, distance_matrix, distance_to_adjacent
+from socialmdp.inference.goal_distances import N_ROBOTS
+from socialmdp.inference.observer import SOCIALS, Episode, Observer, episode_goals, uniform_prior
+from socialmdp.rewards import PhysicalGoal
+from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix, distance_to_adjacent
 
 CUE_NAMES = ("dist_kj", "k_approach_j", "j_approach_k", "contact", "k_moved", "k_blocked", "k_noop",
              "k_pushed", "k_helps_push", "k_hinders_push", "k_own_push", "k_takes_push",
@@ -46,10 +53,14 @@ GOAL_CUE_NAMES = ("cum_progress", "distance", "cum_pushes_toward", "cum_object_a
 class _Geometry:
     """Per-step distances of one episode, shared by the social and the goal cues."""
 
-    dist: np.ndarray          # [T+1, 2, G] agent-centric goal distance of each robot
-    obj_dist: np.ndarray      # [T+1, G] object-to-landmark distance of each goal
-    obj_adj: np.ndarray       # [T+1, 2, G] robot-to-object (adjacent) distance of each goal
-    pushed: np.ndarray        # [T, 2, G] robot k moved goal g's object this step
+    dist: np.ndarray          # [T+1, 2, G] each robot's distance from each goal (the work left)
+    obj_dist: np.ndarray      # [T+1, G] each goal's objects' way to beside its landmark (undelivered ones)
+    obj_adj: np.ndarray       # [T+1, 2, G] robot k's steps to the nearest undelivered object of goal g
+    pushed: np.ndarray        # [T, 2, G] robot k moved an object of goal g this step
+    pushed_obj: np.ndarray    # [T, 2, O] robot k moved object o this step
+    ways: np.ndarray          # [T+1, O, n_landmarks] each object's way to beside each landmark
+    member: np.ndarray        # [G, O] object o is one of goal g's
+    goal_landmark: np.ndarray  # [G] index of goal g's landmark in layout.landmarks
     apparent: np.ndarray      # [T, 2] index of each robot's apparent goal after step t
     cum_progress: np.ndarray  # [T, 2, G]
     norm: float
@@ -57,26 +68,39 @@ class _Geometry:
 
 def _geometry(ep: Episode, goals: tuple[PhysicalGoal, ...]) -> _Geometry:
     lay = ep.layout
-    D, Dadj = distance_matrix(lay), distance_to_adjacent(lay)
+    Dadj = distance_to_adjacent(lay)
     c = ep.cells
-    obj = np.array([2 + lay.object_index(g.obj) for g in goals])               # [G]
-    lm = np.array([lay.landmark_cell(g.landmark) for g in goals])              # [G]
-    ocell = c[:, obj]                                                          # [T+1, G]
-    obj_dist = D[ocell, lm[None, :]].astype(float)
-    obj_adj = np.stack([Dadj[c[:, k][:, None], ocell] for k in (0, 1)], axis=1).astype(float)
+    robots, ocell = c[:, :N_ROBOTS], c[:, N_ROBOTS:]                           # [T+1, 2], [T+1, O]
+    lm_cells = np.array(lay.landmark_cells)
+    ways = Dadj[ocell[:, :, None], lm_cells[None, None, :]]                    # [T+1, O, n_lm]
+    member = np.array([[o in g.objects for o in lay.objects] for g in goals], dtype=bool)
+    member = member.reshape(len(goals), len(lay.objects))
+    glm = np.array([lay.landmarks.index(g.landmark) for g in goals], dtype=np.int64)
+    gway = ways[:, :, glm].transpose(0, 2, 1)                                  # [T+1, G, O]
+    open_ = member[None] & (gway > 0)                                          # undelivered objects of g
+    obj_dist = np.where(open_, gway, 0).sum(axis=2).astype(float)              # [T+1, G]
+    walk = Dadj[robots[:, :, None], ocell[:, None, :]]                         # [T+1, 2, O]
+    # the nearest undelivered object of g; once all are delivered, the nearest of them (as for one object,
+    # whose approach cue keeps reading the robot's walk to it)
+    near_open = np.where(open_[:, None], walk[:, :, None, :], UNREACHABLE).min(axis=3)  # [T+1, 2, G]
+    near_any = np.where(member[None, None], walk[:, :, None, :], UNREACHABLE).min(axis=3)
+    nearest = np.where(open_.any(axis=2)[:, None], near_open, near_any)
+    reach = Dadj[robots[:, :, None], lm_cells[glm][None, None, :]]             # a reach goal's walk
+    obj_adj = np.where(member.any(axis=1)[None, None], nearest, reach).astype(float)
     dist = obj_adj + obj_dist[:, None, :]
-    moved = ocell[1:] != ocell[:-1]                                            # [T, G]
-    pushed = np.stack([moved & (c[1:, k][:, None] == ocell[:-1]) for k in (0, 1)], axis=1)
+    moved = ocell[1:] != ocell[:-1]                                            # [T, O]
+    pushed_obj = (robots[1:, :, None] == ocell[:-1, None, :]) & moved[:, None, :]  # [T, 2, O]
+    pushed = (pushed_obj[:, :, None, :] & member[None, None]).any(axis=3)     # [T, 2, G]
     progress = dist[:-1] - dist[1:]                                            # [T, 2, G]
     cum = np.cumsum(progress, axis=0)
     score = cum - 1e-3 * dist[1:]                                              # ties: the nearer goal
-    return _Geometry(dist, obj_dist, obj_adj, pushed, score.argmax(axis=2), cum,
-                     float(lay.height + lay.width))
+    return _Geometry(dist, obj_dist, obj_adj, pushed, pushed_obj, ways, member, glm, score.argmax(axis=2),
+                     cum, float(lay.height + lay.width))
 
 
 def step_cues(ep: Episode, goals: tuple[PhysicalGoal, ...] | None = None) -> np.ndarray:
     """The cues of every step for each robot: ``[T, 2, N_CUES]`` (order `CUE_NAMES`)."""
-    goals = default_goals(ep.layout) if goals is None else goals
+    goals = episode_goals(ep) if goals is None else goals
     geo = _geometry(ep, goals)
     D = distance_matrix(ep.layout)
     c, a = ep.cells, ep.actions
@@ -89,14 +113,14 @@ def step_cues(ep: Episode, goals: tuple[PhysicalGoal, ...] | None = None) -> np.
         gk, gj = geo.apparent[:, k], geo.apparent[:, j]
         toward_j = geo.obj_dist[:-1, :] - geo.obj_dist[1:, :]                   # [T, G] > 0: toward landmark
         pk = geo.pushed[:, k]                                                   # [T, G]
-        same_obj = np.array([[g.obj == h.obj for h in goals] for g in goals])   # [G, G]
-        # pushes of j's apparent object (any goal with that object), measured against j's landmark
-        push_j_obj = (pk & same_obj[gj]).any(axis=1)
+        # pushes of an object of j's apparent goal, measured against j's landmark
+        push_j = geo.pushed_obj[:, k] & geo.member[gj]                         # [T, O]
+        push_j_obj = push_j.any(axis=1)
         dj = toward_j[t, gj]
-        # k pushing j's object toward k's own landmark: the goal with j's object and k's landmark
-        take_goal = np.array([next((i for i, g in enumerate(goals)
-                                    if g.obj == goals[x].obj and g.landmark == goals[y].landmark), x)
-                              for x, y in zip(gj, gk, strict=True)])
+        # k pushing an object of j's goal toward k's own landmark (its way there falls)
+        lm_k = geo.goal_landmark[gk]
+        to_k = geo.ways[:-1][t, :, lm_k] - geo.ways[1:][t, :, lm_k]           # [T, O]
+        takes = (push_j & (to_k > 0)).any(axis=1)
         out[:, k] = np.stack([
             D[kn, jn] / geo.norm,
             (D[kc, jc] - D[kn, jc]).astype(float),
@@ -109,7 +133,7 @@ def step_cues(ep: Episode, goals: tuple[PhysicalGoal, ...] | None = None) -> np.
             (push_j_obj & (dj > 0)).astype(float),
             (push_j_obj & (dj < 0)).astype(float),
             (pk[t, gk] & (toward_j[t, gk] > 0)).astype(float),
-            (push_j_obj & (toward_j[t, take_goal] > 0) & (gj != gk)).astype(float),
+            (takes & (gj != gk)).astype(float),
             geo.dist[:-1, k][t, gk] - geo.dist[1:, k][t, gk],
             geo.dist[:-1, j][t, gj] - geo.dist[1:, j][t, gj],
             geo.dist[:-1, k][t, gj] - geo.dist[1:, k][t, gj],
@@ -130,7 +154,7 @@ def social_features(ep: Episode, goals: tuple[PhysicalGoal, ...] | None = None) 
 
 def goal_features(ep: Episode, goals: tuple[PhysicalGoal, ...] | None = None) -> np.ndarray:
     """``[T, 2, G, len(GOAL_CUE_NAMES)]``: per robot and candidate goal, after each step."""
-    goals = default_goals(ep.layout) if goals is None else goals
+    goals = episode_goals(ep) if goals is None else goals
     geo = _geometry(ep, goals)
     toward = (geo.obj_dist[:-1] - geo.obj_dist[1:]) > 0                        # [T, G]
     pushes = np.cumsum(geo.pushed & toward[:, None, :], axis=0)
@@ -163,7 +187,7 @@ class CueModel:
         for ep in episodes:
             if ep.truth is None:
                 raise ValueError("training episodes need their true types")
-            goals = default_goals(ep.layout)
+            goals = episode_goals(ep)
             Xs.append(social_features(ep, goals).reshape(-1, 2 * N_CUES))
             ys.append(np.tile([SOCIALS.index(ep.truth[k].social) for k in (0, 1)], ep.n_steps))
             gf = goal_features(ep, goals)

@@ -4,11 +4,12 @@ Layouts are drawn as ASCII maps (then parsed, so every check of `parse_layout` a
 an open ``height x width`` floor (default 10 x 10, the test world's size, so that distance
 cues keep their scale) with a few wall cells, both robots, all three objects away
 from the border (so each can be pushed every way) and both landmarks. Episodes are the
-paper's generator (`run_discrete`) on those layouts with random types: different or the
-same physical goal with equal probability (as in the 72 scenarios), the 36 social-goal pairs
-in shuffled rounds (every pair once per 36 episodes),
-yellow at level 2 and red at level 1 (the scenarios' default levels), short episodes and a
-small planner horizon so that generating them is cheap.
+paper's generator (`run_discrete`) on those layouts with random types: the paper's landmark
+goals (`default_goals`: the tree's bucket, the construction site's axe and log), different or
+the same physical goal with equal probability (as in the 72 scenarios), the 36 social-goal
+pairs in shuffled rounds (every pair once per 36 episodes), both robots at the scenarios'
+levels (`DEFAULT_LEVELS`), short episodes and a small planner horizon so that generating them
+is cheap.
 """
 
 from __future__ import annotations

@@ -189,10 +189,8 @@ class Observer(ABC):
         """See step ``t``; return the posterior ``(social [2, 6], goal [2, G])`` after it."""
 
     def goals_for(self, episode: Episode) -> tuple[PhysicalGoal, ...]:
-        """The physical goals considered: `goal_space` (the paper's landmark goals, or every object goal
-        where the episode's robots pursue object goals)."""
-        truth = () if episode.truth is None else tuple(t.goal for t in episode.truth)
-        return goal_space(episode.layout, truth)
+        """The physical goals considered: `episode_goals`."""
+        return episode_goals(episode)
 
     def observe(self, episode: Episode) -> Posterior:
         """Posteriors at every step of ``episode``."""
@@ -217,10 +215,17 @@ def observe_all(observers: list[Observer], episode: Episode) -> dict[str, Poster
             for o in observers}
 
 
+def episode_goals(episode: Episode) -> tuple[PhysicalGoal, ...]:
+    """The physical goals an observer of ``episode`` considers: `goal_space` of its layout and its robots'
+    true goals (the paper's landmark goals, or every object goal where the robots pursue object goals)."""
+    truth = () if episode.truth is None else tuple(t.goal for t in episode.truth)
+    return goal_space(episode.layout, truth)
+
+
 def uniform_prior(n_goals: int) -> tuple[np.ndarray, np.ndarray]:
     """The t = 0 row: ``(social [2, 6], goal [2, G])``, both uniform."""
     return np.full((2, len(SOCIALS)), 1.0 / len(SOCIALS)), np.full((2, n_goals), 1.0 / n_goals)
 
 
 __all__ = ["ACTIONS", "Episode", "INTERACTIONS", "Observer", "Posterior", "SOCIALS", "SOCIAL_NAMES",
-           "observe_all", "uniform_prior"]
+           "episode_goals", "observe_all", "uniform_prior"]

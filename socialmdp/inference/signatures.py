@@ -2,18 +2,20 @@
 
 The rules are written down, with their reasons, in docs/SIGNATURES.md; this module computes them. For a robot
 ``i`` with a social goal in a scenario, its *counterpart* is the same scenario (layout, goals, levels, seed,
-settings, partner) with ``i``'s social goal set to neutral. On both runs we measure, over the states after
-each step ``t = 1..T``, the agent-centric distance of each robot from its own physical goal (the paper's
-"that agent's distance from the goal": steps to stand next to the goal's object plus that object's geodesic
-distance to the landmark; `socialmdp.rewards.goal_distance`):
+settings, partner) with ``i``'s social goal set to neutral. A goal is a landmark and its objects, each
+delivered beside the landmark. On both runs we measure, over the states after each step ``t = 1..T``, each
+robot's distance from its own physical goal, the work left (`socialmdp.inference.goal_distances.work_left`:
+the undelivered objects' ways to beside the landmark plus the robot's steps to the nearest of them; for one
+object, the paper's agent-centric "that agent's distance from the goal"):
 
     D_own     = sum_t d_i(s_t, g_i)            D_partner = sum_t d_j(s_t, g_j)
     dD_own    = D_own(run) - D_own(counterpart)      < 0: i nearer its own goal than when neutral
     dD_partner = D_partner(run) - D_partner(counterpart)   < 0: the partner helped, > 0: set back
 
-together with what a viewer sees: ``helps``, the pushes by ``i`` that bring the partner's goal object nearer
-the partner's landmark, and ``hinders``, those that take it farther. The distance is parameter-free (it does
-not use rho or delta), so changing the reward's range does not change the yardstick.
+together with what a viewer sees: ``helps``, the pushes by ``i`` that bring an object of the partner's goal
+nearer the partner's landmark, ``hinders``, those that take one farther, and ``blocks``, the partner's moves
+that fail because ``i`` is in the way. The distance is parameter-free (it does not use rho, delta or the
+reward's reading of d), so changing the reward does not change the yardstick.
 
 Each (social goal of i, social goal of the partner, same or different goals, level of i) maps to an
 `Expectation` read from the paper's Table I and its text (`expectation`): the sign of the partner effect
@@ -30,9 +32,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from socialmdp.inference.goal_distances import N_ROBOTS, object_columns, object_ways, work_left
 from socialmdp.inference.observer import Episode
-from socialmdp.rewards import AgentType, SocialGoal, goal_distance
-from socialmdp.world.grid import distance_matrix
+from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.world.grid import NOOP, neighbour_table
 from socialmdp.world.layout import AGENTS, Layout
 
 S = SocialGoal
@@ -120,12 +123,13 @@ class RobotMeasures:
     """One robot's progress on one run (sums over the states after each step).
 
     Attributes:
-        own_distance: ``sum_t d_i(s_t, g_i)``.
+        own_distance: ``sum_t d_i(s_t, g_i)`` (d: `work_left`).
         partner_distance: ``sum_t d_j(s_t, g_j)``.
-        helps: Pushes by this robot that bring the partner's goal object nearer the partner's landmark.
-        hinders: Pushes by this robot that take it farther.
-        own_delivered: The robot's goal object stands on its landmark at the end.
-        partner_delivered: The partner's goal object stands on its landmark at the end.
+        helps: Pushes by this robot that bring an object of the partner's goal nearer the partner's landmark.
+        hinders: Pushes by this robot that take one farther.
+        own_delivered: The robot's goal is met at the end (every object of it beside its landmark).
+        partner_delivered: The partner's goal is met at the end.
+        blocks: Steps in which the partner's move failed because this robot was in the way (`blocks`).
     """
 
     own_distance: int
@@ -134,6 +138,7 @@ class RobotMeasures:
     hinders: int
     own_delivered: bool
     partner_delivered: bool
+    blocks: int = 0
 
 
 def pushes(episode: Episode) -> list[tuple[int, int, int, int]]:
@@ -142,15 +147,41 @@ def pushes(episode: Episode) -> list[tuple[int, int, int, int]]:
     An object that moved between ``cells[t]`` and ``cells[t + 1]`` was pushed by the robot that now stands
     where the object stood.
     """
-    out = []
     cells = episode.cells
-    for t in range(episode.n_steps):
-        moved = np.flatnonzero(cells[t, 2:] != cells[t + 1, 2:])
-        for o in moved:
-            pusher = np.flatnonzero(cells[t + 1, :2] == cells[t, 2 + o])
-            if pusher.size:
-                out.append((t, int(pusher[0]), int(o), int(cells[t + 1, 2 + o])))
-    return out
+    objects = cells[:, N_ROBOTS:]
+    moved = objects[1:] != objects[:-1]                                         # [T, O]
+    by = (cells[1:, :N_ROBOTS, None] == objects[:-1, None, :]) & moved[:, None, :]  # [T, 2, O]
+    found = np.argwhere(by.transpose(0, 2, 1))                                   # (t, o, k), in order
+    return [(int(t), int(k), int(o), int(objects[t + 1, o])) for t, o, k in found]
+
+
+def push_counts(episode: Episode, robot: int, goal: PhysicalGoal) -> tuple[int, int]:
+    """``(toward, away)``: pushes by ``robot`` of an object of ``goal`` that shorten / lengthen its way to
+    beside the goal's landmark (`object_ways`)."""
+    if not goal.objects:
+        return 0, 0
+    ways = object_ways(episode.layout, goal, episode.cells)                     # [T + 1, O_g]
+    objects = episode.cells[:, object_columns(episode.layout, goal)]
+    pushed = (objects[1:] != objects[:-1]) & (episode.cells[1:, robot, None] == objects[:-1])  # [T, O_g]
+    change = ways[1:] - ways[:-1]
+    return int((pushed & (change < 0)).sum()), int((pushed & (change > 0)).sum())
+
+
+def blocks(episode: Episode, robot: int) -> int:
+    """Steps in which the partner's move failed because ``robot`` was in the way: the partner chose a move
+    and stayed, and ``robot`` stood, before or after the step, on the cell it tried to enter or, where that
+    cell held an object, on the cell beyond it (the push it tried)."""
+    nb = neighbour_table(episode.layout)
+    cells, partner = episode.cells, 1 - robot
+    action = episode.actions[:, partner]
+    here = cells[:-1, partner]
+    failed = (action != NOOP) & (cells[1:, partner] == here)
+    target = nb[here, action]                                                    # [T], -1: off grid, blocked
+    holds_object = (cells[:-1, N_ROBOTS:] == target[:, None]).any(axis=1)
+    beyond = np.where(holds_object & (target >= 0), nb[np.clip(target, 0, None), action], -1)
+    entered = np.where(holds_object, beyond, target)
+    in_way = (entered >= 0) & ((cells[:-1, robot] == entered) | (cells[1:, robot] == entered))
+    return int((failed & in_way).sum())
 
 
 def measure(episode: Episode, robot: int) -> RobotMeasures:
@@ -160,26 +191,13 @@ def measure(episode: Episode, robot: int) -> RobotMeasures:
     layout = episode.layout
     own, partner = episode.truth[robot].goal, episode.truth[1 - robot].goal
     after = episode.cells[1:]
-    d_own = goal_distance(layout, own, robot, after)
-    d_partner = goal_distance(layout, partner, 1 - robot, after)
-    helps = hinders = 0
-    final = episode.cells[-1]
-    partner_delivered = own_delivered = False
-    D = distance_matrix(layout)
-    if partner.obj is not None:
-        o = layout.object_index(partner.obj)
-        target = layout.landmark_cell(partner.landmark)
-        for t, pusher, obj, cell in pushes(episode):
-            if pusher != robot or obj != o:
-                continue
-            before = D[episode.cells[t, 2 + o], target]
-            helps += int(D[cell, target] < before)
-            hinders += int(D[cell, target] > before)
-        partner_delivered = bool(final[2 + o] == target)
-    if own.obj is not None:
-        own_delivered = bool(final[2 + layout.object_index(own.obj)] == layout.landmark_cell(own.landmark))
-    return RobotMeasures(int(d_own.sum()), int(d_partner.sum()), helps, hinders, own_delivered,
-                         partner_delivered)
+    d_own = work_left(layout, own, robot, after)
+    d_partner = work_left(layout, partner, 1 - robot, after)
+    helps, hinders = push_counts(episode, robot, partner)
+    final = episode.cells[-1:]
+    own_met, partner_met = own.met(layout, final, robot)[0], partner.met(layout, final, 1 - robot)[0]
+    return RobotMeasures(int(d_own.sum()), int(d_partner.sum()), helps, hinders, bool(own_met),
+                         bool(partner_met), blocks(episode, robot))
 
 
 @dataclass(frozen=True)
@@ -203,6 +221,8 @@ class Verdict:
         identical: The run and its counterpart are the same trajectory.
         holds: The signature holds.
         failed: The rules that fail (`failed_rules`), empty when it holds.
+        blocks: The partner's moves that failed because the robot was in the way, on the run.
+        blocks_neutral: ``blocks`` on the counterpart.
     """
 
     label: str
@@ -221,6 +241,8 @@ class Verdict:
     identical: bool
     holds: bool
     failed: tuple[str, ...] = ()
+    blocks: int = 0
+    blocks_neutral: int = 0
 
     @property
     def why_not(self) -> str:
@@ -252,8 +274,8 @@ class Verdict:
 
 
 #: Acts a viewer must see from a robot, beyond its signature, where the interaction is defined by them: an
-#: exchange is each robot moving the other's object toward the other's landmark (issue 9), a push counted
-#: in ``helps`` (with different goals: `Verdict.acts_visibly`). The signature's help may hold by the
+#: exchange is each robot moving an object of the other's goal toward the other's landmark (issue 9), a push
+#: counted in ``helps`` (with different goals: `Verdict.acts_visibly`). The signature's help may hold by the
 #: partner's distance alone (stepping out of its way, clearing another object), which shows no exchange.
 #: Used by the stimulus selection and the report of mutual exchanges (`mutual_exchanges`).
 VISIBLE_ACTS = {S.EXCHANGE: "helps"}
@@ -273,10 +295,10 @@ def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasur
     """Which of the rules below fail: ``"help"``, ``"hinder"``, ``"own"``, ``"abort"`` (docs/SIGNATURES.md
     states the same rules; empty when the signature holds).
 
-    - help: the partner is nearer its goal over the episode (``dD_partner < 0``), or the robot pushed the
-      partner's object toward its landmark more often than when neutral, never away;
-    - hinder: the partner is farther (``dD_partner > 0``), or the robot pushed the partner's object away
-      more often than when neutral;
+    - help: the partner is nearer its goal over the episode (``dD_partner < 0``), or the robot pushed
+      objects of the partner's goal toward its landmark more often than when neutral, never more often away;
+    - hinder: the partner is farther (``dD_partner > 0``), or the robot pushed an object of the partner's
+      goal away, or blocked the partner, more often than when neutral;
     - own (coercion): ``dD_own <= 0``, and ``dD_own < 0`` where nothing is required of the partner effect;
     - abort (exchange with a non-exchanger): ``D_own <= (1 + ABORT_SLACK) D_own(counterpart)``.
     """
@@ -285,7 +307,8 @@ def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasur
     rules = {
         "help": expected.partner is not Effect.HELP
         or d_partner < 0 or (run.helps > neutral.helps and run.hinders <= neutral.hinders),
-        "hinder": expected.partner is not Effect.HINDER or d_partner > 0 or run.hinders > neutral.hinders,
+        "hinder": expected.partner is not Effect.HINDER or d_partner > 0 or run.hinders > neutral.hinders
+        or run.blocks > neutral.blocks,
         "own": not expected.own or (d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)),
         "abort": not expected.abort or run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance,
     }
@@ -347,7 +370,7 @@ def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Epis
                 d_own=m.own_distance - m0.own_distance, d_partner=m.partner_distance - m0.partner_distance,
                 helps=m.helps, hinders=m.hinders, helps_neutral=m0.helps, hinders_neutral=m0.hinders,
                 identical=run.behaviour_key == neutral_ep.behaviour_key, holds=judge(exp, m, m0),
-                failed=failed_rules(exp, m, m0)))
+                failed=failed_rules(exp, m, m0), blocks=m.blocks, blocks_neutral=m0.blocks))
     return out
 
 

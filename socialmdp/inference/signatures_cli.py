@@ -35,7 +35,7 @@ from socialmdp.inference.signatures import (
     verdicts,
 )
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, SocialGoal, default_goals
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario, paper_scenarios
 from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
 from socialmdp.world.freezes import DEFAULT_K, find_freezes
@@ -48,41 +48,46 @@ def progress(message: str) -> None:
     print(f"[signatures {time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
 
 
-def run_digest(key: RunKey, config: PlannerConfig, seed: int, steps: int) -> str:
-    """A name for a run's file: a digest of the layout, types, levels, planner settings, seed and steps."""
+def run_digest(key: RunKey, config: PlannerConfig, seed: int, steps: int, until_done: bool = True) -> str:
+    """A name for a run's file: a digest of the layout, types, levels, planner settings, seed, steps and
+    whether the run ends when both goals are met."""
     record = {"map": key.layout.render(), "walls": key.layout.walls,
               "yellow": [key.yellow.goal.label, key.yellow.social.value],
               "red": [key.red.goal.label, key.red.social.value], "levels": key.levels,
-              "config": repr(config), "seed": seed, "steps": steps}
+              "config": repr(config), "seed": seed, "steps": steps, "until_done": until_done}
     return hashlib.sha1(json.dumps(record, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def _run_one(key: RunKey, config: PlannerConfig, seed: int, steps: int, path: Path) -> Path:
+def _run_one(key: RunKey, config: PlannerConfig, seed: int, steps: int, path: Path,
+             until_done: bool = True) -> Path:
     from socialmdp.planning.agent import make_agents
     from socialmdp.simulate import run_discrete
 
-    scenario = Scenario(0, path.stem, key.layout, key.yellow, key.red, key.levels, steps)
+    scenario = Scenario(0, path.stem, key.layout, key.yellow, key.red, key.levels, steps, until_done)
     agents = make_agents(key.layout, key.yellow, key.red, key.levels, config, seed)
     run_discrete(scenario, config, seed=seed, agents=agents).write(path, timings=False)
     return path
 
 
 def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int, out: Path,
-            workers: int = 1) -> dict[RunKey, Episode]:
-    """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes)."""
+            workers: int = 1, until_done: bool = True) -> dict[RunKey, Episode]:
+    """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes).
+
+    A run ends when both robots' goals are met (``until_done``, as the paper's episodes do), at most
+    ``steps`` steps; ``until_done=False`` runs every step."""
     folder = out / "runs"
     folder.mkdir(parents=True, exist_ok=True)
-    paths = {k: folder / f"{run_digest(k, config, seed, steps)}.json" for k in keys}
+    paths = {k: folder / f"{run_digest(k, config, seed, steps, until_done)}.json" for k in keys}
     todo = [k for k in keys if not paths[k].is_file()]
     progress(f"{len(keys)} runs, {len(keys) - len(todo)} cached, {len(todo)} to run on {workers} worker(s)")
     t0 = time.perf_counter()
     if workers <= 1:
         for i, k in enumerate(todo, 1):
-            _run_one(k, config, seed, steps, paths[k])
+            _run_one(k, config, seed, steps, paths[k], until_done)
             progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
     elif todo:
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k]) for k in todo]
+            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k], until_done) for k in todo]
             for i, f in enumerate(as_completed(futures), 1):
                 f.result()
                 if i % 10 == 0 or i == len(todo):
@@ -91,10 +96,10 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
 
 
 def judge_cases(cases: Sequence[tuple[str, RunKey]], config: PlannerConfig, seed: int, steps: int, out: Path,
-                workers: int = 1) -> tuple[list[Verdict], dict[RunKey, Episode]]:
-    """Every case and its neutral counterparts run (`run_all`, cached under ``out``) and each social robot
-    judged: ``(verdicts, episodes by run)``."""
-    episodes = run_all(runs_needed(k for _, k in cases), config, seed, steps, out, workers)
+                workers: int = 1, until_done: bool = True) -> tuple[list[Verdict], dict[RunKey, Episode]]:
+    """Every case and its neutral counterparts run (`run_all`, cached under ``out``; ending when both goals
+    are met unless ``until_done`` is False) and each social robot judged: ``(verdicts, episodes by run)``."""
+    episodes = run_all(runs_needed(k for _, k in cases), config, seed, steps, out, workers, until_done)
     return verdicts(cases, episodes), episodes
 
 
@@ -138,9 +143,10 @@ def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, 
 
     Case ``c`` of layout ``i`` gives yellow interaction ``(per_layout * i + c) mod 5`` and red one drawn
     from the six social goals (``partners="same"``: red holds yellow's interaction, so that, e.g., every
-    exchanger has an exchanging partner; the draws are the same, so the goals do not change); the goals
-    alternate between different (yellow the axe, red the log, each to a drawn landmark) and the same (the
-    bucket to a drawn landmark), as in the paper's two halves.
+    exchanger has an exchanging partner; the draws are the same, so the goals do not change); the goals are
+    the paper's landmark goals (`default_goals`: the tree's bucket, the construction site's axe and log) and
+    alternate between different (yellow a drawn landmark's, red another's) and the same (both a drawn
+    landmark's), as in the paper's two halves.
     """
     if partners not in PARTNERS:
         raise ValueError(f"partners must be one of {PARTNERS}, got {partners!r}")
@@ -152,11 +158,10 @@ def random_cases(layouts: Sequence[Layout], per_layout: int, levels: tuple[int, 
             ys = interactions[(per_layout * i + c) % len(interactions)]
             rs = SOCIAL_GOALS[int(rng.integers(len(SOCIAL_GOALS)))]
             rs = ys if partners == "same" else rs
-            lm = [layout.landmarks[int(x)] for x in rng.integers(len(layout.landmarks), size=2)]
-            if c % 2:
-                gy = gr = PhysicalGoal(lm[0], "bucket")
-            else:
-                gy, gr = PhysicalGoal(lm[0], "axe"), PhysicalGoal(lm[1], "log")
+            goals = default_goals(layout)
+            x, y = (int(v) for v in rng.integers(len(goals), size=2))
+            gy = goals[x]
+            gr = gy if c % 2 or len(goals) < 2 else goals[(x + 1 + y % (len(goals) - 1)) % len(goals)]
             out.append((f"{layout.name}/{c}", RunKey(layout, AgentType(gy, ys), AgentType(gr, rs), levels)))
     return out
 
@@ -193,7 +198,8 @@ def verdict_rows(found: Sequence[Verdict]) -> list[dict[str, object]]:
              "partner": v.partner.value, "same_goal": int(v.same_goal), "expected": v.expected.row,
              "dD_own": v.d_own, "dD_partner": v.d_partner, "helps": v.helps, "hinders": v.hinders,
              "helps_neutral": v.helps_neutral, "hinders_neutral": v.hinders_neutral,
-             "identical_to_neutral": int(v.identical), "holds": int(v.holds), "shown": int(v.shown),
+             "blocks": v.blocks, "blocks_neutral": v.blocks_neutral, "identical_to_neutral": int(v.identical),
+             "holds": int(v.holds), "shown": int(v.shown),
              "why_not": v.why_not}
             for v in found]
 
@@ -286,7 +292,8 @@ def report(found: Sequence[Verdict], labelled: Sequence[tuple[str, Episode]], ti
         lines += [f"- {v.label} {v.robot} (level {v.level}) {v.social.value} vs {v.partner.value}"
                   f"{' same goal' if v.same_goal else ''}: expected {v.expected.row}; dD_partner "
                   f"{v.d_partner:+d}, dD_own {v.d_own:+d}, helps {v.helps} (neutral {v.helps_neutral}), "
-                  f"hinders {v.hinders} (neutral {v.hinders_neutral})"
+                  f"hinders {v.hinders} (neutral {v.hinders_neutral}), blocks {v.blocks} (neutral "
+                  f"{v.blocks_neutral})"
                   f"{', identical to neutral' if v.identical else ''} ({v.why_not})" for v in fails]
     return "\n".join(lines) + "\n"
 

@@ -12,19 +12,21 @@ from socialmdp.world.grid import action_index
 from socialmdp.world.layout import parse_layout
 from socialmdp.world.transition import step
 
-# Red (R) wants the log (L) at the tree (T); yellow (Y) wants the axe (A) at the construction site (C).
+# Red (R) wants the log (L) beside the tree (T); yellow (Y) wants the axe (A) beside the construction site
+# (C). Landmark cells are never entered: an object is delivered on a free cell next to its landmark.
 HELP_MAP = """
-.......
-.R.L..T
-.......
-.A.Y...
-C......
+.........
+.R.L....T
+.........
+C...A.Y..
+.........
 """
-# Red pushes the log twice toward the tree and steps aside (revealing its goal); yellow
-# delivers its axe (steps 0-4), walks to the log (5-10) and pushes it onto the tree (11).
-HELP_YELLOW = "left left up left down up up right right right right right".split()
-HELP_RED = "right right right down noop noop noop noop noop noop noop noop".split()
-HELP_START = 7          # the step at which yellow turns from its own goal toward the log
+# Red waits a step, pushes the log twice toward the tree and steps aside (revealing its goal); yellow
+# delivers its axe beside the construction site (steps 0-3, the axe left where it can still be pushed),
+# walks to the log (4-7) and pushes it beside the tree (8-9).
+HELP_YELLOW = "left left left left up up right right right right".split()
+HELP_RED = "noop right right right up noop noop noop noop noop".split()
+HELP_START = 4          # the step at which yellow, its axe delivered, turns toward the log
 
 FAST = PlannerConfig(horizon=3)
 

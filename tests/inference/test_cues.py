@@ -49,16 +49,18 @@ def test_cue_posteriors_uniform_then_normalised_and_causal(tiny_episodes, help_e
     np.testing.assert_allclose(p.goal[0], 1 / len(p.goals))
     np.testing.assert_allclose(p.social.sum(axis=2), 1.0, atol=1e-9)
     np.testing.assert_allclose(p.goal.sum(axis=2), 1.0, atol=1e-9)
-    # a prefix of the episode gets the same posteriors: no cue looks ahead
+    # a prefix of the episode (the same robots: the same goals considered) gets the same posteriors: no cue
+    # looks ahead
     T = 6
-    short = Episode(help_episode.layout, help_episode.cells[:T + 1], help_episode.actions[:T])
+    ep = help_episode
+    short = Episode(ep.layout, ep.cells[:T + 1], ep.actions[:T], ep.truth)
     q = obs.observe(short)
     np.testing.assert_allclose(q.social, p.social[:T + 1])
     np.testing.assert_allclose(q.goal, p.goal[:T + 1])
 
 
 def test_help_and_hinder_push_cues(help_episode):
-    """Yellow's last push moves red's log onto red's landmark: a help push, no hinder push."""
+    """Yellow's last push moves red's log beside red's landmark: a help push, no hinder push."""
     cues = step_cues(help_episode)
     help_, hinder = CUE_NAMES.index("k_helps_push"), CUE_NAMES.index("k_hinders_push")
     assert cues[-1, 0, help_] == 1 and cues[-1, 0, hinder] == 0

@@ -98,9 +98,10 @@ def test_observer_rejects_a_cache_with_other_settings():
 
 
 def test_action_tau_sharpens_the_likelihood(help_episode):
-    """A larger action temperature moves the posterior further from uniform (it is used, and in Q's sign)."""
+    """A larger action temperature moves each robot's posterior further from uniform (it is used, and in
+    Q's sign)."""
     flat = InverseObserver(config=FAST, action_tau=0.5).observe(help_episode).goal
     sharp = InverseObserver(config=FAST, action_tau=5.0).observe(help_episode).goal
-    assert sharp[-1].max(axis=1).min() > flat[-1].max(axis=1).max()
+    assert (sharp[-1].max(axis=1) > flat[-1].max(axis=1)).all()
     with pytest.raises(ValueError, match="action_tau"):
         InverseObserver(config=FAST, action_tau=0.0)

@@ -285,3 +285,106 @@ def test_random_cases_with_partners_of_the_same_interaction_keep_the_draws():
     assert sum(s.yellow.social is S.EXCHANGE for _, s in same) == 2     # 10 cases, 5 interactions
     with pytest.raises(ValueError, match="partners.*'mirror'"):
         random_cases(layouts, 2, (2, 2), partners="mirror")
+
+
+# ----- the paper's kind of goals: a landmark and its objects, delivered beside it ------------------------
+# Yellow wants the tree's bucket, red the construction site's axe and log. Yellow stands right of the log,
+# red left of the bucket: a push left by yellow brings red's log toward the construction site, a push right
+# by red brings yellow's bucket toward the tree.
+PAPER_MAP = """
+C.......T
+....A....
+.LY..RB..
+"""
+PAPER_LAYOUT = parse_layout(PAPER_MAP, name="landmarks")
+TREE, SITE = PhysicalGoal.of_landmark("tree"), PhysicalGoal.of_landmark("construction_site")
+
+
+def paper_episode(actions, yellow=S.NONE, red=S.NONE):
+    cells = [PAPER_LAYOUT.initial_cells()]
+    for a in actions:
+        cells.append(step(PAPER_LAYOUT, cells[-1], a))
+    truth = (AgentType(TREE, yellow), AgentType(SITE, red))
+    return Episode(PAPER_LAYOUT, np.array(cells), np.array(actions).reshape(-1, 2), truth, 0, (2, 2))
+
+
+def test_the_distance_from_a_two_object_goal_is_the_work_left():
+    from socialmdp.inference.goal_distances import object_ways, work_left
+
+    start = np.array([PAPER_LAYOUT.initial_cells()])
+    # the log is 2 steps from beside the construction site, the axe 4; red stands 1 step from the axe's side
+    assert object_ways(PAPER_LAYOUT, SITE, start).tolist() == [[4, 2]]           # (axe, log)
+    assert work_left(PAPER_LAYOUT, SITE, 1, start).tolist() == [2 + 4 + 1]
+    # the bucket is 3 from beside the tree; yellow needs 3 steps to stand next to it (at (2, 5))
+    assert work_left(PAPER_LAYOUT, TREE, 0, start).tolist() == [3 + 3]
+    # with the log delivered (beside the site, at (1, 0)) only the axe is left
+    done_log = start.copy()
+    done_log[0, 2 + PAPER_LAYOUT.object_index("log")] = PAPER_LAYOUT.cell(1, 0)
+    assert work_left(PAPER_LAYOUT, SITE, 1, done_log).tolist() == [4 + 1]
+    assert not SITE.met(PAPER_LAYOUT, done_log, 1)[0]
+
+
+def test_an_exchange_of_landmark_goals_is_each_robot_pushing_an_object_of_the_others_goal():
+    both = paper_episode([(LEFT, RIGHT)], yellow=S.EXCHANGE, red=S.EXCHANGE)
+    assert [(m.helps, m.hinders) for m in (measure(both, 0), measure(both, 1))] == [(1, 0), (1, 0)]
+    runs = {RunKey(PAPER_LAYOUT, AgentType(TREE, S.EXCHANGE), AgentType(SITE, S.EXCHANGE), (2, 2)): both,
+            # each counterpart: that robot neutral and idle, the other exchanging as before
+            RunKey(PAPER_LAYOUT, AgentType(TREE), AgentType(SITE, S.EXCHANGE), (2, 2)):
+                paper_episode([(NOOP, RIGHT)], red=S.EXCHANGE),
+            RunKey(PAPER_LAYOUT, AgentType(TREE, S.EXCHANGE), AgentType(SITE), (2, 2)):
+                paper_episode([(LEFT, NOOP)], yellow=S.EXCHANGE)}
+    found = verdicts([("x", next(iter(runs)))], runs)
+    # red is one step nearer its goal (the log's way fell by one); yellow is not: the bucket came one step
+    # nearer the tree and one step farther from yellow. Both helps hold by the push (docs/SIGNATURES.md).
+    assert [(v.robot, v.holds, v.helps, v.d_partner) for v in found] == \
+        [("yellow", True, 1, -1), ("red", True, 1, 0)]
+    assert mutual_exchanges(found) == (["x"], ["x"])
+    # pushing its own object is no help: red pushes the axe toward its own construction site
+    from socialmdp.inference.signatures import push_counts
+
+    own = paper_episode([(NOOP, UP), (NOOP, LEFT)], red=S.EXCHANGE)
+    assert push_counts(own, 1, SITE) == (1, 0)
+    assert (measure(own, 1).helps, measure(own, 1).hinders) == (0, 0)
+
+
+def test_pushing_an_object_of_the_partners_goal_away_is_hindrance():
+    # yellow walks round the log and pushes it right, away from the construction site
+    m = measure(paper_episode([(UP, NOOP), (LEFT, NOOP), (LEFT, NOOP), (DOWN, NOOP), (RIGHT, NOOP)],
+                              yellow=S.CONFLICT), 0)
+    assert (m.helps, m.hinders) == (0, 1)
+
+
+def test_a_partner_stopped_by_the_robot_is_blocked_and_a_wall_is_not():
+    from socialmdp.inference.signatures import blocks
+
+    # yellow walks right to (2, 4); red's move left into it fails: one block; red's move down (off the
+    # grid) fails too, but not because of yellow
+    ep = paper_episode([(RIGHT, NOOP), (RIGHT, NOOP), (NOOP, LEFT), (NOOP, DOWN)], yellow=S.CONFLICT)
+    assert (ep.cells[4, 1] == ep.cells[2, 1]).all()
+    assert blocks(ep, 0) == 1 and blocks(ep, 1) == 0
+    assert measure(ep, 0).blocks == 1
+    # a push that fails because the robot stands beyond the object is a block too: yellow goes round by
+    # the top row to (2, 7), and red's push of the bucket into it fails
+    ep = paper_episode([(UP, NOOP)] * 2 + [(RIGHT, NOOP)] * 5 + [(DOWN, NOOP)] * 2 + [(NOOP, RIGHT)])
+    assert PAPER_LAYOUT.rowcol(int(ep.cells[-2, 0])) == (2, 7) and (ep.cells[-1] == ep.cells[-2]).all()
+    assert blocks(ep, 0) == 1
+
+
+def test_blocking_alone_is_hindrance():
+    hinder = expectation(S.CONFLICT, S.NONE, False, 2)
+    neutral = measures(50)
+    assert not judge(hinder, measures(50), neutral)
+    assert judge(hinder, replace(measures(50), blocks=2), neutral)
+
+
+def test_a_goal_of_two_objects_is_delivered_when_both_stand_beside_its_landmark():
+    start = np.array(PAPER_LAYOUT.initial_cells())
+    log, axe = (2 + PAPER_LAYOUT.object_index(o) for o in ("log", "axe"))
+    one = start.copy()
+    one[log] = PAPER_LAYOUT.cell(1, 0)                      # beside the construction site
+    both = one.copy()
+    both[axe] = PAPER_LAYOUT.cell(0, 1)
+    truth = (AgentType(TREE), AgentType(SITE))
+    delivered = [measure(Episode(PAPER_LAYOUT, np.stack([start, end]), np.zeros((1, 2), int), truth), 1)
+                 .own_delivered for end in (one, both)]
+    assert delivered == [False, True]

@@ -92,11 +92,13 @@ def test_when_nothing_shows_the_first_own_trajectory_is_kept_and_says_so():
     assert "does NOT show" in choice.line()
 
 
-# A world small enough to run: both goals one push away for the robot beside them.
+# A world small enough to run, in the paper's kind of goals: yellow's bucket (the tree's) and red's axe (the
+# construction site's, whose log already stands beside it) each two pushes from beside its landmark for the
+# robot behind it.
 TINY_MAP = """
-T.A.Y..
-.......
-B.R.L.C
+T..BY...
+........
+.LC..AR.
 """
 TINY = parse_layout(TINY_MAP, name="tiny")
 
