@@ -3,13 +3,14 @@
 The demo renders `socialmdp.scenarios.DEMO_SCENARIOS` for `DEMO_STEPS` steps with the default planner (the
 labels of `DEMO_KNOWN_TYPES` with the robots told each other's type); here the same discrete episodes (and
 each social robot's neutral counterpart) are run and judged as the demo's check judges them: the signature
-rules of docs/SIGNATURES.md and, for an exchange, each robot pushing the other's object
+rules of docs/SIGNATURES.md and, for an exchange, each robot pushing an object of the other's goal
 (`Verdict.shown`). The scenarios are the stimulus selection's (`socialmdp.stimuli.selection`) on the
-default layout; a test here re-runs the selection and asks for the same scenarios, so a model change that
-moves it shows up, and checks that with inference the exchange still does not show (the reason the
-exchange video is rendered with known types: the day it shows, this test says so).
+paper's world; a test here re-runs the selection and asks for the same scenarios, so a model change that
+moves it shows up, and checks that the labels of `DEMO_NOT_SHOWN` (coercion, exchange) still show in no
+candidate, with inference or, for the exchange, with known types: the day one shows, this test says so.
 
-Marked slow (about 35 level-2 episodes of 10 steps, a minute or more on 2 cores; `make test-all`): the
+Marked slow (about 70 level-2 episodes of 10 steps on 11 x 11 arrangements, 15 minutes or more on 2 shared
+cores; `make test-all`): the
 verdict rules are covered fast by tests/inference/test_signatures.py, the selection rule by
 tests/stimuli/test_selection.py and each interaction's behaviour in tiny worlds by
 tests/planning/test_behaviour.py.
@@ -23,7 +24,14 @@ from socialmdp.inference.signatures import distinct_trajectories, runs_needed, v
 from socialmdp.inference.signatures_cli import paper_cases, run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SocialGoal
-from socialmdp.scenarios import DEMO_KNOWN_TYPES, DEMO_SCENARIOS, DEMO_STEPS, paper_scenario, paper_scenarios
+from socialmdp.scenarios import (
+    DEMO_KNOWN_TYPES,
+    DEMO_NOT_SHOWN,
+    DEMO_SCENARIOS,
+    DEMO_STEPS,
+    paper_scenario,
+    paper_scenarios,
+)
 from socialmdp.stimuli.selection import select_showing
 
 pytestmark = pytest.mark.slow
@@ -58,7 +66,7 @@ def test_the_six_demo_videos_differ_pairwise(demo):
     assert distinct_trajectories(episode for _, episode in demo.values()) == len(DEMO_SCENARIOS)
 
 
-ROBOTS = [(label, robot) for label, n in DEMO_SCENARIOS.items()
+ROBOTS = [(label, robot) for label, n in DEMO_SCENARIOS.items() if label not in DEMO_NOT_SHOWN
           for robot, t in zip(("yellow", "red"), (paper_scenario(n).yellow, paper_scenario(n).red))
           if t.social is not SocialGoal.NONE]
 
@@ -70,13 +78,18 @@ def test_each_demo_robot_shows_its_interaction(demo, label, robot):
                          f"dD_own {found.d_own:+d}, helps {found.helps}, hinders {found.hinders}")
 
 
+@pytest.mark.parametrize("label", sorted(DEMO_NOT_SHOWN))
+def test_the_videos_marked_as_not_showing_do_not_show(demo, label):
+    assert not all(v.shown for v in demo[label][0])
+
+
 def test_the_demo_scenarios_are_the_stimulus_selection(runs):
     choices = select_showing(paper_scenarios(), CONFIG, steps=DEMO_STEPS, seed=0, out=runs, workers=2)
-    chosen = {c.label: c.scenario.number for c in choices}
-    assert {k: v for k, v in chosen.items() if k not in DEMO_KNOWN_TYPES} == \
-        {k: v for k, v in DEMO_SCENARIOS.items() if k not in DEMO_KNOWN_TYPES}
-    # with inference the exchange does not show: why its video is rendered with known types
-    assert [c.label for c in choices if not c.shows] == sorted(DEMO_KNOWN_TYPES) == ["exchange"]
+    assert {c.label: c.scenario.number for c in choices} == DEMO_SCENARIOS
+    # no candidate shows these with inference ...
+    not_shown = sorted(c.label for c in choices if not c.shows)
+    assert not_shown == sorted(DEMO_NOT_SHOWN) == ["coercion", "exchange"]
+    # ... nor, told each other's type, the exchange: the day it shows, DEMO_NOT_SHOWN loses it
     (known,) = select_showing(paper_scenarios(), KNOWN, steps=DEMO_STEPS, seed=0, labels=["exchange"],
                               out=runs, workers=2)
-    assert (known.scenario.number, known.shows) == (DEMO_SCENARIOS["exchange"], True)
+    assert (known.scenario.number, known.shows) == (DEMO_SCENARIOS["exchange"], False)

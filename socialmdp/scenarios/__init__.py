@@ -30,28 +30,34 @@ PAPER_STEP_CAP = 75
 took the paper's videos 13 to 74 steps (median 34); an episode a hinderer keeps from its end stops here."""
 DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
-    "cooperation": 7,
-    "conflict": 14,
-    "competition": 57,
-    "coercion": 66,
+    "cooperation": 12,
+    "conflict": 2,
+    "competition": 24,
+    "coercion": 28,
     "exchange": 35,
 }
-"""One paper scenario per interaction for ``make demo``, chosen so that each video shows its label: the
-selection of `socialmdp.stimuli.selection` (``socialmdp select``) on the default layout with the demo's
-planner, seed and steps. Per interaction it takes the first scenario, both robots holding the interaction
-ranked before one robot with a neutral partner, whose every social robot shows its signature over the
-demo's steps. Competition is the same-goal 57 (in 21 yellow neither hinders nor helps within 10 steps);
-coercion is 66, yellow coercing a neutral red (in 28, 64, 4, 30 and 40 it does not show). No scenario
-shows an exchange, which needs both robots (in 35 and 71 red helps and yellow does not answer), nor does
-any of 50 seeded random layouts, so the exchange video is the one label rendered with the robots told each
-other's type (`DEMO_KNOWN_TYPES`).
-tests/test_demo_signatures.py checks both the selection and each robot's verdict."""
+"""One paper scenario per interaction for ``make demo``: the selection of `socialmdp.stimuli.selection`
+(``socialmdp select``) on the paper's world (each scenario on its own arrangement) with the demo's planner,
+seed and steps. Per interaction it takes the first scenario, both robots holding the interaction ranked
+before one robot with a neutral partner, whose every social robot shows its signature over the demo's steps.
+Cooperation is 12, yellow helping a neutral red (in 7 and 43 one of the two cooperators acts as when neutral,
+in 1 red does); conflict is 2, red against a neutral yellow (in 14 and 50 one conflicter acts as when
+neutral); competition is 24, yellow against a neutral red (in 21 red does not hinder, in 57 yellow helps and
+red acts as when neutral, 3's red acts as when neutral). Two labels show in no candidate (`DEMO_NOT_SHOWN`):
+coercion (28 is kept: red's holds, yellow neither hinders nor keeps nearer its own goal) and exchange (35:
+red gets yellow nearer its goal but never pushes the bucket; yellow acts as when neutral; 71 gives both
+robots one goal).
+tests/test_demo_signatures.py checks the selection and each robot's verdict."""
+DEMO_NOT_SHOWN: frozenset[str] = frozenset({"coercion", "exchange"})
+"""The demo's labels whose video does not show its label over the demo's steps: no candidate of the paper's
+72 does (docs/SIGNATURES.md, "On the paper's world: the selection"); the first is rendered and the check
+after rendering says so."""
 DEMO_KNOWN_TYPES: frozenset[str] = frozenset({"exchange"})
 """The demo's labels whose video is rendered with ``PlannerConfig(known_types=True)``: each robot told the
-other's true type, nothing inferred (not the paper's model). With inference no scenario of the paper's
-layout, and none of 50 seeded random layouts, shows a visible exchange over the demo's steps; told each
-other's type, both robots of 35 push the other's object toward its landmark (steps 1-3) and then take their
-own (docs/SIGNATURES.md, "Selecting stimuli"). The video's stem says ``known_types``."""
+other's true type, nothing inferred (not the paper's model). With inference no scenario of the paper's world
+shows a visible exchange; told each other's type, yellow of 35 pushes red's objects toward the construction
+site (6 times in 10 steps against 1 when neutral), but red never pushes the bucket, over 10 steps or 30,
+so the exchange does not show this way either (`DEMO_NOT_SHOWN`). The video's stem says ``known_types``."""
 DEMO_STEPS = 10
 """Discrete steps of each demo video."""
 
