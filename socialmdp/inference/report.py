@@ -36,7 +36,8 @@ METHOD = """\
 
 Each observer watches a trajectory step by step and after every step gives, for **each** robot,
 a distribution over its social goal (neutral + the five interactions) and over its physical goal
-(every object to every landmark: 6 goals). Posteriors start uniform (row 0) and sum to one at every
+(the paper's landmark goals: the tree's bucket, the construction site's axe and log; every object to
+every landmark where the robots pursue object goals). Posteriors start uniform (row 0) and sum to one at every
 step (`socialmdp/inference/observer.py` documents the shapes: `social[t, robot, 6]`,
 `goal[t, robot, G]`).
 

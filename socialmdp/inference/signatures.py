@@ -282,8 +282,8 @@ VISIBLE_ACTS = {S.EXCHANGE: "helps"}
 
 
 def mutual_exchanges(found: Sequence[Verdict]) -> tuple[list[str], list[str]]:
-    """``(cases in which both robots exchange, those of them in which each pushes the other's object toward
-    its landmark)``, by case label in first-seen order."""
+    """``(cases in which both robots exchange, those of them in which each pushes an object of the other's
+    goal toward the other's landmark)``, by case label in first-seen order."""
     robots: dict[str, list[Verdict]] = {}
     for v in found:
         robots.setdefault(v.label, []).append(v)

@@ -123,14 +123,15 @@ def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:
 
 
 def mutual_exchange_line(found: Sequence[Verdict]) -> str:
-    """One sentence: the cases in which both robots exchange, and in how many each robot pushes the other's
-    object toward its landmark (the exchange a viewer sees; an exchanger's verdict alone may be an abort)."""
+    """One sentence: the cases in which both robots exchange, and in how many each robot pushes an object of
+    the other's goal toward the other's landmark (the exchange a viewer sees; an exchanger's verdict alone
+    may be an abort)."""
     both, visible = mutual_exchanges(found)
     if not both:
         return "Mutual exchanges: no case has two exchangers."
     cases = f"{len(both)} case{'' if len(both) == 1 else 's'}"
     return (f"Mutual exchanges (both robots exchange): {cases} ({', '.join(both)}); in "
-            f"{len(visible)} each robot pushes the other's object toward its landmark"
+            f"{len(visible)} each robot pushes an object of the other's goal toward the other's landmark"
             f"{' (' + ', '.join(visible) + ')' if visible else ''}.")
 
 

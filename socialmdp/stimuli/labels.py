@@ -69,7 +69,8 @@ def _why(v: Verdict) -> str:
     if v.identical and not v.holds:
         return " (acts as when neutral)"
     if v.holds and not v.acts_visibly:
-        return " (its signature holds, but it never pushes the other's object toward its landmark)"
+        return (" (its signature holds, but it never pushes an object of the other's goal toward the other's "
+                "landmark)")
     return ""
 
 

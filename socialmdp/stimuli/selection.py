@@ -14,12 +14,12 @@ The rule (set before it was run on the paper's scenarios; docs/SIGNATURES.md, "S
   order. An exchange needs both robots: a lone exchanger aborts and acts as a neutral robot would,
   which is no exchange to show. "neutral" has one kind of candidate, both robots neutral;
 - interactions are chosen in the order asked; for each, the first candidate whose every social robot's
-  signature holds over the episode (for an exchange, each exchanger also pushes the other's object toward
-  its landmark at least once: `Verdict.shown`), and whose trajectory differs from every scenario
-  chosen before, is taken (`Choice.shows`). When none does, the first candidate with a trajectory of its
-  own is kept and reported as not showing (the first candidate, if every one repeats a chosen trajectory:
-  `Choice.repeats`), so a set always has one stimulus per interaction that has candidates, and says which
-  fail;
+  signature holds over the episode (for an exchange, each exchanger also pushes an object of the other's
+  goal toward the other's landmark at least once: `Verdict.shown`), and whose trajectory differs from every
+  scenario chosen before, is taken (`Choice.shows`). When none does, the first candidate with a trajectory
+  of its own is kept and reported as not showing (the first candidate, if every one repeats a chosen
+  trajectory: `Choice.repeats`), so a set always has one stimulus per interaction that has candidates, and
+  says which fail;
 - a study that wants k stimuli per label (``per_label``) gets, per label, the first k candidates that show
   it with trajectories of their own, as many as there are (the fallback above only when none shows).
 """

@@ -261,8 +261,9 @@ def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_objec
     assert not found[0].shown and found[1].shown
     assert [(r["holds"], r["shown"]) for r in verdict_rows(found[:2])] == [(1, 0), (1, 1)]
     assert verdict("1", "red", S.COOPERATION, 0).acts_visibly          # no visible act asked of cooperation
-    assert mutual_exchange_line(found) == ("Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 "
-                                           "each robot pushes the other's object toward its landmark (71).")
+    assert mutual_exchange_line(found) == (
+        "Mutual exchanges (both robots exchange): 2 cases (35, 71); in 1 each robot pushes an object of the "
+        "other's goal toward the other's landmark (71).")
     assert mutual_exchange_line(found[4:]) == "Mutual exchanges: no case has two exchangers."
     # one goal for both: pushing the shared bucket toward the shared landmark is no exchange
     shared = [verdict("72", "yellow", S.EXCHANGE, 5, same_goal=True),

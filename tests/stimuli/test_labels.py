@@ -144,5 +144,5 @@ def test_an_exchanger_that_never_pushes_the_others_object_does_not_show_an_excha
     check = StimulusCheck("s35", "yellow exchange, red exchange", (verdict("yellow", 0), verdict("red", 2)))
     assert not check.shows
     assert check.line() == ("s35: yellow exchange does NOT show (its signature holds, but it never pushes "
-                            "the other's object toward its landmark); red exchange shows")
+                            "an object of the other's goal toward the other's landmark); red exchange shows")
     assert StimulusCheck("s35", "", (verdict("yellow", 1), verdict("red", 2))).shows
