@@ -16,10 +16,9 @@ landmark. Per goal the cues read its *objects' way* (the sum of its undelivered 
 beside the landmark) and a robot's *approach* to it (its steps to stand next to the nearest undelivered
 object of the goal, or, once all are delivered, the nearest of them); their sum is a robot's distance
 from the goal (for one object, the agent-centric distance of `socialmdp.rewards.goal_distance`). A push
-of "j's object" is a push of any object of j's apparent goal.
-A robot's apparent goal is the physical goal on which its distance has fallen the most so far (ties: the
-nearer one). The
-social feature vector at t is ``[mean of the cues over steps 0..t, the cues of step t]``,
+of "j's object" is a push of any object of j's apparent goal. A robot's apparent goal is the physical
+goal on which its distance has fallen the most so far (ties: the nearer one). The social feature vector at t
+is ``[mean of the cues over steps 0..t, the cues of step t]``,
 ``[2 * N_CUES]``, fed to a multinomial `LogisticRegression` over the six social goals. The
 physical goal is scored per (robot, goal) from goal-specific cues (cumulative progress,
 current distance, pushes of its object toward its landmark, approach to its object) by a
@@ -53,9 +52,10 @@ GOAL_CUE_NAMES = ("cum_progress", "distance", "cum_pushes_toward", "cum_object_a
 class _Geometry:
     """Per-step distances of one episode, shared by the social and the goal cues."""
 
-    dist: np.ndarray          # [T+1, 2, G] each robot's distance from each goal (the work left)
+    dist: np.ndarray          # [T+1, 2, G] each robot's distance from each goal (obj_adj + obj_dist)
     obj_dist: np.ndarray      # [T+1, G] each goal's objects' way to beside its landmark (undelivered ones)
     obj_adj: np.ndarray       # [T+1, 2, G] robot k's steps to the nearest undelivered object of goal g
+    #                           (all delivered: to the nearest of them; a reach goal: to beside its landmark)
     pushed: np.ndarray        # [T, 2, G] robot k moved an object of goal g this step
     pushed_obj: np.ndarray    # [T, 2, O] robot k moved object o this step
     ways: np.ndarray          # [T+1, O, n_landmarks] each object's way to beside each landmark

@@ -65,3 +65,22 @@ def test_help_and_hinder_push_cues(help_episode):
     help_, hinder = CUE_NAMES.index("k_helps_push"), CUE_NAMES.index("k_hinders_push")
     assert cues[-1, 0, help_] == 1 and cues[-1, 0, hinder] == 0
     assert cues[:, 1, help_].sum() == 0                 # red never pushed yellow's axe
+
+
+def test_goal_cues_of_a_two_object_goal_count_pushes_of_either_object():
+    """Yellow pushes the log toward the construction site (whose goal is the axe and the log), red the bucket
+    toward the tree: each push counts for the goal it serves, and the construction site's distance falls."""
+    from socialmdp.inference.cues import GOAL_CUE_NAMES, goal_features
+    from socialmdp.rewards import PhysicalGoal
+    from socialmdp.world import parse_layout
+    from socialmdp.world.transition import step
+
+    layout = parse_layout("C.......T\n....A....\n.LY..RB..", name="landmarks")
+    cells = np.array([layout.initial_cells(), step(layout, layout.initial_cells(), (3, 4))])   # left, right
+    goals = (PhysicalGoal.of_landmark("construction_site"), PhysicalGoal.of_landmark("tree"))
+    f = goal_features(Episode(layout, cells, np.array([[3, 4]])), goals)           # [T, robot, goal, cue]
+    pushes = f[0, :, :, GOAL_CUE_NAMES.index("cum_pushes_toward")]
+    assert pushes.tolist() == [[1, 0], [0, 1]]
+    # yellow's distance from the site: the log's way 2 -> 1 plus the axe's 4, yellow beside the log throughout
+    progress = f[0, 0, 0, GOAL_CUE_NAMES.index("cum_progress")] * (layout.height + layout.width)
+    assert progress == pytest.approx(1.0)
