@@ -10,16 +10,22 @@ from socialmdp.inference.layouts import TrainingSpec, random_layout, training_ep
 from socialmdp.inference.observer import Episode
 from socialmdp.scenarios import paper_scenarios
 
-TINY = TrainingSpec(n_episodes=8, steps=5, horizon=2, size=(6, 6), seed=3)
+TINY = TrainingSpec(n_episodes=8, steps=3, horizon=2, size=(6, 6), seed=3)
 
 
 @pytest.fixture(scope="module")
-def tiny_episodes() -> list[Episode]:
-    return training_episodes(TINY, exclude=tuple({s.layout for s in paper_scenarios()}))
+def paper_layouts() -> tuple:
+    """The paper's arrangements (building the 72 parses 29 maps: once per module)."""
+    return tuple({s.layout for s in paper_scenarios()})
 
 
-def test_training_layouts_share_no_layout_with_the_test_scenarios(tiny_episodes):
-    test_maps = {s.layout.render() for s in paper_scenarios()}
+@pytest.fixture(scope="module")
+def tiny_episodes(paper_layouts) -> list[Episode]:
+    return training_episodes(TINY, exclude=paper_layouts)
+
+
+def test_training_layouts_share_no_layout_with_the_test_scenarios(tiny_episodes, paper_layouts):
+    test_maps = {layout.render() for layout in paper_layouts}
     train_maps = [ep.layout.render() for ep in tiny_episodes]
     assert len(set(train_maps)) == len(train_maps), "a training layout repeats"
     assert not test_maps & set(train_maps)
@@ -33,8 +39,8 @@ def test_training_redraws_a_layout_that_equals_an_excluded_one():
     assert eps[0].layout.render() != first.render()
 
 
-def test_same_seed_same_coefficients(tiny_episodes):
-    again = training_episodes(TINY, exclude=tuple({s.layout for s in paper_scenarios()}))
+def test_same_seed_same_coefficients(tiny_episodes, paper_layouts):
+    again = training_episodes(TINY, exclude=paper_layouts)
     a, b = CueModel(seed=0).fit(tiny_episodes), CueModel(seed=0).fit(again)
     for x, y in zip(a.coefficients(), b.coefficients(), strict=True):
         np.testing.assert_array_equal(x, y)
