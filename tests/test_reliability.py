@@ -180,9 +180,10 @@ def test_a_discrete_run_refuses_what_it_would_ignore_or_never_finish(tmp_path, c
 
 
 def test_a_total_seconds_shorter_than_the_scenarios_own_length_is_refused(tmp_path, capsys):
-    """Without --steps, the length is the scenario's (30 steps, 30 s): known only once it is loaded."""
+    """Without --steps, the length is the scenario's (a paper scenario runs until done, at most 75 steps,
+    75 s): known only once it is loaded."""
     refused(["render", "--scenario", "7", "--total-seconds", "10", "--out", str(tmp_path / "set")], capsys,
-            tmp_path, "total_seconds=10", "30 steps")
+            tmp_path, "total_seconds=10", "75 steps")
 
 
 # --- 7. ratings ---------------------------------------------------------------------------------------

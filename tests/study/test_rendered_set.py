@@ -40,7 +40,7 @@ def test_the_question_times_are_the_sidecars_step_ends(rendered):
             assert v.pauses[k] > step["onset"]
         assert v.pauses[0] < side["steps"][1]["onset"]
         assert v.pauses[0] > 0.5  # after the lead
-        assert v.scenario == 6 and "axe->tree" in v.goals
+        assert v.scenario == 6 and v.goals == ("construction_site", "tree")   # the paper's landmark goals
     assert videos["s06_y2_r2_stage_swap"].roles == ("red", "yellow")
 
 
