@@ -53,12 +53,13 @@ DEMO_NOT_SHOWN: frozenset[str] = frozenset({"coercion", "exchange"})
 """The demo's labels whose video does not show its label over the demo's steps: no candidate of the paper's
 72 does (docs/SIGNATURES.md, "On the paper's world: the selection"); the first is rendered and the check
 after rendering says so."""
-DEMO_KNOWN_TYPES: frozenset[str] = frozenset({"exchange"})
+DEMO_KNOWN_TYPES: frozenset[str] = frozenset()
 """The demo's labels whose video is rendered with ``PlannerConfig(known_types=True)``: each robot told the
-other's true type, nothing inferred (not the paper's model). With inference no scenario of the paper's world
-shows a visible exchange; told each other's type, yellow of 35 pushes red's objects toward the construction
-site (6 times in 10 steps against 1 when neutral), but red never pushes the bucket, over 10 steps or 30,
-so the exchange does not show this way either (`DEMO_NOT_SHOWN`). The video's stem says ``known_types``."""
+other's true type, nothing inferred (not the paper's model). None now: on the project's old layout the
+exchange showed only so; on the paper's world it shows neither way (told each other's type, yellow of 35
+pushes red's objects toward the construction site, 6 times in 10 steps against 1 when neutral, but red
+never pushes the bucket, over 10 steps or 30), so the demo's exchange is the paper's model, with inference,
+and the check after rendering says it does not show (`DEMO_NOT_SHOWN`)."""
 DEMO_STEPS = 10
 """Discrete steps of each demo video."""
 MAX_STEPS = 500
