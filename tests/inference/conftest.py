@@ -7,7 +7,7 @@ import pytest
 
 from socialmdp.inference.observer import Episode
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
 from socialmdp.world.grid import action_index
 from socialmdp.world.layout import parse_layout
 from socialmdp.world.transition import step
@@ -28,7 +28,11 @@ HELP_YELLOW = "left left left left up up right right right right".split()
 HELP_RED = "noop right right right up noop noop noop noop noop".split()
 HELP_START = 4          # the step at which yellow, its axe delivered, turns toward the log
 
-FAST = PlannerConfig(horizon=3)
+FAST = PlannerConfig(horizon=3, params=RewardParams(distance="agent"))
+"""The observers' planner here. The hand-made episodes were drawn for the agent-centric d, under which a
+robot's walk toward an object already says what it wants (red waiting beside the tree for its log, yellow
+turning to the log); under the object-centric default a walk earns nothing until the push, so these few
+steps say less and the posteriors turn later (cooperation first from step 9 of the help episode, not 7)."""
 
 
 def make_episode(text: str, yellow: list[str], red: list[str], truth=None) -> Episode:
