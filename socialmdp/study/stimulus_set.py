@@ -7,11 +7,12 @@ be built from any set ``socialmdp render --encoding web`` made, on any map.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from socialmdp.stimuli.batch import sha256_file
 
 #: The robots, in the order every table of the study lists them (`socialmdp.world.layout.AGENTS`).
 ROBOTS: tuple[str, str] = ("yellow", "red")
@@ -42,7 +43,7 @@ class StudyVideo:
         pauses: ``[S]`` video seconds at which the question is asked: ``pauses[k]`` shows the middle of step
             k's last frame, after which the participant has seen steps ``0..k`` (a rating at step ``k + 1``,
             as `socialmdp.inference.evaluation.HumanRatings` counts).
-        goals: The physical goals a robot may have, e.g. ``axe->tree`` (from the sidecar's hypotheses).
+        goals: The physical goals a robot may have, e.g. ``tree`` (from the sidecar's hypotheses).
         sha256: The video's hash, as the manifest lists it.
     """
 
@@ -82,15 +83,6 @@ class StudyVideo:
                    variant=data["variant"], scenario=data["scenario"], levels=tuple(data["levels"]),
                    roles=tuple(data["roles"]), fps=float(data["fps"]), pauses=tuple(data["pauses"]),
                    goals=tuple(data["goals"]), sha256=data["sha256"])
-
-
-def sha256_file(path: Path, chunk: int = 1 << 20) -> str:
-    """The hex SHA-256 of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        while block := handle.read(chunk):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def read_manifest(folder: Path) -> list[dict[str, Any]]:

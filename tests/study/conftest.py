@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import threading
 from pathlib import Path
 
 import imageio.v2 as imageio
@@ -12,9 +13,9 @@ import numpy as np
 import pytest
 
 from socialmdp.study.build import StudyOptions, build_study, library_versions, node_modules
+from socialmdp.study.server import make_server
 
-GOALS = ("axe->construction_site", "axe->tree", "log->construction_site", "log->tree",
-         "bucket->construction_site", "bucket->tree")
+GOALS = ("construction_site", "tree")   # the paper's landmark goals, as a render's hypotheses name them
 SOCIAL = ("neutral", "cooperation", "conflict", "competition", "coercion", "exchange")
 FPS = 30
 FRAMES_PER_STEP = 6  # 0.2 s per step: the browser test stays short
@@ -38,8 +39,8 @@ def write_video(path: Path, steps: int, shade: int) -> int:
 
 def sidecar(stem: str, scenario: int, steps: int, variant: str | None, levels=(2, 2)) -> dict:
     """A sidecar with the fields a study reads, laid out as `socialmdp.stimuli.stimulus` writes them."""
-    agents = {"yellow": {"goal": "axe->tree", "social": "neutral", "level": levels[0]},
-              "red": {"goal": "log->construction_site", "social": "cooperation", "level": levels[1]}}
+    agents = {"yellow": {"goal": "tree", "social": "neutral", "level": levels[0]},
+              "red": {"goal": "construction_site", "social": "cooperation", "level": levels[1]}}
     if variant == "swap":
         agents = {"yellow": agents["red"], "red": agents["yellow"]}
     side = {
@@ -131,3 +132,15 @@ def answers_csv(study: Path, participant: str, number: int, answer=scripted, dro
     if drop:
         rows = rows[:-drop]
     return "\n".join(rows) + "\n"
+
+
+@pytest.fixture
+def served(study):
+    """The study's pilot server on a free local port, in a thread; its base URL."""
+    srv = make_server(study, port=0, quiet=True)
+    thread = threading.Thread(target=srv.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{srv.server_address[1]}"
+    srv.shutdown()
+    srv.server_close()
+    thread.join(5)

@@ -17,7 +17,6 @@ from socialmdp.cli import main
 from socialmdp.scenarios import paper_scenarios
 from socialmdp.study.data import load_study, read_submission
 from socialmdp.study.design import list_of
-from socialmdp.study.server import make_server
 from tests.study.conftest import NO_JSPSYCH, SOCIAL, jspsych_installed, scripted
 
 webdriver = pytest.importorskip("selenium.webdriver",
@@ -43,17 +42,6 @@ def chromium(tmp_path):
                  f"--user-data-dir={tmp_path / 'chromium'}"):
         options.add_argument(flag)
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
-
-
-@pytest.fixture
-def served(study):
-    srv = make_server(study, port=0, quiet=True)
-    thread = threading.Thread(target=srv.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{srv.server_address[1]}"
-    srv.shutdown()
-    srv.server_close()
-    thread.join(5)
 
 
 def true_goal(scenario: int, role: str) -> str:

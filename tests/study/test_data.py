@@ -26,7 +26,7 @@ def test_a_complete_submission_parses_with_the_original_robots(study):
     (lambda t: "\n".join(t.splitlines()[:-1]) + "\n",
      "missing steps: video .* has no answer for red at step 2"),
     (lambda t: t + t.splitlines()[-1] + "\n", "answered twice"),
-    (lambda t: t.replace("axe->construction_site", "axe->moon", 1), "goal 'axe->moon' is not one of"),
+    (lambda t: t.replace("construction_site", "moon", 1), "goal 'moon' is not one of"),
     (lambda t: t.replace("P001", "P002"), "participant P002 in the submission of P001"),
     (lambda t: t.replace("P001", "../etc"), "participant id '../etc' is not valid"),
     (lambda t: t.replace("participant,", "who,", 1), "missing column 'participant'"),

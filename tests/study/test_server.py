@@ -2,25 +2,17 @@
 with 400 (or 409 for a second one) and stores nothing, and keeps data/ private."""
 
 import json
-import threading
 import urllib.error
 import urllib.request
 
 import pytest
 
-from socialmdp.study.server import make_server
 from tests.study.conftest import answers_csv
 
 
 @pytest.fixture
-def server(study):
-    srv = make_server(study, port=0, quiet=True)
-    thread = threading.Thread(target=srv.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{srv.server_address[1]}"
-    srv.shutdown()
-    srv.server_close()
-    thread.join(5)
+def server(served):
+    return served
 
 
 def post(url: str, body: bytes) -> tuple[int, dict]:

@@ -19,7 +19,7 @@ def test_the_set_gives_each_video_its_pauses_roles_and_goals(stimulus_set):
     assert v.pauses == pytest.approx(expected, abs=1e-6)
     assert v.steps == 2 and v.scenario == 1 and v.variant == "original" and v.original == v.id
     assert v.roles == ("yellow", "red")
-    assert len(v.goals) == 6 and "axe->tree" in v.goals
+    assert v.goals == ("construction_site", "tree")
     swap = videos["s01_y2_r2_stage_swap"]
     assert swap.variant == "swap" and swap.original == "s01_y2_r2_stage"
     assert swap.roles == ("red", "yellow") and swap.role_of("yellow") == "red"
