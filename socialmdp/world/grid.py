@@ -33,16 +33,13 @@ def neighbour_table(layout: Layout) -> np.ndarray:
     """Int array ``[n_cells, N_ACTIONS]``: the cell each action leads to, -1 off the grid or into a
     blocked cell (a wall or a landmark, `Layout.blocked_mask`).
 
-    ``NOOP`` maps a free cell to itself. Blocked cells map everything to -1.
+    ``NOOP`` maps a free cell to itself; the moves are `free_neighbours`. Blocked cells map everything
+    to -1.
     """
-    rows, cols = np.divmod(np.arange(layout.n_cells), layout.width)
-    r = rows[:, None] + ACTION_DELTAS[None, :, 0]
-    c = cols[:, None] + ACTION_DELTAS[None, :, 1]
-    inside = (r >= 0) & (r < layout.height) & (c >= 0) & (c < layout.width)
-    target = np.where(inside, r * layout.width + c, -1)
-    blocked = layout.blocked_mask
-    target = np.where(inside & ~blocked[np.clip(target, 0, None)], target, -1)
-    target[blocked] = -1
+    target = np.empty((layout.n_cells, N_ACTIONS), dtype=np.int64)
+    target[:, NOOP] = np.arange(layout.n_cells)
+    target[:, 1:] = free_neighbours(layout)
+    target[layout.blocked_mask] = -1
     target.setflags(write=False)
     return target
 
