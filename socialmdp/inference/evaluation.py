@@ -574,6 +574,19 @@ def _ratings_text(path: Path) -> str:
                          f"{err.start} is {data[err.start:err.start + 1]!r}); save it as CSV UTF-8") from None
 
 
+def rated_points(run: EvaluationRun, ratings: HumanRatings, observer: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(model [R, 5], human [R, 5])``: the observer's P(interaction) and the human rating of every rated
+    scenario, step and robot the observer has reached (the rows `human_correlations` correlates)."""
+    idx = [SOCIALS.index(x) for x in INTERACTIONS]
+    model, human = [], []
+    for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
+        post = run.posteriors[int(n)][observer]
+        if 0 <= t <= post.n_steps:
+            model.append(post.social[t, k, idx])
+            human.append(h[idx])
+    return np.array(model).reshape(-1, len(idx)), np.array(human).reshape(-1, len(idx))
+
+
 def human_correlations(run: EvaluationRun, ratings: HumanRatings) -> dict[str, dict[str, float]]:
     """Pearson r between each observer's P(interaction) and the human rating, per interaction and
     pooled over the five ("overall"); rows whose step the observer has not reached are skipped.
@@ -582,15 +595,8 @@ def human_correlations(run: EvaluationRun, ratings: HumanRatings) -> dict[str, d
         ``{observer: {interaction or "overall": r}}`` (NaN where a side is constant).
     """
     out: dict[str, dict[str, float]] = {}
-    idx = [SOCIALS.index(x) for x in INTERACTIONS]
     for name in run.settings.observers:
-        model_rows, human_rows = [], []
-        for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
-            post = run.posteriors[int(n)][name]
-            if 0 <= t <= post.n_steps:
-                model_rows.append(post.social[t, k, idx])
-                human_rows.append(h[idx])
-        m, h = np.array(model_rows).reshape(-1, len(idx)), np.array(human_rows).reshape(-1, len(idx))
+        m, h = rated_points(run, ratings, name)
         row = {x.value: _pearson(m[:, i], h[:, i]) for i, x in enumerate(INTERACTIONS)}
         row["overall"] = _pearson(m.ravel(), h.ravel())
         out[name] = row

@@ -122,9 +122,14 @@ def compare_run(key: str, layout: Layout, ours: Sequence[State],
                          len(ours) - 1, len(paper) - 1)
 
 
+def _frozen(states: Sequence[State]) -> tuple:
+    """A trajectory as a hashable value: equal exactly when the trajectories are identical."""
+    return tuple(tuple(sorted(s.items())) for s in states)
+
+
 def identical_pairs(runs: Mapping[int, Sequence[State]]) -> set[tuple[int, int]]:
     """Pairs ``(a, b)``, a < b, of scenarios whose trajectories are identical state for state."""
-    frozen = {n: tuple(tuple(sorted(s.items())) for s in states) for n, states in runs.items()}
+    frozen = {n: _frozen(states) for n, states in runs.items()}
     return {(a, b) for a, b in combinations(sorted(frozen), 2) if frozen[a] == frozen[b]}
 
 
@@ -230,11 +235,8 @@ def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> Pa
         runs.append(compare_run(key, layout, states))
         mine[n], theirs[n] = states, paper[key]
     recall, precision = pair_agreement(identical_pairs(mine), identical_pairs(theirs))
-
-    def distinct(runs_: Mapping[int, Sequence[State]]) -> int:
-        return len({tuple(tuple(sorted(s.items())) for s in v) for v in runs_.values()})
-
-    return PaperComparison(level, tuple(runs), recall, precision, distinct(mine), distinct(theirs))
+    return PaperComparison(level, tuple(runs), recall, precision, len(set(map(_frozen, mine.values()))),
+                           len(set(map(_frozen, theirs.values()))))
 
 
 COLOURS = {"yellow": "#e6b800", "red": "#d62728", "axe": "#7f7f7f", "log": "#8c564b", "bucket": "#1f77b4"}

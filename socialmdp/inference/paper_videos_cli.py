@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from socialmdp.inference.evaluation import parse_scenarios
 from socialmdp.inference.paper_videos import (
     compare_level,
     draw_figures,
@@ -17,17 +18,13 @@ from socialmdp.inference.paper_videos import (
 
 
 def _numbers(text: str) -> list[int]:
-    published = sorted({int(k[1:].split("level")[0]) for k in paper_trajectories()})
+    """``"published"`` (the odd half the paper's trajectories cover), or ranges (`parse_scenarios`)."""
     if text == "published":
-        return published
-    out: list[int] = []
-    for part in text.split(","):
-        a, _, b = part.partition("-")
-        lo, hi = int(a), int(b or a)
-        if not 1 <= lo <= hi <= 72:
-            raise argparse.ArgumentTypeError(f"scenarios {part!r}: need numbers 1-72, low before high")
-        out.extend(range(lo, hi + 1))
-    return out
+        return sorted({int(k[1:].split("level")[0]) for k in paper_trajectories()})
+    try:
+        return list(parse_scenarios(text))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def add_compare_parser(sub: argparse._SubParsersAction) -> None:

@@ -16,8 +16,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
-import numpy as np
-
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, SocialGoal
@@ -62,27 +60,6 @@ class Decision:
 
 
 @dataclass(frozen=True)
-class Mismatch:
-    """One decision where the fast action is not exact-optimal.
-
-    Attributes:
-        pair: Index of the episode's type pair.
-        t: Step.
-        robot: The deciding robot.
-        cells: The state.
-        fast_action: What the fast planner chose.
-        exact_q: ``[A]`` the exact Q at that state.
-    """
-
-    pair: int
-    t: int
-    robot: int
-    cells: tuple[int, ...]
-    fast_action: int
-    exact_q: tuple[float, ...]
-
-
-@dataclass(frozen=True)
 class AgreementResult:
     """Counts of matching decisions.
 
@@ -91,14 +68,14 @@ class AgreementResult:
         decisions: Decisions compared.
         by_social: ``{social goal: (matches, decisions)}`` of the robot deciding.
         by_robot: ``((matches, decisions) of yellow, (matches, decisions) of red)``.
-        mismatches: Every disagreement, for diagnosis.
+        mismatches: Every decision whose fast action is not exact-optimal, for diagnosis.
     """
 
     matches: int
     decisions: int
     by_social: dict[str, tuple[int, int]]
     by_robot: tuple[tuple[int, int], tuple[int, int]] = ((0, 0), (0, 0))
-    mismatches: tuple[Mismatch, ...] = field(default=(), repr=False)
+    mismatches: tuple[Decision, ...] = field(default=(), repr=False)
 
     @property
     def rate(self) -> float:
@@ -177,8 +154,7 @@ def agreement_of(decisions: list[Decision]) -> AgreementResult:
             tally[0] += ok
             tally[1] += 1
         if not ok:
-            mismatches.append(Mismatch(d.pair, d.t, d.robot, d.cells, d.fast_action,
-                                       tuple(np.round(d.exact_q, 6))))
+            mismatches.append(d)
     matches = by_robot[0][0] + by_robot[1][0]
     n = by_robot[0][1] + by_robot[1][1]
     return AgreementResult(matches, n, {k: (v[0], v[1]) for k, v in by_social.items() if v[1]},

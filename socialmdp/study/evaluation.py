@@ -19,6 +19,7 @@ from socialmdp.inference.evaluation import (
     EvaluationRun,
     HumanRatings,
     human_correlations,
+    rated_points,
     top_credit,
     write_text_atomic,
 )
@@ -52,19 +53,6 @@ def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
     return row
 
 
-def scatter_points(run: EvaluationRun, ratings: HumanRatings, observer: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(model [R, 5], human [R, 5])``: the observer's P(interaction) and the mean human rating of every
-    rated scenario, step and robot the observer has reached (the rows `human_correlations` correlates)."""
-    idx = [SOCIALS.index(x) for x in INTERACTIONS]
-    model, human = [], []
-    for n, t, k, h in zip(ratings.scenario, ratings.step, ratings.robot, ratings.social, strict=True):
-        post = run.posteriors[int(n)][observer]
-        if 0 <= t <= post.n_steps:
-            model.append(post.social[t, k, idx])
-            human.append(h[idx])
-    return np.array(model).reshape(-1, len(idx)), np.array(human).reshape(-1, len(idx))
-
-
 def plot_scatter(run: EvaluationRun, ratings: HumanRatings, path: Path) -> Path:
     """Fig. 2: per interaction (columns) and observer (rows), the model's confidence against the humans'."""
     import matplotlib
@@ -76,7 +64,7 @@ def plot_scatter(run: EvaluationRun, ratings: HumanRatings, path: Path) -> Path:
     fig, axes = plt.subplots(len(names), len(INTERACTIONS), squeeze=False, sharex=True, sharey=True,
                              figsize=(2.4 * len(INTERACTIONS), 2.3 * len(names) + 0.5))
     for r, name in enumerate(names):
-        model, human = scatter_points(run, ratings, name)
+        model, human = rated_points(run, ratings, name)
         for c, x in enumerate(INTERACTIONS):
             ax = axes[r][c]
             ax.scatter(human[:, c], model[:, c], s=9, alpha=0.6)
