@@ -143,6 +143,12 @@ register("agent-distance", "d of an object counts the robot's walk to stand besi
          "the paper's videos in 8 of 36 published runs against 26 for the object's own way (sign test 1-19)",
          _RESEARCH + "2026-12-23-paper-world-distance.md#what-happened-added-after-the-runs",
          params={"distance": "agent"})
+register("gap-none", "Table I's gap at level > 1: a competitor or coercer facing a partner with no social "
+         "goal substitutes nothing (xi = 0), not the level-1 entry", "candidate (round in progress)",
+         _RESEARCH + "2026-12-23-paper-world-competition.md", params={"no_social_goal": "none"})
+register("competition-shared-goal", "competition only over a shared goal: xi = 0 whenever g_i != g~_j "
+         "(departs from Table I as written)", "measured for the record, not eligible (departs from the table)",
+         _RESEARCH + "2026-12-23-paper-world-competition.md", params={"competition": "shared-goal"})
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

@@ -233,6 +233,13 @@ class RewardParams:
             object's way alone, whoever pushes it (what the authors' released code measures): the default,
             decided on the paper's world by its published trajectories
             (docs/research/2026-12-23-paper-world-distance.md).
+        no_social_goal: Table I's level > 1 gap, a partner with no social goal, for the rows that depend on
+            the partner's social goal (competition, coercion). ``"level1"``: their level-1 entry (the
+            design's natural reading, the default); ``"none"``: no interaction to substitute, xi = 0
+            (docs/research/2026-12-23-paper-world-competition.md).
+        competition: ``"table"``: Table I's competition entries as written; ``"shared-goal"``: competition
+            is a contest over one goal, xi = 0 whenever g_i != g~_j (departs from the table; measured in
+            docs/research/2026-12-23-paper-world-competition.md).
     """
 
     rho: float = 1.25
@@ -247,6 +254,8 @@ class RewardParams:
     object_distance: str = "free"
     social_weight: float = 1.0
     distance: str = "object"
+    no_social_goal: str = "level1"
+    competition: str = "table"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -261,6 +270,10 @@ class RewardParams:
             raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
         if self.distance not in ("agent", "object"):
             raise ValueError(f"distance must be 'agent' or 'object', got {self.distance!r}")
+        if self.no_social_goal not in ("level1", "none"):
+            raise ValueError(f"no_social_goal must be 'level1' or 'none', got {self.no_social_goal!r}")
+        if self.competition not in ("table", "shared-goal"):
+            raise ValueError(f"competition must be 'table' or 'shared-goal', got {self.competition!r}")
         if self.exchange_reading not in ("table", "text"):
             raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
         if not (np.isfinite(self.social_weight) and self.social_weight >= 0.0):
@@ -371,7 +384,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
     whole level-(l-1) reward (`TABLE_I_LEVEL2`); inside that estimate j's own estimate of i is
     i's true type (the nested model's point belief, see docs/MODEL.md). Two gaps of the table
     are settled as the design says: a partner with no social goal at level > 1 gets the level-1
-    substitution for the rows that depend on the partner's social goal; "N/A" (exchange with
+    substitution for the rows that depend on the partner's social goal (xi = 0 with
+    ``params.no_social_goal="none"``); "N/A" (exchange with
     anyone but an exchanger) means abort: xi = 0. At level 1 exchange is N/A too, unless
     ``params.level1_exchange`` is ``"weak"`` (the text's small copy of the other's goal).
 
@@ -380,7 +394,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
         agent: Index of i (0 yellow, 1 red).
         own: i's own type (g_i, xi_ij).
         estimate: i's hypothesis of j's type (g~_j, xi~_ji).
-        params: Constants; ``exchange_n``, ``exchange_reading`` and ``level1_exchange`` matter here.
+        params: Constants; ``exchange_n``, ``exchange_reading``, ``level1_exchange``, ``no_social_goal``
+            and ``competition`` matter here.
 
     Returns:
         The social term as a `LinearReward`.
@@ -391,6 +406,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
     xi, xi_j = own.social, estimate.social
     S = SocialGoal
     if level == 0 or xi is S.NONE:
+        return ZERO
+    if xi is S.COMPETITION and params.competition == "shared-goal" and own.goal != estimate.goal:
         return ZERO
     r_own = LinearReward.physical(agent, own.goal)
     r_other = LinearReward.physical(other, estimate.goal)
@@ -405,8 +422,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
     if level == 1:
         return level1[xi]
     row = TABLE_I_LEVEL2.get((xi, None)) or TABLE_I_LEVEL2.get((xi, xi_j))
-    if row is None:
-        return ZERO if xi is S.EXCHANGE else level1[xi]
+    if row is None:              # exchange's N/A, or gap 1: a partner with no social goal
+        return ZERO if xi is S.EXCHANGE or params.no_social_goal == "none" else level1[xi]
     sub = row[0] if own.goal == estimate.goal else row[1]
     R_j = level_reward(level - 1, other, estimate, own, params)
     if sub.copy and params.exchange_reading == "text":
