@@ -145,10 +145,13 @@ register("agent-distance", "d of an object counts the robot's walk to stand besi
          params={"distance": "agent"})
 register("gap-none", "Table I's gap at level > 1: a competitor or coercer facing a partner with no social "
          "goal substitutes nothing (xi = 0), not the level-1 entry", "candidate (round in progress)",
-         _RESEARCH + "2026-12-23-paper-world-competition.md", params={"no_social_goal": "none"})
+         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"no_social_goal": "none"})
 register("competition-shared-goal", "competition only over a shared goal: xi = 0 whenever g_i != g~_j "
          "(departs from Table I as written)", "measured for the record, not eligible (departs from the table)",
-         _RESEARCH + "2026-12-23-paper-world-competition.md", params={"competition": "shared-goal"})
+         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"competition": "shared-goal"})
+register("goal-distance-joint", "a goal of two objects is one r whose d is the sum of its objects' ways, not "
+         "one r per object", "candidate (round in progress)",
+         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"goal_distance": "joint"})
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

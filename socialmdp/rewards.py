@@ -237,6 +237,10 @@ class RewardParams:
             the partner's social goal (competition, coercion). ``"level1"``: their level-1 entry (the
             design's natural reading, the default); ``"none"``: no interaction to substitute, xi = 0
             (docs/research/2026-12-23-paper-world-competition.md).
+        goal_distance: How r(g) measures a goal of several objects (the construction site's axe and
+            log). ``"parts"``: the sum of one r per object, each with its own d (the default);
+            ``"joint"``: one r whose d is the sum of the objects' d, the pushes the goal still needs
+            (docs/research/2026-12-23-paper-world-competition.md).
         competition: ``"table"``: Table I's competition entries as written; ``"shared-goal"``: competition
             is a contest over one goal, xi = 0 whenever g_i != g~_j (departs from the table; measured in
             docs/research/2026-12-23-paper-world-competition.md).
@@ -256,6 +260,7 @@ class RewardParams:
     distance: str = "object"
     no_social_goal: str = "level1"
     competition: str = "table"
+    goal_distance: str = "parts"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
@@ -272,6 +277,8 @@ class RewardParams:
             raise ValueError(f"distance must be 'agent' or 'object', got {self.distance!r}")
         if self.no_social_goal not in ("level1", "none"):
             raise ValueError(f"no_social_goal must be 'level1' or 'none', got {self.no_social_goal!r}")
+        if self.goal_distance not in ("parts", "joint"):
+            raise ValueError(f"goal_distance must be 'parts' or 'joint', got {self.goal_distance!r}")
         if self.competition not in ("table", "shared-goal"):
             raise ValueError(f"competition must be 'table' or 'shared-goal', got {self.competition!r}")
         if self.exchange_reading not in ("table", "text"):
@@ -297,10 +304,17 @@ class LinearReward:
     cost_weights: tuple[float, float] = (0.0, 0.0)
 
     @staticmethod
-    def physical(agent: int, goal: PhysicalGoal, weight: float = 1.0) -> LinearReward:
+    def physical(agent: int, goal: PhysicalGoal, weight: float = 1.0, whole: bool = False) -> LinearReward:
         """``weight * r(goal; agent)``, one term per part of the goal (`PhysicalGoal.parts`): a goal of
-        several objects rewards each object's way to the landmark."""
-        return LinearReward(tuple(sorted((agent, part, float(weight)) for part in goal.parts)))
+        several objects rewards each object's way to the landmark; ``whole``: one term, the goal's own
+        (`RewardParams.goal_distance` ``"joint"``)."""
+        parts = (goal,) if whole else goal.parts
+        return LinearReward(tuple(sorted((agent, part, float(weight)) for part in parts)))
+
+    @staticmethod
+    def goal(agent: int, goal: PhysicalGoal, params: RewardParams) -> LinearReward:
+        """``r(goal; agent)`` as ``params`` measures a goal of several objects."""
+        return LinearReward.physical(agent, goal, whole=params.goal_distance == "joint")
 
     @staticmethod
     def cost(agent: int, weight: float = 1.0) -> LinearReward:
@@ -409,8 +423,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
         return ZERO
     if xi is S.COMPETITION and params.competition == "shared-goal" and own.goal != estimate.goal:
         return ZERO
-    r_own = LinearReward.physical(agent, own.goal)
-    r_other = LinearReward.physical(other, estimate.goal)
+    r_own = LinearReward.goal(agent, own.goal, params)
+    r_other = LinearReward.goal(other, estimate.goal, params)
     level1 = {
         S.COOPERATION: r_other,
         S.CONFLICT: -r_other,
@@ -436,7 +450,7 @@ def level_reward(level: int, agent: int, own: AgentType, estimate: AgentType,
     """Eq. 2: R_i^l = r(g_i) + k xi_ij^l - c(a_i), as a `LinearReward` (k = ``params.social_weight``, 1 in
     the paper)."""
     xi = social_term(level, agent, own, estimate, params)
-    return (LinearReward.physical(agent, own.goal) + params.social_weight * xi
+    return (LinearReward.goal(agent, own.goal, params) + params.social_weight * xi
             - LinearReward.cost(agent))
 
 
@@ -467,7 +481,8 @@ def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndar
 def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
                     params: RewardParams = RewardParams()) -> np.ndarray:
     """r(s, a, g) = sum over the goal's parts of max(rho (1 - d / delta), 0), on the states ``cells``
-    reached after the action (one part, one object, for the paper's tree; two for its construction site).
+    reached after the action (one part, one object, for the paper's tree; two for its construction site);
+    with ``params.goal_distance="joint"`` one r, max(rho (1 - sum_p d_p / delta), 0).
 
     Args:
         cells: Int array ``[N, E]``.
@@ -475,10 +490,13 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
     Returns:
         Float array ``[N]``.
     """
+    delta = params.delta_for(layout)
+    distances = [reward_distance(layout, part, agent, cells, params) for part in goal.parts]
+    if params.goal_distance == "joint":
+        return np.maximum(params.rho * (1.0 - sum(distances) / delta), 0.0)
     total = np.zeros(np.asarray(cells).shape[0])
-    for part in goal.parts:
-        d = reward_distance(layout, part, agent, cells, params)
-        total += np.maximum(params.rho * (1.0 - d / params.delta_for(layout)), 0.0)
+    for d in distances:
+        total += np.maximum(params.rho * (1.0 - d / delta), 0.0)
     return total
 
 

@@ -87,6 +87,34 @@ def test_level2_conditional_rows_with_the_same_goal():
     assert xi(2, S.COERCION, S.COMPETITION) == pytest.approx(-RJ1[S.COMPETITION] + R_I)
 
 
+def test_gap_none_gives_competition_and_coercion_nothing_against_a_partner_with_no_social_goal():
+    """Gap 1 read as "no interaction to substitute": only the rows with no level > 1 entry change."""
+    params = RewardParams(no_social_goal="none")
+    for own in (S.COMPETITION, S.COERCION):
+        assert social_term(2, 0, AgentType(G_I, own), AgentType(G_J), params) == LinearReward()
+        assert xi(2, own, S.NONE) != 0.0                                   # the default: level-1 entry
+        for other in (S.COOPERATION, S.CONFLICT, S.COERCION):              # entries the table gives
+            assert value(social_term(2, 0, AgentType(G_I, own), AgentType(G_J, other), params)) == \
+                pytest.approx(level2_expected(own, other))
+    assert value(social_term(1, 0, AgentType(G_I, S.COMPETITION), AgentType(G_J), params)) == \
+        pytest.approx(-R_J)                                                # level 1 has no gap
+    with pytest.raises(ValueError, match="no_social_goal"):
+        RewardParams(no_social_goal="zero")
+
+
+def test_competition_shared_goal_competes_only_for_the_same_goal():
+    params = RewardParams(competition="shared-goal")
+    own = AgentType(G_I, S.COMPETITION)
+    for level in (1, 2):
+        for other in S:
+            assert social_term(level, 0, own, AgentType(G_J, other), params) == LinearReward()
+    same = value(social_term(2, 0, own, AgentType(G_I, S.CONFLICT), params), r_j=R_I)
+    assert same == pytest.approx(xi(2, S.COMPETITION, S.CONFLICT, same_goal=True)) != 0.0
+    assert social_term(1, 0, AgentType(G_I, S.CONFLICT), AgentType(G_J), params) != LinearReward()
+    with pytest.raises(ValueError, match="competition"):
+        RewardParams(competition="always")
+
+
 def test_level3_substitutes_the_whole_level2_reward():
     """At level 3, cooperation adds R~_j^2, which itself holds j's level-2 social term about i."""
     own, other = AgentType(G_I, S.COOPERATION), AgentType(G_J, S.CONFLICT)

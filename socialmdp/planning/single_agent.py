@@ -1,7 +1,9 @@
 """Exact values of one robot pursuing one physical goal alone: the planner's values beyond its horizon.
 
 For "object o to landmark L" the state is (robot cell, object cell), ``n_cells**2`` states
-(`socialmdp.world.pushing`); for "reach landmark L" it is the robot cell. The robot follows
+(`socialmdp.world.pushing`); for "reach landmark L" it is the robot cell; for a goal of two objects
+measured by one d (`RewardParams.goal_distance` ``"joint"``) it is (robot, object 1, object 2),
+``n_cells**3`` states (1.8 million on the paper's 11 x 11 lattice). The robot follows
 the optimal policy of ``r(g) - c(a)``; we keep the discounted sums of the physical reward
 (``Vr``) and of the action cost (``Vc``) under that policy separately, so that any linear
 reward that weights them differently can be estimated beyond the horizon.
@@ -25,9 +27,9 @@ import numpy as np
 
 from socialmdp.planning.bellman import row_max
 from socialmdp.rewards import PhysicalGoal, RewardParams, action_costs, physical_reward
-from socialmdp.world.grid import neighbour_table
+from socialmdp.world.grid import NOOP, neighbour_table
 from socialmdp.world.layout import Layout
-from socialmdp.world.pushing import push_transitions
+from socialmdp.world.pushing import push_pair_transitions, push_transitions
 
 DOUBLINGS = 12
 
@@ -39,22 +41,23 @@ class GoalValues:
     Attributes:
         Vr: ``[n_states]`` discounted sum of r(g) under the optimal policy.
         Vc: ``[n_states]`` discounted sum of c(a) under the same policy.
-        pushing: True when the state is (robot, object), False when it is the robot's cell.
+        objects: The objects in the lone state, after the robot: ``()`` for a reach goal (the state is
+            the robot's cell), one for (robot, object), two for (robot, object 1, object 2).
         Q: ``[n_states, A]`` the lone robot's action values, ``r(g) - c(a) + gamma (Vr - Vc)`` of the
             successor: a joint rollout beyond the search acts on them (`NestedPlanner.leaf_values`).
     """
 
     Vr: np.ndarray
     Vc: np.ndarray
-    pushing: bool
+    objects: tuple[str, ...]
     Q: np.ndarray
 
     def index(self, layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:
         """State indices ``[N]`` of robot ``agent`` in joint states ``cells [N, E]``."""
-        a = cells[:, agent]
-        if not self.pushing:
-            return a
-        return a * layout.n_cells + cells[:, 2 + layout.object_index(goal.obj)]
+        s = cells[:, agent]
+        for o in self.objects:
+            s = s * layout.n_cells + cells[:, 2 + layout.object_index(o)]
+        return s
 
 
 def discounted_path_sum(nxt: np.ndarray, x: np.ndarray, gamma: float) -> np.ndarray:
@@ -92,21 +95,50 @@ def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: 
     raise RuntimeError(f"policy iteration did not converge in {max_iter} iterations")
 
 
-def _lone_transitions(layout: Layout, pushing: bool, blocked: frozenset[int]) -> np.ndarray:
-    """``[n_states, A]`` successors of the lone robot with ``blocked`` cells as walls."""
+def _lone_transitions(layout: Layout, n_objects: int, blocked: frozenset[int]) -> np.ndarray:
+    """``[n_states, A]`` successors of the lone robot with ``n_objects`` objects and ``blocked`` cells as
+    walls."""
     if blocked:
         layout = layout.with_walls(blocked)
-    if pushing:
+    if n_objects == 2:
+        return push_pair_transitions(layout)
+    if n_objects == 1:
         return push_transitions(layout)
     nb = neighbour_table(layout)
     return np.where(nb >= 0, nb, np.arange(layout.n_cells)[:, None])
+
+
+def lone_objects(goal: PhysicalGoal, params: RewardParams) -> tuple[str, ...]:
+    """The objects in the lone state of ``goal``: its one object, or both under one d (``"joint"``).
+
+    Raises:
+        ValueError: for a goal of several objects summed part by part (solve each part).
+    """
+    if len(goal.objects) > 1 and params.goal_distance != "joint":
+        raise ValueError(f"goal {goal.label!r}: its parts are pursued one by one (`PhysicalGoal.parts`)")
+    if len(goal.objects) > 2:
+        raise ValueError(f"goal {goal.label!r}: a lone solve holds at most two objects")
+    return goal.objects
+
+
+def _lone_cells(layout: Layout, objects: tuple[str, ...]) -> np.ndarray:
+    """The lone robot's states as joint states ``[n_states, E]`` (the robot in yellow's slot, each object
+    in its own), so that r(g) comes from the one definition in `socialmdp.rewards`."""
+    n = layout.n_cells
+    index = np.arange(n ** (1 + len(objects)))
+    cells = np.zeros((index.size, layout.n_entities), dtype=np.int64)
+    for o in reversed(objects):
+        index, cells[:, 2 + layout.object_index(o)] = np.divmod(index, n)
+    cells[:, 0] = index
+    return cells
 
 
 def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = RewardParams(),
                 blocked: frozenset[int] = frozenset()) -> GoalValues:
     """Solve the lone robot's MDP for ``goal`` exactly and split its value into reward and cost.
 
-    Cached (one key however the arguments are passed).
+    Cached (one key however the arguments are passed; a two-object solve, 1.8 million states, in a cache of
+    its own that keeps a few).
 
     Args:
         layout: The world.
@@ -114,6 +146,8 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
         params: Reward constants.
         blocked: Cells the lone robot treats as walls (the other objects).
     """
+    if len(lone_objects(goal, params)) == 2:
+        return _pair_goal_values(layout, goal, params, frozenset(blocked))
     return _goal_values(layout, goal, params, frozenset(blocked))
 
 
@@ -121,19 +155,9 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
 def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
                  blocked: frozenset[int]) -> GoalValues:
     goal.validate(layout)
-    pushing = goal.obj is not None
-    succ = _lone_transitions(layout, pushing, blocked)
-    # The lone robot's states as joint states (robot in yellow's slot, the goal's object in its
-    # own), so that r(g) comes from the one definition in `socialmdp.rewards`.
-    if pushing:
-        robot, obj = np.divmod(np.arange(layout.n_cells ** 2), layout.n_cells)
-    else:
-        robot, obj = np.arange(layout.n_cells), None
-    cells = np.zeros((robot.size, layout.n_entities), dtype=np.int64)
-    cells[:, 0] = robot
-    if obj is not None:
-        cells[:, 2 + layout.object_index(goal.obj)] = obj
-    r_after = physical_reward(layout, goal, 0, cells, params)[succ]          # [n, A]
+    objects = lone_objects(goal, params)
+    succ = _lone_transitions(layout, len(objects), blocked)
+    r_after = physical_reward(layout, goal, 0, _lone_cells(layout, objects), params)[succ]   # [n, A]
     c = action_costs(params)                                             # [A]
     # Obstacles change the values locally: start from the policy of the world without them.
     init = None
@@ -141,9 +165,51 @@ def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
         free = goal_values(layout, goal, params)
         init = free.Vr - free.Vc
     policy = deterministic_policy_iteration(succ, r_after - c[None, :], params.gamma, init)
+    return _split_values(succ, r_after, c, policy, params.gamma, objects)
+
+
+@lru_cache(maxsize=4)
+def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
+                      blocked: frozenset[int]) -> GoalValues:
+    """The two-object solve: value iteration from staying for ever, a lower bound every sweep raises, so
+    that it ends once the longest optimal approach is covered (about 70 sweeps on the paper's lattice,
+    where policy iteration takes some hundred rounds of its one-step improvements)."""
+    goal.validate(layout)
+    objects = lone_objects(goal, params)
+    succ = _lone_transitions(layout, 2, blocked)
+    r = physical_reward(layout, goal, 0, _lone_cells(layout, objects), params)        # [n] after
+    c = action_costs(params)
+    policy = deterministic_value_iteration(succ, r, c, params.gamma)
+    return _split_values(succ, r[succ], c, policy, params.gamma, objects)
+
+
+def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray, gamma: float,
+                                  tol: float = 1e-9, max_sweeps: int = 5000) -> np.ndarray:
+    """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` with reward ``r[succ] - c``, ``r [n]`` the
+    reward of the state reached.
+
+    ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever, is feasible, so
+    ``V_{k+1} = max_a r[succ] - c(a) + gamma V_k[succ]`` rises to V* and reaches it once k covers every
+    optimal approach; the sweeps stop when no value moves by more than ``tol``.
+    """
+    columns = [np.ascontiguousarray(succ[:, a]) for a in range(succ.shape[1])]
+    V = (r - c[NOOP]) / (1.0 - gamma)
+    for _ in range(max_sweeps):
+        Q = [r[s] - c[a] + gamma * V[s] for a, s in enumerate(columns)]
+        new = np.maximum.reduce(Q)
+        moved = float(np.abs(new - V).max())
+        V = new
+        if moved <= tol:
+            return np.stack(Q, axis=1).argmax(axis=1)
+    raise RuntimeError(f"value iteration did not converge in {max_sweeps} sweeps")
+
+
+def _split_values(succ: np.ndarray, r_after: np.ndarray, c: np.ndarray, policy: np.ndarray, gamma: float,
+                  objects: tuple[str, ...]) -> GoalValues:
+    """`GoalValues` of ``policy``: its discounted reward and cost sums along its path, and its Q."""
     rows = np.arange(succ.shape[0])
     nxt = succ[rows, policy]
-    Vr = discounted_path_sum(nxt, r_after[rows, policy], params.gamma)
-    Vc = discounted_path_sum(nxt, c[policy], params.gamma)
-    Q = r_after - c[None, :] + params.gamma * (Vr - Vc)[succ]
-    return GoalValues(Vr=Vr, Vc=Vc, pushing=pushing, Q=Q)
+    Vr = discounted_path_sum(nxt, r_after[rows, policy], gamma)
+    Vc = discounted_path_sum(nxt, c[policy], gamma)
+    Q = r_after - c[None, :] + gamma * (Vr - Vc)[succ]
+    return GoalValues(Vr=Vr, Vc=Vc, objects=objects, Q=Q)

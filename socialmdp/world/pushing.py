@@ -51,6 +51,34 @@ def push_transitions(layout: Layout) -> np.ndarray:
     return out
 
 
+def push_pair_transitions(layout: Layout) -> np.ndarray:
+    """Int array ``[n_cells**3, N_ACTIONS]``: next (robot, object 1, object 2) state index for each action,
+    ``s = (robot * n_cells + o1) * n_cells + o2``: one robot pushing either of two objects, one at a time
+    (no chain pushes: an object does not enter the other's cell). States with an entity on a blocked cell,
+    or two on one cell, map to themselves. For a goal of two objects measured by one d
+    (`RewardParams.goal_distance`)."""
+    nc = layout.n_cells
+    nb = neighbour_table(layout)
+    robot, rest = np.divmod(np.arange(nc ** 3), nc * nc)
+    o1, o2 = np.divmod(rest, nc)
+    out = np.empty((nc ** 3, N_ACTIONS), dtype=np.int64)
+    for a in range(N_ACTIONS):
+        t = nb[robot, a]
+        push1, push2 = t == o1, t == o2
+        b1 = np.where(push1, nb[o1, a], -1)
+        b2 = np.where(push2, nb[o2, a], -1)
+        ok = (t >= 0) & (~push1 | ((b1 >= 0) & (b1 != o2))) & (~push2 | ((b2 >= 0) & (b2 != o1)))
+        new_r = np.where(ok, t, robot)
+        new_1 = np.where(ok & push1, b1, o1)
+        new_2 = np.where(ok & push2, b2, o2)
+        out[:, a] = (new_r * nc + new_1) * nc + new_2
+    blocked = layout.blocked_mask
+    bad = blocked[robot] | blocked[o1] | blocked[o2] | (robot == o1) | (robot == o2) | (o1 == o2)
+    out[bad] = np.arange(nc ** 3)[bad, None]
+    out.setflags(write=False)
+    return out
+
+
 def reachable_states(layout: Layout, starts: np.ndarray) -> np.ndarray:
     """Bool array ``[n_cells, n_cells]`` (robot, object): states a lone robot reaches from ``starts``.
 
