@@ -113,3 +113,69 @@ def test_planner_leaf_values_see_the_other_robot_standing_in_the_way():
     assert v_seen[0] < v_blind[0] - 1.0
     assert (v_seen[stays] <= v_blind[stays] + 1e-9).all()
     assert np.allclose(v_seen[~stays], v_blind[~stays])
+
+
+# ----- a goal of two objects under one d (`RewardParams.goal_distance="joint"`) -------------------------
+PAIR_WORLD = parse_layout("""
+T....
+.....
+.A.L.
+Y...R
+""", name="pair")
+BOTH_TREE = PhysicalGoal("tree", ("axe", "log"))
+JOINT = RewardParams(goal_distance="joint", delta=8.0)
+
+
+def test_one_d_is_the_sum_of_the_objects_ways():
+    from socialmdp.rewards import reward_distance
+    cells = np.array([PAIR_WORLD.initial_cells()])
+    da, dl = (int(reward_distance(PAIR_WORLD, PhysicalGoal("tree", o), 0, cells)[0]) for o in ("axe", "log"))
+    assert (da, dl) == (2, 4)                            # the axe up twice; the log up twice, left twice
+    joint = physical_reward(PAIR_WORLD, BOTH_TREE, 0, cells, JOINT)[0]
+    parts = physical_reward(PAIR_WORLD, BOTH_TREE, 0, cells, RewardParams(delta=8.0))[0]
+    assert joint == 1.25 * (1 - (da + dl) / 8.0)
+    assert parts == 1.25 * (1 - da / 8.0) + 1.25 * (1 - dl / 8.0)
+
+
+def test_pair_transitions_push_one_object_and_never_into_the_other():
+    from socialmdp.world.grid import action_index
+    from socialmdp.world.pushing import push_pair_transitions
+    nc = PAIR_WORLD.n_cells
+    succ = push_pair_transitions(PAIR_WORLD)
+    cell = PAIR_WORLD.cell
+
+    def state(robot, axe, log):
+        return (cell(*robot) * nc + cell(*axe)) * nc + cell(*log)
+
+    right = action_index("right")
+    assert succ[state((2, 0), (2, 1), (2, 3)), right] == state((2, 1), (2, 2), (2, 3))    # pushes the axe
+    assert succ[state((2, 1), (2, 2), (2, 3)), right] == state((2, 1), (2, 2), (2, 3))    # not into the log
+    assert succ[state((2, 1), (2, 4), (2, 2)), right] == state((2, 2), (2, 4), (2, 3))    # pushes the log
+
+
+def test_pair_values_equal_the_linear_solve():
+    from socialmdp.planning.single_agent import _lone_cells
+    from socialmdp.world.pushing import push_pair_transitions
+    gv = goal_values(PAIR_WORLD, BOTH_TREE, JOINT)
+    assert gv.objects == ("axe", "log")
+    succ = push_pair_transitions(PAIR_WORLD)
+    r_after = physical_reward(PAIR_WORLD, BOTH_TREE, 0, _lone_cells(PAIR_WORLD, gv.objects), JOINT)[succ]
+    one = np.ones((succ.shape[0], 1))
+    Q = exact_q(succ[:, :, None], r_after - action_costs(JOINT), one, JOINT.gamma)
+    start = np.array([PAIR_WORLD.initial_cells()])
+    s = gv.index(PAIR_WORLD, BOTH_TREE, 0, start)[0]
+    reachable = np.zeros(succ.shape[0], dtype=bool)     # the states a lone robot reaches from the start
+    frontier = np.array([s])
+    while frontier.size:
+        reachable[frontier] = True
+        frontier = np.unique(succ[frontier].ravel())
+        frontier = frontier[~reachable[frontier]]
+    assert reachable.sum() > 1000
+    assert np.allclose((gv.Vr - gv.Vc)[reachable], Q.max(axis=1)[reachable], atol=1e-7)
+    assert gv.Vr[s] > 0 and gv.Vc[s] > 0
+
+
+def test_a_goal_of_two_objects_summed_part_by_part_has_no_pair_solve():
+    import pytest
+    with pytest.raises(ValueError, match="parts"):
+        goal_values(PAIR_WORLD, BOTH_TREE)
