@@ -30,8 +30,8 @@ def step_rows(horizons: tuple[int, ...] = (3, 4, 5), steps: int = 6,
 
 def training_row() -> dict[str, Any]:
     """Seconds to generate the default cue-model training set and fit it."""
-    from socialmdp.inference.cues import CueModel
-    from socialmdp.inference.layouts import TrainingSpec, training_episodes
+    from socialmdp.inference.observers.cue_training import TrainingSpec, training_episodes
+    from socialmdp.inference.observers.cues import CueModel
     from socialmdp.world.layout import default_layout
 
     spec = TrainingSpec()

@@ -20,7 +20,7 @@ from dataclasses import replace
 
 import pytest
 
-from socialmdp.inference.signatures import distinct_trajectories, runs_needed, verdicts
+from socialmdp.inference.experiments.signatures import distinct_trajectories, runs_needed, verdicts
 from socialmdp.inference.signatures_cli import paper_cases, run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SocialGoal

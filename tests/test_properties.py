@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from socialmdp.cli import main
-from socialmdp.inference.evaluation import read_human_ratings
+from socialmdp.inference.experiments.evaluation import read_human_ratings
 from socialmdp.world.layout import MAX_CELLS, Layout, parse_layout
 
 # Bounded examples, no per-example deadline (a loaded 2-core machine must not flake), the same examples on

@@ -20,8 +20,8 @@ DEFAULT_OUT = Path("renders/evaluation")
 
 def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``evaluate`` sub-command (its handler is in ``func``)."""
-    from socialmdp.inference.evaluation import FIG3_SCENARIOS, OBSERVERS
-    from socialmdp.inference.hypotheses import OBSERVER_HORIZON
+    from socialmdp.inference.experiments.evaluation import FIG3_SCENARIOS, OBSERVERS
+    from socialmdp.inference.observers.hypotheses import OBSERVER_HORIZON
 
     p = subparsers.add_parser("evaluate", help="score the observers on the paper's scenarios (Table II)",
                               description=__doc__)
@@ -73,8 +73,8 @@ def _evaluation_generates(robots: Settings, args: argparse.Namespace) -> bool:
 
 def generate_episodes(numbers, robots: Settings, args: argparse.Namespace) -> dict:
     """The discrete episodes of paper scenarios ``numbers`` under ``robots`` (layout and levels as chosen)."""
-    from socialmdp.inference.evaluation import progress
-    from socialmdp.inference.observer import Episode
+    from socialmdp.inference.experiments.evaluation import progress
+    from socialmdp.inference.observers.observer import Episode
     from socialmdp.simulate import run_discrete
 
     episodes = {}
@@ -122,10 +122,10 @@ def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
 
 
 def run_targets(run, robots: Settings, args: argparse.Namespace) -> str:
-    """The interactions issue's targets on this run (`inference.targets`), as the report's section; the
+    """The interactions issue's targets on this run (`inference.experiments.targets`), as the report's section; the
     signature runs are cached under ``--out``/signatures."""
-    from socialmdp.inference.evaluation import progress, table_ii, trajectory_ceiling
-    from socialmdp.inference.targets import measure_signatures, targets, targets_section
+    from socialmdp.inference.experiments.evaluation import progress, table_ii, trajectory_ceiling
+    from socialmdp.inference.experiments.targets import measure_signatures, targets, targets_section
 
     steps = DEFAULT_STEPS if robots.steps is None else robots.steps
     progress("targets: signature verdicts of the 72"
@@ -138,7 +138,7 @@ def run_targets(run, robots: Settings, args: argparse.Namespace) -> str:
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
     """Run the evaluation the arguments describe; print where results went."""
-    from socialmdp.inference.evaluation import (
+    from socialmdp.inference.experiments.evaluation import (
         EvaluationSettings,
         evaluate,
         load_trajectories,
@@ -149,7 +149,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         table_markdown,
         write_results,
     )
-    from socialmdp.inference.report import write_report
+    from socialmdp.inference.experiments.evaluation_report import write_report
     from socialmdp.settings import check_output_dir, check_output_file
     from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
     from socialmdp.study.evaluation import study_summary, write_study_results

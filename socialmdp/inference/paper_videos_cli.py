@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from socialmdp.inference.evaluation import parse_scenarios
-from socialmdp.inference.paper_videos import (
+from socialmdp.inference.experiments.evaluation import parse_scenarios
+from socialmdp.inference.experiments.paper_videos import (
     compare_level,
     draw_figures,
     paper_trajectories,

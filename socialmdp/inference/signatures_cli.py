@@ -24,8 +24,7 @@ import numpy as np
 
 from socialmdp.atomic import atomic_write
 from socialmdp.command import int_at_least
-from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import (
+from socialmdp.inference.experiments.signatures import (
     RunKey,
     Verdict,
     distinct_trajectories,
@@ -35,6 +34,7 @@ from socialmdp.inference.signatures import (
     shared_trajectories,
     verdicts,
 )
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, SocialGoal, default_goals
 from socialmdp.scenarios import DEFAULT_LEVELS, MAX_STEPS, Scenario, paper_scenarios
@@ -370,7 +370,7 @@ def cmd_signatures(args: argparse.Namespace) -> int:
         title = (f"Signatures on {len(cases)} cases of {args.random} random layouts (seed {args.layout_seed}"
                  f"{', partners of the same interaction' if args.partners == 'same' else ''})")
     else:
-        from socialmdp.inference.evaluation import parse_scenarios
+        from socialmdp.inference.experiments.evaluation import parse_scenarios
 
         wanted = set(parse_scenarios(args.scenarios))
         scenarios = [s for s in paper_scenarios() if s.number in wanted]

@@ -22,8 +22,14 @@ from pathlib import Path
 from typing import Any
 
 from socialmdp.atomic import atomic_write
-from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import RunKey, Verdict, runs_needed, shared_trajectories, verdicts
+from socialmdp.inference.experiments.signatures import (
+    RunKey,
+    Verdict,
+    runs_needed,
+    shared_trajectories,
+    verdicts,
+)
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.inference.signatures_cli import run_all, verdict_rows, write_csv
 from socialmdp.settings import Settings
 from socialmdp.stimuli.batch import load_manifest, sha256_file

@@ -184,7 +184,7 @@ def render_choices(args: argparse.Namespace) -> list:
     if file is not None:
         return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
     if args.scenarios:
-        from socialmdp.inference.evaluation import parse_scenarios
+        from socialmdp.inference.experiments.evaluation import parse_scenarios
 
         numbers = list(parse_scenarios(args.scenarios))
     else:

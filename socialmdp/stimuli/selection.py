@@ -30,8 +30,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import RunKey, Verdict
+from socialmdp.inference.experiments.signatures import RunKey, Verdict
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.inference.signatures_cli import judge_cases
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal

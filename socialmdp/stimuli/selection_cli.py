@@ -63,7 +63,7 @@ def summary_table(per_layout: dict[str, list[Choice]]) -> str:
 
 
 def cmd_select(args: argparse.Namespace) -> int:
-    from socialmdp.inference.evaluation import parse_scenarios
+    from socialmdp.inference.experiments.evaluation import parse_scenarios
     from socialmdp.scenarios import paper_scenarios
     from socialmdp.settings import planner_from_args
 

@@ -1,5 +1,5 @@
 """A study's data: the study file, one CSV per participant (checked line by line), and the ratings the
-evaluation reads (`socialmdp.inference.evaluation.HumanRatings`).
+evaluation reads (`socialmdp.inference.experiments.evaluation.HumanRatings`).
 
 A participant's CSV has one row per video, question and robot, columns `DATA_COLUMNS`:
 ``robot`` is the robot of the *original* video whose confidences the row holds, ``shown_as`` the colour it
@@ -7,7 +7,7 @@ had on screen (they differ in a swap variant, whose robots' colours are exchange
 steps seen (1 after the first step, as `HumanRatings` counts), one column per social goal (``neutral`` is
 "no interaction"), each a confidence on the study's scale (0-100), and ``goal`` the physical goal chosen.
 With ``scenario``, ``step``, ``robot`` and the six confidences it is also a ratings CSV of the existing
-format (`socialmdp.inference.evaluation.read_human_ratings`).
+format (`socialmdp.inference.experiments.evaluation.read_human_ratings`).
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from socialmdp.inference.evaluation import HumanRatings
-from socialmdp.inference.observer import SOCIAL_NAMES
+from socialmdp.inference.experiments.evaluation import HumanRatings
+from socialmdp.inference.observers.observer import SOCIAL_NAMES
 from socialmdp.study.design import check_participant_id
 from socialmdp.study.stimulus_set import ROBOTS, StudyVideo
 
@@ -288,7 +288,8 @@ def read_study_ratings(data_dir: str | Path, known: Iterable[int], yellow_level:
 
 
 def ratings_csv(ratings: HumanRatings) -> str:
-    """The ratings in the existing CSV format (`socialmdp.inference.evaluation.RATING_COLUMNS`)."""
+    """The ratings in the existing CSV format
+    (`socialmdp.inference.experiments.evaluation.RATING_COLUMNS`)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["scenario", "step", "robot", *SOCIAL_NAMES])

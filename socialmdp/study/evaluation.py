@@ -1,8 +1,8 @@
 """A study's ratings beside the models: Table II's human row from the data, and the Fig. 2 scatter.
 
 The per-interaction correlations and the Fig. 3 curves with the humans beside the models are the
-evaluation's own (`socialmdp.inference.evaluation.human_correlations`, ``plot_curves``), fed the mean
-ratings `socialmdp.study.data.read_study_ratings` makes.
+evaluation's own (`socialmdp.inference.experiments.evaluation.human_correlations`, ``plot_curves``),
+fed the mean ratings `socialmdp.study.data.read_study_ratings` makes.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.atomic import atomic_write
-from socialmdp.inference.evaluation import (
+from socialmdp.inference.experiments.evaluation import (
     OBSERVER_TITLES,
     EvaluationRun,
     HumanRatings,
@@ -23,14 +23,14 @@ from socialmdp.inference.evaluation import (
     top_credit,
     write_text_atomic,
 )
-from socialmdp.inference.observer import INTERACTIONS, SOCIALS
+from socialmdp.inference.observers.observer import INTERACTIONS, SOCIALS
 from socialmdp.study.data import StudyRatings, ratings_csv
 
 
 def human_table_row(run: EvaluationRun, data: StudyRatings) -> dict[str, float]:
     """Table II's human row: each participant's top label at each video's last step, scored as
-    `socialmdp.inference.evaluation.table_ii` scores an observer's (ties share the credit), against the
-    evaluated episodes' true goals; physical: the goal each participant chose at the last step.
+    `socialmdp.inference.experiments.evaluation.table_ii` scores an observer's (ties share the credit),
+    against the evaluated episodes' true goals; physical: the goal each participant chose at the last step.
 
     Returns:
         The columns of ``table_ii`` (accuracies and the counts ``n_<goal>``, ``n_physical``).
@@ -111,7 +111,7 @@ def write_study_results(run: EvaluationRun, data: StudyRatings, out: Path,
 def study_summary(run: EvaluationRun, data: StudyRatings) -> str:
     """What the evaluation printed of a study: who, the model-human correlations per interaction, and
     Table II's human row (beside the paper's)."""
-    from socialmdp.inference.evaluation import table_markdown
+    from socialmdp.inference.experiments.evaluation import table_markdown
 
     corr = human_correlations(run, data.ratings)
     head = "| Observer | " + " | ".join(x.value for x in INTERACTIONS) + " | overall |"

@@ -42,7 +42,7 @@ class StudyVideo:
         fps: Frames per second.
         pauses: ``[S]`` video seconds at which the question is asked: ``pauses[k]`` shows the middle of step
             k's last frame, after which the participant has seen steps ``0..k`` (a rating at step ``k + 1``,
-            as `socialmdp.inference.evaluation.HumanRatings` counts).
+            as `socialmdp.inference.experiments.evaluation.HumanRatings` counts).
         goals: The physical goals a robot may have, e.g. ``tree`` (from the sidecar's hypotheses).
         sha256: The video's hash, as the manifest lists it.
     """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from socialmdp.inference.observer import Episode
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
 from socialmdp.world.grid import action_index

@@ -8,7 +8,7 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
-from socialmdp.inference.signatures import runs_needed, verdicts  # noqa: E402
+from socialmdp.inference.experiments.signatures import runs_needed, verdicts  # noqa: E402
 from socialmdp.inference.signatures_cli import paper_cases, run_all  # noqa: E402
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.scenarios import paper_scenario  # noqa: E402
@@ -134,7 +134,7 @@ def test_stimuli_that_are_the_same_video_under_two_labels_are_named(rendered, tm
 def test_an_exchanger_that_never_pushes_the_others_object_does_not_show_an_exchange():
     """Its signature may hold by the partner's distance alone (random-0-12, scenario 35); a viewer sees no
     exchange, so the stimulus check says it does not show, and why."""
-    from socialmdp.inference.signatures import Verdict, expectation
+    from socialmdp.inference.experiments.signatures import Verdict, expectation
     from socialmdp.rewards import SocialGoal as S
     from socialmdp.stimuli.labels import StimulusCheck
 

@@ -84,7 +84,7 @@ def test_unknown_scenarios_and_empty_folders_are_refused(study):
 
 
 def test_a_participant_file_is_also_a_ratings_csv_of_the_existing_format(study, tmp_path):
-    from socialmdp.inference.evaluation import read_human_ratings
+    from socialmdp.inference.experiments.evaluation import read_human_ratings
 
     path = tmp_path / "P001.csv"
     path.write_text(answers_csv(study, "P001", 2))

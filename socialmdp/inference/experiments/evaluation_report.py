@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from socialmdp.inference.evaluation import (
+from socialmdp.inference.experiments.evaluation import (
     OBSERVER_TITLES,
     PAPER_MODEL,
     PAPER_TABLE_II,
@@ -26,7 +26,7 @@ from socialmdp.inference.evaluation import (
     trajectory_groups,
     write_text_atomic,
 )
-from socialmdp.inference.observer import SOCIAL_NAMES
+from socialmdp.inference.observers.observer import SOCIAL_NAMES
 
 COMMAND = "socialmdp evaluate --out renders/evaluation --docs docs/EVALUATION.md --workers 2"
 """The command that regenerates the report."""
@@ -38,7 +38,7 @@ Each observer watches a trajectory step by step and after every step gives, for 
 a distribution over its social goal (neutral + the five interactions) and over its physical goal
 (the paper's landmark goals: the tree's bucket, the construction site's axe and log; every object to
 every landmark where the robots pursue object goals). Posteriors start uniform (row 0) and sum to one at every
-step (`socialmdp/inference/observer.py` documents the shapes: `social[t, robot, 6]`,
+step (`socialmdp/inference/observers/observer.py` documents the shapes: `social[t, robot, 6]`,
 `goal[t, robot, G]`).
 
 **Scoring (Table II).** At the last step, every robot whose true social goal is not neutral is
@@ -122,7 +122,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
         analysis: Text of the closing sections (default: `analysis_text` of this run, then `NOTES`).
         extra_rows: Variant Table II rows by title (e.g. the Social MDP at other levels).
         targets: The section of the interactions issue's targets measured with this run
-            (`inference.targets.targets_section`), placed after Table II.
+            (`inference.experiments.targets.targets_section`), placed after Table II.
     """
     path = Path(path)
     rows = table_ii(run)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from socialmdp.inference.observer import SOCIALS, Episode
+from socialmdp.inference.observers.observer import SOCIALS, Episode
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, default_goals
 from socialmdp.scenarios import DEFAULT_LEVELS, Scenario

@@ -8,7 +8,7 @@ scored robots (e.g. 7, cooperation and cooperation), one (e.g. 1: only red has a
 none (6 and 42). Per interaction the accuracy is the mean over its scored robots; "overall" is
 the mean of the five interaction accuracies; robots whose true goal is neutral are scored
 the same way and reported apart ("neutral"). Physical-goal accuracy is over every robot of
-every scenario. Row order of every per-step array: see `socialmdp.inference.observer`.
+every scenario. Row order of every per-step array: see `socialmdp.inference.observers.observer`.
 
 Caching. Trajectories (``<out>/trajectories/discrete/scenario_NN.json``), the fitted cue model
 and every observer's posteriors (``<out>/posteriors/<source>/<observer>/scenario_NN.npz``, with
@@ -34,11 +34,11 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.atomic import atomic_write
-from socialmdp.inference.cues import CueModel, CueObserver
-from socialmdp.inference.hypotheses import ACTION_TAU, OBSERVER_HORIZON, PlannerCache
-from socialmdp.inference.inverse_planning import InverseObserver
-from socialmdp.inference.layouts import TrainingSpec, training_episodes
-from socialmdp.inference.observer import (
+from socialmdp.inference.observers.cue_training import TrainingSpec, training_episodes
+from socialmdp.inference.observers.cues import CueModel, CueObserver
+from socialmdp.inference.observers.hypotheses import ACTION_TAU, OBSERVER_HORIZON, PlannerCache
+from socialmdp.inference.observers.inverse_planning import InverseObserver
+from socialmdp.inference.observers.observer import (
     INTERACTIONS,
     SOCIAL_NAMES,
     SOCIALS,
@@ -47,8 +47,8 @@ from socialmdp.inference.observer import (
     Posterior,
     observe_all,
 )
-from socialmdp.inference.replay import ReplayObserver
-from socialmdp.inference.social_mdp import SocialMDPObserver
+from socialmdp.inference.observers.replay import ReplayObserver
+from socialmdp.inference.observers.social_mdp import SocialMDPObserver
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType
 from socialmdp.world.layout import AGENTS

@@ -20,7 +20,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from socialmdp.inference.observer import SOCIALS, Episode, Observer
+from socialmdp.inference.observers.observer import SOCIALS, Episode, Observer
 from socialmdp.planning.agent import hypothesis_space
 from socialmdp.planning.bellman import softmax_policy
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig

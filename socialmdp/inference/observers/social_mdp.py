@@ -32,14 +32,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.inference.hypotheses import (
+from socialmdp.inference.observers.hypotheses import (
     ACTION_TAU,
     HypothesisObserver,
     PlannerCache,
     no_social,
     root_policy,
 )
-from socialmdp.inference.observer import SOCIALS
+from socialmdp.inference.observers.observer import SOCIALS
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, SocialGoal
 

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.inference.hypotheses import ACTION_TAU, HypothesisObserver, PlannerCache
-from socialmdp.inference.observer import Episode
+from socialmdp.inference.observers.hypotheses import ACTION_TAU, HypothesisObserver, PlannerCache
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.bellman import softmax_policy
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig

@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from socialmdp.inference.observer import SOCIALS, Episode
-from socialmdp.inference.replay import ReplayObserver
+from socialmdp.inference.observers.observer import SOCIALS, Episode
+from socialmdp.inference.observers.replay import ReplayObserver
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.rewards import SocialGoal as S

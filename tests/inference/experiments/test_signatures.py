@@ -5,8 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from socialmdp.inference.observer import Episode
-from socialmdp.inference.signatures import (
+from socialmdp.inference.experiments.signatures import (
     Effect,
     RobotMeasures,
     RunKey,
@@ -21,6 +20,7 @@ from socialmdp.inference.signatures import (
     runs_needed,
     verdicts,
 )
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.world import parse_layout
 from socialmdp.world.transition import step
@@ -176,7 +176,7 @@ def test_a_wait_for_a_hinderer_is_reported_as_blocking_and_a_loop_as_a_cycle():
 
 
 def test_the_report_names_the_cases_that_share_a_trajectory():
-    from socialmdp.inference.signatures import shared_trajectories
+    from socialmdp.inference.experiments.signatures import shared_trajectories
     from socialmdp.inference.signatures_cli import report
 
     a, b, c = (episode([(RIGHT, NOOP)] * 3), episode([(RIGHT, NOOP)] * 3, yellow=S.COOPERATION),
@@ -207,7 +207,7 @@ def test_known_type_runs_are_cached_apart_from_the_models_runs():
 
 
 def test_a_failing_verdict_says_which_rule_fails_and_which_way():
-    from socialmdp.inference.signatures import failed_rules
+    from socialmdp.inference.experiments.signatures import failed_rules
     from socialmdp.inference.signatures_cli import why_table
 
     neutral = RobotMeasures(own_distance=100, partner_distance=50, helps=0, hinders=0, own_delivered=False,
@@ -325,7 +325,7 @@ def paper_episode(actions, yellow=S.NONE, red=S.NONE):
 
 
 def test_the_distance_from_a_two_object_goal_is_the_work_left():
-    from socialmdp.inference.goal_distances import object_ways, work_left
+    from socialmdp.inference.observers.goal_distances import object_ways, work_left
 
     start = np.array([PAPER_LAYOUT.initial_cells()])
     # the log is 2 steps from beside the construction site, the axe 4; red stands 1 step from the axe's side
@@ -356,7 +356,7 @@ def test_an_exchange_of_landmark_goals_is_each_robot_pushing_an_object_of_the_ot
         [("yellow", True, 1, -1), ("red", True, 1, 0)]
     assert mutual_exchanges(found) == (["x"], ["x"])
     # pushing its own object is no help: red pushes the axe toward its own construction site
-    from socialmdp.inference.signatures import push_counts
+    from socialmdp.inference.experiments.signatures import push_counts
 
     own = paper_episode([(NOOP, UP), (NOOP, LEFT)], red=S.EXCHANGE)
     assert push_counts(own, 1, SITE) == (1, 0)
@@ -371,7 +371,7 @@ def test_pushing_an_object_of_the_partners_goal_away_is_hindrance():
 
 
 def test_a_partner_stopped_by_the_robot_is_blocked_and_a_wall_is_not():
-    from socialmdp.inference.signatures import blocks
+    from socialmdp.inference.experiments.signatures import blocks
 
     # yellow walks right to (2, 4); red's move left into it fails: one block; red's move down (off the
     # grid) fails too, but not because of yellow

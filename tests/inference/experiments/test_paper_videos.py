@@ -2,7 +2,7 @@
 
 import pytest
 
-from socialmdp.inference.paper_videos import (
+from socialmdp.inference.experiments.paper_videos import (
     compare_run,
     identical_pairs,
     labour,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from socialmdp.inference.cli import add_evaluate_parser
-from socialmdp.inference.evaluation import (
+from socialmdp.inference.experiments.evaluation import (
     EvaluationRun,
     EvaluationSettings,
     confusion_matrix,
@@ -23,7 +23,7 @@ from socialmdp.inference.evaluation import (
     top_credit,
     write_results,
 )
-from socialmdp.inference.observer import SOCIAL_NAMES, SOCIALS, Episode, Posterior
+from socialmdp.inference.observers.observer import SOCIAL_NAMES, SOCIALS, Episode, Posterior
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.rewards import SocialGoal as S
 
@@ -197,7 +197,7 @@ def test_cli_parses_and_rejects_physical_without_files(tmp_path):
 @pytest.mark.parametrize("workers", [1, 2])
 def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path, workers):
     """Trajectory JSON in, posteriors cached; a second run reads them back instead of recomputing."""
-    from socialmdp.inference.evaluation import _posterior_path
+    from socialmdp.inference.experiments.evaluation import _posterior_path
     from socialmdp.world.grid import ACTIONS
     from socialmdp.world.layout import AGENTS
 
@@ -231,7 +231,7 @@ def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path, workers):
 
 
 def test_report_names_its_command_and_both_tables(help_episode, tmp_path):
-    from socialmdp.inference.report import COMMAND, write_report
+    from socialmdp.inference.experiments.evaluation_report import COMMAND, write_report
 
     run = fake_run(help_episode)
     paths = write_results(run, tmp_path, tmp_path / "figures", curves=(1,))
@@ -245,7 +245,7 @@ def test_report_names_its_command_and_both_tables(help_episode, tmp_path):
 
 def test_trajectory_ceiling_when_every_scenario_looks_the_same(help_episode):
     """All three fake scenarios share one trajectory: one reading per robot for all of them."""
-    from socialmdp.inference.evaluation import trajectory_ceiling
+    from socialmdp.inference.experiments.evaluation import trajectory_ceiling
 
     c = trajectory_ceiling(fake_run(help_episode))
     assert c["distinct"] == 1
@@ -257,7 +257,7 @@ def test_trajectory_ceiling_when_every_scenario_looks_the_same(help_episode):
 def test_reward_ceiling_follows_table_one(help_episode):
     """At level 1 competition and conflict share -r(g_j); with Table I's N/A, exchange and neutral share
     xi = 0, while the default weak copy tells them apart."""
-    from socialmdp.inference.evaluation import reward_ceiling
+    from socialmdp.inference.experiments.evaluation import reward_ceiling
 
     run = fake_run(help_episode)
     for n, ep in run.episodes.items():
@@ -276,8 +276,8 @@ def test_the_replay_observer_replays_the_generators_planner():
     trajectories' planner config, and its cache key changes with any of it."""
     from dataclasses import replace
 
-    from socialmdp.inference.evaluation import make_observers
-    from socialmdp.inference.replay import ReplayObserver
+    from socialmdp.inference.experiments.evaluation import make_observers
+    from socialmdp.inference.observers.replay import ReplayObserver
 
     settings = EvaluationSettings(observers=("social_mdp_replay",), trajectory_horizon=4)
     (obs,) = make_observers(settings, None)
@@ -288,8 +288,8 @@ def test_the_replay_observer_replays_the_generators_planner():
 
 
 def test_report_carries_the_targets_it_is_given(help_episode, tmp_path):
-    from socialmdp.inference.report import write_report
-    from socialmdp.inference.targets import targets, targets_section
+    from socialmdp.inference.experiments.evaluation_report import write_report
+    from socialmdp.inference.experiments.targets import targets, targets_section
 
     run = fake_run(help_episode)
     paths = write_results(run, tmp_path, tmp_path / "figures", curves=(1,))

@@ -20,7 +20,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from socialmdp.inference.evaluation import OBSERVER_TITLES, PAPER_TABLE_II
+from socialmdp.inference.experiments.evaluation import OBSERVER_TITLES, PAPER_TABLE_II
 from socialmdp.planning.nested import PlannerConfig
 
 SOCIAL_MDP = "social_mdp_replay"
@@ -54,7 +54,7 @@ def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, 
                        random_layouts: int = 20, per_layout: int = 2) -> list[SignatureRates]:
     """The signature rates of the 72 (their own levels) and, with ``random_layouts`` > 0, of that many seeded
     random layouts (seed 0, `per_layout` cases each), under ``config``; runs cached under ``out``."""
-    from socialmdp.inference.signatures import rates
+    from socialmdp.inference.experiments.signatures import rates
     from socialmdp.inference.signatures_cli import judge_cases, paper_cases, random_cases
     from socialmdp.scenarios import DEFAULT_LEVELS, paper_scenarios
     from socialmdp.world.random_layouts import random_layouts as draw

@@ -1,8 +1,8 @@
-"""The interactions issue's targets (`inference.targets`): each judged by its own rule, in the report."""
+"""The interactions issue's targets (`inference.experiments.targets`): each judged by its own rule, in the report."""
 
 from __future__ import annotations
 
-from socialmdp.inference.targets import SignatureRates, signature_target, targets, targets_section
+from socialmdp.inference.experiments.targets import SignatureRates, signature_target, targets, targets_section
 
 ROWS = {"social_mdp_replay": {"overall": 0.75, "physical": 1.0},
         "inverse_planning": {"overall": 0.33, "physical": 0.96},

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from socialmdp.inference import SOCIALS, InverseObserver, Posterior, SocialMDPObserver
-from socialmdp.inference.hypotheses import PlannerCache
+from socialmdp.inference.observers.hypotheses import PlannerCache
 from socialmdp.rewards import RewardParams
 from socialmdp.rewards import SocialGoal as S
 
-from .conftest import FAST, HELP_START
+from ..conftest import FAST, HELP_START
 
 
 def idx(goal: S) -> int:

@@ -4,9 +4,10 @@ The rules are written down, with their reasons, in docs/SIGNATURES.md; this modu
 ``i`` with a social goal in a scenario, its *counterpart* is the same scenario (layout, goals, levels, seed,
 settings, partner) with ``i``'s social goal set to neutral. A goal is a landmark and its objects, each
 delivered beside the landmark. On both runs we measure, over the states after each step ``t = 1..T``, each
-robot's distance from its own physical goal, the work left (`socialmdp.inference.goal_distances.work_left`:
-the undelivered objects' ways to beside the landmark plus the robot's steps to the nearest of them; for one
-object, the paper's agent-centric "that agent's distance from the goal"):
+robot's distance from its own physical goal, the work left
+(`socialmdp.inference.observers.goal_distances.work_left`: the undelivered objects' ways to beside the
+landmark plus the robot's steps to the nearest of them; for one object, the paper's agent-centric "that
+agent's distance from the goal"):
 
     D_own     = sum_t d_i(s_t, g_i)            D_partner = sum_t d_j(s_t, g_j)
     dD_own    = D_own(run) - D_own(counterpart)      < 0: i nearer its own goal than when neutral
@@ -32,8 +33,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from socialmdp.inference.goal_distances import N_ROBOTS, object_columns, object_ways, work_left
-from socialmdp.inference.observer import Episode
+from socialmdp.inference.observers.goal_distances import N_ROBOTS, object_columns, object_ways, work_left
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.world.grid import NOOP, neighbour_table
 from socialmdp.world.layout import AGENTS, Layout

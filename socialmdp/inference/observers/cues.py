@@ -35,8 +35,8 @@ from sklearn.linear_model import LogisticRegression
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 
-from socialmdp.inference.goal_distances import N_ROBOTS
-from socialmdp.inference.observer import SOCIALS, Episode, Observer, episode_goals, uniform_prior
+from socialmdp.inference.observers.goal_distances import N_ROBOTS
+from socialmdp.inference.observers.observer import SOCIALS, Episode, Observer, episode_goals, uniform_prior
 from socialmdp.rewards import PhysicalGoal
 from socialmdp.world.grid import NOOP, UNREACHABLE, distance_matrix, distance_to_adjacent
 

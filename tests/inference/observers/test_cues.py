@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from socialmdp.inference.cues import CUE_NAMES, CueModel, CueObserver, step_cues
-from socialmdp.inference.layouts import TrainingSpec, random_layout, training_episodes
-from socialmdp.inference.observer import Episode
+from socialmdp.inference.observers.cue_training import TrainingSpec, random_layout, training_episodes
+from socialmdp.inference.observers.cues import CUE_NAMES, CueModel, CueObserver, step_cues
+from socialmdp.inference.observers.observer import Episode
 from socialmdp.scenarios import paper_scenarios
 
 TINY = TrainingSpec(n_episodes=8, steps=3, horizon=2, size=(6, 6), seed=3)
@@ -76,7 +76,7 @@ def test_help_and_hinder_push_cues(help_episode):
 def test_goal_cues_of_a_two_object_goal_count_pushes_of_either_object():
     """Yellow pushes the log toward the construction site (whose goal is the axe and the log), red the bucket
     toward the tree: each push counts for the goal it serves, and the construction site's distance falls."""
-    from socialmdp.inference.cues import GOAL_CUE_NAMES, goal_features
+    from socialmdp.inference.observers.cues import GOAL_CUE_NAMES, goal_features
     from socialmdp.rewards import PhysicalGoal
     from socialmdp.world import parse_layout
     from socialmdp.world.transition import step

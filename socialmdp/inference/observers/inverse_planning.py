@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.inference.hypotheses import (
+from socialmdp.inference.observers.hypotheses import (
     ACTION_TAU,
     HypothesisObserver,
     PlannerCache,
