@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from socialmdp.command import warn
+from socialmdp.run_store import record_digest
 from socialmdp.stimuli import dask_cluster, gl
 from socialmdp.stimuli import previews as previews_module
 from socialmdp.stimuli.variants import variant_stem
@@ -62,12 +63,12 @@ class Job:
     variants: tuple[str, ...] = ()
 
     def fingerprint(self) -> str:
-        """Returns a digest of the function's name and the parameters: a change means the video is redone."""
+        """Returns a digest of the function's name and the parameters (with `Settings.record`, the key the run
+        store names runs by: `socialmdp.run_store.record_digest`): a change means the video is redone."""
         spec = {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "params": dict(self.params)}
         if self.variants:
             spec["variants"] = list(self.variants)
-        text = json.dumps(spec, sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return record_digest(spec)
 
 
 @dataclass(frozen=True)
