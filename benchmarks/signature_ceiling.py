@@ -14,7 +14,7 @@ import argparse
 from collections import defaultdict
 from pathlib import Path
 
-from socialmdp.inference.signatures_cli import read_verdicts
+from socialmdp.inference.experiments.signature_report import read_verdicts
 
 SETS = {"signatures_72": "the 72", "signatures_random20": "20 random layouts"}
 """File-name prefixes of the case sets compared (other sets, e.g. ``--partners same``, are left out)."""
@@ -23,7 +23,7 @@ LEFT_OUT = ("partners_same",)
 
 def rates(path: Path) -> dict[str, tuple[int, int]]:
     """``{interaction: (robots whose signature holds, robots)}`` of one signatures.csv
-    (`signatures_cli.read_verdicts`)."""
+    (`signature_report.read_verdicts`)."""
     counts: dict[str, list[int]] = defaultdict(lambda: [0, 0])
     for social, holds in read_verdicts(path).values():
         counts[social][0] += holds

@@ -13,12 +13,14 @@ for root, its owner), a file with several hard links is rewritten in place once 
 from __future__ import annotations
 
 import contextlib
+import csv
+import io
 import json
 import os
 import shutil
 import stat
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -173,3 +175,17 @@ def write_json_atomic(path: str | os.PathLike[str], data: Any, *, tmp: Path | No
     """
     text = json.dumps(data, indent=1, default=_to_json, allow_nan=allow_nan) + "\n"
     return atomic_write(path, lambda p: p.write_text(text, encoding="utf-8"), tmp=tmp, durable=durable)
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` so that a reader never sees a partial file."""
+    return atomic_write(path, lambda p: p.write_text(text))
+
+
+def write_csv_atomic(path: str | os.PathLike[str], rows: Sequence[Mapping[str, object]]) -> Path:
+    """Write ``rows`` (at least one; the first one's keys are the header) as CSV atomically."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    return write_text_atomic(path, buf.getvalue())

@@ -1,4 +1,4 @@
-"""The one store of discrete runs: each run's trajectory kept as JSON in a folder, under the digest of its key.
+"""The one store of discrete runs: each run's trajectory kept as JSON in a folder, named by its key's digest.
 
 A run is the discrete episode (`socialmdp.simulate.run_discrete`) of a scenario under `Settings`. Its key is
 `run_record`: the scenario, every field of it that the episode or its trajectory depends on (number, name,
@@ -52,8 +52,9 @@ def _agent(scenario: Scenario, k: int) -> dict[str, Any]:
 
 def run_record(scenario: Scenario, settings: Settings) -> dict[str, Any]:
     """The key of a run as JSON data (tuples as lists, as an entry read back holds it)."""
-    record = {"scenario": {"number": scenario.number, "name": scenario.name, "layout": asdict(scenario.layout),
-                           "yellow": _agent(scenario, 0), "red": _agent(scenario, 1), "steps": scenario.steps,
+    record = {"scenario": {"number": scenario.number, "name": scenario.name,
+                           "layout": asdict(scenario.layout), "yellow": _agent(scenario, 0),
+                           "red": _agent(scenario, 1), "steps": scenario.steps,
                            "until_done": scenario.until_done},
               "settings": settings.record()}
     return json.loads(json.dumps(record))

@@ -20,8 +20,8 @@ from dataclasses import replace
 
 import pytest
 
+from socialmdp.inference.experiments.signature_runs import paper_cases, run_all
 from socialmdp.inference.experiments.signatures import distinct_trajectories, runs_needed, verdicts
-from socialmdp.inference.signatures_cli import paper_cases, run_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SocialGoal
 from socialmdp.scenarios import (

@@ -236,7 +236,7 @@ def ratings_files(draw) -> bytes:
 def test_a_generated_ratings_csv_is_read_or_refused_naming_the_file(data, tmp_path_factory):
     import numpy as np
 
-    from socialmdp.inference.cli import check_rating_steps
+    from socialmdp.inference.experiments.evaluation import check_rating_steps
 
     path = tmp_path_factory.getbasetemp() / "generated_ratings.csv"
     path.write_bytes(data)

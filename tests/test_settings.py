@@ -78,15 +78,15 @@ def test_render_file_and_layout_make_jobs_with_every_setting(tmp_path, monkeypat
 
 
 def test_evaluate_generates_trajectories_with_the_run_flags(tmp_path, monkeypatch):
-    from socialmdp.inference import cli as evaluate_cli
+    from socialmdp.inference.experiments import evaluation
 
     seen = {}
 
-    def capture(numbers, robots, args):
-        seen.update(numbers=numbers, robots=robots)
+    def capture(scenarios, robots, out, workers):
+        seen.update(numbers=tuple(s.number for s in scenarios), robots=robots)
         raise ValueError("captured")
 
-    monkeypatch.setattr(evaluate_cli, "generate_episodes", capture)
+    monkeypatch.setattr(evaluation, "scenario_episodes", capture)
     assert main(["evaluate", "--scenarios", "3", "--tau", "1.5", "--steps", "4", "--seed", "2",
                  "--out", str(tmp_path / "e")]) == 2
     assert seen["numbers"] == (3,)

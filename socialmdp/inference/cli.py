@@ -12,7 +12,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.scenarios import DEFAULT_STEPS
+from socialmdp.scenarios import DEFAULT_STEPS, Scenario
 from socialmdp.settings import ScenarioChoice, Settings, add_settings_flags, settings_from_args
 
 DEFAULT_OUT = Path("renders/evaluation")
@@ -71,47 +71,10 @@ def _evaluation_generates(robots: Settings, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def generate_episodes(numbers, robots: Settings, args: argparse.Namespace) -> dict:
-    """The discrete episodes of paper scenarios ``numbers`` under ``robots`` (layout and levels as chosen)."""
-    from socialmdp.inference.experiments.evaluation import progress
-    from socialmdp.inference.observers.observer import Episode
-    from socialmdp.simulate import run_discrete
-
-    episodes = {}
-    for n in numbers:
-        choice = ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
-                                yellow_level=args.yellow_level, red_level=args.red_level)
-        scenario = choice.load()
-        episodes[n] = Episode.from_trajectory(run_discrete(scenario, robots), scenario.layout)
-        progress(f"trajectory {len(episodes)}/{len(numbers)}: scenario {n:02d}")
-    return episodes
-
-
-def check_rating_steps(ratings, lengths: dict[int, int], path: Path) -> None:
-    """Refuses a rating whose step lies outside its episode or whose value is not finite.
-
-    Steps run ``0 <= step <= length`` (the state before each step and the final one, as
-    ``human_correlations`` reads them). The message names the line (the header is line 1, as
-    ``read_human_ratings`` counts), the scenario and the value.
-
-    Args:
-        ratings: What ``read_human_ratings`` read.
-        lengths: Steps of each evaluated scenario's episode.
-        path: The CSV, for the message.
-    """
-    import numpy as np
-
-    limit = np.array([lengths[int(n)] for n in ratings.scenario])
-    bad = np.flatnonzero((ratings.step < 0) | (ratings.step > limit))
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(f"human ratings {path} line {i + 2}: step {int(ratings.step[i])} of scenario "
-                         f"{int(ratings.scenario[i])} is outside its episode (0-{int(limit[i])})")
-    bad = np.flatnonzero(~np.isfinite(ratings.social).all(axis=1))
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(f"human ratings {path} line {i + 2}: a rating is not a finite number "
-                         f"({ratings.social[i].tolist()})")
+def chosen_scenarios(numbers, args: argparse.Namespace) -> list[Scenario]:
+    """The paper scenarios ``numbers`` on the layout and at the levels the arguments choose."""
+    return [ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
+                           yellow_level=args.yellow_level, red_level=args.red_level).load() for n in numbers]
 
 
 def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
@@ -121,35 +84,23 @@ def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def run_targets(run, robots: Settings, args: argparse.Namespace) -> str:
-    """The interactions issue's targets on this run (`inference.experiments.targets`), as the report's section; the
-    signature runs are cached under ``--out``/signatures."""
-    from socialmdp.inference.experiments.evaluation import progress, table_ii, trajectory_ceiling
-    from socialmdp.inference.experiments.targets import measure_signatures, targets, targets_section
-
-    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
-    progress("targets: signature verdicts of the 72"
-             + (f" and of {args.signature_layouts} random layouts" if args.signature_layouts else ""))
-    signatures = measure_signatures(robots.planner, robots.seed, steps, args.out / "signatures", args.workers,
-                                    args.signature_layouts)
-    found = targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
-    return targets_section(found, signatures)
-
-
 def cmd_evaluate(args: argparse.Namespace) -> int:
     """Run the evaluation the arguments describe; print where results went."""
     from socialmdp.inference.experiments.evaluation import (
         EvaluationSettings,
+        check_rating_steps,
         evaluate,
         load_trajectories,
         parse_scenarios,
         progress,
         read_human_ratings,
+        scenario_episodes,
         table_ii,
         table_markdown,
         write_results,
     )
     from socialmdp.inference.experiments.evaluation_report import write_report
+    from socialmdp.inference.experiments.targets import measure_targets
     from socialmdp.settings import check_output_dir, check_output_file
     from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
     from socialmdp.study.evaluation import study_summary, write_study_results
@@ -196,7 +147,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             ratings = read_human_ratings(args.human_ratings, known)
             check_rating_steps(ratings, lengths, args.human_ratings)
     if episodes is None and not _evaluation_generates(robots, args):
-        episodes = generate_episodes(settings.scenarios, robots, args)
+        scenarios = chosen_scenarios(settings.scenarios, args)
+        episodes = scenario_episodes(scenarios, robots, args.out, args.workers)
     curves = parse_scenarios(args.curves) if args.curves else ()
     run = evaluate(settings, args.out, episodes, source, args.workers)
     extra = {}
@@ -213,7 +165,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if study is not None:
         paths.update(write_study_results(run, study, args.out, figures))
         print(study_summary(run, study))
-    section = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
+    section = None
+    if args.targets and _paper_set(run, source, args):
+        section = measure_targets(run, robots, args.out / "signatures", args.workers, args.signature_layouts)
     if section is not None:
         print(section)
     if args.docs:

@@ -8,12 +8,9 @@ from pathlib import Path
 
 from socialmdp.inference.experiments.evaluation import parse_scenarios
 from socialmdp.inference.experiments.paper_videos import (
-    compare_level,
-    draw_figures,
     paper_trajectories,
     run_paper_scenarios,
-    summary_header,
-    summary_row,
+    write_comparison,
 )
 
 
@@ -43,22 +40,13 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from socialmdp.inference.signatures_cli import write_csv
     from socialmdp.settings import settings_from_args
 
     numbers = args.scenarios if isinstance(args.scenarios, list) else _numbers(args.scenarios)
     levels = [int(x) for x in str(args.levels).split(",")]
-    settings = settings_from_args(args)
-    ours = run_paper_scenarios(numbers, levels, settings, args.out / "runs", args.workers,
+    ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
-    lines = [summary_header()]
-    for level in levels:
-        result = compare_level(level, ours)
-        write_csv(args.out / f"level{level}.csv", [r.row() for r in result.runs])
+    for result in write_comparison(levels, ours, args.out, args.figures):
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
-        lines.append(summary_row(result))
-        if args.figures:
-            draw_figures(result, ours, args.out / "figures")
-    (args.out / "summary.md").write_text("\n".join(lines) + "\n")
     print(args.out / "summary.md")
     return 0

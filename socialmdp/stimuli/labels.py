@@ -6,7 +6,7 @@ than trusted: each social robot is judged by the signature rules of docs/SIGNATU
 *own* trajectory, the discrete states its sidecar records (the discretised MuJoCo states the planner acted
 on), against the discrete run of its neutral counterpart: the same layout, goals, levels, planner
 settings, seed and number of steps, that robot's social goal set to neutral. The counterpart runs are
-cached under ``<set>/signatures/runs``, so a second check of the same set runs nothing.
+kept in the run store under ``<set>/signatures/runs``, so a second check of the same set runs nothing.
 
 ``socialmdp render --check-signatures`` and ``socialmdp demo`` call `check_stimuli` after rendering;
 ``socialmdp check DIR`` checks a set rendered before.
@@ -21,7 +21,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from socialmdp.atomic import atomic_write
+from socialmdp.atomic import atomic_write, write_csv_atomic
+from socialmdp.inference.experiments.signature_report import verdict_rows
+from socialmdp.inference.experiments.signature_runs import run_all
 from socialmdp.inference.experiments.signatures import (
     RunKey,
     Verdict,
@@ -30,7 +32,6 @@ from socialmdp.inference.experiments.signatures import (
     verdicts,
 )
 from socialmdp.inference.observers.observer import Episode
-from socialmdp.inference.signatures_cli import run_all, verdict_rows, write_csv
 from socialmdp.settings import Settings
 from socialmdp.stimuli.batch import load_manifest, sha256_file
 
@@ -183,7 +184,7 @@ def write_report(checks: Sequence[StimulusCheck], folder: Path) -> tuple[Path, P
     """Writes ``stimuli.csv`` (a row per judged robot) and ``stimuli.md`` (a line per stimulus)."""
     folder.mkdir(parents=True, exist_ok=True)
     csv_path, md_path = folder / "stimuli.csv", folder / "stimuli.md"
-    write_csv(csv_path, verdict_rows([v for c in checks for v in c.verdicts]))
+    write_csv_atomic(csv_path, verdict_rows([v for c in checks for v in c.verdicts]))
     shown = sum(c.shows for c in checks)
     lines = ["# Do the stimuli show their labels?", "",
              f"{shown} of {len(checks)} stimuli show the interaction of every social robot "

@@ -30,9 +30,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from socialmdp.inference.experiments.signature_runs import judge_cases
 from socialmdp.inference.experiments.signatures import RunKey, Verdict
 from socialmdp.inference.observers.observer import Episode
-from socialmdp.inference.signatures_cli import judge_cases
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import Scenario
@@ -153,7 +153,7 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
     per label (the module docstring's rule).
 
     Every candidate and the neutral counterparts of its social robots are run discretely with ``config``
-    and ``seed`` (cached as trajectory JSON under ``out/runs``, as `socialmdp signatures` does, so an
+    and ``seed`` (kept in the run store under ``out/runs``, as `socialmdp signatures` keeps them, so an
     interrupted selection resumes) and judged by the signature rules.
 
     Args:
@@ -163,7 +163,7 @@ def select_showing(scenarios: Sequence[Scenario], config: PlannerConfig, *, step
         seed: The episodes' seed.
         labels: Which labels to choose for, in this order (default: neutral and the five interactions).
         per_label: How many stimuli per label, at most.
-        out: Folder for the cached runs.
+        out: Folder of the run store (``out/runs``).
         workers: Processes that run the episodes.
 
     Raises:

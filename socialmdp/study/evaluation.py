@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from socialmdp.atomic import atomic_write
+from socialmdp.atomic import atomic_write, write_text_atomic
 from socialmdp.inference.experiments.evaluation import (
     OBSERVER_TITLES,
     EvaluationRun,
@@ -21,7 +21,6 @@ from socialmdp.inference.experiments.evaluation import (
     human_correlations,
     rated_points,
     top_credit,
-    write_text_atomic,
 )
 from socialmdp.inference.observers.observer import INTERACTIONS, SOCIALS
 from socialmdp.study.data import StudyRatings, ratings_csv

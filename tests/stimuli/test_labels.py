@@ -8,8 +8,8 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
+from socialmdp.inference.experiments.signature_runs import paper_cases, run_all  # noqa: E402
 from socialmdp.inference.experiments.signatures import runs_needed, verdicts  # noqa: E402
-from socialmdp.inference.signatures_cli import paper_cases, run_all  # noqa: E402
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.scenarios import paper_scenario  # noqa: E402
 from socialmdp.settings import RenderSettings, ScenarioChoice  # noqa: E402
@@ -66,13 +66,12 @@ def test_the_check_reads_the_videos_trajectory_not_a_rerun(rendered, tmp_path):
     """A sidecar whose steps are yellow's neutral counterpart's must be judged as acting as neutral."""
     out = copy_set(rendered, tmp_path)
     (entry,) = json.loads((out / "manifest.json").read_text())["jobs"]
-    labels.check_stimuli(out)  # runs both counterparts into the cache
+    labels.check_stimuli(out)  # runs both counterparts into the run store
     sidecar_path = out / entry["sidecar"]
     sidecar = json.loads(sidecar_path.read_text())
     runs = out / labels.CHECK_DIR / "runs"
-    (path,) = [p for p in runs.glob("*.json")
-               if json.loads(p.read_text())["scenario"]["yellow"]["social"] == "neutral"]
-    document = json.loads(path.read_text())
+    stored = [json.loads(p.read_text())["trajectory"] for p in runs.glob("*.json")]  # the run store's entries
+    (document,) = [d for d in stored if d["scenario"]["yellow"]["social"] == "neutral"]
     sidecar["steps"] = [{**mine, "cells": theirs["cells"], "actions": theirs["actions"]}
                         for mine, theirs in zip(sidecar["steps"], document["steps"], strict=True)]
     sidecar["final_cells"] = document["final_cells"]

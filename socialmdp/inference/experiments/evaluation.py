@@ -10,7 +10,7 @@ the mean of the five interaction accuracies; robots whose true goal is neutral a
 the same way and reported apart ("neutral"). Physical-goal accuracy is over every robot of
 every scenario. Row order of every per-step array: see `socialmdp.inference.observers.observer`.
 
-Caching. Trajectories (``<out>/trajectories/discrete/scenario_NN.json``), the fitted cue model
+Caching. Trajectories (the run store, `socialmdp.run_store`, under ``<out>/runs``), the fitted cue model
 and every observer's posteriors (``<out>/posteriors/<source>/<observer>/scenario_NN.npz``, with
 the settings they were made with) are written atomically as they are made, so an interrupted
 run resumes where it stopped; a file made with other settings is recomputed.
@@ -25,7 +25,7 @@ import json
 import pickle
 import sys
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, replace
 from multiprocessing import get_context
@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from socialmdp.atomic import atomic_write
+from socialmdp.atomic import atomic_write, write_text_atomic
 from socialmdp.inference.observers.cue_training import TrainingSpec, training_episodes
 from socialmdp.inference.observers.cues import CueModel, CueObserver
 from socialmdp.inference.observers.hypotheses import ACTION_TAU, OBSERVER_HORIZON, PlannerCache
@@ -51,6 +51,9 @@ from socialmdp.inference.observers.replay import ReplayObserver
 from socialmdp.inference.observers.social_mdp import SocialMDPObserver
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType
+from socialmdp.run_store import RunStore
+from socialmdp.scenarios import Scenario
+from socialmdp.settings import Settings
 from socialmdp.world.layout import AGENTS
 
 OBSERVERS = ("social_mdp_replay", "social_mdp", "inverse_planning", "cue_based")
@@ -75,17 +78,13 @@ names), 14 conflict, 21 competition, 28 coercion, 35 exchange (both robots share
 SOCIAL_MDP_MODEL = "v3: goal support 0.9/3, social confidence 0.5, exchange gate mixture"
 """Stored beside cached Social MDP posteriors: change it when the observer's model changes."""
 RATING_COLUMNS = ("scenario", "step", "robot") + SOCIAL_NAMES
+RUNS = "runs"
+"""The run store's folder inside an evaluation's folder."""
 
 
 def progress(message: str) -> None:
     """One progress line on stderr."""
     print(f"[evaluate {time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
-
-
-# ----- atomic files --------------------------------------------------------------------------------
-def write_text_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` so that a reader never sees a partial file."""
-    return atomic_write(path, lambda p: p.write_text(text))
 
 
 # ----- settings ------------------------------------------------------------------------------------
@@ -145,6 +144,10 @@ class EvaluationSettings:
         replays)."""
         return PlannerConfig(horizon=self.trajectory_horizon)
 
+    def robots(self) -> Settings:
+        """The settings that generate the discrete trajectories: `trajectory_config` and the seed."""
+        return Settings(planner=self.trajectory_config(), seed=self.seed)
+
 
 def parse_scenarios(text: str) -> tuple[int, ...]:
     """``"1-72"``, ``"3,5,10-12"`` -> scenario numbers (ValueError naming a bad part)."""
@@ -166,22 +169,19 @@ def parse_scenarios(text: str) -> tuple[int, ...]:
 
 # ----- trajectories --------------------------------------------------------------------------------
 def discrete_episode(number: int, settings: EvaluationSettings, out: Path) -> Episode:
-    """Scenario ``number`` run discretely (cached as trajectory JSON under ``out``)."""
+    """Scenario ``number`` run discretely with the robots' settings (`EvaluationSettings.robots`), kept in the
+    run store under ``out/runs``."""
     from socialmdp.scenarios import paper_scenario
-    from socialmdp.simulate import run_discrete
 
-    path = out / "trajectories" / "discrete" / f"scenario_{number:02d}.json"
-    scenario = paper_scenario(number)
-    config = settings.trajectory_config()
-    if path.is_file():
-        data = json.loads(path.read_text())
-        if data.get("seed") == settings.seed and data.get("config") == asdict(config) and \
-                data.get("scenario", {}).get("yellow", {}).get("level") == scenario.levels[0] and \
-                data.get("scenario", {}).get("red", {}).get("level") == scenario.levels[1]:
-            return Episode.from_json(data)
-    traj = run_discrete(scenario, config, seed=settings.seed)
-    traj.write(path, timings=False)
-    return Episode.from_json(json.loads(path.read_text()))
+    return Episode.from_json(RunStore(out / RUNS).run(paper_scenario(number), settings.robots()))
+
+
+def scenario_episodes(scenarios: Sequence[Scenario], robots: Settings, out: Path,
+                      workers: int = 1) -> dict[int, Episode]:
+    """The discrete episodes of ``scenarios`` (by number) under ``robots``, kept in the run store under
+    ``out/runs``."""
+    docs = RunStore(out / RUNS, progress).runs([(s, robots) for s in scenarios], workers)
+    return {s.number: Episode.from_json(doc) for s, doc in zip(scenarios, docs, strict=True)}
 
 
 def load_trajectories(folder: Path) -> dict[int, Episode]:
@@ -572,6 +572,31 @@ def _ratings_text(path: Path) -> str:
     except UnicodeDecodeError as err:
         raise ValueError(f"human ratings {path}: not {encoding.removesuffix('-sig').upper()} text (byte "
                          f"{err.start} is {data[err.start:err.start + 1]!r}); save it as CSV UTF-8") from None
+
+
+def check_rating_steps(ratings, lengths: dict[int, int], path: Path) -> None:
+    """Refuses a rating whose step lies outside its episode or whose value is not finite.
+
+    Steps run ``0 <= step <= length`` (the state before each step and the final one, as
+    ``human_correlations`` reads them). The message names the line (the header is line 1, as
+    ``read_human_ratings`` counts), the scenario and the value.
+
+    Args:
+        ratings: What ``read_human_ratings`` read.
+        lengths: Steps of each evaluated scenario's episode.
+        path: The CSV, for the message.
+    """
+    limit = np.array([lengths[int(n)] for n in ratings.scenario])
+    bad = np.flatnonzero((ratings.step < 0) | (ratings.step > limit))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"human ratings {path} line {i + 2}: step {int(ratings.step[i])} of scenario "
+                         f"{int(ratings.scenario[i])} is outside its episode (0-{int(limit[i])})")
+    bad = np.flatnonzero(~np.isfinite(ratings.social).all(axis=1))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"human ratings {path} line {i + 2}: a rating is not a finite number "
+                         f"({ratings.social[i].tolist()})")
 
 
 def rated_points(run: EvaluationRun, ratings: HumanRatings, observer: str) -> tuple[np.ndarray, np.ndarray]:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from socialmdp.atomic import write_text_atomic
 from socialmdp.inference.experiments.evaluation import (
     OBSERVER_TITLES,
     PAPER_MODEL,
@@ -24,7 +25,6 @@ from socialmdp.inference.experiments.evaluation import (
     table_markdown,
     trajectory_ceiling,
     trajectory_groups,
-    write_text_atomic,
 )
 from socialmdp.inference.observers.observer import SOCIAL_NAMES
 

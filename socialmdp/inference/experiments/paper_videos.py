@@ -17,12 +17,17 @@ in the paper; recall and precision of our pairs against the paper's (over the sc
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from itertools import combinations
+from pathlib import Path
 
-from socialmdp.scenarios import PAPER_DATA
+from socialmdp.atomic import write_csv_atomic, write_text_atomic
+from socialmdp.inference.observers.observer import Episode
+from socialmdp.run_store import RunStore
+from socialmdp.scenarios import PAPER_DATA, paper_scenario
+from socialmdp.settings import Settings
 from socialmdp.world.layout import AGENTS, OBJECT_ORDER, Layout
 
 Cell = tuple[int, int]
@@ -140,52 +145,19 @@ def pair_agreement(ours: set[tuple[int, int]], paper: set[tuple[int, int]]) -> t
 
 
 # ----- running the 72 beside the paper ------------------------------------------------------------------
-def _run_one(job: tuple[int, int, dict]) -> tuple[str, list[list[int]]]:
-    """Worker: scenario ``n`` with yellow at ``level`` under the settings ``record``; our states as cells."""
-    from socialmdp.scenarios import paper_scenario
-    from socialmdp.settings import Settings
-    from socialmdp.simulate import run_discrete
-
-    n, level, record = job
-    scenario = paper_scenario(n).with_levels(yellow=level)
-    trajectory = run_discrete(scenario, Settings.from_record(record))
-    cells = [list(step.cells) for step in trajectory.steps] + [list(trajectory.final_cells)]
-    return run_key(n, level), cells
-
-
-def run_paper_scenarios(numbers: Sequence[int], levels: Sequence[int], settings, out, workers: int = 1,
-                        progress=None) -> dict[str, list[list[int]]]:
-    """Our discrete runs of the paper's scenarios ``numbers`` at each yellow level in ``levels``, kept as
-    ``out/S{N}level{L}.json`` (``{"settings": ..., "cells": [...]}``) so that an interrupted set resumes:
-    a run whose file holds the same settings is not run again.
+def run_paper_scenarios(numbers: Sequence[int], levels: Sequence[int], settings: Settings, out: Path,
+                        workers: int = 1, progress: Callable[[str], None] | None = None
+                        ) -> dict[str, list[list[int]]]:
+    """Our discrete runs of the paper's scenarios ``numbers`` at each yellow level in ``levels``, kept in the
+    run store under ``out`` (`socialmdp.run_store`), so that an interrupted set resumes.
 
     Returns:
         ``{"S{N}level{L}": cells}``, every state as ``(yellow, red, *objects)`` cells.
     """
-    from concurrent.futures import ProcessPoolExecutor
-
-    from socialmdp.atomic import write_json_atomic
-
-    out.mkdir(parents=True, exist_ok=True)
-    record = settings.record()
-    done: dict[str, list[list[int]]] = {}
-    jobs = []
-    for n in numbers:
-        for level in levels:
-            path = out / f"{run_key(n, level)}.json"
-            if path.is_file():
-                kept = json.loads(path.read_text())
-                if kept.get("settings") == json.loads(json.dumps(record)):
-                    done[run_key(n, level)] = kept["cells"]
-                    continue
-            jobs.append((n, level, record))
-    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
-        for i, (key, cells) in enumerate(pool.map(_run_one, jobs)):
-            write_json_atomic(out / f"{key}.json", {"settings": record, "cells": cells})
-            done[key] = cells
-            if progress is not None:
-                progress(f"[{i + 1}/{len(jobs)}] {key}: {len(cells) - 1} steps")
-    return done
+    scenarios = [paper_scenario(n).with_levels(yellow=level) for n in numbers for level in levels]
+    docs = RunStore(out, progress).runs([(s, settings) for s in scenarios], workers)
+    return {run_key(s.number, s.levels[0]): Episode.from_json(doc).cells.tolist()
+            for s, doc in zip(scenarios, docs, strict=True)}
 
 
 @dataclass(frozen=True)
@@ -222,8 +194,6 @@ class PaperComparison:
 
 def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
     """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every published run of it."""
-    from socialmdp.scenarios import paper_scenario
-
     paper = paper_trajectories()
     runs, mine, theirs = [], {}, {}
     for key in sorted(paper, key=lambda k: int(k[1:].split("level")[0])):
@@ -300,8 +270,6 @@ def summary_row(result: PaperComparison) -> str:
 
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:
     """`plot_side_by_side` for every run of ``result`` into ``folder``."""
-    from socialmdp.scenarios import paper_scenario
-
     folder.mkdir(parents=True, exist_ok=True)
     for run in result.runs:
         n = int(run.key[1:].split("level")[0])
@@ -310,3 +278,17 @@ def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[i
                    f"labour {'same' if run.same_labour else 'differs'}")
         plot_side_by_side(layout, states_of(layout, ours[run.key]), paper_trajectories()[run.key],
                           folder / f"{run.key}.png", f"{run.key}: {verdict}")
+
+
+def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence[int]]], out: Path,
+                     figures: bool = False) -> list[PaperComparison]:
+    """Each level's comparison (`compare_level`) written to ``out/level{L}.csv``, the Markdown summary to
+    ``out/summary.md`` (`summary_row`), and with ``figures`` each run beside the paper's
+    (``out/figures/S{N}level{L}.png``)."""
+    results = [compare_level(level, ours) for level in levels]
+    for result in results:
+        write_csv_atomic(out / f"level{result.level}.csv", [r.row() for r in result.runs])
+        if figures:
+            draw_figures(result, ours, out / "figures")
+    write_text_atomic(out / "summary.md", "\n".join([summary_header(), *map(summary_row, results)]) + "\n")
+    return results

@@ -5,7 +5,7 @@ judged met or not by a rule a reader can check in the table itself:
 
 - distinct trajectories of the 72 (at least 70);
 - signature verdicts (docs/SIGNATURES.md), per interaction: at least 90 % of the robots holding it in
-  the 72, at least 80 % on seeded random layouts (`signatures_cli.random_cases`, two cases per layout);
+  the 72, at least 80 % on seeded random layouts (`signature_runs.random_cases`, two cases per layout);
 - the Social MDP observer (the replay observer: the model at the levels that generated the behaviour)
   at least the paper's 0.726 overall and 0.831 physical, first of the three observers, with inverse
   planning above the cue model; the moonshot, within 0.05 of the identical-trajectory ceiling.
@@ -20,8 +20,17 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from socialmdp.inference.experiments.evaluation import OBSERVER_TITLES, PAPER_TABLE_II
+from socialmdp.inference.experiments.evaluation import (
+    OBSERVER_TITLES,
+    PAPER_TABLE_II,
+    EvaluationRun,
+    progress,
+    table_ii,
+    trajectory_ceiling,
+)
 from socialmdp.planning.nested import PlannerConfig
+from socialmdp.scenarios import DEFAULT_STEPS
+from socialmdp.settings import Settings
 
 SOCIAL_MDP = "social_mdp_replay"
 PAPER_OVERALL, PAPER_PHYSICAL = PAPER_TABLE_II["social_mdp"][5:7]     # the paper's Social MDP, Table II
@@ -54,8 +63,8 @@ def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, 
                        random_layouts: int = 20, per_layout: int = 2) -> list[SignatureRates]:
     """The signature rates of the 72 (their own levels) and, with ``random_layouts`` > 0, of that many seeded
     random layouts (seed 0, `per_layout` cases each), under ``config``; runs cached under ``out``."""
+    from socialmdp.inference.experiments.signature_runs import judge_cases, paper_cases, random_cases
     from socialmdp.inference.experiments.signatures import rates
-    from socialmdp.inference.signatures_cli import judge_cases, paper_cases, random_cases
     from socialmdp.scenarios import DEFAULT_LEVELS, paper_scenarios
     from socialmdp.world.random_layouts import random_layouts as draw
 
@@ -69,6 +78,18 @@ def measure_signatures(config: PlannerConfig, seed: int, steps: int, out: Path, 
         verdicts = judge_cases(cases, config, seed, steps, out, workers)[0]
         found.append(SignatureRates(where, rates(verdicts), time.perf_counter() - t0))
     return found
+
+
+def measure_targets(run: EvaluationRun, robots: Settings, out: Path, workers: int = 1,
+                    random_layouts: int = 20) -> str:
+    """The interactions issue's targets on the evaluation ``run`` (the 72 under ``robots``), as the report's
+    section; the signature runs are kept in the run store under ``out``."""
+    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
+    progress("targets: signature verdicts of the 72"
+             + (f" and of {random_layouts} random layouts" if random_layouts else ""))
+    signatures = measure_signatures(robots.planner, robots.seed, steps, out, workers, random_layouts)
+    found = targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
+    return targets_section(found, signatures)
 
 
 def _shares(rates: Mapping[str, tuple[int, int]]) -> dict[str, float]:

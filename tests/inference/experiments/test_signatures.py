@@ -135,7 +135,7 @@ def test_a_cooperator_in_a_tiny_world_shows_its_signature():
 
 
 def test_the_report_names_the_cases_that_froze():
-    from socialmdp.inference.signatures_cli import freeze_runs, frozen_labels, report
+    from socialmdp.inference.experiments.signature_report import freeze_runs, frozen_labels, report
 
     waiting = RunKey(LAYOUT, AgentType(YELLOW_GOAL, S.COOPERATION), AgentType(RED_GOAL), (2, 2))
     moving = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
@@ -151,7 +151,12 @@ def test_the_report_names_the_cases_that_froze():
 
 
 def test_a_wait_for_a_hinderer_is_reported_as_blocking_and_a_loop_as_a_cycle():
-    from socialmdp.inference.signatures_cli import freeze_runs, frozen_labels, labels_with, report
+    from socialmdp.inference.experiments.signature_report import (
+        freeze_runs,
+        frozen_labels,
+        labels_with,
+        report,
+    )
 
     # Both robots wait six steps (yellow's axe cannot reach the tree: only red's goal is open). Yellow a
     # conflicter: red's wait is blocking; yellow a cooperator: a freeze; a competitor: blocking again.
@@ -176,8 +181,8 @@ def test_a_wait_for_a_hinderer_is_reported_as_blocking_and_a_loop_as_a_cycle():
 
 
 def test_the_report_names_the_cases_that_share_a_trajectory():
+    from socialmdp.inference.experiments.signature_report import report
     from socialmdp.inference.experiments.signatures import shared_trajectories
-    from socialmdp.inference.signatures_cli import report
 
     a, b, c = (episode([(RIGHT, NOOP)] * 3), episode([(RIGHT, NOOP)] * 3, yellow=S.COOPERATION),
                episode([(NOOP, LEFT)] * 3))
@@ -199,16 +204,19 @@ def test_known_types_tell_each_robot_the_others_true_type():
 
 
 def test_known_type_runs_are_cached_apart_from_the_models_runs():
-    from socialmdp.inference.signatures_cli import run_digest
+    from socialmdp.inference.experiments.signature_runs import key_scenario
     from socialmdp.planning.nested import PlannerConfig
+    from socialmdp.run_store import RunStore
+    from socialmdp.settings import Settings
 
-    key = RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2))
-    assert run_digest(key, PlannerConfig(), 0, 30) != run_digest(key, PlannerConfig(known_types=True), 0, 30)
+    scenario = key_scenario(RunKey(LAYOUT, AgentType(YELLOW_GOAL), AgentType(RED_GOAL), (2, 2)), 30)
+    store = RunStore("runs")
+    assert store.path(scenario, Settings()) != store.path(scenario, Settings(PlannerConfig(known_types=True)))
 
 
 def test_a_failing_verdict_says_which_rule_fails_and_which_way():
+    from socialmdp.inference.experiments.signature_report import why_table
     from socialmdp.inference.experiments.signatures import failed_rules
-    from socialmdp.inference.signatures_cli import why_table
 
     neutral = RobotMeasures(own_distance=100, partner_distance=50, helps=0, hinders=0, own_delivered=False,
                             partner_delivered=False)
@@ -239,7 +247,12 @@ def test_a_failing_verdict_says_which_rule_fails_and_which_way():
 
 
 def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_path):
-    from socialmdp.inference.signatures_cli import paired_comparison, read_verdicts, verdict_rows, write_csv
+    from socialmdp.atomic import write_csv_atomic
+    from socialmdp.inference.experiments.signature_report import (
+        paired_comparison,
+        read_verdicts,
+        verdict_rows,
+    )
 
     def verdict(label, holds, social=S.COOPERATION):
         exp = expectation(social, S.NONE, False, 2)
@@ -250,7 +263,7 @@ def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_
 
     before = [verdict(str(i), i < 2) for i in range(10)]          # 2 of 10 hold
     after = [verdict(str(i), i >= 2) for i in range(10)]          # 8 gained, 2 lost
-    write_csv(tmp_path / "before.csv", verdict_rows(before))
+    write_csv_atomic(tmp_path / "before.csv", verdict_rows(before))
     table = paired_comparison(after + [verdict("new", True)], read_verdicts(tmp_path / "before.csv"))
     assert "| cooperation | 8 | 2 | 0 | 0.109 |" in table             # binomial(8 of 10), two-sided
     assert "| all | 8 | 2 | 0 | 0.109 |" in table
@@ -260,7 +273,7 @@ def test_a_paired_comparison_counts_robots_gained_and_lost_with_a_sign_test(tmp_
 
 
 def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_object():
-    from socialmdp.inference.signatures_cli import mutual_exchange_line, verdict_rows
+    from socialmdp.inference.experiments.signature_report import mutual_exchange_line, verdict_rows
 
     def verdict(label, robot, social, helps, same_goal=False):
         exp = expectation(social, S.EXCHANGE, same_goal, 2)
@@ -287,7 +300,7 @@ def test_a_mutual_exchange_is_seen_only_where_each_robot_pushes_the_others_objec
 
 
 def test_random_cases_with_partners_of_the_same_interaction_keep_the_draws():
-    from socialmdp.inference.signatures_cli import random_cases
+    from socialmdp.inference.experiments.signature_runs import random_cases
     from socialmdp.world.layout import builtin_layout
 
     layouts = [builtin_layout("default")] * 5

@@ -1,4 +1,5 @@
-"""The interactions issue's targets (`inference.experiments.targets`): each judged by its own rule, in the report."""
+"""The interactions issue's targets (`inference.experiments.targets`): each judged by its own rule, in the
+report."""
 
 from __future__ import annotations
 
