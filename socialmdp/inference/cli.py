@@ -84,26 +84,10 @@ def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def cmd_evaluate(args: argparse.Namespace) -> int:
-    """Run the evaluation the arguments describe; print where results went."""
-    from socialmdp.inference.experiments.evaluation import (
-        EvaluationSettings,
-        check_rating_steps,
-        evaluate,
-        load_trajectories,
-        parse_scenarios,
-        progress,
-        read_human_ratings,
-        scenario_episodes,
-        table_ii,
-        table_markdown,
-        write_results,
-    )
-    from socialmdp.inference.experiments.evaluation_report import write_report
-    from socialmdp.inference.experiments.targets import measure_targets
+def _check_arguments(args: argparse.Namespace) -> None:
+    """Refuses arguments that cannot work, before anything runs."""
     from socialmdp.settings import check_output_dir, check_output_file
-    from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
-    from socialmdp.study.evaluation import study_summary, write_study_results
+    from socialmdp.study.data import is_study_data
 
     if args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
@@ -112,7 +96,6 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     check_output_dir(args.out)
     if args.docs is not None:
         check_output_file(args.docs, "--docs")
-    study = None  # a study's data folder (socialmdp.study), read beside the ratings CSV
     if (args.human_ratings is not None and not args.human_ratings.is_file()
             and not is_study_data(args.human_ratings)):
         what = "is a folder of no study's data" if args.human_ratings.is_dir() else "does not exist"
@@ -120,32 +103,66 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")
+
+
+def _given_episodes(args: argparse.Namespace, numbers) -> tuple[dict | None, str]:
+    """The episodes of ``--trajectories`` among scenarios ``numbers`` (None: none given) and their source."""
+    from socialmdp.inference.experiments.evaluation import load_trajectories
+
+    if args.trajectories is None:
+        return None, "discrete"
+    wanted = set(numbers)
+    episodes = {n: ep for n, ep in load_trajectories(args.trajectories).items() if n in wanted}
+    if not episodes:
+        raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
+    return episodes, "physical" if args.physical else "files"
+
+
+def _ratings(args: argparse.Namespace, numbers, robots: Settings, episodes: dict | None):
+    """``(ratings, study)``: the ``--human-ratings`` (a CSV, or a study's data folder, then also its
+    `StudyRatings`), each step checked against its episode; ``(None, None)`` without the flag."""
+    from socialmdp.inference.experiments.evaluation import check_rating_steps, read_human_ratings
+    from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
+
+    if args.human_ratings is None:
+        return None, None
+    known = tuple(numbers) if episodes is None else tuple(episodes)
+    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
+    lengths = {n: steps for n in known} if episodes is None else \
+        {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
+    if is_study_data(args.human_ratings):
+        study = read_study_ratings(args.human_ratings, known, args.yellow_level, args.red_level)
+        check_study_steps(study.ratings, lengths, args.human_ratings)
+        return study.ratings, study
+    ratings = read_human_ratings(args.human_ratings, known)
+    check_rating_steps(ratings, lengths, args.human_ratings)
+    return ratings, None
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    """Run the evaluation the arguments describe; print where results went."""
+    from socialmdp.inference.experiments.evaluation import (
+        EvaluationSettings,
+        evaluate,
+        parse_scenarios,
+        progress,
+        scenario_episodes,
+        table_ii,
+        table_markdown,
+        write_results,
+    )
+    from socialmdp.inference.experiments.evaluation_report import write_report
+    from socialmdp.inference.experiments.targets import measure_targets
+    from socialmdp.study.evaluation import study_summary, write_study_results
+
+    _check_arguments(args)
     robots = settings_from_args(args)
     settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
                                   trajectory_horizon=robots.planner.horizon, seed=robots.seed,
                                   observer_horizon=args.observer_horizon,
                                   observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
-    episodes, source = None, "discrete"
-    if args.trajectories is not None:
-        episodes = load_trajectories(args.trajectories)
-        wanted = set(settings.scenarios)
-        episodes = {n: ep for n, ep in episodes.items() if n in wanted}
-        if not episodes:
-            raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
-        source = "physical" if args.physical else "files"
-    ratings = None
-    if args.human_ratings is not None:
-        known = settings.scenarios if episodes is None else tuple(episodes)
-        steps = DEFAULT_STEPS if robots.steps is None else robots.steps
-        lengths = {n: steps for n in known} if episodes is None else \
-            {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
-        if is_study_data(args.human_ratings):
-            study = read_study_ratings(args.human_ratings, known, args.yellow_level, args.red_level)
-            check_study_steps(study.ratings, lengths, args.human_ratings)
-            ratings = study.ratings
-        else:
-            ratings = read_human_ratings(args.human_ratings, known)
-            check_rating_steps(ratings, lengths, args.human_ratings)
+    episodes, source = _given_episodes(args, settings.scenarios)
+    ratings, study = _ratings(args, settings.scenarios, robots, episodes)
     if episodes is None and not _evaluation_generates(robots, args):
         scenarios = chosen_scenarios(settings.scenarios, args)
         episodes = scenario_episodes(scenarios, robots, args.out, args.workers)
@@ -168,7 +185,6 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     section = None
     if args.targets and _paper_set(run, source, args):
         section = measure_targets(run, robots, args.out / "signatures", args.workers, args.signature_layouts)
-    if section is not None:
         print(section)
     if args.docs:
         command = "python -m socialmdp.inference.cli " + " ".join(sys.argv[1:])
