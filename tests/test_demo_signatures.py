@@ -11,7 +11,7 @@ candidate, with inference or, for the exchange, with known types: the day one sh
 
 Marked slow (about 70 level-2 episodes of 10 steps on 11 x 11 arrangements, 15 minutes or more on 2 shared
 cores; `make test-all`): the
-verdict rules are covered fast by tests/inference/test_signatures.py, the selection rule by
+verdict rules are covered fast by tests/inference/experiments/test_signatures.py, the selection rule by
 tests/stimuli/test_selection.py and each interaction's behaviour in tiny worlds by
 tests/planning/test_behaviour.py.
 """
