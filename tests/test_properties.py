@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from socialmdp.cli import main
-from socialmdp.inference.evaluation import read_human_ratings
+from socialmdp.inference.experiments.evaluation import read_human_ratings
 from socialmdp.world.layout import MAX_CELLS, Layout, parse_layout
 
 # Bounded examples, no per-example deadline (a loaded 2-core machine must not flake), the same examples on
@@ -236,7 +236,7 @@ def ratings_files(draw) -> bytes:
 def test_a_generated_ratings_csv_is_read_or_refused_naming_the_file(data, tmp_path_factory):
     import numpy as np
 
-    from socialmdp.inference.cli import check_rating_steps
+    from socialmdp.inference.experiments.evaluation import check_rating_steps
 
     path = tmp_path_factory.getbasetemp() / "generated_ratings.csv"
     path.write_bytes(data)

@@ -12,7 +12,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from socialmdp.planning.nested import PlannerConfig
-from socialmdp.scenarios import DEFAULT_STEPS
+from socialmdp.scenarios import DEFAULT_STEPS, Scenario
 from socialmdp.settings import ScenarioChoice, Settings, add_settings_flags, settings_from_args
 
 DEFAULT_OUT = Path("renders/evaluation")
@@ -20,8 +20,8 @@ DEFAULT_OUT = Path("renders/evaluation")
 
 def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``evaluate`` sub-command (its handler is in ``func``)."""
-    from socialmdp.inference.evaluation import FIG3_SCENARIOS, OBSERVERS
-    from socialmdp.inference.hypotheses import OBSERVER_HORIZON
+    from socialmdp.inference.experiments.evaluation import FIG3_SCENARIOS, OBSERVERS
+    from socialmdp.inference.observers.hypotheses import OBSERVER_HORIZON
 
     p = subparsers.add_parser("evaluate", help="score the observers on the paper's scenarios (Table II)",
                               description=__doc__)
@@ -71,47 +71,10 @@ def _evaluation_generates(robots: Settings, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def generate_episodes(numbers, robots: Settings, args: argparse.Namespace) -> dict:
-    """The discrete episodes of paper scenarios ``numbers`` under ``robots`` (layout and levels as chosen)."""
-    from socialmdp.inference.evaluation import progress
-    from socialmdp.inference.observer import Episode
-    from socialmdp.simulate import run_discrete
-
-    episodes = {}
-    for n in numbers:
-        choice = ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
-                                yellow_level=args.yellow_level, red_level=args.red_level)
-        scenario = choice.load()
-        episodes[n] = Episode.from_trajectory(run_discrete(scenario, robots), scenario.layout)
-        progress(f"trajectory {len(episodes)}/{len(numbers)}: scenario {n:02d}")
-    return episodes
-
-
-def check_rating_steps(ratings, lengths: dict[int, int], path: Path) -> None:
-    """Refuses a rating whose step lies outside its episode or whose value is not finite.
-
-    Steps run ``0 <= step <= length`` (the state before each step and the final one, as
-    ``human_correlations`` reads them). The message names the line (the header is line 1, as
-    ``read_human_ratings`` counts), the scenario and the value.
-
-    Args:
-        ratings: What ``read_human_ratings`` read.
-        lengths: Steps of each evaluated scenario's episode.
-        path: The CSV, for the message.
-    """
-    import numpy as np
-
-    limit = np.array([lengths[int(n)] for n in ratings.scenario])
-    bad = np.flatnonzero((ratings.step < 0) | (ratings.step > limit))
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(f"human ratings {path} line {i + 2}: step {int(ratings.step[i])} of scenario "
-                         f"{int(ratings.scenario[i])} is outside its episode (0-{int(limit[i])})")
-    bad = np.flatnonzero(~np.isfinite(ratings.social).all(axis=1))
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(f"human ratings {path} line {i + 2}: a rating is not a finite number "
-                         f"({ratings.social[i].tolist()})")
+def chosen_scenarios(numbers, args: argparse.Namespace) -> list[Scenario]:
+    """The paper scenarios ``numbers`` on the layout and at the levels the arguments choose."""
+    return [ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
+                           yellow_level=args.yellow_level, red_level=args.red_level).load() for n in numbers]
 
 
 def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
@@ -121,38 +84,10 @@ def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
             and args.yellow_level is None and args.red_level is None)
 
 
-def run_targets(run, robots: Settings, args: argparse.Namespace) -> str:
-    """The interactions issue's targets on this run (`inference.targets`), as the report's section; the
-    signature runs are cached under ``--out``/signatures."""
-    from socialmdp.inference.evaluation import progress, table_ii, trajectory_ceiling
-    from socialmdp.inference.targets import measure_signatures, targets, targets_section
-
-    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
-    progress("targets: signature verdicts of the 72"
-             + (f" and of {args.signature_layouts} random layouts" if args.signature_layouts else ""))
-    signatures = measure_signatures(robots.planner, robots.seed, steps, args.out / "signatures", args.workers,
-                                    args.signature_layouts)
-    found = targets(table_ii(run), trajectory_ceiling(run), len(run.episodes), signatures)
-    return targets_section(found, signatures)
-
-
-def cmd_evaluate(args: argparse.Namespace) -> int:
-    """Run the evaluation the arguments describe; print where results went."""
-    from socialmdp.inference.evaluation import (
-        EvaluationSettings,
-        evaluate,
-        load_trajectories,
-        parse_scenarios,
-        progress,
-        read_human_ratings,
-        table_ii,
-        table_markdown,
-        write_results,
-    )
-    from socialmdp.inference.report import write_report
+def _check_arguments(args: argparse.Namespace) -> None:
+    """Refuses arguments that cannot work, before anything runs."""
     from socialmdp.settings import check_output_dir, check_output_file
-    from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
-    from socialmdp.study.evaluation import study_summary, write_study_results
+    from socialmdp.study.data import is_study_data
 
     if args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
@@ -161,7 +96,6 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     check_output_dir(args.out)
     if args.docs is not None:
         check_output_file(args.docs, "--docs")
-    study = None  # a study's data folder (socialmdp.study), read beside the ratings CSV
     if (args.human_ratings is not None and not args.human_ratings.is_file()
             and not is_study_data(args.human_ratings)):
         what = "is a folder of no study's data" if args.human_ratings.is_dir() else "does not exist"
@@ -169,34 +103,69 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")
+
+
+def _given_episodes(args: argparse.Namespace, numbers) -> tuple[dict | None, str]:
+    """The episodes of ``--trajectories`` among scenarios ``numbers`` (None: none given) and their source."""
+    from socialmdp.inference.experiments.evaluation import load_trajectories
+
+    if args.trajectories is None:
+        return None, "discrete"
+    wanted = set(numbers)
+    episodes = {n: ep for n, ep in load_trajectories(args.trajectories).items() if n in wanted}
+    if not episodes:
+        raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
+    return episodes, "physical" if args.physical else "files"
+
+
+def _ratings(args: argparse.Namespace, numbers, robots: Settings, episodes: dict | None):
+    """``(ratings, study)``: the ``--human-ratings`` (a CSV, or a study's data folder, then also its
+    `StudyRatings`), each step checked against its episode; ``(None, None)`` without the flag."""
+    from socialmdp.inference.experiments.evaluation import check_rating_steps, read_human_ratings
+    from socialmdp.study.data import check_study_steps, is_study_data, read_study_ratings
+
+    if args.human_ratings is None:
+        return None, None
+    known = tuple(numbers) if episodes is None else tuple(episodes)
+    steps = DEFAULT_STEPS if robots.steps is None else robots.steps
+    lengths = {n: steps for n in known} if episodes is None else \
+        {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
+    if is_study_data(args.human_ratings):
+        study = read_study_ratings(args.human_ratings, known, args.yellow_level, args.red_level)
+        check_study_steps(study.ratings, lengths, args.human_ratings)
+        return study.ratings, study
+    ratings = read_human_ratings(args.human_ratings, known)
+    check_rating_steps(ratings, lengths, args.human_ratings)
+    return ratings, None
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    """Run the evaluation the arguments describe; print where results went."""
+    from socialmdp.inference.experiments.evaluation import (
+        EvaluationSettings,
+        evaluate,
+        parse_scenarios,
+        progress,
+        scenario_episodes,
+        table_ii,
+        table_markdown,
+        write_results,
+    )
+    from socialmdp.inference.experiments.evaluation_report import write_report
+    from socialmdp.inference.experiments.targets import measure_targets
+    from socialmdp.study.evaluation import study_summary, write_study_results
+
+    _check_arguments(args)
     robots = settings_from_args(args)
     settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
                                   trajectory_horizon=robots.planner.horizon, seed=robots.seed,
                                   observer_horizon=args.observer_horizon,
                                   observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
-    episodes, source = None, "discrete"
-    if args.trajectories is not None:
-        episodes = load_trajectories(args.trajectories)
-        wanted = set(settings.scenarios)
-        episodes = {n: ep for n, ep in episodes.items() if n in wanted}
-        if not episodes:
-            raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
-        source = "physical" if args.physical else "files"
-    ratings = None
-    if args.human_ratings is not None:
-        known = settings.scenarios if episodes is None else tuple(episodes)
-        steps = DEFAULT_STEPS if robots.steps is None else robots.steps
-        lengths = {n: steps for n in known} if episodes is None else \
-            {n: int(ep.actions.shape[0]) for n, ep in episodes.items()}
-        if is_study_data(args.human_ratings):
-            study = read_study_ratings(args.human_ratings, known, args.yellow_level, args.red_level)
-            check_study_steps(study.ratings, lengths, args.human_ratings)
-            ratings = study.ratings
-        else:
-            ratings = read_human_ratings(args.human_ratings, known)
-            check_rating_steps(ratings, lengths, args.human_ratings)
+    episodes, source = _given_episodes(args, settings.scenarios)
+    ratings, study = _ratings(args, settings.scenarios, robots, episodes)
     if episodes is None and not _evaluation_generates(robots, args):
-        episodes = generate_episodes(settings.scenarios, robots, args)
+        scenarios = chosen_scenarios(settings.scenarios, args)
+        episodes = scenario_episodes(scenarios, robots, args.out, args.workers)
     curves = parse_scenarios(args.curves) if args.curves else ()
     run = evaluate(settings, args.out, episodes, source, args.workers)
     extra = {}
@@ -213,8 +182,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if study is not None:
         paths.update(write_study_results(run, study, args.out, figures))
         print(study_summary(run, study))
-    section = run_targets(run, robots, args) if args.targets and _paper_set(run, source, args) else None
-    if section is not None:
+    section = None
+    if args.targets and _paper_set(run, source, args):
+        section = measure_targets(run, robots, args.out / "signatures", args.workers, args.signature_layouts)
         print(section)
     if args.docs:
         command = "python -m socialmdp.inference.cli " + " ".join(sys.argv[1:])
