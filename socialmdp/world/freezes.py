@@ -51,7 +51,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from socialmdp.rewards import PhysicalGoal, SocialGoal
+from socialmdp.goals import PhysicalGoal, SocialGoal
 from socialmdp.world.grid import NOOP
 from socialmdp.world.layout import AGENTS, Layout
 from socialmdp.world.pushing import lone_reach, reaches_alone

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+from socialmdp.goals import LANDMARK_OBJECTS as LANDMARK_OBJECTS  # its owner; imported from here too
+from socialmdp.goals import LANDMARK_ORDER, OBJECT_ORDER
 from socialmdp.world.grid import free_neighbours
 from socialmdp.world.pushing import pushable_cells
 
@@ -37,14 +39,6 @@ FLOOR, WALL = ".", "#"
 MAX_CELLS = 400
 """Most cells of a map (e.g. 20x20; the paper's is 10x10). The planner's first decision grows with the cells
 squared and more: 5 s at 10x10, 19 s and 0.36 GB at 20x20, 40 s and 0.58 GB at 24x24 (docs/RELIABILITY.md)."""
-
-# Canonical orders, so that state vectors and goal lists do not depend on map reading order.
-OBJECT_ORDER = ("axe", "log", "bucket")
-LANDMARK_ORDER = ("construction_site", "tree")
-LANDMARK_OBJECTS: dict[str, tuple[str, ...]] = {"construction_site": ("axe", "log"), "tree": ("bucket",)}
-"""What each landmark wants, as the paper's videos show it: the construction site the axe and the log,
-the tree the water bucket. A physical goal named by a landmark is its objects delivered beside it."""
-
 
 @dataclass(frozen=True)
 class Layout:
