@@ -5,10 +5,10 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.inference import Episode, InverseObserver, PlannerCache, SocialMDPObserver, observe_all
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.scenarios import paper_scenario
-from socialmdp.simulate import run_discrete
 
 
 def step_rows(horizons: tuple[int, ...] = (3, 4, 5), steps: int = 6,

@@ -14,10 +14,10 @@ import argparse
 
 import numpy as np
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.scenarios import paper_scenario
-from socialmdp.simulate import run_discrete
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 

@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import argparse
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.planning.agent import SocialAgent, make_agents
 from socialmdp.rewards import SOCIAL_GOALS, SocialGoal
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
-from socialmdp.simulate import run_discrete
 from socialmdp.world.grid import ACTIONS
 
 

@@ -101,7 +101,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         traj = run_physical(scenario, settings, on_step=_print_step(scenario.layout))
         print(summary(traj.physical_report))
     else:
-        from socialmdp.simulate import run_discrete
+        from socialmdp.env.grid_world import run_discrete
 
         traj = run_discrete(scenario, settings, on_step=_print_step(scenario.layout))
     print("final")

@@ -23,6 +23,15 @@ from pathlib import Path
 from typing import Any
 
 from socialmdp.atomic import output_target
+from socialmdp.physical.defaults import (  # MuJoCo-free, as this module is
+    CAMERAS,
+    DEFAULT_CONTROL_HZ,
+    DEFAULT_HOLD_TIME,
+    DEFAULT_STEP_TIME_LIMIT,
+    INFEASIBLE_POLICIES,
+    MAX_FRAME_SIZE,
+)
+from socialmdp.physical.defaults import DEFAULT_FRAME_FPS as DEFAULT_FPS
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.readings import READINGS, reading
 from socialmdp.rewards import RewardParams
@@ -30,31 +39,11 @@ from socialmdp.scenarios import MAX_STEPS
 from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.stimuli.variants import parse_variants
 
-DEFAULT_CELL_SIZE = 0.5
-"""Edge of one grid cell in metres of the wheeled robots' arena (`socialmdp.physical.scene` uses the same);
-each robot kind has its own (`socialmdp.env.robots`)."""
-TABLETOP_CELL_SIZE = 0.07
-"""Edge of one grid cell in metres on the arms' tabletop (`socialmdp.physical.tabletop`)."""
-DEFAULT_CONTROL_HZ = 50.0
-"""Controller updates per simulated second."""
-DEFAULT_STEP_TIME_LIMIT = 25.0
-"""Simulated seconds one discrete step may take before its unfinished tasks end as ``timeout``."""
-DEFAULT_HOLD_TIME = 1.0
-"""Simulated seconds a ``noop`` (or a held infeasible move) stands still, so that it shows in a video."""
-INFEASIBLE_POLICIES = ("hold", "attempt")
-"""What a robot does with a move the discrete rules say fails (`socialmdp.physical.bridge`)."""
-CAMERAS: tuple[str, ...] = ("top", "stage")
-"""Cameras every scene has (`socialmdp.physical.scene`): orthographic from above, perspective from front."""
 RENDER_PRESETS: tuple[str, ...] = ("fast", "stimulus")
 """Names of `socialmdp.stimuli.render.PRESETS` (a test keeps the two equal; this module stays MuJoCo-free)."""
 ENCODER_PRESETS: tuple[str, ...] = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
                                    "slower", "veryslow")
 """x264 speed presets."""
-DEFAULT_FPS = 30.0
-"""Frames per second of videos, and of simulated time between two frames."""
-MAX_FRAME_SIZE = (1920, 1080)
-"""Largest frame, width by height: the scenes' off-screen buffer (``<global offwidth offheight>`` of
-models/arena/arena.xml and models/tabletop/table.xml)."""
 MAX_FPS = 240.0
 """Most frames per second (a frame is a render and a physics record)."""
 

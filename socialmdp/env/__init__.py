@@ -3,8 +3,8 @@
 Names are loaded on first use, so that ``from socialmdp.env import GridWorld`` does not import MuJoCo
 (only `MujocoWorld` does):
 
-- `GridWorld` (``socialmdp.env.grid_world``), `MujocoWorld` (``socialmdp.env.mujoco_world``), both
-  `SocialWorld`s (``socialmdp.env.world``);
+- `GridWorld` and `run_discrete` (``socialmdp.env.grid_world``), `MujocoWorld`
+  (``socialmdp.env.mujoco_world``), both `SocialWorld`s (``socialmdp.env.world``);
 - `run_episode`, `Policy`, `SocialPolicy`, `Situation`, `Recorder` (``socialmdp.env.episode``);
 - `TrajectoryRecorder`, `PhysicalReportRecorder` (``socialmdp.env.recorders``);
 - `RobotKind`, `register_robot_kind` (``socialmdp.env.robots``).
@@ -13,7 +13,8 @@ Names are loaded on first use, so that ``from socialmdp.env import GridWorld`` d
 from importlib import import_module
 
 _WHERE = {
-    "GridWorld": "grid_world", "MujocoWorld": "mujoco_world", "SocialWorld": "world",
+    "GridWorld": "grid_world", "run_discrete": "grid_world", "MujocoWorld": "mujoco_world",
+    "SocialWorld": "world",
     "run_episode": "episode", "Policy": "episode", "SocialPolicy": "episode", "Situation": "episode",
     "Recorder": "episode", "Decision": "episode",
     "TrajectoryRecorder": "recorders", "PhysicalReportRecorder": "recorders",

@@ -4,7 +4,7 @@ Each step: the robot kind's bridge turns both actions into controller tasks, `Ph
 MuJoCo until both finish or the step's time limit passes, and the scene is read back to legal cells
 (`socialmdp.physical.episode.observed_state`), which are the observation. ``infos[agent]["poses"]`` holds
 every robot's and object's ``[x, y, yaw]`` at the step's end; `last_physical` the step's typed
-`socialmdp.env.records.PhysicalStep`. A diverged simulation terminates the episode (the last good cells
+`socialmdp.trajectory.PhysicalStep`. A diverged simulation terminates the episode (the last good cells
 stay). The robot kind and controller come from ``settings.physics.robot`` (`socialmdp.env.robots`).
 
 Recovery (`socialmdp.physical.bridge`, module docstring): a failed or timed-out command is reported in its
@@ -27,7 +27,6 @@ from typing import Any
 import numpy as np
 
 from socialmdp.env.episode import Policy, Recorder, run_episode
-from socialmdp.env.records import PhysicalStep, TaskRecord
 from socialmdp.env.recorders import PhysicalReportRecorder, TrajectoryRecorder
 from socialmdp.env.robots import controller_kind, robot_kind
 from socialmdp.env.world import SocialWorld
@@ -37,8 +36,8 @@ from socialmdp.physical.faults import ROBOT_FAULTS, detect_faults
 from socialmdp.planning.agent import SocialAgent, make_agents
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import DEFAULT_SETTINGS, Settings
-from socialmdp.simulate import run_discrete
-from socialmdp.trajectory import StepRecord
+from socialmdp.env.grid_world import run_discrete
+from socialmdp.trajectory import PhysicalStep, StepRecord, TaskRecord
 from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step
 

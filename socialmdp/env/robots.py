@@ -16,7 +16,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from socialmdp.settings import DEFAULT_CELL_SIZE, TABLETOP_CELL_SIZE, PhysicsSettings, RobotSpec
+from socialmdp.physical.defaults import DEFAULT_CELL_SIZE, TABLETOP_CELL_SIZE
+from socialmdp.settings import PhysicsSettings, RobotSpec
 from socialmdp.world.layout import Layout
 
 SceneBuilder = Callable[[Layout, PhysicsSettings], Any]

@@ -39,7 +39,7 @@ class SocialWorld(ParallelEnv):
         t: Steps taken since the reset.
         ended: ``"steps"`` (ran every step), ``"done"`` (both goals met, `Scenario.until_done`),
             ``"impossible"`` (what is left of them beyond reach) or, in MuJoCo, ``"diverged"``.
-        last_physical: The last step's `socialmdp.env.records.PhysicalStep` (None in the grid world).
+        last_physical: The last step's `socialmdp.trajectory.PhysicalStep` (None in the grid world).
         frame_listeners: Called with every frame a MuJoCo world takes (`run_episode` sets them).
     """
 

@@ -41,8 +41,8 @@ import math
 from dataclasses import dataclass, field
 
 from controllers.tasks import GoTo, Hold, Push, Task
+from socialmdp.physical.defaults import DEFAULT_HOLD_TIME, INFEASIBLE_POLICIES
 from socialmdp.physical.scene import Scene
-from socialmdp.settings import DEFAULT_HOLD_TIME, INFEASIBLE_POLICIES
 from socialmdp.world.grid import ACTION_DELTAS, ACTIONS, NOOP
 from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step

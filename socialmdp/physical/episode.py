@@ -38,13 +38,11 @@ import numpy as np
 
 from controllers import Controller, Status, diverged, make_controller
 from socialmdp.physical.bridge import RobotTask
+from socialmdp.physical.defaults import DEFAULT_CONTROL_HZ, DEFAULT_FRAME_FPS
 from socialmdp.physical.scene import Discretised, Scene, discretise
-from socialmdp.settings import DEFAULT_CONTROL_HZ, DEFAULT_FPS
 from socialmdp.trajectory import Trajectory
 from socialmdp.world.layout import AGENTS, Layout
 
-DEFAULT_FRAME_FPS = DEFAULT_FPS
-"""Frames per simulated second handed to ``on_frame`` and recorded in `PhysicalTrajectory.frames`."""
 DEFAULT_CONTROLLER = "push"
 """Controller kind (``controllers.make_controller``) of a `PhysicalWorld` made without one."""
 POSE_DECIMALS = 6
@@ -372,7 +370,7 @@ class PhysicalTrajectory(Trajectory):
 
     In the JSON (`to_dict`), on top of the discrete fields:
 
-    - ``steps[t]["physical"]``: per step (`socialmdp.env.records.PhysicalStep.to_dict`), ``intended``
+    - ``steps[t]["physical"]``: per step (`socialmdp.trajectory.PhysicalStep.to_dict`), ``intended``
       (what ``step()`` predicts from the observed start)
       and ``observed`` cells (``{entity: [row, col]}``), ``matches``, ``diverged_entities``, the raw
       reading's ``uncertain`` entities and ``offsets`` (cells), ``repaired`` entities (moved to make the

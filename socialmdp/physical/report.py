@@ -1,7 +1,7 @@
 """Physical test of a plan: where a closed-loop MuJoCo episode left the discrete transition's predictions.
 
 `physical_report` reads a `socialmdp.physical.episode.PhysicalTrajectory` (each step's
-`socialmdp.env.records.PhysicalStep`) and, optionally, the discrete episode run from the same start with
+`socialmdp.trajectory.PhysicalStep`) and, optionally, the discrete episode run from the same start with
 the same seed;
 `summary` prints it for a person. The report (a JSON-ready dict, stored in the trajectory under
 ``"physical_report"``) holds:

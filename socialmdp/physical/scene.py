@@ -31,10 +31,9 @@ import mujoco
 import numpy as np
 
 from socialmdp.physical import assets
+from socialmdp.physical.defaults import DEFAULT_CELL_SIZE
 from socialmdp.world.layout import AGENTS, Layout
 
-DEFAULT_CELL_SIZE = 0.5
-"""Edge of one grid cell in metres."""
 ROBOT_COLOURS: Mapping[str, tuple[float, float, float, float]] = MappingProxyType({
     "yellow": (0.941, 0.894, 0.259, 1.0),
     "red": (0.835, 0.369, 0.0, 1.0),

@@ -31,6 +31,7 @@ from controllers import load_gains
 from controllers.arm import ARM_JOINTS, PUSHER
 from controllers.ik import ArmChain, DifferentialIK, tool_down_frame
 from socialmdp.physical import assets
+from socialmdp.physical.defaults import TABLETOP_CELL_SIZE
 from socialmdp.physical.scene import (
     PAINT_MATERIAL,
     ROBOT_COLOURS,
@@ -39,11 +40,10 @@ from socialmdp.physical.scene import (
     _check_fit,
     _footprint_half_extents,
 )
-from socialmdp.settings import TABLETOP_CELL_SIZE
 from socialmdp.world.layout import AGENTS, Layout
 
 DEFAULT_CELL_SIZE = TABLETOP_CELL_SIZE
-"""Edge of one tabletop cell, metres: 0.07, 0.14 of the wheeled scene's 0.5 m (the props are scaled alike)."""
+"""Edge of one tabletop cell, metres (`socialmdp.physical.defaults.TABLETOP_CELL_SIZE`)."""
 TABLE_HEIGHT = 0.75
 """Height of the table's surface above the floor, metres."""
 ARM_STANDOFF = 0.2

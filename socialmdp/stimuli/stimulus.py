@@ -23,13 +23,13 @@ import numpy as np
 
 from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
+from socialmdp.physical.defaults import DEFAULT_CELL_SIZE
 from socialmdp.physical.episode import Frame, PhysicalTrajectory
 from socialmdp.physical.scene import ROOT_BODY
 from socialmdp.scenarios import DEMO_KNOWN_TYPES, DEMO_SCENARIOS, DEMO_STEPS, Scenario
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.settings import (
     CAMERAS,
-    DEFAULT_CELL_SIZE,
     PhysicsSettings,
     RenderSettings,
     ScenarioChoice,

@@ -19,11 +19,10 @@ import numpy as np
 
 from socialmdp.atomic import replace_durably
 from socialmdp.atomic import write_json_atomic as _write_json
+from socialmdp.physical.defaults import DEFAULT_FRAME_FPS as DEFAULT_FPS  # one frame a recorded state
 
 #: Version of the sidecar layout written by :func:`write_sidecar`; bump it when a field changes meaning.
 SIDECAR_SCHEMA_VERSION = 1
-#: Frames per second of stimulus videos.
-DEFAULT_FPS = 30.0
 #: Marker in the names of files being written; a finished file never has it, a killed run leaves it behind.
 PARTIAL_MARK = ".partial"
 

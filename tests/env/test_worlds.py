@@ -11,13 +11,13 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 from pettingzoo.test import parallel_api_test, parallel_seed_test  # noqa: E402
 
 from socialmdp.env import GridWorld, MujocoWorld, Recorder, run_episode  # noqa: E402
+from socialmdp.env.grid_world import run_discrete  # noqa: E402
 from socialmdp.env.robots import ROBOT_KINDS, RobotKind, register_robot_kind  # noqa: E402
 from socialmdp.planning.agent import make_agents  # noqa: E402
 from socialmdp.planning.nested import PlannerConfig  # noqa: E402
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, physical_reward  # noqa: E402
 from socialmdp.scenarios import Scenario  # noqa: E402
 from socialmdp.settings import PhysicsSettings, RobotSpec, Settings  # noqa: E402
-from socialmdp.simulate import run_discrete  # noqa: E402
 from socialmdp.world.grid import NOOP, RIGHT, UP  # noqa: E402
 from socialmdp.world.layout import parse_layout  # noqa: E402
 from socialmdp.world.transition import step  # noqa: E402

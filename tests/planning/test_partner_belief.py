@@ -4,11 +4,11 @@ as the level-2 robot it would be, holding the belief that robot holds."""
 import numpy as np
 import pytest
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.rewards import AgentType, SocialGoal
 from socialmdp.scenarios import Scenario
-from socialmdp.simulate import run_discrete
 from tests.planning.worlds import RED_SWAP, SWAP, YELLOW_SWAP
 
 S = SocialGoal

@@ -1,10 +1,10 @@
 """Tiny worlds whose right behaviour is obvious, shared by the planning tests."""
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import Scenario
-from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout
 
 # Red (the owner) waits at the tree; its axe lies next to yellow, whose own goal is simply

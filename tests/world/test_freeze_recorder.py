@@ -2,12 +2,11 @@
 
 from socialmdp.env.episode import run_episode
 from socialmdp.env.freeze_recorder import FreezeRecorder
-from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.grid_world import GridWorld, run_discrete
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
-from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout
 
 WORLD = parse_layout("""

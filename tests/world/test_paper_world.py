@@ -4,6 +4,7 @@ named by landmark, the 72 on their own arrangements, episodes until the work is 
 import numpy as np
 import pytest
 
+from socialmdp.env.grid_world import run_discrete
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import (
     AgentType,
@@ -14,7 +15,6 @@ from socialmdp.rewards import (
     physical_reward,
 )
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, arrangement, paper_scenario, paper_scenarios
-from socialmdp.simulate import run_discrete
 from socialmdp.world import parse_layout, step
 from socialmdp.world.arrangements import FRAME, OBJECT_ROWS, ROBOT_ROWS, template_arrangement
 from socialmdp.world.grid import action_index
