@@ -3,9 +3,9 @@
 Each discrete step of `run_episode`:
 
 1. every policy `act`s on the same `Situation` (layout, current cells, step index). Social MDP robots share
-   one state graph and `NestedPlanner` per step (`Situation.planner`), so every MDP they have in common is
-   solved once; a state the episode comes back to (robots that wait or pace) reuses its planner from a
-   recent step (`RECENT_PLANNERS`);
+   one state graph and `NestedPlanner` per step (`socialmdp.planning.agent.SharedPlanners`), so every MDP
+   they have in common is solved once; a state the episode comes back to (robots that wait or pace) reuses
+   its planner from a recent step;
 2. the World (`GridWorld` or `MujocoWorld`) `step`s with both actions and reaches the next state (the joint
    transition, or MuJoCo driven by controllers and discretised back to cells);
 3. each policy `observe`s the other's action (Eq. 5-6 for a Social MDP robot);
@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-from socialmdp.planning.agent import SocialAgent
+from socialmdp.planning.agent import SharedPlanners, SocialAgent
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.trajectory import StepRecord
 from socialmdp.world.layout import AGENTS, Layout
@@ -34,11 +34,6 @@ if TYPE_CHECKING:
     from socialmdp.scenarios import Scenario
 
 
-RECENT_PLANNERS = 2
-"""Planners an episode keeps from its last states (`Situation.planner`): enough for a robot that
-waits (the same state again) and for two that pace (the state of two steps before)."""
-
-
 class Situation:
     """What the policies see when they choose one step's actions.
 
@@ -46,14 +41,11 @@ class Situation:
         layout: The world.
         cells: The current state ``(yellow, red, *objects)``.
         t: The step index.
-        graph_seconds: Seconds spent building the shared state graph (0 if no policy asked for a
-            planner, or the planner was reused).
-        graph_states: That graph's size.
+        planners: The state's `SharedPlanners` (built on first use, shared by every Social MDP robot).
 
     Args:
-        recent: The episode's planners of its last states, by ``(config, cells)`` (`run_episode`
-            passes one across steps); a fast planner found there is reused, with its graph and every
-            solve on it, and this step's planner is added. None builds every planner afresh.
+        recent: The episode's planners of its last states (`SharedPlanners`; `run_episode` passes one
+            across steps). None builds every planner afresh.
     """
 
     def __init__(self, layout: Layout, cells: tuple[int, ...], t: int,
@@ -61,33 +53,22 @@ class Situation:
         self.layout = layout
         self.cells = tuple(int(c) for c in cells)
         self.t = t
-        self.graph_seconds = 0.0
-        self.graph_states = 0
-        self._planners: dict[PlannerConfig, NestedPlanner] = {}
-        self._recent = recent
+        self.planners = SharedPlanners(layout, self.cells, recent)
 
     def planner(self, config: PlannerConfig) -> NestedPlanner:
-        """The step's `NestedPlanner` with ``config``, built on first use and shared by every policy.
+        """The step's `NestedPlanner` with ``config`` (`SharedPlanners.planner`)."""
+        return self.planners.planner(config)
 
-        A fast planner of the same state from a recent step is the same planner: its graph and its
-        cached solves depend only on the state (the beliefs enter only its mixture solves, which are
-        not cached). The exact solver warm-starts each mixture from its last one, so it is rebuilt.
-        """
-        if config not in self._planners:
-            key = (config, self.cells)
-            planner = self._recent.get(key) if self._recent is not None and config.solver == "fast" else None
-            if planner is None:
-                t0 = time.perf_counter()
-                planner = NestedPlanner(self.layout, self.cells, config)
-                self.graph_seconds += time.perf_counter() - t0
-            self.graph_states += planner.graph.n_states
-            self._planners[config] = planner
-            if self._recent is not None:
-                self._recent[key] = planner
-                self._recent.move_to_end(key)
-                while len(self._recent) > RECENT_PLANNERS:
-                    self._recent.popitem(last=False)
-        return self._planners[config]
+    @property
+    def graph_seconds(self) -> float:
+        """Seconds spent building the shared state graph (0 if no policy asked for a planner, or the
+        planner was reused)."""
+        return self.planners.graph_seconds
+
+    @property
+    def graph_states(self) -> int:
+        """That graph's size."""
+        return self.planners.graph_states
 
 
 @runtime_checkable

@@ -11,6 +11,8 @@ action from zeroing a hypothesis; hypotheses the planner pruned (belief below
 
 from __future__ import annotations
 
+import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -258,3 +260,57 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
         else [(goals, socials)] * 2
     return tuple(SocialAgent(k, (yellow, red)[k], levels[k], hyps[k][0], config, seed=int(seeds[k]),
                              socials=hyps[k][1], partner_space=hyps[1 - k]) for k in (0, 1))
+
+
+RECENT_PLANNERS = 2
+"""Planners an episode keeps from its last states (`SharedPlanners`): enough for a robot that waits (the
+same state again) and for two that pace (the state of two steps before)."""
+
+
+class SharedPlanners:
+    """The `NestedPlanner`s of one state, one per config, shared by every robot that plans there.
+
+    Attributes:
+        graph_seconds: Seconds spent building the shared state graph (0 if no robot asked for a planner,
+            or the planner was reused).
+        graph_states: That graph's size.
+
+    Args:
+        layout: The world.
+        cells: The state ``(yellow, red, *objects)``.
+        recent: The episode's planners of its last states, by ``(config, cells)`` (kept across steps by
+            the episode loop); a fast planner found there is reused, with its graph and every solve on it,
+            and this state's planner is added. None builds every planner afresh.
+    """
+
+    def __init__(self, layout: Layout, cells: tuple[int, ...],
+                 recent: OrderedDict[tuple, NestedPlanner] | None = None) -> None:
+        self.layout = layout
+        self.cells = tuple(int(c) for c in cells)
+        self.graph_seconds = 0.0
+        self.graph_states = 0
+        self._planners: dict[PlannerConfig, NestedPlanner] = {}
+        self._recent = recent
+
+    def planner(self, config: PlannerConfig) -> NestedPlanner:
+        """The state's `NestedPlanner` with ``config``, built on first use.
+
+        A fast planner of the same state from a recent step is the same planner: its graph and its
+        cached solves depend only on the state (the beliefs enter only its mixture solves, which are
+        not cached). The exact solver warm-starts each mixture from its last one, so it is rebuilt.
+        """
+        if config not in self._planners:
+            key = (config, self.cells)
+            planner = self._recent.get(key) if self._recent is not None and config.solver == "fast" else None
+            if planner is None:
+                t0 = time.perf_counter()
+                planner = NestedPlanner(self.layout, self.cells, config)
+                self.graph_seconds += time.perf_counter() - t0
+            self.graph_states += planner.graph.n_states
+            self._planners[config] = planner
+            if self._recent is not None:
+                self._recent[key] = planner
+                self._recent.move_to_end(key)
+                while len(self._recent) > RECENT_PLANNERS:
+                    self._recent.popitem(last=False)
+        return self._planners[config]

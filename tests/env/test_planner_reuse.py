@@ -4,9 +4,9 @@ from collections import OrderedDict
 
 import numpy as np
 
-from socialmdp.env.episode import RECENT_PLANNERS, Situation, as_policy, decide, observe, run_episode
+from socialmdp.env.episode import Situation, as_policy, decide, observe, run_episode
 from socialmdp.env.grid_world import GridWorld
-from socialmdp.planning.agent import make_agents
+from socialmdp.planning.agent import RECENT_PLANNERS, make_agents
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.rewards import AgentType, PhysicalGoal
 from socialmdp.scenarios import Scenario
