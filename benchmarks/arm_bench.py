@@ -16,7 +16,7 @@ What it measures (``python -m benchmarks.arm_bench [--scenarios 1,4,...] [--step
   per CPU second of the physics loop (controllers, bridge, discretisation; planning excluded), and bare
   ``mj_step`` of the same model over the same simulated time, alternating, `SPEED_REPEATS` times. The
   target is checked on the CPU-time factor (the machine is shared).
-- **render**: `socialmdp.stimuli.render.FrameRenderer` against a bare ``mujoco.Renderer`` set up by hand the
+- **render**: `socialmdp.video.render.FrameRenderer` against a bare ``mujoco.Renderer`` set up by hand the
   same way, on the tabletop scene (`benchmarks.render_bench.side_by_side`), stimulus preset, 640x480,
   camera `stage`.
 
@@ -28,7 +28,7 @@ rendering >= 0.8x bare ``mujoco.Renderer``.
 from __future__ import annotations
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import argparse
 import contextlib
@@ -52,7 +52,7 @@ from socialmdp.physical.episode import PhysicalWorld
 from socialmdp.physical.tabletop import build_tabletop
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import PhysicsSettings, RenderSettings, RobotSpec, Settings
-from socialmdp.stimuli.render import PRESETS
+from socialmdp.video.render import PRESETS
 from socialmdp.world.layout import AGENTS, builtin_layout
 
 DEFAULT_SCENARIOS = tuple(n for k in (1, 4, 2, 5, 3, 6) for n in range(k, 73, 6))

@@ -12,11 +12,11 @@ from pathlib import Path
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl
+from socialmdp.video import gl
 
 import mujoco
 
-from socialmdp.stimuli.render import PRESETS, RenderPreset
+from socialmdp.video.render import PRESETS, RenderPreset
 from socialmdp.settings import RenderSettings
 from socialmdp.stimuli.stimulus import render_stimulus, stimulus_settings
 from socialmdp.planning.nested import PlannerConfig

@@ -10,12 +10,12 @@ from pathlib import Path
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl
+from socialmdp.video import gl
 
 import mujoco
 
-from socialmdp.stimuli.render import PRESETS, FrameRenderer, RenderPreset
-from socialmdp.stimuli.video import VideoWriter
+from socialmdp.video.render import PRESETS, FrameRenderer, RenderPreset
+from socialmdp.video.mp4 import VideoWriter
 
 #: Frame sizes measured, (width, height).
 SIZES: tuple[tuple[int, int], ...] = ((640, 480), (1280, 720))

@@ -255,7 +255,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
         "settings rendering each newly rendered state beside it. fps_pipeline counts every video frame "
         "(frames of a scene at rest repeat the last image, `socialmdp.stimuli.step_video.STILL_QPOS`); "
         "fps_bare is per rendered state. With the fast preset the pipeline composites moving geoms over a "
-        "cached static background (`socialmdp.stimuli.render.FrameRenderer`), hence ratios above 1; the "
+        "cached static background (`socialmdp.video.render.FrameRenderer`), hence ratios above 1; the "
         "stimulus preset (shadows) renders every frame in full. The whole 144 end to end: `stimulus_set`.\n"),
     "stimulus_set": lambda: __import__("benchmarks.stimulus_set_bench", fromlist=["section"]).section(),
     "arm": lambda: __import__("benchmarks.arm_bench", fromlist=["section"]).section(),

@@ -19,7 +19,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl
+from socialmdp.video import gl
 
 from socialmdp.stimuli.batch import load_manifest, run_batch
 from socialmdp.stimuli.render_cli import PAPER_SCENARIOS

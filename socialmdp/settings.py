@@ -15,14 +15,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import tempfile
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
-from pathlib import Path
 from typing import Any
 
-from socialmdp.atomic import output_target
+from socialmdp.atomic import check_output_dir as check_output_dir  # their owner; imported from here too
+from socialmdp.atomic import check_output_file as check_output_file
 from socialmdp.physical.defaults import (  # MuJoCo-free, as this module is
     CAMERAS,
     DEFAULT_CONTROL_HZ,
@@ -36,11 +34,11 @@ from socialmdp.planning.nested import PlannerConfig
 from socialmdp.readings import READINGS, reading
 from socialmdp.rewards import RewardParams
 from socialmdp.scenarios import MAX_STEPS
-from socialmdp.stimuli.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
-from socialmdp.stimuli.variants import parse_variants
+from socialmdp.video.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
+from socialmdp.video.variants import parse_variants
 
 RENDER_PRESETS: tuple[str, ...] = ("fast", "stimulus")
-"""Names of `socialmdp.stimuli.render.PRESETS` (a test keeps the two equal; this module stays MuJoCo-free)."""
+"""Names of `socialmdp.video.render.PRESETS` (a test keeps the two equal; this module stays MuJoCo-free)."""
 ENCODER_PRESETS: tuple[str, ...] = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
                                    "slower", "veryslow")
 """x264 speed presets."""
@@ -136,15 +134,15 @@ class RenderSettings:
             in real time).
         crf: x264 constant rate factor (18: visually lossless).
         encoder_preset: x264 speed preset; "medium" by default, "veryfast" trades file size for speed.
-        encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.stimuli.video.WEB``:
+        encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.video.mp4.WEB``:
             H.264 High, a bit-rate cap, at most 1280x720; its own crf and speed preset).
-        step_seconds: video seconds per discrete step (`socialmdp.stimuli.timing`: step k starts at frame
+        step_seconds: video seconds per discrete step (`socialmdp.video.timing`: step k starts at frame
             ``lead_seconds * fps + k * step_seconds * fps``, its physics time-lapsed or held to fit), or
             None for the physical timing (every simulated frame, real time).
         lead_seconds: hold on the first frame before step 0.
         tail_seconds: hold on the last frame after the last step.
         total_seconds: pad the video to this length (the last frame held), or None.
-        variants: counterbalanced copies written beside the video (`socialmdp.stimuli.variants`: "mirror",
+        variants: counterbalanced copies written beside the video (`socialmdp.video.variants`: "mirror",
             "swap", or the other camera, "top" or "stage").
     """
 
@@ -164,7 +162,7 @@ class RenderSettings:
     variants: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        from socialmdp.stimuli.video import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
+        from socialmdp.video.mp4 import encoding_by_name  # MuJoCo-free (imageio and ffmpeg only)
 
         object.__setattr__(self, "variants", parse_variants(",".join(self.variants)))  # lists from JSON too
         if self.camera in self.variants:
@@ -203,9 +201,9 @@ class RenderSettings:
 
     @property
     def video_encoding(self):
-        """The x264 settings (``socialmdp.stimuli.video.Encoding``): the named encoding, with ``crf`` and
+        """The x264 settings (``socialmdp.video.mp4.Encoding``): the named encoding, with ``crf`` and
         ``encoder_preset`` for "archive"."""
-        from socialmdp.stimuli.video import ARCHIVE, encoding_by_name
+        from socialmdp.video.mp4 import ARCHIVE, encoding_by_name
 
         chosen = encoding_by_name(self.encoding)
         return chosen if chosen is not ARCHIVE else replace(chosen, crf=self.crf,
@@ -507,72 +505,3 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
 # --- Output paths: checked before anything runs, so that a bad --out fails at once and writes nothing ------
 
 
-def _first_existing(path: Path) -> Path:
-    probe = path
-    while not probe.exists() and probe != probe.parent:
-        probe = probe.parent
-    return probe
-
-
-def _check_writable_parent(path: Path, flag: str) -> None:
-    holder = _first_existing(path.parent)
-    if not holder.is_dir():
-        raise ValueError(f"{flag} {str(path)!r} is inside {str(holder)!r}, which is a file, not a folder")
-    if not os.access(holder, os.W_OK | os.X_OK):
-        raise ValueError(f"{flag} {str(path)!r}: cannot write in {str(holder)!r} (read-only)")
-
-
-def check_output_file(path: str | os.PathLike[str], flag: str = "--out") -> Path:
-    """Refuses, naming the flag and the path, an output file that cannot be written.
-
-    A symlink is checked at its target (the file a write follows it to); nothing but a regular file is ever
-    replaced (`socialmdp.atomic.output_target`).
-
-    Raises:
-        ValueError: the path is a folder, a FIFO, a device node or a socket, lies inside a file, or its folder
-            (or the file) is read-only or takes no new files (e.g. under /proc).
-    """
-    path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"{flag} {str(path)!r} is a folder; give a file name, "
-                         f"e.g. {str(path / 'out.json')!r}")
-    try:
-        target = output_target(path)
-    except ValueError as err:
-        raise ValueError(f"{flag} {err}") from None
-    _check_writable_parent(target, flag)
-    if target.exists() and not os.access(target, os.W_OK):
-        raise ValueError(f"{flag} {str(path)!r} is read-only")
-    if target.parent.is_dir():
-        _probe_new_file(target.parent, path, flag)
-    return path
-
-
-def _probe_new_file(folder: Path, path: Path, flag: str) -> None:
-    """Makes and removes an empty file in ``folder``: some folders pass `os.access` and take no files
-    (/proc, /sys, a read-only mount seen as root)."""
-    try:
-        fd, name = tempfile.mkstemp(prefix=".socialmdp-probe-", dir=folder)
-    except OSError as err:
-        raise ValueError(f"{flag} {str(path)!r}: cannot create a file in {str(folder)!r} "
-                         f"({err.strerror})") from None
-    os.close(fd)
-    os.unlink(name)
-
-
-def check_output_dir(path: str | os.PathLike[str], flag: str = "--out") -> Path:
-    """Refuses, naming the flag and the path, an output folder that cannot be made or written.
-
-    Raises:
-        ValueError: the path is a file, lies inside a file, or the folder (or the one it would be made in)
-            is read-only.
-    """
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"{flag} {str(path)!r} is a file, not a folder")
-    if path.is_dir():
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise ValueError(f"{flag} {str(path)!r}: cannot write in it (read-only)")
-        return path
-    _check_writable_parent(path, flag)
-    return path

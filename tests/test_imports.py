@@ -56,8 +56,9 @@ def test_controllers_never_import_socialmdp():
     assert offenders(ROOT / "controllers", "socialmdp") == []
 
 
-MUJOCO_PACKAGES = ("physical", "stimuli", "env")
-"""The only packages of socialmdp that may import MuJoCo: the bridge, the video making, and MujocoWorld."""
+MUJOCO_PACKAGES = ("physical", "video", "stimuli", "env")
+"""The only packages of socialmdp that may import MuJoCo: the bridge, the frames and video files, the stimulus
+videos, and MujocoWorld."""
 
 
 def test_only_the_mujoco_packages_import_mujoco():
@@ -71,7 +72,7 @@ def test_tests_outside_physical_and_controllers_never_import_mujoco():
     assert offenders(ROOT / "tests", "mujoco", skip=skip) == []
 
 
-@pytest.mark.parametrize("package", ["physical", "stimuli"])
+@pytest.mark.parametrize("package", ["physical", "video", "stimuli"])
 def test_mujoco_package_inits_stay_import_free(package):
     """gl.py must choose MUJOCO_GL before mujoco loads, so these package files import nothing."""
     tree = ast.parse((ROOT / "socialmdp" / package / "__init__.py").read_text())

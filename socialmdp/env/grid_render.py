@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import mujoco
 import numpy as np
@@ -11,7 +11,7 @@ import numpy as np
 from socialmdp.env.robots import robot_kind
 from socialmdp.physical.scene import FREE_JOINT
 from socialmdp.settings import Settings
-from socialmdp.stimuli.render import FrameRenderer
+from socialmdp.video.render import FrameRenderer
 from socialmdp.world.layout import Layout
 
 

@@ -18,7 +18,7 @@ The episode goes on in every case except a diverged simulation.
 from __future__ import annotations
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL for render())
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import time
 from collections.abc import Callable, Sequence
@@ -38,6 +38,7 @@ from socialmdp.scenarios import Scenario
 from socialmdp.settings import DEFAULT_SETTINGS, Settings
 from socialmdp.env.grid_world import run_discrete
 from socialmdp.trajectory import PhysicalStep, StepRecord, TaskRecord
+from socialmdp.video.render import FrameRenderer
 from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step
 
@@ -138,8 +139,6 @@ class MujocoWorld(SocialWorld):
         if self.render_mode is None or self.engine is None:
             return None
         if self._renderer is None:
-            from socialmdp.stimuli.render import FrameRenderer
-
             r = self.settings.render
             self._renderer = FrameRenderer(self.scene.model, width=r.width, height=r.height, camera=r.camera,
                                            preset=r.preset)

@@ -23,10 +23,11 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from socialmdp.command import warn
-from socialmdp.stimuli import dask_cluster, gl
+from socialmdp.stimuli import dask_cluster
 from socialmdp.stimuli import previews as previews_module
-from socialmdp.stimuli.variants import variant_stem
-from socialmdp.stimuli.video import partial_path, write_json_atomic
+from socialmdp.video import gl
+from socialmdp.video.mp4 import partial_path, write_json_atomic
+from socialmdp.video.variants import variant_stem
 
 #: Version of the manifest layout.
 MANIFEST_SCHEMA_VERSION = 1
@@ -38,7 +39,7 @@ LOCK_NAME = ".batch.lock"
 #: A job's work: ``fn(video_path, sidecar_path, **params) -> frames written`` (or a mapping with ``frames``
 #: and ``timings``, seconds by stage, which go into the manifest entry, and ``variants``, stem -> frames of
 #: the variant videos it wrote beside its own, each with its sidecar). It must write both files
-#: through the atomic writers of :mod:`socialmdp.stimuli.video`, and be importable by name (module level),
+#: through the atomic writers of :mod:`socialmdp.video.mp4`, and be importable by name (module level),
 #: since workers are started with "spawn" (an EGL context does not survive ``fork``).
 JobFunction = Callable[..., int]
 
@@ -53,7 +54,7 @@ class Job:
             of frames written.
         params: keyword arguments of ``fn``, picklable; JSON-like values make the best fingerprints.
         variants: names of the variants ``fn`` writes beside its video, as ``<stem>_<variant>.mp4`` and
-            ``.json`` (``socialmdp.stimuli.variants``); each gets its own manifest entry.
+            ``.json`` (``socialmdp.video.variants``); each gets its own manifest entry.
     """
 
     stem: str

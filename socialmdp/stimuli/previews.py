@@ -20,8 +20,8 @@ import imageio_ffmpeg
 import numpy as np
 
 from socialmdp.atomic import atomic_write
-from socialmdp.stimuli.render import burn_caption
-from socialmdp.stimuli.video import DEFAULT_FPS, partial_path
+from socialmdp.video.mp4 import DEFAULT_FPS, partial_path
+from socialmdp.video.render import burn_caption
 
 #: Suffix of a video's poster (its first frame).
 POSTER_SUFFIX = ".poster.png"

@@ -137,7 +137,7 @@ def add_render_parsers(subparsers: Any) -> None:
 
 def _check_backend() -> str:
     """The working GL backend's description; exits with status 2 and the reason when there is none."""
-    from socialmdp.stimuli import gl
+    from socialmdp.video import gl
 
     return gl.exit_unless_backend_works()
 
@@ -195,9 +195,10 @@ def render_choices(args: argparse.Namespace) -> list:
 
 def cmd_render(args: argparse.Namespace) -> int:
     """``socialmdp render``: scenarios as stimulus videos."""
+    from socialmdp.atomic import check_output_dir
     from socialmdp.command import warn_slow, warn_unreachable
     from socialmdp.env.robots import check_robot
-    from socialmdp.settings import check_output_dir, settings_from_args
+    from socialmdp.settings import settings_from_args
 
     settings = settings_from_args(args)
     check_robot(settings.physics.robot)
@@ -228,7 +229,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def cmd_stills(args: argparse.Namespace) -> int:
     """``socialmdp stills``: the default scene from each camera."""
-    from socialmdp.settings import check_output_dir
+    from socialmdp.atomic import check_output_dir
 
     check_output_dir(args.out)
     _check_backend()
@@ -250,7 +251,7 @@ def cmd_stills(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """``socialmdp demo``: one quick video per social interaction."""
-    from socialmdp.settings import check_output_dir
+    from socialmdp.atomic import check_output_dir
 
     check_output_dir(args.out)
     backend = _check_backend()

@@ -2,7 +2,7 @@
 
 The episode loop calls :meth:`StepVideo.record` on every simulated frame and :meth:`StepVideo.end_step`
 after every discrete step; only then is the step's length known, so only then can its frames be chosen
-(:class:`socialmdp.stimuli.timing.StepLockedTimeline`). States are ``qpos`` copies (tens of numbers a frame);
+(:class:`socialmdp.video.timing.StepLockedTimeline`). States are ``qpos`` copies (tens of numbers a frame);
 each chosen one is put into a render-only ``MjData`` (``mj_forward``), rendered once, and written to the
 video and to its variants (``mirror``: the same frame flipped; ``swap``: rendered again with the robots'
 paint exchanged; ``top`` / ``stage``: rendered again from that camera), so variants cost no planning or
@@ -21,15 +21,15 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import mujoco
 import numpy as np
 
-from socialmdp.stimuli.render import FrameRenderer, burn_caption
-from socialmdp.stimuli.timing import Shot, StepLockedTimeline
-from socialmdp.stimuli.variants import CAMERA_VARIANTS, mirror_frame, swapped_paint
-from socialmdp.stimuli.video import VideoWriter
+from socialmdp.video.render import FrameRenderer, burn_caption
+from socialmdp.video.timing import Shot, StepLockedTimeline
+from socialmdp.video.variants import CAMERA_VARIANTS, mirror_frame, swapped_paint
+from socialmdp.video.mp4 import VideoWriter
 
 #: Largest change of any ``qpos`` coordinate (metres, radians, quaternion components) from the last rendered
 #: state for which a state shows that state's images again (see the module docstring).

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import imageio.v2
 import imageio_ffmpeg
@@ -36,11 +36,11 @@ from socialmdp.settings import (
     Settings,
 )
 from socialmdp.stimuli.batch import Job
-from socialmdp.stimuli.render import FrameRenderer, preset_by_name
+from socialmdp.video.render import FrameRenderer, preset_by_name
 from socialmdp.stimuli.step_video import StepVideo
-from socialmdp.stimuli.timing import StepLockedTimeline
-from socialmdp.stimuli.variants import check_swappable, variant_stem, with_variant
-from socialmdp.stimuli.video import VideoWriter, write_sidecar
+from socialmdp.video.timing import StepLockedTimeline
+from socialmdp.video.variants import check_swappable, variant_stem, with_variant
+from socialmdp.video.mp4 import VideoWriter, write_sidecar
 from socialmdp.world.layout import AGENTS, Layout
 
 __all__ = ["CAMERAS", "RenderSettings", "render_stimulus", "VideoRecorder", "paper_jobs", "demo_jobs",
@@ -205,7 +205,7 @@ class VideoRecorder(Recorder):
 
     Each simulated frame (`on_frame`, a `socialmdp.physical.episode.Frame`) is recorded as a ``qpos`` copy;
     after each discrete step (`on_step`) the step's video frames are chosen by a
-    `socialmdp.stimuli.timing.StepLockedTimeline` and rendered (`socialmdp.stimuli.step_video.StepVideo`),
+    `socialmdp.video.timing.StepLockedTimeline` and rendered (`socialmdp.stimuli.step_video.StepVideo`),
     each with its sidecar record (``time``, ``step``, ``phase``, ``poses``); `finish` adds the tail. The
     renderer is made at the first frame (it needs the model) and entered into ``stack``.
 
@@ -278,7 +278,7 @@ def render_stimulus(
     """Runs ``scenario`` in MuJoCo and records it as a step-locked video with a sidecar (and variants).
 
     The episode loop records a state every ``1 / settings.render.fps`` simulated seconds; each discrete
-    step then gets ``render.step_seconds`` of video (`socialmdp.stimuli.timing`): step ``k`` starts at
+    step then gets ``render.step_seconds`` of video (`socialmdp.video.timing`): step ``k`` starts at
     frame ``lead_seconds * fps + k * step_seconds * fps``, its physics time-lapsed or held to fit, never
     cut (``step_seconds=None``: every recorded frame, real time). Frame ``i`` of the MP4 is shown at
     ``i / fps`` seconds and is the scene at simulated time ``sidecar["frames"][i]["time"]``;
@@ -571,7 +571,7 @@ def render_stills(
     from socialmdp.atomic import atomic_write
     from socialmdp.physical.scene import build_scene
     from socialmdp.scenarios import paper_scenario
-    from socialmdp.stimuli.video import partial_path
+    from socialmdp.video.mp4 import partial_path
 
     if layout is None:
         layout = paper_scenario(STILLS_SCENARIO).layout

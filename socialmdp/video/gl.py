@@ -230,7 +230,7 @@ def _choose_after_import(environ: MutableMapping[str, str]) -> BackendChoice:
     if imported_with or _has_display(environ) or not sys.platform.startswith("linux"):
         return choose_backend({**environ, "MUJOCO_GL": imported_with})
     late = (
-        "mujoco was imported before socialmdp.stimuli.gl, with MUJOCO_GL unset (GLFW, which needs a display)"
+        "mujoco was imported before socialmdp.video.gl, with MUJOCO_GL unset (GLFW, which needs a display)"
     )
     choice = choose_backend({k: v for k, v in environ.items() if k != "MUJOCO_GL"})
     if choice.problem:
@@ -239,7 +239,7 @@ def _choose_after_import(environ: MutableMapping[str, str]) -> BackendChoice:
         return BackendChoice(
             "glfw",
             "",
-            f"{late}, and OpenGL is already loaded; import socialmdp.stimuli.gl first or set "
+            f"{late}, and OpenGL is already loaded; import socialmdp.video.gl first or set "
             f"MUJOCO_GL={choice.name}",
         )
     environ["MUJOCO_GL"] = choice.name
@@ -449,7 +449,7 @@ def exit_unless_backend_works() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``python -m socialmdp.stimuli.gl``.
+    """Entry point of ``python -m socialmdp.video.gl``.
 
     Args:
         argv: command-line arguments without the program name.
@@ -457,7 +457,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns:
         0 when rendering works (exit status 2 is raised through SystemExit otherwise).
     """
-    parser = argparse.ArgumentParser(prog="python -m socialmdp.stimuli.gl", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m socialmdp.video.gl", description=__doc__)
     parser.add_argument(
         "--check", action="store_true", help="render a test frame; exit 2 with advice if it fails"
     )

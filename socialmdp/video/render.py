@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from types import TracebackType
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL)
-from socialmdp.stimuli import gl
+from socialmdp.video import gl
 
 import mujoco
 import numpy as np

@@ -15,8 +15,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 import mujoco  # noqa: E402
 
 import socialmdp  # noqa: E402
-from socialmdp.stimuli import batch, video  # noqa: E402
-from socialmdp.stimuli.render import FrameRenderer  # noqa: E402
+from socialmdp.stimuli import batch  # noqa: E402
+from socialmdp.video import mp4 as video  # noqa: E402
+from socialmdp.video.render import FrameRenderer  # noqa: E402
 
 PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 HERE = Path(__file__).resolve().parent

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 import socialmdp
-from socialmdp.stimuli import batch, video
+from socialmdp.stimuli import batch
+from socialmdp.video import mp4 as video
 
 PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 

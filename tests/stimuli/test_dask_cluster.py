@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from socialmdp.stimuli import batch, video
+from socialmdp.stimuli import batch
+from socialmdp.video import mp4 as video
 
 pytest.importorskip("distributed")
 

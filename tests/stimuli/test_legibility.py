@@ -14,7 +14,8 @@ import mujoco  # noqa: E402
 
 from socialmdp.physical.scene import build_scene  # noqa: E402
 from socialmdp.scenarios import arrangement  # noqa: E402
-from socialmdp.stimuli import legibility, video  # noqa: E402
+from socialmdp.stimuli import legibility  # noqa: E402
+from socialmdp.video import mp4 as video  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 from tests.physical.conftest import project as independent_projection  # noqa: E402
 

@@ -5,7 +5,8 @@ from pathlib import Path
 import imageio.v2 as imageio
 import numpy as np
 
-from socialmdp.stimuli import batch, previews, video
+from socialmdp.stimuli import batch, previews
+from socialmdp.video import mp4 as video
 
 #: One colour per step; a step's frames darken as it goes, so its first frame is told from the others.
 STEP_COLOURS = np.array([[230, 159, 0], [86, 180, 233], [0, 158, 115], [213, 94, 0]], dtype=np.uint8)

@@ -11,10 +11,10 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 import mujoco  # noqa: E402
 
 from socialmdp.stimuli.legibility import project  # noqa: E402
-from socialmdp.stimuli.render import FrameRenderer  # noqa: E402
 from socialmdp.stimuli.step_video import StepVideo  # noqa: E402
-from socialmdp.stimuli.timing import StepLockedTimeline, StepTiming  # noqa: E402
-from socialmdp.stimuli.video import VideoWriter, iter_frames  # noqa: E402
+from socialmdp.video.mp4 import VideoWriter, iter_frames  # noqa: E402
+from socialmdp.video.render import FrameRenderer  # noqa: E402
+from socialmdp.video.timing import StepLockedTimeline, StepTiming  # noqa: E402
 
 pytestmark = pytest.mark.render
 
@@ -86,7 +86,7 @@ def test_steps_are_locked_and_variants_follow(tmp_path):
 def test_swap_repaints_the_arms_on_the_tabletop():
     from socialmdp.env.robots import robot_kind
     from socialmdp.settings import PhysicsSettings, RobotSpec
-    from socialmdp.stimuli.variants import check_swappable, swapped_paint
+    from socialmdp.video.variants import check_swappable, swapped_paint
     from socialmdp.world.layout import builtin_layout
 
     physics = PhysicsSettings(robot=RobotSpec(kind="arm"))

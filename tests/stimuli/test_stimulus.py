@@ -18,7 +18,7 @@ from socialmdp.settings import RenderSettings  # noqa: E402
 from socialmdp.stimuli import stimulus  # noqa: E402
 from socialmdp.stimuli.batch import Job, run_batch  # noqa: E402
 from socialmdp.stimuli.stimulus import render_stimulus, stimulus_settings  # noqa: E402
-from socialmdp.stimuli.video import iter_frames, read_sidecar, read_video_info  # noqa: E402
+from socialmdp.video.mp4 import iter_frames, read_sidecar, read_video_info  # noqa: E402
 from socialmdp.world.layout import builtin_layout  # noqa: E402
 
 pytestmark = pytest.mark.render

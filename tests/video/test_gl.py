@@ -10,7 +10,7 @@ import pytest
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 import socialmdp  # noqa: E402
-from socialmdp.stimuli import gl  # noqa: E402
+from socialmdp.video import gl  # noqa: E402
 
 PACKAGE_PARENT = Path(socialmdp.__file__).resolve().parents[1]
 OSMESA_INSTALLED = subprocess.run(["dpkg", "-s", "libosmesa6"], capture_output=True).returncode == 0 or bool(
@@ -19,7 +19,7 @@ OSMESA_INSTALLED = subprocess.run(["dpkg", "-s", "libosmesa6"], capture_output=T
 
 
 def run_check(tmp_path: Path, **env: str | None) -> subprocess.CompletedProcess[str]:
-    """Runs ``python -m socialmdp.stimuli.gl --check`` with ``env`` changes (None removes a variable)."""
+    """Runs ``python -m socialmdp.video.gl --check`` with ``env`` changes (None removes a variable)."""
     environ = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY")}
     environ["PYTHONPATH"] = str(PACKAGE_PARENT)
     for key, value in env.items():
@@ -28,7 +28,7 @@ def run_check(tmp_path: Path, **env: str | None) -> subprocess.CompletedProcess[
         else:
             environ[key] = value
     return subprocess.run(
-        [sys.executable, "-m", "socialmdp.stimuli.gl", "--check"],
+        [sys.executable, "-m", "socialmdp.video.gl", "--check"],
         cwd=tmp_path,
         env=environ,
         capture_output=True,
@@ -140,7 +140,7 @@ def test_mujoco_imported_first_without_mujoco_gl_still_renders_headless(tmp_path
     # MuJoCo imported with MUJOCO_GL unset would use GLFW, which needs a display; gl.py switches it to EGL.
     script = (
         "import mujoco\n"
-        "from socialmdp.stimuli.render import FrameRenderer\n"
+        "from socialmdp.video.render import FrameRenderer\n"
         'model = mujoco.MjModel.from_xml_string(\'<mujoco><worldbody><light pos="0 0 1"/>'
         '<geom type="box" size=".1 .1 .1"/></worldbody></mujoco>\')\n'
         "with FrameRenderer(model, width=32, height=32) as frames:\n"

@@ -10,8 +10,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 import mujoco  # noqa: E402
 
-from socialmdp.stimuli import render, video  # noqa: E402
-from socialmdp.stimuli.render import FAST, STIMULUS, FrameRenderer  # noqa: E402
+from socialmdp.video import mp4, render  # noqa: E402
+from socialmdp.video.render import FAST, STIMULUS, FrameRenderer  # noqa: E402
 
 pytestmark = pytest.mark.render
 
@@ -163,21 +163,21 @@ def test_short_render_makes_a_readable_video_and_matching_sidecar(model, tmp_pat
     data = moving_data(model)
     n = 12
     with FrameRenderer(model, width=WIDTH, height=HEIGHT, camera="top", preset=FAST) as frames:
-        with video.VideoWriter(path) as writer:
+        with mp4.VideoWriter(path) as writer:
             for step in range(n):
                 writer.append(frames.render(data), {"time": data.time, "step": step})
                 mujoco.mj_step(model, data, nstep=5)  # 5 cm a frame
-    video.write_sidecar(sidecar, {"scenario": "test", "fps": writer.fps, "frames": writer.records})
+    mp4.write_sidecar(sidecar, {"scenario": "test", "fps": writer.fps, "frames": writer.records})
 
-    info = video.read_video_info(path)
+    info = mp4.read_video_info(path)
     assert (info.frames, info.width, info.height, info.codec) == (n, WIDTH, HEIGHT, "h264")
     assert info.pix_fmt.startswith("yuv420p")
-    decoded = list(video.iter_frames(path))
+    decoded = list(mp4.iter_frames(path))
     pairs = zip(decoded[:-1], decoded[1:], strict=True)
     moved = [(np.abs(a.astype(int) - b).max(axis=2) > 40).sum() for a, b in pairs]
     assert min(moved) > 100, moved  # every frame shows the boxes somewhere else
 
-    meta = video.read_sidecar(sidecar)
+    meta = mp4.read_sidecar(sidecar)
     assert [record["frame"] for record in meta["frames"]] == list(range(info.frames))
     assert [record["step"] for record in meta["frames"]] == list(range(n))
 

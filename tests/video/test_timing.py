@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from socialmdp.stimuli.timing import StepLockedTimeline, StepTiming, step_sample_times
+from socialmdp.video.timing import StepLockedTimeline, StepTiming, step_sample_times
 
 FPS = 30.0
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from socialmdp.stimuli import variants
+from socialmdp.video import variants
 
 SIDECAR = {
     "video": {"file": "s35_y2_r1_stage.mp4"},
