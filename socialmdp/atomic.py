@@ -173,3 +173,74 @@ def write_json_atomic(path: str | os.PathLike[str], data: Any, *, tmp: Path | No
     """
     text = json.dumps(data, indent=1, default=_to_json, allow_nan=allow_nan) + "\n"
     return atomic_write(path, lambda p: p.write_text(text, encoding="utf-8"), tmp=tmp, durable=durable)
+
+
+def _first_existing(path: Path) -> Path:
+    probe = path
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    return probe
+
+
+def _check_writable_parent(path: Path, flag: str) -> None:
+    holder = _first_existing(path.parent)
+    if not holder.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is inside {str(holder)!r}, which is a file, not a folder")
+    if not os.access(holder, os.W_OK | os.X_OK):
+        raise ValueError(f"{flag} {str(path)!r}: cannot write in {str(holder)!r} (read-only)")
+
+
+def check_output_file(path: str | os.PathLike[str], flag: str = "--out") -> Path:
+    """Refuses, naming the flag and the path, an output file that cannot be written.
+
+    A symlink is checked at its target (the file a write follows it to); nothing but a regular file is ever
+    replaced (`socialmdp.atomic.output_target`).
+
+    Raises:
+        ValueError: the path is a folder, a FIFO, a device node or a socket, lies inside a file, or its folder
+            (or the file) is read-only or takes no new files (e.g. under /proc).
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is a folder; give a file name, "
+                         f"e.g. {str(path / 'out.json')!r}")
+    try:
+        target = output_target(path)
+    except ValueError as err:
+        raise ValueError(f"{flag} {err}") from None
+    _check_writable_parent(target, flag)
+    if target.exists() and not os.access(target, os.W_OK):
+        raise ValueError(f"{flag} {str(path)!r} is read-only")
+    if target.parent.is_dir():
+        _probe_new_file(target.parent, path, flag)
+    return path
+
+
+def _probe_new_file(folder: Path, path: Path, flag: str) -> None:
+    """Makes and removes an empty file in ``folder``: some folders pass `os.access` and take no files
+    (/proc, /sys, a read-only mount seen as root)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".socialmdp-probe-", dir=folder)
+    except OSError as err:
+        raise ValueError(f"{flag} {str(path)!r}: cannot create a file in {str(folder)!r} "
+                         f"({err.strerror})") from None
+    os.close(fd)
+    os.unlink(name)
+
+
+def check_output_dir(path: str | os.PathLike[str], flag: str = "--out") -> Path:
+    """Refuses, naming the flag and the path, an output folder that cannot be made or written.
+
+    Raises:
+        ValueError: the path is a file, lies inside a file, or the folder (or the one it would be made in)
+            is read-only.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} is a file, not a folder")
+    if path.is_dir():
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise ValueError(f"{flag} {str(path)!r}: cannot write in it (read-only)")
+        return path
+    _check_writable_parent(path, flag)
+    return path

@@ -7,9 +7,10 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from socialmdp.atomic import check_output_file
 from socialmdp.command import run_command, warn_slow, warn_unreachable
 from socialmdp.env.robots import check_robot
-from socialmdp.settings import ScenarioChoice, add_settings_flags, check_output_file, settings_from_args
+from socialmdp.settings import ScenarioChoice, add_settings_flags, settings_from_args
 from socialmdp.world.grid import ACTIONS
 from socialmdp.world.layout import AGENTS
 

@@ -77,7 +77,7 @@ def test_a_read_only_out_is_refused(tmp_path, capsys):
 
 def test_a_read_only_folder_is_seen_as_such(tmp_path, monkeypatch):
     """The same check as above, where the tests run as root: os.access says the folder is read-only."""
-    from socialmdp.settings import check_output_dir, check_output_file
+    from socialmdp.atomic import check_output_dir, check_output_file
 
     real = os.access
     monkeypatch.setattr(os, "access", lambda p, mode: False if Path(p) == tmp_path else real(p, mode))

@@ -8,8 +8,7 @@ from pathlib import Path
 
 
 def cmd_layouts(args: argparse.Namespace) -> int:
-    from socialmdp.atomic import atomic_write
-    from socialmdp.settings import check_output_dir
+    from socialmdp.atomic import atomic_write, check_output_dir
     from socialmdp.world.layout import builtin_layout
     from socialmdp.world.random_layouts import layout_map, random_layouts
 
