@@ -45,7 +45,25 @@ def test_the_identity_table_appears_only_with_its_rows(tmp_path, monkeypatch):
     assert "| 2/2 | 72 | 54.4 |" in text and "identity.json" in text
 
 
-def test_random_freeze_rows_split_by_how_the_two_goals_relate():
+def test_each_pairing_of_two_goals_is_named():
+    from benchmarks import planning_bench as pb
+    from socialmdp.rewards import AgentType, PhysicalGoal
+    from socialmdp.scenarios import Scenario
+    from socialmdp.world.layout import default_layout
+
+    def pair(yellow, red):
+        return pb.pairing(Scenario(0, "s", default_layout(), AgentType(PhysicalGoal.parse(yellow)),
+                                   AgentType(PhysicalGoal.parse(red)), (2, 1), 1))
+
+    assert pair("axe->tree", "axe->tree") == "the same goal"
+    assert pair("axe->tree", "log->construction_site") == "different objects and landmarks"
+    assert pair("axe->tree", "log->tree") == "different objects, one landmark"
+    assert pair("axe->tree", "axe->construction_site") == "one object, two landmarks"
+
+
+@pytest.mark.slow
+def test_random_scenarios_draw_every_pairing_of_goals():
+    """Twenty random layouts: the test above names each pairing on hand-made goals."""
     from benchmarks import planning_bench as pb
 
     scenarios = pb.random_scenarios(20, steps=1)
@@ -57,12 +75,41 @@ def test_random_freeze_rows_split_by_how_the_two_goals_relate():
         assert (pb.pairing(s) == "one object, two landmarks") == (same_object and s.yellow.goal != s.red.goal)
         assert (pb.pairing(s) == "different objects, one landmark") == (
             not same_object and s.yellow.goal.landmark == s.red.goal.landmark)
+
+
+def _check_random_rows(rows, n_layouts):
+    total, *parts = rows
+    assert total["episodes"] == f"{n_layouts} random layouts x 6 social goals" and total["n"] == 6 * n_layouts
+    assert sum(r["n"] for r in parts) == 6 * n_layouts
+    assert all(r["episodes"].startswith(total["episodes"] + ": ") for r in parts)
+
+
+def test_random_freeze_rows_split_by_how_the_two_goals_relate(monkeypatch):
+    """The rows of `freeze_rows` from stand-in episodes: one set in all, then one row per pairing drawn."""
+    from benchmarks import planning_bench as pb
+
+    def episodes(scenarios, configs, workers, log=None):
+        return {label: [{"name": s.name, "freezes": i % 2, "frozen_steps": 5 * (i % 2), "cycles": 0,
+                         "blocking": 0, "seconds": 1.0, "process_s": 1.0, "steps": 1, "max_decision_s": 0.1}
+                        for i, s in enumerate(scenarios)] for label in configs}
+
+    monkeypatch.setattr(pb, "run_episodes", episodes)
+    rows = pb.freeze_rows({"default": pb.candidate("default")}, n_layouts=2, steps=1, workers=1,
+                          level_settings=(), numbers=())
+    _check_random_rows(rows, 2)
+    drawn = {pb.pairing(s) for s in pb.random_scenarios(2, steps=1)}
+    assert {r["episodes"].split(": ", 1)[1] for r in rows[1:]} == drawn
+    assert rows[0]["frozen_episodes"] == 6 and rows[0]["frozen_steps"] == 30
+
+
+@pytest.mark.slow
+def test_random_freeze_rows_of_real_episodes():
+    """Six planner episodes of two steps: the test above covers the same rows from stand-in episodes."""
+    from benchmarks import planning_bench as pb
+
     rows = pb.freeze_rows({"default": pb.candidate("default")}, n_layouts=1, steps=2, workers=1,
                           level_settings=(), numbers=())
-    total, *parts = rows
-    assert total["episodes"] == "1 random layouts x 6 social goals" and total["n"] == 6
-    assert sum(r["n"] for r in parts) == 6 and all(r["episodes"].startswith(total["episodes"] + ": ")
-                                                  for r in parts)
+    _check_random_rows(rows, 1)
 
 
 def test_an_unknown_candidate_planner_is_refused_by_name():
