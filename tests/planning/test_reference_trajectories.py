@@ -11,6 +11,8 @@ REFERENCE = {(r["label"], tuple(r["levels"]), r["scenario"]): r for r in json.lo
 
 def test_the_reference_covers_the_sample():
     assert set(REFERENCE) == {(label, levels, n) for label, _, levels, n in SAMPLE}
+    # the default, as the 72 run it, at both level settings of issue 29's check (2/2 and 1/2)
+    assert {levels for label, levels, _ in REFERENCE if label == "default"} >= {(2, 2), (1, 2)}
     assert all(len(r["trajectory"]["steps"]) == r["steps"] for r in REFERENCE.values())
 
 
