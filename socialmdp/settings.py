@@ -33,9 +33,10 @@ from socialmdp.physical.defaults import DEFAULT_FRAME_FPS as DEFAULT_FPS
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.readings import READINGS, reading
 from socialmdp.rewards import RewardParams
-from socialmdp.scenarios import MAX_STEPS
+from socialmdp.scenarios import MAX_STEPS, load_scenario_file, paper_scenario
 from socialmdp.video.timing import StepTiming  # MuJoCo-free (numpy only), as is variants
 from socialmdp.video.variants import parse_variants
+from socialmdp.world.layout import load_layout
 
 RENDER_PRESETS: tuple[str, ...] = ("fast", "stimulus")
 """Names of `socialmdp.video.render.PRESETS` (a test keeps the two equal; this module stays MuJoCo-free)."""
@@ -303,9 +304,6 @@ class ScenarioChoice:
 
     def load(self):
         """The `socialmdp.scenarios.Scenario`, with the chosen levels (checked)."""
-        from socialmdp.scenarios import load_scenario_file, paper_scenario
-        from socialmdp.world.layout import load_layout
-
         if self.file is not None:
             scenario = load_scenario_file(self.file)
         else:
