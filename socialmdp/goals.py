@@ -46,6 +46,7 @@ class SocialGoal(enum.Enum):
 
 SOCIAL_GOALS = tuple(SocialGoal)
 
+
 @dataclass(frozen=True, order=True)
 class PhysicalGoal:
     """A physical goal: every object of ``objects`` delivered beside ``landmark`` (on a free cell next to

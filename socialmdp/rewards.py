@@ -24,9 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# The shared types live below the world and the rewards (socialmdp.goals); imported from here too.
 from socialmdp.goals import LANDMARK_OBJECTS
-from socialmdp.goals import SOCIAL_GOALS as SOCIAL_GOALS  # the shared types live below the world and the
-from socialmdp.goals import AgentType as AgentType  # rewards (socialmdp.goals); imported from here too
+from socialmdp.goals import SOCIAL_GOALS as SOCIAL_GOALS
+from socialmdp.goals import AgentType as AgentType
 from socialmdp.goals import PhysicalGoal as PhysicalGoal
 from socialmdp.goals import SocialGoal as SocialGoal
 from socialmdp.world.grid import N_ACTIONS, NOOP, distance_to_adjacent

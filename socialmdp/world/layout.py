@@ -40,6 +40,7 @@ MAX_CELLS = 400
 """Most cells of a map (e.g. 20x20; the paper's is 10x10). The planner's first decision grows with the cells
 squared and more: 5 s at 10x10, 19 s and 0.36 GB at 20x20, 40 s and 0.58 GB at 24x24 (docs/RELIABILITY.md)."""
 
+
 @dataclass(frozen=True)
 class Layout:
     """An immutable grid world: static walls and landmarks, initial cells of robots and objects.
