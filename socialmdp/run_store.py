@@ -29,7 +29,7 @@ from typing import Any
 from socialmdp.atomic import write_json_atomic
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
-from socialmdp.simulate import run_discrete
+from socialmdp.env.grid_world import run_discrete
 
 SCHEMA = 1
 """Version of an entry's layout; an entry of another version is run again."""

@@ -4,7 +4,7 @@ Each step: the robot kind's bridge turns both actions into controller tasks, `Ph
 MuJoCo until both finish or the step's time limit passes, and the scene is read back to legal cells
 (`socialmdp.physical.episode.observed_state`), which are the observation. ``infos[agent]["poses"]`` holds
 every robot's and object's ``[x, y, yaw]`` at the step's end; `last_physical` the step's typed
-`socialmdp.env.records.PhysicalStep`. A diverged simulation terminates the episode (the last good cells
+`socialmdp.trajectory.PhysicalStep`. A diverged simulation terminates the episode (the last good cells
 stay). The robot kind and controller come from ``settings.physics.robot`` (`socialmdp.env.robots`).
 
 Recovery (`socialmdp.physical.bridge`, module docstring): a failed or timed-out command is reported in its
@@ -18,7 +18,7 @@ The episode goes on in every case except a diverged simulation.
 from __future__ import annotations
 
 # ruff: noqa: I001  (gl must be imported before mujoco: it chooses MUJOCO_GL for render())
-from socialmdp.stimuli import gl  # noqa: F401
+from socialmdp.video import gl  # noqa: F401
 
 import time
 from collections.abc import Callable, Sequence
@@ -27,7 +27,6 @@ from typing import Any
 import numpy as np
 
 from socialmdp.env.episode import Policy, Recorder, run_episode
-from socialmdp.env.records import PhysicalStep, TaskRecord
 from socialmdp.env.recorders import PhysicalReportRecorder, TrajectoryRecorder
 from socialmdp.env.robots import controller_kind, robot_kind
 from socialmdp.env.world import SocialWorld
@@ -37,8 +36,9 @@ from socialmdp.physical.faults import ROBOT_FAULTS, detect_faults
 from socialmdp.planning.agent import SocialAgent, make_agents
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import DEFAULT_SETTINGS, Settings
-from socialmdp.simulate import run_discrete
-from socialmdp.trajectory import StepRecord
+from socialmdp.env.grid_world import run_discrete
+from socialmdp.trajectory import PhysicalStep, StepRecord, TaskRecord
+from socialmdp.video.render import FrameRenderer
 from socialmdp.world.layout import AGENTS
 from socialmdp.world.transition import step
 
@@ -139,8 +139,6 @@ class MujocoWorld(SocialWorld):
         if self.render_mode is None or self.engine is None:
             return None
         if self._renderer is None:
-            from socialmdp.stimuli.render import FrameRenderer
-
             r = self.settings.render
             self._renderer = FrameRenderer(self.scene.model, width=r.width, height=r.height, camera=r.camera,
                                            preset=r.preset)

@@ -88,7 +88,7 @@ def training_episodes(spec: TrainingSpec = TrainingSpec(), exclude: tuple[Layout
     Returns:
         ``spec.n_episodes`` episodes with their true types.
     """
-    from socialmdp.simulate import run_discrete
+    from socialmdp.env.grid_world import run_discrete
 
     rng = np.random.default_rng(spec.seed)
     banned = {lay.render() for lay in exclude}
