@@ -234,9 +234,10 @@ class RewardParams:
             decided on the paper's world by its published trajectories
             (docs/research/2026-12-23-paper-world-distance.md).
         no_social_goal: Table I's level > 1 gap, a partner with no social goal, for the rows that depend on
-            the partner's social goal (competition, coercion). ``"level1"``: their level-1 entry (the
-            design's natural reading, the default); ``"none"``: no interaction to substitute, xi = 0
-            (docs/research/2026-12-23-paper-world-competition.md).
+            the partner's social goal (competition, coercion). ``"none"``: no interaction to
+            substitute, xi = 0, the default, decided on the paper's published trajectories
+            (docs/research/2026-12-23-paper-world-competition.md); ``"level1"``: their level-1 entry
+            (the design's first reading).
         goal_distance: How r(g) measures a goal of several objects (the construction site's axe and
             log). ``"parts"``: the sum of one r per object, each with its own d (the default);
             ``"joint"``: one r whose d is the sum of the objects' d, the pushes the goal still needs
@@ -258,7 +259,7 @@ class RewardParams:
     object_distance: str = "free"
     social_weight: float = 1.0
     distance: str = "object"
-    no_social_goal: str = "level1"
+    no_social_goal: str = "none"
     competition: str = "table"
     goal_distance: str = "parts"
 
