@@ -20,7 +20,7 @@ dozen vectorised gathers, and policy iteration needs no linear solve.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -147,8 +147,17 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
         blocked: Cells the lone robot treats as walls (the other objects).
     """
     if len(lone_objects(goal, params)) == 2:
-        return _pair_goal_values(layout, goal, params, frozenset(blocked))
+        return _pair_goal_values(_static_world(layout), goal, params, frozenset(blocked))
     return _goal_values(layout, goal, params, frozenset(blocked))
+
+
+def _static_world(layout: Layout) -> Layout:
+    """``layout`` with its robots and objects at fixed cells: a lone solve depends on the walls, landmarks
+    and objects named, not on where anything starts, so the paper's 29 arrangements (one lattice, two
+    cones) share one two-object solve."""
+    free = [int(c) for c in np.flatnonzero(~layout.blocked_mask)]
+    k = len(layout.objects)
+    return replace(layout, agent_cells=(free[0], free[1]), object_cells=tuple(free[2:2 + k]), name="")
 
 
 @lru_cache(maxsize=1024)
