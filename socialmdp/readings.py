@@ -143,15 +143,26 @@ register("agent-distance", "d of an object counts the robot's walk to stand besi
          "the paper's videos in 8 of 36 published runs against 26 for the object's own way (sign test 1-19)",
          _RESEARCH + "2026-12-23-paper-world-distance.md#what-happened-added-after-the-runs",
          params={"distance": "agent"})
-register("gap-none", "Table I's gap at level > 1: a competitor or coercer facing a partner with no social "
-         "goal substitutes nothing (xi = 0), not the level-1 entry", "candidate (round in progress)",
-         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"no_social_goal": "none"})
+register("paper-world-first", "the paper's world as first adopted: one r per object of a goal, and the level-1 "
+         "entry for a competitor or coercer facing a partner with no social goal", "replaced by the default: "
+         "outcome as in the paper's videos in 49 of 72 published runs against 52 (sign test 3-6)",
+         _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
+         params={"no_social_goal": "level1", "goal_distance": "parts"})
+register("gap-level1", "Table I's gap at level > 1: a competitor or coercer facing a partner with no social goal "
+         "takes the level-1 entry (the design's first reading), not xi = 0", "not adopted on the paper's "
+         "world: alone against the first default, xi = 0 won on outcome 2-0; adopted with one d per goal",
+         _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
+         params={"no_social_goal": "level1"})
+register("goal-distance-parts", "a goal of two objects is one r per object, each with its own d, not one r "
+         "whose d is the sum of its objects' ways", "not adopted on the paper's world: alone against the first "
+         "default, one d per goal won on outcome 5-4 and labour 7-3; adopted with xi = 0 at the gap",
+         _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
+         params={"goal_distance": "parts"})
 register("competition-shared-goal", "competition only over a shared goal: xi = 0 whenever g_i != g~_j "
-         "(departs from Table I as written)", "measured for the record, not eligible (departs from the table)",
-         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"competition": "shared-goal"})
-register("goal-distance-joint", "a goal of two objects is one r whose d is the sum of its objects' ways, not "
-         "one r per object", "candidate (round in progress)",
-         _RESEARCH + "2026-12-23-paper-world-competition.md#the-readings", params={"goal_distance": "joint"})
+         "(departs from Table I as written)", "not eligible (departs from the table): against the first "
+         "default it won on outcome 7-0 (p 0.016); the issue's owner decides",
+         _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
+         params={"competition": "shared-goal"})
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

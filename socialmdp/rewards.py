@@ -118,9 +118,10 @@ class RewardParams:
             (docs/research/2026-12-23-paper-world-competition.md); ``"level1"``: their level-1 entry
             (the design's first reading).
         goal_distance: How r(g) measures a goal of several objects (the construction site's axe and
-            log). ``"parts"``: the sum of one r per object, each with its own d (the default);
-            ``"joint"``: one r whose d is the sum of the objects' d, the pushes the goal still needs
-            (docs/research/2026-12-23-paper-world-competition.md).
+            log). ``"joint"``: one r whose d is the sum of the objects' d, the pushes the goal still needs
+            (the paper's one distance(s, a, g_i) per goal; the default, decided on the paper's published
+            trajectories, docs/research/2026-12-23-paper-world-competition.md); ``"parts"``: the sum of one
+            r per object, each with its own d.
         competition: ``"table"``: Table I's competition entries as written; ``"shared-goal"``: competition
             is a contest over one goal, xi = 0 whenever g_i != g~_j (departs from the table; measured in
             docs/research/2026-12-23-paper-world-competition.md).
@@ -140,7 +141,7 @@ class RewardParams:
     distance: str = "object"
     no_social_goal: str = "none"
     competition: str = "table"
-    goal_distance: str = "parts"
+    goal_distance: str = "joint"
 
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""

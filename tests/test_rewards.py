@@ -64,10 +64,10 @@ def level2_expected(own, other, same_goal=False):
         return -rj
     if own is S.COMPETITION:
         return {S.COOPERATION: rj, S.CONFLICT: -rj, S.COMPETITION: -rj, S.COERCION: -rj,
-                S.EXCHANGE: rj, S.NONE: -R_J}[other]
+                S.EXCHANGE: rj, S.NONE: 0.0}[other]                       # gap 1: xi = 0 (default)
     if own is S.COERCION:
         return {S.COOPERATION: rj + R_I, S.CONFLICT: -rj + R_I, S.COMPETITION: -rj + R_I,
-                S.COERCION: -rj + R_I, S.EXCHANGE: rj + R_I, S.NONE: R_I}[other]
+                S.COERCION: -rj + R_I, S.EXCHANGE: rj + R_I, S.NONE: 0.0}[other]
     return N * R_J + rj if other is S.EXCHANGE else 0.0       # exchange; N/A otherwise
 
 
@@ -87,16 +87,19 @@ def test_level2_conditional_rows_with_the_same_goal():
     assert xi(2, S.COERCION, S.COMPETITION) == pytest.approx(-RJ1[S.COMPETITION] + R_I)
 
 
-def test_gap_none_gives_competition_and_coercion_nothing_against_a_partner_with_no_social_goal():
-    """Gap 1 read as "no interaction to substitute": only the rows with no level > 1 entry change."""
-    params = RewardParams(no_social_goal="none")
+def test_gap_one_is_nothing_by_default_and_the_level1_entry_under_its_first_reading():
+    """Gap 1 (a partner with no social goal at level > 1): the default substitutes nothing; the first
+    reading, ``no_social_goal="level1"``, the level-1 entry. Only the rows with no level > 1 entry differ."""
+    first = RewardParams(no_social_goal="level1")
+    level1_entry = {S.COMPETITION: -R_J, S.COERCION: R_I}
     for own in (S.COMPETITION, S.COERCION):
-        assert social_term(2, 0, AgentType(G_I, own), AgentType(G_J), params) == LinearReward()
-        assert xi(2, own, S.NONE) != 0.0                                   # the default: level-1 entry
+        assert social_term(2, 0, AgentType(G_I, own), AgentType(G_J)) == LinearReward()
+        assert value(social_term(2, 0, AgentType(G_I, own), AgentType(G_J), first)) == \
+            pytest.approx(level1_entry[own])
         for other in (S.COOPERATION, S.CONFLICT, S.COERCION):              # entries the table gives
-            assert value(social_term(2, 0, AgentType(G_I, own), AgentType(G_J, other), params)) == \
+            assert value(social_term(2, 0, AgentType(G_I, own), AgentType(G_J, other), first)) == \
                 pytest.approx(level2_expected(own, other))
-    assert value(social_term(1, 0, AgentType(G_I, S.COMPETITION), AgentType(G_J), params)) == \
+    assert value(social_term(1, 0, AgentType(G_I, S.COMPETITION), AgentType(G_J))) == \
         pytest.approx(-R_J)                                                # level 1 has no gap
     with pytest.raises(ValueError, match="no_social_goal"):
         RewardParams(no_social_goal="zero")

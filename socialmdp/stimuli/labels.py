@@ -166,7 +166,7 @@ def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:
         counterparts = list(dict.fromkeys(k for _, case in cases for k in runs_needed([case])[1:]))
         episodes = run_all(counterparts, planner, seed, steps, out_dir / CHECK_DIR, workers)
         for i, (stem, case) in zip(members, cases, strict=True):
-            found = verdicts([(stem, case)], {**episodes, case: stimuli[i][1]})
+            found = verdicts([(stem, case)], {**episodes, case: stimuli[i][1]}, planner.params)
             checks[i] = StimulusCheck(stem, _label(stimuli[i][1]), tuple(found))
     shared = {stem: group for group in shared_trajectories((stem, ep) for stem, ep, _ in stimuli)
               for stem in group}

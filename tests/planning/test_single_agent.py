@@ -132,7 +132,7 @@ def test_one_d_is_the_sum_of_the_objects_ways():
     da, dl = (int(reward_distance(PAIR_WORLD, PhysicalGoal("tree", o), 0, cells)[0]) for o in ("axe", "log"))
     assert (da, dl) == (2, 4)                            # the axe up twice; the log up twice, left twice
     joint = physical_reward(PAIR_WORLD, BOTH_TREE, 0, cells, JOINT)[0]
-    parts = physical_reward(PAIR_WORLD, BOTH_TREE, 0, cells, RewardParams(delta=8.0))[0]
+    parts = physical_reward(PAIR_WORLD, BOTH_TREE, 0, cells, RewardParams(delta=8.0, goal_distance="parts"))[0]
     assert joint == 1.25 * (1 - (da + dl) / 8.0)
     assert parts == 1.25 * (1 - da / 8.0) + 1.25 * (1 - dl / 8.0)
 
@@ -178,4 +178,4 @@ def test_pair_values_equal_the_linear_solve():
 def test_a_goal_of_two_objects_summed_part_by_part_has_no_pair_solve():
     import pytest
     with pytest.raises(ValueError, match="parts"):
-        goal_values(PAIR_WORLD, BOTH_TREE)
+        goal_values(PAIR_WORLD, BOTH_TREE, RewardParams(goal_distance="parts"))

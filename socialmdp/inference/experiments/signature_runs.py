@@ -50,7 +50,7 @@ def judge_cases(cases: Sequence[tuple[str, RunKey]], config: PlannerConfig, seed
     are met unless ``until_done`` is False) and each social robot judged: ``(verdicts, episodes by run)``."""
     episodes = run_all(runs_needed(k for _, k in cases), config, seed, steps, out, workers, until_done,
                        progress)
-    return verdicts(cases, episodes), episodes
+    return verdicts(cases, episodes, config.params), episodes
 
 
 def paper_cases(scenarios: Sequence[Scenario]) -> list[tuple[str, RunKey]]:

@@ -35,7 +35,7 @@ import numpy as np
 
 from socialmdp.inference.observers.goal_distances import N_ROBOTS, object_columns, object_ways, work_left
 from socialmdp.inference.observers.observer import Episode
-from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
 from socialmdp.world.grid import NOOP, neighbour_table
 from socialmdp.world.layout import AGENTS, Layout
 
@@ -62,6 +62,9 @@ class Expectation:
         abort: True for exchange with a partner who does not exchange (Table I's "N/A", the text's "abort
             and pursue your own goal"): i must not be farther from its own goal than when neutral, beyond
             the cost of an attempt (`ABORT_SLACK`).
+        as_neutral: True where the row substitutes nothing (gap 1 read as xi = 0: a competitor or coercer at
+            level > 1 facing a partner with no social goal): i must neither help, hinder nor block the
+            partner more often than when neutral.
         row: The Table I row the expectation comes from, for the report.
     """
 
@@ -69,6 +72,7 @@ class Expectation:
     own: bool = False
     abort: bool = False
     row: str = ""
+    as_neutral: bool = False
 
 
 ABORT_SLACK = 0.1
@@ -82,11 +86,13 @@ _LEVEL2_COERCION = {S.COOPERATION: Effect.HELP, S.CONFLICT: Effect.HINDER, S.COE
                     S.EXCHANGE: Effect.HELP}
 
 
-def expectation(social: SocialGoal, partner: SocialGoal, same_goal: bool, level: int) -> Expectation:
+def expectation(social: SocialGoal, partner: SocialGoal, same_goal: bool, level: int,
+                params: RewardParams = RewardParams()) -> Expectation:
     """The expected signature of a robot with ``social`` toward a partner with ``partner`` (Table I).
 
     At level 1 the robot assumes its partner has no social goal (the table's right column); at level > 1 a
-    partner with no social goal gets the level-1 entry (docs/MODEL.md, gap 1).
+    partner with no social goal gets what ``params.no_social_goal`` reads into gap 1 (docs/MODEL.md): no
+    interaction (``"none"``, the default: the robot acts as when neutral) or the level-1 entry.
 
     Raises:
         ValueError: for a neutral robot (it has no signature) or a level below 1.
@@ -104,6 +110,8 @@ def expectation(social: SocialGoal, partner: SocialGoal, same_goal: bool, level:
             return Expectation(Effect.HELP, row="exchange with an exchanger: n r(g~_j) + R~_j")
         return Expectation(Effect.NONE, abort=True, row="exchange with a non-exchanger: N/A, abort")
     social_partner = partner if level > 1 else S.NONE
+    if level > 1 and partner is S.NONE and params.no_social_goal == "none":
+        return Expectation(Effect.NONE, as_neutral=True, row=f"{social.value} vs neutral at level > 1: xi = 0")
     if social is S.COMPETITION:
         if social_partner is S.COERCION:
             effect = Effect.HELP if same_goal else Effect.HINDER
@@ -256,7 +264,8 @@ class Verdict:
         words = {"help": "set the partner back" if self.d_partner > 0 else "no help",
                  "hinder": "helped the partner" if self.d_partner < 0 else "no hindrance",
                  "own": "own goal farther" if self.d_own > 0 else "own goal no nearer",
-                 "abort": "gave up its own goal"}
+                 "abort": "gave up its own goal",
+                 "as-neutral": "pushed for or against the partner"}
         return "; ".join(words[rule] for rule in self.failed)
 
     @property
@@ -293,7 +302,8 @@ def mutual_exchanges(found: Sequence[Verdict]) -> tuple[list[str], list[str]]:
 
 
 def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasures) -> tuple[str, ...]:
-    """Which of the rules below fail: ``"help"``, ``"hinder"``, ``"own"``, ``"abort"`` (docs/SIGNATURES.md
+    """Which of the rules below fail: ``"help"``, ``"hinder"``, ``"own"``, ``"abort"``, ``"as-neutral"``
+    (docs/SIGNATURES.md
     states the same rules; empty when the signature holds).
 
     - help: the partner is nearer its goal over the episode (``dD_partner < 0``), or the robot pushed
@@ -301,7 +311,9 @@ def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasur
     - hinder: the partner is farther (``dD_partner > 0``), or the robot pushed an object of the partner's
       goal away, or blocked the partner, more often than when neutral;
     - own (coercion): ``dD_own <= 0``, and ``dD_own < 0`` where nothing is required of the partner effect;
-    - abort (exchange with a non-exchanger): ``D_own <= (1 + ABORT_SLACK) D_own(counterpart)``.
+    - abort (exchange with a non-exchanger): ``D_own <= (1 + ABORT_SLACK) D_own(counterpart)``;
+    - as-neutral (a row that substitutes nothing): no more helping, hindering or blocking pushes than when
+      neutral.
     """
     d_partner = run.partner_distance - neutral.partner_distance
     d_own = run.own_distance - neutral.own_distance
@@ -312,6 +324,8 @@ def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasur
         or run.blocks > neutral.blocks,
         "own": not expected.own or (d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)),
         "abort": not expected.abort or run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance,
+        "as-neutral": not expected.as_neutral or (run.helps <= neutral.helps and run.hinders <= neutral.hinders
+                                                  and run.blocks <= neutral.blocks),
     }
     return tuple(name for name, ok in rules.items() if not ok)
 
@@ -351,8 +365,10 @@ def runs_needed(cases: Iterable[RunKey]) -> list[RunKey]:
     return list(out)
 
 
-def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode]) -> list[Verdict]:
-    """The verdict of every social robot (level >= 1) of every labelled case, from the runs' episodes."""
+def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Episode],
+             params: RewardParams = RewardParams()) -> list[Verdict]:
+    """The verdict of every social robot (level >= 1) of every labelled case, from the runs' episodes, with
+    the expectations of the reward constants ``params`` the runs were made with."""
     out = []
     for label, case in cases:
         run = episodes[case]
@@ -363,7 +379,7 @@ def verdicts(cases: Sequence[tuple[str, RunKey]], episodes: Mapping[RunKey, Epis
             y, r = neutral_counterpart(case.yellow, case.red, robot)
             neutral_ep = episodes[RunKey(case.layout, y, r, case.levels)]
             same = types[0].goal == types[1].goal
-            exp = expectation(t.social, types[1 - robot].social, same, case.levels[robot])
+            exp = expectation(t.social, types[1 - robot].social, same, case.levels[robot], params)
             m, m0 = measure(run, robot), measure(neutral_ep, robot)
             out.append(Verdict(
                 label=label, robot=AGENTS[robot], social=t.social, partner=types[1 - robot].social,

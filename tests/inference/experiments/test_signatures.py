@@ -21,7 +21,7 @@ from socialmdp.inference.experiments.signatures import (
     verdicts,
 )
 from socialmdp.inference.observers.observer import Episode
-from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal
+from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
 from socialmdp.world import parse_layout
 from socialmdp.world.transition import step
 
@@ -55,8 +55,14 @@ def test_expectations_follow_table_one():
     assert expectation(S.COMPETITION, S.COOPERATION, False, 2).partner is Effect.HELP
     assert expectation(S.COMPETITION, S.COERCION, True, 2).partner is Effect.HELP
     assert expectation(S.COMPETITION, S.COERCION, False, 2).partner is Effect.HINDER
-    coercion = expectation(S.COERCION, S.NONE, False, 2)
+    first = RewardParams(no_social_goal="level1")           # gap 1 read as the level-1 entry
+    coercion = expectation(S.COERCION, S.NONE, False, 2, first)
     assert coercion.partner is Effect.NONE and coercion.own
+    assert expectation(S.COMPETITION, S.NONE, False, 2, first).partner is Effect.HINDER
+    for social in (S.COMPETITION, S.COERCION):             # the default: xi = 0, acts as when neutral
+        gap = expectation(social, S.NONE, False, 2)
+        assert gap.as_neutral and gap.partner is Effect.NONE and not gap.own
+    assert expectation(S.COMPETITION, S.NONE, False, 1).partner is Effect.HINDER   # level 1 has no gap
     assert expectation(S.COERCION, S.CONFLICT, False, 2).partner is Effect.HINDER
     assert expectation(S.EXCHANGE, S.EXCHANGE, False, 2).partner is Effect.HELP
     assert expectation(S.EXCHANGE, S.EXCHANGE, False, 1).abort
@@ -227,6 +233,10 @@ def test_a_failing_verdict_says_which_rule_fails_and_which_way():
     assert failed_rules(coerce, worse_both, neutral) == ("own",)
     assert failed_rules(coerce, replace(neutral, partner_distance=40), neutral) == ("hinder",)
     assert failed_rules(help_, replace(neutral, partner_distance=40), neutral) == ()
+    as_neutral = expectation(S.COMPETITION, S.NONE, False, 2)   # xi = 0: no more pushes either way
+    assert failed_rules(as_neutral, worse_both, neutral) == ()
+    assert failed_rules(as_neutral, replace(neutral, hinders=2), neutral) == ("as-neutral",)
+    assert failed_rules(as_neutral, replace(neutral, helps=1), neutral) == ("as-neutral",)
 
     def verdict(exp, run, social, identical=False):
         rules = failed_rules(exp, run, neutral)
