@@ -58,7 +58,7 @@ def test_goals_named_by_landmark_name_its_objects():
     assert default_goals(arrangement("S1")) == (site, tree)
 
 
-def test_a_two_object_goal_is_the_sum_of_its_objects_rewards():
+def test_a_two_object_goal_is_one_r_of_its_objects_ways_or_under_parts_the_sum_of_their_rs():
     layout = parse_layout("""
 .......
 .C.A...
@@ -69,12 +69,14 @@ def test_a_two_object_goal_is_the_sum_of_its_objects_rewards():
 """)
     cells = np.array([layout.initial_cells()])
     site = PhysicalGoal.of_landmark("construction_site")
-    params = RewardParams(distance="object")
+    # the axe is one cell from (1, 2) beside the site, the log one from (2, 1)
+    joint = physical_reward(layout, site, 0, cells, RewardParams())
+    assert joint[0] == pytest.approx(1.25 * (1 - (1 + 1) / 5))                 # one d, 2 pushes left
+    params = RewardParams(goal_distance="parts")
     total = physical_reward(layout, site, 0, cells, params)
     parts = sum(physical_reward(layout, p, 0, cells, params) for p in site.parts)
     assert total[0] == pytest.approx(parts[0])
-    # the axe is one cell from (1, 2) beside the site, the log one from (2, 1): 2 x 1.25 (1 - 1/5)
-    assert total[0] == pytest.approx(2.0)
+    assert total[0] == pytest.approx(2 * 1.25 * (1 - 1 / 5))
 
 
 def test_the_object_centric_distance_ignores_the_robot_and_the_agent_centric_counts_its_walk():
