@@ -22,17 +22,18 @@ from typing import Any
 
 import numpy as np
 
-from socialmdp.env.episode import run_episode
+from socialmdp.env.episode import as_policy, run_episode
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.planning.regret import decision_row, regret_of
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, object_goals
-from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
+from socialmdp.planning.regret import decision_row, regret_of, state_label
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, object_goals
+from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world.arrangements import template_arrangements
 from socialmdp.world.freezes import DEFAULT_K
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
@@ -167,27 +168,66 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
             "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
 
 
+class CpuTimed:
+    """A `SocialPolicy` whose decisions' CPU seconds are kept (``cpu``): the step's shared planner (graph,
+    values beyond the search; built by the first robot to ask, counted for each robot) and its choice."""
+
+    def __init__(self, agent) -> None:
+        self.policy = as_policy(agent)
+        self.cpu: list[float] = []
+
+    @property
+    def name(self) -> str:
+        return self.policy.name
+
+    @property
+    def belief(self):
+        return self.policy.belief
+
+    def act(self, situation) -> int:
+        c0 = time.process_time()
+        situation.planner(self.policy.agent.config)
+        c1 = time.process_time()
+        built = situation.__dict__.setdefault("graph_cpu", c1 - c0)
+        action = self.policy.act(situation)
+        self.cpu.append(built + time.process_time() - c1)
+        return action
+
+    def observe(self, other_action: int) -> None:
+        self.policy.observe(other_action)
+
+
 def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
-                   ) -> tuple[Any, float, float]:
-    """One discrete episode with a trajectory record: ``(trajectory, wall seconds, CPU seconds)``."""
+                   ) -> tuple[Any, float, float, tuple[list[float], list[float]]]:
+    """One discrete episode with a trajectory record: ``(trajectory, wall seconds, CPU seconds, each
+    robot's CPU seconds per decision)``."""
     t0, c0 = time.perf_counter(), time.process_time()
     recorder = TrajectoryRecorder(freeze_k=k)
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    robots = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    agents = [CpuTimed(a) for a in robots]
     run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
-    return recorder.trajectory, time.perf_counter() - t0, time.process_time() - c0
+    return recorder.trajectory, time.perf_counter() - t0, time.process_time() - c0, (agents[0].cpu,
+                                                                                     agents[1].cpu)
 
 
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
-    traj, seconds, process = _timed_episode(scenario, config, k)
+    traj, seconds, process, cpu = _timed_episode(scenario, config, k)
     freezes = [f for f in traj.freezes if not f.blocking]
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
+    level2 = [r for r in (0, 1) if scenario.levels[r] == 2]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
             "frozen_steps": sum(f.length for f in freezes),
             "cycles": sum(f.kind == "cycle" for f in freezes),
             "blocking": sum(f.blocking for f in traj.freezes), "seconds": seconds, "process_s": process,
             "steps": len(traj.steps),
-            "max_decision_s": max(decisions)}
+            "max_decision_s": max(decisions),
+            "level2_s": [s.seconds[r] + s.graph_seconds for s in traj.steps for r in level2],
+            "level2_cpu_s": [x for r in level2 for x in cpu[r]],
+            "first_level2_cpu_s": [cpu[r][0] for r in level2],
+            "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "freeze_runs": [{**f.to_dict(), "state": state_label(scenario.layout, traj.steps[f.start].cells)}
+                            for f in freezes]}
 
 
 def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
@@ -208,7 +248,7 @@ def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], w
 def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
     """One episode's trajectory JSON (`Trajectory.to_dict` without timings), with its CPU and wall seconds."""
     scenario, config = job
-    traj, seconds, process = _timed_episode(scenario, config)
+    traj, seconds, process, _ = _timed_episode(scenario, config)
     return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": process,
             "seconds": seconds, "trajectory": traj.to_dict(timings=False)}
 
@@ -314,6 +354,13 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
     random_set = f"{n_layouts} random layouts x 6 social goals"
     if n_layouts:
         sets[random_set] = random_scenarios(n_layouts, steps=steps)
+    return set_rows(configs, sets, workers, log, split=(random_set,))
+
+
+def set_rows(configs: dict[str, PlannerConfig], sets: dict[str, list[Scenario]], workers: int = 2,
+             log=None, split: tuple[str, ...] = ()) -> list[dict[str, Any]]:
+    """`_freeze_row` of each set of episodes under each planner (the sets named in ``split`` also by
+    `pairing`), each set run on ``workers`` processes with every planner interleaved."""
     rows = []
     for set_name, scenarios in sets.items():
         t0, load = time.perf_counter(), os.getloadavg()[0]
@@ -322,7 +369,7 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
         run = {"wall_s_all_planners": wall, "workers": workers, "load_at_start": round(load, 1),
                "load_at_end": round(os.getloadavg()[0], 1)}
         classes = [("", scenarios)]
-        if set_name == random_set:
+        if set_name in split:
             classes += [(f": {kind}", [s for s in scenarios if pairing(s) == kind]) for kind in PAIRINGS]
         for label, per in per_planner.items():
             by_name = {p["name"]: p for p in per}
@@ -331,6 +378,50 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
                 if part:
                     rows.append(_freeze_row(f"{set_name}{suffix}", label, part, run))
     return rows
+
+
+TEMPLATE_GOALS = ("tree", "construction_site")
+"""The landmarks whose goals the template set draws (`template_scenarios`)."""
+
+
+def template_scenarios(n_arrangements: int = 50, seed: int = 0) -> list[Scenario]:
+    """Template arrangements (`world.arrangements`) x yellow's six social goals against a neutral red, both
+    at level 2, each run until the work is over (at most `PAPER_STEP_CAP` steps).
+
+    On arrangement ``i`` the goals come from its own generator (docs/research/
+    2026-12-23-issue28-paper-world-measures.md): yellow's landmark goal with probability 1/2 each, red's
+    the same with probability 1/2, else the other (as the 72 split 36 same, 36 different).
+    """
+    out = []
+    for i, layout in enumerate(template_arrangements(n_arrangements, seed)):
+        rng = np.random.default_rng([seed, i, 1])
+        y = int(rng.integers(len(TEMPLATE_GOALS)))
+        r = y if rng.random() < 0.5 else 1 - y
+        g_y, g_r = (PhysicalGoal.of_landmark(TEMPLATE_GOALS[k]) for k in (y, r))
+        for x in SOCIAL_GOALS:
+            out.append(Scenario(0, f"{layout.name}/{x.value}", layout, AgentType(g_y, x), AgentType(g_r),
+                                (2, 2), PAPER_STEP_CAP, until_done=True))
+    return out
+
+
+def paper_sets(n_arrangements: int = 50, yellow_levels: tuple[int, ...] = (1, 2),
+               numbers: tuple[int, ...] | None = None) -> dict[str, list[Scenario]]:
+    """The paper's world's sets of episodes: the 72 (or ``numbers``) at each of yellow's levels, red at
+    level 2, and `template_scenarios` (none when ``n_arrangements`` is 0)."""
+    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+    sets = {f"{len(chosen)} scenarios, yellow level {lv}": [s.with_levels(yellow=lv) for s in chosen]
+            for lv in yellow_levels}
+    if n_arrangements:
+        sets[f"{n_arrangements} template arrangements x 6 social goals"] = template_scenarios(n_arrangements)
+    return sets
+
+
+def paper_freeze_rows(configs: dict[str, PlannerConfig], n_arrangements: int = 50, workers: int = 2,
+                      yellow_levels: tuple[int, ...] = (1, 2), numbers: tuple[int, ...] | None = None,
+                      log=None) -> list[dict[str, Any]]:
+    """`set_rows` of `paper_sets`: freezes, cycles, blocking and level-2 decision times on the paper's
+    world."""
+    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers), workers, log)
 
 
 PAIRINGS = ("the same goal", "different objects and landmarks", "different objects, one landmark",
@@ -351,19 +442,34 @@ def pairing(scenario: Scenario) -> str:
 
 
 def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str, Any]) -> dict[str, Any]:
-    """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner."""
+    """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner;
+    with the episodes' level-2 decisions (`_episode`), their seconds and the workers' peak RSS, and
+    ``worst``: every freeze, the longest first."""
     frozen = [p["name"] for p in per if p["freezes"]]
-    return {"episodes": name, "planner": label, "n": len(per),
-            "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
-            "cycle_episodes": sum(1 for p in per if p.get("cycles")),
-            "blocking_episodes": sum(1 for p in per if p.get("blocking")),
-            "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
-            "process_ms_per_step":
-                1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
-            "workers": run["workers"], "load_at_start": run["load_at_start"],
-            "load_at_end": run["load_at_end"],
-            "max_decision_s": max(p["max_decision_s"] for p in per),
-            "examples": ", ".join(frozen[:4]) or "-"}
+    row = {"episodes": name, "planner": label, "n": len(per),
+           "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+           "cycle_episodes": sum(1 for p in per if p.get("cycles")),
+           "blocking_episodes": sum(1 for p in per if p.get("blocking")),
+           "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
+           "process_ms_per_step":
+               1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
+           "workers": run["workers"], "load_at_start": run["load_at_start"],
+           "load_at_end": run["load_at_end"],
+           "max_decision_s": max(p["max_decision_s"] for p in per),
+           "examples": ", ".join(frozen[:4]) or "-"}
+    level2 = [x for p in per for x in p.get("level2_s", [])]
+    if level2:
+        cpu = [x for p in per for x in p["level2_cpu_s"]]
+        row |= {"level2_decisions": len(level2), "level2_median_s": statistics.median(level2),
+                "level2_max_s": max(level2), "level2_median_cpu_s": statistics.median(cpu),
+                "level2_p90_cpu_s": float(np.quantile(cpu, 0.9)), "level2_max_cpu_s": max(cpu),
+                "level2_first_max_cpu_s": max(x for p in per for x in p["first_level2_cpu_s"]),
+                "peak_rss_mib": max(p["rss_mib"] for p in per)}
+    runs = [{"episode": p["name"], "levels": "/".join(map(str, p["levels"])), **f}
+            for p in per for f in p.get("freeze_runs", [])]
+    if runs or "freeze_runs" in per[0]:
+        row["worst"] = sorted(runs, key=lambda f: -f["length"])
+    return row
 
 
 BASELINE = {"leaf_obstacles": False, "noop_margin": 0.0, "inert_hazard": 0.0}
@@ -403,9 +509,13 @@ def candidate(name: str) -> PlannerConfig:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "trajectories"),
+    parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "paper",
+                                           "trajectories"),
                         default="decisions")
-    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
+    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes, template "
+                        "arrangements in --part paper")
+    parser.add_argument("--yellow-levels", default="1,2", help="--part paper: yellow's levels on the 72 "
+                        "(empty: none)")
     parser.add_argument("--steps", type=int, default=5, help="agreement and regret episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
     parser.add_argument("--pairings", default="same,opposed")
@@ -457,6 +567,10 @@ def main(argv: list[str] | None = None) -> int:
                  "code": code,
                  **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
                  "load_at_end": round(os.getloadavg()[0], 1), "wall_s": time.perf_counter() - t0}]
+    elif args.part == "paper":
+        yellow_levels = tuple(int(x) for x in args.yellow_levels.split(",") if x)
+        rows = paper_freeze_rows(configs, args.layouts, args.workers, yellow_levels, numbers,
+                                 log=lambda line: print(line, flush=True))
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
