@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from socialmdp.planning.agent import SocialAgent
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.planning.shared import planner_at
 from socialmdp.trajectory import StepRecord
 from socialmdp.world.layout import AGENTS, Layout
 
@@ -78,7 +79,7 @@ class Situation:
             planner = self._recent.get(key) if self._recent is not None and config.solver == "fast" else None
             if planner is None:
                 t0 = time.perf_counter()
-                planner = NestedPlanner(self.layout, self.cells, config)
+                planner = planner_at(self.layout, self.cells, config)   # shared across runs if asked
                 self.graph_seconds += time.perf_counter() - t0
             self.graph_states += planner.graph.n_states
             self._planners[config] = planner

@@ -170,6 +170,9 @@ class NestedPlanner:
         root: Cells ``(yellow, red, *objects)`` of the current state.
         config: Planner settings.
         graph: A prebuilt graph to reuse (its root must be ``root``).
+        share_mixtures: Keep each mixture solve by its inputs (`mixture_q`), for a planner that several
+            runs share (`socialmdp.planning.shared`); the results are then read-only. Only the fast solver's
+            (the exact solver's depend on the order of its solves).
 
     Attributes:
         mixture: The mixture strategy of `mixture_q` (`MIXTURES`, by ``config.mixture``).
@@ -179,7 +182,10 @@ class NestedPlanner:
     n_actions = N_ACTIONS
 
     def __init__(self, layout: Layout, root: tuple[int, ...], config: PlannerConfig = PlannerConfig(),
-                 graph: StateGraph | None = None):
+                 graph: StateGraph | None = None, share_mixtures: bool = False):
+        if share_mixtures and config.solver != "fast":
+            raise ValueError("only the fast solver's mixture solves can be shared (the exact solver's "
+                             "depend on the order of its solves)")
         self.layout = layout
         self.config = config
         if graph is None:
@@ -200,6 +206,8 @@ class NestedPlanner:
         self._q_cache: dict[tuple, np.ndarray] = {}
         self._pi_cache: dict[tuple, np.ndarray] = {}
         self._warm: dict[tuple, np.ndarray] = {}
+        self._share_mixtures = share_mixtures
+        self._mixture_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self.n_solves = 0
 
     def successors(self, agent: int) -> np.ndarray:
@@ -317,13 +325,24 @@ class NestedPlanner:
         Returns:
             ``(Q [M, A], psi [H, A])``: the mixture Q and each hypothesis' predicted policy of the other at
             ``state``, for the next belief update; NaN rows for hypotheses pruned (belief below
-            ``config.prune_below``).
+            ``config.prune_below``). Read-only when the planner shares its mixtures (``share_mixtures``).
         """
+        key = None
+        if self._share_mixtures and partner_policies is None:
+            key = (level, agent, own, tuple(hypotheses), np.asarray(belief, dtype=float).tobytes(), state,
+                   float(inert))
+            if key in self._mixture_cache:
+                return self._mixture_cache[key]
         mix = self.mixture_problem(level, agent, own, hypotheses, belief, state, inert, partner_policies)
         root_pi = np.full((len(hypotheses), N_ACTIONS), np.nan)
         for hyp in mix.live:
             root_pi[hyp.index] = hyp.policy[state]
-        return self.mixture.q(self, mix), root_pi
+        Q = self.mixture.q(self, mix)
+        if key is not None:
+            Q.setflags(write=False)
+            root_pi.setflags(write=False)
+            self._mixture_cache[key] = (Q, root_pi)
+        return Q, root_pi
 
     def mixture_problem(self, level: int, agent: int, own: AgentType, hypotheses: list[AgentType],
                         belief: np.ndarray, state: int = 0, inert: float = 0.0,
