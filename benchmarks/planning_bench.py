@@ -32,7 +32,7 @@ from socialmdp.planning.regret import decision_row, regret_of, state_label
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, object_goals
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
-from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world import builtin_layout
 from socialmdp.world.arrangements import template_arrangements
 from socialmdp.world.freezes import DEFAULT_K
 from socialmdp.world.random_layouts import random_layout
@@ -51,7 +51,7 @@ def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
-        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
+        agents = make_agents(scenario.layout, scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
         seconds, cpu, states = [], [], []
         for _ in range(steps):

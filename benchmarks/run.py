@@ -121,11 +121,13 @@ def decisions_section() -> str:
                                                    _planners().items() for row in pb.decision_rows(config)])
     return "\n".join([
         "## Planning: seconds per decision\n",
-        "Yellow's decisions (graph building included) along scenario 35 on the 10x10 world, 8 per level, "
-        "red at level 1; horizon 6, state budget 20,000, hypotheses below 1e-4 pruned. The first decision "
+        "Yellow's decisions (graph building included) along scenario 35 (the paper's world since "
+        "2026-12-23; the 10x10 world before), 8 per level, red at level 1; horizon 6, state budget "
+        "20,000, hypotheses below 1e-4 pruned. The first decision "
         "includes the lone-pursuit solves. *_s: wall clock; *_cpu_s: the process's CPU time (on a shared "
         f"machine the steadier figure). Peak RSS is the benchmark process's so far. {PLANNERS}. Target: "
-        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB."
+        "level 2 median <= 0.3 s, maximum <= 2 s, peak memory <= 4 GiB; measured over every decision of the "
+        "144 runs in the section on the paper's world below."
         f"{rows_note('DECISION_ROWS', 'planning_bench --part decisions --json F')}\n",
         table(rows)])
 
@@ -164,28 +166,38 @@ def regret_section() -> str:
 def scenarios_section() -> str:
     from benchmarks import planning_bench as pb
 
+    rows = measured_rows("FREEZE_ROWS", lambda: pb.paper_freeze_rows({"default": pb.candidate("default")}))
+    summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
+    worst = [{"set": r["episodes"], **f} for r in rows for f in r.get("worst", [])[:WORST_FREEZES]]
     return "\n".join([
-        "## Planning: freezes, and the 72 scenarios end to end\n",
-        "30 steps per episode, discrete, two worker processes. A freeze (`world/freezes.py`): a robot "
-        "whose object is not yet on its landmark, and which a lone robot could still bring there pushing "
-        "the other objects from where they lie, no-ops 5 steps in a row while nothing moves, or paces back "
-        "and forth 5 steps (the state returning every two steps, no object moving), or goes round a loop "
-        "of 3 to 8 joint states twice with its goal undone (cycle_episodes: the frozen episodes with such a "
-        "cycle). When the other robot holds conflict, competition or coercion the same run is *blocking* "
-        "(the hinderer's standoff is the interaction), counted apart in blocking_episodes and not in "
-        "frozen_episodes or frozen_steps. "
-        "Sets: the 72 scenarios with yellow/red at levels 2/1 and 2/2, and random layouts "
-        "(`world/random_layouts.py`, seed 0) x yellow's six social goals at level 2 against a neutral red "
-        f"at level 1. {PLANNERS}. Targets: zero frozen episodes; 72 x 30 steps within 5 minutes. "
-        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included). "
-        "The random set is also split by how the two goals relate (`planning_bench.PAIRINGS`): the 72 hold "
-        "only the first two, the same goal and different objects to different landmarks; in the other two "
-        "the goals contend for one landmark cell or one object. Counted with the corrected detector and "
-        "layout generator of issue 10's fourth round (docs/MODEL.md, \"Freezes and random layouts\"); "
-        "the first detector's counts (97 of 300 random episodes for the default) are in this file's history."
-        f"{rows_note('FREEZE_ROWS', 'planning_bench --part freezes --json F')}\n",
-        table(measured_rows("FREEZE_ROWS", lambda: pb.freeze_rows(_planners(), n_layouts=50))),
+        "## Planning on the paper's world: freezes, cycles, blocking and seconds per decision\n",
+        "The paper's world (docs/PAPER_WORLD.md), the default planner, each episode run until the work is "
+        "over (at most 75 steps), discrete, on worker processes (`workers`). Sets (the plan, written before "
+        "the runs: docs/research/2026-12-23-issue28-paper-world-measures.md): the 72 scenarios with yellow "
+        "at level 1 and at level 2, red at level 2 (the 144 videos' runs), and template arrangements "
+        "(`world/arrangements.py`, seed 0) x yellow's six social goals against a neutral red, both at "
+        "level 2, the two goals drawn per arrangement (the same with probability 1/2). A freeze "
+        "(`world/freezes.py`, k = 5): a robot with an unfinished goal it could still reach alone that waits "
+        "5 steps or more while nothing moves, paces back and forth, or goes round a loop of 3 to 8 joint "
+        "states twice (cycle_episodes: the episodes with such a loop); when the other robot holds conflict, "
+        "competition or coercion the run is *blocking*, counted apart (blocking_episodes), not among the "
+        "freezes. Targets (issue 28): zero frozen episodes and zero cycle episodes on every set. "
+        "Decisions: every decision of a level-2 robot, the first of each episode included; level2_*_s is "
+        "wall clock (its choice plus the step's graph, as `socialmdp` records them; on a shared machine "
+        "the load inflates it), level2_*_cpu_s the process's CPU time of the step's planner (graph and "
+        "values beyond the search, counted for each robot as if it had built them alone) and of its "
+        "choice; peak_rss_mib the largest worker's. Targets: median <= 0.3 s, maximum <= 2 s, <= 4 GiB. "
+        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included)."
+        f"{rows_note('FREEZE_ROWS', 'planning_bench --part paper --json F')}\n",
+        table(summary),
+        f"Every freeze of each set, the longest first (at most {WORST_FREEZES} a set; `state` each "
+        "entity's row,col at the freeze's first step):\n",
+        table(worst, lone_as_fields=False) if worst else "(no freeze)\n",
         *identity_part()])
+
+
+WORST_FREEZES = 12
+"""Freezes listed per set in the scenarios section."""
 
 
 def identity_part() -> list[str]:

@@ -36,6 +36,7 @@ from socialmdp.inference.signatures import (
     verdicts,
 )
 from socialmdp.planning.nested import PlannerConfig
+from socialmdp.planning.shared import sharing
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, SocialGoal, default_goals
 from socialmdp.scenarios import DEFAULT_LEVELS, MAX_STEPS, Scenario, paper_scenarios
 from socialmdp.settings import add_planner_flags, level_pair, planner_from_args
@@ -75,25 +76,41 @@ def run_all(keys: Sequence[RunKey], config: PlannerConfig, seed: int, steps: int
     """The episode of every run, from the cache under ``out/runs`` or run now (``workers`` processes).
 
     A run ends when both robots' goals are met (``until_done``, as the paper's episodes do), at most
-    ``steps`` steps; ``until_done=False`` runs every step."""
+    ``steps`` steps; ``until_done=False`` runs every step. Runs of one layout and pair of goals (a
+    scenario's runs at each level and their neutral counterparts) run one after the other in one process,
+    sharing their planners (`socialmdp.planning.shared`: the same trajectories, fewer solves)."""
     folder = out / "runs"
     folder.mkdir(parents=True, exist_ok=True)
     paths = {k: folder / f"{run_digest(k, config, seed, steps, until_done)}.json" for k in keys}
     todo = [k for k in keys if not paths[k].is_file()]
     progress(f"{len(keys)} runs, {len(keys) - len(todo)} cached, {len(todo)} to run on {workers} worker(s)")
     t0 = time.perf_counter()
+    groups: dict[tuple, list[RunKey]] = {}
+    for k in todo:
+        groups.setdefault((k.layout, k.yellow.goal, k.red.goal), []).append(k)
+    if workers > 1 and len(groups) < workers:                    # too few groups to keep the workers busy
+        groups = {(i,): [k] for i, k in enumerate(todo)}
+    jobs = [[(k, paths[k]) for k in group] for group in groups.values()]
+    done = 0
     if workers <= 1:
-        for i, k in enumerate(todo, 1):
-            _run_one(k, config, seed, steps, paths[k], until_done)
-            progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
-    elif todo:
+        for job in jobs:
+            done += len(_run_group(job, config, seed, steps, until_done))
+            progress(f"{done}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
+    elif jobs:
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-            futures = [pool.submit(_run_one, k, config, seed, steps, paths[k], until_done) for k in todo]
-            for i, f in enumerate(as_completed(futures), 1):
-                f.result()
-                if i % 10 == 0 or i == len(todo):
-                    progress(f"{i}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
+            futures = [pool.submit(_run_group, job, config, seed, steps, until_done) for job in jobs]
+            for f in as_completed(futures):
+                before, done = done, done + len(f.result())
+                if before // 10 != done // 10 or done == len(todo):
+                    progress(f"{done}/{len(todo)} runs ({time.perf_counter() - t0:.0f} s)")
     return {k: Episode.from_json(json.loads(paths[k].read_text())) for k in keys}
+
+
+def _run_group(runs: Sequence[tuple[RunKey, Path]], config: PlannerConfig, seed: int, steps: int,
+               until_done: bool = True) -> list[Path]:
+    """`_run_one` of each run in turn, every one taking its planners from one store (`sharing`)."""
+    with sharing():
+        return [_run_one(k, config, seed, steps, path, until_done) for k, path in runs]
 
 
 def judge_cases(cases: Sequence[tuple[str, RunKey]], config: PlannerConfig, seed: int, steps: int, out: Path,
