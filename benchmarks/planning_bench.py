@@ -7,6 +7,7 @@ side by side in one run (``--compare``). ``python -m benchmarks.planning_bench -
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import resource
@@ -29,6 +30,7 @@ from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.planning.regret import decision_row, regret_of, state_label
+from socialmdp.planning.shared import sharing
 from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, object_goals
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
@@ -231,18 +233,34 @@ def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
 
 
 def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
-                 k: int = DEFAULT_K, log=None) -> dict[str, list[dict[str, Any]]]:
+                 k: int = DEFAULT_K, log=None, shared: bool = False) -> dict[str, list[dict[str, Any]]]:
     """Each scenario under each planner (interleaved, so partial runs stay paired) on ``workers``
-    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode."""
+    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode.
+
+    With ``shared`` the episodes of one layout run one after the other in one process, sharing their
+    planners (`socialmdp.planning.shared`: the same trajectories, fewer solves; their seconds are then
+    not a decision's alone, and `_freeze_row` leaves them out)."""
     jobs = [(s, config, k) for s in scenarios for config in configs.values()]
     labels = [label for _ in scenarios for label in configs]
+    groups: dict[Any, list[int]] = {}
+    for i, (s, config, _) in enumerate(jobs):
+        groups.setdefault((s.layout, config) if shared else i, []).append(i)
     out: dict[str, list[dict[str, Any]]] = {label: [] for label in configs}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        for label, result in zip(labels, pool.map(_episode, jobs)):
-            out[label].append(result)
-            if log is not None:
-                log(f"{label} {result}")
+        for members, results in zip(groups.values(), pool.map(_episodes, [[jobs[i] for i in m]
+                                                                           for m in groups.values()],
+                                                               [shared] * len(groups))):
+            for i, result in zip(members, results):
+                out[labels[i]].append({**result, "shared": shared})
+                if log is not None:
+                    log(f"{labels[i]} {result}")
     return out
+
+
+def _episodes(jobs: list[tuple[Scenario, PlannerConfig, int]], shared: bool) -> list[dict[str, Any]]:
+    """`_episode` of each job in turn, in one `sharing` block when ``shared``."""
+    with sharing() if shared else contextlib.nullcontext():
+        return [_episode(job) for job in jobs]
 
 
 def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
@@ -358,13 +376,14 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
 
 
 def set_rows(configs: dict[str, PlannerConfig], sets: dict[str, list[Scenario]], workers: int = 2,
-             log=None, split: tuple[str, ...] = ()) -> list[dict[str, Any]]:
+             log=None, split: tuple[str, ...] = (), shared: bool = False) -> list[dict[str, Any]]:
     """`_freeze_row` of each set of episodes under each planner (the sets named in ``split`` also by
-    `pairing`), each set run on ``workers`` processes with every planner interleaved."""
+    `pairing`), each set run on ``workers`` processes with every planner interleaved (`run_episodes`,
+    ``shared`` as there)."""
     rows = []
     for set_name, scenarios in sets.items():
         t0, load = time.perf_counter(), os.getloadavg()[0]
-        per_planner = run_episodes(scenarios, configs, workers, log=log)
+        per_planner = run_episodes(scenarios, configs, workers, log=log, shared=shared)
         wall = time.perf_counter() - t0
         run = {"wall_s_all_planners": wall, "workers": workers, "load_at_start": round(load, 1),
                "load_at_end": round(os.getloadavg()[0], 1)}
@@ -418,10 +437,10 @@ def paper_sets(n_arrangements: int = 50, yellow_levels: tuple[int, ...] = (1, 2)
 
 def paper_freeze_rows(configs: dict[str, PlannerConfig], n_arrangements: int = 50, workers: int = 2,
                       yellow_levels: tuple[int, ...] = (1, 2), numbers: tuple[int, ...] | None = None,
-                      log=None) -> list[dict[str, Any]]:
-    """`set_rows` of `paper_sets`: freezes, cycles, blocking and level-2 decision times on the paper's
-    world."""
-    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers), workers, log)
+                      log=None, shared: bool = False) -> list[dict[str, Any]]:
+    """`set_rows` of `paper_sets`: freezes, cycles, blocking and level-2 decision times (not with
+    ``shared``, `run_episodes`) on the paper's world."""
+    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers), workers, log, shared=shared)
 
 
 PAIRINGS = ("the same goal", "different objects and landmarks", "different objects, one landmark",
@@ -458,7 +477,7 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
            "max_decision_s": max(p["max_decision_s"] for p in per),
            "examples": ", ".join(frozen[:4]) or "-"}
     level2 = [x for p in per for x in p.get("level2_s", [])]
-    if level2:
+    if level2 and not any(p.get("shared") for p in per):
         cpu = [x for p in per for x in p["level2_cpu_s"]]
         row |= {"level2_decisions": len(level2), "level2_median_s": statistics.median(level2),
                 "level2_max_s": max(level2), "level2_median_cpu_s": statistics.median(cpu),
@@ -521,6 +540,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pairings", default="same,opposed")
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--shared", action="store_true", help="--part paper: the episodes of one layout "
+                        "share their planners in one process (same trajectories; no decision seconds)")
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
     parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + ", or readings "
                         "(docs/READINGS.md) (default: all options; "
@@ -570,7 +591,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.part == "paper":
         yellow_levels = tuple(int(x) for x in args.yellow_levels.split(",") if x)
         rows = paper_freeze_rows(configs, args.layouts, args.workers, yellow_levels, numbers,
-                                 log=lambda line: print(line, flush=True))
+                                 log=lambda line: print(line, flush=True), shared=args.shared)
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
