@@ -216,6 +216,27 @@ def identity_part() -> list[str]:
         table(measured_rows("IDENTITY_ROWS", list))]
 
 
+def shared_section() -> str:
+    from benchmarks import shared_planning as sp
+
+    rows = measured_rows("SHARED_ROWS", sp.timed_pairs)
+    return "\n".join([
+        "## Planning shared across runs\n",
+        "The runs one scenario's two videos and their signatures need (scenario 35 at yellow's levels 1 and "
+        "2, red at 2, and the neutral counterpart of each social robot: 6 runs, 12 steps at most each, "
+        "discrete) one after the other in one process, with one store of planners "
+        "(`socialmdp.planning.shared`: fast planners by layout, root state and settings, each keeping its "
+        "nested models and its mixture solves by their inputs) and without. Command: `python -m "
+        "benchmarks.shared_planning --scenarios 35 --steps 12 [--shared]`, each timed as a whole process "
+        "(start-up and loading included), the two in turn, 3 pairs after a warm-up pair; medians, and the "
+        "median of the paired CPU ratios. built / hits: planners built and found in the store; kept_mib: "
+        "what the store held at the end; identical: every run printed the same digest of its trajectories "
+        "(the JSON without timings), with the store and without (tests/planning/test_shared_planning.py "
+        "checks the reference trajectories to the last digit through it)."
+        f"{rows_note('SHARED_ROWS', 'python -m benchmarks.shared_planning, timed as whole processes')}\n",
+        table(rows)])
+
+
 PHYSICAL_TOTALS = ("bench", "episodes", "pushes", "pushes_delivered", "push_success_rate", "push_target",
                    "observed_steps", "matching_steps", "match_rate", "match_target", "time_limit_steps",
                    "failed_commands", "reissued_unchanged", "faults", "imperfect_episodes", "workers",
@@ -256,6 +277,7 @@ SECTIONS: dict[str, Callable[[], str]] = {
     "decisions": decisions_section,
     "regret": regret_section,
     "scenarios": scenarios_section,
+    "shared": shared_section,
     "render": module_section("Rendering: FrameRenderer against bare mujoco.Renderer",
                              "benchmarks.render_bench"),
     "physical": physical_section,

@@ -55,6 +55,45 @@ def run(numbers: Sequence[int], steps: int, shared: bool, config: PlannerConfig 
             "trajectories": hashlib.sha1(" ".join(digests).encode()).hexdigest()[:16]}
 
 
+def timed_pairs(numbers: Sequence[int] = (35,), steps: int = 12, pairs: int = 3) -> list[dict]:
+    """This module's command with ``--shared`` and without, in turn (a warm-up pair first, not counted),
+    each as a whole process: per mode the median CPU and wall seconds and peak RSS, and the median of the
+    paired CPU ratios shared / alone; ``identical`` when every run printed the same trajectory digest."""
+    import os
+    import statistics
+    import subprocess
+    import sys
+    import time
+
+    base = [sys.executable, "-m", "benchmarks.shared_planning", "--scenarios", ",".join(map(str, numbers)),
+            "--steps", str(steps)]
+    runs: dict[bool, list[tuple[float, float, float, dict]]] = {True: [], False: []}
+    for i in range(pairs + 1):
+        for shared in (True, False):
+            t0 = time.perf_counter()
+            child = subprocess.Popen(base + ["--shared"] * shared, stdout=subprocess.PIPE, text=True)
+            printed = child.stdout.read()
+            _, status, usage = os.wait4(child.pid, 0)             # this child's own accounting
+            wall = time.perf_counter() - t0
+            if status != 0:
+                raise RuntimeError(f"{' '.join(child.args)} exited with status {status}")
+            if i:
+                runs[shared].append((usage.ru_utime + usage.ru_stime, wall, usage.ru_maxrss / 1024,
+                                     json.loads(printed)))
+    ratios = [a[0] / b[0] for a, b in zip(runs[True], runs[False])]
+    digests = {r[3]["trajectories"] for mode in runs.values() for r in mode}
+    rows = [{"mode": "shared" if shared else "alone", "pairs": pairs,
+             "cpu_s": statistics.median(r[0] for r in runs[shared]),
+             "wall_s": statistics.median(r[1] for r in runs[shared]),
+             "peak_rss_mib": statistics.median(r[2] for r in runs[shared]),
+             **{k: v for k, v in runs[shared][0][3].items() if k not in ("trajectories", "shared")}}
+            for shared in (True, False)]
+    walls = [a[1] / b[1] for a, b in zip(runs[True], runs[False])]
+    rows[0] |= {"cpu_ratio_shared_to_alone": statistics.median(ratios),
+                "wall_ratio_shared_to_alone": statistics.median(walls), "identical": len(digests) == 1}
+    return rows
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.shared_planning", description=__doc__)
     parser.add_argument("--scenarios", default="35", help="paper scenarios, e.g. 2,35")

@@ -172,3 +172,14 @@ def test_regret_rows_of_two_steps_on_the_small_world():
     assert row["costly"] == round((1 - row["below_1_move"]) * 44)
     assert len(row["worst"]) <= 2 and all(w["regret_moves"] > 0 for w in row["worst"])
     json.dumps(row)                                            # rows go to --json files as they are
+
+
+def test_the_shared_planning_benchmark_runs_the_same_trajectories_with_fewer_planners():
+    from benchmarks.shared_planning import run, scenario_runs
+
+    runs = scenario_runs([35], steps=1)
+    # scenario 35 at yellow's levels 1 and 2, and the neutral counterpart of each social robot of each
+    assert len(runs) == 6 and {s.levels for s in runs} == {(1, 2), (2, 2)}
+    alone, shared = run([35], 1, shared=False), run([35], 1, shared=True)
+    assert alone["trajectories"] == shared["trajectories"]
+    assert (shared["built"], shared["hits"]) == (1, 5)           # one first state, one layout, one planner
