@@ -17,13 +17,13 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from socialmdp.env.episode import as_policy, run_episode
+from socialmdp.env.episode import SocialPolicy, run_episode
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
@@ -170,33 +170,21 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
             "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
 
 
-class CpuTimed:
+@dataclass
+class CpuTimed(SocialPolicy):
     """A `SocialPolicy` whose decisions' CPU seconds are kept (``cpu``): the step's shared planner (graph,
     values beyond the search; built by the first robot to ask, counted for each robot) and its choice."""
 
-    def __init__(self, agent) -> None:
-        self.policy = as_policy(agent)
-        self.cpu: list[float] = []
-
-    @property
-    def name(self) -> str:
-        return self.policy.name
-
-    @property
-    def belief(self):
-        return self.policy.belief
+    cpu: list[float] = field(default_factory=list)
 
     def act(self, situation) -> int:
         c0 = time.process_time()
-        situation.planner(self.policy.agent.config)
+        situation.planner(self.agent.config)
         c1 = time.process_time()
         built = situation.__dict__.setdefault("graph_cpu", c1 - c0)
-        action = self.policy.act(situation)
+        action = super().act(situation)
         self.cpu.append(built + time.process_time() - c1)
         return action
-
-    def observe(self, other_action: int) -> None:
-        self.policy.observe(other_action)
 
 
 def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
