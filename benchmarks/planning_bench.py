@@ -35,7 +35,7 @@ from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, object_goal
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout
-from socialmdp.world.arrangements import template_arrangements
+from socialmdp.world.arrangements import template_arrangement
 from socialmdp.world.freezes import DEFAULT_K
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
@@ -391,16 +391,18 @@ TEMPLATE_GOALS = ("tree", "construction_site")
 """The landmarks whose goals the template set draws (`template_scenarios`)."""
 
 
-def template_scenarios(n_arrangements: int = 50, seed: int = 0) -> list[Scenario]:
-    """Template arrangements (`world.arrangements`) x yellow's six social goals against a neutral red, both
-    at level 2, each run until the work is over (at most `PAPER_STEP_CAP` steps).
+def template_scenarios(n_arrangements: int = 50, seed: int = 0, first: int = 0) -> list[Scenario]:
+    """Template arrangements ``first .. first + n_arrangements - 1`` (`world.arrangements`) x yellow's six
+    social goals against a neutral red, both at level 2, each run until the work is over (at most
+    `PAPER_STEP_CAP` steps).
 
     On arrangement ``i`` the goals come from its own generator (docs/research/
     2026-12-23-issue28-paper-world-measures.md): yellow's landmark goal with probability 1/2 each, red's
     the same with probability 1/2, else the other (as the 72 split 36 same, 36 different).
     """
     out = []
-    for i, layout in enumerate(template_arrangements(n_arrangements, seed)):
+    for i in range(first, first + n_arrangements):
+        layout = template_arrangement(seed, i)
         rng = np.random.default_rng([seed, i, 1])
         y = int(rng.integers(len(TEMPLATE_GOALS)))
         r = y if rng.random() < 0.5 else 1 - y
@@ -412,23 +414,26 @@ def template_scenarios(n_arrangements: int = 50, seed: int = 0) -> list[Scenario
 
 
 def paper_sets(n_arrangements: int = 50, yellow_levels: tuple[int, ...] = (1, 2),
-               numbers: tuple[int, ...] | None = None) -> dict[str, list[Scenario]]:
+               numbers: tuple[int, ...] | None = None, first: int = 0) -> dict[str, list[Scenario]]:
     """The paper's world's sets of episodes: the 72 (or ``numbers``) at each of yellow's levels, red at
-    level 2, and `template_scenarios` (none when ``n_arrangements`` is 0)."""
+    level 2, and `template_scenarios` from arrangement ``first`` (none when ``n_arrangements`` is 0)."""
     chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
     sets = {f"{len(chosen)} scenarios, yellow level {lv}": [s.with_levels(yellow=lv) for s in chosen]
             for lv in yellow_levels}
     if n_arrangements:
-        sets[f"{n_arrangements} template arrangements x 6 social goals"] = template_scenarios(n_arrangements)
+        which = "" if first == 0 else f" ({first}-{first + n_arrangements - 1})"
+        sets[f"{n_arrangements} template arrangements{which} x 6 social goals"] = \
+            template_scenarios(n_arrangements, first=first)
     return sets
 
 
 def paper_freeze_rows(configs: dict[str, PlannerConfig], n_arrangements: int = 50, workers: int = 2,
                       yellow_levels: tuple[int, ...] = (1, 2), numbers: tuple[int, ...] | None = None,
-                      log=None, shared: bool = False) -> list[dict[str, Any]]:
+                      log=None, shared: bool = False, first: int = 0) -> list[dict[str, Any]]:
     """`set_rows` of `paper_sets`: freezes, cycles, blocking and level-2 decision times (not with
     ``shared``, `run_episodes`) on the paper's world."""
-    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers), workers, log, shared=shared)
+    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers, first), workers, log,
+                    shared=shared)
 
 
 PAIRINGS = ("the same goal", "different objects and landmarks", "different objects, one landmark",
@@ -521,6 +526,8 @@ def main(argv: list[str] | None = None) -> int:
                         default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes, template "
                         "arrangements in --part paper")
+    parser.add_argument("--first-layout", type=int, default=0, help="--part paper: the first template "
+                        "arrangement")
     parser.add_argument("--yellow-levels", default="1,2", help="--part paper: yellow's levels on the 72 "
                         "(empty: none)")
     parser.add_argument("--steps", type=int, default=5, help="agreement and regret episode length")
@@ -579,7 +586,8 @@ def main(argv: list[str] | None = None) -> int:
     elif args.part == "paper":
         yellow_levels = tuple(int(x) for x in args.yellow_levels.split(",") if x)
         rows = paper_freeze_rows(configs, args.layouts, args.workers, yellow_levels, numbers,
-                                 log=lambda line: print(line, flush=True), shared=args.shared)
+                                 log=lambda line: print(line, flush=True), shared=args.shared,
+                                 first=args.first_layout)
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))
