@@ -121,8 +121,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--videos", type=int, default=PAPER_VIDEOS,
                         help="videos to render (default 144, the whole set; 24: a subset)")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--json", help="also write the rows to this file (for STIMULUS_ROWS)")
     args = parser.parse_args(argv)
-    run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers)
+    rows = run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
     return 0
 
 
@@ -154,5 +158,8 @@ def markdown(row: dict[str, Any]) -> str:
 
 
 def section() -> str:
-    """``benchmarks.run``'s section: :func:`run` with the defaults, as Markdown."""
-    return markdown(run()[0])
+    """``benchmarks.run``'s section: :func:`run` with the defaults, as Markdown (or the row of a run made
+    on its own, ``--json F``, named in ``STIMULUS_ROWS``)."""
+    from benchmarks.run import measured_rows
+
+    return markdown(measured_rows("STIMULUS_ROWS", run)[0])
