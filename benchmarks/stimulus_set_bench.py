@@ -1,12 +1,12 @@
 """The paper's stimulus set rendered end to end: wall time of ``render --all --levels 1,2`` at the defaults.
 
-Defaults: fast preset, 640x480, stage camera, step-locked at 1 s per step, 30 steps, the default planner,
-through ``run_batch`` with two worker processes and the posters and contact sheet, exactly the jobs that
-``socialmdp render --all --levels 1,2`` makes. ``make bench`` (section ``stimulus_set``) measures the whole
-144 end to end; ``--videos 24`` measures a subset (twelve scenarios, one from each block of six, each at
-both of yellow's levels) and says so. Time per stage comes from each video's manifest entry (planning,
-simulating, rendering, encoding, previews); the load average and ``uptime`` are taken before and after.
-"""
+Defaults: fast preset, 640x480, stage camera, step-locked at 1 s per step, each scenario run until the work is
+over (at most 75 steps), the default planner, through ``run_batch`` with two worker processes and the posters
+and contact sheet, exactly the jobs that ``socialmdp render --all --levels 1,2`` makes. ``make bench``
+(section ``stimulus_set``) measures the whole 144 end to end; ``--videos 24`` measures a subset (twelve
+scenarios, one from each block of six, each at both of yellow's levels) and says so. Time per stage comes from
+each video's manifest entry (planning, simulating, rendering, encoding, previews); the load average and
+``uptime`` are taken before and after."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ from socialmdp.stimuli.batch import load_manifest, run_batch
 from socialmdp.stimuli.render_cli import PAPER_SCENARIOS
 
 #: The set's size and the target, minutes, for the whole 144 on this 2-core machine.
-PAPER_VIDEOS, TARGET_MIN = 144, 30.0
+PAPER_VIDEOS, TARGET_MIN = 144, 15.0
 #: Stages a manifest entry's ``timings`` may hold, in report order.
 STAGES = ("planning", "simulating", "rendering", "encoding")
 
@@ -145,10 +145,11 @@ def markdown(row: dict[str, Any]) -> str:
         "## The 144 stimuli end to end (render --all --levels 1,2, defaults)\n\n"
         f"Measured: {row['measured']}, through `run_batch` with {row['workers']} worker processes, at "
         "the defaults of `socialmdp render` (fast preset, 640x480, stage camera, 1 s of video per step, "
-        "30 steps, default planner, posters and contact sheet). Command: "
+        "each scenario run until the work is over (at most 75 steps), default planner, posters and contact "
+        "sheet). Command: "
         "`python -m benchmarks.run --only stimulus_set` (or `python -m benchmarks.stimulus_set_bench "
         "[--videos 24]`).\n\n"
-        f"{n} videos took {wall} min against {row['target_min_for_these']} min (the 30-minute target"
+        f"{n} videos took {wall} min against {row['target_min_for_these']} min (issue 28's 15-minute target"
         + ("" if n >= PAPER_VIDEOS else f" scaled to {n} videos") + f"): {verdict} it, on 2 cores, at commit "
         f"{row['commit']}. Load before: `{row['uptime_before']}`; after: `{row['uptime_after']}`. "
         + ("" if n >= PAPER_VIDEOS else f"Pro rata, the 144 would take {row['pro_rata_144_min']} min (a "
