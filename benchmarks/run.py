@@ -187,7 +187,9 @@ def scenarios_section() -> str:
         "the load inflates it), level2_*_cpu_s the process's CPU time of the step's planner (graph and "
         "values beyond the search, counted for each robot as if it had built them alone) and of its "
         "choice; peak_rss_mib the largest worker's. Targets: median <= 0.3 s, maximum <= 2 s, <= 4 GiB. "
-        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included)."
+        "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included). A "
+        "set run with `--shared` (each layout's episodes in one process sharing their planners, "
+        "`socialmdp.planning.shared`: the same trajectories, fewer solves) carries no decision seconds."
         f"{rows_note('FREEZE_ROWS', 'planning_bench --part paper --json F')}\n",
         table(summary),
         f"Every freeze of each set, the longest first (at most {WORST_FREEZES} a set; `state` each "
