@@ -183,3 +183,21 @@ def test_the_shared_planning_benchmark_runs_the_same_trajectories_with_fewer_pla
     alone, shared = run([35], 1, shared=False), run([35], 1, shared=True)
     assert alone["trajectories"] == shared["trajectories"]
     assert (shared["built"], shared["hits"]) == (1, 5)           # one first state, one layout, one planner
+
+
+def test_the_template_set_pairs_each_arrangement_with_one_pair_of_landmark_goals_and_six_social_goals():
+    from benchmarks import planning_bench as pb
+    from socialmdp.rewards import SOCIAL_GOALS, PhysicalGoal, SocialGoal
+
+    scenarios = pb.template_scenarios(8)
+    landmark_goals = {PhysicalGoal.of_landmark(name) for name in pb.TEMPLATE_GOALS}
+    assert len(scenarios) == 48
+    for i in range(8):
+        group = scenarios[6 * i:6 * i + 6]
+        assert [s.yellow.social for s in group] == list(SOCIAL_GOALS)
+        assert len({(s.layout, s.yellow.goal, s.red.goal) for s in group}) == 1       # one pairing a layout
+        assert all(s.red.social is SocialGoal.NONE and s.levels == (2, 2) and s.until_done for s in group)
+        assert {group[0].yellow.goal, group[0].red.goal} <= landmark_goals
+    assert pb.template_scenarios(2, first=3) == scenarios[18:30]                  # a part of the set
+    same = sum(s.yellow.goal == s.red.goal for s in scenarios[::6])
+    assert 0 < same < 8                                                           # both pairings drawn
