@@ -189,7 +189,9 @@ def scenarios_section() -> str:
         "choice; peak_rss_mib the largest worker's. Targets: median <= 0.3 s, maximum <= 2 s, <= 4 GiB. "
         "process_ms_per_step: the workers' CPU time per step (both robots' choices, graph included). A "
         "set run with `--shared` (each layout's episodes in one process sharing their planners, "
-        "`socialmdp.planning.shared`: the same trajectories, fewer solves) carries no decision seconds."
+        "`socialmdp.planning.shared`: the same trajectories, fewer solves) carries no decision seconds. "
+        "Where the freezes come from, and the profile of a decision: "
+        "docs/research/2026-12-23-issue28-paper-world-measures.md."
         f"{rows_note('FREEZE_ROWS', 'planning_bench --part paper --json F')}\n",
         table(summary),
         f"Every freeze of each set, the longest first (at most {WORST_FREEZES} a set; `state` each "
