@@ -25,7 +25,9 @@ OBJECT_ROWS = (4, 5, 6, 7, 8)
 OBJECT_COLUMNS = tuple(range(1, 10))
 
 
-def _draw(rng: np.random.Generator) -> str:
+def _draw(rng: np.random.Generator) -> str | None:
+    """One draw of the template's robots and objects as an ASCII map, None when an object fell on a robot
+    (the object rows overlap the robot rows: such a draw is drawn again)."""
     grid = np.full((SIZE, SIZE), FLOOR, dtype="<U1")
     for (r, c), symbol in FRAME.items():
         grid[r, c] = symbol
@@ -34,6 +36,8 @@ def _draw(rng: np.random.Generator) -> str:
     for symbol, (r, c) in zip("YR", (robot_cells[i] for i in rng.choice(len(robot_cells), 2, replace=False))):
         grid[r, c] = symbol
     picks = rng.choice(len(object_cells), 3, replace=False)
+    if any(grid[object_cells[i]] in "YR" for i in picks):
+        return None
     for symbol, (r, c) in zip("ALB", (object_cells[i] for i in picks)):
         grid[r, c] = symbol
     return "\n".join("".join(row) for row in grid)
@@ -51,7 +55,10 @@ def template_arrangement(seed: int, index: int = 0, max_draws: int = 1000) -> La
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, SIZE]))
     name = f"template-{seed}-{index}"
     for _ in range(max_draws):
-        layout = parse_layout(_draw(rng), name=name)
+        text = _draw(rng)
+        if text is None:
+            continue
+        layout = parse_layout(text, name=name)
         if every_goal_reachable(layout):
             return layout
     raise RuntimeError(f"no valid arrangement for seed {seed}, index {index} in {max_draws} draws")

@@ -143,6 +143,14 @@ def test_template_arrangements_keep_the_papers_frame_and_rows():
     assert all(a.rowcol(c)[0] in OBJECT_ROWS for c in a.object_cells)
 
 
+def test_a_template_draw_whose_object_falls_on_a_robot_is_drawn_again():
+    # row 8 is a robot row and an object row: seed 0's draw 23 put an object on yellow, which vanished
+    for i in range(40):
+        a = template_arrangement(0, i)
+        assert len(a.agent_cells) == 2 and len(a.object_cells) == 3
+        assert len(set(a.agent_cells) | set(a.object_cells)) == 5
+
+
 def test_an_episode_ends_once_what_is_left_of_the_work_is_beyond_reach():
     # the axe stands against the right edge: no push brings it to the construction site's side
     layout = parse_layout("""
