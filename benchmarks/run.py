@@ -168,7 +168,8 @@ def scenarios_section() -> str:
 
     rows = measured_rows("FREEZE_ROWS", lambda: pb.paper_freeze_rows({"default": pb.candidate("default")}))
     summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
-    worst = [{"set": r["episodes"], **f} for r in rows for f in r.get("worst", [])[:WORST_FREEZES]]
+    worst = [{"set": r["episodes"], **{k: f.get(k, "") for k in FREEZE_FIELDS}}
+             for r in rows for f in r.get("worst", [])[:WORST_FREEZES]]
     return "\n".join([
         "## Planning on the paper's world: freezes, cycles, blocking and seconds per decision\n",
         "The paper's world (docs/PAPER_WORLD.md), the default planner, each episode run until the work is "
@@ -202,6 +203,9 @@ def scenarios_section() -> str:
 
 WORST_FREEZES = 12
 """Freezes listed per set in the scenarios section."""
+FREEZE_FIELDS = ("episode", "levels", "robot", "start", "length", "kind", "period", "blocked", "category",
+                 "state")
+"""The columns of a listed freeze (`planning_bench._episode`'s ``freeze_runs``; period: a cycle's)."""
 
 
 def identity_part() -> list[str]:
