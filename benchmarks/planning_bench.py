@@ -7,6 +7,7 @@ side by side in one run (``--compare``). ``python -m benchmarks.planning_bench -
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import resource
@@ -16,23 +17,25 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from socialmdp.env.episode import run_episode
+from socialmdp.env.episode import SocialPolicy, run_episode
 from socialmdp.env.grid_world import GridWorld
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
-from socialmdp.planning.regret import decision_row, regret_of
-from socialmdp.rewards import SOCIAL_GOALS, AgentType, object_goals
-from socialmdp.scenarios import Scenario, paper_scenario, paper_scenarios
+from socialmdp.planning.regret import decision_row, regret_of, state_label
+from socialmdp.planning.shared import sharing
+from socialmdp.rewards import SOCIAL_GOALS, AgentType, PhysicalGoal, object_goals
+from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_scenarios
 from socialmdp.settings import Settings
-from socialmdp.world import builtin_layout, default_layout
+from socialmdp.world import builtin_layout
+from socialmdp.world.arrangements import template_arrangement
 from socialmdp.world.freezes import DEFAULT_K
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
@@ -50,7 +53,7 @@ def decision_rows(config: PlannerConfig = PlannerConfig(), steps: int = 8,
     scenario = paper_scenario(35)
     rows = []
     for level in levels:
-        agents = make_agents(default_layout(), scenario.yellow, scenario.red, (level, 1), config)
+        agents = make_agents(scenario.layout, scenario.yellow, scenario.red, (level, 1), config)
         cells = scenario.layout.initial_cells()
         seconds, cpu, states = [], [], []
         for _ in range(steps):
@@ -167,48 +170,91 @@ def _agreement_summary(parts: list) -> dict[str, Any]:
             "red": "{}/{}".format(*robots[1]), "by_social": {k: f"{a}/{b}" for k, (a, b) in social.items()}}
 
 
+@dataclass
+class CpuTimed(SocialPolicy):
+    """A `SocialPolicy` whose decisions' CPU seconds are kept (``cpu``): the step's shared planner (graph,
+    values beyond the search; built by the first robot to ask, counted for each robot) and its choice."""
+
+    cpu: list[float] = field(default_factory=list)
+
+    def act(self, situation) -> int:
+        c0 = time.process_time()
+        situation.planner(self.agent.config)
+        c1 = time.process_time()
+        built = situation.__dict__.setdefault("graph_cpu", c1 - c0)
+        action = super().act(situation)
+        self.cpu.append(built + time.process_time() - c1)
+        return action
+
+
 def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
-                   ) -> tuple[Any, float, float]:
-    """One discrete episode with a trajectory record: ``(trajectory, wall seconds, CPU seconds)``."""
+                   ) -> tuple[Any, float, float, tuple[list[float], list[float]]]:
+    """One discrete episode with a trajectory record: ``(trajectory, wall seconds, CPU seconds, each
+    robot's CPU seconds per decision)``."""
     t0, c0 = time.perf_counter(), time.process_time()
     recorder = TrajectoryRecorder(freeze_k=k)
-    agents = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    robots = make_agents(scenario.layout, scenario.yellow, scenario.red, scenario.levels, config)
+    agents = [CpuTimed(a) for a in robots]
     run_episode(scenario, agents, GridWorld(scenario, Settings(planner=config)), (recorder,))
-    return recorder.trajectory, time.perf_counter() - t0, time.process_time() - c0
+    return recorder.trajectory, time.perf_counter() - t0, time.process_time() - c0, (agents[0].cpu,
+                                                                                     agents[1].cpu)
 
 
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
-    traj, seconds, process = _timed_episode(scenario, config, k)
+    traj, seconds, process, cpu = _timed_episode(scenario, config, k)
     freezes = [f for f in traj.freezes if not f.blocking]
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
+    level2 = [r for r in (0, 1) if scenario.levels[r] == 2]
     return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
             "frozen_steps": sum(f.length for f in freezes),
             "cycles": sum(f.kind == "cycle" for f in freezes),
             "blocking": sum(f.blocking for f in traj.freezes), "seconds": seconds, "process_s": process,
             "steps": len(traj.steps),
-            "max_decision_s": max(decisions)}
+            "max_decision_s": max(decisions),
+            "level2_s": [s.seconds[r] + s.graph_seconds for s in traj.steps for r in level2],
+            "level2_cpu_s": [x for r in level2 for x in cpu[r]],
+            "first_level2_cpu_s": [cpu[r][0] for r in level2],
+            "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "freeze_runs": [{**f.to_dict(), "state": state_label(scenario.layout, traj.steps[f.start].cells)}
+                            for f in freezes]}
 
 
 def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
-                 k: int = DEFAULT_K, log=None) -> dict[str, list[dict[str, Any]]]:
+                 k: int = DEFAULT_K, log=None, shared: bool = False) -> dict[str, list[dict[str, Any]]]:
     """Each scenario under each planner (interleaved, so partial runs stay paired) on ``workers``
-    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode."""
+    processes; per planner, per-episode freezes and seconds. ``log`` gets a line per episode.
+
+    With ``shared`` the episodes of one layout run one after the other in one process, sharing their
+    planners (`socialmdp.planning.shared`: the same trajectories, fewer solves; their seconds are then
+    not a decision's alone, and `_freeze_row` leaves them out)."""
     jobs = [(s, config, k) for s in scenarios for config in configs.values()]
     labels = [label for _ in scenarios for label in configs]
+    groups: dict[Any, list[int]] = {}
+    for i, (s, config, _) in enumerate(jobs):
+        groups.setdefault((s.layout, config) if shared else i, []).append(i)
     out: dict[str, list[dict[str, Any]]] = {label: [] for label in configs}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        for label, result in zip(labels, pool.map(_episode, jobs)):
-            out[label].append(result)
-            if log is not None:
-                log(f"{label} {result}")
+        for members, results in zip(groups.values(), pool.map(_episodes, [[jobs[i] for i in m]
+                                                                           for m in groups.values()],
+                                                               [shared] * len(groups))):
+            for i, result in zip(members, results):
+                out[labels[i]].append({**result, "shared": shared})
+                if log is not None:
+                    log(f"{labels[i]} {result}")
     return out
+
+
+def _episodes(jobs: list[tuple[Scenario, PlannerConfig, int]], shared: bool) -> list[dict[str, Any]]:
+    """`_episode` of each job in turn, in one `sharing` block when ``shared``."""
+    with sharing() if shared else contextlib.nullcontext():
+        return [_episode(job) for job in jobs]
 
 
 def _trajectory(job: tuple[Scenario, PlannerConfig]) -> dict[str, Any]:
     """One episode's trajectory JSON (`Trajectory.to_dict` without timings), with its CPU and wall seconds."""
     scenario, config = job
-    traj, seconds, process = _timed_episode(scenario, config)
+    traj, seconds, process, _ = _timed_episode(scenario, config)
     return {"name": scenario.name, "levels": list(scenario.levels), "cpu_s": process,
             "seconds": seconds, "trajectory": traj.to_dict(timings=False)}
 
@@ -314,15 +360,23 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
     random_set = f"{n_layouts} random layouts x 6 social goals"
     if n_layouts:
         sets[random_set] = random_scenarios(n_layouts, steps=steps)
+    return set_rows(configs, sets, workers, log, split=(random_set,))
+
+
+def set_rows(configs: dict[str, PlannerConfig], sets: dict[str, list[Scenario]], workers: int = 2,
+             log=None, split: tuple[str, ...] = (), shared: bool = False) -> list[dict[str, Any]]:
+    """`_freeze_row` of each set of episodes under each planner (the sets named in ``split`` also by
+    `pairing`), each set run on ``workers`` processes with every planner interleaved (`run_episodes`,
+    ``shared`` as there)."""
     rows = []
     for set_name, scenarios in sets.items():
         t0, load = time.perf_counter(), os.getloadavg()[0]
-        per_planner = run_episodes(scenarios, configs, workers, log=log)
+        per_planner = run_episodes(scenarios, configs, workers, log=log, shared=shared)
         wall = time.perf_counter() - t0
         run = {"wall_s_all_planners": wall, "workers": workers, "load_at_start": round(load, 1),
                "load_at_end": round(os.getloadavg()[0], 1)}
         classes = [("", scenarios)]
-        if set_name == random_set:
+        if set_name in split:
             classes += [(f": {kind}", [s for s in scenarios if pairing(s) == kind]) for kind in PAIRINGS]
         for label, per in per_planner.items():
             by_name = {p["name"]: p for p in per}
@@ -331,6 +385,55 @@ def freeze_rows(configs: dict[str, PlannerConfig], n_layouts: int = 50, workers:
                 if part:
                     rows.append(_freeze_row(f"{set_name}{suffix}", label, part, run))
     return rows
+
+
+TEMPLATE_GOALS = ("tree", "construction_site")
+"""The landmarks whose goals the template set draws (`template_scenarios`)."""
+
+
+def template_scenarios(n_arrangements: int = 50, seed: int = 0, first: int = 0) -> list[Scenario]:
+    """Template arrangements ``first .. first + n_arrangements - 1`` (`world.arrangements`) x yellow's six
+    social goals against a neutral red, both at level 2, each run until the work is over (at most
+    `PAPER_STEP_CAP` steps).
+
+    On arrangement ``i`` the goals come from its own generator (docs/research/
+    2026-12-23-issue28-paper-world-measures.md): yellow's landmark goal with probability 1/2 each, red's
+    the same with probability 1/2, else the other (as the 72 split 36 same, 36 different).
+    """
+    out = []
+    for i in range(first, first + n_arrangements):
+        layout = template_arrangement(seed, i)
+        rng = np.random.default_rng([seed, i, 1])
+        y = int(rng.integers(len(TEMPLATE_GOALS)))
+        r = y if rng.random() < 0.5 else 1 - y
+        g_y, g_r = (PhysicalGoal.of_landmark(TEMPLATE_GOALS[k]) for k in (y, r))
+        for x in SOCIAL_GOALS:
+            out.append(Scenario(0, f"{layout.name}/{x.value}", layout, AgentType(g_y, x), AgentType(g_r),
+                                (2, 2), PAPER_STEP_CAP, until_done=True))
+    return out
+
+
+def paper_sets(n_arrangements: int = 50, yellow_levels: tuple[int, ...] = (1, 2),
+               numbers: tuple[int, ...] | None = None, first: int = 0) -> dict[str, list[Scenario]]:
+    """The paper's world's sets of episodes: the 72 (or ``numbers``) at each of yellow's levels, red at
+    level 2, and `template_scenarios` from arrangement ``first`` (none when ``n_arrangements`` is 0)."""
+    chosen = [s for s in paper_scenarios() if numbers is None or s.number in numbers]
+    sets = {f"{len(chosen)} scenarios, yellow level {lv}": [s.with_levels(yellow=lv) for s in chosen]
+            for lv in yellow_levels}
+    if n_arrangements:
+        which = "" if first == 0 else f" ({first}-{first + n_arrangements - 1})"
+        sets[f"{n_arrangements} template arrangements{which} x 6 social goals"] = \
+            template_scenarios(n_arrangements, first=first)
+    return sets
+
+
+def paper_freeze_rows(configs: dict[str, PlannerConfig], n_arrangements: int = 50, workers: int = 2,
+                      yellow_levels: tuple[int, ...] = (1, 2), numbers: tuple[int, ...] | None = None,
+                      log=None, shared: bool = False, first: int = 0) -> list[dict[str, Any]]:
+    """`set_rows` of `paper_sets`: freezes, cycles, blocking and level-2 decision times (not with
+    ``shared``, `run_episodes`) on the paper's world."""
+    return set_rows(configs, paper_sets(n_arrangements, yellow_levels, numbers, first), workers, log,
+                    shared=shared)
 
 
 PAIRINGS = ("the same goal", "different objects and landmarks", "different objects, one landmark",
@@ -351,19 +454,34 @@ def pairing(scenario: Scenario) -> str:
 
 
 def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str, Any]) -> dict[str, Any]:
-    """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner."""
+    """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner;
+    with the episodes' level-2 decisions (`_episode`), their seconds and the workers' peak RSS, and
+    ``worst``: every freeze, the longest first."""
     frozen = [p["name"] for p in per if p["freezes"]]
-    return {"episodes": name, "planner": label, "n": len(per),
-            "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
-            "cycle_episodes": sum(1 for p in per if p.get("cycles")),
-            "blocking_episodes": sum(1 for p in per if p.get("blocking")),
-            "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
-            "process_ms_per_step":
-                1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
-            "workers": run["workers"], "load_at_start": run["load_at_start"],
-            "load_at_end": run["load_at_end"],
-            "max_decision_s": max(p["max_decision_s"] for p in per),
-            "examples": ", ".join(frozen[:4]) or "-"}
+    row = {"episodes": name, "planner": label, "n": len(per),
+           "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
+           "cycle_episodes": sum(1 for p in per if p.get("cycles")),
+           "blocking_episodes": sum(1 for p in per if p.get("blocking")),
+           "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
+           "process_ms_per_step":
+               1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
+           "workers": run["workers"], "load_at_start": run["load_at_start"],
+           "load_at_end": run["load_at_end"],
+           "max_decision_s": max(p["max_decision_s"] for p in per),
+           "examples": ", ".join(frozen[:4]) or "-"}
+    level2 = [x for p in per for x in p.get("level2_s", [])]
+    if level2 and not any(p.get("shared") for p in per):
+        cpu = [x for p in per for x in p["level2_cpu_s"]]
+        row |= {"level2_decisions": len(level2), "level2_median_s": statistics.median(level2),
+                "level2_max_s": max(level2), "level2_median_cpu_s": statistics.median(cpu),
+                "level2_p90_cpu_s": float(np.quantile(cpu, 0.9)), "level2_max_cpu_s": max(cpu),
+                "level2_first_max_cpu_s": max(x for p in per for x in p["first_level2_cpu_s"]),
+                "peak_rss_mib": max(p["rss_mib"] for p in per)}
+    runs = [{"episode": p["name"], "levels": "/".join(map(str, p["levels"])), **f}
+            for p in per for f in p.get("freeze_runs", [])]
+    if runs or "freeze_runs" in per[0]:
+        row["worst"] = sorted(runs, key=lambda f: -f["length"])
+    return row
 
 
 BASELINE = {"leaf_obstacles": False, "noop_margin": 0.0, "inert_hazard": 0.0}
@@ -403,14 +521,22 @@ def candidate(name: str) -> PlannerConfig:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "trajectories"),
+    parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "paper",
+                                           "trajectories"),
                         default="decisions")
-    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes")
+    parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes, template "
+                        "arrangements in --part paper")
+    parser.add_argument("--first-layout", type=int, default=0, help="--part paper: the first template "
+                        "arrangement")
+    parser.add_argument("--yellow-levels", default="1,2", help="--part paper: yellow's levels on the 72 "
+                        "(empty: none)")
     parser.add_argument("--steps", type=int, default=5, help="agreement and regret episode length")
     parser.add_argument("--worlds", default=",".join(AGREEMENT_WORLDS))
     parser.add_argument("--pairings", default="same,opposed")
     parser.add_argument("--levels", default="2/1,2/2", help="level settings of the 72 in --part freezes")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--shared", action="store_true", help="--part paper: the episodes of one layout "
+                        "share their planners in one process (same trajectories; no decision seconds)")
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
     parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + ", or readings "
                         "(docs/READINGS.md) (default: all options; "
@@ -457,6 +583,11 @@ def main(argv: list[str] | None = None) -> int:
                  "code": code,
                  **compare_trajectories(base, runs), "workers": args.workers, "load_at_start": round(load, 1),
                  "load_at_end": round(os.getloadavg()[0], 1), "wall_s": time.perf_counter() - t0}]
+    elif args.part == "paper":
+        yellow_levels = tuple(int(x) for x in args.yellow_levels.split(",") if x)
+        rows = paper_freeze_rows(configs, args.layouts, args.workers, yellow_levels, numbers,
+                                 log=lambda line: print(line, flush=True), shared=args.shared,
+                                 first=args.first_layout)
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))

@@ -27,9 +27,10 @@ from pathlib import Path
 from typing import Any
 
 from socialmdp.atomic import write_json_atomic
+from socialmdp.env.grid_world import run_discrete
+from socialmdp.planning.shared import sharing
 from socialmdp.scenarios import Scenario
 from socialmdp.settings import Settings
-from socialmdp.env.grid_world import run_discrete
 
 SCHEMA = 1
 """Version of an entry's layout; an entry of another version is run again."""
@@ -63,6 +64,12 @@ def run_record(scenario: Scenario, settings: Settings) -> dict[str, Any]:
 def _trajectory(scenario: Scenario, settings: Settings) -> dict[str, Any]:
     """Worker: the run's trajectory document (no timings: they differ from run to run)."""
     return run_discrete(scenario, settings).to_dict(timings=False)
+
+
+def _trajectories(requests: Sequence[Request]) -> list[dict[str, Any]]:
+    """Worker: `_trajectory` of each request in turn, all taking their planners from one store."""
+    with sharing():
+        return [_trajectory(scenario, settings) for scenario, settings in requests]
 
 
 class RunStore:
@@ -122,15 +129,25 @@ class RunStore:
 
     @staticmethod
     def _compute(todo: Sequence[Request], workers: int):
-        """Yields ``(scenario, settings, document)`` of each request as it finishes."""
-        if workers <= 1 or len(todo) <= 1:
-            for scenario, settings in todo:
-                yield scenario, settings, _trajectory(scenario, settings)
+        """Yields ``(scenario, settings, document)`` of each request as it finishes. Requests of one layout
+        and pair of goals (a scenario's runs at each level and their neutral counterparts) run one after the
+        other in one process, sharing their planners (`socialmdp.planning.shared`: the same trajectories,
+        fewer solves)."""
+        groups: dict[tuple, list[Request]] = {}
+        for scenario, settings in todo:
+            key = (scenario.layout, scenario.yellow.goal, scenario.red.goal)
+            groups.setdefault(key, []).append((scenario, settings))
+        jobs = list(groups.values())
+        if workers > 1 and len(jobs) < workers:                   # too few groups to keep the workers busy
+            jobs = [[r] for r in todo]
+        if workers <= 1 or len(jobs) <= 1:
+            for job in jobs:
+                yield from zip(*zip(*job), _trajectories(job))
             return
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(_trajectory, *r): r for r in todo}
+            futures = {pool.submit(_trajectories, job): job for job in jobs}
             for future in as_completed(futures):
-                yield *futures[future], future.result()
+                yield from zip(*zip(*futures[future]), future.result())
 
     def _say(self, message: str) -> None:
         if self.progress is not None:

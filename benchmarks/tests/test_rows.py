@@ -219,3 +219,32 @@ def test_regret_rows_of_two_steps_on_the_small_world():
     assert row["costly"] == round((1 - row["below_1_move"]) * 44)
     assert len(row["worst"]) <= 2 and all(w["regret_moves"] > 0 for w in row["worst"])
     json.dumps(row)                                            # rows go to --json files as they are
+
+
+def test_the_shared_planning_benchmark_runs_the_same_trajectories_with_fewer_planners():
+    from benchmarks.shared_planning import run, scenario_runs
+
+    runs = scenario_runs([35], steps=1)
+    # scenario 35 at yellow's levels 1 and 2, and the neutral counterpart of each social robot of each
+    assert len(runs) == 6 and {s.levels for s in runs} == {(1, 2), (2, 2)}
+    alone, shared = run([35], 1, shared=False), run([35], 1, shared=True)
+    assert alone["trajectories"] == shared["trajectories"]
+    assert (shared["built"], shared["hits"]) == (1, 5)           # one first state, one layout, one planner
+
+
+def test_the_template_set_pairs_each_arrangement_with_one_pair_of_landmark_goals_and_six_social_goals():
+    from benchmarks import planning_bench as pb
+    from socialmdp.rewards import SOCIAL_GOALS, PhysicalGoal, SocialGoal
+
+    scenarios = pb.template_scenarios(8)
+    landmark_goals = {PhysicalGoal.of_landmark(name) for name in pb.TEMPLATE_GOALS}
+    assert len(scenarios) == 48
+    for i in range(8):
+        group = scenarios[6 * i:6 * i + 6]
+        assert [s.yellow.social for s in group] == list(SOCIAL_GOALS)
+        assert len({(s.layout, s.yellow.goal, s.red.goal) for s in group}) == 1       # one pairing a layout
+        assert all(s.red.social is SocialGoal.NONE and s.levels == (2, 2) and s.until_done for s in group)
+        assert {group[0].yellow.goal, group[0].red.goal} <= landmark_goals
+    assert pb.template_scenarios(2, first=3) == scenarios[18:30]                  # a part of the set
+    same = sum(s.yellow.goal == s.red.goal for s in scenarios[::6])
+    assert 0 < same < 8                                                           # both pairings drawn

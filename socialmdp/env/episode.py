@@ -3,7 +3,7 @@
 Each discrete step of `run_episode`:
 
 1. every policy `act`s on the same `Situation` (layout, current cells, step index). Social MDP robots share
-   one state graph and `NestedPlanner` per step (`socialmdp.planning.agent.SharedPlanners`), so every MDP
+   one state graph and `NestedPlanner` per step (`socialmdp.planning.agent.StatePlanners`), so every MDP
    they have in common is solved once; a state the episode comes back to (robots that wait or pace) reuses
    its planner from a recent step;
 2. the World (`GridWorld` or `MujocoWorld`) `step`s with both actions and reaches the next state (the joint
@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-from socialmdp.planning.agent import SharedPlanners, SocialAgent
+from socialmdp.planning.agent import SocialAgent, StatePlanners
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.trajectory import StepRecord
 from socialmdp.world.layout import AGENTS, Layout
@@ -41,10 +41,10 @@ class Situation:
         layout: The world.
         cells: The current state ``(yellow, red, *objects)``.
         t: The step index.
-        planners: The state's `SharedPlanners` (built on first use, shared by every Social MDP robot).
+        planners: The state's `StatePlanners` (built on first use, shared by every Social MDP robot).
 
     Args:
-        recent: The episode's planners of its last states (`SharedPlanners`; `run_episode` passes one
+        recent: The episode's planners of its last states (`StatePlanners`; `run_episode` passes one
             across steps). None builds every planner afresh.
     """
 
@@ -53,10 +53,10 @@ class Situation:
         self.layout = layout
         self.cells = tuple(int(c) for c in cells)
         self.t = t
-        self.planners = SharedPlanners(layout, self.cells, recent)
+        self.planners = StatePlanners(layout, self.cells, recent)
 
     def planner(self, config: PlannerConfig) -> NestedPlanner:
-        """The step's `NestedPlanner` with ``config`` (`SharedPlanners.planner`)."""
+        """The step's `NestedPlanner` with ``config`` (`StatePlanners.planner`)."""
         return self.planners.planner(config)
 
     @property

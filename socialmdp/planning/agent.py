@@ -19,6 +19,7 @@ import numpy as np
 
 from socialmdp.planning.experimental.tracked import TrackedPartners
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.planning.shared import planner_at
 from socialmdp.rewards import (
     SOCIAL_GOALS,
     AgentType,
@@ -263,11 +264,11 @@ def make_agents(layout: Layout, yellow: AgentType, red: AgentType, levels: tuple
 
 
 RECENT_PLANNERS = 2
-"""Planners an episode keeps from its last states (`SharedPlanners`): enough for a robot that waits (the
+"""Planners an episode keeps from its last states (`StatePlanners`): enough for a robot that waits (the
 same state again) and for two that pace (the state of two steps before)."""
 
 
-class SharedPlanners:
+class StatePlanners:
     """The `NestedPlanner`s of one state, one per config, shared by every robot that plans there.
 
     Attributes:
@@ -304,7 +305,7 @@ class SharedPlanners:
             planner = self._recent.get(key) if self._recent is not None and config.solver == "fast" else None
             if planner is None:
                 t0 = time.perf_counter()
-                planner = NestedPlanner(self.layout, self.cells, config)
+                planner = planner_at(self.layout, self.cells, config)   # shared across runs if asked
                 self.graph_seconds += time.perf_counter() - t0
             self.graph_states += planner.graph.n_states
             self._planners[config] = planner

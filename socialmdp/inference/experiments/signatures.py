@@ -111,7 +111,8 @@ def expectation(social: SocialGoal, partner: SocialGoal, same_goal: bool, level:
         return Expectation(Effect.NONE, abort=True, row="exchange with a non-exchanger: N/A, abort")
     social_partner = partner if level > 1 else S.NONE
     if level > 1 and partner is S.NONE and params.no_social_goal == "none":
-        return Expectation(Effect.NONE, as_neutral=True, row=f"{social.value} vs neutral at level > 1: xi = 0")
+        return Expectation(Effect.NONE, as_neutral=True,
+                           row=f"{social.value} vs neutral at level > 1: xi = 0")
     if social is S.COMPETITION:
         if social_partner is S.COERCION:
             effect = Effect.HELP if same_goal else Effect.HINDER
@@ -324,8 +325,8 @@ def failed_rules(expected: Expectation, run: RobotMeasures, neutral: RobotMeasur
         or run.blocks > neutral.blocks,
         "own": not expected.own or (d_own <= 0 and (d_own < 0 or expected.partner is not Effect.NONE)),
         "abort": not expected.abort or run.own_distance <= (1 + ABORT_SLACK) * neutral.own_distance,
-        "as-neutral": not expected.as_neutral or (run.helps <= neutral.helps and run.hinders <= neutral.hinders
-                                                  and run.blocks <= neutral.blocks),
+        "as-neutral": not expected.as_neutral
+        or (run.helps <= neutral.helps and run.hinders <= neutral.hinders and run.blocks <= neutral.blocks),
     }
     return tuple(name for name, ok in rules.items() if not ok)
 
