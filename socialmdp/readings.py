@@ -150,8 +150,9 @@ register("paper-world-first", "the paper's world as first adopted: one r per obj
          _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
          params={"no_social_goal": "level1", "goal_distance": "parts"})
 register("gap-level1", "Table I's gap at level > 1: a competitor or coercer facing a partner with no social "
-         "goal takes the level-1 entry (the design's first reading), not xi = 0", "not adopted on the paper's "
-         "world: alone against the first default, xi = 0 won on outcome 2-0; adopted with one d per goal",
+         "goal takes the level-1 entry (the design's first reading), not xi = 0",
+         "not adopted on the paper's world: alone against the first default, xi = 0 won on outcome 2-0; "
+         "adopted with one d per goal",
          _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
          params={"no_social_goal": "level1"})
 register("goal-distance-parts", "a goal of two objects is one r per object, each with its own d, not one r "

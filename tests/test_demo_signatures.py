@@ -6,8 +6,7 @@ each social robot's neutral counterpart) are run and judged as the demo's check 
 rules of docs/SIGNATURES.md and, for an exchange, each robot pushing an object of the other's goal
 (`Verdict.shown`). The scenarios are the stimulus selection's (`socialmdp.stimuli.selection`) on the
 paper's world; a test here re-runs the selection and asks for the same scenarios, so a model change that
-moves it shows up, and checks that the labels of `DEMO_NOT_SHOWN` (coercion, exchange) still show in no
-candidate, with inference or, for the exchange, with known types: the day one shows, this test says so.
+moves it shows up, and checks that the labels of `DEMO_NOT_SHOWN` (none now) still show in no candidate.
 
 Marked slow (about 70 level-2 episodes of 10 steps on 11 x 11 arrangements, 15 minutes or more on 2 shared
 cores; `make test-all`): the
@@ -86,10 +85,6 @@ def test_the_videos_marked_as_not_showing_do_not_show(demo, label):
 def test_the_demo_scenarios_are_the_stimulus_selection(runs):
     choices = select_showing(paper_scenarios(), CONFIG, steps=DEMO_STEPS, seed=0, out=runs, workers=2)
     assert {c.label: c.scenario.number for c in choices} == DEMO_SCENARIOS
-    # no candidate shows these with inference ...
+    # every label shows with inference (coercion and exchange did not under the first paper-world defaults)
     not_shown = sorted(c.label for c in choices if not c.shows)
-    assert not_shown == sorted(DEMO_NOT_SHOWN) == ["coercion", "exchange"]
-    # ... nor, told each other's type, the exchange: the day it shows, DEMO_NOT_SHOWN loses it
-    (known,) = select_showing(paper_scenarios(), KNOWN, steps=DEMO_STEPS, seed=0, labels=["exchange"],
-                              out=runs, workers=2)
-    assert (known.scenario.number, known.shows) == (DEMO_SCENARIOS["exchange"], False)
+    assert not_shown == sorted(DEMO_NOT_SHOWN) == []

@@ -31,28 +31,25 @@ PAPER_STEP_CAP = 75
 took the paper's videos 13 to 74 steps (median 34); an episode a hinderer keeps from its end stops here."""
 DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
-    "cooperation": 12,
-    "conflict": 2,
-    "competition": 24,
-    "coercion": 28,
+    "cooperation": 1,
+    "conflict": 14,
+    "competition": 3,
+    "coercion": 4,
     "exchange": 35,
 }
 """One paper scenario per interaction for ``make demo``: the selection of `socialmdp.stimuli.selection`
 (``socialmdp select``) on the paper's world (each scenario on its own arrangement) with the demo's planner,
 seed and steps. Per interaction it takes the first scenario, both robots holding the interaction ranked
 before one robot with a neutral partner, whose every social robot shows its signature over the demo's steps.
-Cooperation is 12, yellow helping a neutral red (in 7 and 43 one of the two cooperators acts as when neutral,
-in 1 red does); conflict is 2, red against a neutral yellow (in 14 and 50 one conflicter acts as when
-neutral); competition is 24, yellow against a neutral red (in 21 red does not hinder, in 57 yellow helps and
-red acts as when neutral, 3's red acts as when neutral). Two labels show in no candidate (`DEMO_NOT_SHOWN`):
-coercion (28 is kept: red's holds, yellow neither hinders nor keeps nearer its own goal) and exchange (35:
-red gets yellow nearer its goal but never pushes the bucket; yellow acts as when neutral; 71 gives both
-robots one goal).
-tests/test_demo_signatures.py checks the selection and each robot's verdict."""
-DEMO_NOT_SHOWN: frozenset[str] = frozenset({"coercion", "exchange"})
-"""The demo's labels whose video does not show its label over the demo's steps: no candidate of the paper's
-72 does (docs/SIGNATURES.md, "On the paper's world: the selection"); the first is rendered and the check
-after rendering says so."""
+Under the second round's defaults (docs/research/2026-12-23-paper-world-competition.md) every label shows:
+cooperation is 1, red helping a neutral yellow (in 7 and 43 one of the two cooperators acts as when
+neutral); conflict is 14, both in conflict; competition is 3, red against a neutral yellow (in 21 and 57 one
+competitor does not show); coercion is 4, red coercing a neutral yellow (28 and 64 do not show); exchange is
+35, both exchanging. tests/test_demo_signatures.py checks the selection and each robot's verdict."""
+DEMO_NOT_SHOWN: frozenset[str] = frozenset()
+"""The demo's labels whose video does not show its label over the demo's steps: none under the second
+round's defaults (coercion and exchange did not under the first: docs/SIGNATURES.md); a label listed here is
+rendered from the first candidate and the check after rendering says so."""
 DEMO_KNOWN_TYPES: frozenset[str] = frozenset()
 """The demo's labels whose video is rendered with ``PlannerConfig(known_types=True)``: each robot told the
 other's true type, nothing inferred (not the paper's model). None now: on the project's old layout the
