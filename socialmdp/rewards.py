@@ -68,6 +68,19 @@ def goal_space(layout: Layout, goals: tuple[PhysicalGoal, ...] = ()) -> tuple[Ph
     return tuple(dict.fromkeys(object_goals(layout) + tuple(goals)))
 
 
+_CHOICES: dict[str, tuple[str, ...]] = {
+    "level1_exchange": ("abort", "weak"),
+    "object_distance": ("free", "pushed"),
+    "delivered": ("beside", "anywhere"),
+    "distance": ("agent", "object"),
+    "no_social_goal": ("level1", "none"),
+    "goal_distance": ("parts", "joint"),
+    "competition": ("table", "shared-goal"),
+    "exchange_reading": ("table", "text"),
+}
+"""The choices of each `RewardParams` field that names a reading."""
+
+
 @dataclass(frozen=True)
 class RewardParams:
     """Constants of the paper (Section IV) and the two free parameters of Table I and Eq. 7.
@@ -148,22 +161,10 @@ class RewardParams:
         return float(layout.height + layout.width) if self.delta is None else float(self.delta)
 
     def __post_init__(self) -> None:
-        if self.level1_exchange not in ("abort", "weak"):
-            raise ValueError(f"level1_exchange must be 'abort' or 'weak', got {self.level1_exchange!r}")
-        if self.object_distance not in ("free", "pushed"):
-            raise ValueError(f"object_distance must be 'free' or 'pushed', got {self.object_distance!r}")
-        if self.delivered not in ("beside", "anywhere"):
-            raise ValueError(f"delivered must be 'beside' or 'anywhere', got {self.delivered!r}")
-        if self.distance not in ("agent", "object"):
-            raise ValueError(f"distance must be 'agent' or 'object', got {self.distance!r}")
-        if self.no_social_goal not in ("level1", "none"):
-            raise ValueError(f"no_social_goal must be 'level1' or 'none', got {self.no_social_goal!r}")
-        if self.goal_distance not in ("parts", "joint"):
-            raise ValueError(f"goal_distance must be 'parts' or 'joint', got {self.goal_distance!r}")
-        if self.competition not in ("table", "shared-goal"):
-            raise ValueError(f"competition must be 'table' or 'shared-goal', got {self.competition!r}")
-        if self.exchange_reading not in ("table", "text"):
-            raise ValueError(f"exchange_reading must be 'table' or 'text', got {self.exchange_reading!r}")
+        for name, allowed in _CHOICES.items():
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name} must be {' or '.join(map(repr, allowed))}, "
+                                 f"got {getattr(self, name)!r}")
         if not (np.isfinite(self.social_weight) and self.social_weight >= 0.0):
             raise ValueError(f"social_weight must be a finite number >= 0, got {self.social_weight}")
         if not 0.0 < self.gamma < 1.0:
