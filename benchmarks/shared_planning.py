@@ -2,7 +2,7 @@
 signatures need, one after the other in this process, with or without one store of planners.
 
 For each scenario: its runs at yellow's levels 1 and 2 (red at 2) and the neutral counterpart of each of their
-social robots (`inference.signatures.runs_needed`), discrete, seed 0. Prints one JSON line: the runs, their
+social robots (`inference.experiments.signatures.runs_needed`), discrete, seed 0. Prints one JSON line: the runs, their
 steps, the planners built and found in the store, what it held at the end, and a digest of every trajectory
 (the JSON without timings), equal with and without ``--shared`` when sharing changes nothing. Timed as a
 whole process, a run with ``--shared`` against one without, in turn:
@@ -18,7 +18,7 @@ import json
 from collections.abc import Sequence
 from dataclasses import replace
 
-from socialmdp.inference.signatures import RunKey, runs_needed
+from socialmdp.inference.experiments.signatures import RunKey, runs_needed
 
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import PlannerConfig

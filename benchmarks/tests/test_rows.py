@@ -88,7 +88,7 @@ def test_random_freeze_rows_split_by_how_the_two_goals_relate(monkeypatch):
     """The rows of `freeze_rows` from stand-in episodes: one set in all, then one row per pairing drawn."""
     from benchmarks import planning_bench as pb
 
-    def episodes(scenarios, configs, workers, log=None):
+    def episodes(scenarios, configs, workers, log=None, shared=False):
         return {label: [{"name": s.name, "freezes": i % 2, "frozen_steps": 5 * (i % 2), "cycles": 0,
                          "blocking": 0, "seconds": 1.0, "process_s": 1.0, "steps": 1, "max_decision_s": 0.1}
                         for i, s in enumerate(scenarios)] for label in configs}
