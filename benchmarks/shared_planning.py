@@ -19,7 +19,6 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 from socialmdp.inference.experiments.signatures import RunKey, runs_needed
-
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.nested import PlannerConfig
 from socialmdp.planning.shared import sharing
