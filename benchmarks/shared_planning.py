@@ -1,11 +1,11 @@
 """Planning shared across runs (`socialmdp.planning.shared`): the runs a scenario's two videos and their
 signatures need, one after the other in this process, with or without one store of planners.
 
-For each scenario: its runs at yellow's levels 1 and 2 (red at 2) and the neutral counterpart of each of their
-social robots (`inference.experiments.signatures.runs_needed`), discrete, seed 0. Prints one JSON line: the
-runs, their steps, the planners built and found in the store, what it held at the end, and a digest of every
-trajectory (the JSON without timings), equal with and without ``--shared`` when sharing changes nothing. Timed as a
-whole process, a run with ``--shared`` against one without, in turn:
+For each scenario: its runs at yellow's levels 1 and 2 (red at 2) and the neutral counterpart of each of
+their social robots (`inference.experiments.signatures.runs_needed`), discrete, seed 0. Prints one JSON
+line: the runs, their steps, the planners built and found in the store, what it held at the end, and a
+digest of every trajectory (the JSON without timings), equal with and without ``--shared`` when sharing
+changes nothing. Timed as a whole process, a run with ``--shared`` against one without, in turn:
 ``python -m benchmarks.shared_planning --scenarios 35 --steps 12 [--shared]``.
 """
 
