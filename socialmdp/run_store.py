@@ -142,12 +142,14 @@ class RunStore:
             jobs = [[r] for r in todo]
         if workers <= 1 or len(jobs) <= 1:
             for job in jobs:
-                yield from zip(*zip(*job), _trajectories(job))
+                for (scenario, settings), doc in zip(job, _trajectories(job), strict=True):
+                    yield scenario, settings, doc
             return
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
             futures = {pool.submit(_trajectories, job): job for job in jobs}
             for future in as_completed(futures):
-                yield from zip(*zip(*futures[future]), future.result())
+                for (scenario, settings), doc in zip(futures[future], future.result(), strict=True):
+                    yield scenario, settings, doc
 
     def _say(self, message: str) -> None:
         if self.progress is not None:

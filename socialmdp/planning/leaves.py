@@ -53,18 +53,23 @@ class LoneValues:
             Vr[rows], Vc[rows] = gv.Vr[idx], gv.Vc[idx]
         return Vr, Vc
 
+    def _obstacles(self, agent: int, goal, robot_obstacle: bool) -> list[int]:
+        """The state columns of the entities a lone solve of ``goal`` treats as obstacles where they stood
+        at the root: the other objects (``leaf_obstacles``), the other robot (``robot_obstacle``); none for
+        a goal of two objects (see `tables`)."""
+        if len(goal.objects) > 1:
+            return []
+        columns = [2 + o for o, name in enumerate(self.layout.objects) if name not in goal.objects] \
+            if self.leaf_obstacles else []
+        return columns + [1 - agent] if robot_obstacle else columns
+
     def tables(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray) -> list[tuple]:
         """``[(rows, GoalValues, lone-state index of those rows)]``: the states ``cells [n, E]`` grouped by
         the obstacles still in their root cells, each group with its lone solve (at most 2^k solves for k
         such entities, cached across decisions by `goal_values`). A goal of two objects under one d
         (`RewardParams.goal_distance` ``"joint"``) is solved without obstacles: each of its solves holds 1.8
         million states, too many to repeat for every cell the other entities stand in."""
-        columns = [2 + o for o, name in enumerate(self.layout.objects) if name not in goal.objects] \
-            if self.leaf_obstacles else []
-        if robot_obstacle:
-            columns.append(1 - agent)
-        if len(goal.objects) > 1:
-            columns = []
+        columns = self._obstacles(agent, goal, robot_obstacle)
         if not columns:
             gv = goal_values(self.layout, goal, self.params)
             return [(slice(None), gv, gv.index(self.layout, goal, agent, cells))]

@@ -184,12 +184,11 @@ def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
     that it ends once the longest optimal approach is covered (about 70 sweeps on the paper's lattice,
     where policy iteration takes some hundred rounds of its one-step improvements)."""
     goal.validate(layout)
-    objects = lone_objects(goal, params)
     succ = _lone_transitions(layout, 2, blocked)
-    r = physical_reward(layout, goal, 0, _lone_cells(layout, objects), params)        # [n] after
+    r = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)   # [n] after
     c = action_costs(params)
     policy = deterministic_value_iteration(succ, r, c, params.gamma)
-    return _split_values(succ, r[succ], c, policy, params.gamma, objects)
+    return _split_values(succ, r[succ], c, policy, params.gamma, goal.objects)
 
 
 def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray, gamma: float,
