@@ -32,7 +32,8 @@ FAST = PlannerConfig(horizon=3, params=RewardParams(distance="agent"))
 """The observers' planner here. The hand-made episodes were drawn for the agent-centric d, under which a
 robot's walk toward an object already says what it wants (red waiting beside the tree for its log, yellow
 turning to the log); under the object-centric default a walk earns nothing until the push, so these few
-steps say less and the posteriors turn later (cooperation first from step 9 of the help episode, not 7)."""
+steps say less and the posteriors turn later (cooperation first from step 8 of the help episode, when yellow
+stands beside the log, not 7; tested on the default in test_model_observers.py)."""
 
 
 def make_episode(text: str, yellow: list[str], red: list[str], truth=None) -> Episode:

@@ -48,6 +48,22 @@ def test_social_mdp_ranks_cooperation_first_within_a_few_steps(help_posteriors, 
     assert tops[HELP_START - 1] != idx(S.COOPERATION)
 
 
+def test_on_the_default_reward_both_observers_read_cooperation_once_yellow_reaches_the_log(help_episode):
+    """The episodes here were drawn for the agent-centric d (``FAST``); on today's default (the object's own
+    way, one d per goal) a walk earns nothing until the push, so the reading comes later: from the step
+    yellow stands beside the log, ready to push it, not from its turn toward it."""
+    from socialmdp.inference import observe_all
+
+    cache = PlannerCache(replace(FAST, params=RewardParams()))
+    posteriors = observe_all([SocialMDPObserver(cache=cache, action_tau=None),
+                              InverseObserver(cache=cache, action_tau=None)], help_episode)
+    for name, p in posteriors.items():
+        tops = p.social[:, 0].argmax(axis=1)                            # yellow
+        assert all(tops[t] == idx(S.COOPERATION) for t in range(HELP_START + 4, help_episode.n_steps + 1)), \
+            (name, tops)
+        assert tops[HELP_START + 2] != idx(S.COOPERATION), (name, tops)   # walking to the log says nothing
+
+
 def test_social_mdp_infers_both_physical_goals(help_posteriors, help_episode):
     p = help_posteriors["social_mdp"]
     truth_y, truth_r = (t.goal for t in help_episode.truth)
