@@ -6,9 +6,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from socialmdp.atomic import write_text_atomic
 from socialmdp.inference.experiments.evaluation import parse_scenarios
 from socialmdp.inference.experiments.paper_videos import (
+    paired_table,
     paper_trajectories,
+    read_run_rows,
     run_paper_scenarios,
     write_comparison,
 )
@@ -35,6 +38,9 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, default=Path("renders/compare_paper"))
     p.add_argument("--figures", action="store_true",
                    help="also draw each run beside the paper's (OUT/figures/S{N}level{L}.png)")
+    p.add_argument("--against", type=Path, metavar="DIR",
+                   help="an earlier compare-paper's --out: wins and losses run by run on outcome and labour, "
+                        "with a sign test (written to OUT/against.md)")
     add_settings_flags(p)
     p.set_defaults(func=cmd_compare)
 
@@ -42,11 +48,17 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
 def cmd_compare(args: argparse.Namespace) -> int:
     from socialmdp.settings import settings_from_args
 
+    before = read_run_rows(args.against) if args.against else None       # fail before the runs
     numbers = args.scenarios if isinstance(args.scenarios, list) else _numbers(args.scenarios)
     levels = [int(x) for x in str(args.levels).split(",")]
     ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
-    for result in write_comparison(levels, ours, args.out, args.figures):
+    results = write_comparison(levels, ours, args.out, args.figures)
+    for result in results:
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
+    if before is not None:
+        table = paired_table(results, before)
+        write_text_atomic(args.out / "against.md", f"Against {args.against}:\n\n{table}")
+        print(table)
     print(args.out / "summary.md")
     return 0

@@ -292,3 +292,38 @@ def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence
             draw_figures(result, ours, out / "figures")
     write_text_atomic(out / "summary.md", "\n".join([summary_header(), *map(summary_row, results)]) + "\n")
     return results
+
+
+def read_run_rows(folder: Path) -> dict[str, dict[str, str]]:
+    """The runs of an earlier `write_comparison` in ``folder`` (its ``level*.csv``), by run key; ValueError
+    naming the folder when it holds none."""
+    import csv
+
+    rows = {row["run"]: row for path in sorted(folder.glob("level*.csv"))
+            for row in csv.DictReader(path.open(newline=""))}
+    if not rows:
+        raise ValueError(f"against: {folder} holds no level*.csv of an earlier compare-paper")
+    return rows
+
+
+def paired_table(results: Sequence[PaperComparison], before: Mapping[str, Mapping[str, str]]) -> str:
+    """Run by run against ``before`` (`read_run_rows`), for outcome and labour: the runs that reproduce the
+    paper here and not there (wins), the reverse (losses), and the two-sided sign test's p over the
+    discordant runs. Runs ``before`` lacks are left out and counted."""
+    from scipy.stats import binomtest
+
+    runs = [r for result in results for r in result.runs]
+    shared = [r for r in runs if r.key in before]
+    lines = ["| measure | runs | same here | same there | wins | losses | sign test p |",
+             "|---|---|---|---|---|---|---|"]
+    for measure, field in (("outcome", "same_outcome"), ("labour", "same_labour")):
+        here = [bool(getattr(r, field)) for r in shared]
+        there = [before[r.key][field] == "1" for r in shared]
+        wins = sum(h and not t for h, t in zip(here, there))
+        losses = sum(t and not h for h, t in zip(here, there))
+        p = binomtest(wins, wins + losses).pvalue if wins + losses else 1.0
+        lines.append(f"| {measure} | {len(shared)} | {sum(here)} | {sum(there)} | {wins} | {losses} "
+                     f"| {p:.3f} |")
+    if len(shared) < len(runs):
+        lines.append(f"\n{len(runs) - len(shared)} runs here have no counterpart there.")
+    return "\n".join(lines) + "\n"

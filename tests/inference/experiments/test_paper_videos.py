@@ -2,13 +2,17 @@
 
 import pytest
 
+from socialmdp.atomic import write_csv_atomic
 from socialmdp.inference.experiments.paper_videos import (
+    PaperComparison,
     compare_run,
     identical_pairs,
     labour,
     outcome,
     pair_agreement,
+    paired_table,
     paper_trajectories,
+    read_run_rows,
     states_of,
 )
 from socialmdp.scenarios import paper_scenario
@@ -57,3 +61,20 @@ def test_identical_pairs_and_their_recall_and_precision():
     assert pair_agreement(ours, theirs) == (0.0, 0.0)
     assert pair_agreement({(1, 2), (2, 3)}, {(2, 3)}) == (1.0, 0.5)
     assert pair_agreement(set(), set()) == (1.0, 1.0)
+
+
+def test_paired_table_counts_wins_and_losses_run_by_run_against_an_earlier_comparison(tmp_path):
+    layout = paper_scenario(1).layout
+    paper = paper_trajectories()["S1level2"]
+    same = compare_run("S1level2", layout, paper)
+    still = compare_run("S3level2", paper_scenario(3).layout, [paper_trajectories()["S3level2"][0]] * 2)
+    write_csv_atomic(tmp_path / "level2.csv", [{**same.row(), "same_outcome": 0}, still.row()])
+    before = read_run_rows(tmp_path)
+    assert set(before) == {"S1level2", "S3level2"}
+    result = PaperComparison(2, (same, still), 1.0, 1.0, 2, 2)
+    table = paired_table([result], before)
+    # S1: outcome same here, not there (a win); labour same on both; S3 fails on both (no pair)
+    assert "| outcome | 2 | 1 | 0 | 1 | 0 | 1.000 |" in table
+    assert "| labour | 2 | 1 | 1 | 0 | 0 | 1.000 |" in table
+    with pytest.raises(ValueError, match="holds no level"):
+        read_run_rows(tmp_path / "nothing")
