@@ -166,13 +166,15 @@ register("competition-shared-goal", "competition only over a shared goal: xi = 0
          _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
          params={"competition": "shared-goal"})
 _ROUND3 = _RESEARCH + "2026-12-23-paper-world-exchange-costs.md#what-happened-added-after-the-runs"
-register("exchange-n-0.1", "exchange's small positive n at 0.1 instead of 0.25 (the text leaves n open)",
-         "measured on the paper's world (round 3)", _ROUND3, params={"exchange_n": 0.1})
-register("exchange-n-0.5", "exchange's small positive n at 0.5 instead of 0.25 (the text leaves n open)",
-         "measured on the paper's world (round 3)", _ROUND3, params={"exchange_n": 0.5})
+register("exchange-n-0.25", "exchange's small positive n at 0.25, the default before the third round on the "
+         "paper's world (the text leaves n open; the default is 0.5)", "replaced by n = 0.5: outcome tied "
+         "(52 of 72 each, 0-0), labour 14 against 16 (0-2)", _ROUND3, params={"exchange_n": 0.25})
+register("exchange-n-0.1", "exchange's small positive n at 0.1 (the text leaves n open; the default is 0.5)",
+         "not adopted: against n = 0.25, outcome 51 of 72 against 52 (0-1)", _ROUND3,
+         params={"exchange_n": 0.1})
 register("authors-costs", "the authors' released code's costs: 0.05 per move, 0 for staying (the text: 1 and "
-         "0.1)", "not eligible (the text states its costs): measured for the record", _ROUND3,
-         params={"move_cost": 0.05, "noop_cost": 0.0})
+         "0.1)", "not eligible (the text states its costs): against the n = 0.25 default, outcome 48 of 72 "
+         "against 52 (2-6, p 0.29)", _ROUND3, params={"move_cost": 0.05, "noop_cost": 0.0})
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

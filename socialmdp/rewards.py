@@ -94,7 +94,9 @@ class RewardParams:
         move_cost: Cost of a grid move, pushes included (paper: 1).
         noop_cost: Cost of staying in place (paper: 0.1).
         gamma: Discount factor (paper: 0.99).
-        exchange_n: The small positive n of the exchange row.
+        exchange_n: The small positive n of the exchange row (the text: "a positive, but small, scalar n",
+            its value unstated). 0.5, decided on the paper's published trajectories against 0.25 (the
+            earlier default) and 0.1 (docs/research/2026-12-23-paper-world-exchange-costs.md).
         exchange_reading: ``"table"`` for Table I's ``n r(g~_j) + R~_j^{l-1}``, ``"text"`` for the
             text's "a small positive copy of the other's goal", ``n r(g~_j)``.
         level1_exchange: What a level-1 exchanger substitutes: ``"abort"`` for Table I's N/A (xi = 0), or
@@ -145,7 +147,7 @@ class RewardParams:
     move_cost: float = 1.0
     noop_cost: float = 0.1
     gamma: float = 0.99
-    exchange_n: float = 0.25
+    exchange_n: float = 0.5
     exchange_reading: str = "table"
     level1_exchange: str = "weak"
     delivered: str = "beside"
