@@ -60,5 +60,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         table = paired_table(results, before)
         write_text_atomic(args.out / "against.md", f"Against {args.against}:\n\n{table}")
         print(table)
-    print(args.out / "summary.md")
+    summary = args.out / "summary.md"
+    print("\n".join(line for line in summary.read_text().splitlines() if line.startswith("Over the 72")))
+    print(summary)
     return 0

@@ -144,6 +144,34 @@ def pair_agreement(ours: set[tuple[int, int]], paper: set[tuple[int, int]]) -> t
     return (hit / len(paper) if paper else 1.0, hit / len(ours) if ours else 1.0)
 
 
+PAPER_GROUPS_LEVEL2: tuple[frozenset[int], ...] = tuple(map(frozenset, (
+    {1, 19}, {2, 20}, {3, 6, 21, 24}, {9, 12}, {15, 18}, {27, 30}, {33, 36}, {40, 58})))
+"""The scenarios whose level-2 videos are identical cell for cell, over all 72 (the site's videos read frame
+by frame, ``scenarios/data/paper/README.md``); the even half's trajectories are held back, these groups are
+not. 62 of the 72 level-2 videos are distinct."""
+PAPER_DISTINCT_LEVEL2 = 62
+
+
+def pairs_of(groups: Sequence[frozenset[int]]) -> set[tuple[int, int]]:
+    """Every pair ``(a, b)``, a < b, within each group."""
+    return {pair for g in groups for pair in combinations(sorted(g), 2)}
+
+
+def groups_over_all(ours: Mapping[str, Sequence[Sequence[int]]]) -> dict[str, object] | None:
+    """Over all 72 at level 2 (None unless ``ours`` holds each ``S{N}level2``): our distinct trajectories
+    and our identical pairs against the paper's (`PAPER_GROUPS_LEVEL2`), recall and precision."""
+    keys = [run_key(n, 2) for n in range(1, 73)]
+    if not all(k in ours for k in keys):
+        return None
+    mine = {n: states_of(paper_scenario(n).with_levels(yellow=2).layout, ours[k])
+            for n, k in enumerate(keys, start=1)}
+    pairs, paper = identical_pairs(mine), pairs_of(PAPER_GROUPS_LEVEL2)
+    recall, precision = pair_agreement(pairs, paper)
+    return {"distinct": len(set(map(_frozen, mine.values()))), "paper_distinct": PAPER_DISTINCT_LEVEL2,
+            "pairs": sorted(pairs), "shared_pairs": sorted(pairs & paper), "paper_pairs": len(paper),
+            "recall": round(recall, 3), "precision": round(precision, 3)}
+
+
 # ----- running the 72 beside the paper ------------------------------------------------------------------
 def run_paper_scenarios(numbers: Sequence[int], levels: Sequence[int], settings: Settings, out: Path,
                         workers: int = 1, progress: Callable[[str], None] | None = None
@@ -290,7 +318,14 @@ def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence
         write_csv_atomic(out / f"level{result.level}.csv", [r.row() for r in result.runs])
         if figures:
             draw_figures(result, ours, out / "figures")
-    write_text_atomic(out / "summary.md", "\n".join([summary_header(), *map(summary_row, results)]) + "\n")
+    lines = [summary_header(), *map(summary_row, results)]
+    over_all = groups_over_all(ours)
+    if over_all is not None:
+        lines += ["", f"Over the 72 at level 2: {over_all['distinct']} distinct trajectories (the paper's "
+                  f"{over_all['paper_distinct']}); identical pairs {over_all['pairs']}, of which the paper's "
+                  f"{over_all['shared_pairs']}: recall {over_all['recall']} of its {over_all['paper_pairs']} "
+                  f"pairs, precision {over_all['precision']}."]
+    write_text_atomic(out / "summary.md", "\n".join(lines) + "\n")
     return results
 
 

@@ -4,13 +4,16 @@ import pytest
 
 from socialmdp.atomic import write_csv_atomic
 from socialmdp.inference.experiments.paper_videos import (
+    PAPER_GROUPS_LEVEL2,
     PaperComparison,
     compare_run,
+    groups_over_all,
     identical_pairs,
     labour,
     outcome,
     pair_agreement,
     paired_table,
+    pairs_of,
     paper_trajectories,
     read_run_rows,
     states_of,
@@ -78,3 +81,18 @@ def test_paired_table_counts_wins_and_losses_run_by_run_against_an_earlier_compa
     assert "| labour | 2 | 1 | 1 | 0 | 0 | 1.000 |" in table
     with pytest.raises(ValueError, match="holds no level"):
         read_run_rows(tmp_path / "nothing")
+
+
+def test_groups_over_the_72_count_distinct_runs_and_score_pairs_against_the_papers_groups():
+    assert len(pairs_of(PAPER_GROUPS_LEVEL2)) == 13            # as the paper's README counts them
+    starts = {n: paper_scenario(n).with_levels(yellow=2).layout for n in range(1, 73)}
+    ours = {f"S{n}level2": [lay.initial_cells()] for n, lay in starts.items()}   # nobody moves
+    assert groups_over_all({k: v for k, v in ours.items() if k != "S72level2"}) is None
+    found = groups_over_all(ours)
+    arrangements = {tuple(lay.initial_cells()) for lay in starts.values()}
+    assert found["distinct"] == len(arrangements) < 72
+    # runs that never move are identical exactly where two scenarios share an arrangement
+    shared = {(a, b) for a in starts for b in starts if a < b
+              and tuple(starts[a].initial_cells()) == tuple(starts[b].initial_cells())}
+    assert set(found["pairs"]) == shared
+    assert found["recall"] == round(len(shared & pairs_of(PAPER_GROUPS_LEVEL2)) / 13, 3)
