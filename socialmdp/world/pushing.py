@@ -52,29 +52,36 @@ def push_transitions(layout: Layout) -> np.ndarray:
 
 
 def push_pair_transitions(layout: Layout) -> np.ndarray:
-    """Int array ``[n_cells**3, N_ACTIONS]``: next (robot, object 1, object 2) state index for each action,
+    """Int32 array ``[n_cells**3, N_ACTIONS]``: next (robot, object 1, object 2) state index for each action,
     ``s = (robot * n_cells + o1) * n_cells + o2``: one robot pushing either of two objects, one at a time
     (no chain pushes: an object does not enter the other's cell). States with an entity on a blocked cell,
     or two on one cell, map to themselves. For a goal of two objects measured by one d
-    (`RewardParams.goal_distance`)."""
+    (`RewardParams.goal_distance`).
+
+    Built on the grid ``[robot, o1, o2]`` from 1-D pieces: a move changes the robot's digit of ``s`` alone,
+    and a push happens only on the slab where the robot's target holds an object, one (robot, object) row
+    of ``n_cells`` states per robot cell (1.8 million states on the paper's lattice, int32 to halve the
+    table the solve gathers from).
+    """
     nc = layout.n_cells
     nb = neighbour_table(layout)
-    robot, rest = np.divmod(np.arange(nc ** 3), nc * nc)
-    o1, o2 = np.divmod(rest, nc)
-    out = np.empty((nc ** 3, N_ACTIONS), dtype=np.int64)
+    cell = np.arange(nc)
+    out = np.empty((N_ACTIONS, nc, nc, nc), dtype=np.int32)
     for a in range(N_ACTIONS):
-        t = nb[robot, a]
-        push1, push2 = t == o1, t == o2
-        b1 = np.where(push1, nb[o1, a], -1)
-        b2 = np.where(push2, nb[o2, a], -1)
-        ok = (t >= 0) & (~push1 | ((b1 >= 0) & (b1 != o2))) & (~push2 | ((b2 >= 0) & (b2 != o1)))
-        new_r = np.where(ok, t, robot)
-        new_1 = np.where(ok & push1, b1, o1)
-        new_2 = np.where(ok & push2, b2, o2)
-        out[:, a] = (new_r * nc + new_1) * nc + new_2
+        t = nb[:, a]                                     # [robot] the robot's target cell, -1: stays
+        out[a] = (np.where(t >= 0, t, cell) * nc * nc)[:, None, None] + (cell * nc)[:, None] + cell
+        rr = np.flatnonzero(t >= 0)
+        tt, bb = t[rr], nb[t[rr], a]                     # the pushed object's cell and where it goes
+        free = (bb >= 0)[:, None] & (bb[:, None] != cell)         # [robot, the other object's cell]
+        moved, held = (tt * nc * nc)[:, None], (rr * nc * nc)[:, None]
+        b, t_ = bb[:, None], tt[:, None]
+        out[a, rr, tt, :] = np.where(free, moved + b * nc + cell, held + t_ * nc + cell)    # pushes o1
+        out[a, rr, :, tt] = np.where(free, moved + cell * nc + b, held + cell * nc + t_)    # pushes o2
+    out = np.ascontiguousarray(out.reshape(N_ACTIONS, nc ** 3).T)
     blocked = layout.blocked_mask
-    bad = blocked[robot] | blocked[o1] | blocked[o2] | (robot == o1) | (robot == o2) | (o1 == o2)
-    out[bad] = np.arange(nc ** 3)[bad, None]
+    r3, o1, o2 = cell[:, None, None], cell[None, :, None], cell[None, None, :]
+    bad = (blocked[r3] | blocked[o1] | blocked[o2] | (r3 == o1) | (r3 == o2) | (o1 == o2)).ravel()
+    out[bad] = np.flatnonzero(bad)[:, None]
     out.setflags(write=False)
     return out
 
