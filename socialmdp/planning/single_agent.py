@@ -61,18 +61,23 @@ class GoalValues:
 
 
 def discounted_path_sum(nxt: np.ndarray, x: np.ndarray, gamma: float) -> np.ndarray:
-    """``V[s] = sum_t gamma^t x[s_t]`` along the deterministic chain ``s_{t+1} = nxt[s_t]``, ``s_0 = s``.
+    """``V[s] = sum_t gamma^t x[s_t]`` along the deterministic chain ``s_{t+1} = nxt[s_t]``, ``s_0 = s``."""
+    return discounted_path_sums(nxt, (x,), gamma)[0]
 
-    Pointer doubling: after k rounds ``acc`` sums 2^k steps and ``jump`` is the 2^k-th successor.
+
+def discounted_path_sums(nxt: np.ndarray, xs: tuple[np.ndarray, ...], gamma: float) -> list[np.ndarray]:
+    """`discounted_path_sum` of each ``x [n]`` in ``xs`` along one chain, its jumps computed once.
+
+    Pointer doubling: after k rounds each ``acc`` sums 2^k steps and ``jump`` is the 2^k-th successor.
     """
-    acc = x.astype(float).copy()
+    accs = [x.astype(float).copy() for x in xs]
     jump = nxt.copy()
     g = gamma
     for _ in range(DOUBLINGS):
-        acc = acc + g * acc[jump]
+        accs = [acc + g * acc[jump] for acc in accs]
         jump = jump[jump]
         g *= g
-    return acc
+    return accs
 
 
 def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: float,
@@ -180,9 +185,8 @@ def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
 @lru_cache(maxsize=4)
 def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
                       blocked: frozenset[int]) -> GoalValues:
-    """The two-object solve: value iteration from staying for ever, a lower bound every sweep raises, so
-    that it ends once the longest optimal approach is covered (about 70 sweeps on the paper's lattice,
-    where policy iteration takes some hundred rounds of its one-step improvements)."""
+    """The two-object solve, 1.8 million states on the paper's lattice: `deterministic_value_iteration`
+    (the values of its sweeps from staying for ever, reached in bands of value instead of some 70 sweeps)."""
     goal.validate(layout)
     succ = _lone_transitions(layout, 2, blocked)
     r = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)   # [n] after
@@ -192,32 +196,84 @@ def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
 
 
 def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray, gamma: float,
-                                  tol: float = 1e-9, max_sweeps: int = 5000) -> np.ndarray:
-    """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` with reward ``r[succ] - c``, ``r [n]`` the
-    reward of the state reached.
+                                  max_sweeps: int = 5000) -> np.ndarray:
+    """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` (``succ[:, NOOP]`` the state itself) with
+    reward ``r[succ] - c``, ``r [n]`` the reward of the state reached.
 
-    ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever, is feasible, so
-    ``V_{k+1} = max_a r[succ] - c(a) + gamma V_k[succ]`` rises to V* and reaches it once k covers every
-    optimal approach; the sweeps stop when no value moves by more than ``tol``.
+    Its values are the least fixed point, in floating point, of ``T(V) = max_a r[succ] - c(a) + gamma
+    V[succ]`` above ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever: what sweeps of
+    ``V_{k+1} = T(V_k)`` from ``V_0`` end on, bit for bit (T is monotone, so any order of updates that only
+    raises values to T's terms stays below that fixed point, and ends on it once a sweep moves nothing).
+    `settle_by_value` reaches it without sweeping every state; full sweeps then check it (and finish it
+    where the cost margin gives no value bands). The policy is the first best action, as ``argmax``.
     """
-    columns = [np.ascontiguousarray(succ[:, a]) for a in range(succ.shape[1])]
+    R = r[succ] - c                                                      # [n, A]
     V = (r - c[NOOP]) / (1.0 - gamma)
+    margin = float(np.delete(c, NOOP).min() - c[NOOP])
+    if margin > 0:
+        settle_by_value(succ, R, V, gamma, width=0.9 * margin)
     for _ in range(max_sweeps):
-        Q = [r[s] - c[a] + gamma * V[s] for a, s in enumerate(columns)]
-        new = np.maximum.reduce(Q)
-        moved = float(np.abs(new - V).max())
-        V = new
-        if moved <= tol:
-            return np.stack(Q, axis=1).argmax(axis=1)
+        Q = R + gamma * V[succ]
+        best, policy = _first_max(Q)
+        if not (best > V).any():
+            return policy
+        np.maximum(V, best, out=V)
     raise RuntimeError(f"value iteration did not converge in {max_sweeps} sweeps")
+
+
+def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float, width: float) -> None:
+    """Raise ``V [n]`` (from the value of staying for ever) to the lone MDP's values, highest first, in place.
+
+    Along an optimal move ``p -> x``, ``V(x) - V(p) = (1 - gamma) V(x) - r(x) + c(a) >= c(a) - c(no-op)``
+    (``V(x)`` is at least the value of staying at ``x``): values fall by at least that margin along every
+    approach. So in bands of value ``width`` below it, from the top, a state whose value has reached the
+    current band has its final value, and its predecessors' terms ``R[p, a] + gamma V(x)`` are taken once
+    (a label-setting solve, as Dijkstra's).
+    """
+    n, A = succ.shape
+    edges, starts = predecessor_edges(succ)
+    settled = np.zeros(n, dtype=bool)
+    low, theta = V.min(), V.max()
+    while theta >= low:
+        x = np.flatnonzero((V >= theta) & ~settled)
+        theta -= width
+        settled[x] = True
+        e = edges[_ranges(starts[x], starts[x + 1])]                     # every edge into x
+        p = e // A
+        keep = ~settled[p]
+        np.maximum.at(V, p[keep], (R.ravel()[e] + gamma * V[succ.ravel()[e]])[keep])
+
+
+def predecessor_edges(succ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The edges ``e = s * A + a`` of ``succ [n, A]`` grouped by their successor: ``edges[starts[x]:
+    starts[x + 1]]`` lead into ``x``."""
+    flat = succ.ravel()
+    edges = np.argsort(flat, kind="stable").astype(flat.dtype)
+    starts = np.zeros(succ.shape[0] + 1, dtype=np.int64)
+    np.cumsum(np.bincount(flat, minlength=succ.shape[0]), out=starts[1:])
+    return edges, starts
+
+
+def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The concatenated ``arange(lo[i], hi[i])``."""
+    lens = hi - lo
+    return np.repeat(lo - np.cumsum(lens) + lens, lens) + np.arange(lens.sum())
+
+
+def _first_max(Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``Q.max(axis=1)`` and ``Q.argmax(axis=1)`` (the first best) of ``Q [n, A]``, one column at a time."""
+    best, arg = Q[:, 0].copy(), np.zeros(Q.shape[0], dtype=np.int64)
+    for a in range(1, Q.shape[1]):
+        better = Q[:, a] > best
+        arg[better] = a
+        np.maximum(best, Q[:, a], out=best)
+    return best, arg
 
 
 def _split_values(succ: np.ndarray, r_after: np.ndarray, c: np.ndarray, policy: np.ndarray, gamma: float,
                   objects: tuple[str, ...]) -> GoalValues:
     """`GoalValues` of ``policy``: its discounted reward and cost sums along its path, and its Q."""
     rows = np.arange(succ.shape[0])
-    nxt = succ[rows, policy]
-    Vr = discounted_path_sum(nxt, r_after[rows, policy], gamma)
-    Vc = discounted_path_sum(nxt, c[policy], gamma)
+    Vr, Vc = discounted_path_sums(succ[rows, policy], (r_after[rows, policy], c[policy]), gamma)
     Q = r_after - c[None, :] + gamma * (Vr - Vc)[succ]
     return GoalValues(Vr=Vr, Vc=Vc, objects=objects, Q=Q)
