@@ -180,3 +180,70 @@ def test_a_goal_of_two_objects_summed_part_by_part_has_no_pair_solve():
     import pytest
     with pytest.raises(ValueError, match="parts"):
         goal_values(PAIR_WORLD, BOTH_TREE, RewardParams(goal_distance="parts"))
+
+
+def test_pair_transitions_follow_the_rules_state_by_state():
+    """Every state and action of the vectorised table against the rules applied one state at a time."""
+    from socialmdp.world.grid import neighbour_table
+    from socialmdp.world.pushing import push_pair_transitions
+    nc, nb, blocked = PAIR_WORLD.n_cells, neighbour_table(PAIR_WORLD), PAIR_WORLD.blocked_mask
+    succ = push_pair_transitions(PAIR_WORLD)
+
+    def step(robot, o1, o2, a):
+        if blocked[[robot, o1, o2]].any() or len({robot, o1, o2}) < 3:
+            return robot, o1, o2
+        t = nb[robot, a]
+        if t < 0:
+            return robot, o1, o2
+        if t in (o1, o2):
+            pushed, other = (o1, o2) if t == o1 else (o2, o1)
+            b = nb[pushed, a]
+            if b < 0 or b == other:
+                return robot, o1, o2
+            return (t, b, o2) if t == o1 else (t, o1, b)
+        return t, o1, o2
+
+    expected = [[(lambda r, x, y: (r * nc + x) * nc + y)(*step(s // nc ** 2, s // nc % nc, s % nc, a))
+                 for a in range(succ.shape[1])] for s in range(nc ** 3)]
+    assert np.array_equal(succ, expected)
+
+
+def plain_value_iteration(succ, r_after, c, gamma):
+    """The reference: Jacobi sweeps ``V <- max_a r[succ] - c + gamma V[succ]`` from staying for ever, until a
+    sweep moves no value at all."""
+    from socialmdp.world.grid import NOOP
+    V = (r_after[:, NOOP] - c[NOOP]) / (1.0 - gamma)
+    while True:
+        Q = r_after - c + gamma * V[succ]
+        if np.array_equal(Q.max(axis=1), V):
+            return V, Q.argmax(axis=1)
+        V = Q.max(axis=1)
+
+
+def _pair_problem(params):
+    from socialmdp.planning.single_agent import _lone_cells
+    from socialmdp.world.pushing import push_pair_transitions
+    succ = push_pair_transitions(PAIR_WORLD)
+    r = physical_reward(PAIR_WORLD, BOTH_TREE, 0, _lone_cells(PAIR_WORLD, BOTH_TREE.objects), params)
+    return succ, r, action_costs(params)
+
+
+def test_value_bands_give_the_sweeps_values_and_policy_on_every_state():
+    """The two-object solve against plain value iteration: the same policy on all 8,000 states (so the
+    same reward/cost split), and its values those of the sweeps on every state a lone robot reaches."""
+    from socialmdp.planning.single_agent import deterministic_value_iteration
+    for params in (JOINT, RewardParams(goal_distance="joint", delta=8.0, noop_cost=1.0)):  # no value bands
+        succ, r, c = _pair_problem(params)
+        V, policy = plain_value_iteration(succ, r[succ], c, params.gamma)
+        assert np.array_equal(deterministic_value_iteration(succ, r, c, params.gamma), policy)
+    gv = goal_values(PAIR_WORLD, BOTH_TREE, JOINT)
+    succ, r, c = _pair_problem(JOINT)
+    V, _ = plain_value_iteration(succ, r[succ], c, JOINT.gamma)
+    reachable = np.zeros(succ.shape[0], dtype=bool)
+    frontier = gv.index(PAIR_WORLD, BOTH_TREE, 0, np.array([PAIR_WORLD.initial_cells()]))
+    while frontier.size:
+        reachable[frontier] = True
+        frontier = np.unique(succ[frontier].ravel())
+        frontier = frontier[~reachable[frontier]]
+    assert reachable.sum() > 1000
+    assert np.allclose((gv.Vr - gv.Vc)[reachable], V[reachable], atol=1e-9)
