@@ -221,37 +221,61 @@ def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray
     raise RuntimeError(f"value iteration did not converge in {max_sweeps} sweeps")
 
 
-def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float, width: float) -> None:
+def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float, width: float,
+                    max_bands: int = 10_000) -> None:
     """Raise ``V [n]`` (from the value of staying for ever) to the lone MDP's values, highest first, in place.
 
     Along an optimal move ``p -> x``, ``V(x) - V(p) = (1 - gamma) V(x) - r(x) + c(a) >= c(a) - c(no-op)``
     (``V(x)`` is at least the value of staying at ``x``): values fall by at least that margin along every
     approach. So in bands of value ``width`` below it, from the top, a state whose value has reached the
     current band has its final value, and its predecessors' terms ``R[p, a] + gamma V(x)`` are taken once
-    (a label-setting solve, as Dijkstra's).
+    (a label-setting solve, as Dijkstra's, with a bucket per band as Dial's). Leaves ``V`` as it is when
+    more than ``max_bands`` bands would be needed.
     """
     n, A = succ.shape
+    top = V.max()
+
+    def band(v: np.ndarray) -> np.ndarray:
+        return ((top - v) // width).astype(np.int64)
+
+    first = band(V)
+    n_bands = int(first.max()) + 1
+    if n_bands > max_bands:
+        return
+    by_band = np.argsort(first.astype(np.int16), kind="stable")              # a radix sort
+    bounds = np.concatenate([[0], np.cumsum(np.bincount(first, minlength=n_bands))])
+    raised: list[list[np.ndarray]] = [[] for _ in range(n_bands)]   # states raised into each band
     edges, starts = predecessor_edges(succ)
     settled = np.zeros(n, dtype=bool)
-    low, theta = V.min(), V.max()
-    while theta >= low:
-        x = np.flatnonzero((V >= theta) & ~settled)
-        theta -= width
+    for j in range(n_bands):
+        x = np.concatenate([by_band[bounds[j]:bounds[j + 1]], *raised[j]])
+        x = _distinct(x[~settled[x]])
         settled[x] = True
-        e = edges[_ranges(starts[x], starts[x + 1])]                     # every edge into x
+        e = edges[_ranges(starts[x], starts[x + 1])]                     # the edges into x
+        e = e[~settled[e // A]]
         p = e // A
-        keep = ~settled[p]
-        np.maximum.at(V, p[keep], (R.ravel()[e] + gamma * V[succ.ravel()[e]])[keep])
+        np.maximum.at(V, p, R.ravel()[e] + gamma * V[succ.ravel()[e]])
+        p = _distinct(p)
+        later = np.maximum(band(V[p]), j + 1)
+        for k in np.unique(later[later < n_bands]):
+            raised[k].append(p[later == k])
 
 
 def predecessor_edges(succ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The edges ``e = s * A + a`` of ``succ [n, A]`` grouped by their successor: ``edges[starts[x]:
-    starts[x + 1]]`` lead into ``x``."""
+    """The edges ``e = s * A + a`` of ``succ [n, A]`` that leave their state, grouped by their successor:
+    ``edges[starts[x]:starts[x + 1]]`` lead into ``x``."""
     flat = succ.ravel()
-    edges = np.argsort(flat, kind="stable").astype(flat.dtype)
+    moves = np.flatnonzero(flat != np.repeat(np.arange(succ.shape[0], dtype=flat.dtype), succ.shape[1]))
+    edges = moves[np.argsort(flat[moves], kind="stable")].astype(flat.dtype)
     starts = np.zeros(succ.shape[0] + 1, dtype=np.int64)
-    np.cumsum(np.bincount(flat, minlength=succ.shape[0]), out=starts[1:])
+    np.cumsum(np.bincount(flat[moves], minlength=succ.shape[0]), out=starts[1:])
     return edges, starts
+
+
+def _distinct(a: np.ndarray) -> np.ndarray:
+    """The sorted distinct values of ``a`` (`np.unique` by a sort: its hash table is slower here)."""
+    a = np.sort(a)
+    return a[np.concatenate((a[:1] == a[:1], a[1:] != a[:-1]))]
 
 
 def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
