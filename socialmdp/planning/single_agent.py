@@ -189,16 +189,16 @@ def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
     (the values of its sweeps from staying for ever, reached in bands of value instead of some 70 sweeps)."""
     goal.validate(layout)
     succ = _lone_transitions(layout, 2, blocked)
-    r = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)   # [n] after
+    r_after = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)[succ]   # [n, A]
     c = action_costs(params)
-    policy = deterministic_value_iteration(succ, r, c, params.gamma)
-    return _split_values(succ, r[succ], c, policy, params.gamma, goal.objects)
+    policy = deterministic_value_iteration(succ, r_after, c, params.gamma)
+    return _split_values(succ, r_after, c, policy, params.gamma, goal.objects)
 
 
-def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray, gamma: float,
+def deterministic_value_iteration(succ: np.ndarray, r_after: np.ndarray, c: np.ndarray, gamma: float,
                                   max_sweeps: int = 5000) -> np.ndarray:
     """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` (``succ[:, NOOP]`` the state itself) with
-    reward ``r[succ] - c``, ``r [n]`` the reward of the state reached.
+    reward ``r_after - c``, ``r_after = r[succ] [n, A]`` the reward of the state reached.
 
     Its values are the least fixed point, in floating point, of ``T(V) = max_a r[succ] - c(a) + gamma
     V[succ]`` above ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever: what sweeps of
@@ -207,8 +207,8 @@ def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray
     `settle_by_value` reaches it without sweeping every state; full sweeps then check it (and finish it
     where the cost margin gives no value bands). The policy is the first best action, as ``argmax``.
     """
-    R = r[succ] - c                                                      # [n, A]
-    V = (r - c[NOOP]) / (1.0 - gamma)
+    R = r_after - c                                                      # [n, A]
+    V = (r_after[:, NOOP] - c[NOOP]) / (1.0 - gamma)
     margin = float(np.delete(c, NOOP).min() - c[NOOP])
     if margin > 0:
         settle_by_value(succ, R, V, gamma, width=0.9 * margin)
@@ -245,43 +245,47 @@ def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float
     by_band = np.argsort(first.astype(np.int16), kind="stable")              # a radix sort
     bounds = np.concatenate([[0], np.cumsum(np.bincount(first, minlength=n_bands))])
     raised: list[list[np.ndarray]] = [[] for _ in range(n_bands)]   # states raised into each band
-    edges, starts = predecessor_edges(succ)
+    preds = predecessor_table(succ)
     settled = np.zeros(n, dtype=bool)
     for j in range(n_bands):
         x = np.concatenate([by_band[bounds[j]:bounds[j + 1]], *raised[j]])
         x = _distinct(x[~settled[x]])
         settled[x] = True
-        e = edges[_ranges(starts[x], starts[x + 1])]                     # the edges into x
-        e = e[~settled[e // A]]
+        e, into = preds[x].ravel(), np.repeat(x, preds.shape[1])            # the edges into x
         p = e // A
-        np.maximum.at(V, p, R.ravel()[e] + gamma * V[succ.ravel()[e]])
+        keep = (e >= 0) & ~settled[p]
+        np.maximum.at(V, p[keep], R.ravel()[e[keep]] + gamma * V[into[keep]])
+        p = p[keep]
         p = _distinct(p)
         later = np.maximum(band(V[p]), j + 1)
         for k in np.unique(later[later < n_bands]):
             raised[k].append(p[later == k])
 
 
-def predecessor_edges(succ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The edges ``e = s * A + a`` of ``succ [n, A]`` that leave their state, grouped by their successor:
-    ``edges[starts[x]:starts[x + 1]]`` lead into ``x``."""
+def predecessor_table(succ: np.ndarray) -> np.ndarray:
+    """Int array ``[n, K]``: the edges ``e = s * A + a`` of ``succ [n, A]`` that leave their state, by the
+    state they lead into, -1 padding; ``K`` the most edges into one state (4 on the paper's lattice).
+
+    Filled one column per pass: each edge still unplaced writes itself into its successor's row, one of
+    those that collide wins, the rest go on to the next column.
+    """
     flat = succ.ravel()
-    moves = np.flatnonzero(flat != np.repeat(np.arange(succ.shape[0], dtype=flat.dtype), succ.shape[1]))
-    edges = moves[np.argsort(flat[moves], kind="stable")].astype(flat.dtype)
-    starts = np.zeros(succ.shape[0] + 1, dtype=np.int64)
-    np.cumsum(np.bincount(flat[moves], minlength=succ.shape[0]), out=starts[1:])
-    return edges, starts
+    edges = np.flatnonzero(flat != np.repeat(np.arange(succ.shape[0], dtype=flat.dtype), succ.shape[1]))
+    edges, into = edges.astype(flat.dtype), flat[edges]
+    columns = []
+    while edges.size:
+        column = np.full(succ.shape[0], -1, dtype=flat.dtype)
+        column[into] = edges
+        placed = column[into] == edges
+        columns.append(column)
+        edges, into = edges[~placed], into[~placed]
+    return np.stack(columns, axis=1)
 
 
 def _distinct(a: np.ndarray) -> np.ndarray:
     """The sorted distinct values of ``a`` (`np.unique` by a sort: its hash table is slower here)."""
     a = np.sort(a)
     return a[np.concatenate((a[:1] == a[:1], a[1:] != a[:-1]))]
-
-
-def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """The concatenated ``arange(lo[i], hi[i])``."""
-    lens = hi - lo
-    return np.repeat(lo - np.cumsum(lens) + lens, lens) + np.arange(lens.sum())
 
 
 def _first_max(Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

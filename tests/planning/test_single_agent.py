@@ -235,7 +235,7 @@ def test_value_bands_give_the_sweeps_values_and_policy_on_every_state():
     for params in (JOINT, RewardParams(goal_distance="joint", delta=8.0, noop_cost=1.0)):  # no value bands
         succ, r, c = _pair_problem(params)
         V, policy = plain_value_iteration(succ, r[succ], c, params.gamma)
-        assert np.array_equal(deterministic_value_iteration(succ, r, c, params.gamma), policy)
+        assert np.array_equal(deterministic_value_iteration(succ, r[succ], c, params.gamma), policy)
     gv = goal_values(PAIR_WORLD, BOTH_TREE, JOINT)
     succ, r, c = _pair_problem(JOINT)
     V, _ = plain_value_iteration(succ, r[succ], c, JOINT.gamma)
