@@ -15,7 +15,8 @@ leaves them in place; the planner's search covers pushing them out of the way.
 
 The lone MDP is deterministic, so a policy's value is a discounted sum along one path:
 `discounted_path_sum` computes it by pointer doubling (2^12 steps, gamma^4096 < 1e-17) in a
-dozen vectorised gathers, and policy iteration needs no linear solve.
+dozen vectorised gathers, and policy iteration needs no linear solve. The two-object solve, too large
+for policy iteration's many rounds, settles its values in bands from the top (`settle_by_value`).
 """
 
 from __future__ import annotations
