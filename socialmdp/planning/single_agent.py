@@ -212,7 +212,7 @@ def deterministic_value_iteration(succ: np.ndarray, r_after: np.ndarray, c: np.n
     V = (r_after[:, NOOP] - c[NOOP]) / (1.0 - gamma)
     margin = float(np.delete(c, NOOP).min() - c[NOOP])
     if margin > 0:
-        settle_by_value(succ, R, V, gamma, width=0.9 * margin)
+        settle_by_value(succ, R, V, gamma, width=0.9 * margin)           # below the margin: rounding
     for _ in range(max_sweeps):
         Q = R + gamma * V[succ]
         best, policy = _first_max(Q)
@@ -256,8 +256,7 @@ def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float
         p = e // A
         keep = (e >= 0) & ~settled[p]
         np.maximum.at(V, p[keep], R.ravel()[e[keep]] + gamma * V[into[keep]])
-        p = p[keep]
-        p = _distinct(p)
+        p = _distinct(p[keep])
         later = np.maximum(band(V[p]), j + 1)
         for k in np.unique(later[later < n_bands]):
             raised[k].append(p[later == k])
@@ -286,7 +285,9 @@ def predecessor_table(succ: np.ndarray) -> np.ndarray:
 def _distinct(a: np.ndarray) -> np.ndarray:
     """The sorted distinct values of ``a`` (`np.unique` by a sort: its hash table is slower here)."""
     a = np.sort(a)
-    return a[np.concatenate((a[:1] == a[:1], a[1:] != a[:-1]))]
+    first = np.ones(a.size, dtype=bool)
+    first[1:] = a[1:] != a[:-1]
+    return a[first]
 
 
 def _first_max(Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
