@@ -203,8 +203,9 @@ def deterministic_value_iteration(succ: np.ndarray, r_after: np.ndarray, c: np.n
 
     Its values are the least fixed point, in floating point, of ``T(V) = max_a r[succ] - c(a) + gamma
     V[succ]`` above ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever: what sweeps of
-    ``V_{k+1} = T(V_k)`` from ``V_0`` end on, bit for bit (T is monotone, so any order of updates that only
-    raises values to T's terms stays below that fixed point, and ends on it once a sweep moves nothing).
+    ``V_{k+1} = T(V_k)`` from ``V_0`` end on, bit for bit where ``V_0 <= T(V_0)`` (as on the paper's world;
+    T is monotone, so any order of updates that only raises values to T's terms stays below that fixed
+    point, and ends on it once a sweep moves nothing; elsewhere the two differ in the last bits).
     `settle_by_value` reaches it without sweeping every state; full sweeps then check it (and finish it
     where the cost margin gives no value bands). The policy is the first best action, as ``argmax``.
     """
