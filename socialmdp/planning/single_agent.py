@@ -15,7 +15,8 @@ leaves them in place; the planner's search covers pushing them out of the way.
 
 The lone MDP is deterministic, so a policy's value is a discounted sum along one path:
 `discounted_path_sum` computes it by pointer doubling (2^12 steps, gamma^4096 < 1e-17) in a
-dozen vectorised gathers, and policy iteration needs no linear solve.
+dozen vectorised gathers, and policy iteration needs no linear solve. The two-object solve, too large
+for policy iteration's many rounds, settles its values in bands from the top (`settle_by_value`).
 """
 
 from __future__ import annotations
@@ -61,18 +62,23 @@ class GoalValues:
 
 
 def discounted_path_sum(nxt: np.ndarray, x: np.ndarray, gamma: float) -> np.ndarray:
-    """``V[s] = sum_t gamma^t x[s_t]`` along the deterministic chain ``s_{t+1} = nxt[s_t]``, ``s_0 = s``.
+    """``V[s] = sum_t gamma^t x[s_t]`` along the deterministic chain ``s_{t+1} = nxt[s_t]``, ``s_0 = s``."""
+    return discounted_path_sums(nxt, (x,), gamma)[0]
 
-    Pointer doubling: after k rounds ``acc`` sums 2^k steps and ``jump`` is the 2^k-th successor.
+
+def discounted_path_sums(nxt: np.ndarray, xs: tuple[np.ndarray, ...], gamma: float) -> list[np.ndarray]:
+    """`discounted_path_sum` of each ``x [n]`` in ``xs`` along one chain, its jumps computed once.
+
+    Pointer doubling: after k rounds each ``acc`` sums 2^k steps and ``jump`` is the 2^k-th successor.
     """
-    acc = x.astype(float).copy()
+    accs = [x.astype(float).copy() for x in xs]
     jump = nxt.copy()
     g = gamma
     for _ in range(DOUBLINGS):
-        acc = acc + g * acc[jump]
+        accs = [acc + g * acc[jump] for acc in accs]
         jump = jump[jump]
         g *= g
-    return acc
+    return accs
 
 
 def deterministic_policy_iteration(succ: np.ndarray, reward: np.ndarray, gamma: float,
@@ -180,44 +186,125 @@ def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
 @lru_cache(maxsize=4)
 def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
                       blocked: frozenset[int]) -> GoalValues:
-    """The two-object solve: value iteration from staying for ever, a lower bound every sweep raises, so
-    that it ends once the longest optimal approach is covered (about 70 sweeps on the paper's lattice,
-    where policy iteration takes some hundred rounds of its one-step improvements)."""
+    """The two-object solve, 1.8 million states on the paper's lattice: `deterministic_value_iteration`
+    (the values of its sweeps from staying for ever, reached in bands of value instead of some 70 sweeps)."""
     goal.validate(layout)
     succ = _lone_transitions(layout, 2, blocked)
-    r = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)   # [n] after
+    r_after = physical_reward(layout, goal, 0, _lone_cells(layout, goal.objects), params)[succ]   # [n, A]
     c = action_costs(params)
-    policy = deterministic_value_iteration(succ, r, c, params.gamma)
-    return _split_values(succ, r[succ], c, policy, params.gamma, goal.objects)
+    policy = deterministic_value_iteration(succ, r_after, c, params.gamma)
+    return _split_values(succ, r_after, c, policy, params.gamma, goal.objects)
 
 
-def deterministic_value_iteration(succ: np.ndarray, r: np.ndarray, c: np.ndarray, gamma: float,
-                                  tol: float = 1e-9, max_sweeps: int = 5000) -> np.ndarray:
-    """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` with reward ``r[succ] - c``, ``r [n]`` the
-    reward of the state reached.
+def deterministic_value_iteration(succ: np.ndarray, r_after: np.ndarray, c: np.ndarray, gamma: float,
+                                  max_sweeps: int = 5000) -> np.ndarray:
+    """Optimal policy ``[n]`` of the lone MDP ``succ [n, A]`` (``succ[:, NOOP]`` the state itself) with
+    reward ``r_after - c``, ``r_after = r[succ] [n, A]`` the reward of the state reached.
 
-    ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever, is feasible, so
-    ``V_{k+1} = max_a r[succ] - c(a) + gamma V_k[succ]`` rises to V* and reaches it once k covers every
-    optimal approach; the sweeps stop when no value moves by more than ``tol``.
+    Its values are the least fixed point, in floating point, of ``T(V) = max_a r[succ] - c(a) + gamma
+    V[succ]`` above ``V_0 = (r - c(no-op)) / (1 - gamma)``, the value of staying for ever: what sweeps of
+    ``V_{k+1} = T(V_k)`` from ``V_0`` end on, bit for bit where ``V_0 <= T(V_0)`` (as on the paper's world;
+    T is monotone, so any order of updates that only raises values to T's terms stays below that fixed
+    point, and ends on it once a sweep moves nothing; elsewhere the two differ in the last bits).
+    `settle_by_value` reaches it without sweeping every state; full sweeps then check it (and finish it
+    where the cost margin gives no value bands). The policy is the first best action, as ``argmax``.
     """
-    columns = [np.ascontiguousarray(succ[:, a]) for a in range(succ.shape[1])]
-    V = (r - c[NOOP]) / (1.0 - gamma)
+    R = r_after - c                                                      # [n, A]
+    V = (r_after[:, NOOP] - c[NOOP]) / (1.0 - gamma)
+    margin = float(np.delete(c, NOOP).min() - c[NOOP])
+    if margin > 0:
+        settle_by_value(succ, R, V, gamma, width=0.9 * margin)           # below the margin: rounding
     for _ in range(max_sweeps):
-        Q = [r[s] - c[a] + gamma * V[s] for a, s in enumerate(columns)]
-        new = np.maximum.reduce(Q)
-        moved = float(np.abs(new - V).max())
-        V = new
-        if moved <= tol:
-            return np.stack(Q, axis=1).argmax(axis=1)
+        Q = R + gamma * V[succ]
+        best, policy = _first_max(Q)
+        if not (best > V).any():
+            return policy
+        np.maximum(V, best, out=V)
     raise RuntimeError(f"value iteration did not converge in {max_sweeps} sweeps")
+
+
+def settle_by_value(succ: np.ndarray, R: np.ndarray, V: np.ndarray, gamma: float, width: float,
+                    max_bands: int = 10_000) -> None:
+    """Raise ``V [n]`` (from the value of staying for ever) to the lone MDP's values, highest first, in place.
+
+    Along an optimal move ``p -> x``, ``V(x) - V(p) = (1 - gamma) V(x) - r(x) + c(a) >= c(a) - c(no-op)``
+    (``V(x)`` is at least the value of staying at ``x``): values fall by at least that margin along every
+    approach. So in bands of value ``width`` below it, from the top, a state whose value has reached the
+    current band has its final value, and its predecessors' terms ``R[p, a] + gamma V(x)`` are taken once
+    (a label-setting solve, as Dijkstra's, with a bucket per band as Dial's). Leaves ``V`` as it is when
+    more than ``max_bands`` bands would be needed.
+    """
+    n, A = succ.shape
+    top = V.max()
+
+    def band(v: np.ndarray) -> np.ndarray:
+        return ((top - v) // width).astype(np.int64)
+
+    first = band(V)
+    n_bands = int(first.max()) + 1
+    if n_bands > max_bands:
+        return
+    by_band = np.argsort(first.astype(np.int16), kind="stable")              # a radix sort
+    bounds = np.concatenate([[0], np.cumsum(np.bincount(first, minlength=n_bands))])
+    raised: list[list[np.ndarray]] = [[] for _ in range(n_bands)]   # states raised into each band
+    preds = predecessor_table(succ)
+    settled = np.zeros(n, dtype=bool)
+    for j in range(n_bands):
+        x = np.concatenate([by_band[bounds[j]:bounds[j + 1]], *raised[j]])
+        x = _distinct(x[~settled[x]])
+        settled[x] = True
+        e, into = preds[x].ravel(), np.repeat(x, preds.shape[1])            # the edges into x
+        p = e // A
+        keep = (e >= 0) & ~settled[p]
+        np.maximum.at(V, p[keep], R.ravel()[e[keep]] + gamma * V[into[keep]])
+        p = _distinct(p[keep])
+        later = np.maximum(band(V[p]), j + 1)
+        for k in np.unique(later[later < n_bands]):
+            raised[k].append(p[later == k])
+
+
+def predecessor_table(succ: np.ndarray) -> np.ndarray:
+    """Int array ``[n, K]``: the edges ``e = s * A + a`` of ``succ [n, A]`` that leave their state, by the
+    state they lead into, -1 padding; ``K`` the most edges into one state (4 on the paper's lattice).
+
+    Filled one column per pass: each edge still unplaced writes itself into its successor's row, one of
+    those that collide wins, the rest go on to the next column.
+    """
+    flat = succ.ravel()
+    edges = np.flatnonzero(flat != np.repeat(np.arange(succ.shape[0], dtype=flat.dtype), succ.shape[1]))
+    edges, into = edges.astype(flat.dtype), flat[edges]
+    columns = []
+    while edges.size:
+        column = np.full(succ.shape[0], -1, dtype=flat.dtype)
+        column[into] = edges
+        placed = column[into] == edges
+        columns.append(column)
+        edges, into = edges[~placed], into[~placed]
+    return np.stack(columns, axis=1)
+
+
+def _distinct(a: np.ndarray) -> np.ndarray:
+    """The sorted distinct values of ``a`` (`np.unique` by a sort: its hash table is slower here)."""
+    a = np.sort(a)
+    first = np.ones(a.size, dtype=bool)
+    first[1:] = a[1:] != a[:-1]
+    return a[first]
+
+
+def _first_max(Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``Q.max(axis=1)`` and ``Q.argmax(axis=1)`` (the first best) of ``Q [n, A]``, one column at a time."""
+    best, arg = Q[:, 0].copy(), np.zeros(Q.shape[0], dtype=np.int64)
+    for a in range(1, Q.shape[1]):
+        better = Q[:, a] > best
+        arg[better] = a
+        np.maximum(best, Q[:, a], out=best)
+    return best, arg
 
 
 def _split_values(succ: np.ndarray, r_after: np.ndarray, c: np.ndarray, policy: np.ndarray, gamma: float,
                   objects: tuple[str, ...]) -> GoalValues:
     """`GoalValues` of ``policy``: its discounted reward and cost sums along its path, and its Q."""
     rows = np.arange(succ.shape[0])
-    nxt = succ[rows, policy]
-    Vr = discounted_path_sum(nxt, r_after[rows, policy], gamma)
-    Vc = discounted_path_sum(nxt, c[policy], gamma)
+    Vr, Vc = discounted_path_sums(succ[rows, policy], (r_after[rows, policy], c[policy]), gamma)
     Q = r_after - c[None, :] + gamma * (Vr - Vc)[succ]
     return GoalValues(Vr=Vr, Vc=Vc, objects=objects, Q=Q)
