@@ -10,7 +10,7 @@ STUDY_WEB := socialmdp/study/web
 NPM_STAMP := $(STUDY_WEB)/node_modules/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test test-all bench lint clean
+.PHONY: setup demo test test-all bench bench-paper-physical lint clean
 
 setup: $(STAMP) $(NPM_STAMP)
 
@@ -45,6 +45,12 @@ test-all: $(STAMP) $(NPM_STAMP)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.run --out docs/PERFORMANCE.md
+
+# The paper's 72 under MuJoCo until done (~30 min a worker); resumable: finished scenarios stay in
+# renders/physical_paper and are skipped on a rerun. Writes its section of docs/EVALUATION_PHYSICAL.md.
+bench-paper-physical: $(STAMP)
+	$(PY) -m benchmarks.physical_paper --out renders/physical_paper --workers 1 \
+	  --docs docs/EVALUATION_PHYSICAL.md
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check socialmdp controllers tests benchmarks

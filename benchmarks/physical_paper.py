@@ -95,7 +95,7 @@ def commit() -> str:
 
 
 def run_entry(number: int, yellow_level: int, steps: int | None, out: Path, code: str) -> dict[str, Any]:
-    """Worker: runs one scenario, writes its file atomically and returns the document written."""
+    """Worker: runs one scenario, writes its file atomically and returns the document as `stored` reads it."""
     from socialmdp.env.mujoco_world import run_physical
 
     scenario, settings = batch_scenario(number, yellow_level), batch_settings(steps)
@@ -104,8 +104,8 @@ def run_entry(number: int, yellow_level: int, steps: int | None, out: Path, code
     doc["batch"] = {"schema": SCHEMA, "run": run_record(scenario, settings),
                     "wall_seconds": round(time.perf_counter() - t0, 1), "code": code,
                     "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
-    write_json_atomic(entry_path(out, number), doc)
-    return doc
+    path = write_json_atomic(entry_path(out, number), doc)
+    return json.loads(path.read_text(encoding="utf-8"))
 
 
 def run_batch(out: Path, numbers: Sequence[int] = SCENARIOS, yellow_level: int = YELLOW_LEVEL,
