@@ -44,6 +44,9 @@ class WaypointGains:
         heading_tolerance: Final heading tolerance, rad.
         settle_speed: Speed below which the robot counts as stopped, m/s (and rad/s for yaw rate).
         timeout: Default time budget of a GoTo task, simulated s.
+        turn_margin: Least gap kept between the circle the robot sweeps turning in place and any other free
+            body (object or robot), m (`WaypointTracker.clear_turn`).
+        max_turn_shift: Farthest the robot drives along its heading to find such room before a turn, m.
     """
 
     max_speed: float
@@ -58,6 +61,36 @@ class WaypointGains:
     heading_tolerance: float
     settle_speed: float
     timeout: float
+    turn_margin: float
+    max_turn_shift: float
+
+
+def planar_radius(data: mujoco.MjData, model: mujoco.MjModel, geoms: np.ndarray, centre: np.ndarray) -> float:
+    """Radius about `centre` (x, y) of a circle holding the geoms' bounding boxes' footprints, metres."""
+    aabb = model.geom_aabb[geoms]
+    rot = data.geom_xmat[geoms].reshape(-1, 3, 3)
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    corners = aabb[:, None, :3] + signs[None] * aabb[:, None, 3:]  # (n, 8, 3), geom frame
+    world = data.geom_xpos[geoms][:, None, :] + np.einsum("nij,nkj->nki", rot, corners)
+    return float(np.linalg.norm(world[..., :2] - centre[:2], axis=-1).max())
+
+
+def footprint_distances(data: mujoco.MjData, model: mujoco.MjModel, geoms: np.ndarray,
+                        points: np.ndarray) -> np.ndarray:
+    """Least planar distance from each point to the geoms' oriented bounding boxes; shape (n,).
+
+    Each point ``points[k]`` (x, y), shape (n, 2), is taken at the height of each box's centre, so the
+    distance is the one in the horizontal slice through it: ``|max(|R^T (p - c)| - h, 0)|`` per box (R the
+    geom's frame, c and h its box's centre and half sizes), least over the boxes.
+    """
+    aabb = model.geom_aabb[geoms]  # (g, 6): centre, half sizes, geom frame
+    rot = data.geom_xmat[geoms].reshape(-1, 3, 3)  # (g, 3, 3) geom -> world
+    centres = data.geom_xpos[geoms] + np.einsum("gij,gj->gi", rot, aabb[:, :3])  # (g, 3)
+    offset = np.zeros((len(points), len(geoms), 3))
+    offset[..., :2] = points[:, None, :] - centres[None, :, :2]
+    local = np.einsum("gji,ngj->ngi", rot, offset)  # (n, g, 3), in each geom's frame
+    outside = np.maximum(np.abs(local) - aabb[None, :, 3:], 0.0)
+    return np.linalg.norm(outside, axis=-1).min(axis=1)
 
 
 class _LegPhase(enum.Enum):
@@ -250,25 +283,80 @@ class WaypointTracker(DiffDriveController):
     """Drives a differential-drive robot to a point: turn in place, drive, stop, turn to the heading.
 
     Accepts `Hold` and `GoTo`. A GoTo is done once the robot is within `position_tolerance` of the point,
-    within `heading_tolerance` of the heading (if one is given) and has stopped.
+    within `heading_tolerance` of the heading (if one is given) and has stopped. A turn in place that would
+    sweep another free body is made only after a short straight leg to where it sweeps none (`clear_turn`).
     """
 
     supported_tasks: tuple[type, ...] = (Hold, GoTo)
+
+    def _bind(self, model: mujoco.MjModel) -> None:
+        super()._bind(model)
+        free = model.jnt_bodyid[model.jnt_type == mujoco.mjtJoint.mjJNT_FREE]  # free bodies: objects, robots
+        roots = model.body_rootid[model.geom_bodyid]
+        other = np.isin(roots, model.body_rootid[free]) & (roots != model.body_rootid[self._base_id])
+        self._others = np.flatnonzero(other & ((model.geom_contype | model.geom_conaffinity) != 0))
 
     def _start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         super()._start(model, data)
         task = self.task
         if isinstance(task, GoTo):
-            self._leg = DriveLeg(
+            leg = DriveLeg(
                 (task.x, task.y), task.heading, self.gains.position_tolerance, self.gains.heading_tolerance
             )
+            self._legs = [*self.clear_turn(model, data, leg), leg]
+
+    def first_turn(self, leg: DriveLeg, pose: np.ndarray) -> float | None:
+        """The heading the robot turns to on the spot as ``leg`` starts from ``pose``, or None when the leg
+        starts with no turn larger than `turn_in_place` (the leg's own rules: bearing, backing up, align)."""
+        g = self.gains
+        dx, dy = leg.target[0] - pose[0], leg.target[1] - pose[1]
+        rho = math.hypot(dx, dy)
+        if rho <= leg.position_tolerance:
+            heading = leg.heading
+        else:
+            alpha = wrap_angle(math.atan2(dy, dx) - pose[2])
+            reverse = g.reverse_radius if leg.reverse_radius is None else leg.reverse_radius
+            if rho < reverse and abs(alpha) > 0.5 * math.pi:
+                alpha = wrap_angle(alpha + math.pi)
+            heading = pose[2] + alpha
+        if heading is None or abs(wrap_angle(heading - pose[2])) <= g.turn_in_place:
+            return None
+        return heading
+
+    def clear_turn(self, model: mujoco.MjModel, data: mujoco.MjData, leg: DriveLeg) -> list[DriveLeg]:
+        """A straight leg (forward or back along the heading, at most `max_turn_shift`) to the nearest point
+        where the circle swept turning in place keeps `turn_margin` from every other free body, when
+        ``leg`` starts with a turn on the spot that would come nearer; else none. With no such point within
+        reach, the point of most room (when it has more than here)."""
+        g = self.gains
+        pose = self.pose(data)
+        if self._others.size == 0 or self.first_turn(leg, pose) is None:
+            return []
+        sweep = planar_radius(data, model, self._robot_geoms, np.append(pose[:2], 0.0))
+        tolerance = 0.25 * g.turn_margin
+        shifts = np.linspace(-g.max_turn_shift, g.max_turn_shift, 2 * round(g.max_turn_shift / 0.005) + 1)
+        heading = np.array([math.cos(pose[2]), math.sin(pose[2])])
+        points = pose[:2] + shifts[:, None] * heading
+        room = footprint_distances(data, model, self._others, points) - sweep  # (n,)
+        here = int(np.argmin(np.abs(shifts)))
+        if room[here] >= g.turn_margin:
+            return []
+        enough = room >= g.turn_margin + tolerance
+        pick = int(np.argmin(np.where(enough, np.abs(shifts), np.inf)) if enough.any() else np.argmax(room))
+        if pick == here:
+            return []
+        return [DriveLeg(points[pick], None, tolerance, g.heading_tolerance, reverse_radius=math.inf)]
 
     def _command(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         if not isinstance(self.task, GoTo):
             return super()._command(model, data)
         speed, yaw_rate = self.velocity(model, data)
-        v, omega = self._leg.command(self.pose(data), speed, yaw_rate, self.gains)
-        if self._leg.arrived:
+        pose = self.pose(data)
+        v, omega = self._legs[0].command(pose, speed, yaw_rate, self.gains)
+        if self._legs[0].arrived and len(self._legs) > 1:
+            self._legs.pop(0)
+            v, omega = self._legs[0].command(pose, speed, yaw_rate, self.gains)
+        if self._legs[0].arrived:
             self._finish()
             return self._rest_command(model, data)
         return self._wheel_command(data, v, omega)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from controllers.diffdrive import DriveLeg, WaypointGains, WaypointTracker, wrap_angle
+from controllers.diffdrive import DriveLeg, WaypointGains, WaypointTracker, planar_radius, wrap_angle
 from controllers.tasks import GoTo, Hold, Push, Task
 
 
@@ -90,20 +90,6 @@ def _support(data: mujoco.MjData, model: mujoco.MjModel, geoms: np.ndarray, dire
     return float((centres @ direction + (np.abs(local) * aabb[:, 3:]).sum(1)).max())
 
 
-def _planar_radius(
-    data: mujoco.MjData, model: mujoco.MjModel, geoms: np.ndarray, centre: np.ndarray
-) -> float:
-    """Radius about `centre` (x, y) of a circle holding the geoms' bounding boxes' footprints, metres."""
-    aabb = model.geom_aabb[geoms]
-    rot = data.geom_xmat[geoms].reshape(-1, 3, 3)
-    signs = np.array(
-        [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float
-    )  # (8, 3)
-    corners = aabb[:, None, :3] + signs[None] * aabb[:, None, 3:]  # (n, 8, 3), geom frame
-    world = data.geom_xpos[geoms][:, None, :] + np.einsum("nij,nkj->nki", rot, corners)
-    return float(np.linalg.norm(world[..., :2] - centre[:2], axis=-1).max())
-
-
 def _segment_hits_box(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
     """Whether the segment ab meets the axis-aligned box [lo, hi] (Liang-Barsky clipping, 2-D)."""
     t0, t1 = 0.0, 1.0
@@ -130,10 +116,12 @@ class PushPrimitive(WaypointTracker):
     """Pushes a free body to a target point along an axis with a differential-drive robot.
 
     Phases: APPROACH drives to the pre-push pose behind the object on the push line (facing the axis),
-    routing around the object's corners when the straight path would touch it; PUSH drives forward, steering
-    the object back onto the line through the target and keeping it centred on the bumper; SETTLE stops and
-    checks the object; RELEASE (when the task names a `release` point) backs straight off along the task's
-    axis to that point, holding the heading, so the robot never turns next to the object it left. Losing
+    routing around the object's corners when the straight path would touch it (and, when its first turn
+    on the spot would sweep another body, after the tracker's straight leg to room for it); PUSH drives
+    forward, steering the object back onto the line through the target and keeping it centred on the
+    bumper; SETTLE stops and checks the object; RELEASE (when the task names a `release` point) backs
+    straight off along the task's axis to that point, holding the heading, so the robot never turns next
+    to the object it left. Losing
     the object sends the robot back to APPROACH (a limited number of times); no progress toward the target
     for `stall_time` (e.g. the object is against a wall) ends the task as failed.
 
@@ -226,7 +214,7 @@ class PushPrimitive(WaypointTracker):
         heading = np.array([math.cos(pose[2]), math.sin(pose[2])])
         self._reach = support(self._robot_geoms, heading, robot)
         half_width = support(self._robot_geoms, np.array([-heading[1], heading[0]]), robot)
-        sweep = _planar_radius(data, model, self._robot_geoms, np.append(robot, 0.0))
+        sweep = planar_radius(data, model, self._robot_geoms, np.append(robot, 0.0))
         self._contact_distance = back + self._reach  # object origin to robot origin along the line at contact
 
         drive_lo, drive_hi = lo - (half_width + pg.route_margin), hi + (half_width + pg.route_margin)
@@ -284,7 +272,7 @@ class PushPrimitive(WaypointTracker):
         legs.append(
             DriveLeg(world[-1], self._axis_yaw, pg.prepush_position_tolerance, pg.prepush_heading_tolerance)
         )
-        self._legs = legs
+        self._legs = legs if near else [*self.clear_turn(model, data, legs[0]), *legs]
         self._phase = _Phase.APPROACH
 
     def _begin_push(self, data: mujoco.MjData) -> None:
