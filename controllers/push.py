@@ -121,9 +121,9 @@ class PushPrimitive(WaypointTracker):
     forward, steering the object back onto the line through the target and keeping it centred on the
     bumper; SETTLE stops and checks the object; RELEASE (when the task names a `release` point) backs
     straight off along the task's axis to that point, holding the heading, so the robot never turns next
-    to the object it left. Losing
-    the object sends the robot back to APPROACH (a limited number of times); no progress toward the target
-    for `stall_time` (e.g. the object is against a wall) ends the task as failed.
+    to the object it left. Losing the object sends the robot back to APPROACH (a limited number of times);
+    no progress toward the target for `stall_time` (e.g. the object is against a wall) ends the task as
+    failed.
 
     Also accepts `GoTo` and `Hold`, so one controller per robot serves every step of a plan.
     """
