@@ -49,7 +49,7 @@ bench: $(STAMP)
 # The paper's 72 under MuJoCo until done (~30 min a worker); resumable: finished scenarios stay in
 # renders/physical_paper and are skipped on a rerun. Writes its section of docs/EVALUATION_PHYSICAL.md.
 bench-paper-physical: $(STAMP)
-	$(PY) -m benchmarks.physical_paper --out renders/physical_paper --workers 1 \
+	$(PY) -m benchmarks.physical_paper --out renders/physical_paper --workers 1 --discrete \
 	  --docs docs/EVALUATION_PHYSICAL.md
 
 lint: $(STAMP)

@@ -1,7 +1,8 @@
 """The paper's 72 scenarios under MuJoCo, each until its work is done: a resumable batch and its report.
 
 ``python -m benchmarks.physical_paper --out renders/physical_paper [--scenarios N ...] [--yellow-level 2]
-[--steps N] [--workers 1] [--docs docs/EVALUATION_PHYSICAL.md]`` (``make bench-paper-physical``).
+[--steps N] [--workers 1] [--discrete] [--docs docs/EVALUATION_PHYSICAL.md] [--json F]``
+(``make bench-paper-physical``).
 
 Each scenario runs in closed loop (`socialmdp.env.mujoco_world.run_physical`) on its own arrangement of the
 paper's world, yellow at ``--yellow-level`` (default 2), red at the scenario's level, the default planner and
@@ -10,13 +11,16 @@ caps it lower, for tests). Its trajectory JSON goes to ``<out>/scenario_NN.json`
 process that ran it as soon as it finishes, with a ``batch`` record: the run's key
 (`socialmdp.run_store.run_record`: scenario, levels, layout and every setting), its wall seconds and the
 code's commit. A rerun skips every file whose key is the run's and runs the others (a file cut short,
-damaged or of other settings is run again), so an interruption loses only the episodes under way. The folder
-is one that ``socialmdp evaluate --physical --trajectories`` reads.
+damaged or of other settings is run again), so an interruption loses only the episodes under way. The key
+holds no code version (as in the run store): after a change to the code, use another folder or empty it.
+The folder is one that ``socialmdp evaluate --physical --trajectories`` reads.
 
 Rows, one per scenario, are read from its file (`scenario_row`): steps, observed and matching steps, pushes
 delivered / partial / failed (`socialmdp.physical.report`), time-limit steps, failed commands, faults,
 freezes and blocking runs (`socialmdp.world.freezes`), how the episode ended, whether each goal holds at
-the end, wall seconds. `imperfections` lists every mismatched step and every push not delivered. Totals are
+the end, wall seconds; with ``--discrete``, ``as_discrete``: whether the episode is the discrete one of the
+same settings and seed, step for step (`discrete_twins`, the discrete runs kept by `socialmdp.run_store` in
+``<out>/discrete``). `imperfections` lists every mismatched step and every push not delivered. Totals are
 held against the targets: pushes delivered >= 99 %, steps matching >= 98 %. ``--docs`` writes the section
 "The paper's 72 under MuJoCo" into a Markdown file between `BEGIN` and `END` (its last version replaced;
 the rest of the file kept).
@@ -38,7 +42,7 @@ from typing import Any
 
 from benchmarks.physical_bench import PUSH_TARGET, totals_row
 from socialmdp.atomic import check_output_dir, write_json_atomic, write_text_atomic
-from socialmdp.run_store import run_record
+from socialmdp.run_store import RunStore, run_record
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario
 from socialmdp.settings import PhysicsSettings, Settings
 
@@ -187,23 +191,40 @@ def batch_totals(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """The totals of `physical_bench.totals_row` over the scenario rows, with freezes and episodes done."""
     total = totals_row("paper72", list(rows), PUSH_TARGET)
     total.update({"freezes": sum(r["freezes"] for r in rows), "blocking": sum(r["blocking"] for r in rows),
+                  "as_discrete": sum(1 for r in rows if r.get("as_discrete") == "yes") or "",
                   "episodes_done": sum(1 for r in rows if r["ended"] == "done"),
                   "steps": sum(r["steps"] for r in rows)})
     return total
 
 
+def discrete_twins(docs: Sequence[dict[str, Any]], folder: Path, yellow_level: int = YELLOW_LEVEL,
+                   steps: int | None = None, workers: int = 1,
+                   progress: Progress | None = None) -> list[bool]:
+    """Per document, whether its episode is the discrete one (`socialmdp.run_store.RunStore` in ``folder``:
+    same scenario, settings and seed): the same cells and actions at every step and the same end."""
+    requests = [(batch_scenario(d["scenario"]["number"], yellow_level), batch_settings(steps)) for d in docs]
+    twins = RunStore(folder, progress).runs(requests, workers)
+
+    def path(doc: dict[str, Any]) -> list:
+        return [(s["cells"], s["actions"]) for s in doc["steps"]] + [doc["final_cells"]]
+
+    return [path(d) == path(t) for d, t in zip(docs, twins, strict=True)]
+
+
 TOTAL_FIELDS = ("episodes", "episodes_done", "steps", "observed_steps", "matching_steps", "match_rate",
                 "match_target", "match_ok", "pushes", "pushes_delivered", "pushes_partial", "pushes_failed",
                 "push_success_rate", "push_target", "push_ok", "time_limit_steps", "failed_commands",
-                "reissued_unchanged", "faults", "freezes", "blocking")
+                "reissued_unchanged", "faults", "freezes", "blocking", "as_discrete")
 """The totals table's fields, in order."""
 
 
-def section(docs: Sequence[dict[str, Any]], command: str, seconds: float) -> str:
-    """The Markdown section: what was run, the totals against the targets, the imperfections, per scenario."""
+def section(docs: Sequence[dict[str, Any]], command: str, seconds: float,
+            twins: Sequence[bool] | None = None) -> str:
+    """The Markdown section: what was run, the totals against the targets, the imperfections, per scenario
+    (with ``twins``, `discrete_twins`, whether each episode is the discrete one)."""
     from benchmarks.run import machine, table
 
-    rows = [scenario_row(d) for d in docs]
+    rows = with_twins([scenario_row(d) for d in docs], twins)
     total = batch_totals(rows)
     flaws = [f for d in docs for f in imperfections(d)]
     codes = sorted({d.get("batch", {}).get("code", "") for d in docs} - {""})
@@ -225,7 +246,15 @@ def section(docs: Sequence[dict[str, Any]], command: str, seconds: float) -> str
         "Every mismatched step, push not delivered and step at the time limit:\n",
         table(flaws) if flaws else "(none)\n",
         "Per scenario (freezes: runs of a robot with an open goal getting nowhere; blocking: the same "
-        "against a hindering partner, counted apart; goals_at_end: yellow/red):\n", table(rows)])
+        "against a hindering partner, counted apart; goals_at_end: yellow/red; as_discrete: the same cells "
+        "and actions at every step as the discrete episode of the same settings and seed, when compared):\n",
+        table(rows)])
+
+
+def with_twins(rows: list[dict[str, Any]], twins: Sequence[bool] | None) -> list[dict[str, Any]]:
+    """The rows with ``as_discrete`` ("yes" / "no", or "" when not compared)."""
+    marks = ["" for _ in rows] if twins is None else ["yes" if t else "no" for t in twins]
+    return [dict(r, as_discrete=m) for r, m in zip(rows, marks, strict=True)]
 
 
 def write_section(path: Path, text: str) -> Path:
@@ -241,6 +270,11 @@ def write_section(path: Path, text: str) -> Path:
     return write_text_atomic(path, new)
 
 
+def say(line: str) -> None:
+    """A progress line on stderr."""
+    print(f"[physical_paper] {line}", file=sys.stderr, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=Path("renders/physical_paper"),
@@ -251,15 +285,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--docs", type=Path, help="write the section into this Markdown file")
     parser.add_argument("--json", type=Path, help="also write the rows and totals here")
+    parser.add_argument("--discrete", action="store_true",
+                        help="also compare each episode with the discrete one (run store in OUT/discrete)")
     args = parser.parse_args(argv)
     bad = [n for n in args.scenarios if n not in SCENARIOS]
     if bad:
         parser.error(f"scenario {bad[0]} is not a paper scenario (1-72)")
     check_output_dir(args.out)
     t0 = time.perf_counter()
-    docs = run_batch(args.out, args.scenarios, args.yellow_level, args.steps, args.workers,
-                     lambda line: print(f"[physical_paper] {line}", file=sys.stderr, flush=True))
-    rows = [scenario_row(d) for d in docs]
+    docs = run_batch(args.out, args.scenarios, args.yellow_level, args.steps, args.workers, say)
+    twins = discrete_twins(docs, args.out / "discrete", args.yellow_level, args.steps, args.workers,
+                           say) if args.discrete else None
+    rows = with_twins([scenario_row(d) for d in docs], twins)
     total = batch_totals(rows)
     print(json.dumps({k: total[k] for k in TOTAL_FIELDS}))
     if args.json:
@@ -268,7 +305,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.docs:
         argv_text = " ".join(argv if argv is not None else sys.argv[1:])
         write_section(args.docs, section(docs, f"python -m benchmarks.physical_paper {argv_text}",
-                                         time.perf_counter() - t0))
+                                         time.perf_counter() - t0, twins))
         print(f"[physical_paper] wrote the section into {args.docs}", file=sys.stderr)
     return 0 if total["push_ok"] and total["match_ok"] else 1
 

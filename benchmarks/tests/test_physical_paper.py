@@ -1,29 +1,48 @@
 """The paper-72 physical batch: one file per scenario, kept and skipped on rerun, rows and a docs section."""
 
+import dataclasses
 import json
 
 import pytest
 
 from benchmarks import physical_paper as pp
+from socialmdp.rewards import AgentType, PhysicalGoal
+
+
+@pytest.fixture
+def light(monkeypatch):
+    """The batch on light stand-ins for the paper's scenarios: their arrangements, with one-object goals and
+    both robots at level 0 (the machinery under test does not depend on what is planned; a paper goal's
+    first decision alone takes 10-20 s)."""
+    def scenario(number, yellow_level=pp.YELLOW_LEVEL):
+        s = pp.paper_scenario(number).with_levels(0, 0)
+        return dataclasses.replace(s, yellow=AgentType(PhysicalGoal.parse("bucket->tree"), s.yellow.social),
+                                   red=AgentType(PhysicalGoal.parse("log->construction_site"), s.red.social))
+    monkeypatch.setattr(pp, "batch_scenario", scenario)
 
 
 def _refuse(*args):
     raise AssertionError(f"scenario {args[0]} was run again though it is stored")
 
 
-def test_the_batch_writes_one_file_per_scenario_and_skips_them_on_rerun(tmp_path, monkeypatch):
+def test_the_batch_writes_one_file_per_scenario_and_skips_them_on_rerun(light, tmp_path, monkeypatch):
     lines = []
-    docs = pp.run_batch(tmp_path, [1, 2], steps=1, progress=lines.append)
+    docs = pp.run_batch(tmp_path, [1, 2], steps=2, progress=lines.append)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scenario_01.json", "scenario_02.json"]
+    assert pp.scenario_row(docs[0])["steps"] == 2
     assert [d["scenario"]["number"] for d in docs] == [1, 2]
-    assert all(d["scenario"]["yellow"]["level"] == 2 and len(d["steps"]) == 1 for d in docs)
+    assert all(len(d["steps"]) == 2 for d in docs)
     assert sum(line.startswith(("1/2 scenario", "2/2 scenario")) for line in lines) == 2
     monkeypatch.setattr(pp, "run_entry", _refuse)
-    again = pp.run_batch(tmp_path, [1, 2], steps=1, progress=lines.append)
+    again = pp.run_batch(tmp_path, [1, 2], steps=2, progress=lines.append)
     assert again == docs and "2 stored" in lines[-3]
+    assert pp.discrete_twins(docs, tmp_path / "discrete", steps=2) == [True, True]
+    other = json.loads(json.dumps(docs[1]))
+    other["steps"][0]["actions"]["red"] = "noop" if other["steps"][0]["actions"]["red"] != "noop" else "up"
+    assert pp.discrete_twins([other], tmp_path / "discrete", steps=2) == [False]
 
 
-def test_a_file_cut_short_or_of_other_settings_is_run_again(tmp_path, monkeypatch):
+def test_a_file_cut_short_or_of_other_settings_is_run_again(light, tmp_path, monkeypatch):
     pp.run_batch(tmp_path, [2], steps=1)
     path = pp.entry_path(tmp_path, 2)
     path.write_text(path.read_text()[:100])
