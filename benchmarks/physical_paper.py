@@ -41,7 +41,8 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.physical_bench import PUSH_TARGET, totals_row
-from socialmdp.atomic import check_output_dir, write_json_atomic, write_text_atomic
+from socialmdp.atomic import check_output_dir, write_json_atomic
+from socialmdp.doc_sections import markers, write_marked
 from socialmdp.run_store import RunStore, run_record
 from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario
 from socialmdp.settings import PhysicsSettings, Settings
@@ -52,8 +53,9 @@ YELLOW_LEVEL = 2
 """Yellow's level (red keeps the scenario's)."""
 SCHEMA = 1
 """Version of the ``batch`` record; a file of another version is run again."""
-BEGIN = "<!-- physical_paper: begin -->"
-END = "<!-- physical_paper: end -->"
+SECTION = "physical_paper"
+"""The name of this batch's section of a Markdown page (`socialmdp.doc_sections`)."""
+BEGIN, END = markers(SECTION)
 REPO = Path(__file__).resolve().parents[1]
 Progress = Callable[[str], None]
 
@@ -258,16 +260,9 @@ def with_twins(rows: list[dict[str, Any]], twins: Sequence[bool] | None) -> list
 
 
 def write_section(path: Path, text: str) -> Path:
-    """Writes ``text`` between `BEGIN` and `END` in ``path``: in place of the last version, else appended."""
-    path = Path(path)
-    old = path.read_text(encoding="utf-8") if path.is_file() else ""
-    block = f"{BEGIN}\n{text.rstrip()}\n{END}\n"
-    if BEGIN in old and END in old:
-        head, _, rest = old.partition(BEGIN)
-        new = head + block + rest.partition(END)[2].lstrip("\n")
-    else:
-        new = old + ("\n" if old and not old.endswith("\n\n") else "") + block
-    return write_text_atomic(path, new)
+    """Writes ``text`` between `BEGIN` and `END` in ``path``: in place of the last version, else appended;
+    ``socialmdp evaluate --docs`` keeps it when it rewrites the page."""
+    return write_marked(path, SECTION, text)
 
 
 def say(line: str) -> None:

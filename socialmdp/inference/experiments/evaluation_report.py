@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.atomic import write_text_atomic
+from socialmdp.doc_sections import marked_sections
 from socialmdp.inference.experiments.evaluation import (
     OBSERVER_TITLES,
     PAPER_MODEL,
@@ -136,6 +137,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     def rel(p: Path) -> str:
         return os.path.relpath(p, path.parent)
 
+    kept = marked_sections(path.read_text(encoding="utf-8")) if path.is_file() else []
     out = ["# Evaluation of the observers (paper Table II, Figs. 2-3)\n\n",
            f"Regenerate with:\n\n```\n{COMMAND}\n```\n\n",
            f"(this file was written by `{command}`; `--physical --trajectories DIR` scores physical "
@@ -151,6 +153,7 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
            f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
            "are cached: delete `renders/evaluation` after a model change).\n\n",
+           *(block + "\n" for block in kept),                 # other writers' sections, kept as they were
            "## Table II: accuracy of the top social label at the last step\n\n",
            table_markdown(rows),
            "".join(f"| {title} (ours) | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS)

@@ -243,6 +243,21 @@ def test_report_names_its_command_and_both_tables(help_episode, tmp_path):
     assert "](figures/curves_discrete.png)" in text
 
 
+def test_report_keeps_the_marked_sections_other_writers_put_in_the_page(help_episode, tmp_path):
+    from socialmdp.doc_sections import marked, marked_sections
+    from socialmdp.inference.experiments.evaluation_report import write_report
+
+    run = fake_run(help_episode)
+    paths = write_results(run, tmp_path, tmp_path / "figures", curves=(1,))
+    page = tmp_path / "EVALUATION.md"
+    kept = marked("paper_videos", "## Against the paper's videos\n\nkept text")
+    page.write_text("# old page\n\nold text, not marked\n\n" + kept)
+    text = write_report(run, page, paths).read_text()
+    assert marked_sections(text) == [kept] and "old text, not marked" not in text
+    assert text.index("kept text") < text.index("## Table II")
+    assert marked_sections(write_report(run, page, paths).read_text()) == [kept]    # once, not twice
+
+
 def test_trajectory_ceiling_when_every_scenario_looks_the_same(help_episode):
     """All three fake scenarios share one trajectory: one reading per robot for all of them."""
     from socialmdp.inference.experiments.evaluation import trajectory_ceiling
