@@ -162,8 +162,10 @@ register("goal-distance-parts", "a goal of two objects is one r per object, each
          params={"goal_distance": "parts"})
 register("competition-shared-goal", "competition only over a shared goal: xi = 0 whenever g_i != g~_j "
          "(departs from Table I as written)", "not eligible (departs from the table): against the first "
-         "default it won on outcome 7-0 (p 0.016); the issue's owner decides",
-         _RESEARCH + "2026-12-23-paper-world-competition.md#what-happened-added-after-the-runs",
+         "default it won on outcome 7-0 (p 0.016), against today's 5-0 (p 0.06; labour 7-0, pairs recall "
+         "0.31 against 0); the issue's owner decides",
+         _RESEARCH + "2026-12-23-paper-world-exchange-costs.md"
+         "#competition-over-a-shared-goal-on-todays-defaults",
          params={"competition": "shared-goal"})
 _ROUND3 = _RESEARCH + "2026-12-23-paper-world-exchange-costs.md#what-happened-added-after-the-runs"
 register("exchange-n-0.25", "exchange's small positive n at 0.25, the default before the third round on the "
