@@ -32,10 +32,14 @@ class LoneValues:
         root: Cells ``[E]`` of the graph's root: the other objects (with ``leaf_obstacles``) and, with
             ``robot_obstacle``, the other robot are obstacles in the states where they still stand there.
         leaf_obstacles: `PlannerConfig.leaf_obstacles`.
+        pair_obstacles: `PlannerConfig.pair_obstacles`: for a goal of two objects, the other objects that
+            stand beside a landmark at the root (at rest: delivered), where they still stand.
     """
 
-    def __init__(self, layout: Layout, params: RewardParams, root: np.ndarray, leaf_obstacles: bool):
+    def __init__(self, layout: Layout, params: RewardParams, root: np.ndarray, leaf_obstacles: bool,
+                 pair_obstacles: bool = False):
         self.layout, self.params, self.root, self.leaf_obstacles = layout, params, root, leaf_obstacles
+        self.pair_obstacles = pair_obstacles
         self._cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
 
     def on_graph(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray
@@ -55,12 +59,14 @@ class LoneValues:
 
     def _obstacles(self, agent: int, goal, robot_obstacle: bool) -> list[int]:
         """The state columns of the entities a lone solve of ``goal`` treats as obstacles where they stood
-        at the root: the other objects (``leaf_obstacles``), the other robot (``robot_obstacle``); none for
-        a goal of two objects (see `tables`)."""
+        at the root: the other objects (``leaf_obstacles``), the other robot (``robot_obstacle``); for a
+        goal of two objects none (see `tables`), or with ``pair_obstacles`` the other objects at rest beside a
+        landmark."""
+        others = [2 + o for o, name in enumerate(self.layout.objects) if name not in goal.objects]
         if len(goal.objects) > 1:
-            return []
-        columns = [2 + o for o, name in enumerate(self.layout.objects) if name not in goal.objects] \
-            if self.leaf_obstacles else []
+            return [c for c in others if self.layout.landmark_beside(int(self.root[c])) is not None] \
+                if self.pair_obstacles and self.leaf_obstacles else []
+        columns = others if self.leaf_obstacles else []
         return columns + [1 - agent] if robot_obstacle else columns
 
     def tables(self, agent: int, goal, robot_obstacle: bool, cells: np.ndarray) -> list[tuple]:

@@ -94,6 +94,8 @@ class PlannerConfig:
                                    "stood at the root, as obstacles")
     leaf_robot_obstacle: bool = setting(False, "... and the other robot where the search left it in its "
                                         "root cell")
+    pair_obstacles: bool = setting(False, "a goal of two objects too, but only the objects at rest beside a "
+                                   "landmark at the root (its lone solve holds 1.8 million states)")
     noop_margin: float = setting(0.05, "near-tie rule: with its own goal open and reachable, a robot "
                                  "no-ops only if no-op beats its best move by more than this", shown=True)
     inert_hazard: float = setting(0.01, "per-step probability that the other robot stops for good, which "
@@ -198,7 +200,8 @@ class NestedPlanner:
         inner = graph.succ[:self.n_interior]
         self._succ = (inner, inner.transpose(0, 2, 1))            # own-first, per agent
         self.costs = action_costs(config.params)
-        self.lone = LoneValues(layout, config.params, graph.cells[0], config.leaf_obstacles)
+        self.lone = LoneValues(layout, config.params, graph.cells[0], config.leaf_obstacles,
+                               config.pair_obstacles)
         self.leaf = leaf_estimate(self)
         self.mixture = MIXTURES[config.mixture]()
         self._goal_rewards: dict[tuple[int, object], np.ndarray] = {}

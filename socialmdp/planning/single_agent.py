@@ -183,7 +183,7 @@ def _goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
     return _split_values(succ, r_after, c, policy, params.gamma, objects)
 
 
-@lru_cache(maxsize=4)
+@lru_cache(maxsize=8)
 def _pair_goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams,
                       blocked: frozenset[int]) -> GoalValues:
     """The two-object solve, 1.8 million states on the paper's lattice: `deterministic_value_iteration`
