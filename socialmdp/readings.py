@@ -178,8 +178,9 @@ register("authors-costs", "the authors' released code's costs: 0.05 per move, 0 
          "0.1)", "not eligible (the text states its costs): against the n = 0.25 default, outcome 48 of 72 "
          "against 52 (2-6, p 0.29)", _ROUND3, params={"move_cost": 0.05, "noop_cost": 0.0})
 register("pair-obstacles", "the lone solve of a goal of two objects treats the other objects at rest beside "
-         "a landmark at the root as obstacles where they still stand", "measured for issue 28's freezes",
-         _RESEARCH + "2026-12-24-pair-obstacles.md#the-reading", pair_obstacles=True)
+         "a landmark at the root as obstacles where they still stand", "wins by its rule (frozen episodes "
+         "7-0 over the template set and the 144, p 0.016): to be adopted first next session",
+         _RESEARCH + "2026-12-24-pair-obstacles.md#what-happened-added-after-the-runs", pair_obstacles=True)
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})
