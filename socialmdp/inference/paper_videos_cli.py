@@ -53,14 +53,14 @@ def cmd_compare(args: argparse.Namespace) -> int:
     levels = [int(x) for x in str(args.levels).split(",")]
     ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
-    results = write_comparison(levels, ours, args.out, args.figures)
+    results, over_all = write_comparison(levels, ours, args.out, args.figures)
     for result in results:
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
     if before is not None:
         table = paired_table(results, before)
         write_text_atomic(args.out / "against.md", f"Against {args.against}:\n\n{table}")
         print(table)
-    summary = args.out / "summary.md"
-    print("\n".join(line for line in summary.read_text().splitlines() if line.startswith("Over the 72")))
-    print(summary)
+    if over_all is not None:
+        print(over_all)
+    print(args.out / "summary.md")
     return 0

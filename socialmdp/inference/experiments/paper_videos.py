@@ -309,24 +309,30 @@ def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[i
 
 
 def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence[int]]], out: Path,
-                     figures: bool = False) -> list[PaperComparison]:
+                     figures: bool = False) -> tuple[list[PaperComparison], str | None]:
     """Each level's comparison (`compare_level`) written to ``out/level{L}.csv``, the Markdown summary to
-    ``out/summary.md`` (`summary_row`), and with ``figures`` each run beside the paper's
-    (``out/figures/S{N}level{L}.png``)."""
+    ``out/summary.md`` (`summary_row`, then the sentence on all 72 at level 2 when ``ours`` holds them,
+    `groups_over_all`), and with ``figures`` each run beside the paper's (``out/figures/S{N}level{L}.png``).
+
+    Returns:
+        The comparisons, and that sentence (None without all 72 at level 2).
+    """
     results = [compare_level(level, ours) for level in levels]
     for result in results:
         write_csv_atomic(out / f"level{result.level}.csv", [r.row() for r in result.runs])
         if figures:
             draw_figures(result, ours, out / "figures")
     lines = [summary_header(), *map(summary_row, results)]
-    over_all = groups_over_all(ours)
+    over_all, sentence = groups_over_all(ours), None
     if over_all is not None:
-        lines += ["", f"Over the 72 at level 2: {over_all['distinct']} distinct trajectories (the paper's "
-                  f"{over_all['paper_distinct']}); identical pairs {over_all['pairs']}, of which the paper's "
-                  f"{over_all['shared_pairs']}: recall {over_all['recall']} of its {over_all['paper_pairs']} "
-                  f"pairs, precision {over_all['precision']}."]
+        g = over_all
+        sentence = (f"Over the 72 at level 2: {g['distinct']} distinct trajectories (the paper's "
+                    f"{g['paper_distinct']}); identical pairs {g['pairs']}, of which the paper's "
+                    f"{g['shared_pairs']}: recall {g['recall']} of its {g['paper_pairs']} pairs, precision "
+                    f"{g['precision']}.")
+        lines += ["", sentence]
     write_text_atomic(out / "summary.md", "\n".join(lines) + "\n")
-    return results
+    return results, sentence
 
 
 def read_run_rows(folder: Path) -> dict[str, dict[str, str]]:

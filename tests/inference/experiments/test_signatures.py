@@ -39,12 +39,18 @@ RED_GOAL = PhysicalGoal("construction_site", "log")
 NOOP, UP, DOWN, LEFT, RIGHT = range(5)
 
 
-def episode(actions, yellow=S.NONE, red=S.NONE):
-    cells = [LAYOUT.initial_cells()]
+def episode_on(layout, goals, actions, yellow=S.NONE, red=S.NONE):
+    """Scenario 0 at levels 2/2 on ``layout``: joint ``actions`` stepped from the start, ``goals`` (yellow's,
+    red's) with the social goals given."""
+    cells = [layout.initial_cells()]
     for a in actions:
-        cells.append(step(LAYOUT, cells[-1], a))
-    truth = (AgentType(YELLOW_GOAL, yellow), AgentType(RED_GOAL, red))
-    return Episode(LAYOUT, np.array(cells), np.array(actions).reshape(-1, 2), truth, 0, (2, 2))
+        cells.append(step(layout, cells[-1], a))
+    truth = (AgentType(goals[0], yellow), AgentType(goals[1], red))
+    return Episode(layout, np.array(cells), np.array(actions).reshape(-1, 2), truth, 0, (2, 2))
+
+
+def episode(actions, yellow=S.NONE, red=S.NONE):
+    return episode_on(LAYOUT, (YELLOW_GOAL, RED_GOAL), actions, yellow, red)
 
 
 def test_expectations_follow_table_one():
@@ -340,11 +346,7 @@ TREE, SITE = PhysicalGoal.of_landmark("tree"), PhysicalGoal.of_landmark("constru
 
 
 def paper_episode(actions, yellow=S.NONE, red=S.NONE):
-    cells = [PAPER_LAYOUT.initial_cells()]
-    for a in actions:
-        cells.append(step(PAPER_LAYOUT, cells[-1], a))
-    truth = (AgentType(TREE, yellow), AgentType(SITE, red))
-    return Episode(PAPER_LAYOUT, np.array(cells), np.array(actions).reshape(-1, 2), truth, 0, (2, 2))
+    return episode_on(PAPER_LAYOUT, (TREE, SITE), actions, yellow, red)
 
 
 def test_the_distance_from_a_two_object_goal_is_the_work_left():
