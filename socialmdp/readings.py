@@ -177,10 +177,11 @@ register("exchange-n-0.1", "exchange's small positive n at 0.1 (the text leaves 
 register("authors-costs", "the authors' released code's costs: 0.05 per move, 0 for staying (the text: 1 and "
          "0.1)", "not eligible (the text states its costs): against the n = 0.25 default, outcome 48 of 72 "
          "against 52 (2-6, p 0.29)", _ROUND3, params={"move_cost": 0.05, "noop_cost": 0.0})
-register("pair-obstacles", "the lone solve of a goal of two objects treats the other objects at rest beside "
-         "a landmark at the root as obstacles where they still stand", "wins by its rule (frozen episodes "
-         "7-0 over the template set and the 144, p 0.016): to be adopted first next session",
-         _RESEARCH + "2026-12-24-pair-obstacles.md#what-happened-added-after-the-runs", pair_obstacles=True)
+register("no-pair-obstacles", "the lone solve of a goal of two objects sees no other entity, the default "
+         "before pair_obstacles (the other objects at rest beside a landmark as obstacles)", "replaced: "
+         "frozen episodes 7-0 for pair_obstacles over the template set and the 144 (p 0.016); outcome and "
+         "labour against the paper unchanged",
+         _RESEARCH + "2026-12-24-pair-obstacles.md#what-happened-added-after-the-runs", pair_obstacles=False)
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

@@ -94,7 +94,7 @@ class PlannerConfig:
                                    "stood at the root, as obstacles")
     leaf_robot_obstacle: bool = setting(False, "... and the other robot where the search left it in its "
                                         "root cell")
-    pair_obstacles: bool = setting(False, "a goal of two objects too, but only the objects at rest beside a "
+    pair_obstacles: bool = setting(True, "a goal of two objects too, but only the objects at rest beside a "
                                    "landmark at the root (its lone solve holds 1.8 million states)")
     noop_margin: float = setting(0.05, "near-tie rule: with its own goal open and reachable, a robot "
                                  "no-ops only if no-op beats its best move by more than this", shown=True)
