@@ -125,12 +125,16 @@ class EvaluationSettings:
         if bad:
             raise ValueError(f"scenario {bad[0]} is not between 1 and 72")
 
+    def observer_config(self) -> PlannerConfig:
+        """The planner the model-based observers (Social MDP, inverse planning) model the robots with."""
+        return PlannerConfig(horizon=self.observer_horizon, tau=self.tau)
+
     def observer_key(self, name: str) -> str:
         """The settings an observer's posteriors depend on, as a string stored beside them."""
         if name == "cue_based":
             return json.dumps({"training": asdict(self.training)}, sort_keys=True)
         d = {"horizon": self.observer_horizon, "tau": self.tau, "lapse": self.lapse,
-             "action_tau": self.action_tau}
+             "action_tau": self.action_tau, "planner": asdict(self.observer_config())}
         if name == "social_mdp":
             d["levels"] = list(self.observer_levels)
             d["model"] = SOCIAL_MDP_MODEL
@@ -230,7 +234,7 @@ def cue_model(settings: EvaluationSettings, out: Path | None = None, exclude=())
 
 def make_observers(settings: EvaluationSettings, model: CueModel | None) -> list[Observer]:
     """The observers named in ``settings``, the model-based ones sharing one planner cache."""
-    cache = PlannerCache(PlannerConfig(horizon=settings.observer_horizon, tau=settings.tau))
+    cache = PlannerCache(settings.observer_config())
     out: list[Observer] = []
     for name in settings.observers:
         if name == "social_mdp_replay":

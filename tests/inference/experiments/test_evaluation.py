@@ -313,3 +313,21 @@ def test_report_carries_the_targets_it_is_given(help_episode, tmp_path):
     text = write_report(run, tmp_path / "B.md", paths, targets=targets_section(found)).read_text()
     assert "## Targets (the interactions issue)" in text
     assert "| distinct trajectories | >= 70 of 72 | 1 of 3 | **no** |" in text
+
+
+def test_model_based_observers_posteriors_are_keyed_by_the_planner_they_model_with(monkeypatch):
+    """A cached Social MDP or inverse-planning posterior is not reused after a planner default changes (the
+    observers model the robots with `PlannerConfig`'s defaults at their own horizon and tau)."""
+    from socialmdp.inference.experiments import evaluation
+    from socialmdp.inference.experiments.evaluation import make_observers
+    from socialmdp.planning.nested import PlannerConfig
+
+    settings = EvaluationSettings(observers=("social_mdp", "inverse_planning"))
+    social, inverse = make_observers(settings, None)
+    assert social.cache is inverse.cache and social.cache.config == settings.observer_config()
+    before = {name: settings.observer_key(name) for name in settings.observers}
+    changed = PlannerConfig(horizon=settings.observer_horizon, tau=settings.tau, pair_obstacles=False)
+    monkeypatch.setattr(EvaluationSettings, "observer_config", lambda self: changed)
+    for name in settings.observers:
+        assert settings.observer_key(name) != before[name]
+    assert evaluation.make_observers(settings, None)[0].cache.config == changed
