@@ -11,6 +11,7 @@ each video's manifest entry (planning, simulating, rendering, encoding, previews
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import subprocess
@@ -70,25 +71,33 @@ def _commit() -> str | None:
 
 
 def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int = PAPER_VIDEOS,
-        workers: int = 2) -> list[dict[str, Any]]:
+        workers: int = 2, keep: str | None = None) -> list[dict[str, Any]]:
     """Renders ``videos`` of the set end to end and reports wall time and the share of each stage.
 
+    Args:
+        keep: a new or empty folder to keep the videos and their manifest in (default: a temporary one);
+            `compare` reads two such manifests video by video.
+
     Returns:
-        One row: videos, wall minutes, the target scaled to that many videos, per-video seconds by stage,
-        the load before and after, the commit.
+        One row: videos, wall minutes, the target scaled to that many videos, per-video seconds by stage and
+        CPU seconds (worker and encoder), the load before and after, the commit.
     """
     backend = gl.require_backend()
     uptime_before, load_before = _uptime(), os.getloadavg()[0]
     jobs = paper_set_jobs(subset(videos))
-    with tempfile.TemporaryDirectory() as tmp:
-        summary = run_batch(jobs, tmp, workers=workers, progress=False, check_backend=False)
-        entries = [e for e in load_manifest(tmp).values() if "variant_of" not in e]
+    with contextlib.ExitStack() as stack:
+        out = keep if keep is not None else stack.enter_context(tempfile.TemporaryDirectory())
+        if keep is not None and os.path.isdir(keep) and os.listdir(keep):
+            raise ValueError(f"--keep {keep}: the folder is not empty (finished videos would be skipped)")
+        summary = run_batch(jobs, out, workers=workers, progress=False, check_backend=False)
+        entries = [e for e in load_manifest(out).values() if "variant_of" not in e]
     if not summary.ok:
         raise RuntimeError(f"{len(summary.failed)} videos failed: {dict(list(summary.failed.items())[:3])}")
     n = len(entries)
     per_video = {s: sum(e.get("timings", {}).get(s, 0.0) for e in entries) / n for s in STAGES}
     per_video["previews"] = sum(e.get("preview_seconds", 0.0) for e in entries) / n
     per_video["job_total"] = sum(e["seconds"] + e.get("preview_seconds", 0.0) for e in entries) / n
+    per_video["cpu"] = sum(e.get("cpu_seconds", 0.0) for e in entries) / n
     staged = sum(per_video[s] for s in (*STAGES, "previews"))
     wall_min = summary.seconds / 60
     row = {
@@ -115,6 +124,31 @@ def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int =
     return [row]
 
 
+def compare(new_dir: str, old_dir: str) -> dict[str, Any]:
+    """Two kept runs (`run` ``keep``) video by video: CPU seconds lower in the new run (wins) and higher
+    (losses), a two-sided sign test, and which videos' sidecars differ in their steps (actions, cells,
+    beliefs: what a change that should not touch behaviour must leave alone)."""
+    from scipy.stats import binomtest
+
+    new, old = load_manifest(new_dir), load_manifest(old_dir)
+    both = sorted(k for k in new if k in old and "variant_of" not in new[k])
+    if not both:
+        raise ValueError(f"{new_dir} and {old_dir} share no video")
+    cpu = {k: (new[k]["cpu_seconds"], old[k]["cpu_seconds"]) for k in both}
+    wins = sum(a < b for a, b in cpu.values())
+    losses = sum(a > b for a, b in cpu.values())
+
+    def steps(folder: str, manifest: dict, key: str) -> list:
+        with open(os.path.join(folder, manifest[key]["sidecar"])) as f:
+            return [{k: v for k, v in step.items() if k != "physical"} for step in json.load(f)["steps"]]
+
+    return {"videos": len(both), "cpu_new": round(sum(a for a, _ in cpu.values()), 1),
+            "cpu_old": round(sum(b for _, b in cpu.values()), 1), "wins": wins, "losses": losses,
+            "p": binomtest(wins, wins + losses).pvalue if wins + losses else 1.0,
+            "steps_differ": [k for k in both if steps(new_dir, new, k) != steps(old_dir, old, k)],
+            "video_differs": [k for k in both if new[k]["sha256"] != old[k]["sha256"]]}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m benchmarks.stimulus_set_bench [--videos N]``: prints the row as JSON."""
     parser = argparse.ArgumentParser(prog="python -m benchmarks.stimulus_set_bench", description=__doc__)
@@ -122,8 +156,16 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="videos to render (default 144, the whole set; 24: a subset)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", help="also write the rows to this file (for STIMULUS_ROWS)")
+    parser.add_argument("--keep", metavar="DIR", help="keep the videos and manifest in DIR (new or empty)")
+    parser.add_argument("--against", metavar="DIR", help="with --keep: compare video by video with the "
+                        "videos kept in DIR by an earlier run (CPU seconds, sign test; changed steps)")
     args = parser.parse_args(argv)
-    rows = run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers)
+    if args.against and not args.keep:
+        parser.error("--against needs --keep")
+    rows = run(lambda row: print(json.dumps(row), flush=True), videos=args.videos, workers=args.workers,
+               keep=args.keep)
+    if args.against:
+        print(json.dumps(compare(args.keep, args.against)), flush=True)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)

@@ -9,6 +9,7 @@ import hashlib
 import json
 import multiprocessing
 import os
+import resource
 import signal
 import sys
 import threading
@@ -350,7 +351,7 @@ def _kill_children() -> None:
 def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, Any]:
     """Runs one job in a worker and returns its manifest entry (with its poster and step strip)."""
     video, sidecar = _outputs(out_dir, job.stem)
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), _cpu_seconds()
     try:
         result = job.fn(video, sidecar, **job.params)
     except Terminated:
@@ -395,7 +396,15 @@ def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, A
     if variants:
         entry["variants"] = [_variant_entry(out_dir, job, stem, n, with_previews)
                              for stem, n in variants.items()]
+    entry["cpu_seconds"] = round(_cpu_seconds() - cpu_start, 3)
     return entry
+
+
+def _cpu_seconds() -> float:
+    """User and system seconds of this process and of its finished children (the encoder, the previews'
+    decoder): a job's CPU, unlike its wall time, does not grow with what else the machine runs."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def _variant_entry(out_dir: Path, job: Job, stem: str, frames: int, with_previews: bool) -> dict[str, Any]:
