@@ -136,6 +136,65 @@ def composite_obstacle(model: mujoco.MjModel, preset: RenderPreset) -> str | Non
     return None
 
 
+#: Pixels added on every side of a moving body's screen rectangle (rounding, and MuJoCo's tessellated
+#: spheres and cylinders, whose facets stay inside the bounding sphere anyway).
+RECT_MARGIN = 2
+#: Above this share of the frame the moving bodies' rectangles are not worth reading one by one.
+RECT_SHARE = 0.5
+
+
+def moving_rects(model: mujoco.MjModel, data: mujoco.MjData, camera: mujoco.MjvGLCamera, width: int,
+                 height: int, margin: int = RECT_MARGIN) -> list[tuple[int, int, int, int]] | None:
+    """Screen rectangles ``(left, bottom, width, height)``, OpenGL's pixel order, that hold every pixel a
+    moving geom can cover: one per moving body tree, from its geoms' bounding spheres; None when that cannot
+    be bounded (a moving geom without a bounding radius, or at or behind a perspective camera's near plane),
+    and the whole frame must be read.
+
+    A geom of radius ``r`` (``geom_rbound``) at ``c`` lies inside the cube ``c +- r``; through the frustum of
+    ``camera`` (``mjr_render``'s: half-width ``(top - bottom) / 2 * width / height`` unless the camera gives
+    ``frustum_width``) the cube's image lies inside its eight corners' images, ``v = p - pos``:
+
+        x_px = (s (v . right) - centre + halfwidth) / (2 halfwidth) * width
+        y_px = (s (v . up) - bottom) / (top - bottom) * height
+
+    with ``s = near / (v . forward)`` in perspective and 1 for an orthographic camera.
+    """
+    moving = np.flatnonzero(model.body_weldid[model.geom_bodyid] != 0)
+    if moving.size == 0:
+        return []
+    radius = model.geom_rbound[moving]
+    if not (radius > 0).all():
+        return None
+    forward, up = np.asarray(camera.forward, float), np.asarray(camera.up, float)
+    right = np.cross(forward, up)
+    corners = data.geom_xpos[moving][:, None, :] + radius[:, None, None] * _CUBE[None]   # [G, 8, 3]
+    v = corners - np.asarray(camera.pos, float)
+    near, bottom, top = camera.frustum_near, camera.frustum_bottom, camera.frustum_top
+    if camera.orthographic:
+        scale = 1.0
+    else:
+        depth = v @ forward
+        if (depth <= near).any():
+            return None
+        scale = near / depth
+    half = camera.frustum_width or 0.5 * (top - bottom) * width / height
+    x = (scale * (v @ right) - camera.frustum_center + half) / (2 * half) * width
+    y = (scale * (v @ up) - bottom) / (top - bottom) * height
+    tree = model.body_rootid[model.geom_bodyid[moving]]
+    rects = []
+    for root in np.unique(tree):
+        xs, ys = x[tree == root], y[tree == root]
+        left, right_px = max(int(np.floor(xs.min())) - margin, 0), min(int(np.ceil(xs.max())) + margin, width)
+        low, high = max(int(np.floor(ys.min())) - margin, 0), min(int(np.ceil(ys.max())) + margin, height)
+        if left < right_px and low < high:
+            rects.append((left, low, right_px - left, high - low))
+    return rects
+
+
+#: The eight corners of the cube [-1, 1]^3.
+_CUBE = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
+
+
 class FrameRenderer:
     """Renders RGB frames of a model from a named camera, with a preset; use it in a ``with`` block.
 
@@ -251,16 +310,28 @@ class FrameRenderer:
             self._cameras[cam] = view
         return self._cameras[cam]
 
+    _moving_categories = mujoco.mjtCatBit.mjCAT_DYNAMIC | mujoco.mjtCatBit.mjCAT_DECOR
+
     def _draw(self, data: mujoco.MjData, cam: int, categories: int, *, depth: bool = False,
               skybox: bool | None = None) -> tuple[np.ndarray, np.ndarray | None]:
-        """Renders the geoms of ``categories`` (``mjtCatBit``) and reads the buffer back.
+        """Renders the geoms of ``categories`` (``mjtCatBit``) and reads the whole buffer back.
 
         Returns:
             ``(rgb, depth)``, shapes (height, width, 3) uint8 and (height, width) float32 (None unless asked),
             bottom row first as OpenGL reads them.
         """
+        self._render(data, cam, categories, skybox=skybox)
+        return self._read(self._rect, depth=depth)
+
+    def _update(self, data: mujoco.MjData, cam: int, categories: int) -> None:
         mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, self._camera(cam), categories,
                                self._scene)
+
+    def _render(self, data: mujoco.MjData | None, cam: int, categories: int, *,
+                skybox: bool | None = None) -> None:
+        """Renders the geoms of ``categories`` into the buffer (``data`` None: the scene as last updated)."""
+        if data is not None:
+            self._update(data, cam, categories)
         flags = self._scene.flags
         sky = flags[mujoco.mjtRndFlag.mjRND_SKYBOX]
         if skybox is not None:
@@ -269,9 +340,13 @@ class FrameRenderer:
             mujoco.mjr_render(self._rect, self._scene, self._context)
         finally:
             flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = sky
-        rgb = np.empty((self.height, self.width, 3), dtype=np.uint8)
-        z = np.empty((self.height, self.width), dtype=np.float32) if depth else None
-        mujoco.mjr_readPixels(rgb, z, self._rect, self._context)
+
+    def _read(self, rect: mujoco.MjrRect, *, depth: bool) -> tuple[np.ndarray, np.ndarray | None]:
+        """The buffer's pixels in ``rect``: ``(rgb [h, w, 3] uint8, depth [h, w] float32 or None)``, bottom
+        row first."""
+        rgb = np.empty((rect.height, rect.width, 3), dtype=np.uint8)
+        z = np.empty((rect.height, rect.width), dtype=np.float32) if depth else None
+        mujoco.mjr_readPixels(rgb, z, rect, self._context)
         return rgb, z
 
     def _empty_depth(self) -> float:
@@ -299,7 +374,8 @@ class FrameRenderer:
         self._backgrounds[cam] = (key, rgb, z)
         if cached is None:  # first frame from this camera: check the composite against a full render
             full, _ = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_ALL)
-            different = np.any(self._composite(data, cam, rgb, z) != full, axis=2).mean()
+            different = max(np.any(self._composite(data, cam, rgb, z, rects=r) != full, axis=2).mean()
+                            for r in (False, True))
             if different > COMPOSITE_TOLERANCE:
                 self.composite_disabled = (f"a composited frame differed from the full render in "
                                            f"{100 * different:.3f} % of its pixels")
@@ -307,15 +383,25 @@ class FrameRenderer:
         return rgb, z
 
     def _composite(self, data: mujoco.MjData, cam: int, background: np.ndarray,
-                   background_depth: np.ndarray) -> np.ndarray:
+                   background_depth: np.ndarray, rects: bool = True) -> np.ndarray:
         """The moving geoms over the static background, bottom row first: a moving geom's pixel wins where its
-        depth is nearer than the background's (reverse z: larger is nearer when the empty value is 0)."""
-        rgb, z = self._draw(data, cam, mujoco.mjtCatBit.mjCAT_DYNAMIC | mujoco.mjtCatBit.mjCAT_DECOR,
-                            depth=True, skybox=False)
-        nearer = z > background_depth if self._far_depth == 0.0 else z < background_depth
-        moving = np.flatnonzero(nearer)  # a few % of the pixels: indexing them beats np.where 3x
+        depth is nearer than the background's (reverse z: larger is nearer when the empty value is 0).
+
+        With ``rects`` only the screen rectangles of the moving bodies (`moving_rects`) are read back, a few
+        per cent of the pixels, where reading the whole buffer took a third of the frame; outside them no
+        moving geom draws, so the frame is the same pixel for pixel."""
+        self._update(data, cam, self._moving_categories)
+        boxes = None if not rects else moving_rects(self.model, data, self._scene.camera[0], self.width,
+                                                    self.height)
+        if boxes is None or sum(w * h for *_, w, h in boxes) > RECT_SHARE * self.width * self.height:
+            boxes = [(0, 0, self.width, self.height)]
+        self._render(None, cam, self._moving_categories, skybox=False)
         frame = background.copy()
-        frame.reshape(-1, 3)[moving] = rgb.reshape(-1, 3)[moving]
+        for left, bottom, w, h in boxes:
+            rgb, z = self._read(mujoco.MjrRect(left, bottom, w, h), depth=True)
+            under = background_depth[bottom:bottom + h, left:left + w]
+            nearer = z > under if self._far_depth == 0.0 else z < under
+            frame[bottom:bottom + h, left:left + w][nearer] = rgb[nearer]
         return frame
 
     def render(

@@ -310,3 +310,17 @@ def test_a_stopped_worker_takes_its_stray_children_with_it():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60,
                          env=dict(os.environ, PYTHONPATH=str(PACKAGE_PARENT)))
     assert out.stdout.strip() == "True", out.stderr
+
+
+def busy_clip(video_path: Path, sidecar_path: Path, *, seconds: float) -> int:
+    """A clip whose job also keeps a child process busy for ``seconds`` of CPU (as an encoder is)."""
+    subprocess.run([sys.executable, "-c", f"import time\nt = time.process_time()\n"
+                    f"while time.process_time() - t < {seconds}: pass"], check=True)
+    return render_clip(video_path, sidecar_path, speed=0.5)
+
+
+def test_each_entry_carries_its_jobs_cpu_seconds_children_included(tmp_path):
+    jobs = [batch.Job("idle", render_clip, {"speed": 0.5}), batch.Job("busy", busy_clip, {"seconds": 0.6})]
+    batch.run_batch(jobs, tmp_path, workers=0, progress=False, check_backend=False)
+    manifest = batch.load_manifest(tmp_path)
+    assert manifest["busy"]["cpu_seconds"] >= 0.6 > manifest["idle"]["cpu_seconds"] > 0

@@ -238,3 +238,36 @@ def test_renderer_leaves_the_buffer_size_alone(model):
     before = (model.vis.global_.offwidth, model.vis.global_.offheight)
     frame_with(model, FAST)
     assert (model.vis.global_.offwidth, model.vis.global_.offheight) == before
+
+
+@pytest.mark.parametrize("camera", ["stage", "top"])
+def test_the_moving_bodies_rectangles_hold_every_pixel_they_draw(camera):
+    model, data = arena_and_moved_data()
+    with FrameRenderer(model, width=WIDTH, height=HEIGHT, camera=camera, preset=FAST) as frames:
+        cam = frames._camera_id
+        covered = 0
+        for _ in range(6):
+            frames._render(data, cam, FrameRenderer._moving_categories, skybox=False)
+            _, z = frames._read(frames._rect, depth=True)
+            drawn = z != frames._far_depth
+            rects = render.moving_rects(model, data, frames._scene.camera[0], WIDTH, HEIGHT)
+            assert rects, "the arena's robots and objects are in view"
+            inside = np.zeros_like(drawn)
+            for left, bottom, w, h in rects:
+                inside[bottom:bottom + h, left:left + w] = True
+            assert drawn.any() and not (drawn & ~inside).any()
+            covered = max(covered, inside.mean())
+            mujoco.mj_step(model, data, nstep=50)
+        assert covered < render.RECT_SHARE  # and they are worth reading one by one
+
+
+def test_moving_rects_give_up_where_they_cannot_bound():
+    model, data = arena_and_moved_data()
+    with FrameRenderer(model, width=WIDTH, height=HEIGHT, camera="stage", preset=FAST) as frames:
+        frames._update(data, frames._camera_id, FrameRenderer._moving_categories)
+        camera = frames._scene.camera[0]
+        assert render.moving_rects(model, data, camera, WIDTH, HEIGHT)
+        camera.pos = data.geom_xpos[model.geom("yellow/chassis").id]    # a robot at the lens
+        assert render.moving_rects(model, data, camera, WIDTH, HEIGHT) is None
+        model.geom_rbound[model.geom("yellow/chassis").id] = 0.0
+        assert render.moving_rects(model, data, frames._scene.camera[0], WIDTH, HEIGHT) is None
