@@ -143,8 +143,9 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
                 blocked: frozenset[int] = frozenset()) -> GoalValues:
     """Solve the lone robot's MDP for ``goal`` exactly and split its value into reward and cost.
 
-    Cached (one key however the arguments are passed; a two-object solve, 1.8 million states, in a cache of
-    its own that keeps a few).
+    Cached by the static world (`_static_world`: the paper's 29 arrangements share their solves), one key
+    however the arguments are passed; a two-object solve, 1.8 million states, in a cache of its own that keeps
+    a few.
 
     Args:
         layout: The world.
@@ -152,15 +153,16 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
         params: Reward constants.
         blocked: Cells the lone robot treats as walls (the other objects).
     """
+    static = _static_world(layout)
     if len(lone_objects(goal, params)) == 2:
-        return _pair_goal_values(_static_world(layout), goal, params, frozenset(blocked))
-    return _goal_values(layout, goal, params, frozenset(blocked))
+        return _pair_goal_values(static, goal, params, frozenset(blocked))
+    return _goal_values(static, goal, params, frozenset(blocked))
 
 
 def _static_world(layout: Layout) -> Layout:
-    """``layout`` with its robots and objects at fixed cells: a lone solve depends on the walls, landmarks
-    and objects named, not on where anything starts, so the paper's 29 arrangements (one lattice, two
-    cones) share one two-object solve."""
+    """``layout`` with its robots and objects at fixed cells: a lone solve covers every state and depends on
+    the walls, landmarks and objects named, not on where anything starts, so the paper's 29 arrangements
+    (one lattice, two cones) share their solves."""
     free = [int(c) for c in np.flatnonzero(~layout.blocked_mask)]
     k = len(layout.objects)
     return replace(layout, agent_cells=(free[0], free[1]), object_cells=tuple(free[2:2 + k]), name="")

@@ -148,7 +148,13 @@ def moving_rects(model: mujoco.MjModel, data: mujoco.MjData, camera: mujoco.MjvG
     """Screen rectangles ``(left, bottom, width, height)``, OpenGL's pixel order, that hold every pixel a
     moving geom can cover: one per moving body tree, from its geoms' bounding spheres; None when that cannot
     be bounded (a moving geom without a bounding radius, or at or behind a perspective camera's near plane),
-    and the whole frame must be read.
+    and the whole frame must be read. `MovingBodies` does the same with the model's part worked out once.
+    """
+    return MovingBodies(model).rects(data, camera, width, height, margin)
+
+
+class MovingBodies:
+    """A model's moving geoms grouped by body tree, for `rects`.
 
     A geom of radius ``r`` (``geom_rbound``) at ``c`` lies inside the cube ``c +- r``; through the frustum of
     ``camera`` (``mjr_render``'s: half-width ``(top - bottom) / 2 * width / height`` unless the camera gives
@@ -159,36 +165,49 @@ def moving_rects(model: mujoco.MjModel, data: mujoco.MjData, camera: mujoco.MjvG
 
     with ``s = near / (v . forward)`` in perspective and 1 for an orthographic camera.
     """
-    moving = np.flatnonzero(model.body_weldid[model.geom_bodyid] != 0)
-    if moving.size == 0:
-        return []
-    radius = model.geom_rbound[moving]
-    if not (radius > 0).all():
-        return None
-    forward, up = np.asarray(camera.forward, float), np.asarray(camera.up, float)
-    right = np.cross(forward, up)
-    corners = data.geom_xpos[moving][:, None, :] + radius[:, None, None] * _CUBE[None]   # [G, 8, 3]
-    v = corners - np.asarray(camera.pos, float)
-    near, bottom, top = camera.frustum_near, camera.frustum_bottom, camera.frustum_top
-    if camera.orthographic:
-        scale = 1.0
-    else:
-        depth = v @ forward
-        if (depth <= near).any():
+
+    def __init__(self, model: mujoco.MjModel):
+        moving = np.flatnonzero(model.body_weldid[model.geom_bodyid] != 0)
+        tree = model.body_rootid[model.geom_bodyid[moving]]
+        order = np.argsort(tree, kind="stable")
+        self.geoms, tree = moving[order], tree[order]
+        self.starts = np.flatnonzero(np.r_[True, tree[1:] != tree[:-1]]) if tree.size else tree
+        self.radius = model.geom_rbound[self.geoms]
+        self.bounded = bool((self.radius > 0).all())
+
+    def rects(self, data: mujoco.MjData, camera: mujoco.MjvGLCamera, width: int, height: int,
+              margin: int = RECT_MARGIN) -> list[tuple[int, int, int, int]] | None:
+        """See `moving_rects`."""
+        if self.geoms.size == 0:
+            return []
+        if not self.bounded:
             return None
-        scale = near / depth
-    half = camera.frustum_width or 0.5 * (top - bottom) * width / height
-    x = (scale * (v @ right) - camera.frustum_center + half) / (2 * half) * width
-    y = (scale * (v @ up) - bottom) / (top - bottom) * height
-    tree = model.body_rootid[model.geom_bodyid[moving]]
-    rects = []
-    for root in np.unique(tree):
-        xs, ys = x[tree == root], y[tree == root]
-        left, right_px = max(int(np.floor(xs.min())) - margin, 0), min(int(np.ceil(xs.max())) + margin, width)
-        low, high = max(int(np.floor(ys.min())) - margin, 0), min(int(np.ceil(ys.max())) + margin, height)
-        if left < right_px and low < high:
-            rects.append((left, low, right_px - left, high - low))
-    return rects
+        (f0, f1, f2), (u0, u1, u2) = camera.forward, camera.up
+        axes = np.array([[f1 * u2 - f2 * u1, u0, f0], [f2 * u0 - f0 * u2, u1, f1],     # right = f x u, up,
+                         [f0 * u1 - f1 * u0, u2, f2]])                                   # forward: [3, 3]
+        corners = data.geom_xpos[self.geoms][:, None, :] + self.radius[:, None, None] * _CUBE[None]
+        v = (corners - np.asarray(camera.pos, float)) @ axes                              # [G, 8, 3]
+        near, bottom, top = camera.frustum_near, camera.frustum_bottom, camera.frustum_top
+        if camera.orthographic:
+            scale = 1.0
+        elif (v[..., 2] <= near).any():
+            return None
+        else:
+            scale = near / v[..., 2]
+        half = camera.frustum_width or 0.5 * (top - bottom) * width / height
+        x = (scale * v[..., 0] - camera.frustum_center + half) / (2 * half) * width         # [G, 8]
+        y = (scale * v[..., 1] - bottom) / (top - bottom) * height
+        left = self._edge(np.minimum, x.min(axis=1), np.floor, -margin, width)
+        right = self._edge(np.maximum, x.max(axis=1), np.ceil, margin, width)
+        low = self._edge(np.minimum, y.min(axis=1), np.floor, -margin, height)
+        high = self._edge(np.maximum, y.max(axis=1), np.ceil, margin, height)
+        return [(int(a), int(c), int(b - a), int(e - c)) for a, b, c, e in zip(left, right, low, high)
+                if a < b and c < e]
+
+    def _edge(self, extreme: np.ufunc, px: np.ndarray, rounding, margin: int, size: int) -> np.ndarray:
+        """Per body tree the extreme of its geoms' pixel coordinates ``px [G]``, rounded outward, widened by
+        ``margin`` and clipped to the frame."""
+        return np.clip(rounding(extreme.reduceat(px, self.starts)) + margin, 0, size).astype(int)
 
 
 #: The eight corners of the cube [-1, 1]^3.
@@ -268,6 +287,7 @@ class FrameRenderer:
         self._cameras: dict[int, mujoco.MjvCamera] = {}
         self._backgrounds: dict[int, tuple[bytes, np.ndarray, np.ndarray]] = {}
         self._static = model.body_weldid[model.geom_bodyid] == 0  # [ngeom] geoms that never move
+        self._moving = MovingBodies(model)
         self.composite_disabled: str | None = None if composite else "composite=False"
         """Why frames are rendered in full (None while they are composited)."""
         if composite:
@@ -391,8 +411,7 @@ class FrameRenderer:
         per cent of the pixels, where reading the whole buffer took a third of the frame; outside them no
         moving geom draws, so the frame is the same pixel for pixel."""
         self._update(data, cam, self._moving_categories)
-        boxes = None if not rects else moving_rects(self.model, data, self._scene.camera[0], self.width,
-                                                    self.height)
+        boxes = self._moving.rects(data, self._scene.camera[0], self.width, self.height) if rects else None
         if boxes is None or sum(w * h for *_, w, h in boxes) > RECT_SHARE * self.width * self.height:
             boxes = [(0, 0, self.width, self.height)]
         self._render(None, cam, self._moving_categories, skybox=False)

@@ -247,3 +247,15 @@ def test_value_bands_give_the_sweeps_values_and_policy_on_every_state():
         frontier = frontier[~reachable[frontier]]
     assert reachable.sum() > 1000
     assert np.allclose((gv.Vr - gv.Vc)[reachable], V[reachable], atol=1e-9)
+
+
+def test_arrangements_of_one_lattice_share_their_lone_solves():
+    """A lone solve covers every state: where the robots and objects start does not enter it, so the
+    paper's arrangements (one lattice) share each solve, blocked cells included."""
+    from socialmdp.scenarios import paper_scenario
+
+    first, other = paper_scenario(1).layout, paper_scenario(35).layout
+    assert first.object_cells != other.object_cells
+    goal, blocked = PhysicalGoal("tree", "bucket"), frozenset({first.cell(5, 5)})
+    assert goal_values(first, goal, blocked=blocked) is goal_values(other, goal, blocked=blocked)
+    assert goal_values(first, goal) is not goal_values(first, goal, blocked=blocked)
