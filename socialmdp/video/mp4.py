@@ -73,8 +73,8 @@ class Encoding:
         return params + ["-movflags", "+faststart"]
 
 
-#: The default: visually lossless (crf 18) at x264's "medium" speed, no cap; for analysis and archives.
-ARCHIVE = Encoding("archive", crf=18, encoder_preset="medium")
+#: The default: visually lossless (crf 18) at x264's "veryfast" speed, no cap; for analysis and archives.
+ARCHIVE = Encoding("archive", crf=18, encoder_preset="veryfast")
 #: For jsPsych, PsychoPy and browsers: H.264 High profile, level 4.0 (every browser and phone since about
 #: 2012 plays it), yuv420p, ``+faststart``, at most 1280x720, crf 23, and at most 2 Mbit/s (15 MB per
 #: minute). The cap is a VBV rate with a one-second buffer: a clip of ``d`` seconds averages at most
@@ -139,8 +139,8 @@ class VideoWriter:
         path: str | os.PathLike[str],
         *,
         fps: float = DEFAULT_FPS,
-        crf: int = 18,
-        encoder_preset: str = "medium",
+        crf: int = ARCHIVE.crf,
+        encoder_preset: str = ARCHIVE.encoder_preset,
         macro_block_size: int = 16,
         encoding: Encoding | None = None,
     ) -> None:

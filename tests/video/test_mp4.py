@@ -175,3 +175,12 @@ def test_web_encoding_refuses_frames_above_720p(tmp_path):
     assert leftovers(tmp_path) == []
     with pytest.raises(ValueError, match="known encodings: archive, web"):
         mp4.encoding_by_name("dvd")
+
+
+def test_the_default_encoding_is_the_archive_one_everywhere():
+    """A stimulus's settings, a bare writer and the named encoding agree on x264's settings."""
+    from socialmdp.settings import RenderSettings
+
+    assert mp4.ARCHIVE.encoder_preset == "veryfast" and mp4.ARCHIVE.crf == 18
+    assert RenderSettings().video_encoding == mp4.ARCHIVE
+    assert mp4.encoding_by_name("archive") == mp4.ARCHIVE
