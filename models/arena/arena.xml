@@ -7,7 +7,7 @@
 -->
 <mujoco model="arena">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast"/>
+  <option timestep="0.004" integrator="implicitfast"/>
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="90" elevation="-60"/>

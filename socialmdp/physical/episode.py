@@ -19,8 +19,8 @@ episode, so the trajectory stops at the last good observed state and `PhysicalTr
 Frames: `PhysicalWorld` calls ``on_frame(frame)`` with a `Frame` (model, data, frame index, simulated time,
 discrete step index) at every ``1 / frame_fps`` seconds of simulated time, from the initial state at t = 0
 on, across all steps (planning takes no simulated time). Frame ``k`` is taken at physics step
-``round(k / (frame_fps * timestep))``, so its time is ``k / frame_fps`` within half a physics step (1 ms at
-the 2 ms step); ``Frame.time`` is that physics step's exact time. Every frame's poses are kept in
+``round(k / (frame_fps * timestep))``, so its time is ``k / frame_fps`` within half a physics step (2 ms at
+the 4 ms step); ``Frame.time`` is that physics step's exact time. Every frame's poses are kept in
 `PhysicalTrajectory.frames` (see there for the format).
 """
 

@@ -42,7 +42,7 @@ def build_test_scene(
     """
     spec = mujoco.MjSpec()
     spec.modelname = "controller_test"
-    spec.option.timestep = 0.002
+    spec.option.timestep = 0.004
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[6, 6, 0.1], condim=3)
     spec.worldbody.add_light(name="light", pos=[0, 0, 4], dir=[0, 0, -1])

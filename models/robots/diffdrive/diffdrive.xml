@@ -5,7 +5,7 @@
 -->
 <mujoco model="diffdrive">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast"/>
+  <option timestep="0.004" integrator="implicitfast"/>
 
   <asset>
     <material name="paint" rgba="0.8 0.8 0.8 1" specular="0.3" shininess="0.4"/>
@@ -19,7 +19,8 @@
 
   <default>
     <default class="diffdrive">
-      <geom condim="3" solref="0.005 1"/>
+      <!-- solref: the stiffest contact MuJoCo keeps at the 4 ms step (time constant >= 2 steps) -->
+      <geom condim="3" solref="0.008 1"/>
       <default class="visual">
         <geom contype="0" conaffinity="0" group="2" density="0"/>
       </default>
