@@ -389,7 +389,7 @@ def _run_job(job: Job, out_dir: Path, with_previews: bool = True) -> dict[str, A
         entry["timings"] = {name: round(float(value), 3) for name, value in timings.items()}
     if with_previews:
         start = time.perf_counter()
-        poster, strip = previews_module.write_previews(video, sidecar)
+        poster, strip = previews_module.write_previews(video, sidecar, openings=details.get("openings"))
         entry.update(poster=poster.name, strip=strip.name,
                      preview_seconds=round(time.perf_counter() - start, 3))
     variants = details.get("variants") or {}

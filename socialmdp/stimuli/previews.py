@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import imageio.v2 as imageio
@@ -75,30 +75,61 @@ def decode_frames(video: Path, indices: Sequence[int], width: int) -> np.ndarray
     return np.frombuffer(raw, dtype=np.uint8).reshape(-1, height, width, 3)
 
 
-def write_previews(video: Path, sidecar: Path, *, thumb_width: int = THUMB_WIDTH) -> tuple[Path, Path]:
+def write_previews(video: Path, sidecar: Path, *, thumb_width: int = THUMB_WIDTH,
+                   openings: Mapping[int, np.ndarray] | None = None) -> tuple[Path, Path]:
     """Writes a video's poster (first frame, full size) and its step strip.
 
     Args:
         video: the MP4.
         sidecar: its JSON sidecar.
         thumb_width: width of each thumbnail of the strip, pixels.
+        openings: the video's images by frame index as they were encoded (``StepVideo.openings``); when
+            they hold frame 0 and every step's first frame, and the frame's sides are whole multiples of the
+            thumbnail's, the pictures come from them (the thumbnails averaged over blocks of pixels, as
+            ffmpeg's ``area`` scaling does) and the video is not decoded again.
 
     Returns:
         The poster's and the strip's paths (``<stem>.poster.png``, ``<stem>.steps.png``).
     """
-    reader = imageio.get_reader(video, format="FFMPEG")
-    try:
-        first = next(iter(reader))
-    finally:
-        reader.close()
     stem = video.with_suffix("")
-    poster = write_png(stem.with_name(stem.name + POSTER_SUFFIX), first)
     indices = step_frames(json.loads(sidecar.read_text(encoding="utf-8")))
-    chosen = decode_frames(video, indices, thumb_width)
+    if openings and all(i in openings for i in (0, *indices)) and block_size(openings[0], thumb_width):
+        first, chosen = openings[0], np.stack([area_thumbnail(openings[i], thumb_width)
+                                               for i in sorted(set(indices))])
+    else:
+        reader = imageio.get_reader(video, format="FFMPEG")
+        try:
+            first = next(iter(reader))
+        finally:
+            reader.close()
+        chosen = decode_frames(video, indices, thumb_width)
+    poster = write_png(stem.with_name(stem.name + POSTER_SUFFIX), first)
     by_index = dict(zip(sorted(set(indices)), chosen))
     thumbs = [by_index.get(i, np.zeros_like(chosen[0])) for i in indices]  # repeated or missing steps kept
     strip = write_png(stem.with_name(stem.name + STRIP_SUFFIX), np.concatenate(thumbs, axis=1))
     return poster, strip
+
+
+def block_size(image: np.ndarray, width: int) -> int | None:
+    """The side of the square pixel blocks that make ``image`` ``width`` pixels wide at an even height
+    (`decode_frames`' size), or None when its sides are not whole multiples of such a thumbnail's."""
+    h, w = image.shape[:2]
+    if w % width:
+        return None
+    k = w // width
+    height = max(2, round(h * width / w / 2) * 2)
+    return k if height * k == h else None
+
+
+def area_thumbnail(image: np.ndarray, width: int) -> np.ndarray:
+    """``image`` (H, W, 3) uint8 made ``width`` pixels wide by averaging square blocks (`block_size`)."""
+    k = block_size(image, width)
+    if k is None:
+        raise ValueError(f"a {image.shape[1]}x{image.shape[0]} frame is no whole multiple of a {width}-wide "
+                         "thumbnail")
+    h, w = image.shape[0] // k, image.shape[1] // k
+    blocks = image.reshape(h, k, w, k, 3).mean(axis=(1, 3))
+    return np.rint(blocks).astype(np.uint8)
 
 
 def contact_sheet(rows: Sequence[tuple[str, np.ndarray]]) -> np.ndarray:

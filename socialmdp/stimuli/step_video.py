@@ -75,6 +75,10 @@ class StepVideo:
         self._step = 0
         self._shown: np.ndarray | None = None  # qpos of the last rendered state
         self._plain: dict[str, np.ndarray] = {}  # its images, without caption
+        self.openings: dict[int, np.ndarray] = {}
+        """The video's image by frame index at frame 0 and wherever a step begins: the poster and the step
+        strip are drawn from them (`socialmdp.stimuli.previews`) instead of decoding the video again."""
+        self._last_step: int | None = None
 
     def record(self, sim_time: float, data: mujoco.MjData) -> None:
         """Keeps the state of one simulated frame of the step under way."""
@@ -110,6 +114,10 @@ class StepVideo:
                 poses = self.poses(self._scratch)
                 last_state = shot.state
             record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase, "poses": poses}
+            index = self.writers[""].frame_count
+            if index == 0 or shot.step != self._last_step:
+                self.openings[index] = images[""]
+            self._last_step = shot.step
             t1 = time.perf_counter()
             for name, writer in self.writers.items():
                 writer.append(images[name], record)

@@ -107,6 +107,8 @@ class StimulusResult:
         trajectory: the physical episode.
         timings: where the time went.
         variants: stem -> MP4 of each variant written beside the video (its sidecar has the same stem).
+        openings: the video's image at frame 0 and at each step's first frame, by frame index
+            (`socialmdp.stimuli.step_video.StepVideo.openings`): the previews' pictures.
     """
 
     video: Path
@@ -116,6 +118,7 @@ class StimulusResult:
     trajectory: PhysicalTrajectory
     timings: StimulusTimings = field(default_factory=StimulusTimings)
     variants: Mapping[str, Path] = field(default_factory=dict)
+    openings: Mapping[int, np.ndarray] = field(default_factory=dict)
 
 
 def stimulus_stem(number: int, levels: Sequence[int], camera: str) -> str:
@@ -345,7 +348,7 @@ def render_stimulus(
             write_sidecar(path.with_suffix(".json"), with_variant(payload, name, video_path.stem, path.name))
     timings.total = time.perf_counter() - start
     return StimulusResult(video_path, sidecar_path, len(frames), sim_time, trajectory, timings,
-                          {path.stem: path for name, path in paths.items() if name})
+                          {path.stem: path for name, path in paths.items() if name}, video.video.openings)
 
 
 def _sidecar(
@@ -435,13 +438,14 @@ def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any
             every setting).
 
     Returns:
-        ``frames`` written, ``timings`` (seconds by stage, for the manifest) and ``variants`` (stem ->
-        frames of each variant video, which has as many frames as the original).
+        ``frames`` written, ``timings`` (seconds by stage, for the manifest), ``variants`` (stem ->
+        frames of each variant video, which has as many frames as the original) and ``openings`` (the
+        previews' pictures, `StimulusResult.openings`).
     """
     scenario = ScenarioChoice(**choice).load()
     result = render_stimulus(scenario, video_path, sidecar_path, settings=Settings.from_record(settings))
     return {"frames": result.frames, "timings": asdict(result.timings),
-            "variants": {stem: result.frames for stem in result.variants}}
+            "variants": {stem: result.frames for stem in result.variants}, "openings": result.openings}
 
 
 def choice_stem(choice: ScenarioChoice, levels: Sequence[int], camera: str) -> str:

@@ -65,6 +65,18 @@ def test_frames_change_as_the_robots_move(rendered):
     assert any(np.abs(a - b).max() > 40 for a, b in zip(frames, frames[1:], strict=False))
 
 
+def test_the_previews_pictures_are_the_videos_first_frame_and_each_steps_first(rendered):
+    from socialmdp.stimuli.previews import step_frames
+
+    result, sidecar = rendered
+    wanted = {0, *step_frames(sidecar)}
+    assert set(result.openings) == wanted
+    decoded = [f.astype(int) for f in iter_frames(result.video)]
+    for index in wanted:       # each is the frame encoded there: among the nearest decoded, up to the loss
+        distance = [np.abs(result.openings[index].astype(int) - frame).mean() for frame in decoded]
+        assert distance[index] <= min(distance) + 0.5 and distance[index] < 6.0, index
+
+
 def test_sidecar_frames_are_the_video_frames_one_to_one(rendered):
     result, sidecar = rendered
     frames = sidecar["frames"]
