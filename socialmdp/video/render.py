@@ -361,6 +361,12 @@ class FrameRenderer:
         finally:
             flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = sky
 
+    def _decorated(self) -> bool:
+        """Whether the scene as last updated holds decorations (centres of mass, contact points, labels):
+        `MovingBodies` does not bound them."""
+        geoms, decor = self._scene.geoms, mujoco.mjtCatBit.mjCAT_DECOR
+        return any(geoms[i].category & decor for i in range(self._scene.ngeom))
+
     def _read(self, rect: mujoco.MjrRect, *, depth: bool) -> tuple[np.ndarray, np.ndarray | None]:
         """The buffer's pixels in ``rect``: ``(rgb [h, w, 3] uint8, depth [h, w] float32 or None)``, bottom
         row first."""
@@ -412,6 +418,8 @@ class FrameRenderer:
         moving geom draws, so the frame is the same pixel for pixel."""
         self._update(data, cam, self._moving_categories)
         boxes = self._moving.rects(data, self._scene.camera[0], self.width, self.height) if rects else None
+        if boxes is not None and self._decorated():
+            boxes = None
         if boxes is None or sum(w * h for *_, w, h in boxes) > RECT_SHARE * self.width * self.height:
             boxes = [(0, 0, self.width, self.height)]
         self._render(None, cam, self._moving_categories, skybox=False)

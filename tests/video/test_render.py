@@ -251,7 +251,7 @@ def test_the_moving_bodies_rectangles_hold_every_pixel_they_draw(camera):
             _, z = frames._read(frames._rect, depth=True)
             drawn = z != frames._far_depth
             rects = render.moving_rects(model, data, frames._scene.camera[0], WIDTH, HEIGHT)
-            assert rects, "the arena's robots and objects are in view"
+            assert rects and not frames._decorated(), "the arena's robots and objects are in view, bare"
             inside = np.zeros_like(drawn)
             for left, bottom, w, h in rects:
                 inside[bottom:bottom + h, left:left + w] = True
@@ -271,3 +271,17 @@ def test_moving_rects_give_up_where_they_cannot_bound():
         assert render.moving_rects(model, data, camera, WIDTH, HEIGHT) is None
         model.geom_rbound[model.geom("yellow/chassis").id] = 0.0
         assert render.moving_rects(model, data, frames._scene.camera[0], WIDTH, HEIGHT) is None
+
+
+def test_decorations_are_read_in_full():
+    """Decorations drawn with the moving geoms (here the bodies' centres of mass) are not bounded by their
+    rectangles: the whole frame is read, as without rectangles."""
+    model, data = arena_and_moved_data()
+    with FrameRenderer(model, width=WIDTH, height=HEIGHT, camera="stage", preset=FAST) as frames:
+        frames._option.flags[mujoco.mjtVisFlag.mjVIS_COM] = True
+        frames.render(data)
+        background = frames._background(data, frames._camera_id)
+        with_rects = frames._composite(data, frames._camera_id, *background, rects=True)
+        assert frames._decorated()
+        np.testing.assert_array_equal(with_rects, frames._composite(data, frames._camera_id, *background,
+                                                                    rects=False))
