@@ -27,6 +27,8 @@ from socialmdp.stimuli.render_cli import PAPER_SCENARIOS
 
 #: The set's size and the target, minutes, for the whole 144 on this 2-core machine.
 PAPER_VIDEOS, TARGET_MIN = 144, 15.0
+#: A sidecar step's record of its physics (poses, offsets, simulated times), apart from what was decided.
+PHYSICS_KEYS = frozenset({"physical", "sim_start", "sim_end"})
 #: Stages a manifest entry's ``timings`` may hold, in report order.
 STAGES = ("planning", "simulating", "rendering", "encoding")
 
@@ -127,7 +129,8 @@ def run(report: Callable[[dict[str, Any]], None] | None = None, *, videos: int =
 def compare(new_dir: str, old_dir: str) -> dict[str, Any]:
     """Two kept runs (`run` ``keep``) video by video: CPU seconds lower in the new run (wins) and higher
     (losses), a two-sided sign test, and which videos' sidecars differ in their steps (actions, cells,
-    beliefs: what a change that should not touch behaviour must leave alone)."""
+    beliefs: what a change that should not touch behaviour must leave alone; the physics' own record of a
+    step, `PHYSICS_KEYS`, is not compared)."""
     from scipy.stats import binomtest
 
     new, old = load_manifest(new_dir), load_manifest(old_dir)
@@ -140,7 +143,7 @@ def compare(new_dir: str, old_dir: str) -> dict[str, Any]:
 
     def steps(folder: str, manifest: dict, key: str) -> list:
         with open(os.path.join(folder, manifest[key]["sidecar"])) as f:
-            return [{k: v for k, v in step.items() if k != "physical"} for step in json.load(f)["steps"]]
+            return [{k: v for k, v in step.items() if k not in PHYSICS_KEYS} for step in json.load(f)["steps"]]
 
     return {"videos": len(both), "cpu_new": round(sum(a for a, _ in cpu.values()), 1),
             "cpu_old": round(sum(b for _, b in cpu.values()), 1), "wins": wins, "losses": losses,

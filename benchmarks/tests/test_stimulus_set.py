@@ -10,7 +10,8 @@ def kept_run(folder, cpu: dict[str, float], actions: dict[str, str]):
     folder.mkdir()
     jobs = []
     for stem, seconds in cpu.items():
-        step = {"t": 0, "actions": {"yellow": actions[stem]}, "physical": {"sim_time": seconds}}
+        step = {"t": 0, "actions": {"yellow": actions[stem]}, "physical": {"sim_time": seconds},
+                "sim_end": seconds}
         sidecar = {"steps": [step]}
         (folder / f"{stem}.json").write_text(json.dumps(sidecar))
         jobs.append({"id": stem, "file": f"{stem}.mp4", "sidecar": f"{stem}.json", "sha256": stem,
