@@ -143,7 +143,8 @@ def compare(new_dir: str, old_dir: str) -> dict[str, Any]:
 
     def steps(folder: str, manifest: dict, key: str) -> list:
         with open(os.path.join(folder, manifest[key]["sidecar"])) as f:
-            return [{k: v for k, v in step.items() if k not in PHYSICS_KEYS} for step in json.load(f)["steps"]]
+            steps = json.load(f)["steps"]
+        return [{k: v for k, v in step.items() if k not in PHYSICS_KEYS} for step in steps]
 
     return {"videos": len(both), "cpu_new": round(sum(a for a, _ in cpu.values()), 1),
             "cpu_old": round(sum(b for _, b in cpu.values()), 1), "wins": wins, "losses": losses,
