@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 from collections import defaultdict
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -99,8 +99,9 @@ def _label(episode: Episode) -> str:
     return f"yellow {yellow.social.value}, red {red.social.value}"
 
 
-def _read_set(out_dir: Path) -> list[tuple[str, Episode, Settings]]:
-    """Every stimulus of a batch folder with its settings, each video and sidecar the one its manifest lists.
+def _read_set(out_dir: Path, stems: Collection[str] | None = None) -> list[tuple[str, Episode, Settings]]:
+    """Every stimulus of a batch folder (or those of ``stems``) with its settings, each video and sidecar the
+    one its manifest lists.
 
     Raises:
         ValueError: the manifest is unreadable, or some video or sidecar is missing, does not match its
@@ -108,6 +109,8 @@ def _read_set(out_dir: Path) -> list[tuple[str, Episode, Settings]]:
             naming every such file.
     """
     entries = load_manifest(out_dir)
+    if stems is not None:  # a stem the manifest lacks (its job failed) is not judged
+        entries = {stem: entry for stem, entry in entries.items() if stem in set(stems)}
     if not entries:
         raise ValueError(f"{out_dir} has no {out_dir / 'manifest.json'} with rendered stimuli")
     problems = [problem for entry in entries.values() if (problem := _entry_problem(out_dir, entry))]
@@ -143,19 +146,21 @@ def _entry_problem(out_dir: Path, entry: Mapping[str, Any]) -> str:
     return ""
 
 
-def check_stimuli(out_dir: str | Path, workers: int = 1) -> list[StimulusCheck]:
+def check_stimuli(out_dir: str | Path, workers: int = 1, stems: Collection[str] | None = None
+                  ) -> list[StimulusCheck]:
     """Judges every stimulus of a rendered set (see the module docstring) and writes the report.
 
     Args:
         out_dir: A batch folder (``manifest.json``, videos and sidecars).
         workers: Processes for the counterpart runs.
+        stems: Judge only these stimuli (a command's own videos in a folder that holds others too).
 
     Returns:
         One `StimulusCheck` per stimulus, in manifest order. ``<out_dir>/signatures/stimuli.csv`` (a row per
         social robot) and ``stimuli.md`` (a line per stimulus) are written.
     """
     out_dir = Path(out_dir)
-    stimuli = _read_set(out_dir)
+    stimuli = _read_set(out_dir, stems)
     # Counterparts are run per (planner, seed, steps): the settings a stimulus was made with.
     groups: dict[tuple, list[int]] = defaultdict(list)
     for i, (_, episode, settings) in enumerate(stimuli):

@@ -155,12 +155,13 @@ def _run(jobs: list, out: Path, workers: int | None, scheduler: str | None = Non
     return 0 if summary.ok else 1
 
 
-def _check_signatures(out: Path, workers: int | None) -> bool:
-    """Judges whether the rendered set's videos show their interactions and prints it; True if all do."""
+def _check_signatures(out: Path, workers: int | None, jobs: list | None = None) -> bool:
+    """Judges whether the rendered set's videos (those of ``jobs``, else all) show their interactions and
+    prints it; True if all do."""
     from socialmdp.stimuli.labels import CHECK_DIR, check_stimuli, print_checks
 
     workers = (os.cpu_count() or 1) if workers is None else max(workers, 1)
-    checks = check_stimuli(out, workers=workers)
+    checks = check_stimuli(out, workers=workers, stems=None if jobs is None else [job.stem for job in jobs])
     print_checks(checks, out / CHECK_DIR)
     return all(c.shows for c in checks)
 
@@ -223,7 +224,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     in_process = len(jobs) == 1 and args.workers is None and scheduler is None
     status = _run(jobs, args.out, 0 if in_process else args.workers, scheduler)
     if args.check_signatures:
-        _check_signatures(args.out, args.workers)
+        _check_signatures(args.out, args.workers, jobs)
     return status
 
 
@@ -265,5 +266,5 @@ def cmd_demo(args: argparse.Namespace) -> int:
         path = args.out / f"{job.stem}.mp4"
         if path.is_file():
             print(f"  {path}")
-    _check_signatures(args.out, args.workers)
+    _check_signatures(args.out, args.workers, jobs)
     return status

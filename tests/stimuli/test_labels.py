@@ -177,3 +177,15 @@ def test_a_missing_video_or_sidecar_is_one_line(rendered, tmp_path, capsys, miss
     assert main(["check", str(out), "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"{entry[missing]!r} is missing" in err[0], err
+
+
+def test_only_the_stimuli_asked_for_are_judged(rendered, tmp_path):
+    """A command judges the videos it made, not others an earlier selection left in the same folder."""
+    out = copy_set(rendered, tmp_path)
+    manifest = json.loads((out / "manifest.json").read_text())
+    (entry,) = manifest["jobs"]
+    manifest["jobs"].append({**entry, "id": "earlier", "sidecar": "earlier.json"})
+    shutil.copy(out / entry["sidecar"], out / "earlier.json")
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    assert [c.stem for c in labels.check_stimuli(out)] == [entry["id"], "earlier"]
+    assert [c.stem for c in labels.check_stimuli(out, stems=[entry["id"], "failed"])] == [entry["id"]]
