@@ -141,11 +141,11 @@ def test_an_interrupt_while_the_poster_is_written_leaves_no_poster(tmp_path, mon
 
     real = previews.write_previews
 
-    def poster_then_interrupt(video_path, sidecar_path):
-        real(video_path, sidecar_path)
+    def poster_then_interrupt(video_path, sidecar_path, **options):
+        real(video_path, sidecar_path, **options)
         if video_path.stem == "v1":
             raise KeyboardInterrupt
-        return real(video_path, sidecar_path)
+        return real(video_path, sidecar_path, **options)
 
     monkeypatch.setattr(previews, "write_previews", poster_then_interrupt)
     with pytest.raises(KeyboardInterrupt):

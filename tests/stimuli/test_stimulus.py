@@ -123,7 +123,7 @@ def test_sidecar_poses_are_the_physical_trajectory(rendered):
     for ours in sidecar["frames"]:
         theirs = recorded[round(ours["time"], 6)]  # every video frame shows a recorded state
         assert ours["step"] == theirs["step"]
-        for name, pose in theirs["poses"].items():  # theirs lag one 2 ms physics step (xpos before mj_step)
+        for name, pose in theirs["poses"].items():  # theirs lag one physics step (xpos before mj_step)
             np.testing.assert_allclose(ours["poses"][name], pose, atol=0.01, err_msg=name)
     # Each step's end pose (after its last frame, at most a frame period later) is near that last frame.
     for record in sidecar["steps"]:
@@ -146,9 +146,11 @@ def test_step_k_starts_at_lead_plus_k_steps_and_physical_timing_is_real_time(tmp
     assert len(frames) == 30 + 2 * per_step + 15 == read_video_info(result.video).frames
     real = render_stimulus(small_scenario(), tmp_path / "real.mp4",
                            settings=stimulus_settings(replace(SMALL_LOOK, step_seconds=None), planner=CONFIG))
-    times = np.array([f["time"] for f in read_sidecar(real.sidecar)["frames"]])
-    # Physical timing: frame k is the physics step nearest k / fps, within half the 2 ms step of it.
-    np.testing.assert_allclose(times, np.arange(len(times)) / 30, atol=1e-3 + 1e-9)
+    real_sidecar = read_sidecar(real.sidecar)
+    times = np.array([f["time"] for f in real_sidecar["frames"]])
+    # Physical timing: frame k is the physics step nearest k / fps, within half a physics step of it.
+    step = real_sidecar["physics"]["timestep"]
+    np.testing.assert_allclose(times, np.arange(len(times)) / 30, atol=step / 2 + 1e-9)
     assert len(real.trajectory.frames) == len(times)
 
 
