@@ -165,12 +165,14 @@ def test_rendering_other_settings_into_a_set_says_what_it_replaces(tmp_path, cap
 
 
 class _SwallowsCtrlC:
-    """Gets Ctrl-C in its finaliser, where Python prints "Exception ignored in" and goes on."""
+    """Gets Ctrl-C in its finaliser, where Python prints "Exception ignored in" and goes on.
+
+    The SIGINT handler in force is called here, as Python calls it between two bytecodes when the signal
+    arrives: a signal raised at the process instead may be handled only after the finaliser has returned, or
+    stay pending (blocked in this thread), and the test would not say what it means to."""
 
     def __del__(self):
-        signal.raise_signal(signal.SIGINT)
-        for _ in range(1000):  # the handler runs between bytecodes, here
-            pass
+        signal.getsignal(signal.SIGINT)(signal.SIGINT, None)
 
 
 def clip_swallowing_ctrl_c(video_path: Path, sidecar_path: Path, *, shade: int) -> int:
