@@ -180,7 +180,16 @@ def clip_swallowing_ctrl_c(video_path: Path, sidecar_path: Path, *, shade: int) 
     return clip(video_path, sidecar_path, shade=shade)
 
 
-def test_a_ctrl_c_that_python_swallowed_still_stops_the_run(tmp_path, monkeypatch):
+@pytest.fixture
+def python_sigint():
+    """Python's own SIGINT handler for the test: a shell without job control starts background commands
+    with SIGINT ignored, and the batch runner then rightly leaves Ctrl-C alone (`_sigint_latch`)."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
+def test_a_ctrl_c_that_python_swallowed_still_stops_the_run(tmp_path, monkeypatch, python_sigint):
     swallowed = []
     monkeypatch.setattr(sys, "unraisablehook", lambda report: swallowed.append(report.exc_type))
     jobs = [*jobs_of(1), batch.Job("swallowed", clip_swallowing_ctrl_c, {"shade": 50}), *jobs_of(3)[2:]]
