@@ -159,6 +159,7 @@ def goal_values(layout: Layout, goal: PhysicalGoal, params: RewardParams = Rewar
     return _goal_values(static, goal, params, frozenset(blocked))
 
 
+@lru_cache(maxsize=64)
 def _static_world(layout: Layout) -> Layout:
     """``layout`` with its robots and objects at fixed cells: a lone solve covers every state and depends on
     the walls, landmarks and objects named, not on where anything starts, so the paper's 29 arrangements

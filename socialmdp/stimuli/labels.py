@@ -110,7 +110,8 @@ def _read_set(out_dir: Path, stems: Collection[str] | None = None) -> list[tuple
     """
     entries = load_manifest(out_dir)
     if stems is not None:  # a stem the manifest lacks (its job failed) is not judged
-        entries = {stem: entry for stem, entry in entries.items() if stem in set(stems)}
+        wanted = set(stems)
+        entries = {stem: entry for stem, entry in entries.items() if stem in wanted}
     if not entries:
         raise ValueError(f"{out_dir} has no {out_dir / 'manifest.json'} with rendered stimuli")
     problems = [problem for entry in entries.values() if (problem := _entry_problem(out_dir, entry))]

@@ -67,7 +67,7 @@ def decode_frames(video: Path, indices: Sequence[int], width: int) -> np.ndarray
         src_w, src_h = probe.get_meta_data()["size"]
     finally:
         probe.close()
-    height = max(2, round(src_h * width / src_w / 2) * 2)
+    height = thumb_height(src_w, src_h, width)
     command = [imageio_ffmpeg.get_ffmpeg_exe(), "-v", "error", "-i", str(video),
                "-vf", f"select='{expression}',scale={width}:{height}:flags=area", "-fps_mode", "passthrough",
                "-f", "rawvideo", "-pix_fmt", "rgb24", "-"]
@@ -117,8 +117,12 @@ def block_size(image: np.ndarray, width: int) -> int | None:
     if w % width:
         return None
     k = w // width
-    height = max(2, round(h * width / w / 2) * 2)
-    return k if height * k == h else None
+    return k if thumb_height(w, h, width) * k == h else None
+
+
+def thumb_height(src_w: int, src_h: int, width: int) -> int:
+    """The height of a ``width``-wide thumbnail of a ``src_w`` x ``src_h`` frame: the aspect kept, even."""
+    return max(2, round(src_h * width / src_w / 2) * 2)
 
 
 def area_thumbnail(image: np.ndarray, width: int) -> np.ndarray:

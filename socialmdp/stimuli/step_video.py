@@ -78,7 +78,6 @@ class StepVideo:
         self.openings: dict[int, np.ndarray] = {}
         """The video's image by frame index at frame 0 and wherever a step begins: the poster and the step
         strip are drawn from them (`socialmdp.stimuli.previews`) instead of decoding the video again."""
-        self._last_step: int | None = None
 
     def record(self, sim_time: float, data: mujoco.MjData) -> None:
         """Keeps the state of one simulated frame of the step under way."""
@@ -114,10 +113,9 @@ class StepVideo:
                 poses = self.poses(self._scratch)
                 last_state = shot.state
             record = {"time": round(shot.time, 6), "step": shot.step, "phase": shot.phase, "poses": poses}
-            index = self.writers[""].frame_count
-            if index == 0 or shot.step != self._last_step:
-                self.openings[index] = images[""]
-            self._last_step = shot.step
+            main = self.writers[""]
+            if not main.records or shot.step != main.records[-1]["step"]:
+                self.openings[main.frame_count] = images[""]
             t1 = time.perf_counter()
             for name, writer in self.writers.items():
                 writer.append(images[name], record)
