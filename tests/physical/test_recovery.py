@@ -3,6 +3,7 @@ the episode goes on; a flipped robot or an object over the boundary is reported 
 
 import math
 
+import mujoco
 import pytest
 
 from socialmdp.env.mujoco_world import MujocoWorld
@@ -37,12 +38,19 @@ def _play(world, actions):
     return steps
 
 
+def _make_axe_immovable(model) -> None:
+    """40 times the axe's mass: sliding it takes ~160 N (friction 0.5), the wheels give 24, so a push
+    stalls. (A friction of 20 instead made its pyramidal contacts sink the axe through the floor, sooner
+    the faster the robot pushed.)"""
+    axe = model.body("axe/base").id
+    model.body_mass[axe] *= 40
+    model.body_inertia[axe] *= 40
+    mujoco.mj_setConst(model, mujoco.MjData(model))         # the derived masses the solver uses
+
+
 def test_a_failed_push_is_retried_changed_then_held_and_the_episode_goes_on(world):
-    model = world.scene.model
-    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == model.body("axe/base").id
-             and model.geom_contype[g]]
-    saved = model.geom_friction[geoms].copy()
-    model.geom_friction[geoms, 0] = 20.0  # sliding it takes ~160 N, the wheels give 24: the push stalls
+    model, data = world.scene.model, world.engine.data
+    _make_axe_immovable(model)
     steps = _play(world, [(RIGHT, UP)] + [(RIGHT, NOOP)] * 4)
     yellow = [s.task("yellow") for s in steps]
     # Step 1 starts from other cells (red moved up), so it is a first try; then retries from one state.
@@ -53,7 +61,7 @@ def test_a_failed_push_is_retried_changed_then_held_and_the_episode_goes_on(worl
     assert yellow[0].reason and "has not moved" in yellow[0].reason
     assert steps[0].task("red").outcome == "done" and steps[0].observed[1] == steps[0].intended[1]
     assert all(s.observed is not None for s in steps) and not world.ended == "diverged"
-    model.geom_friction[geoms] = saved
+    assert abs(data.qpos[model.joint("axe/root").qposadr[0] + 2]) < 0.01   # still standing on the floor
 
 
 def test_faults_are_reported_with_step_and_entity_and_a_flipped_robot_holds(world):
@@ -91,10 +99,7 @@ def test_the_report_lists_each_failed_command_with_what_came_next_and_the_faults
 
     scenario = paper_scenario(1, parse_layout(MAP, name="recovery"))
     world = MujocoWorld(scenario, Settings(physics=SETTINGS.physics, steps=4))
-    model = world.scene.model
-    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == model.body("axe/base").id
-             and model.geom_contype[g]]
-    model.geom_friction[geoms, 0] = 20.0
+    _make_axe_immovable(world.scene.model)
     trajectory = TrajectoryRecorder()
     run_episode(scenario, (Scripted("yellow", [RIGHT] * 4), Scripted("red", [])), world,
                 (trajectory, PhysicalReportRecorder(trajectory)))
