@@ -36,7 +36,7 @@ from socialmdp.scenarios import PAPER_STEP_CAP, Scenario, paper_scenario, paper_
 from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout
 from socialmdp.world.arrangements import template_arrangement
-from socialmdp.world.freezes import DEFAULT_K
+from socialmdp.world.freezes import DEFAULT_K, longest_standstill
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
@@ -203,21 +203,58 @@ def _timed_episode(scenario: Scenario, config: PlannerConfig, k: int = DEFAULT_K
 def _episode(job: tuple[Scenario, PlannerConfig, int]) -> dict[str, Any]:
     scenario, config, k = job
     traj, seconds, process, cpu = _timed_episode(scenario, config, k)
-    freezes = [f for f in traj.freezes if not f.blocking]
     decisions = [max(s.seconds) + s.graph_seconds for s in traj.steps]
     level2 = [r for r in (0, 1) if scenario.levels[r] == 2]
-    return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
-            "frozen_steps": sum(f.length for f in freezes),
-            "cycles": sum(f.kind == "cycle" for f in freezes),
-            "blocking": sum(f.blocking for f in traj.freezes), "seconds": seconds, "process_s": process,
-            "steps": len(traj.steps),
+    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
+    return {**_freeze_record(scenario, traj.freezes, states), "seconds": seconds, "process_s": process,
             "max_decision_s": max(decisions),
             "level2_s": [s.seconds[r] + s.graph_seconds for s in traj.steps for r in level2],
             "level2_cpu_s": [x for r in level2 for x in cpu[r]],
             "first_level2_cpu_s": [cpu[r][0] for r in level2],
-            "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-            "freeze_runs": [{**f.to_dict(), "state": state_label(scenario.layout, traj.steps[f.start].cells)}
+            "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def _freeze_record(scenario: Scenario, found: list, states: np.ndarray) -> dict[str, Any]:
+    """What `_freeze_row` counts of one episode: its freezes ``found`` (`world.freezes.Freeze`, blocking
+    among them, counted apart), its steps and its longest standstill, from its states ``[T + 1, E]``."""
+    freezes = [f for f in found if not f.blocking]
+    return {"name": scenario.name, "levels": scenario.levels, "freezes": len(freezes),
+            "frozen_steps": sum(f.length for f in freezes),
+            "cycles": sum(f.kind == "cycle" for f in freezes),
+            "blocking": sum(f.blocking for f in found), "steps": len(states) - 1,
+            "standstill": longest_standstill(states),
+            "freeze_runs": [{**f.to_dict(), "state": state_label(scenario.layout, tuple(states[f.start]))}
                             for f in freezes]}
+
+
+def published_rows(k: int = DEFAULT_K) -> list[dict[str, Any]]:
+    """The freeze rows of the paper's own published runs (the odd half, `inference.experiments.
+    paper_videos`), one per yellow level, measured as ours are: what issue 28's definition counts in the
+    videos the paper's model made."""
+    from socialmdp.inference.experiments.paper_videos import cells_of, paper_freezes, paper_trajectories
+
+    per: dict[int, list[dict[str, Any]]] = {}
+    for key, states in sorted(paper_trajectories().items(), key=lambda kv: int(kv[0][1:].split("level")[0])):
+        n, level = (int(x) for x in key[1:].split("level"))
+        scenario = paper_scenario(n).with_levels(yellow=level)
+        per.setdefault(level, []).append(
+            _freeze_record(scenario, paper_freezes(key, k), cells_of(scenario.layout, states)))
+    return [{"episodes": f"the paper's published runs, yellow level {level}", "planner": "the paper's",
+             **_freeze_counts(runs)} for level, runs in sorted(per.items())]
+
+
+def _freeze_counts(per: list[dict[str, Any]]) -> dict[str, Any]:
+    """The counts of a set of episodes' `_freeze_record`s; ``worst``: every freeze, the longest first."""
+    frozen = [p["name"] for p in per if p["freezes"]]
+    runs = [{"episode": p["name"], "levels": "/".join(map(str, p["levels"])), **f}
+            for p in per for f in p.get("freeze_runs", [])]
+    return {"n": len(per), "frozen_episodes": len(frozen),
+            "frozen_steps": sum(p["frozen_steps"] for p in per),
+            "cycle_episodes": sum(1 for p in per if p.get("cycles")),
+            "blocking_episodes": sum(1 for p in per if p.get("blocking")),
+            "standstill_episodes": sum(1 for p in per if p.get("standstill", 0) >= DEFAULT_K),
+            "longest_standstill": max((p.get("standstill", 0) for p in per), default=0),
+            "examples": ", ".join(frozen[:4]) or "-", "worst": sorted(runs, key=lambda f: -f["length"])}
 
 
 def run_episodes(scenarios: list[Scenario], configs: dict[str, PlannerConfig], workers: int = 2,
@@ -457,18 +494,16 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
     """One row of `freeze_rows`: the episodes ``per`` of one set (or one pairing of it) under one planner;
     with the episodes' level-2 decisions (`_episode`), their seconds and the workers' peak RSS, and
     ``worst``: every freeze, the longest first."""
-    frozen = [p["name"] for p in per if p["freezes"]]
-    row = {"episodes": name, "planner": label, "n": len(per),
-           "frozen_episodes": len(frozen), "frozen_steps": sum(p["frozen_steps"] for p in per),
-           "cycle_episodes": sum(1 for p in per if p.get("cycles")),
-           "blocking_episodes": sum(1 for p in per if p.get("blocking")),
+    counts = _freeze_counts(per)
+    worst = counts.pop("worst")
+    examples = counts.pop("examples")
+    row = {"episodes": name, "planner": label, **counts,
            "cpu_s": sum(p["seconds"] for p in per), "wall_s_all_planners": run["wall_s_all_planners"],
            "process_ms_per_step":
                1000 * sum(p["process_s"] for p in per) / max(sum(p["steps"] for p in per), 1),
            "workers": run["workers"], "load_at_start": run["load_at_start"],
            "load_at_end": run["load_at_end"],
-           "max_decision_s": max(p["max_decision_s"] for p in per),
-           "examples": ", ".join(frozen[:4]) or "-"}
+           "max_decision_s": max(p["max_decision_s"] for p in per), "examples": examples}
     level2 = [x for p in per for x in p.get("level2_s", [])]
     if level2 and not any(p.get("shared") for p in per):
         cpu = [x for p in per for x in p["level2_cpu_s"]]
@@ -477,10 +512,8 @@ def _freeze_row(name: str, label: str, per: list[dict[str, Any]], run: dict[str,
                 "level2_p90_cpu_s": float(np.quantile(cpu, 0.9)), "level2_max_cpu_s": max(cpu),
                 "level2_first_max_cpu_s": max(x for p in per for x in p["first_level2_cpu_s"]),
                 "peak_rss_mib": max(p["rss_mib"] for p in per)}
-    runs = [{"episode": p["name"], "levels": "/".join(map(str, p["levels"])), **f}
-            for p in per for f in p.get("freeze_runs", [])]
-    if runs or "freeze_runs" in per[0]:
-        row["worst"] = sorted(runs, key=lambda f: -f["length"])
+    if worst or "freeze_runs" in per[0]:
+        row["worst"] = worst
     return row
 
 
@@ -537,6 +570,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--shared", action="store_true", help="--part paper: the episodes of one layout "
                         "share their planners in one process (same trajectories; no decision seconds)")
+    parser.add_argument("--published", action="store_true", help="--part paper: first the rows of the "
+                        "paper's own published runs, measured the same way")
     parser.add_argument("--numbers", help="only these scenarios in --part freezes, e.g. 4,6,35")
     parser.add_argument("--planners", help="which of " + ", ".join(CANDIDATE_OPTIONS) + ", or readings "
                         "(docs/READINGS.md) (default: all options; "
@@ -588,6 +623,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = paper_freeze_rows(configs, args.layouts, args.workers, yellow_levels, numbers,
                                  log=lambda line: print(line, flush=True), shared=args.shared,
                                  first=args.first_layout)
+        rows = (published_rows() if args.published else []) + rows
     else:
         rows = freeze_rows(configs, args.layouts, args.workers, level_settings=settings, numbers=numbers,
                            log=lambda line: print(line, flush=True))

@@ -167,6 +167,7 @@ def scenarios_section() -> str:
     from benchmarks import planning_bench as pb
 
     rows = measured_rows("FREEZE_ROWS", lambda: pb.paper_freeze_rows({"default": pb.candidate("default")}))
+    rows = pb.published_rows() + [r for r in rows if r["planner"] != "the paper's"]
     summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
     worst = [{"set": r["episodes"], **{k: f.get(k, "") for k in FREEZE_FIELDS}}
              for r in rows for f in r.get("worst", [])[:WORST_FREEZES]]
@@ -183,6 +184,10 @@ def scenarios_section() -> str:
         "states twice (cycle_episodes: the episodes with such a loop); when the other robot holds conflict, "
         "competition or coercion the run is *blocking*, counted apart (blocking_episodes), not among the "
         "freezes. Targets (issue 28): zero frozen episodes and zero cycle episodes on every set. "
+        "standstill_episodes: the episodes in which nothing at all moves for 5 steps or more "
+        "(`world.freezes.longest_standstill`; longest_standstill the most such steps in a row), whoever "
+        "waits and why. The first rows measure the paper's own published runs (the odd half, robots' "
+        "actions read off their moves) with the same detector, for scale. "
         "Decisions: every decision of a level-2 robot, the first of each episode included; level2_*_s is "
         "wall clock (its choice plus the step's graph, as `socialmdp` records them; on a shared machine "
         "the load inflates it), level2_*_cpu_s the process's CPU time of the step's planner (graph and "

@@ -61,3 +61,18 @@ def test_a_benchmark_planner_is_an_option_or_a_reading():
     assert candidate("tau-1") == PlannerConfig(tau=1.0)
     with pytest.raises(ValueError, match="unknown planner 'bogus'.*lookahead-shared"):
         candidate("bogus")
+
+
+def test_the_papers_published_runs_counted_as_the_freeze_benchmark_counts_ours():
+    from benchmarks.planning_bench import published_rows
+
+    rows = {r["episodes"]: r for r in published_rows()}
+    level1, level2 = (rows[f"the paper's published runs, yellow level {lv}"] for lv in (1, 2))
+    assert level1["n"] == level2["n"] == 36
+    # its conflicter pacing beside a partner with no hindering goal (S53 at both levels, S49 at level 1)
+    assert level2["frozen_episodes"] == 1 and level2["examples"] == "scenario 53"
+    assert level1["frozen_episodes"] == 2 and {w["episode"] for w in level1["worst"]} == {"scenario 49",
+                                                                                           "scenario 53"}
+    assert all(w["category"] == "freeze" and w["robot"] == "yellow" for w in level1["worst"])
+    assert level1["standstill_episodes"] == level2["standstill_episodes"] == 0
+    assert level1["longest_standstill"] == 1

@@ -230,6 +230,22 @@ def cycles(layout: Layout, states: np.ndarray, goals: tuple[PhysicalGoal, Physic
     return out
 
 
+def longest_standstill(states: np.ndarray) -> int:
+    """The most consecutive steps in which nothing moves, ``s_{t+1} = s_t`` for the whole state (both robots
+    and every object), whatever the robots' goals: what a viewer sees as a still picture. The paper's
+    published trajectories never stand still for more than one step (`socialmdp.inference.experiments.
+    paper_videos`).
+
+    Args:
+        states: Int ``[T + 1, E]``, the state before each step and the final state.
+    """
+    states = np.asarray(states, dtype=np.int64)
+    if states.ndim != 2:
+        raise ValueError(f"states must be [T + 1, E], got {states.shape}")
+    runs = _runs((states[1:] == states[:-1]).all(axis=1))
+    return max((e - s for s, e in runs), default=0)
+
+
 def _runs(flags: np.ndarray) -> list[tuple[int, int]]:
     """``[(start, end), ...]`` of the runs of True in a bool vector (``end`` exclusive)."""
     padded = np.concatenate([[False], np.asarray(flags, dtype=bool), [False]]).astype(np.int8)

@@ -14,6 +14,7 @@ from socialmdp.world.freezes import (
     goal_completable,
     goal_met,
     goal_reachable,
+    longest_standstill,
     paced_steps,
 )
 from socialmdp.world.grid import DOWN, LEFT, NOOP, RIGHT, UP
@@ -254,3 +255,12 @@ def test_a_five_step_loop_is_a_cycle_of_both_robots_with_work_undone():
     found = find_freezes(WORLD, states, actions, (AXE_TREE, REACH_SITE))
     assert {(f.robot, f.kind, f.period) for f in found} == {(0, "cycle", 5), (1, "cycle", 5)}
 
+
+
+def test_longest_standstill_is_the_longest_run_of_whole_states_repeating():
+    a, b, c = [0, 1, 2], [0, 1, 3], [4, 1, 3]
+    assert longest_standstill(np.array([a, a, b, b, b, c])) == 2
+    assert longest_standstill(np.array([a, b, c])) == 0
+    assert longest_standstill(np.array([a])) == 0
+    with pytest.raises(ValueError, match=r"\[T \+ 1, E\]"):
+        longest_standstill(np.array(a))

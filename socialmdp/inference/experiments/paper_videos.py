@@ -8,7 +8,9 @@ on both sides:
 - **outcome**: for each object, the landmark it ends beside, or none;
 - **labour**: for each robot, the set of objects it pushed at least once (a push: the object moves by one cell
   and the robot steps into the cell it left);
-- **steps**: how many steps the episode took.
+- **steps**: how many steps the episode took;
+- **standstill**: the most consecutive steps in which nothing moves (`world.freezes.longest_standstill`):
+  the paper's published runs never stand still for more than one step.
 
 Over a set of scenarios, **identical groups**: pairs of scenarios whose trajectories are identical, here and
 in the paper; recall and precision of our pairs against the paper's (over the scenarios both sides have).
@@ -23,11 +25,15 @@ from functools import lru_cache
 from itertools import combinations
 from pathlib import Path
 
+import numpy as np
+
 from socialmdp.atomic import write_csv_atomic, write_text_atomic
 from socialmdp.inference.observers.observer import Episode
 from socialmdp.run_store import RunStore
 from socialmdp.scenarios import PAPER_DATA, paper_scenario
 from socialmdp.settings import Settings
+from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes, longest_standstill
+from socialmdp.world.grid import ACTION_DELTAS
 from socialmdp.world.layout import AGENTS, OBJECT_ORDER, Layout
 
 Cell = tuple[int, int]
@@ -75,6 +81,34 @@ def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
     return {a: frozenset(v) for a, v in pushed.items()}
 
 
+def cells_of(layout: Layout, states: Sequence[State]) -> np.ndarray:
+    """``[T + 1, E]`` cell indices of `State`s, in the layout's entity order (the inverse of `states_of`)."""
+    return np.array([[layout.cell(*s[name]) for name in layout.entity_names] for s in states], dtype=np.int64)
+
+
+def actions_of(states: Sequence[State]) -> np.ndarray:
+    """``[T, 2]`` each robot's action at each step, read off its move (`world.grid.ACTION_DELTAS`): a
+    robot that stays put no-ops (a bump into something looks the same)."""
+    moves = np.array([[np.subtract(after[a], before[a]) for a in AGENTS]
+                      for before, after in zip(states, states[1:])], dtype=np.int64).reshape(-1, 2, 2)
+    match = (moves[:, :, None, :] == ACTION_DELTAS[None, None, :, :]).all(axis=-1)        # [T, 2, A]
+    if not match.any(axis=-1).all():
+        t, robot = np.argwhere(~match.any(axis=-1))[0]
+        raise ValueError(f"step {t}: {AGENTS[robot]} moves by {moves[t, robot].tolist()}, not one cell")
+    return match.argmax(axis=-1)
+
+
+def paper_freezes(key: str, k: int = DEFAULT_K) -> list[Freeze]:
+    """The freezes, paces, cycles and blocking (`world.freezes.find_freezes`, the robots' social goals
+    given) of the paper's published run ``key``, measured as the benchmarks measure ours."""
+    n, level = (int(x) for x in key[1:].split("level"))
+    scenario = paper_scenario(n).with_levels(yellow=level)
+    states = paper_trajectories()[key]
+    return find_freezes(scenario.layout, cells_of(scenario.layout, states), actions_of(states),
+                        (scenario.yellow.goal, scenario.red.goal), k,
+                        (scenario.yellow.social, scenario.red.social))
+
+
 @dataclass(frozen=True)
 class RunComparison:
     """One run of ours beside the paper's run of the same scenario and yellow level.
@@ -87,6 +121,8 @@ class RunComparison:
         paper_labour: The paper's.
         steps: Our steps.
         paper_steps: The paper's.
+        standstill: Our longest standstill (`world.freezes.longest_standstill`).
+        paper_standstill: The paper's.
     """
 
     key: str
@@ -96,6 +132,8 @@ class RunComparison:
     paper_labour: Mapping[str, frozenset[str]]
     steps: int
     paper_steps: int
+    standstill: int = 0
+    paper_standstill: int = 0
 
     @property
     def same_outcome(self) -> bool:
@@ -111,7 +149,8 @@ class RunComparison:
             return "; ".join(f"{k}:{'+'.join(sorted(v)) if isinstance(v, frozenset) else v}"
                              for k, v in d.items())
         return {"run": self.key, "same_outcome": int(self.same_outcome), "same_labour": int(self.same_labour),
-                "steps": self.steps, "paper_steps": self.paper_steps, "outcome": text(self.outcome),
+                "steps": self.steps, "paper_steps": self.paper_steps, "standstill": self.standstill,
+                "paper_standstill": self.paper_standstill, "outcome": text(self.outcome),
                 "paper_outcome": text(self.paper_outcome), "labour": text(self.labour),
                 "paper_labour": text(self.paper_labour)}
 
@@ -124,7 +163,8 @@ def compare_run(key: str, layout: Layout, ours: Sequence[State],
     if ours[0] != paper[0]:
         raise ValueError(f"{key}: our run starts from {ours[0]}, the paper's from {paper[0]}")
     return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
-                         len(ours) - 1, len(paper) - 1)
+                         len(ours) - 1, len(paper) - 1, longest_standstill(cells_of(layout, ours)),
+                         longest_standstill(cells_of(layout, paper)))
 
 
 def _frozen(states: Sequence[State]) -> tuple:
@@ -216,6 +256,8 @@ class PaperComparison:
                 "labour": sum(r.same_labour for r in self.runs),
                 "pairs_recall": round(self.recall, 3), "pairs_precision": round(self.precision, 3),
                 "distinct": self.distinct, "paper_distinct": self.paper_distinct,
+                "standstills": sum(r.standstill >= DEFAULT_K for r in self.runs),
+                "paper_standstills": sum(r.paper_standstill >= DEFAULT_K for r in self.runs),
                 "median_steps": steps[n // 2] if n else 0,
                 "median_paper_steps": sorted(r.paper_steps for r in self.runs)[n // 2] if n else 0}
 
@@ -285,7 +327,8 @@ def plot_side_by_side(layout: Layout, ours: Sequence[State], paper: Sequence[Sta
 def summary_header() -> str:
     """The Markdown table head of `summary_row`."""
     return ("| yellow level | runs | outcome same | labour same | identical pairs: recall | precision "
-            "| distinct (paper) | median steps (paper) |\n|---|---|---|---|---|---|---|---|")
+            f"| distinct (paper) | median steps (paper) | standing still >= {DEFAULT_K} steps (paper) |"
+            "\n|---|---|---|---|---|---|---|---|---|")
 
 
 def summary_row(result: PaperComparison) -> str:
@@ -293,7 +336,8 @@ def summary_row(result: PaperComparison) -> str:
     s = result.summary()
     return (f"| {s['level']} | {s['runs']} | {s['outcome']} | {s['labour']} | {s['pairs_recall']:.2f} "
             f"| {s['pairs_precision']:.2f} | {s['distinct']} ({s['paper_distinct']}) "
-            f"| {s['median_steps']} ({s['median_paper_steps']}) |")
+            f"| {s['median_steps']} ({s['median_paper_steps']}) "
+            f"| {s['standstills']} ({s['paper_standstills']}) |")
 
 
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:

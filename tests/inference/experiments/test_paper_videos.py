@@ -6,6 +6,8 @@ from socialmdp.atomic import write_csv_atomic
 from socialmdp.inference.experiments.paper_videos import (
     PAPER_GROUPS_LEVEL2,
     PaperComparison,
+    actions_of,
+    cells_of,
     compare_run,
     groups_over_all,
     identical_pairs,
@@ -14,11 +16,14 @@ from socialmdp.inference.experiments.paper_videos import (
     pair_agreement,
     paired_table,
     pairs_of,
+    paper_freezes,
     paper_trajectories,
     read_run_rows,
     states_of,
 )
 from socialmdp.scenarios import paper_scenario
+from socialmdp.world.freezes import longest_standstill
+from socialmdp.world.grid import ACTIONS
 
 
 def test_every_published_run_starts_from_the_arrangement_its_scenario_runs_on():
@@ -52,6 +57,37 @@ def test_labour_is_a_push_an_object_moved_by_the_robot_that_steps_into_its_cell(
     assert not moved.same_outcome and not moved.same_labour and moved.steps == 2
     with pytest.raises(ValueError, match="starts from"):
         compare_run("S1level2", layout, [s0])
+
+
+def test_actions_are_read_off_each_robots_move_and_a_jump_is_refused():
+    s0 = {"yellow": (5, 5), "red": (9, 9), "axe": (4, 5), "log": (7, 2), "bucket": (6, 4)}
+    s1 = {**s0, "yellow": (4, 5), "axe": (3, 5)}                        # yellow up (a push), red stays
+    s2 = {**s1, "red": (9, 8)}                                          # red left
+    assert [[ACTIONS[a] for a in row] for row in actions_of([s0, s1, s2])] == [["up", "noop"],
+                                                                               ["noop", "left"]]
+    with pytest.raises(ValueError, match="step 0: red moves by \\[0, -2\\]"):
+        actions_of([s0, {**s0, "red": (9, 7)}])
+
+
+def test_standstill_counts_steps_with_nothing_moving_and_the_paper_never_stands_still_twice():
+    layout = paper_scenario(1).layout
+    paper = paper_trajectories()["S1level2"]
+    still = compare_run("S1level2", layout, [paper[0], paper[1], paper[1], paper[1], paper[2]])
+    assert still.standstill == 2 and still.row()["standstill"] == 2
+    assert longest_standstill(cells_of(layout, paper)) == still.paper_standstill
+    # the published runs: the whole state never stays the same two steps running
+    runs = paper_trajectories()
+    assert max(longest_standstill(cells_of(paper_scenario(int(k[1:].split("level")[0])).layout, v))
+               for k, v in runs.items()) == 1
+
+
+def test_the_papers_own_runs_measured_by_the_freeze_detector():
+    # S53 (yellow in conflict at the tree with an exchanging red): the paper's yellow paces beside the
+    # bucket, a freeze by issue 28's definition (its partner holds no hindering goal); red, facing a
+    # conflicter, is blocking
+    found = paper_freezes("S53level2")
+    assert {(f.robot, f.kind, f.category) for f in found} >= {(0, "pace", "freeze"), (1, "pace", "blocking")}
+    assert not [f for f in paper_freezes("S1level2") if not f.blocking]   # a cooperator and a neutral robot
 
 
 def test_identical_pairs_and_their_recall_and_precision():
