@@ -73,8 +73,11 @@ class Encoding:
         return params + ["-movflags", "+faststart"]
 
 
-#: The default: visually lossless (crf 18) at x264's "veryfast" speed, no cap; for analysis and archives.
-ARCHIVE = Encoding("archive", crf=18, encoder_preset="veryfast")
+#: The default: visually lossless (crf 18) at x264's "ultrafast" speed, no cap; for analysis and archives
+#: (larger files than slower presets at the same crf, and closer to the frames: PSNR 59.9 dB against a
+#: lossless render of scenario 35, where "veryfast" gives 49.5; docs/research/
+#: 2026-12-24-stimulus-set-speed-2.md).
+ARCHIVE = Encoding("archive", crf=18, encoder_preset="ultrafast")
 #: For jsPsych, PsychoPy and browsers: H.264 High profile, level 4.0 (every browser and phone since about
 #: 2012 plays it), yuv420p, ``+faststart``, at most 1280x720, crf 23, and at most 2 Mbit/s (15 MB per
 #: minute). The cap is a VBV rate with a one-second buffer: a clip of ``d`` seconds averages at most

@@ -181,6 +181,6 @@ def test_the_default_encoding_is_the_archive_one_everywhere():
     """A stimulus's settings, a bare writer and the named encoding agree on x264's settings."""
     from socialmdp.settings import RenderSettings
 
-    assert mp4.ARCHIVE.encoder_preset == "veryfast" and mp4.ARCHIVE.crf == 18
+    assert mp4.ARCHIVE.encoder_preset == "ultrafast" and mp4.ARCHIVE.crf == 18
     assert RenderSettings().video_encoding == mp4.ARCHIVE
     assert mp4.encoding_by_name("archive") == mp4.ARCHIVE
