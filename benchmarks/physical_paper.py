@@ -9,10 +9,11 @@ paper's world, yellow at ``--yellow-level`` (default 2), red at the scenario's l
 physics, no frames, until the work is over (the scenario's rule: at most `PAPER_STEP_CAP` steps; ``--steps``
 caps it lower, for tests). Its trajectory JSON goes to ``<out>/scenario_NN.json``, written atomically by the
 process that ran it as soon as it finishes, with a ``batch`` record: the run's key
-(`socialmdp.run_store.run_record`: scenario, levels, layout and every setting), its wall seconds and the
-code's commit. A rerun skips every file whose key is the run's and runs the others (a file cut short,
-damaged or of other settings is run again), so an interruption loses only the episodes under way. The key
-holds no code version (as in the run store): after a change to the code, use another folder or empty it.
+(`physical_key`: `socialmdp.run_store.run_record`, i.e. scenario, levels, layout and every setting, and the
+digest of the models and the controllers' gains), its wall seconds and the code's commit. A rerun skips
+every file whose key is the run's and runs the others (a file cut short, damaged, of other settings or of
+other models or gains is run again), so an interruption loses only the episodes under way. The key holds
+no code version (as in the run store): after a change to the code, use another folder or empty it.
 The folder is one that ``socialmdp evaluate --physical --trajectories`` reads.
 
 Rows, one per scenario, are read from its file (`scenario_row`): steps, observed and matching steps, pushes
@@ -100,6 +101,14 @@ def commit() -> str:
     return head + ("+changes" if dirty else "")
 
 
+def physical_key(scenario, settings) -> dict[str, Any]:
+    """A stored run's key: `run_record` and the models' and gains' digest
+    (`socialmdp.physical.assets.physical_inputs_digest`), so that new physics runs again."""
+    from socialmdp.physical.assets import physical_inputs_digest
+
+    return {**run_record(scenario, settings), "physical_inputs": physical_inputs_digest()}
+
+
 def run_entry(number: int, yellow_level: int, steps: int | None, out: Path, code: str) -> dict[str, Any]:
     """Worker: runs one scenario, writes its file atomically and returns the document as `stored` reads it."""
     from socialmdp.env.mujoco_world import run_physical
@@ -107,7 +116,7 @@ def run_entry(number: int, yellow_level: int, steps: int | None, out: Path, code
     scenario, settings = batch_scenario(number, yellow_level), batch_settings(steps)
     t0 = time.perf_counter()
     doc = run_physical(scenario, settings).to_dict(timings=True)
-    doc["batch"] = {"schema": SCHEMA, "run": run_record(scenario, settings),
+    doc["batch"] = {"schema": SCHEMA, "run": physical_key(scenario, settings),
                     "wall_seconds": round(time.perf_counter() - t0, 1), "code": code,
                     "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     path = write_json_atomic(entry_path(out, number), doc)
@@ -120,7 +129,7 @@ def run_batch(out: Path, numbers: Sequence[int] = SCENARIOS, yellow_level: int =
     """Every scenario's trajectory document, in the order of ``numbers``: stored ones read, the others run on
     ``workers`` processes (1: in this one) and stored as each finishes; a progress line per scenario."""
     say = progress or (lambda line: None)
-    keys = {n: run_record(batch_scenario(n, yellow_level), batch_settings(steps)) for n in numbers}
+    keys = {n: physical_key(batch_scenario(n, yellow_level), batch_settings(steps)) for n in numbers}
     docs = {n: stored(entry_path(out, n), keys[n]) for n in numbers}
     todo = [n for n in numbers if docs[n] is None]
     say(f"{len(numbers)} scenarios, {len(numbers) - len(todo)} stored in {out}, {len(todo)} to run on "

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
+from functools import lru_cache
 from pathlib import Path
 
 import mujoco
@@ -22,6 +24,22 @@ def _models_dir() -> Path:
 
 MODELS_DIR = _models_dir()
 """The ``models/`` folder (robots, objects, landmarks, obstacles, arena, tabletop)."""
+
+
+@lru_cache(maxsize=1)
+def physical_inputs_digest() -> str:
+    """16 hex digits of the SHA-256 over what a physical run depends on beyond its settings: every file
+    under ``models/`` but the READMEs (the MJCF, meshes, textures) and the controllers' gains
+    (`controllers.factory.GAINS_FILE`), each with its name. Stored physical runs and rendered videos carry
+    it, so that a new physics step or gain makes them run again instead of being reused."""
+    from controllers.factory import GAINS_FILE
+
+    files = sorted((p.relative_to(MODELS_DIR).as_posix(), p) for p in MODELS_DIR.rglob("*")
+                   if p.is_file() and p.suffix != ".md")
+    digest = hashlib.sha256()
+    for name, path in [*files, ("controllers/gains.toml", GAINS_FILE)]:
+        digest.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def model_path(*parts: str) -> Path:

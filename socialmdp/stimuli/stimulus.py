@@ -23,6 +23,7 @@ import numpy as np
 
 from socialmdp.env.episode import EpisodeStart, Recorder
 from socialmdp.env.mujoco_world import run_physical
+from socialmdp.physical.assets import physical_inputs_digest
 from socialmdp.physical.defaults import DEFAULT_CELL_SIZE
 from socialmdp.physical.episode import Frame, PhysicalTrajectory
 from socialmdp.physical.scene import ROOT_BODY
@@ -426,7 +427,7 @@ def _sidecar(
 
 
 def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any],
-               settings: Mapping[str, Any]) -> dict[str, Any]:
+               settings: Mapping[str, Any], physical_inputs: str = "") -> dict[str, Any]:
     """A batch job (``socialmdp.stimuli.batch.Job.fn``): one scenario's video and sidecar.
 
     Args:
@@ -436,6 +437,8 @@ def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any
             levels).
         settings: `Settings.record` of the settings (JSON-like, so that the batch's fingerprint changes with
             every setting).
+        physical_inputs: `socialmdp.physical.assets.physical_inputs_digest` when the job was made: not used
+            here, it puts the models and gains into the batch's fingerprint.
 
     Returns:
         ``frames`` written, ``timings`` (seconds by stage, for the manifest), ``variants`` (stem ->
@@ -480,7 +483,8 @@ def scenario_jobs(
         scenario = choice.load()
         settings.render.timing.check_steps(settings.episode_steps(scenario.steps))
         stem = stem_prefix + choice_stem(choice, scenario.levels, settings.render.camera)
-        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record()},
+        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record(),
+                                           "physical_inputs": physical_inputs_digest()},
                         variants=settings.render.variants))
     return jobs
 
