@@ -108,17 +108,24 @@ class Scenario:
         state = np.asarray(cells, dtype=np.int64)[None]
         return all(bool(t.goal.met(self.layout, state, k)[0]) for k, t in enumerate((self.yellow, self.red)))
 
-    def work_over(self, cells: tuple[int, ...]) -> bool:
+    def work_over(self, cells: tuple[int, ...], whole_goals: bool = False) -> bool:
         """Whether no more of the work can be done from ``cells``: every goal met, or every unmet part of
         either goal beyond the reach of either robot (an object pushed against the lattice's edge, say,
-        which no push brings back; `world.freezes.goal_completable`)."""
+        which no push brings back; `world.freezes.goal_completable`).
+
+        With ``whole_goals`` a goal counts as a whole: once one of its parts is beyond reach, the rest of it
+        is no work either. That is how r(g) sees a goal under one d for all its objects
+        (`RewardParams.goal_distance` ``"joint"``, the default): an object no push can bring back leaves d
+        without end and r(g) at 0, whatever becomes of the other object."""
         from socialmdp.world.freezes import goal_completable
 
         state = np.asarray(cells, dtype=np.int64)[None]
-        open_parts = [part for k, t in enumerate((self.yellow, self.red)) for part in t.goal.parts
-                      if not part.met(self.layout, state, k)[0]]
-        return not any(goal_completable(self.layout, part, int(cells[k]), tuple(int(c) for c in cells))
-                       for part in dict.fromkeys(open_parts) for k in (0, 1))
+        here = tuple(int(c) for c in cells)
+        units = [goal for k, t in enumerate((self.yellow, self.red))
+                 for goal in ((t.goal,) if whole_goals else t.goal.parts)
+                 if not goal.met(self.layout, state, k)[0]]
+        return not any(goal_completable(self.layout, goal, here[k], here)
+                       for goal in dict.fromkeys(units) for k in (0, 1))
 
     def describe(self) -> str:
         return (f"#{self.number:02d} yellow: {self.yellow.social.value:<11} {self.yellow.goal.label:<24}"

@@ -1,6 +1,8 @@
 """The paper's world as its videos show it: landmarks never entered, objects delivered beside them, goals
 named by landmark, the 72 on their own arrangements, episodes until the work is done."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -170,3 +172,23 @@ R.....
     assert trajectory.ended == "impossible" and len(trajectory.steps) == 1
     log = PhysicalGoal("construction_site", "log")
     assert not Scenario(0, "open", layout, AgentType(log), AgentType(goal)).work_over(layout.initial_cells())
+
+
+def test_under_one_d_per_goal_a_goal_with_a_part_beyond_reach_is_no_more_work():
+    # the construction site's axe against the right edge, its log free: part by part the log is still
+    # work; under one d for both (the default) r(g) stays 0 whatever the log does, so the episode ends
+    layout = parse_layout("""
+......
+C.....
+..L..A
+.Y....
+R.....
+....T.
+""")
+    site = PhysicalGoal.of_landmark("construction_site")
+    both = Scenario(0, "site", layout, AgentType(site), AgentType(site), (0, 0), steps=20, until_done=True)
+    cells = layout.initial_cells()
+    assert not both.work_over(cells) and both.work_over(cells, whole_goals=True)
+    assert run_discrete(both, PlannerConfig()).ended == "impossible"
+    parts = PlannerConfig(params=replace(PlannerConfig().params, goal_distance="parts"))
+    assert len(run_discrete(both, parts, steps=3).steps) == 3        # part by part the log is still work
