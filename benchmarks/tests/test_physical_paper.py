@@ -49,11 +49,15 @@ def test_a_file_cut_short_or_of_other_settings_is_run_again(light, tmp_path, mon
     ran = []
     monkeypatch.setattr(pp, "run_entry", lambda n, *rest: ran.append(n) or _fake_doc(n))
     pp.run_batch(tmp_path, [2], steps=1)
-    key = pp.run_record(pp.batch_scenario(2), pp.batch_settings(1))
+    key = pp.physical_key(pp.batch_scenario(2), pp.batch_settings(1))
     path.write_text(json.dumps({**_fake_doc(2), "batch": {"schema": pp.SCHEMA, "run": key}}))
     pp.run_batch(tmp_path, [2], steps=1)     # stored and of the same key: kept
     pp.run_batch(tmp_path, [2], steps=3)     # another cap: another run
     assert ran == [2, 2]
+    path.write_text(json.dumps({**_fake_doc(2), "batch": {"schema": pp.SCHEMA, "run": key}}))
+    monkeypatch.setattr(pp, "physical_key", lambda *a: {**key, "physical_inputs": "0" * 16})
+    pp.run_batch(tmp_path, [2], steps=1)     # other models or gains: another run
+    assert ran == [2, 2, 2]
 
 
 def _fake_doc(number, divergences=(), pushes=()):

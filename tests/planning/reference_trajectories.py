@@ -5,7 +5,8 @@ of the beliefs (the whole trajectory JSON without timings). Issue 29 wrote them 
 refactoring (cc3ae70) and checked the refactored planner against them; the paper's world changed the model
 on purpose, and they were written again from the first commit of that world, and again when its second round
 of readings changed the defaults (one d per goal, xi = 0 at Table I's gap; the command below, run in this
-tree), so that they go on guarding every reading against changes nobody meant. The sample runs a
+tree), and when the archive encoder became "ultrafast" (2026-12-24: each trajectory's settings record
+holds it; nothing else differed), so that they go on guarding every reading against changes nobody meant. The sample runs a
 few steps of a few paper scenarios under the default and under each planner reading kept as an option, so
 that moving a reading out of the main path is checked as well as the default's 72
 (`python -m benchmarks.planning_bench --part trajectories --baseline REF --levels 2/2`). Written from a
