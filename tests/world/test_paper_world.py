@@ -155,16 +155,20 @@ def test_a_template_draw_whose_object_falls_on_a_robot_is_drawn_again():
         assert len(set(a.agent_cells) | set(a.object_cells)) == 5
 
 
-def test_an_episode_ends_once_what_is_left_of_the_work_is_beyond_reach():
-    # the axe stands against the right edge: no push brings it to the construction site's side
-    layout = parse_layout("""
+AXE_AT_THE_EDGE = """
 ......
 C.....
 ..L..A
 .Y....
 R.....
 ....T.
-""")
+"""
+"""The axe against the right edge: no push brings it to the construction site's side; the log is free."""
+
+
+def test_an_episode_ends_once_what_is_left_of_the_work_is_beyond_reach():
+    # the axe stands against the right edge: no push brings it to the construction site's side
+    layout = parse_layout(AXE_AT_THE_EDGE)
     goal = PhysicalGoal("construction_site", "axe")
     stuck = Scenario(0, "stuck", layout, AgentType(goal), AgentType(goal), (0, 0), steps=20, until_done=True)
     assert stuck.work_over(layout.initial_cells()) and not stuck.goals_met(layout.initial_cells())
@@ -177,14 +181,7 @@ R.....
 def test_under_one_d_per_goal_a_goal_with_a_part_beyond_reach_is_no_more_work():
     # the construction site's axe against the right edge, its log free: part by part the log is still
     # work; under one d for both (the default) r(g) stays 0 whatever the log does, so the episode ends
-    layout = parse_layout("""
-......
-C.....
-..L..A
-.Y....
-R.....
-....T.
-""")
+    layout = parse_layout(AXE_AT_THE_EDGE)
     site = PhysicalGoal.of_landmark("construction_site")
     both = Scenario(0, "site", layout, AgentType(site), AgentType(site), (0, 0), steps=20, until_done=True)
     cells = layout.initial_cells()
