@@ -231,13 +231,18 @@ def published_rows(k: int = DEFAULT_K) -> list[dict[str, Any]]:
     """The freeze rows of the paper's own published runs (the odd half, `inference.experiments.
     paper_videos`), one per yellow level, measured as ours are: what issue 28's definition counts in the
     videos the paper's model made."""
-    from socialmdp.inference.experiments.paper_videos import cells_of, paper_freezes, paper_trajectories
+    from socialmdp.inference.experiments.paper_videos import (
+        cells_of,
+        paper_freezes,
+        paper_trajectories,
+        parse_run_key,
+        run_scenario,
+    )
 
     per: dict[int, list[dict[str, Any]]] = {}
-    for key, states in sorted(paper_trajectories().items(), key=lambda kv: int(kv[0][1:].split("level")[0])):
-        n, level = (int(x) for x in key[1:].split("level"))
-        scenario = paper_scenario(n).with_levels(yellow=level)
-        per.setdefault(level, []).append(
+    for key, states in sorted(paper_trajectories().items(), key=lambda kv: parse_run_key(kv[0])):
+        scenario = run_scenario(key)
+        per.setdefault(scenario.levels[0], []).append(
             _freeze_record(scenario, paper_freezes(key, k), cells_of(scenario.layout, states)))
     return [{"episodes": f"the paper's published runs, yellow level {level}", "planner": "the paper's",
              **_freeze_counts(runs)} for level, runs in sorted(per.items())]

@@ -158,6 +158,12 @@ class RewardParams:
     competition: str = "table"
     goal_distance: str = "joint"
 
+    @property
+    def whole_goals(self) -> bool:
+        """One d for all of a goal's objects (``goal_distance`` ``"joint"``): r(g) sees the goal as a whole,
+        so a goal with an object out of reach pays nothing, whatever its other object does."""
+        return self.goal_distance == "joint"
+
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
         return float(layout.height + layout.width) if self.delta is None else float(self.delta)
@@ -198,7 +204,7 @@ class LinearReward:
     @staticmethod
     def goal(agent: int, goal: PhysicalGoal, params: RewardParams) -> LinearReward:
         """``r(goal; agent)`` as ``params`` measures a goal of several objects."""
-        return LinearReward.physical(agent, goal, whole=params.goal_distance == "joint")
+        return LinearReward.physical(agent, goal, whole=params.whole_goals)
 
     @staticmethod
     def cost(agent: int, weight: float = 1.0) -> LinearReward:
@@ -376,7 +382,7 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
     """
     delta = params.delta_for(layout)
     distances = [reward_distance(layout, part, agent, cells, params) for part in goal.parts]
-    if params.goal_distance == "joint":
+    if params.whole_goals:
         return np.maximum(params.rho * (1.0 - sum(distances) / delta), 0.0)
     total = np.zeros(np.asarray(cells).shape[0])
     for d in distances:

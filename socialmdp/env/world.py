@@ -124,7 +124,7 @@ class SocialWorld(ParallelEnv):
             self.cells = nxt
         rewards = dict.fromkeys(live, 0.0) if diverged else self.reward(self.cells, (joint[0], joint[1]))
         terminated = diverged or (self.scenario.until_done and self.scenario.work_over(
-            self.cells, whole_goals=self.settings.planner.params.goal_distance == "joint"))
+            self.cells, whole_goals=self.settings.planner.params.whole_goals))
         if terminated and not diverged:
             self.ended = "done" if self.scenario.goals_met(self.cells) else "impossible"
         truncated = not terminated and self.t >= self.max_steps

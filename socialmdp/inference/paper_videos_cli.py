@@ -11,6 +11,7 @@ from socialmdp.inference.experiments.evaluation import parse_scenarios
 from socialmdp.inference.experiments.paper_videos import (
     paired_table,
     paper_trajectories,
+    parse_run_key,
     read_run_rows,
     run_paper_scenarios,
     write_comparison,
@@ -20,7 +21,7 @@ from socialmdp.inference.experiments.paper_videos import (
 def _numbers(text: str) -> list[int]:
     """``"published"`` (the odd half the paper's trajectories cover), or ranges (`parse_scenarios`)."""
     if text == "published":
-        return sorted({int(k[1:].split("level")[0]) for k in paper_trajectories()})
+        return sorted({parse_run_key(k)[0] for k in paper_trajectories()})
     try:
         return list(parse_scenarios(text))
     except ValueError as e:

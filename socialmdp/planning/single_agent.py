@@ -120,7 +120,7 @@ def lone_objects(goal: PhysicalGoal, params: RewardParams) -> tuple[str, ...]:
     Raises:
         ValueError: for a goal of several objects summed part by part (solve each part).
     """
-    if len(goal.objects) > 1 and params.goal_distance != "joint":
+    if len(goal.objects) > 1 and not params.whole_goals:
         raise ValueError(f"goal {goal.label!r}: its parts are pursued one by one (`PhysicalGoal.parts`)")
     if len(goal.objects) > 2:
         raise ValueError(f"goal {goal.label!r}: a lone solve holds at most two objects")

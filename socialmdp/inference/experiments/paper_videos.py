@@ -30,7 +30,7 @@ import numpy as np
 from socialmdp.atomic import write_csv_atomic, write_text_atomic
 from socialmdp.inference.observers.observer import Episode
 from socialmdp.run_store import RunStore
-from socialmdp.scenarios import PAPER_DATA, paper_scenario
+from socialmdp.scenarios import PAPER_DATA, Scenario, paper_scenario
 from socialmdp.settings import Settings
 from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes, longest_standstill
 from socialmdp.world.grid import ACTION_DELTAS
@@ -52,6 +52,18 @@ def paper_trajectories() -> dict[str, list[State]]:
 def run_key(scenario: int, yellow_level: int) -> str:
     """The site's name of a video: ``S{N}level{L}``, L yellow's level."""
     return f"S{scenario}level{yellow_level}"
+
+
+def parse_run_key(key: str) -> tuple[int, int]:
+    """``(scenario, yellow level)`` of a `run_key`."""
+    n, level = key[1:].split("level")
+    return int(n), int(level)
+
+
+def run_scenario(key: str) -> Scenario:
+    """The paper scenario a `run_key` names, with yellow at its level (and that level's arrangement)."""
+    n, level = parse_run_key(key)
+    return paper_scenario(n).with_levels(yellow=level)
 
 
 def states_of(layout: Layout, cells: Sequence[Sequence[int]]) -> list[State]:
@@ -101,8 +113,7 @@ def actions_of(states: Sequence[State]) -> np.ndarray:
 def paper_freezes(key: str, k: int = DEFAULT_K) -> list[Freeze]:
     """The freezes, paces, cycles and blocking (`world.freezes.find_freezes`, the robots' social goals
     given) of the paper's published run ``key``, measured as the benchmarks measure ours."""
-    n, level = (int(x) for x in key[1:].split("level"))
-    scenario = paper_scenario(n).with_levels(yellow=level)
+    scenario = run_scenario(key)
     states = paper_trajectories()[key]
     return find_freezes(scenario.layout, cells_of(scenario.layout, states), actions_of(states),
                         (scenario.yellow.goal, scenario.red.goal), k,
@@ -266,11 +277,11 @@ def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> Pa
     """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every published run of it."""
     paper = paper_trajectories()
     runs, mine, theirs = [], {}, {}
-    for key in sorted(paper, key=lambda k: int(k[1:].split("level")[0])):
-        n, lv = (int(x) for x in key[1:].split("level"))
+    for key in sorted(paper, key=parse_run_key):
+        n, lv = parse_run_key(key)
         if lv != level or key not in ours:
             continue
-        layout = paper_scenario(n).with_levels(yellow=level).layout
+        layout = run_scenario(key).layout
         states = states_of(layout, ours[key])
         runs.append(compare_run(key, layout, states))
         mine[n], theirs[n] = states, paper[key]
@@ -344,8 +355,7 @@ def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[i
     """`plot_side_by_side` for every run of ``result`` into ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
     for run in result.runs:
-        n = int(run.key[1:].split("level")[0])
-        layout = paper_scenario(n).with_levels(yellow=result.level).layout
+        layout = run_scenario(run.key).layout
         verdict = (f"outcome {'same' if run.same_outcome else 'differs'}, "
                    f"labour {'same' if run.same_labour else 'differs'}")
         plot_side_by_side(layout, states_of(layout, ours[run.key]), paper_trajectories()[run.key],
