@@ -138,6 +138,9 @@ class LoneLeaf:
         """Robot k's part of `values`: its terms ``[(goal, w)]`` and cost weight, one object pursued."""
         p = self.planner
         parts = list(dict.fromkeys(goal for goal, _ in terms))
+        if len(parts) == 1:  # one object to pursue: p* is that one (the same sums without the choice)
+            Vr1, Vc1 = p.lone_values(k, parts[0], around)
+            return sum((w * Vr1 for _, w in terms), np.zeros(Vr1.size)) + kappa * Vc1
         Vr, Vc = (np.stack(v) for v in zip(*(p.lone_values(k, g, around) for g in parts)))    # [P, N]
         stay = np.stack([p.stationary(k, g) for g in parts])                                  # [P, N]
         chosen = (Vr - Vc + stay.sum(0) - stay).argmax(0)                                     # [N]

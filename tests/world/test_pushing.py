@@ -68,3 +68,25 @@ C....R
     # delivered (beside the tree) with the robot beside it: 0; a corner object never leaves its corner
     assert steps[layout.cell(0, 2), layout.cell(0, 1)] == 0
     assert steps[layout.cell(1, 5), layout.cell(0, 5)] == UNREACHABLE
+
+
+def test_reachable_states_is_the_breadth_first_closure_of_the_push_transitions():
+    """`reachable_states` (its frontier marked in a mask) against a plain breadth-first search of
+    `push_transitions`, from each robot's cell with the bucket, on both corridors."""
+    from collections import deque
+
+    from socialmdp.world.pushing import push_transitions, reachable_states
+
+    for layout in (OPEN, CLOSED):
+        nc, trans = layout.n_cells, push_transitions(layout)
+        for robot in layout.agent_cells:
+            start = robot * nc + layout.object_cells[layout.object_index("bucket")]
+            seen, queue = {start}, deque([start])
+            while queue:
+                for nxt in trans[queue.popleft()]:
+                    if int(nxt) not in seen:
+                        seen.add(int(nxt))
+                        queue.append(int(nxt))
+            got = reachable_states(layout, [start])
+            assert set(map(int, got.ravel().nonzero()[0])) == seen
+            assert 1 < len(seen) < nc * nc
