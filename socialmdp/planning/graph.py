@@ -70,6 +70,12 @@ def encode(layout: Layout, cells: np.ndarray) -> np.ndarray:
     return cells.astype(np.int64) @ base
 
 
+def decode(layout: Layout, keys: np.ndarray) -> np.ndarray:
+    """States ``[N, E]`` of `encode`'s keys ``[N]``: each key's base-``n_cells`` digits."""
+    base = np.int64(layout.n_cells) ** np.arange(layout.n_entities, dtype=np.int64)
+    return (keys[:, None] // base[None, :]) % np.int64(layout.n_cells)
+
+
 def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
                 max_states: int = 5_000_000, state_budget: int | None = None) -> StateGraph:
     """Breadth-first expansion of every joint action from ``root``.
@@ -104,17 +110,19 @@ def build_graph(layout: Layout, root: tuple[int, ...], horizon: int | None = 8,
             growth = layers[-1].shape[0] / max(layers[-2].shape[0], 1)
             if seen.size + growth * frontier.shape[0] > state_budget:
                 break
-        nxt = step_all(layout, frontier).reshape(-1, layout.n_entities)   # rows: state, a_y, a_r
-        nxt_keys = encode(layout, nxt)
-        uniq, first = np.unique(nxt_keys, return_index=True)
+        nxt_keys = encode(layout, step_all(layout, frontier).reshape(-1, layout.n_entities))
+        ordered = np.sort(nxt_keys)                                      # rows: state, a_y, a_r
+        uniq = ordered[np.r_[True, ordered[1:] != ordered[:-1]]]
         pos = np.searchsorted(seen, uniq)
         new = ~((pos < seen.size) & (seen[np.minimum(pos, seen.size - 1)] == uniq))
         if state_budget is not None and depth >= 1 and seen.size + new.sum() > state_budget:
             break
         edges.append(nxt_keys.reshape(-1, n_joint))
-        layers.append(nxt[first[new]])
+        layers.append(decode(layout, uniq[new]))
         layer_keys.append(uniq[new])
-        seen = np.union1d(seen, uniq[new])
+        # uniq[new] is sorted and disjoint from seen: a stable sort of the two runs merges them in linear
+        # time (timsort), where np.union1d would sort and deduplicate the whole again
+        seen = np.sort(np.concatenate([seen, uniq[new]]), kind="stable")
         depth += 1
         if seen.size > max_states:
             raise ValueError(f"state graph exceeds max_states={max_states} ({seen.size} states) "

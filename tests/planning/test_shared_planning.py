@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from socialmdp.planning.nested import PlannerConfig
@@ -68,3 +69,15 @@ def test_shared_mixture_results_are_read_only():
     assert planner.mixture_q(*args)[0] is q                 # found again by its inputs
     with pytest.raises(ValueError):
         q[0, 0] = 0.0
+
+
+def test_decode_inverts_encode_on_a_graph():
+    """`graph.decode` gives back the states `graph.encode` keyed (`build_graph` takes its layers' cells from
+    the keys)."""
+    from socialmdp.planning.graph import build_graph, decode, encode
+    from socialmdp.scenarios import paper_scenario
+
+    layout = paper_scenario(35).layout
+    graph = build_graph(layout, tuple(layout.initial_cells()), 3)
+    np.testing.assert_array_equal(decode(layout, encode(layout, graph.cells)), graph.cells)
+    assert len(set(map(tuple, graph.cells))) == graph.n_states
