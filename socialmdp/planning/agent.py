@@ -85,6 +85,62 @@ class Belief:
 
 
 @dataclass
+class FactorisedBelief(Belief):
+    """The belief as Eq. 4-6 write it (`PlannerConfig.belief_form` ``"factorised"``): ``probs`` is the
+    product of the physical goal's distribution and the social goal's, each hypothesis ``(g, xi)``
+    weighted ``P(g) P(xi)``.
+
+    - ``P(g)``, Eq. 6: the likelihood of the whole history, integrated over the social goal with uniform
+      priors, i.e. the physical-goal marginal of the joint posterior ``joint`` (which `update` keeps).
+    - ``P(xi)``, Eq. 5: ``P_t(xi) ∝ P_{t-1}(xi) sum_g P(a_j | s, xi, g)``, the step's likelihood summed
+      over the physical goals, unweighted (``social``).
+
+    Attributes:
+        joint: ``[H]`` the joint posterior, for Eq. 6.
+        social: ``[X]`` Eq. 5's distribution over the social goals, in the order of ``socials``.
+    """
+
+    joint: np.ndarray = field(default=None)
+    social: np.ndarray = field(default=None)
+
+    def __post_init__(self) -> None:
+        goals = list(dict.fromkeys(h.goal for h in self.hypotheses))
+        socials = list(dict.fromkeys(h.social for h in self.hypotheses))
+        self._goal = np.array([goals.index(h.goal) for h in self.hypotheses])
+        self._social = np.array([socials.index(h.social) for h in self.hypotheses])
+        if len(goals) * len(socials) != len(self.hypotheses):
+            raise ValueError("a factorised belief needs every (goal, social goal) pair as a hypothesis")
+        if self.joint is None:
+            self.joint = np.asarray(self.probs, dtype=float).copy()
+        if self.social is None:
+            self.social = np.bincount(self._social, weights=self.joint, minlength=len(socials))
+        self.probs = self._product()
+
+    @classmethod
+    def uniform(cls, hypotheses: list[AgentType]) -> FactorisedBelief:
+        return cls(list(hypotheses), np.full(len(hypotheses), 1.0 / len(hypotheses)))
+
+    def _product(self) -> np.ndarray:
+        goal = np.bincount(self._goal, weights=self.joint)                          # Eq. 6: P(g)
+        return goal[self._goal] * self.social[self._social]
+
+    def update(self, likelihood: np.ndarray) -> None:
+        """Eq. 6's joint by Bayes' rule, Eq. 5's social distribution by the likelihood summed over the
+        goals, then their product."""
+        joint = self.joint * likelihood
+        social = self.social * np.bincount(self._social, weights=likelihood, minlength=self.social.size)
+        if not (np.isfinite(joint.sum()) and joint.sum() > 0 and np.isfinite(social.sum())
+                and social.sum() > 0):
+            raise ValueError("belief update produced no probability mass")
+        self.joint, self.social = joint / joint.sum(), social / social.sum()
+        self.probs = self._product()
+
+
+#: The belief each `PlannerConfig.belief_form` keeps.
+BELIEF_FORMS = {"joint": Belief, "factorised": FactorisedBelief}
+
+
+@dataclass
 class SocialAgent:
     """One robot of the extended Social MDP.
 
@@ -127,7 +183,8 @@ class SocialAgent:
         check_level(self.level)
         self.rng = np.random.default_rng(self.seed)
         if self.level >= 1:
-            self.belief = Belief.uniform(hypothesis_space(self.goals, self.socials))
+            self.belief = BELIEF_FORMS[self.config.belief_form].uniform(hypothesis_space(self.goals,
+                                                                                      self.socials))
             if self.config.inert_hazard > 0:
                 self.belief.inert = self.config.inert_hazard
         if self.config.partner_belief == "tracked" and self.level >= 3 and not self.shadow:

@@ -48,6 +48,8 @@ from socialmdp.world.layout import Layout
 
 SOLVERS = ("fast", "exact")
 PARTNER_BELIEFS = ("point", "tracked")
+#: How a robot holds its belief over the other's type (`planning.agent.BELIEF_FORMS`).
+BELIEF_FORM_NAMES = ("joint", "factorised")
 
 
 MIXTURES = {"shared": SharedMixture, "qmdp": QmdpMixture, "lookahead": LookaheadMixture,
@@ -111,6 +113,9 @@ class PlannerConfig:
     partner_belief: str = setting("point", "a level >= 3 robot models the other as sure of its true type "
                                   "(point, Eq. 7) or holding the belief it tracks for it (tracked)",
                                   choices=PARTNER_BELIEFS)
+    belief_form: str = setting("joint", "the belief over the other's type: one joint posterior over (goal, "
+                               "social goal), or Eq. 4-6's product of the goal's and the social goal's "
+                               "distributions (factorised)", choices=BELIEF_FORM_NAMES)
     known_types: bool = setting(False, "tell each robot the other's true type (no inference; a diagnostic, "
                                 "not the paper's model)", shown=True)
     mixture: str = setting("shared", "how a robot mixes its hypotheses: one value function (shared, Eq. 4), "
@@ -139,6 +144,8 @@ class PlannerConfig:
             raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
         if self.partner_belief not in PARTNER_BELIEFS:
             raise ValueError(f"partner_belief must be one of {PARTNER_BELIEFS}, got {self.partner_belief!r}")
+        if self.belief_form not in BELIEF_FORM_NAMES:
+            raise ValueError(f"belief_form must be one of {BELIEF_FORM_NAMES}, got {self.belief_form!r}")
         if self.mixture not in MIXTURES:
             raise ValueError(f"mixture must be one of {tuple(MIXTURES)}, got {self.mixture!r}")
         if self.state_budget < 1:

@@ -85,3 +85,30 @@ def test_the_belief_temperature_scores_moves_softer_and_leaves_the_inert_filter_
     assert agents[0.5].belief.inert == pytest.approx(agents[None].belief.inert)
     with pytest.raises(ValueError, match="belief_tau"):
         PlannerConfig(belief_tau=0.0)
+
+
+def test_the_factorised_belief_is_eq5_times_eq6():
+    """`FactorisedBelief` (`belief_form="factorised"`): after two updates its weights are the physical goal's
+    marginal of the joint posterior (Eq. 6) times the social distribution Eq. 5 gives (each step's
+    likelihood summed over the goals, unweighted), and they differ from the joint posterior's."""
+    from socialmdp.planning.agent import BELIEF_FORMS, FactorisedBelief
+
+    goals, socials = (AXE_TO_TREE, STAY_AT_SITE), tuple(S)
+    hyps = hypothesis_space(goals, socials)
+    b = BELIEF_FORMS["factorised"].uniform(hyps)
+    assert isinstance(b, FactorisedBelief)
+    np.testing.assert_allclose(b.probs, 1 / len(hyps))
+    rng = np.random.default_rng(3)
+    likes = [rng.uniform(0.05, 1.0, len(hyps)) for _ in range(2)]
+    for like in likes:
+        b.update(like)
+    grid = [lk.reshape(len(goals), len(socials)) for lk in likes]             # goal major, as the hypotheses
+    joint = grid[0] * grid[1]
+    p_goal = joint.sum(axis=1) / joint.sum()                                    # Eq. 6
+    p_social = grid[0].sum(axis=0) * grid[1].sum(axis=0)                        # Eq. 5, twice
+    p_social /= p_social.sum()
+    np.testing.assert_allclose(b.probs, np.outer(p_goal, p_social).ravel())
+    np.testing.assert_allclose(b.goal_marginal()[AXE_TO_TREE.label], p_goal[0])
+    assert not np.allclose(b.probs, (joint / joint.sum()).ravel())
+    with pytest.raises(ValueError, match="no probability mass"):
+        b.update(np.zeros(len(hyps)))
