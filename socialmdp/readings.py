@@ -205,12 +205,12 @@ register("lookahead", "two joint steps in belief space, then QMDP", "not adopted
 register("lookahead-shared", "two joint steps in belief space, then the shared mixture", "not adopted: "
          "distinct 52 against 57; random frozen 9 against 6", _LOOKAHEAD,
          mixture="lookahead_shared")
-register("joint-belief", "one joint posterior over the other's (goal, social goal), each hypothesis weighed by "
-         "its joint probability: the default before the belief as Eq. 4-6 write it (the product of Eq. 6's goal "
-         "distribution and Eq. 5's social one)", "replaced by the factorised belief: outcome as in the paper's "
-         "videos in 52 of 72 published runs against 53 (sign test 2-3, p 1.00), labour 16 each",
+register("factorised-belief", "the belief as Eq. 4-6 write it: the product of the other's goal distribution "
+         "(Eq. 6) and its social goal's (Eq. 5, the likelihood summed over goals), not one joint posterior",
+         "not adopted (the owner's call): outcome 53 of 72 published runs against 52 (3-2, p 1.00), labour "
+         "16 each, but the exchange of 35 and the demo's lost and the replay observer 0.692 against 0.717",
          _RESEARCH + "2026-12-24-paper-world-factorised-belief.md#what-happened-added-after-the-runs",
-         belief_form="joint")
+         belief_form="factorised")
 register("known-types", "each robot is told the other's true type (no inference)", "diagnostic (not the "
          "paper's model; the demo's exchange uses it)", _ISSUE9 + "#robots-told-each-others-type",
          known_types=True)

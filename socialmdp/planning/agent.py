@@ -1,11 +1,10 @@
 """The acting social robot: plans from the current state and keeps a posterior over the other's type.
 
-Algorithm 1 and Eq. 4-6. The belief weighs hypotheses ``(g~_j, xi~_j)`` (physical goal x social goal
-of the other robot), uniform at t = 0; after each step it takes in the likelihood of the other's observed
-action under each hypothesis' predicted level-(l-1) policy at the previous state (the deterministic
-transition term T is the same for every hypothesis and cancels). By default the weights are Eq. 4's
-product of the goal's distribution (Eq. 6) and the social goal's (Eq. 5), `FactorisedBelief`; `Belief`
-is one joint posterior (`PlannerConfig.belief_form`). A small lapse rate keeps a surprising
+Algorithm 1 and Eq. 5-6. The belief is a joint distribution over hypotheses
+``(g~_j, xi~_j)`` (physical goal x social goal of the other robot), uniform at t = 0. After
+each step it is multiplied by the likelihood of the other's observed action under each
+hypothesis' predicted level-(l-1) policy at the previous state (the deterministic transition
+term T is the same for every hypothesis and cancels). A small lapse rate keeps a surprising
 action from zeroing a hypothesis; hypotheses the planner pruned (belief below
 ``PlannerConfig.prune_below``) get only the lapse likelihood. A level-0 robot keeps no belief.
 """

@@ -113,9 +113,9 @@ class PlannerConfig:
     partner_belief: str = setting("point", "a level >= 3 robot models the other as sure of its true type "
                                   "(point, Eq. 7) or holding the belief it tracks for it (tracked)",
                                   choices=PARTNER_BELIEFS)
-    belief_form: str = setting("factorised", "the belief over the other's type: Eq. 4-6's product of the "
-                               "goal's and the social goal's distributions (factorised), or one joint posterior "
-                               "over (goal, social goal)", choices=BELIEF_FORM_NAMES)
+    belief_form: str = setting("joint", "the belief over the other's type: one joint posterior over (goal, "
+                               "social goal), or Eq. 4-6's product of the goal's and the social goal's "
+                               "distributions (factorised)", choices=BELIEF_FORM_NAMES)
     known_types: bool = setting(False, "tell each robot the other's true type (no inference; a diagnostic, "
                                 "not the paper's model)", shown=True)
     mixture: str = setting("shared", "how a robot mixes its hypotheses: one value function (shared, Eq. 4), "

@@ -6,8 +6,8 @@ refactoring (cc3ae70) and checked the refactored planner against them; the paper
 on purpose, and they were written again from the first commit of that world, and again when its second round
 of readings changed the defaults (one d per goal, xi = 0 at Table I's gap; the command below, run in this
 tree), and when the archive encoder became "ultrafast" (2026-12-24: each trajectory's settings record
-holds it; nothing else differed), and when the belief became Eq. 4-6's product of two marginals
-(2026-12-24; the joint posterior before it is the sample's "joint_belief"), so that they go on guarding every reading against changes nobody meant. The sample runs a
+holds it; nothing else differed), and when the settings record gained `belief_form` (2026-12-24: nothing
+else differed; the factorised belief, a reading, is a sample of its own), so that they go on guarding every reading against changes nobody meant. The sample runs a
 few steps of a few paper scenarios under the default and under each planner reading kept as an option, so
 that moving a reading out of the main path is checked as well as the default's 72
 (`python -m benchmarks.planning_bench --part trajectories --baseline REF --levels 2/2`). Written from a
@@ -37,7 +37,7 @@ SAMPLE: tuple[tuple[str, dict, tuple[int, int], int], ...] = (
     ("closed_loops", {"closed_loops": True}, (2, 1), 47), ("belief_tau", {"belief_tau": 0.5}, (2, 2), 35),
     ("tracked", {"partner_belief": "tracked"}, (3, 3), 35),
     ("qmdp_tracked", {"partner_belief": "tracked", "mixture": "qmdp"}, (3, 2), 35),
-    ("joint_belief", {"belief_form": "joint"}, (2, 2), 35),
+    ("factorised_belief", {"belief_form": "factorised"}, (2, 2), 35),
 )
 """``(label, PlannerConfig options, levels, paper scenario)``."""
 SLOW = ("tracked", "qmdp_tracked")

@@ -68,7 +68,7 @@ def test_the_belief_temperature_scores_moves_softer_and_leaves_the_inert_filter_
     from socialmdp.planning.agent import SocialAgent, retemper
     from socialmdp.planning.nested import PlannerConfig
 
-    config = PlannerConfig(belief_form="joint")       # one joint posterior: Bayes' rule on the likelihood
+    config = PlannerConfig()
     agents = {bt: SocialAgent(0, AgentType(AXE_TO_TREE), 1, (AXE_TO_TREE, STAY_AT_SITE),
                               config=replace(config, belief_tau=bt)) for bt in (None, 2.0, 0.5)}
     n = len(agents[None].belief.hypotheses)
