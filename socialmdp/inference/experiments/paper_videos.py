@@ -8,6 +8,9 @@ on both sides:
 - **outcome**: for each object, the landmark it ends beside, or none;
 - **labour**: for each robot, the set of objects it pushed at least once (a push: the object moves by one cell
   and the robot steps into the cell it left);
+- **pushes by kind**: every push counted as the pusher's **own** (an object of its goal), its **partner**'s
+  (of the other's goal only) or **idle** (of neither goal): where labour differs, whose objects the robots
+  handle differently (over the published half the paper's robots push an idle object 7 times in 72 runs);
 - **steps**: how many steps the episode took;
 - **standstill**: the most consecutive steps in which nothing moves (`world.freezes.longest_standstill`):
   the paper's published runs never stand still for more than one step.
@@ -20,7 +23,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
 from pathlib import Path
@@ -78,19 +81,33 @@ def outcome(layout: Layout, states: Sequence[State]) -> dict[str, str | None]:
     return {o: layout.landmark_beside(layout.cell(*last[o])) for o in OBJECT_ORDER if o in last}
 
 
-def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
-    """For each robot, the objects it pushed at least once (moved into the cell the object left, the object
-    one cell on)."""
-    pushed: dict[str, set[str]] = {a: set() for a in AGENTS}
+def pushes(states: Sequence[State]) -> list[tuple[str, str]]:
+    """Every push ``(robot, object)``, in order: the robot moved into the cell the object left, the object
+    one cell on."""
     objects = [o for o in OBJECT_ORDER if o in states[0]]
-    for before, after in zip(states, states[1:]):
-        for o in objects:
-            if before[o] == after[o]:
-                continue
-            for a in AGENTS:
-                if after[a] == before[o] and before[a] != after[a]:
-                    pushed[a].add(o)
+    return [(a, o) for before, after in zip(states, states[1:]) for o in objects if before[o] != after[o]
+            for a in AGENTS if after[a] == before[o] and before[a] != after[a]]
+
+
+def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
+    """For each robot, the objects it pushed at least once (`pushes`)."""
+    pushed: dict[str, set[str]] = {a: set() for a in AGENTS}
+    for a, o in pushes(states):
+        pushed[a].add(o)
     return {a: frozenset(v) for a, v in pushed.items()}
+
+
+PUSH_KINDS = ("own", "partner", "idle")
+
+
+def push_kinds(states: Sequence[State], goals: Mapping[str, Sequence[str]]) -> dict[str, int]:
+    """`pushes` counted by `PUSH_KINDS`, ``goals`` each robot's goal objects: an object of the pusher's own
+    goal, of its partner's only, or of neither."""
+    counts = dict.fromkeys(PUSH_KINDS, 0)
+    for a, o in pushes(states):
+        partner = AGENTS[1 - AGENTS.index(a)]
+        counts["own" if o in goals[a] else "partner" if o in goals[partner] else "idle"] += 1
+    return counts
 
 
 def cells_of(layout: Layout, states: Sequence[State]) -> np.ndarray:
@@ -134,6 +151,8 @@ class RunComparison:
         paper_steps: The paper's.
         standstill: Our longest standstill (`world.freezes.longest_standstill`).
         paper_standstill: The paper's.
+        pushes: Our pushes by kind (`push_kinds`).
+        paper_pushes: The paper's.
     """
 
     key: str
@@ -145,6 +164,8 @@ class RunComparison:
     paper_steps: int
     standstill: int = 0
     paper_standstill: int = 0
+    pushes: Mapping[str, int] = field(default_factory=dict)
+    paper_pushes: Mapping[str, int] = field(default_factory=dict)
 
     @property
     def same_outcome(self) -> bool:
@@ -163,19 +184,23 @@ class RunComparison:
                 "steps": self.steps, "paper_steps": self.paper_steps, "standstill": self.standstill,
                 "paper_standstill": self.paper_standstill, "outcome": text(self.outcome),
                 "paper_outcome": text(self.paper_outcome), "labour": text(self.labour),
-                "paper_labour": text(self.paper_labour)}
+                "paper_labour": text(self.paper_labour), "pushes": text(self.pushes),
+                "paper_pushes": text(self.paper_pushes)}
 
 
 def compare_run(key: str, layout: Layout, ours: Sequence[State],
                 paper: Sequence[State] | None = None) -> RunComparison:
     """Our states of run ``key`` beside the paper's (default: its published trajectory of ``key``), measured
-    on ``layout``, the arrangement both start from."""
+    on ``layout``, the arrangement both start from (the robots' goals: scenario ``key``'s)."""
     paper = paper_trajectories()[key] if paper is None else paper
     if ours[0] != paper[0]:
         raise ValueError(f"{key}: our run starts from {ours[0]}, the paper's from {paper[0]}")
+    scenario = run_scenario(key)
+    goals = {"yellow": scenario.yellow.goal.objects, "red": scenario.red.goal.objects}
     return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
                          len(ours) - 1, len(paper) - 1, longest_standstill(cells_of(layout, ours)),
-                         longest_standstill(cells_of(layout, paper)))
+                         longest_standstill(cells_of(layout, paper)), push_kinds(ours, goals),
+                         push_kinds(paper, goals))
 
 
 def _frozen(states: Sequence[State]) -> tuple:
@@ -270,7 +295,9 @@ class PaperComparison:
                 "standstills": sum(r.standstill >= DEFAULT_K for r in self.runs),
                 "paper_standstills": sum(r.paper_standstill >= DEFAULT_K for r in self.runs),
                 "median_steps": steps[n // 2] if n else 0,
-                "median_paper_steps": sorted(r.paper_steps for r in self.runs)[n // 2] if n else 0}
+                "median_paper_steps": sorted(r.paper_steps for r in self.runs)[n // 2] if n else 0,
+                **{f"{side}{kind}_pushes": sum(getattr(r, f"{side}pushes").get(kind, 0) for r in self.runs)
+                   for kind in ("partner", "idle") for side in ("", "paper_")}}
 
 
 def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
@@ -338,8 +365,9 @@ def plot_side_by_side(layout: Layout, ours: Sequence[State], paper: Sequence[Sta
 def summary_header() -> str:
     """The Markdown table head of `summary_row`."""
     return ("| yellow level | runs | outcome same | labour same | identical pairs: recall | precision "
-            f"| distinct (paper) | median steps (paper) | standing still >= {DEFAULT_K} steps (paper) |"
-            "\n|---|---|---|---|---|---|---|---|---|")
+            f"| distinct (paper) | median steps (paper) | standing still >= {DEFAULT_K} steps (paper) "
+            "| pushes of the partner's objects (paper) | of objects no goal names (paper) |"
+            "\n|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def summary_row(result: PaperComparison) -> str:
@@ -348,7 +376,9 @@ def summary_row(result: PaperComparison) -> str:
     return (f"| {s['level']} | {s['runs']} | {s['outcome']} | {s['labour']} | {s['pairs_recall']:.2f} "
             f"| {s['pairs_precision']:.2f} | {s['distinct']} ({s['paper_distinct']}) "
             f"| {s['median_steps']} ({s['median_paper_steps']}) "
-            f"| {s['standstills']} ({s['paper_standstills']}) |")
+            f"| {s['standstills']} ({s['paper_standstills']}) "
+            f"| {s['partner_pushes']} ({s['paper_partner_pushes']}) "
+            f"| {s['idle_pushes']} ({s['paper_idle_pushes']}) |")
 
 
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:
@@ -411,9 +441,9 @@ def paired_table(results: Sequence[PaperComparison], before: Mapping[str, Mappin
     shared = [r for r in runs if r.key in before]
     lines = ["| measure | runs | same here | same there | wins | losses | sign test p |",
              "|---|---|---|---|---|---|---|"]
-    for measure, field in (("outcome", "same_outcome"), ("labour", "same_labour")):
-        here = [bool(getattr(r, field)) for r in shared]
-        there = [before[r.key][field] == "1" for r in shared]
+    for measure, column in (("outcome", "same_outcome"), ("labour", "same_labour")):
+        here = [bool(getattr(r, column)) for r in shared]
+        there = [before[r.key][column] == "1" for r in shared]
         wins = sum(h and not t for h, t in zip(here, there))
         losses = sum(t and not h for h, t in zip(here, there))
         p = binomtest(wins, wins + losses).pvalue if wins + losses else 1.0

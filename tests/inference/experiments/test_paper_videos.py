@@ -18,6 +18,7 @@ from socialmdp.inference.experiments.paper_videos import (
     pairs_of,
     paper_freezes,
     paper_trajectories,
+    push_kinds,
     read_run_rows,
     states_of,
 )
@@ -57,6 +58,20 @@ def test_labour_is_a_push_an_object_moved_by_the_robot_that_steps_into_its_cell(
     assert not moved.same_outcome and not moved.same_labour and moved.steps == 2
     with pytest.raises(ValueError, match="starts from"):
         compare_run("S1level2", layout, [s0])
+
+
+def test_pushes_are_counted_as_the_pushers_own_its_partners_or_idle():
+    s0 = {"yellow": (5, 5), "red": (9, 9), "axe": (4, 5), "log": (7, 2), "bucket": (8, 9)}
+    s1 = {**s0, "yellow": (4, 5), "axe": (3, 5), "red": (8, 9), "bucket": (7, 9)}   # both push, at once
+    s2 = {**s1, "yellow": (3, 5), "axe": (2, 5)}                                     # yellow again
+    goals = {"yellow": ("bucket",), "red": ("axe", "log")}
+    assert push_kinds([s0, s1, s2], goals) == {"own": 0, "partner": 3, "idle": 0}
+    assert push_kinds([s0, s1, s2], {"yellow": ("bucket",), "red": ("bucket",)}) == \
+        {"own": 1, "partner": 0, "idle": 2}
+    # S1 at level 2 in the paper: red, cooperating, pushes yellow's bucket 8 times; nothing idle is pushed
+    run = compare_run("S1level2", paper_scenario(1).layout, paper_trajectories()["S1level2"])
+    assert run.paper_pushes == run.pushes and run.pushes["partner"] >= 8 and run.pushes["idle"] == 0
+    assert run.row()["pushes"].startswith("own:")
 
 
 def test_actions_are_read_off_each_robots_move_and_a_jump_is_refused():
