@@ -7,6 +7,7 @@ hypothesis' predicted level-(l-1) policy at the previous state (the deterministi
 term T is the same for every hypothesis and cancels). A small lapse rate keeps a surprising
 action from zeroing a hypothesis; hypotheses the planner pruned (belief below
 ``PlannerConfig.prune_below``) get only the lapse likelihood. A level-0 robot keeps no belief.
+`FactorisedBelief` is Eq. 4-6 read literally (``--reading factorised-belief``, not adopted).
 """
 
 from __future__ import annotations
@@ -100,8 +101,8 @@ class FactorisedBelief(Belief):
         social: ``[X]`` Eq. 5's distribution over the social goals, in the order of ``socials``.
     """
 
-    joint: np.ndarray = field(default=None)
-    social: np.ndarray = field(default=None)
+    joint: np.ndarray | None = None
+    social: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         goals = list(dict.fromkeys(h.goal for h in self.hypotheses))
@@ -115,10 +116,6 @@ class FactorisedBelief(Belief):
         if self.social is None:
             self.social = np.bincount(self._social, weights=self.joint, minlength=len(socials))
         self.probs = self._product()
-
-    @classmethod
-    def uniform(cls, hypotheses: list[AgentType]) -> FactorisedBelief:
-        return cls(list(hypotheses), np.full(len(hypotheses), 1.0 / len(hypotheses)))
 
     def _product(self) -> np.ndarray:
         goal = np.bincount(self._goal, weights=self.joint)                          # Eq. 6: P(g)
