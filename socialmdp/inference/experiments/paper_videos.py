@@ -11,6 +11,8 @@ on both sides:
 - **pushes by kind**: every push counted as the pusher's **own** (an object of its goal), its **partner**'s
   (of the other's goal only) or **idle** (of neither goal): where labour differs, whose objects the robots
   handle differently (over the published half the paper's robots push an idle object 7 times in 72 runs);
+- **robot-steps by kind**: each robot's every step as a **push**, a **walk** (a move that pushes nothing) or
+  a **wait** (it stays where it was): where the steps go when the episodes' lengths differ;
 - **steps**: how many steps the episode took;
 - **standstill**: the most consecutive steps in which nothing moves (`world.freezes.longest_standstill`):
   the paper's published runs never stand still for more than one step.
@@ -100,6 +102,17 @@ def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
 PUSH_KINDS = ("own", "partner", "idle")
 
 
+STEP_KINDS = ("push", "walk", "wait")
+
+
+def step_kinds(states: Sequence[State]) -> dict[str, int]:
+    """Every robot-step counted by `STEP_KINDS`: a push (`pushes`), a walk (a move that pushes nothing) or a
+    wait (the robot stays in its cell, a bump included)."""
+    moved = sum(before[a] != after[a] for before, after in zip(states, states[1:]) for a in AGENTS)
+    pushed = len(pushes(states))
+    return {"push": pushed, "walk": moved - pushed, "wait": len(AGENTS) * (len(states) - 1) - moved}
+
+
 def push_kinds(states: Sequence[State], goals: Mapping[str, Sequence[str]]) -> dict[str, int]:
     """`pushes` counted by `PUSH_KINDS`, ``goals`` each robot's goal objects: an object of the pusher's own
     goal, of its partner's only, or of neither."""
@@ -153,6 +166,8 @@ class RunComparison:
         paper_standstill: The paper's.
         pushes: Our pushes by kind (`push_kinds`).
         paper_pushes: The paper's.
+        robot_steps: Our robot-steps by kind (`step_kinds`).
+        paper_robot_steps: The paper's.
     """
 
     key: str
@@ -166,6 +181,8 @@ class RunComparison:
     paper_standstill: int = 0
     pushes: Mapping[str, int] = field(default_factory=dict)
     paper_pushes: Mapping[str, int] = field(default_factory=dict)
+    robot_steps: Mapping[str, int] = field(default_factory=dict)
+    paper_robot_steps: Mapping[str, int] = field(default_factory=dict)
 
     @property
     def same_outcome(self) -> bool:
@@ -185,7 +202,8 @@ class RunComparison:
                 "paper_standstill": self.paper_standstill, "outcome": text(self.outcome),
                 "paper_outcome": text(self.paper_outcome), "labour": text(self.labour),
                 "paper_labour": text(self.paper_labour), "pushes": text(self.pushes),
-                "paper_pushes": text(self.paper_pushes)}
+                "paper_pushes": text(self.paper_pushes), "robot_steps": text(self.robot_steps),
+                "paper_robot_steps": text(self.paper_robot_steps)}
 
 
 def compare_run(key: str, layout: Layout, ours: Sequence[State],
@@ -200,7 +218,7 @@ def compare_run(key: str, layout: Layout, ours: Sequence[State],
     return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
                          len(ours) - 1, len(paper) - 1, longest_standstill(cells_of(layout, ours)),
                          longest_standstill(cells_of(layout, paper)), push_kinds(ours, goals),
-                         push_kinds(paper, goals))
+                         push_kinds(paper, goals), step_kinds(ours), step_kinds(paper))
 
 
 def _frozen(states: Sequence[State]) -> tuple:
@@ -297,7 +315,9 @@ class PaperComparison:
                 "median_steps": steps[n // 2] if n else 0,
                 "median_paper_steps": sorted(r.paper_steps for r in self.runs)[n // 2] if n else 0,
                 **{f"{side}{kind}_pushes": sum(getattr(r, f"{side}pushes").get(kind, 0) for r in self.runs)
-                   for kind in ("partner", "idle") for side in ("", "paper_")}}
+                   for kind in ("partner", "idle") for side in ("", "paper_")},
+                **{f"{side}{kind}s": sum(getattr(r, f"{side}robot_steps").get(kind, 0) for r in self.runs)
+                   for kind in ("walk", "wait") for side in ("", "paper_")}}
 
 
 def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
@@ -366,8 +386,9 @@ def summary_header() -> str:
     """The Markdown table head of `summary_row`."""
     return ("| yellow level | runs | outcome same | labour same | identical pairs: recall | precision "
             f"| distinct (paper) | median steps (paper) | standing still >= {DEFAULT_K} steps (paper) "
-            "| pushes of the partner's objects (paper) | of objects no goal names (paper) |"
-            "\n|---|---|---|---|---|---|---|---|---|---|---|")
+            "| pushes of the partner's objects (paper) | of objects no goal names (paper) "
+            "| robot-steps walking (paper) | waiting (paper) |"
+            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def summary_row(result: PaperComparison) -> str:
@@ -378,7 +399,8 @@ def summary_row(result: PaperComparison) -> str:
             f"| {s['median_steps']} ({s['median_paper_steps']}) "
             f"| {s['standstills']} ({s['paper_standstills']}) "
             f"| {s['partner_pushes']} ({s['paper_partner_pushes']}) "
-            f"| {s['idle_pushes']} ({s['paper_idle_pushes']}) |")
+            f"| {s['idle_pushes']} ({s['paper_idle_pushes']}) "
+            f"| {s['walks']} ({s['paper_walks']}) | {s['waits']} ({s['paper_waits']}) |")
 
 
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:

@@ -19,8 +19,10 @@ from socialmdp.inference.experiments.paper_videos import (
     paper_freezes,
     paper_trajectories,
     push_kinds,
+    pushes,
     read_run_rows,
     states_of,
+    step_kinds,
 )
 from socialmdp.scenarios import paper_scenario
 from socialmdp.world.freezes import longest_standstill
@@ -72,6 +74,16 @@ def test_pushes_are_counted_as_the_pushers_own_its_partners_or_idle():
     run = compare_run("S1level2", paper_scenario(1).layout, paper_trajectories()["S1level2"])
     assert run.paper_pushes == run.pushes and run.pushes["partner"] >= 8 and run.pushes["idle"] == 0
     assert run.row()["pushes"].startswith("own:")
+
+
+def test_robot_steps_are_pushes_walks_or_waits():
+    s0 = {"yellow": (5, 5), "red": (9, 9), "axe": (4, 5), "log": (7, 2), "bucket": (8, 9)}
+    s1 = {**s0, "yellow": (4, 5), "axe": (3, 5)}                      # yellow pushes, red waits
+    s2 = {**s1, "red": (9, 8)}                                        # yellow waits, red walks
+    assert step_kinds([s0, s1, s2]) == {"push": 1, "walk": 1, "wait": 2}
+    paper = paper_trajectories()["S1level2"]
+    kinds = step_kinds(paper)
+    assert sum(kinds.values()) == 2 * (len(paper) - 1) and kinds["push"] == len(pushes(paper))
 
 
 def test_actions_are_read_off_each_robots_move_and_a_jump_is_refused():
