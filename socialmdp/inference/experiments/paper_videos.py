@@ -37,7 +37,7 @@ from socialmdp.inference.observers.observer import Episode
 from socialmdp.run_store import RunStore
 from socialmdp.scenarios import PAPER_DATA, Scenario, paper_scenario
 from socialmdp.settings import Settings
-from socialmdp.world.freezes import DEFAULT_K, Freeze, find_freezes, longest_standstill
+from socialmdp.world.freezes import DEFAULT_K, HINDERING, Freeze, find_freezes, longest_standstill
 from socialmdp.world.grid import ACTION_DELTAS
 from socialmdp.world.layout import AGENTS, OBJECT_ORDER, Layout
 
@@ -102,15 +102,30 @@ def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
 PUSH_KINDS = ("own", "partner", "idle")
 
 
-STEP_KINDS = ("push", "walk", "wait")
+STEP_KINDS = ("push", "walk", "wait", "wait_done", "wait_hindering")
 
 
-def step_kinds(states: Sequence[State]) -> dict[str, int]:
+def step_kinds(states: Sequence[State], scenario: Scenario | None = None) -> dict[str, int]:
     """Every robot-step counted by `STEP_KINDS`: a push (`pushes`), a walk (a move that pushes nothing) or a
-    wait (the robot stays in its cell, a bump included)."""
+    wait (the robot stays in its cell, a bump included). Given the ``scenario``, two parts of the waits:
+    ``wait_done``, the robot's own goal met (every object of it beside its landmark), and
+    ``wait_hindering``, its goal open and its social goal conflict, competition or coercion."""
     moved = sum(before[a] != after[a] for before, after in zip(states, states[1:]) for a in AGENTS)
     pushed = len(pushes(states))
-    return {"push": pushed, "walk": moved - pushed, "wait": len(AGENTS) * (len(states) - 1) - moved}
+    out = {"push": pushed, "walk": moved - pushed, "wait": len(AGENTS) * (len(states) - 1) - moved}
+    if scenario is None:
+        return out
+    out["wait_done"] = out["wait_hindering"] = 0
+    for a, agent in zip(AGENTS, (scenario.yellow, scenario.red)):
+        layout, goal = scenario.layout, agent.goal
+        for before, after in zip(states, states[1:]):
+            if before[a] != after[a]:
+                continue
+            if all(layout.landmark_beside(layout.cell(*before[o])) == goal.landmark for o in goal.objects):
+                out["wait_done"] += 1
+            elif agent.social in HINDERING:
+                out["wait_hindering"] += 1
+    return out
 
 
 def push_kinds(states: Sequence[State], goals: Mapping[str, Sequence[str]]) -> dict[str, int]:
@@ -218,7 +233,7 @@ def compare_run(key: str, layout: Layout, ours: Sequence[State],
     return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
                          len(ours) - 1, len(paper) - 1, longest_standstill(cells_of(layout, ours)),
                          longest_standstill(cells_of(layout, paper)), push_kinds(ours, goals),
-                         push_kinds(paper, goals), step_kinds(ours), step_kinds(paper))
+                         push_kinds(paper, goals), step_kinds(ours, scenario), step_kinds(paper, scenario))
 
 
 def _frozen(states: Sequence[State]) -> tuple:
@@ -317,7 +332,7 @@ class PaperComparison:
                 **{f"{side}{kind}_pushes": sum(getattr(r, f"{side}pushes").get(kind, 0) for r in self.runs)
                    for kind in ("partner", "idle") for side in ("", "paper_")},
                 **{f"{side}{kind}s": sum(getattr(r, f"{side}robot_steps").get(kind, 0) for r in self.runs)
-                   for kind in ("walk", "wait") for side in ("", "paper_")}}
+                   for kind in ("walk", "wait", "wait_hindering") for side in ("", "paper_")}}
 
 
 def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
@@ -387,8 +402,9 @@ def summary_header() -> str:
     return ("| yellow level | runs | outcome same | labour same | identical pairs: recall | precision "
             f"| distinct (paper) | median steps (paper) | standing still >= {DEFAULT_K} steps (paper) "
             "| pushes of the partner's objects (paper) | of objects no goal names (paper) "
-            "| robot-steps walking (paper) | waiting (paper) |"
-            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+            "| robot-steps walking (paper) | waiting (paper) "
+            "| of them a hinderer with its goal open (paper) |"
+            "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def summary_row(result: PaperComparison) -> str:
@@ -400,7 +416,8 @@ def summary_row(result: PaperComparison) -> str:
             f"| {s['standstills']} ({s['paper_standstills']}) "
             f"| {s['partner_pushes']} ({s['paper_partner_pushes']}) "
             f"| {s['idle_pushes']} ({s['paper_idle_pushes']}) "
-            f"| {s['walks']} ({s['paper_walks']}) | {s['waits']} ({s['paper_waits']}) |")
+            f"| {s['walks']} ({s['paper_walks']}) | {s['waits']} ({s['paper_waits']}) "
+            f"| {s['wait_hinderings']} ({s['paper_wait_hinderings']}) |")
 
 
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:

@@ -84,6 +84,10 @@ def test_robot_steps_are_pushes_walks_or_waits():
     paper = paper_trajectories()["S1level2"]
     kinds = step_kinds(paper)
     assert sum(kinds.values()) == 2 * (len(paper) - 1) and kinds["push"] == len(pushes(paper))
+    # S1: red cooperates, nobody hinders; once both goals are met, every wait is a wait with its goal done
+    split = step_kinds(paper + [paper[-1]] * 3, paper_scenario(1))
+    assert split["wait"] == kinds["wait"] + 6 and split["wait_hindering"] == 0
+    assert kinds["wait"] + 6 >= split["wait_done"] >= 6
 
 
 def test_actions_are_read_off_each_robots_move_and_a_jump_is_refused():
