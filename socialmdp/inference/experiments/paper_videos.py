@@ -99,9 +99,6 @@ def labour(states: Sequence[State]) -> dict[str, frozenset[str]]:
     return {a: frozenset(v) for a, v in pushed.items()}
 
 
-PUSH_KINDS = ("own", "partner", "idle")
-
-
 STEP_KINDS = ("push", "walk", "wait", "wait_done", "wait_hindering")
 
 
@@ -126,6 +123,9 @@ def step_kinds(states: Sequence[State], scenario: Scenario | None = None) -> dic
             elif agent.social in HINDERING:
                 out["wait_hindering"] += 1
     return out
+
+
+PUSH_KINDS = ("own", "partner", "idle")
 
 
 def push_kinds(states: Sequence[State], goals: Mapping[str, Sequence[str]]) -> dict[str, int]:
