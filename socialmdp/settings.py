@@ -134,9 +134,8 @@ class RenderSettings:
             seconds, from which each step's frames are chosen; with ``step_seconds=None`` the video then plays
             in real time).
         crf: x264 constant rate factor (18: visually lossless).
-        encoder_preset: x264 speed preset; "ultrafast" by default (at crf 18 against a lossless render of
-            scenario 35: PSNR 59.9 dB and 1.6 MB against "veryfast"'s 49.5 dB and 0.5 MB, for half its CPU;
-            docs/research/2026-12-24-stimulus-set-speed-2.md).
+        encoder_preset: x264 speed preset; `socialmdp.video.mp4.ARCHIVE`'s by default, "ultrafast" (why:
+            there).
         encoding: "archive" (``crf`` and ``encoder_preset`` above) or "web" (``socialmdp.video.mp4.WEB``:
             H.264 High, a bit-rate cap, at most 1280x720; its own crf and speed preset).
         step_seconds: video seconds per discrete step (`socialmdp.video.timing`: step k starts at frame

@@ -112,16 +112,13 @@ def step_kinds(states: Sequence[State], scenario: Scenario | None = None) -> dic
     out = {"push": pushed, "walk": moved - pushed, "wait": len(AGENTS) * (len(states) - 1) - moved}
     if scenario is None:
         return out
+    cells = cells_of(scenario.layout, states)
     out["wait_done"] = out["wait_hindering"] = 0
-    for a, agent in zip(AGENTS, (scenario.yellow, scenario.red)):
-        layout, goal = scenario.layout, agent.goal
-        for before, after in zip(states, states[1:]):
-            if before[a] != after[a]:
-                continue
-            if all(layout.landmark_beside(layout.cell(*before[o])) == goal.landmark for o in goal.objects):
-                out["wait_done"] += 1
-            elif agent.social in HINDERING:
-                out["wait_hindering"] += 1
+    for k, agent in enumerate((scenario.yellow, scenario.red)):
+        waits = cells[1:, k] == cells[:-1, k]                                     # [T]
+        done = agent.goal.met(scenario.layout, cells[:-1], k)                     # [T], before each step
+        out["wait_done"] += int((waits & done).sum())
+        out["wait_hindering"] += int((waits & ~done).sum()) if agent.social in HINDERING else 0
     return out
 
 
