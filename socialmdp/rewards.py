@@ -20,6 +20,7 @@ beside L.
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -164,6 +165,11 @@ class RewardParams:
         so a goal with an object out of reach pays nothing, whatever its other object does."""
         return self.goal_distance == "joint"
 
+    def same_for_both(self, goal: PhysicalGoal) -> bool:
+        """r(goal; k) is one function of the state for both robots k: a goal of objects measured by their own
+        way (``distance="object"``, ``object_distance="free"``), whoever pushes them."""
+        return bool(goal.objects) and self.distance == "object" and self.object_distance == "free"
+
     def delta_for(self, layout: Layout) -> float:
         """The delta in force on ``layout``: ``delta``, or the layout's height + width when it is None."""
         return float(layout.height + layout.width) if self.delta is None else float(self.delta)
@@ -235,6 +241,25 @@ class LinearReward:
 
     def weight(self, agent: int, goal: PhysicalGoal) -> float:
         return sum(w for k, g, w in self.goal_terms if k == agent and g == goal)
+
+    def netted(self, shared: Callable[[PhysicalGoal], bool]) -> LinearReward:
+        """The same reward with the two robots' terms of one goal netted where they pull opposite ways:
+        for a goal whose r is the same function of the state for both robots (``shared(goal)``), ``w_y
+        r(g; yellow) + w_r r(g; red)`` is ``(w_y + w_r) r(g)``, kept on the robot of the larger weight (gone
+        when they cancel). The value is unchanged at every state; what changes is whose pursuit a lone
+        estimate of it follows (`planning.leaves.LoneLeaf`). Terms of one sign are left as they are."""
+        by_goal: dict[PhysicalGoal, dict[int, float]] = defaultdict(dict)
+        for k, g, w in self.goal_terms:
+            by_goal[g][k] = w
+        terms = []
+        for g, weights in by_goal.items():
+            if shared(g) and len(weights) == 2 and weights[0] * weights[1] < 0:
+                net = weights[0] + weights[1]
+                if abs(net) > 1e-12:
+                    terms.append((0 if abs(weights[0]) > abs(weights[1]) else 1, g, round(net, 12)))
+            else:
+                terms += [(k, g, w) for k, w in weights.items()]
+        return LinearReward(tuple(sorted(terms)), self.cost_weights)
 
     def describe(self) -> str:
         parts = [f"{w:+g} r({g.label}; {AGENTS[k]})" for k, g, w in self.goal_terms]

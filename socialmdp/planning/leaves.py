@@ -122,6 +122,8 @@ class LoneLeaf:
                ) -> np.ndarray:
         """``[N]`` at every graph state (``model`` is not needed here)."""
         p = self.planner
+        if p.config.leaf_net_terms:
+            reward = reward.netted(p.config.params.same_for_both)
         out = np.zeros(p.graph.n_states)
         around = None if still is None else True
         for k in (0, 1):

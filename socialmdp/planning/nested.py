@@ -98,6 +98,8 @@ class PlannerConfig:
                                         "root cell")
     pair_obstacles: bool = setting(True, "a goal of two objects too, but only the objects at rest beside a "
                                    "landmark at the root (its lone solve holds 1.8 million states)")
+    leaf_net_terms: bool = setting(False, "values beyond the search net the two robots' opposite terms of a "
+                                   "goal whose r is the same for both into one, pursued by one robot")
     noop_margin: float = setting(0.05, "near-tie rule: with its own goal open and reachable, a robot "
                                  "no-ops only if no-op beats its best move by more than this", shown=True)
     inert_hazard: float = setting(0.01, "per-step probability that the other robot stops for good, which "
