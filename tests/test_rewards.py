@@ -239,3 +239,28 @@ def test_bad_inputs_name_the_value():
         RewardParams(exchange_reading="poem")
     with pytest.raises(ValueError, match="level must be >= 0, got -1"):
         social_term(-1, 0, AgentType(G_I), AgentType(G_J))
+
+
+def test_netted_merges_opposite_terms_of_a_goal_whose_r_is_the_same_for_both():
+    """``w_y r(g) + w_r r(g)`` is ``(w_y + w_r) r(g)`` when r(g; k) does not depend on k (the object's own
+    way); the net term stays on the robot of the larger weight, and cancelling terms are gone."""
+    params = RewardParams()
+    reach = PhysicalGoal("tree")                       # a reach goal: each robot's own way, never netted
+    race = LinearReward.physical(0, G_I) - LinearReward.physical(1, G_I) - LinearReward.cost(0)
+    assert race.netted(params.same_for_both) == -LinearReward.cost(0)
+    two_to_one = 2 * LinearReward.physical(1, G_I) - LinearReward.physical(0, G_I)
+    assert two_to_one.netted(params.same_for_both) == LinearReward.physical(1, G_I)
+    both = LinearReward.physical(0, G_I) + LinearReward.physical(1, G_I)          # one sign: as it was
+    assert both.netted(params.same_for_both) == both
+    other_goals = LinearReward.physical(0, G_I) - LinearReward.physical(1, G_J)   # two goals: as it was
+    assert other_goals.netted(params.same_for_both) == other_goals
+    walks = LinearReward.physical(0, reach) - LinearReward.physical(1, reach)
+    assert walks.netted(params.same_for_both) == walks
+    agent_centric = RewardParams(distance="agent")                                # r differs by robot
+    assert race.netted(agent_centric.same_for_both) == race
+    # the reward's value at every state is unchanged where the r's are one function
+    layout = parse_layout("Y.A...T\n.......\n....R..")
+    goal = PhysicalGoal("tree", "axe")
+    cells = np.array([layout.initial_cells(), [layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
+    r = physical_reward(layout, goal, 0, cells)
+    assert np.array_equal(r, physical_reward(layout, goal, 1, cells))
