@@ -139,7 +139,8 @@ def regret_rows(configs: dict[str, PlannerConfig], steps: int = 5,
     Each row: ``decisions``, ``agreement`` (= the share of zero regret), ``mean_regret``, ``below_1_move``
     (the share of decisions with regret < 1 move), ``costly`` (decisions with regret >= 1 move),
     ``max_regret``, ``costly_by_social`` (of the deciding robot's social goal), ``seconds``, and ``worst``:
-    the ``worst`` costliest decisions (`regret.decision_row`: episode, step, robot, state, actions, values).
+    the ``worst`` costliest decisions (`regret.decision_row`: episode, step, robot, state, actions, values),
+    ``episode_regret``: each episode's mean regret, for `regret_sign_test`.
     """
     rows = []
     for name, pairing, label, layout, parts, seconds in compared_rows(configs, steps, worlds, log, pairings):
@@ -151,8 +152,23 @@ def regret_rows(configs: dict[str, PlannerConfig], steps: int = 5,
                      "costly": sum(k for k, _ in result.by_social.values()), "max_regret": result.max,
                      "costly_by_social": {k: f"{a}/{b}" for k, (a, b) in result.by_social.items()},
                      "seconds": seconds,
-                     "worst": [decision_row(layout, result, d) for d in result.worst]})
+                     "worst": [decision_row(layout, result, d) for d in result.worst],
+                     "episode_regret": [regret_of(part, move_cost).mean for part in parts]})
     return rows
+
+
+def regret_sign_test(rows: list[dict[str, Any]], base: str, candidate: str) -> dict[str, Any]:
+    """Episode by episode over every row both planners ran (`regret_rows`, whose episodes start alike): wins
+    (the candidate's mean regret lower, by more than 1e-9), losses (higher), a two-sided sign test."""
+    from scipy.stats import binomtest
+
+    by = {(r["world"], r["pairing"], r["planner"]): r["episode_regret"] for r in rows}
+    pairs = [(a, b) for (w, g, p), a in by.items() if p == candidate and (w, g, base) in by
+             for a, b in zip(a, by[(w, g, base)], strict=True)]
+    wins = sum(a < b - 1e-9 for a, b in pairs)
+    losses = sum(a > b + 1e-9 for a, b in pairs)
+    return {"base": base, "candidate": candidate, "episodes": len(pairs), "wins": wins, "losses": losses,
+            "p": binomtest(wins, wins + losses).pvalue if wins + losses else 1.0}
 
 
 def _agreement_summary(parts: list) -> dict[str, Any]:
@@ -600,6 +616,8 @@ def main(argv: list[str] | None = None) -> int:
     elif args.part == "regret":
         rows = regret_rows(configs, args.steps, tuple(args.worlds.split(",")),
                            log=lambda line: print(line, flush=True), pairings=tuple(args.pairings.split(",")))
+        first, *others = configs
+        rows += [{"sign_test": regret_sign_test(rows, first, other)} for other in others]
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")

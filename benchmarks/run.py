@@ -135,8 +135,9 @@ def decisions_section() -> str:
 def regret_section() -> str:
     from benchmarks import planning_bench as pb
 
-    rows = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
-    summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
+    measured = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
+    rows = [r for r in measured if "world" in r]                   # a part run's sign tests are reported apart
+    summary = [{k: v for k, v in r.items() if k not in ("worst", "episode_regret")} for r in rows]
     worst = [{"world": r["world"], "pairing": r["pairing"], "planner": r["planner"], **w}
              for r in rows for w in r.get("worst", [])]
     return "\n".join([

@@ -195,7 +195,9 @@ def test_the_regret_section_lists_the_rows_and_their_worst_decisions_apart(tmp_p
              "worst": [worst]},
             {"world": "corridor6", "pairing": "same", "planner": "default", "decisions": 110,
              "agreement": 1.0, "mean_regret": 0.0, "below_1_move": 1.0, "costly": 0, "max_regret": 0.0,
-             "seconds": 9.0, "worst": []}]
+             "seconds": 9.0, "worst": [], "episode_regret": [0.0] * 11},
+            {"sign_test": {"base": "default", "candidate": "x", "episodes": 11, "wins": 1, "losses": 0,
+                           "p": 1.0}}]
     part = tmp_path / "regret.json"
     part.write_text(json.dumps(rows))
     monkeypatch.setenv("REGRET_ROWS", str(part))
@@ -206,6 +208,21 @@ def test_the_regret_section_lists_the_rows_and_their_worst_decisions_apart(tmp_p
     assert "| small5 | same | default | 3 | 2 | red | conflict | yellow 2,0  red 2,4  axe 2,2 | noop | " \
         "left | 1.5 |" in worst_table
     assert "corridor6" not in worst_table and "regret.json" in text
+
+
+def test_the_regret_sign_test_pairs_episodes_of_the_same_row():
+    from benchmarks.planning_bench import regret_sign_test
+
+    def row(world, planner, regrets):
+        return {"world": world, "pairing": "same", "planner": planner, "episode_regret": regrets}
+
+    rows = [row("small5", "default", [0.5, 0.2, 0.0]), row("small5", "x", [0.1, 0.2, 0.3]),
+            row("corridor6", "default", [1.0]), row("corridor6", "x", [0.5]),
+            row("corridor6", "y", [9.0])]                      # a third planner is not in the pairing
+    found = regret_sign_test(rows, "default", "x")
+    assert (found["episodes"], found["wins"], found["losses"]) == (4, 2, 1)
+    assert found["p"] == pytest.approx(1.0)
+    assert regret_sign_test(rows, "default", "y")["losses"] == 1
 
 
 @pytest.mark.slow
