@@ -168,7 +168,7 @@ def regret_sign_test(rows: list[dict[str, Any]], base: str, candidate: str) -> d
     wins = sum(a < b - 1e-9 for a, b in pairs)
     losses = sum(a > b + 1e-9 for a, b in pairs)
     return {"base": base, "candidate": candidate, "episodes": len(pairs), "wins": wins, "losses": losses,
-            "p": binomtest(wins, wins + losses).pvalue if wins + losses else 1.0}
+            "p": float(binomtest(wins, wins + losses).pvalue) if wins + losses else 1.0}
 
 
 def _agreement_summary(parts: list) -> dict[str, Any]:
