@@ -121,6 +121,10 @@ register("rollout", "30 joint steps of both robots beyond the search, then the l
 register("rollout-contested", "the rollout only where the two goals cannot both hold", "not adopted: "
          "agreement on corridor6's same-goal row falls by 0.055", _ROLLOUT,
          leaf_rollout=30, rollout_contested=True)
+register("rollout-level1", "the rollout for every model whose partner is goal-directed, level 1 and up",
+         "candidate (measured in its record)", _RESEARCH + "2026-12-24-rollout-regret.md"
+         "#a-third-candidate-the-rollout-from-level-1-written-after-the-runs-above-before-its-own",
+         leaf_rollout=30, rollout_from_level=1)
 register("tau-10", "modelled policies at temperature 10", "not adopted: distinct 40 against 51 of 72",
          _ISSUE9 + "#the-temperature-of-the-modelled-policies", tau=10.0)
 register("tau-1", "modelled policies at temperature 1", "not adopted: frozen cases of the 72 12 against 5",

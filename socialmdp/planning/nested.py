@@ -63,7 +63,7 @@ def leaf_estimate(planner: NestedPlanner):
     ``leaf_rollout`` > 0 on the fast solver, a joint rollout first (`experimental.rollout.RolloutLeaf`)."""
     config = planner.config
     if config.leaf_rollout and config.solver == "fast":
-        return RolloutLeaf(planner, config.leaf_rollout, config.rollout_contested)
+        return RolloutLeaf(planner, config.leaf_rollout, config.rollout_contested, config.rollout_from_level)
     return LoneLeaf(planner)
 
 
@@ -110,6 +110,8 @@ class PlannerConfig:
     leaf_rollout: int = setting(0, "joint steps both robots play beyond the fast search before the lone "
                                 "values (0: the lone values at once)", metavar="T")
     rollout_contested: bool = setting(False, "roll out only where the two goals cannot both hold")
+    rollout_from_level: int = setting(2, "the lowest level of model that rolls out (1: every model whose "
+                                      "partner is goal-directed; level 0's partner is uniformly random)")
     belief_tau: float | None = setting(None, "temperature of the other's model when scoring its moves in the "
                                        "belief (default: tau)", type=float, metavar="T")
     partner_belief: str = setting("point", "a level >= 3 robot models the other as sure of its true type "
@@ -144,6 +146,9 @@ class PlannerConfig:
             raise ValueError(f"inert_hazard must lie in [0, 1), got {self.inert_hazard}")
         if self.leaf_rollout < 0:
             raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
+        if self.rollout_from_level < 1:
+            raise ValueError(f"rollout_from_level must be >= 1 (a level-0 model's partner is uniformly random), "
+                             f"got {self.rollout_from_level}")
         if self.partner_belief not in PARTNER_BELIEFS:
             raise ValueError(f"partner_belief must be one of {PARTNER_BELIEFS}, got {self.partner_belief!r}")
         if self.belief_form not in BELIEF_FORM_NAMES:

@@ -80,9 +80,11 @@ def test_leaf_rollout_must_not_be_negative():
         PlannerConfig(leaf_rollout=-1)
 
 
-def test_only_models_with_a_goal_directed_partner_roll_out():
-    """A level-1 model's partner is level 0, uniformly random: no goal pursuit to roll out, so its values
-    are the lone ones; a level-2 model's partner pursues its goal, and the tug of war changes its values."""
+def test_models_roll_out_from_their_level():
+    """As first measured, from level 2: a level-1 model keeps the lone values and a level-2 model's tug of
+    war changes its values. With ``rollout_from_level=1`` the level-1 model, whose partner is a level-0
+    robot (a plain MDP, goal-directed), rolls out too, and a level-0 model, whose partner is uniformly
+    random, never does."""
     from socialmdp.rewards import AgentType
 
     layout = builtin_layout("small5")
@@ -93,6 +95,12 @@ def test_only_models_with_a_goal_directed_partner_roll_out():
     lone = NestedPlanner(layout, state, PlannerConfig(), graph=rolled.graph)
     assert np.array_equal(rolled.q_values(1, 1, red, yellow), lone.q_values(1, 1, red, yellow))
     assert not np.allclose(rolled.q_values(2, 1, red, yellow), lone.q_values(2, 1, red, yellow), atol=1.0)
+    from_one = NestedPlanner(layout, state, PlannerConfig(leaf_rollout=30, rollout_from_level=1),
+                             graph=rolled.graph)
+    assert not np.allclose(from_one.q_values(1, 1, red, yellow), lone.q_values(1, 1, red, yellow), atol=1.0)
+    assert np.array_equal(from_one.q_values(0, 1, red, red), lone.q_values(0, 1, red, red))
+    with pytest.raises(ValueError, match="rollout_from_level must be >= 1"):
+        PlannerConfig(rollout_from_level=0)
 
 
 def test_goals_contend_when_they_cannot_both_hold():

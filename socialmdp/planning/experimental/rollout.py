@@ -21,13 +21,15 @@ class RolloutLeaf:
 
     along the path on which both robots act at once under the joint transition: each robot follows the
     greedy policy of its lone values for the goal the model gives it, robot ``still`` no-ops, and a robot
-    with neither is absent. ``L`` is the lone estimate at the state reached. Only models with a
-    goal-directed partner roll out (level 2 and up); with ``contested`` only those whose two goals cannot
-    both hold (`PhysicalGoal.contends`). The others keep the lone values (`LoneLeaf`).
+    with neither is absent. ``L`` is the lone estimate at the state reached. Only models of level
+    ``from_level`` and up roll out (2 as first measured; 1 reaches every model with a goal-directed partner,
+    a level-1 model's partner being a level-0 robot, a plain MDP: only a level-0 model's partner is
+    uniformly random); with ``contested`` only those whose two goals cannot both hold
+    (`PhysicalGoal.contends`). The others keep the lone values (`LoneLeaf`).
     """
 
-    def __init__(self, planner, steps: int, contested: bool = False):
-        self.planner, self.steps, self.contested = planner, steps, contested
+    def __init__(self, planner, steps: int, contested: bool = False, from_level: int = 2):
+        self.planner, self.steps, self.contested, self.from_level = planner, steps, contested, from_level
         self.lone = LoneLeaf(planner)
         self._neighbours = neighbour_table(planner.layout)
         self._chains: dict[tuple, tuple[np.ndarray, ...]] = {}
@@ -39,11 +41,11 @@ class RolloutLeaf:
         return self.rollout_values(reward, still, None if model is None else self.acting(model))
 
     def acting(self, model: LeafModel) -> tuple | None:
-        """``(yellow's goal, red's goal)`` the robots pursue in ``model``'s rollout, or None where the model
-        has no goal-directed other (below level 2 the modelled other is level 0, uniformly random), or, with
-        ``contested``, where the two goals can both hold (or the other stays). A goal of several objects is
-        rolled out toward its first (this reading was measured on goals of one object only)."""
-        if model.level < 2:
+        """``(yellow's goal, red's goal)`` the robots pursue in ``model``'s rollout, or None below
+        ``from_level``, or, with ``contested``, where the two goals can both hold (or the other stays). A goal
+        of several objects is rolled out toward its first (this reading was measured on goals of one object
+        only)."""
+        if model.level < self.from_level:
             return None
         if self.contested and (model.other is None or not model.own.contends(model.other)):
             return None
