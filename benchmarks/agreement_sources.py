@@ -1,4 +1,4 @@
-"""Where the fast planner's disagreement with the exact solver comes from (a diagnostic of issue 10).
+"""Where the fast planner's disagreement with the exact solver, and its regret, come from (issues 10, 28).
 
 The fast planner differs from the exact one in two places: the values beyond its search (its leaves,
 which also start its backups), and its models of the other robot, which are themselves fast solves.
@@ -11,6 +11,9 @@ episodes of the agreement benchmark (`planning_bench.agreement_rows`):
   (for the acting robot's mixture: of the same mixture under the same belief);
 - ``both``: the two together. The fast backups then start at the exact fixed point, so the decisions
   differ from the exact ones only where the near-tie rule overrides a no-op (`SocialAgent.act`).
+
+Each row has agreement and, from the same decisions, the exact solver's regret (`planning.regret`: mean,
+the share below one move, the decisions of one move or more, the largest), in moves.
 
 Usage: ``python -m benchmarks.agreement_sources [--worlds small5,corridor6] [--json F]``.
 """
@@ -25,10 +28,11 @@ from typing import Any
 import numpy as np
 
 from benchmarks.planning_bench import AGREEMENT_WORLDS, _agreement_summary, agreement_pairs
-from socialmdp.planning.agreement import agreement, exact_planner
+from socialmdp.planning.agreement import agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.bellman import row_max
 from socialmdp.planning.graph import encode
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
+from socialmdp.planning.regret import regret_of
 from socialmdp.rewards import object_goals
 from socialmdp.world import builtin_layout
 
@@ -67,7 +71,8 @@ class PartlyExactPlanner(NestedPlanner):
 
 def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
                 config: PlannerConfig = PlannerConfig(), log=None) -> list[dict[str, Any]]:
-    """Agreement per world, pairing and `VARIANTS` entry, on `planning_bench.agreement_pairs`' episodes."""
+    """Agreement and regret per world, pairing and `VARIANTS` entry, on `planning_bench.agreement_pairs`'
+    episodes."""
     rows = []
     for name in worlds:
         layout = builtin_layout(name)
@@ -80,9 +85,13 @@ def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
 
                 def make(cells, layout=layout, exact=exact, models=models, leaves=leaves):
                     return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
-                parts = [agreement(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
-                         for pair, lv in zip(pairs, levels)]
-                row = {"world": name, "pairing": pairing, "variant": variant, **_agreement_summary(parts),
+                decided = [compare_decisions(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
+                           for pair, lv in zip(pairs, levels)]
+                regret = regret_of([d for part in decided for d in part], config.params.move_cost)
+                row = {"world": name, "pairing": pairing, "variant": variant,
+                       **_agreement_summary([agreement_of(part) for part in decided]),
+                       "mean_regret": regret.mean, "below_1_move": regret.below_one,
+                       "costly": sum(k for k, _ in regret.by_social.values()), "max_regret": regret.max,
                        "seconds": time.perf_counter() - t0}
                 rows.append(row)
                 if log is not None:

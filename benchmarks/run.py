@@ -105,7 +105,10 @@ PLANNERS = ("baseline: the planner before issue 10 (lone values through the othe
             "steps of both robots "
             "beyond the search (level-2 models and up) before the lone values, and rollout_contested: the "
             "same only where the two goals cannot both hold; options not adopted "
-            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\")")
+            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\"; measured again by "
+            "regret in docs/research/2026-12-24-rollout-regret.md, with rollout-level1, the rollout from "
+            "level-1 models); leaf-net-terms: values beyond the search that net the two robots' opposite "
+            "terms of one goal (docs/research/2026-12-24-leaf-net-terms.md), not adopted")
 
 
 def _planners() -> dict:
