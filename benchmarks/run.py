@@ -278,7 +278,10 @@ def physical_section() -> str:
         "transition's prediction from the observed start. Targets: pushes >= 99 % (72 x 30) and >= 97 % "
         "(random), steps matching >= 98 % on both, no step at the time limit on the paper's layout, episode "
         ">= 20x real time, loop <= 1.5x bare `mj_step`. With `PHYSICAL_BASELINE=<git ref>` (or `--baseline`) "
-        "each part is repeated with that commit's code (a `baseline` total row).\n",
+        "each part is repeated with that commit's code (a `baseline` total row). The paper's world under "
+        "MuJoCo, its 72 on their own arrangements until the work is done, is measured by `make "
+        "bench-paper-physical` into docs/EVALUATION_PHYSICAL.md, and the 144 videos end to end in the "
+        "section on them below; the rows here ran on the 10 x 10 layout of before the paper's world.\n",
         "Totals:\n", table(totals), "Episodes and speed:\n", table(episodes)])
 
 
