@@ -105,7 +105,10 @@ PLANNERS = ("baseline: the planner before issue 10 (lone values through the othe
             "steps of both robots "
             "beyond the search (level-2 models and up) before the lone values, and rollout_contested: the "
             "same only where the two goals cannot both hold; options not adopted "
-            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\")")
+            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\"; measured again by "
+            "regret in docs/research/2026-12-24-rollout-regret.md, with rollout-level1, the rollout from "
+            "level-1 models); leaf-net-terms: values beyond the search that net the two robots' opposite "
+            "terms of one goal (docs/research/2026-12-24-leaf-net-terms.md), not adopted")
 
 
 def _planners() -> dict:
@@ -135,8 +138,9 @@ def decisions_section() -> str:
 def regret_section() -> str:
     from benchmarks import planning_bench as pb
 
-    rows = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
-    summary = [{k: v for k, v in r.items() if k != "worst"} for r in rows]
+    measured = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
+    rows = [r for r in measured if "world" in r]                   # a part run's sign tests are reported apart
+    summary = [{k: v for k, v in r.items() if k not in ("worst", "episode_regret")} for r in rows]
     worst = [{"world": r["world"], "pairing": r["pairing"], "planner": r["planner"], **w}
              for r in rows for w in r.get("worst", [])]
     return "\n".join([
@@ -274,7 +278,10 @@ def physical_section() -> str:
         "transition's prediction from the observed start. Targets: pushes >= 99 % (72 x 30) and >= 97 % "
         "(random), steps matching >= 98 % on both, no step at the time limit on the paper's layout, episode "
         ">= 20x real time, loop <= 1.5x bare `mj_step`. With `PHYSICAL_BASELINE=<git ref>` (or `--baseline`) "
-        "each part is repeated with that commit's code (a `baseline` total row).\n",
+        "each part is repeated with that commit's code (a `baseline` total row). The paper's world under "
+        "MuJoCo, its 72 on their own arrangements until the work is done, is measured by `make "
+        "bench-paper-physical` into docs/EVALUATION_PHYSICAL.md, and the 144 videos end to end in the "
+        "section on them below; the rows here ran on the 10 x 10 layout of before the paper's world.\n",
         "Totals:\n", table(totals), "Episodes and speed:\n", table(episodes)])
 
 
