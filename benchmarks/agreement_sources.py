@@ -85,8 +85,8 @@ def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
 
                 def make(cells, layout=layout, exact=exact, models=models, leaves=leaves):
                     return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
-                decided = [compare_decisions(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
-                           for pair, lv in zip(pairs, levels)]
+                decided = [compare_decisions(layout, [pair], lv, steps, config, exact=exact,
+                                             make_planner=make) for pair, lv in zip(pairs, levels)]
                 regret = regret_of([d for part in decided for d in part], config.params.move_cost)
                 row = {"world": name, "pairing": pairing, "variant": variant,
                        **_agreement_summary([agreement_of(part) for part in decided]),

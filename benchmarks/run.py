@@ -105,8 +105,8 @@ PLANNERS = ("baseline: the planner before issue 10 (lone values through the othe
             "steps of both robots "
             "beyond the search (level-2 models and up) before the lone values, and rollout_contested: the "
             "same only where the two goals cannot both hold; options not adopted "
-            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\"; measured again by "
-            "regret in docs/research/2026-12-24-rollout-regret.md, with rollout-level1, the rollout from "
+            "(docs/research/2026-12-16-issue10-search.md, \"both robots beyond the search\"; measured again "
+            "by regret in docs/research/2026-12-24-rollout-regret.md, with rollout-level1, the rollout from "
             "level-1 models); leaf-net-terms: values beyond the search that net the two robots' opposite "
             "terms of one goal (docs/research/2026-12-24-leaf-net-terms.md), not adopted")
 
@@ -139,7 +139,7 @@ def regret_section() -> str:
     from benchmarks import planning_bench as pb
 
     measured = measured_rows("REGRET_ROWS", lambda: pb.regret_rows(_planners(), steps=5))
-    rows = [r for r in measured if "world" in r]                   # a part run's sign tests are reported apart
+    rows = [r for r in measured if "world" in r]           # a part run's sign tests are reported apart
     summary = [{k: v for k, v in r.items() if k not in ("worst", "episode_regret")} for r in rows]
     worst = [{"world": r["world"], "pairing": r["pairing"], "planner": r["planner"], **w}
              for r in rows for w in r.get("worst", [])]

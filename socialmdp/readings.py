@@ -120,9 +120,8 @@ register("rollout", "30 joint steps of both robots beyond the search, then the l
          "by regret on the paper's-world defaults 14 wins against 6 episodes (p 0.12, the rule: p < 0.05)",
          _ROLLOUT, leaf_rollout=30)
 register("rollout-contested", "the rollout only where the two goals cannot both hold", "not adopted: "
-         "agreement on corridor6's same-goal row falls by 0.055; by regret 13 wins against 6 episodes (p 0.17)",
-         _ROLLOUT,
-         leaf_rollout=30, rollout_contested=True)
+         "agreement on corridor6's same-goal row falls by 0.055; by regret 13 wins against 6 episodes "
+         "(p 0.17)", _ROLLOUT, leaf_rollout=30, rollout_contested=True)
 register("rollout-level1", "the rollout for every model whose partner is goal-directed, level 1 and up",
          "not adopted: the exact solver's regret 20 wins against 12 episodes (p 0.22; the rule: p < 0.05), "
          "small5 opposed 1.25 moves a decision against 0.57", _RESEARCH + "2026-12-24-rollout-regret.md"
@@ -189,11 +188,11 @@ register("no-pair-obstacles", "the lone solve of a goal of two objects sees no o
          "frozen episodes 7-0 for pair_obstacles over the template set and the 144 (p 0.016); outcome and "
          "labour against the paper unchanged",
          _RESEARCH + "2026-12-24-pair-obstacles.md#what-happened-added-after-the-runs", pair_obstacles=False)
-register("leaf-net-terms", "values beyond the search net the two robots' opposite terms of one goal whose r is "
-         "the same for both (the object's own way) into one term, pursued by one robot", "not adopted: the exact "
-         "solver's regret on the same-goal rows 2 wins against 3 episodes (p 1.00); outcome against the "
-         "paper 53 of 72 against 52", _RESEARCH + "2026-12-24-leaf-net-terms.md#what-happened-added-after-the-runs",
-         leaf_net_terms=True)
+register("leaf-net-terms", "values beyond the search net the two robots' opposite terms of one goal whose r "
+         "is the same for both (the object's own way) into one term, pursued by one robot", "not adopted: "
+         "the exact solver's regret on the same-goal rows 2 wins against 3 episodes (p 1.00); outcome against "
+         "the paper 53 of 72 against 52",
+         _RESEARCH + "2026-12-24-leaf-net-terms.md#what-happened-added-after-the-runs", leaf_net_terms=True)
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})

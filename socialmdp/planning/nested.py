@@ -147,8 +147,8 @@ class PlannerConfig:
         if self.leaf_rollout < 0:
             raise ValueError(f"leaf_rollout must be >= 0, got {self.leaf_rollout}")
         if self.rollout_from_level < 1:
-            raise ValueError(f"rollout_from_level must be >= 1 (a level-0 model's partner is uniformly random), "
-                             f"got {self.rollout_from_level}")
+            raise ValueError(f"rollout_from_level must be >= 1 (a level-0 model's partner is uniformly "
+                             f"random), got {self.rollout_from_level}")
         if self.partner_belief not in PARTNER_BELIEFS:
             raise ValueError(f"partner_belief must be one of {PARTNER_BELIEFS}, got {self.partner_belief!r}")
         if self.belief_form not in BELIEF_FORM_NAMES:
