@@ -190,8 +190,8 @@ register("no-pair-obstacles", "the lone solve of a goal of two objects sees no o
          _RESEARCH + "2026-12-24-pair-obstacles.md#what-happened-added-after-the-runs", pair_obstacles=False)
 register("leaf-net-terms", "values beyond the search net the two robots' opposite terms of one goal whose r "
          "is the same for both (the object's own way) into one term, pursued by one robot", "not adopted: "
-         "the exact solver's regret on the same-goal rows 2 wins against 3 episodes (p 1.00); outcome against "
-         "the paper 53 of 72 against 52",
+         "the exact solver's regret on the same-goal rows 2 wins against 3 episodes (p 1.00); outcome "
+         "against the paper 53 of 72 against 52",
          _RESEARCH + "2026-12-24-leaf-net-terms.md#what-happened-added-after-the-runs", leaf_net_terms=True)
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)",
