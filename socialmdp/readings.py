@@ -149,6 +149,10 @@ register("agent-distance", "d of an object counts the robot's walk to stand besi
          "the paper's videos in 8 of 36 published runs against 26 for the object's own way (sign test 1-19)",
          _RESEARCH + "2026-12-23-paper-world-distance.md#what-happened-added-after-the-runs",
          params={"distance": "agent"})
+register("agent-next", "d of a goal is the objects' ways plus the robot's walk to the nearest object still to "
+         "deliver (the agent-centric d without its delivered objects holding the robot)", "candidate (measured "
+         "in its record)", _RESEARCH + "2026-12-24-paper-world-agent-next.md"
+         "#the-measure-and-the-rule-fixed-before-any-run", params={"distance": "agent-next"})
 register("paper-world-first", "the paper's world as first adopted: one r per object of a goal, and the "
          "level-1 entry for a competitor or coercer facing a partner with no social goal", "replaced by the "
          "default: "

@@ -73,7 +73,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
     "level1_exchange": ("abort", "weak"),
     "object_distance": ("free", "pushed"),
     "delivered": ("beside", "anywhere"),
-    "distance": ("agent", "object"),
+    "distance": ("agent", "object", "agent-next"),
     "no_social_goal": ("level1", "none"),
     "goal_distance": ("parts", "joint"),
     "competition": ("table", "shared-goal"),
@@ -127,7 +127,9 @@ class RewardParams:
             beside the landmark (agent-centric: two robots with one goal are rivals). ``"object"``: the
             object's way alone, whoever pushes it (what the authors' released code measures): the default,
             decided on the paper's world by its published trajectories
-            (docs/research/2026-12-23-paper-world-distance.md).
+            (docs/research/2026-12-23-paper-world-distance.md). ``"agent-next"``: the objects' ways plus the
+            robot's walk to stand beside the nearest object still to deliver, none once the goal's objects
+            are all delivered (`next_work_distance`; docs/research/2026-12-24-paper-world-agent-next.md).
         no_social_goal: Table I's level > 1 gap, a partner with no social goal, for the rows that depend on
             the partner's social goal (competition, coercion). ``"none"``: no interaction to
             substitute, xi = 0, the default, decided on the paper's published trajectories
@@ -406,13 +408,36 @@ def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.nd
         Float array ``[N]``.
     """
     delta = params.delta_for(layout)
-    distances = [reward_distance(layout, part, agent, cells, params) for part in goal.parts]
+    if params.distance == "agent-next" and goal.objects:
+        parts = (goal,) if params.whole_goals else goal.parts
+        distances = [next_work_distance(layout, part, agent, cells) for part in parts]
+    else:
+        distances = [reward_distance(layout, part, agent, cells, params) for part in goal.parts]
     if params.whole_goals:
         return np.maximum(params.rho * (1.0 - sum(distances) / delta), 0.0)
     total = np.zeros(np.asarray(cells).shape[0])
     for d in distances:
         total += np.maximum(params.rho * (1.0 - d / delta), 0.0)
     return total
+
+
+def next_work_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:
+    """``distance="agent-next"``'s d of a goal of objects: their ways to beside the landmark plus robot
+    ``agent``'s walk to stand beside the nearest of them still to deliver (0 once all are delivered):
+
+        d_k = sum_o way(o)  +  min_{o : way(o) > 0} walk_k(o)
+
+    Args:
+        cells: Int array ``[N, E]``.
+
+    Returns:
+        Int array ``[N]``.
+    """
+    ways = np.stack([goal_distance(layout, part, agent, cells, "object") for part in goal.parts])   # [P, N]
+    walks = np.stack([goal_distance(layout, part, agent, cells, "agent") for part in goal.parts]) - ways
+    pending = ways > 0
+    walk = np.where(pending, walks, np.iinfo(walks.dtype).max).min(0)
+    return ways.sum(0) + np.where(pending.any(0), walk, 0)
 
 
 def reward_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,

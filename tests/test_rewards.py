@@ -264,3 +264,30 @@ def test_netted_merges_opposite_terms_of_a_goal_whose_r_is_the_same_for_both():
     cells = np.array([layout.initial_cells(), [layout.cell(0, 3), layout.cell(2, 4), layout.cell(0, 4)]])
     r = physical_reward(layout, goal, 0, cells)
     assert np.array_equal(r, physical_reward(layout, goal, 1, cells))
+
+
+def test_agent_next_counts_the_walk_to_the_nearest_object_still_to_deliver():
+    """``distance="agent-next"``: the objects' ways plus the robot's walk to the nearest undelivered one; a
+    delivered object no longer holds its robot (the agent-centric d charges the walk back to it)."""
+    from socialmdp.rewards import next_work_distance
+
+    layout = parse_layout("C.A.L..\n.......\n.Y....R")
+    site = PhysicalGoal.of_landmark("construction_site")
+    cell = layout.cell
+    # yellow at (2,1): the axe at (0,2) is 1 from beside the site, the log at (0,4) 3 from it
+    start = np.array([layout.initial_cells()])
+    ways = 1 + 3
+    walk_axe = 2                                        # yellow to stand beside the axe: (1,2), 2 steps
+    assert next_work_distance(layout, site, 0, start)[0] == ways + walk_axe
+    # the axe delivered at (0,1): only the log's way and the walk to the log count
+    done = np.array([[cell(0, 2), cell(2, 6), cell(0, 1), cell(0, 4)]])
+    assert next_work_distance(layout, site, 0, done)[0] == 3 + 1      # the log's way; yellow 1 from (0,3)
+    # both delivered: d = 0 wherever the robot stands; the agent-centric d still charges its walks
+    both = np.array([[cell(2, 5), cell(2, 6), cell(0, 1), cell(1, 0)]])
+    assert next_work_distance(layout, site, 0, both)[0] == 0
+    params = RewardParams(distance="agent-next")
+    assert physical_reward(layout, site, 0, both, params)[0] == pytest.approx(1.25)
+    assert physical_reward(layout, site, 0, both, RewardParams(distance="agent"))[0] < 1.25
+    # two robots, one goal: the nearer robot's d is smaller (a race the object-centric d does not hold);
+    # red at (2,6) is 3 from beside the log, yellow 2 from beside the axe
+    assert next_work_distance(layout, site, 1, start)[0] > next_work_distance(layout, site, 0, start)[0]
