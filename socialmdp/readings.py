@@ -146,14 +146,14 @@ register("delivered-anywhere", "a delivered object pays its owner wherever the o
          _ISSUE9 + "#where-a-delivered-object-pays", params={"delivered": "anywhere"})
 register("agent-distance", "d of an object counts the robot's walk to stand beside it too (agent-centric; "
          "the project's reading before the paper's world)", "not adopted on the paper's world: outcome as in "
-         "the paper's videos in 8 of 36 published runs against 26 for the object's own way (sign test 1-19); on "
-         "today's defaults (one d per goal) 53 of 72 against 52 (5-4, p 1.00): the question is open again",
-         _RESEARCH + "2026-12-23-paper-world-distance.md#what-happened-added-after-the-runs",
+         "the paper's videos in 8 of 36 published runs against 26 for the object's own way (sign test "
+         "1-19); on today's defaults (one d per goal) 53 of 72 against 52 (5-4, p 1.00): the question is "
+         "open again", _RESEARCH + "2026-12-23-paper-world-distance.md#what-happened-added-after-the-runs",
          params={"distance": "agent"})
-register("agent-next", "d of a goal is the objects' ways plus the robot's walk to the nearest object still to "
-         "deliver (the agent-centric d without its delivered objects holding the robot)", "not adopted: outcome as "
-         "in the paper's videos in 51 of 72 published runs against 52 (3-4, p 1.00); labour 20 against 16",
-         _RESEARCH + "2026-12-24-paper-world-agent-next.md#what-happened-added-after-the-runs",
+register("agent-next", "d of a goal is the objects' ways plus the robot's walk to the nearest object still "
+         "to deliver (the agent-centric d without its delivered objects holding the robot)", "not adopted: "
+         "outcome as in the paper's videos in 51 of 72 published runs against 52 (3-4, p 1.00); labour 20 "
+         "against 16", _RESEARCH + "2026-12-24-paper-world-agent-next.md#what-happened-added-after-the-runs",
          params={"distance": "agent-next"})
 register("paper-world-first", "the paper's world as first adopted: one r per object of a goal, and the "
          "level-1 entry for a competitor or coercer facing a partner with no social goal", "replaced by the "
