@@ -13,8 +13,8 @@ reward, which is itself such a combination). `LinearReward` holds the coefficien
 a goal g being a landmark L and its objects (the tree: the water bucket; the construction site: the
 axe and the log), each delivered on a free cell beside L (landmarks are never entered). d is a
 geodesic distance after the action (`RewardParams.distance`): the object's way to beside L, plus, read
-agent-centrically, the steps robot k needs to stand next to it; for "reach landmark L", k's way to
-beside L.
+agent-centrically, the steps robot k needs to stand next to it (or, ``"agent-next"``, next to the nearest
+object of the goal still to deliver); for "reach landmark L", k's way to beside L.
 """
 
 from __future__ import annotations
@@ -181,6 +181,10 @@ class RewardParams:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be {' or '.join(map(repr, allowed))}, "
                                  f"got {getattr(self, name)!r}")
+        if self.distance == "agent-next" and (self.object_distance, self.delivered) != ("free", "beside"):
+            raise ValueError(f"distance 'agent-next' measures the objects' free ways beside their landmark; "
+                             f"object_distance must be 'free' and delivered 'beside', got "
+                             f"{self.object_distance!r} and {self.delivered!r}")
         if not (np.isfinite(self.social_weight) and self.social_weight >= 0.0):
             raise ValueError(f"social_weight must be a finite number >= 0, got {self.social_weight}")
         if not 0.0 < self.gamma < 1.0:

@@ -288,6 +288,9 @@ def test_agent_next_counts_the_walk_to_the_nearest_object_still_to_deliver():
     params = RewardParams(distance="agent-next")
     assert physical_reward(layout, site, 0, both, params)[0] == pytest.approx(1.25)
     assert physical_reward(layout, site, 0, both, RewardParams(distance="agent"))[0] < 1.25
+    with pytest.raises(ValueError, match="object_distance must be 'free' and delivered 'beside', got "
+                       "'pushed' and 'beside'"):
+        RewardParams(distance="agent-next", object_distance="pushed")
     # two robots, one goal: the nearer robot's d is smaller (a race the object-centric d does not hold);
     # red at (2,6) is 3 from beside the log, yellow 2 from beside the axe
     assert next_work_distance(layout, site, 1, start)[0] > next_work_distance(layout, site, 0, start)[0]
