@@ -171,6 +171,41 @@ def regret_sign_test(rows: list[dict[str, Any]], base: str, candidate: str) -> d
             "p": float(binomtest(wins, wins + losses).pvalue) if wins + losses else 1.0}
 
 
+def plot_regret(rows: list[dict[str, Any]], path: str) -> str:
+    """Mean regret per row (world, pairing), one bar per planner on a log scale, each bar labelled with its
+    share of decisions below one move, and issue 28's target (0.05 moves) as a line (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from socialmdp.atomic import atomic_write
+
+    rows = [r for r in rows if "world" in r]
+    groups = list(dict.fromkeys((r["world"], r["pairing"]) for r in rows))
+    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    width = 0.8 / max(len(planners), 1)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.9 * len(groups), 4.2))
+    for j, planner in enumerate(planners):
+        found = {(r["world"], r["pairing"]): r for r in rows if r["planner"] == planner}
+        xs = [i + (j - (len(planners) - 1) / 2) * width for i, g in enumerate(groups) if g in found]
+        ys = [max(found[g]["mean_regret"], 1e-3) for g in groups if g in found]
+        bars = ax.bar(xs, ys, width, label=planner)
+        for bar, g in zip(bars, [g for g in groups if g in found], strict=True):
+            ax.text(bar.get_x() + bar.get_width() / 2, bar.get_height() * 1.1,
+                    f"{found[g]['below_1_move']:.2f}", ha="center", va="bottom", fontsize=6, rotation=90)
+    ax.axhline(0.05, color="black", linestyle="--", linewidth=0.8, label="target (0.05)")
+    ax.set_yscale("log")
+    ax.set_ylim(top=4 * max([r["mean_regret"] for r in rows] + [0.05]))     # room for the labels
+    ax.set_xticks(range(len(groups)), [f"{w}\n{p}" for w, p in groups])
+    ax.set_ylabel("mean regret (moves a decision)")
+    ax.set_title("The exact solver's regret of the fast decisions (labels: share below one move)", fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    out = atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"))
+    plt.close(fig)
+    return str(out)
+
+
 def _agreement_summary(parts: list) -> dict[str, Any]:
     """Totals of several `AgreementResult`: rate, decisions, per robot, per social goal."""
     m = sum(p.matches for p in parts)
@@ -598,6 +633,7 @@ def main(argv: list[str] | None = None) -> int:
                         "(docs/READINGS.md) (default: all options; "
                         "--part trajectories: one, default)")
     parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--plot", help="--part regret: also draw the rows' mean regret to this PNG")
     parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")
     parser.add_argument("--against", help="--part trajectories: compare with the runs in this file")
     parser.add_argument("--baseline", help="--part trajectories: git ref whose socialmdp runs the same "
@@ -618,6 +654,8 @@ def main(argv: list[str] | None = None) -> int:
                            log=lambda line: print(line, flush=True), pairings=tuple(args.pairings.split(",")))
         first, *others = configs
         rows += [{"sign_test": regret_sign_test(rows, first, other)} for other in others]
+        if args.plot:
+            plot_regret(rows, args.plot)
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")

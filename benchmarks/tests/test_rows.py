@@ -225,6 +225,18 @@ def test_the_regret_sign_test_pairs_episodes_of_the_same_row():
     assert regret_sign_test(rows, "default", "y")["losses"] == 1
 
 
+def test_the_regret_plot_draws_every_row_of_every_planner(tmp_path):
+    from benchmarks.planning_bench import plot_regret
+
+    rows = [{"world": w, "pairing": g, "planner": p, "mean_regret": m, "below_1_move": b}
+            for w, g, p, m, b in [("small5", "same", "default", 0.02, 0.99), ("small5", "same", "x", 0.0, 1.0),
+                                  ("corridor6", "opposed", "default", 2.5, 0.89)]]
+    rows.append({"sign_test": {"wins": 1}})                        # a sign test row is not a bar
+    out = plot_regret(rows, str(tmp_path / "regret.png"))
+    data = open(out, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+
+
 @pytest.mark.slow
 def test_regret_rows_of_two_steps_on_the_small_world():
     """A minute of exact solves: tests/planning/test_regret.py covers the same on a tiny world."""
