@@ -229,7 +229,8 @@ def test_the_regret_plot_draws_every_row_of_every_planner(tmp_path):
     from benchmarks.planning_bench import plot_regret
 
     rows = [{"world": w, "pairing": g, "planner": p, "mean_regret": m, "below_1_move": b}
-            for w, g, p, m, b in [("small5", "same", "default", 0.02, 0.99), ("small5", "same", "x", 0.0, 1.0),
+            for w, g, p, m, b in [("small5", "same", "default", 0.02, 0.99),
+                                  ("small5", "same", "x", 0.0, 1.0),
                                   ("corridor6", "opposed", "default", 2.5, 0.89)]]
     rows.append({"sign_test": {"wins": 1}})                        # a sign test row is not a bar
     out = plot_regret(rows, str(tmp_path / "regret.png"))
