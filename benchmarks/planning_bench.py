@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from socialmdp.env.episode import SocialPolicy, run_episode
-from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.grid_world import GridWorld, run_discrete
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
@@ -37,6 +37,7 @@ from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout
 from socialmdp.world.arrangements import template_arrangement
 from socialmdp.world.freezes import DEFAULT_K, longest_standstill
+from socialmdp.world.layout import AGENTS
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
@@ -204,6 +205,42 @@ def plot_regret(rows: list[dict[str, Any]], path: str) -> str:
     out = atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"))
     plt.close(fig)
     return str(out)
+
+
+def exact_freeze_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 30, log=None,
+                      pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
+    """The freezes of the regret benchmark's episodes (`agreement_pairs`, until the work is over or ``steps``)
+    under the fast planner and under the exact solver, the same settings otherwise: one row per episode
+    and solver (`_freeze_record`, with the world, pairing, solver, both social goals and each freeze's
+    robot's social goal), so that a freeze can be told the model's (it happens under the exact solver) or
+    the planner's (under the fast one alone)."""
+    rows = []
+    for name in worlds:
+        layout = builtin_layout(name)
+        goals = object_goals(layout)
+        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
+            if pairing not in pairings:
+                continue
+            pairs, levels = agreement_pairs(goals[0], red_goal)
+            for (yellow, red), lv in zip(pairs, levels):
+                socials = (yellow.social.value, red.social.value)
+                label = f"{name} {pairing} {'/'.join(socials)}"
+                scenario = Scenario(0, label, layout, yellow, red, lv, steps, until_done=True)
+                for solver in ("fast", "exact"):
+                    t0 = time.perf_counter()
+                    traj = run_discrete(scenario, PlannerConfig(solver=solver), seed=0)
+                    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
+                    record = _freeze_record(scenario, traj.freezes, states)
+                    for f in record["freeze_runs"]:
+                        f["social"] = socials[AGENTS.index(f["robot"])]
+                    row = {"world": name, "pairing": pairing, "solver": solver, "socials": "/".join(socials),
+                           **record, "seconds": time.perf_counter() - t0}
+                    rows.append(row)
+                    if log is not None:
+                        runs = [(f["robot"], f["start"], f["length"], f["kind"]) for f in row["freeze_runs"]]
+                        log(f"{label} {solver}: {row['steps']} steps, freezes {row['freezes']} {runs}, "
+                            f"blocking {row['blocking']}, {row['seconds']:.0f} s")
+    return rows
 
 
 def _agreement_summary(parts: list) -> dict[str, Any]:
@@ -611,7 +648,7 @@ def candidate(name: str) -> PlannerConfig:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "paper",
-                                           "trajectories"),
+                                           "trajectories", "exact-freezes"),
                         default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes, template "
                         "arrangements in --part paper")
@@ -656,6 +693,9 @@ def main(argv: list[str] | None = None) -> int:
         rows += [{"sign_test": regret_sign_test(rows, first, other)} for other in others]
         if args.plot:
             plot_regret(rows, args.plot)
+    elif args.part == "exact-freezes":
+        rows = exact_freeze_rows(tuple(args.worlds.split(",")), 30, log=lambda line: print(line, flush=True),
+                                 pairings=tuple(args.pairings.split(",")))
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")
