@@ -278,3 +278,14 @@ def test_the_template_set_pairs_each_arrangement_with_one_pair_of_landmark_goals
     assert pb.template_scenarios(2, first=3) == scenarios[18:30]                  # a part of the set
     same = sum(s.yellow.goal == s.red.goal for s in scenarios[::6])
     assert 0 < same < 8                                                           # both pairings drawn
+
+
+@pytest.mark.slow
+def test_exact_freeze_rows_run_each_episode_under_both_solvers():
+    """Half a minute of exact solves; the freeze detector itself is tested in tests/world."""
+    from benchmarks import planning_bench as pb
+
+    rows = pb.exact_freeze_rows(("small5",), steps=2, pairings=("same",))
+    assert [r["solver"] for r in rows[:2]] == ["fast", "exact"] and len(rows) == 22
+    assert all(r["steps"] <= 2 and r["world"] == "small5" and r["pairing"] == "same" for r in rows)
+    assert {r["socials"] for r in rows} >= {"neutral/neutral", "conflict/neutral", "neutral/conflict"}
