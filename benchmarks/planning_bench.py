@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from socialmdp.env.episode import SocialPolicy, run_episode
-from socialmdp.env.grid_world import GridWorld
+from socialmdp.env.grid_world import GridWorld, run_discrete
 from socialmdp.env.recorders import TrajectoryRecorder
 from socialmdp.planning.agent import make_agents
 from socialmdp.planning.agreement import Decision, agreement_of, compare_decisions, exact_planner
@@ -37,6 +37,7 @@ from socialmdp.settings import Settings
 from socialmdp.world import builtin_layout
 from socialmdp.world.arrangements import template_arrangement
 from socialmdp.world.freezes import DEFAULT_K, longest_standstill
+from socialmdp.world.layout import AGENTS
 from socialmdp.world.random_layouts import random_layout
 from socialmdp.world.transition import step
 
@@ -169,6 +170,77 @@ def regret_sign_test(rows: list[dict[str, Any]], base: str, candidate: str) -> d
     losses = sum(a > b + 1e-9 for a, b in pairs)
     return {"base": base, "candidate": candidate, "episodes": len(pairs), "wins": wins, "losses": losses,
             "p": float(binomtest(wins, wins + losses).pvalue) if wins + losses else 1.0}
+
+
+def plot_regret(rows: list[dict[str, Any]], path: str) -> str:
+    """Mean regret per row (world, pairing), one bar per planner on a log scale, each bar labelled with its
+    share of decisions below one move, and issue 28's target (0.05 moves) as a line (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from socialmdp.atomic import atomic_write
+
+    rows = [r for r in rows if "world" in r]
+    groups = list(dict.fromkeys((r["world"], r["pairing"]) for r in rows))
+    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    width = 0.8 / max(len(planners), 1)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.9 * len(groups), 4.2))
+    for j, planner in enumerate(planners):
+        found = {(r["world"], r["pairing"]): r for r in rows if r["planner"] == planner}
+        xs = [i + (j - (len(planners) - 1) / 2) * width for i, g in enumerate(groups) if g in found]
+        ys = [max(found[g]["mean_regret"], 1e-3) for g in groups if g in found]
+        bars = ax.bar(xs, ys, width, label=planner)
+        for bar, g in zip(bars, [g for g in groups if g in found], strict=True):
+            ax.text(bar.get_x() + bar.get_width() / 2, bar.get_height() * 1.1,
+                    f"{found[g]['below_1_move']:.2f}", ha="center", va="bottom", fontsize=6, rotation=90)
+    ax.axhline(0.05, color="black", linestyle="--", linewidth=0.8, label="target (0.05)")
+    ax.set_yscale("log")
+    ax.set_ylim(top=4 * max([r["mean_regret"] for r in rows] + [0.05]))     # room for the labels
+    ax.set_xticks(range(len(groups)), [f"{w}\n{p}" for w, p in groups])
+    ax.set_ylabel("mean regret (moves a decision)")
+    ax.set_title("The exact solver's regret of the fast decisions (labels: share below one move)", fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    out = atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"))
+    plt.close(fig)
+    return str(out)
+
+
+def exact_freeze_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 30, log=None,
+                      pairings: tuple[str, ...] = ("same", "opposed")) -> list[dict[str, Any]]:
+    """The freezes of the regret benchmark's episodes (`agreement_pairs`, until the work is over or ``steps``)
+    under the fast planner and under the exact solver, the same settings otherwise: one row per episode
+    and solver (`_freeze_record`, with the world, pairing, solver, both social goals and each freeze's
+    robot's social goal), so that a freeze can be told the model's (it happens under the exact solver) or
+    the planner's (under the fast one alone)."""
+    rows = []
+    for name in worlds:
+        layout = builtin_layout(name)
+        goals = object_goals(layout)
+        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
+            if pairing not in pairings:
+                continue
+            pairs, levels = agreement_pairs(goals[0], red_goal)
+            for (yellow, red), lv in zip(pairs, levels):
+                socials = (yellow.social.value, red.social.value)
+                label = f"{name} {pairing} {'/'.join(socials)}"
+                scenario = Scenario(0, label, layout, yellow, red, lv, steps, until_done=True)
+                for solver in ("fast", "exact"):
+                    t0 = time.perf_counter()
+                    traj = run_discrete(scenario, PlannerConfig(solver=solver), seed=0)
+                    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
+                    record = _freeze_record(scenario, traj.freezes, states)
+                    for f in record["freeze_runs"]:
+                        f["social"] = socials[AGENTS.index(f["robot"])]
+                    row = {"world": name, "pairing": pairing, "solver": solver, "socials": "/".join(socials),
+                           **record, "seconds": time.perf_counter() - t0}
+                    rows.append(row)
+                    if log is not None:
+                        runs = [(f["robot"], f["start"], f["length"], f["kind"]) for f in row["freeze_runs"]]
+                        log(f"{label} {solver}: {row['steps']} steps, freezes {row['freezes']} {runs}, "
+                            f"blocking {row['blocking']}, {row['seconds']:.0f} s")
+    return rows
 
 
 def _agreement_summary(parts: list) -> dict[str, Any]:
@@ -576,7 +648,7 @@ def candidate(name: str) -> PlannerConfig:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--part", choices=("decisions", "agreement", "regret", "freezes", "paper",
-                                           "trajectories"),
+                                           "trajectories", "exact-freezes"),
                         default="decisions")
     parser.add_argument("--layouts", type=int, default=50, help="random layouts in --part freezes, template "
                         "arrangements in --part paper")
@@ -598,6 +670,7 @@ def main(argv: list[str] | None = None) -> int:
                         "(docs/READINGS.md) (default: all options; "
                         "--part trajectories: one, default)")
     parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--plot", help="--part regret: also draw the rows' mean regret to this PNG")
     parser.add_argument("--runs", help="--part trajectories: write the runs (trajectories, CPU seconds) here")
     parser.add_argument("--against", help="--part trajectories: compare with the runs in this file")
     parser.add_argument("--baseline", help="--part trajectories: git ref whose socialmdp runs the same "
@@ -618,6 +691,11 @@ def main(argv: list[str] | None = None) -> int:
                            log=lambda line: print(line, flush=True), pairings=tuple(args.pairings.split(",")))
         first, *others = configs
         rows += [{"sign_test": regret_sign_test(rows, first, other)} for other in others]
+        if args.plot:
+            plot_regret(rows, args.plot)
+    elif args.part == "exact-freezes":
+        rows = exact_freeze_rows(tuple(args.worlds.split(",")), 30, log=lambda line: print(line, flush=True),
+                                 pairings=tuple(args.pairings.split(",")))
     elif args.part == "trajectories":
         if len(configs) != 1 or len(settings) != 1:
             parser.error("--part trajectories runs one planner at one level setting (e.g. --levels 2/2)")

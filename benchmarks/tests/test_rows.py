@@ -225,6 +225,19 @@ def test_the_regret_sign_test_pairs_episodes_of_the_same_row():
     assert regret_sign_test(rows, "default", "y")["losses"] == 1
 
 
+def test_the_regret_plot_draws_every_row_of_every_planner(tmp_path):
+    from benchmarks.planning_bench import plot_regret
+
+    rows = [{"world": w, "pairing": g, "planner": p, "mean_regret": m, "below_1_move": b}
+            for w, g, p, m, b in [("small5", "same", "default", 0.02, 0.99),
+                                  ("small5", "same", "x", 0.0, 1.0),
+                                  ("corridor6", "opposed", "default", 2.5, 0.89)]]
+    rows.append({"sign_test": {"wins": 1}})                        # a sign test row is not a bar
+    out = plot_regret(rows, str(tmp_path / "regret.png"))
+    data = open(out, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+
+
 @pytest.mark.slow
 def test_regret_rows_of_two_steps_on_the_small_world():
     """A minute of exact solves: tests/planning/test_regret.py covers the same on a tiny world."""
@@ -265,3 +278,14 @@ def test_the_template_set_pairs_each_arrangement_with_one_pair_of_landmark_goals
     assert pb.template_scenarios(2, first=3) == scenarios[18:30]                  # a part of the set
     same = sum(s.yellow.goal == s.red.goal for s in scenarios[::6])
     assert 0 < same < 8                                                           # both pairings drawn
+
+
+@pytest.mark.slow
+def test_exact_freeze_rows_run_each_episode_under_both_solvers():
+    """Half a minute of exact solves; the freeze detector itself is tested in tests/world."""
+    from benchmarks import planning_bench as pb
+
+    rows = pb.exact_freeze_rows(("small5",), steps=2, pairings=("same",))
+    assert [r["solver"] for r in rows[:2]] == ["fast", "exact"] and len(rows) == 22
+    assert all(r["steps"] <= 2 and r["world"] == "small5" and r["pairing"] == "same" for r in rows)
+    assert {r["socials"] for r in rows} >= {"neutral/neutral", "conflict/neutral", "neutral/conflict"}
