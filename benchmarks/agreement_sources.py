@@ -27,14 +27,12 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.planning_bench import AGREEMENT_WORLDS, _agreement_summary, agreement_pairs
+from benchmarks.planning_bench import AGREEMENT_WORLDS, _agreement_summary, agreement_episodes
 from socialmdp.planning.agreement import agreement_of, compare_decisions, exact_planner
 from socialmdp.planning.bellman import row_max
 from socialmdp.planning.graph import encode
 from socialmdp.planning.nested import NestedPlanner, PlannerConfig
 from socialmdp.planning.regret import regret_of
-from socialmdp.rewards import object_goals
-from socialmdp.world import builtin_layout
 
 VARIANTS = {"fast": (False, False), "exact_models": (True, False), "exact_leaves": (False, True),
             "both": (True, True)}
@@ -71,31 +69,30 @@ class PartlyExactPlanner(NestedPlanner):
 
 def source_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 5,
                 config: PlannerConfig = PlannerConfig(), log=None) -> list[dict[str, Any]]:
-    """Agreement and regret per world, pairing and `VARIANTS` entry, on `planning_bench.agreement_pairs`'
-    episodes."""
+    """Agreement and regret per world, pairing and `VARIANTS` entry, on the episodes of
+    `planning_bench.agreement_episodes`."""
     rows = []
-    for name in worlds:
-        layout = builtin_layout(name)
-        goals = object_goals(layout)
-        exact = exact_planner(layout, config)
-        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
-            pairs, levels = agreement_pairs(goals[0], red_goal)
-            for variant, (models, leaves) in VARIANTS.items():
-                t0 = time.perf_counter()
+    exacts: dict[str, NestedPlanner] = {}
+    for name, layout, pairing, pairs, levels in agreement_episodes(worlds, ("same", "opposed")):
+        if name not in exacts:
+            exacts[name] = exact_planner(layout, config)
+        exact = exacts[name]
+        for variant, (models, leaves) in VARIANTS.items():
+            t0 = time.perf_counter()
 
-                def make(cells, layout=layout, exact=exact, models=models, leaves=leaves):
-                    return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
-                decided = [compare_decisions(layout, [pair], lv, steps, config, exact=exact,
-                                             make_planner=make) for pair, lv in zip(pairs, levels)]
-                regret = regret_of([d for part in decided for d in part], config.params.move_cost)
-                row = {"world": name, "pairing": pairing, "variant": variant,
-                       **_agreement_summary([agreement_of(part) for part in decided]),
-                       "mean_regret": regret.mean, "below_1_move": regret.below_one,
-                       "costly": sum(k for k, _ in regret.by_social.values()), "max_regret": regret.max,
-                       "seconds": time.perf_counter() - t0}
-                rows.append(row)
-                if log is not None:
-                    log(row)
+            def make(cells, layout=layout, exact=exact, models=models, leaves=leaves):
+                return PartlyExactPlanner(layout, cells, config, exact, models, leaves)
+            decided = [compare_decisions(layout, [pair], lv, steps, config, exact=exact, make_planner=make)
+                       for pair, lv in zip(pairs, levels)]
+            regret = regret_of([d for part in decided for d in part], config.params.move_cost)
+            row = {"world": name, "pairing": pairing, "variant": variant,
+                   **_agreement_summary([agreement_of(part) for part in decided]),
+                   "mean_regret": regret.mean, "below_1_move": regret.below_one,
+                   "costly": sum(k for k, _ in regret.by_social.values()), "max_regret": regret.max,
+                   "seconds": time.perf_counter() - t0}
+            rows.append(row)
+            if log is not None:
+                log(row)
     return rows
 
 

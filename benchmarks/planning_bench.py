@@ -95,29 +95,37 @@ def compared_rows(configs: dict[str, PlannerConfig], steps: int = 5,
     runs `agreement_pairs`: 11 episodes of ``steps`` steps, both robots' decisions compared.
     ``log``, if given, is called with a line per episode (progress of a long run).
     """
+    exacts: dict[str, NestedPlanner] = {}
+    for name, layout, pairing, pairs, levels in agreement_episodes(worlds, pairings):
+        if name not in exacts:
+            exacts[name] = exact_planner(layout)
+        parts: dict[str, list[list[Decision]]] = {label: [] for label in configs}
+        seconds = dict.fromkeys(configs, 0.0)
+        for pair, lv in zip(pairs, levels):
+            for label, config in configs.items():          # interleaved: partial runs stay paired
+                t0 = time.perf_counter()
+                decided = compare_decisions(layout, [pair], lv, steps, config, exact=exacts[name])
+                parts[label].append(decided)
+                seconds[label] += time.perf_counter() - t0
+                if log is not None:
+                    misses = [(d.t, d.robot, d.fast_action, round(d.regret, 4)) for d in decided
+                              if not d.optimal]
+                    log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
+                        f"{sum(d.optimal for d in decided)}/{len(decided)} regrets {misses}")
+        for label in configs:
+            yield name, pairing, label, layout, parts[label], seconds[label]
+
+
+def agreement_episodes(worlds: tuple[str, ...], pairings: tuple[str, ...]):
+    """The agreement and regret benchmarks' episodes: per world (its one object) and pairing, ``same`` (both
+    robots send it to one landmark) or ``opposed`` (to different ones), yields ``(world, layout, pairing,
+    type pairs, levels)`` of `agreement_pairs`."""
     for name in worlds:
         layout = builtin_layout(name)
         goals = object_goals(layout)
-        exact = exact_planner(layout)
         for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
-            if pairing not in pairings:
-                continue
-            pairs, levels = agreement_pairs(goals[0], red_goal)
-            parts: dict[str, list[list[Decision]]] = {label: [] for label in configs}
-            seconds = dict.fromkeys(configs, 0.0)
-            for pair, lv in zip(pairs, levels):
-                for label, config in configs.items():          # interleaved: partial runs stay paired
-                    t0 = time.perf_counter()
-                    parts[label].append(compare_decisions(layout, [pair], lv, steps, config, exact=exact))
-                    seconds[label] += time.perf_counter() - t0
-                    if log is not None:
-                        last = parts[label][-1]
-                        misses = [(d.t, d.robot, d.fast_action, round(d.regret, 4)) for d in last
-                                  if not d.optimal]
-                        log(f"{name} {pairing} {label} {pair[0].social.value}/{pair[1].social.value} "
-                            f"{sum(d.optimal for d in last)}/{len(last)} regrets {misses}")
-            for label in configs:
-                yield name, pairing, label, layout, parts[label], seconds[label]
+            if pairing in pairings:
+                yield (name, layout, pairing, *agreement_pairs(goals[0], red_goal))
 
 
 def agreement_rows(configs: dict[str, PlannerConfig], steps: int = 5,
@@ -215,31 +223,25 @@ def exact_freeze_rows(worlds: tuple[str, ...] = AGREEMENT_WORLDS, steps: int = 3
     robot's social goal), so that a freeze can be told the model's (it happens under the exact solver) or
     the planner's (under the fast one alone)."""
     rows = []
-    for name in worlds:
-        layout = builtin_layout(name)
-        goals = object_goals(layout)
-        for pairing, red_goal in (("same", goals[0]), ("opposed", goals[1])):
-            if pairing not in pairings:
-                continue
-            pairs, levels = agreement_pairs(goals[0], red_goal)
-            for (yellow, red), lv in zip(pairs, levels):
-                socials = (yellow.social.value, red.social.value)
-                label = f"{name} {pairing} {'/'.join(socials)}"
-                scenario = Scenario(0, label, layout, yellow, red, lv, steps, until_done=True)
-                for solver in ("fast", "exact"):
-                    t0 = time.perf_counter()
-                    traj = run_discrete(scenario, PlannerConfig(solver=solver), seed=0)
-                    states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
-                    record = _freeze_record(scenario, traj.freezes, states)
-                    for f in record["freeze_runs"]:
-                        f["social"] = socials[AGENTS.index(f["robot"])]
-                    row = {"world": name, "pairing": pairing, "solver": solver, "socials": "/".join(socials),
-                           **record, "seconds": time.perf_counter() - t0}
-                    rows.append(row)
-                    if log is not None:
-                        runs = [(f["robot"], f["start"], f["length"], f["kind"]) for f in row["freeze_runs"]]
-                        log(f"{label} {solver}: {row['steps']} steps, freezes {row['freezes']} {runs}, "
-                            f"blocking {row['blocking']}, {row['seconds']:.0f} s")
+    for name, layout, pairing, pairs, levels in agreement_episodes(worlds, pairings):
+        for (yellow, red), lv in zip(pairs, levels):
+            socials = (yellow.social.value, red.social.value)
+            label = f"{name} {pairing} {'/'.join(socials)}"
+            scenario = Scenario(0, label, layout, yellow, red, lv, steps, until_done=True)
+            for solver in ("fast", "exact"):
+                t0 = time.perf_counter()
+                traj = run_discrete(scenario, PlannerConfig(solver=solver), seed=0)
+                states = np.array([s.cells for s in traj.steps] + [traj.final_cells])
+                record = _freeze_record(scenario, traj.freezes, states)
+                for f in record["freeze_runs"]:
+                    f["social"] = socials[AGENTS.index(f["robot"])]
+                row = {"world": name, "pairing": pairing, "solver": solver, "socials": "/".join(socials),
+                       **record, "seconds": time.perf_counter() - t0}
+                rows.append(row)
+                if log is not None:
+                    runs = [(f["robot"], f["start"], f["length"], f["kind"]) for f in row["freeze_runs"]]
+                    log(f"{label} {solver}: {row['steps']} steps, freezes {row['freezes']} {runs}, "
+                        f"blocking {row['blocking']}, {row['seconds']:.0f} s")
     return rows
 
 
