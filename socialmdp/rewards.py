@@ -390,13 +390,20 @@ def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndar
     Returns:
         Int array ``[N]``.
     """
-    adjacent = distance_to_adjacent(layout)
-    target = layout.landmark_cell(goal.landmark)
-    a = cells[:, agent]
     if goal.obj is None:
-        return adjacent[a, target]
+        return distance_to_adjacent(layout)[cells[:, agent], layout.landmark_cell(goal.landmark)]
+    way, walk = way_and_walk(layout, goal, agent, cells)
+    return way + walk if measured == "agent" else way
+
+
+def way_and_walk(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """A one-object goal's two distances in the states ``cells [N, E]``: the object's way to beside its
+    landmark, and robot ``agent``'s walk to stand beside the object (``D_adj``, `distance_to_adjacent`).
+    Int arrays ``([N], [N])``."""
+    adjacent = distance_to_adjacent(layout)
     o = cells[:, 2 + layout.object_index(goal.obj)]
-    return adjacent[o, target] + (adjacent[a, o] if measured == "agent" else 0)
+    return adjacent[o, layout.landmark_cell(goal.landmark)], adjacent[cells[:, agent], o]
 
 
 def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,
@@ -437,8 +444,8 @@ def next_work_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np
     Returns:
         Int array ``[N]``.
     """
-    ways = np.stack([goal_distance(layout, part, agent, cells, "object") for part in goal.parts])   # [P, N]
-    walks = np.stack([goal_distance(layout, part, agent, cells, "agent") for part in goal.parts]) - ways
+    ways, walks = (np.stack(d) for d in zip(*(way_and_walk(layout, part, agent, cells)
+                                                for part in goal.parts)))                      # [P, N] each
     pending = ways > 0
     walk = np.where(pending, walks, np.iinfo(walks.dtype).max).min(0)
     return ways.sum(0) + np.where(pending.any(0), walk, 0)
