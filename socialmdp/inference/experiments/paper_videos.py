@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.atomic import write_csv_atomic, write_text_atomic
+from socialmdp.goals import SOCIAL_GOALS
 from socialmdp.inference.observers.observer import Episode
 from socialmdp.run_store import RunStore
 from socialmdp.scenarios import PAPER_DATA, Scenario, paper_scenario
@@ -417,6 +418,37 @@ def summary_row(result: PaperComparison) -> str:
             f"| {s['wait_hinderings']} ({s['paper_wait_hinderings']}) |")
 
 
+def labour_by_social(results: Sequence[PaperComparison]) -> list[dict[str, object]]:
+    """Labour robot by robot, per social goal, over every run of ``results``: how many robots hold it, how
+    many push the same objects as the paper's robot, how many push nothing (ours, the paper's), and how many
+    have their partner push an object of their goal (ours, the paper's). Where the labour differs, whose it
+    is: over the published half the paper's coercers push nothing in 8 of their 12 runs, their partners
+    doing the work (ours: 0)."""
+    fields = ("robots", "labour_same", "idle", "paper_idle", "served", "paper_served")
+    rows = {x.value: dict.fromkeys(fields, 0) for x in SOCIAL_GOALS}
+    for run in (r for result in results for r in result.runs):
+        scenario = run_scenario(run.key)
+        for k, agent in enumerate((scenario.yellow, scenario.red)):
+            me, other = AGENTS[k], AGENTS[1 - k]
+            row, mine = rows[agent.social.value], set(agent.goal.objects)
+            row["robots"] += 1
+            row["labour_same"] += run.labour[me] == run.paper_labour[me]
+            row["idle"] += not run.labour[me]
+            row["paper_idle"] += not run.paper_labour[me]
+            row["served"] += bool(run.labour[other] & mine)
+            row["paper_served"] += bool(run.paper_labour[other] & mine)
+    return [{"social": x, **row} for x, row in rows.items() if row["robots"]]
+
+
+def labour_table(results: Sequence[PaperComparison]) -> str:
+    """`labour_by_social` as a Markdown table."""
+    lines = ["| social goal | robots | labour same | pushes nothing (paper) "
+             "| its partner pushes an object of its goal (paper) |", "|---|---|---|---|---|"]
+    lines += [f"| {r['social']} | {r['robots']} | {r['labour_same']} | {r['idle']} ({r['paper_idle']}) "
+              f"| {r['served']} ({r['paper_served']}) |" for r in labour_by_social(results)]
+    return "\n".join(lines)
+
+
 def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:
     """`plot_side_by_side` for every run of ``result`` into ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -431,8 +463,9 @@ def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[i
 def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence[int]]], out: Path,
                      figures: bool = False) -> tuple[list[PaperComparison], str | None]:
     """Each level's comparison (`compare_level`) written to ``out/level{L}.csv``, the Markdown summary to
-    ``out/summary.md`` (`summary_row`, then the sentence on all 72 at level 2 when ``ours`` holds them,
-    `groups_over_all`), and with ``figures`` each run beside the paper's (``out/figures/S{N}level{L}.png``).
+    ``out/summary.md`` (`summary_row`, `labour_table`, then the sentence on all 72 at level 2 when ``ours``
+    holds them, `groups_over_all`), and with ``figures`` each run beside the paper's
+    (``out/figures/S{N}level{L}.png``).
 
     Returns:
         The comparisons, and that sentence (None without all 72 at level 2).
@@ -442,7 +475,8 @@ def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence
         write_csv_atomic(out / f"level{result.level}.csv", [r.row() for r in result.runs])
         if figures:
             draw_figures(result, ours, out / "figures")
-    lines = [summary_header(), *map(summary_row, results)]
+    lines = [summary_header(), *map(summary_row, results),
+             "", "Labour robot by robot, per social goal:", "", labour_table(results)]
     over_all, sentence = groups_over_all(ours), None
     if over_all is not None:
         g = over_all

@@ -12,6 +12,8 @@ from socialmdp.inference.experiments.paper_videos import (
     groups_over_all,
     identical_pairs,
     labour,
+    labour_by_social,
+    labour_table,
     outcome,
     pair_agreement,
     paired_table,
@@ -163,3 +165,23 @@ def test_groups_over_the_72_count_distinct_runs_and_score_pairs_against_the_pape
               and tuple(starts[a].initial_cells()) == tuple(starts[b].initial_cells())}
     assert set(found["pairs"]) == shared
     assert found["recall"] == round(len(shared & pairs_of(PAPER_GROUPS_LEVEL2)) / 13, 3)
+
+
+def test_labour_by_social_goal_counts_each_robot_against_the_papers_robot():
+    paper = paper_trajectories()
+    runs = tuple(compare_run(key, paper_scenario(int(key[1:].split("level")[0])).with_levels(
+        yellow=int(key.split("level")[1])).layout, states) for key, states in paper.items())
+    rows = {r["social"]: r for r in labour_by_social([PaperComparison(2, runs, 1.0, 1.0, 0, 0)])}
+    assert sum(r["robots"] for r in rows.values()) == 2 * len(paper)
+    for r in rows.values():                       # the paper against itself: every robot's labour the same
+        assert r["labour_same"] == r["robots"] and r["idle"] == r["paper_idle"]
+        assert r["served"] == r["paper_served"]
+    # the published half's coercers (all yellow) push nothing in 8 of their 12 runs, their partners serving
+    coercers = rows["coercion"]
+    assert (coercers["robots"], coercers["paper_idle"], coercers["paper_served"]) == (12, 8, 12)
+    still = tuple(compare_run(k, r_layout, [paper[k][0]] * 2) for k, r_layout in
+                  (("S1level2", paper_scenario(1).layout), ("S25level2", paper_scenario(25).layout)))
+    rows = {r["social"]: r for r in labour_by_social([PaperComparison(2, still, 0.0, 0.0, 0, 0)])}
+    assert rows["coercion"]["idle"] == 1 and rows["coercion"]["paper_idle"] == 0   # S25 at level 2 pushes
+    assert rows["cooperation"]["labour_same"] == 0 and rows["neutral"]["idle"] == 1
+    assert "| coercion | 1 | 0 | 1 (0) | 0 (1) |" in labour_table([PaperComparison(2, still, 0.0, 0.0, 0, 0)])
