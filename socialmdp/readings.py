@@ -117,15 +117,17 @@ register("robot-obstacle", "the other robot, where the search left it, is an obs
          _SEARCH + "#the-other-robot-as-an-obstacle-beyond-the-search", leaf_robot_obstacle=True)
 register("rollout", "30 joint steps of both robots beyond the search, then the lone values", "not adopted: "
          "agreement on corridor6's same-goal row falls by 0.10; distinct 53 against 57, frozen 9 against 5; "
-         "by regret on the paper's-world defaults 14 wins against 6 episodes (p 0.12, the rule: p < 0.05)",
+         "by regret on the paper's-world defaults 14 wins against 6 episodes (p 0.12, the rule: p < 0.05); "
+         "against the published trajectories outcome 51 of 72 against 52 (5-6), labour 11 against 16",
          _ROLLOUT, leaf_rollout=30)
 register("rollout-contested", "the rollout only where the two goals cannot both hold", "not adopted: "
          "agreement on corridor6's same-goal row falls by 0.055; by regret 13 wins against 6 episodes "
          "(p 0.17)", _ROLLOUT, leaf_rollout=30, rollout_contested=True)
 register("rollout-level1", "the rollout for every model whose partner is goal-directed, level 1 and up",
          "not adopted: the exact solver's regret 20 wins against 12 episodes (p 0.22; the rule: p < 0.05), "
-         "small5 opposed 1.25 moves a decision against 0.57", _RESEARCH + "2026-12-24-rollout-regret.md"
-         "#what-happened-added-after-its-runs",
+         "small5 opposed 1.25 moves a decision against 0.57; against the published trajectories outcome 51 "
+         "of 72 against 52 (8-9, p 1.00; the rule: p < 0.025)",
+         _RESEARCH + "2026-12-24-paper-world-both-robots-beyond.md#what-happened-added-after-the-runs",
          leaf_rollout=30, rollout_from_level=1)
 register("tau-10", "modelled policies at temperature 10", "not adopted: distinct 40 against 51 of 72",
          _ISSUE9 + "#the-temperature-of-the-modelled-policies", tau=10.0)
