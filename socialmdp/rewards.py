@@ -78,6 +78,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
     "goal_distance": ("parts", "joint"),
     "competition": ("table", "shared-goal"),
     "exchange_reading": ("table", "text"),
+    "estimate_costs": ("included", "excluded"),
 }
 """The choices of each `RewardParams` field that names a reading."""
 
@@ -143,6 +144,10 @@ class RewardParams:
         competition: ``"table"``: Table I's competition entries as written; ``"shared-goal"``: competition
             is a contest over one goal, xi = 0 whenever g_i != g~_j (departs from the table; measured in
             docs/research/2026-12-23-paper-world-competition.md).
+        estimate_costs: What Table I's R~_j^{l-1} (i's estimate of j's reward) holds: ``"included"``, j's
+            whole Eq. 2 reward, r(g~_j) + xi~_j - c(a_j), costs nested inside it included; ``"excluded"``,
+            the caption's form r(g~_j) + xi~_j without any cost (research/2026-12-24-paper-world-estimate-
+            costs.md). The robot's own cost -c(a_i) is charged either way.
     """
 
     rho: float = 1.25
@@ -160,6 +165,7 @@ class RewardParams:
     no_social_goal: str = "none"
     competition: str = "table"
     goal_distance: str = "joint"
+    estimate_costs: str = "included"
 
     @property
     def whole_goals(self) -> bool:
@@ -245,6 +251,10 @@ class LinearReward:
     def __sub__(self, other: LinearReward) -> LinearReward:
         return self + (-other)
 
+    def without_costs(self) -> LinearReward:
+        """The goal terms alone, every cost coefficient 0 (`RewardParams.estimate_costs` ``"excluded"``)."""
+        return LinearReward(self.goal_terms)
+
     def weight(self, agent: int, goal: PhysicalGoal) -> float:
         return sum(w for k, g, w in self.goal_terms if k == agent and g == goal)
 
@@ -329,8 +339,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
         agent: Index of i (0 yellow, 1 red).
         own: i's own type (g_i, xi_ij).
         estimate: i's hypothesis of j's type (g~_j, xi~_ji).
-        params: Constants; ``exchange_n``, ``exchange_reading``, ``level1_exchange``, ``no_social_goal``
-            and ``competition`` matter here.
+        params: Constants; ``exchange_n``, ``exchange_reading``, ``level1_exchange``, ``no_social_goal``,
+            ``competition`` and ``estimate_costs`` matter here.
 
     Returns:
         The social term as a `LinearReward`.
@@ -361,6 +371,8 @@ def social_term(level: int, agent: int, own: AgentType, estimate: AgentType,
         return ZERO if xi is S.EXCHANGE or params.no_social_goal == "none" else level1[xi]
     sub = row[0] if own.goal == estimate.goal else row[1]
     R_j = level_reward(level - 1, other, estimate, own, params)
+    if params.estimate_costs == "excluded":
+        R_j = R_j.without_costs()
     if sub.copy and params.exchange_reading == "text":
         R_j = ZERO
     return sub.other * R_j + sub.own * r_own + sub.copy * params.exchange_n * r_other

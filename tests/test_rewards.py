@@ -294,3 +294,21 @@ def test_agent_next_counts_the_walk_to_the_nearest_object_still_to_deliver():
     # two robots, one goal: the nearer robot's d is smaller (a race the object-centric d does not hold);
     # red at (2,6) is 3 from beside the log, yellow 2 from beside the axe
     assert next_work_distance(layout, site, 1, start)[0] > next_work_distance(layout, site, 0, start)[0]
+
+
+def test_estimate_without_costs_drops_every_cost_inside_r_j_and_keeps_the_robots_own():
+    """Table I's caption writes R = r(g) + xi; Eq. 2 adds the acting robot's own -c(a_i)."""
+    params = RewardParams(estimate_costs="excluded")
+    own, other = AgentType(G_I, S.COOPERATION), AgentType(G_J, S.COOPERATION)
+    assert level_reward(2, 0, own, other).cost_weights == (-1.0, -1.0)       # today: j's cost inside R~_j
+    assert level_reward(2, 0, own, other, params).cost_weights == (-1.0, 0.0)
+    assert value(level_reward(2, 0, own, other, params)) == pytest.approx(R_I + (R_J + R_I) - C_I)
+    conflict = AgentType(G_I, S.CONFLICT)
+    assert social_term(2, 0, conflict, other).cost_weights == (0.0, 1.0)     # rewarded by j's moves, and
+    assert social_term(2, 0, conflict, other, params).cost_weights == (0.0, 0.0)   # no longer
+    # level 3: j's level-2 estimate of i (inside R~_j) carries no cost of i's either
+    assert level_reward(3, 0, own, other, params).cost_weights == (-1.0, 0.0)
+    for level in (0, 1):                                                    # no R~_j below level 2
+        assert level_reward(level, 0, own, other, params) == level_reward(level, 0, own, other)
+    with pytest.raises(ValueError, match="estimate_costs"):
+        RewardParams(estimate_costs="half")
