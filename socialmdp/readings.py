@@ -182,8 +182,8 @@ register("competition-shared-goal", "competition only over a shared goal: xi = 0
          "#competition-over-a-shared-goal-on-todays-defaults",
          params={"competition": "shared-goal"})
 register("estimate-without-costs", "Table I's R~_j is the caption's r(g~_j) + xi~_j, without j's action "
-         "costs (the robot's own cost stays)", "not adopted: against the published trajectories outcome 52 of 72 "
-         "against 52 (2-2), labour 17 against 16; the coercers push as before",
+         "costs (the robot's own cost stays)", "not adopted: against the published trajectories outcome "
+         "52 of 72 against 52 (2-2), labour 17 against 16; the coercers push as before",
          _RESEARCH + "2026-12-24-paper-world-estimate-costs.md#what-happened-added-after-the-runs",
          params={"estimate_costs": "excluded"})
 _ROUND3 = _RESEARCH + "2026-12-23-paper-world-exchange-costs.md#what-happened-added-after-the-runs"
