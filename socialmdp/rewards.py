@@ -146,8 +146,8 @@ class RewardParams:
             docs/research/2026-12-23-paper-world-competition.md).
         estimate_costs: What Table I's R~_j^{l-1} (i's estimate of j's reward) holds: ``"included"``, j's
             whole Eq. 2 reward, r(g~_j) + xi~_j - c(a_j), costs nested inside it included; ``"excluded"``,
-            the caption's form r(g~_j) + xi~_j without any cost (research/2026-12-24-paper-world-estimate-
-            costs.md). The robot's own cost -c(a_i) is charged either way.
+            the caption's form r(g~_j) + xi~_j without any cost (measured in the seventh round on the
+            paper's world, docs/research/). The robot's own cost -c(a_i) is charged either way.
     """
 
     rho: float = 1.25
