@@ -272,7 +272,8 @@ def physical_section() -> str:
     return "\n".join([
         "## Physical episodes\n",
         "Closed-loop MuJoCo episodes (`benchmarks/physical_bench.py`, its docstring defines every figure): "
-        "the 72 paper scenarios x 30 steps on the paper's layout and 20 seeded random layouts x 30 steps, "
+        "the 72 paper scenarios x 30 steps, each on its own arrangement of the paper's world, and 20 seeded "
+        "random layouts x 30 steps, "
         f"default planner and levels, on {phb.DEFAULT_WORKERS} worker processes; a push is delivered when "
         "its object is read in the intended cell, a step matches when the observed state equals the discrete "
         "transition's prediction from the observed start. Targets: pushes >= 99 % (72 x 30) and >= 97 % "
@@ -281,7 +282,7 @@ def physical_section() -> str:
         "each part is repeated with that commit's code (a `baseline` total row). The paper's world under "
         "MuJoCo, its 72 on their own arrangements until the work is done, is measured by `make "
         "bench-paper-physical` into docs/EVALUATION_PHYSICAL.md, and the 144 videos end to end in the "
-        "section on them below; the rows here ran on the 10 x 10 layout of before the paper's world.\n",
+        "section on them below.\n",
         "Totals:\n", table(totals), "Episodes and speed:\n", table(episodes)])
 
 
