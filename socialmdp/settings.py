@@ -86,8 +86,8 @@ class PhysicsSettings:
     """How a discrete step is carried out in MuJoCo (`socialmdp.env.MujocoWorld`).
 
     Attributes:
-        cell_size: Edge of a grid cell, metres; None takes the robot kind's (0.5 for "diffdrive", 0.07 for
-            "arm").
+        cell_size: Edge of a grid cell, metres; None takes the robot kind's (0.5 for "diffdrive"; for "arm"
+            0.07, or less where the arms would not reach every cell: 0.0632 on the paper's 11 x 11 lattice).
         control_hz: Controller updates per simulated second (rounded to whole physics steps).
         step_time_limit: Simulated seconds a discrete step may take; unfinished tasks end as ``timeout``.
         infeasible: ``"hold"`` or ``"attempt"``: what a robot does with a move the discrete rules say fails.
@@ -409,7 +409,8 @@ def add_settings_flags(parser: argparse.ArgumentParser, *, render_preset: str = 
     g.add_argument("--steps", type=int, default=None, help="episode length (default: the scenario's, 30)")
     g = parser.add_argument_group("physics (MuJoCo episodes)")
     g.add_argument("--cell-size", type=float, default=physics.cell_size,
-                   help="grid cell edge, metres (default: the robot kind's, 0.5 diffdrive, 0.07 arm)")
+                   help="grid cell edge, metres (default: the robot kind's, 0.5 diffdrive, 0.07 arm or "
+                        "less to fit the arms' reach)")
     g.add_argument("--control-hz", type=float, default=physics.control_hz,
                    help="controller updates per second")
     g.add_argument("--step-time-limit", type=float, default=physics.step_time_limit,

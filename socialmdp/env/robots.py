@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from socialmdp.physical.defaults import DEFAULT_CELL_SIZE, TABLETOP_CELL_SIZE
+from socialmdp.physical.defaults import DEFAULT_CELL_SIZE
 from socialmdp.settings import PhysicsSettings, RobotSpec
 from socialmdp.world.layout import Layout
 
@@ -37,17 +37,19 @@ class RobotKind:
         build_scene: Builds the compiled scene of a layout.
         controller: Default ``controllers.make_controller`` kind for each robot.
         tasks_for_step: Turns a joint action at a discrete state into per-robot task sequences.
-        cell_size: Edge of a grid cell, metres, when ``PhysicsSettings.cell_size`` is None.
+        cell_size: Edge of a grid cell, metres, when ``PhysicsSettings.cell_size`` is None; None leaves it
+            to the scene builder, which fits it to the layout (the arms' tabletop).
     """
 
     name: str
     build_scene: SceneBuilder
     controller: str
     tasks_for_step: TaskBridge
-    cell_size: float = DEFAULT_CELL_SIZE
+    cell_size: float | None = DEFAULT_CELL_SIZE
 
-    def cell_size_of(self, physics: PhysicsSettings) -> float:
-        """The cell size a scene of this kind is built with: the physics settings', else the kind's own."""
+    def cell_size_of(self, physics: PhysicsSettings) -> float | None:
+        """The cell size a scene of this kind is built with: the physics settings', else the kind's own
+        (None: the scene builder's for the layout)."""
         return self.cell_size if physics.cell_size is None else physics.cell_size
 
 
@@ -75,8 +77,9 @@ def _grid_tasks(scene, cells: tuple[int, ...], actions: tuple[int, int], physics
 
 DIFFDRIVE = RobotKind("diffdrive", _diffdrive_scene, "push", _grid_tasks)
 """Two wheeled robots on the grid arena, 0.5 m cells (`socialmdp.physical.scene`)."""
-ARM = RobotKind("arm", _arm_scene, "arm", _grid_tasks, cell_size=TABLETOP_CELL_SIZE)
-"""Two 6-DoF arms pushing with paddles on a tabletop, 0.07 m cells (`socialmdp.physical.tabletop`): the agent
+ARM = RobotKind("arm", _arm_scene, "arm", _grid_tasks, cell_size=None)
+"""Two 6-DoF arms pushing with paddles on a tabletop (`socialmdp.physical.tabletop`), cells of up to
+`TABLETOP_CELL_SIZE` (0.07 m) fitted to the arms' reach (0.0632 m on the paper's 11 x 11 lattice): the agent
 is the paddle, so the same bridge turns actions into the same tasks."""
 ROBOT_KINDS: dict[str, RobotKind] = {"diffdrive": DIFFDRIVE, "arm": ARM}
 """Registered robot kinds by name."""

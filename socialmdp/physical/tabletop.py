@@ -2,7 +2,8 @@
 
 The same grid-to-world contract as `socialmdp.physical.scene` (cell centres, `discretise`, `Scene`), on a
 table: the grid is centred over the origin on the table's surface at ``z = TABLE_HEIGHT``, with cells of
-``DEFAULT_CELL_SIZE`` (0.07 m) instead of 0.5 m; row 0 lies toward +y and column 0 toward -x. The yellow arm
+``DEFAULT_CELL_SIZE`` (0.07 m, smaller where the arms would not reach every cell: `fitting_cell_size`)
+instead of 0.5 m; row 0 lies toward +y and column 0 toward -x. The yellow arm
 stands on the table's -x side and the red arm on its +x side, each on the grid's middle line ``y = 0`` at
 ``ARM_STANDOFF`` from the nearest column of cell centres, facing the grid; their workspaces overlap over the
 whole grid.
@@ -91,6 +92,27 @@ def arm_base_pose(layout: Layout, cell_size: float, agent: str,
     return 0.0, -sign * y, -math.pi / 2 if agent == "yellow" else math.pi / 2
 
 
+def fitting_cell_size(layout: Layout, sides: str = DEFAULT_ARM_SIDES, largest: float = DEFAULT_CELL_SIZE
+                      ) -> float:
+    """The largest cell edge up to ``largest`` that keeps every cell centre within `ARM_REACH` of both arms'
+    shoulder axes, rounded down to 0.1 mm: ``largest`` itself for the 10 x 10 layouts, 0.0632 m for the
+    paper's 11 x 11 lattice (whose far corners lie 0.966 m away at 0.07 m cells).
+
+    With the arms at ``s = ARM_STANDOFF`` from the grid's nearest column of centres, a grid W cells across
+    the arms' axis and H along it puts its farthest centre at
+
+        f(c) = sqrt(((W - 1) c + s)^2 + ((H - 1) c / 2)^2)
+
+    from an arm, which grows with c; f(c) = `ARM_REACH` is a quadratic in c.
+    """
+    across, along = (layout.width, layout.height) if sides == "west_east" else (layout.height, layout.width)
+    a = (across - 1) ** 2 + ((along - 1) / 2) ** 2
+    b = 2 * ARM_STANDOFF * (across - 1)
+    c0 = ARM_STANDOFF ** 2 - ARM_REACH ** 2
+    fits = (-b + math.sqrt(b * b - 4 * a * c0)) / (2 * a) if a > 0 else largest
+    return min(float(largest), math.floor(fits * 1e4) / 1e4)
+
+
 def _workspace_half_extents(layout: Layout, cell_size: float, sides: str) -> tuple[float, float]:
     """Half extents ``(x, y)`` of the grid and the arms' shoulder axes together, metres."""
     hx, hy = layout.width * cell_size / 2, layout.height * cell_size / 2
@@ -101,7 +123,7 @@ def _workspace_half_extents(layout: Layout, cell_size: float, sides: str) -> tup
 
 def build_tabletop(
     layout: Layout,
-    cell_size: float = DEFAULT_CELL_SIZE,
+    cell_size: float | None = None,
     *,
     robot_colours: Mapping[str, tuple[float, float, float, float]] = ROBOT_COLOURS,
     sides: str = DEFAULT_ARM_SIDES,
@@ -110,7 +132,8 @@ def build_tabletop(
 
     Args:
         layout: The grid layout.
-        cell_size: Edge of one cell, metres.
+        cell_size: Edge of one cell, metres; None takes `fitting_cell_size` (`DEFAULT_CELL_SIZE` where the
+            arms reach every cell at that size).
         robot_colours: RGBA of each arm's ``paint`` material.
         sides: Where the arms stand, one of `ARM_SIDES`.
 
@@ -123,10 +146,11 @@ def build_tabletop(
             paddle, or a grid whose far cells lie beyond the arms' reach.
         FileNotFoundError: naming the path of a missing model file.
     """
-    cell_size = float(cell_size)
+    arm_base_pose(layout, DEFAULT_CELL_SIZE, AGENTS[0], sides)  # checks `sides`
+    fitted = cell_size is None
+    cell_size = fitting_cell_size(layout, sides) if fitted else float(cell_size)
     if not math.isfinite(cell_size) or cell_size <= 0:
         raise ValueError(f"cell_size={cell_size!r} must be a positive number of metres")
-    arm_base_pose(layout, cell_size, AGENTS[0], sides)  # checks `sides`
     _check_reach(layout, cell_size, sides)
     for agent in AGENTS:
         if agent not in robot_colours:
@@ -160,7 +184,13 @@ def build_tabletop(
     mujoco.mj_forward(model, data)
     paddle = _paddle_half_extents(model)
     objects = {name: _footprint_half_extents(model, data, bodies[name]) for name in layout.objects}
-    _check_fit(cell_size, paddle, objects)
+    try:
+        _check_fit(cell_size, paddle, objects)
+    except ValueError as err:
+        if not fitted:
+            raise
+        raise ValueError(f"the arms reach every cell of the {layout.height}x{layout.width} grid of layout "
+                         f"{layout.name!r} only with cells of {cell_size} m or less, and {err}") from None
     centers.setflags(write=False)
     return Scene(model=model, spec=spec, layout=layout, cell_size=cell_size, cell_centers=centers,
                  bodies=MappingProxyType(bodies), robot_yaw=0.0, robot_radius=float(math.hypot(*paddle)),

@@ -99,8 +99,11 @@ def test_a_grid_beyond_the_arms_reach_and_a_bad_cell_size_are_refused_in_one_lin
     wide = parse_layout("\n".join(["Y............R", ".T..........C.", "......A.......", ".............."]),
                         name="wide")
     with pytest.raises(ValueError, match=rf"cell_size=0.07 m: .* beyond its reach of {ARM_REACH} m") as err:
-        build_tabletop(wide)
+        build_tabletop(wide, 0.07)
     assert "\n" not in str(err.value)
+    with pytest.raises(ValueError, match=r"the arms reach every cell of the 4x14 grid of layout 'wide' only "
+                                         r"with cells of 0\.0\d+ m or less, and cell_size=.* too small"):
+        build_tabletop(wide)                        # the cell fitted to the arms' reach cannot hold the props
     with pytest.raises(ValueError, match="cell_size=-1.0"):
         build_tabletop(builtin_layout("small5"), -1.0)
     with pytest.raises(ValueError, match="too small"):

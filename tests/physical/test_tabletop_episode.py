@@ -12,7 +12,7 @@ from socialmdp.env.mujoco_world import run_physical
 from socialmdp.env.robots import ROBOT_KINDS
 from socialmdp.physical.bridge import tasks_for_step
 from socialmdp.physical.scene import build_scene
-from socialmdp.physical.tabletop import build_tabletop
+from socialmdp.physical.tabletop import ARM_REACH, arm_base_pose, build_tabletop, fitting_cell_size
 from socialmdp.scenarios import paper_scenario
 from socialmdp.settings import PhysicsSettings, RobotSpec, Settings
 from socialmdp.world.grid import ACTIONS
@@ -33,8 +33,8 @@ def _arm_settings(steps: int) -> Settings:
 
 
 def test_an_arm_episode_of_a_few_steps_runs_through_mujoco_world_like_the_wheeled_one():
-    # On the 10x10 default layout: the paper's 11 x 11 lattice puts its far corners beyond the arms' reach
-    # at 0.07 m cells (`build_tabletop` refuses it, test_the_paper_world_is_beyond_the_arms_reach).
+    # On the 10x10 default layout, whose cells are the tabletop's 0.07 m (the paper's 11 x 11 lattice gets
+    # 0.0632 m cells, test_the_paper_world_gets_cells_the_arms_reach_and_0_07_m_is_refused_beyond_it).
     traj = run_physical(paper_scenario(1, builtin_layout("default")), _arm_settings(3))
     assert traj.physical["controller"] == "arm" and traj.physical["cell_size"] == pytest.approx(0.07)
     totals = traj.physical_report["totals"]
@@ -47,9 +47,16 @@ def test_an_arm_episode_of_a_few_steps_runs_through_mujoco_world_like_the_wheele
     assert traj.final_cells == tuple(traj.steps[-1].physical.observed)
 
 
-def test_the_paper_world_is_beyond_the_arms_reach():
+def test_the_paper_world_gets_cells_the_arms_reach_and_0_07_m_is_refused_beyond_it():
+    layout = paper_scenario(1).layout
+    scene = build_tabletop(layout)                     # 0.07 m would put the far corners 0.966 m away
+    assert scene.cell_size == fitting_cell_size(layout) == 0.0632
+    bases = [np.array(arm_base_pose(layout, 0.0632, a)[:2]) for a in ("yellow", "red")]
+    far = max(np.linalg.norm(scene.cell_centers - base, axis=1).max() for base in bases)
+    assert ARM_REACH - 0.001 < far <= ARM_REACH          # the largest cell that still fits, to 0.1 mm
+    assert build_tabletop(builtin_layout("default")).cell_size == 0.07   # the 10 x 10 layouts keep 0.07
     with pytest.raises(ValueError, match=r"11x11 grid of layout 'S1' puts cells 0\.966 m from the yellow"):
-        build_tabletop(paper_scenario(1).layout)
+        build_tabletop(layout, 0.07)
 
 
 def test_run_and_a_scenario_file_take_robot_arm_on_the_command_line(tmp_path, capsys):
