@@ -60,11 +60,11 @@ RIM_THICKNESS = 0.01
 """Thickness of the rim round the grid, metres."""
 GRID_LINE_WIDTH = 0.002
 """Width of the painted cell lines, metres."""
-ARM_SIDES = ("west_east", "north_south")
-"""Where the two arms stand: yellow on the west (-x) and red on the east (+x) side, or yellow on the north
-(+y, grid row 0) and red on the south side; each faces the grid across the table."""
+ARM_SIDES = ("west_east", "east_west", "north_south")
+"""Where the two arms stand: yellow on the west (-x) and red on the east (+x) side, the other way round, or
+yellow on the north (+y, grid row 0) and red on the south side; each faces the grid across the table."""
 DEFAULT_ARM_SIDES = "west_east"
-"""The default of `ARM_SIDES`: the robots of the paper's layout start on the grid's west and east halves."""
+"""The sides of a layout whose robots start in one column (`facing_sides`)."""
 TOP_CAMERA_ASPECT = 4 / 3
 """Narrowest image aspect (width / height) for which the `top` camera shows the table and both arms."""
 STAGE_ELEVATION_DEG = 40.0
@@ -73,6 +73,19 @@ ARM_HEIGHT = 0.7
 """Height above the table the `stage` camera keeps in view (an arm's elbow at the nearest cells), metres."""
 STAGE_TARGET_HEIGHT = 0.2
 """Height above the table's centre at which the `stage` camera aims (the arms rise above the grid), metres."""
+
+
+def facing_sides(layout: Layout) -> str:
+    """The sides on which each arm stands nearer its own paddle's first cell: yellow west and red east
+    (`DEFAULT_ARM_SIDES`) unless yellow starts east of red, as in most of the paper's arrangements (S1:
+    yellow in column 9, red in column 1), where arms mounted the other way would cross from the start."""
+    (_, yellow_col), (_, red_col) = (layout.rowcol(c) for c in layout.agent_cells)
+    return "east_west" if yellow_col > red_col else DEFAULT_ARM_SIDES
+
+
+def _across_x(sides: str) -> bool:
+    """The arms face each other along x (west and east sides)."""
+    return sides in ("west_east", "east_west")
 
 
 def arm_base_pose(layout: Layout, cell_size: float, agent: str,
@@ -84,10 +97,11 @@ def arm_base_pose(layout: Layout, cell_size: float, agent: str,
     """
     if sides not in ARM_SIDES:
         raise ValueError(f"arm sides={sides!r} is not one of {', '.join(ARM_SIDES)}")
-    sign = -1.0 if agent == "yellow" else 1.0
-    if sides == "west_east":
+    west = (agent == "yellow") == (sides != "east_west")          # the arm on the -x (or +y) side
+    sign = -1.0 if west else 1.0
+    if _across_x(sides):
         x = layout.width * cell_size / 2 - cell_size / 2 + ARM_STANDOFF
-        return sign * x, 0.0, 0.0 if agent == "yellow" else math.pi
+        return sign * x, 0.0, 0.0 if west else math.pi
     y = layout.height * cell_size / 2 - cell_size / 2 + ARM_STANDOFF
     return 0.0, -sign * y, -math.pi / 2 if agent == "yellow" else math.pi / 2
 
@@ -105,7 +119,7 @@ def fitting_cell_size(layout: Layout, sides: str = DEFAULT_ARM_SIDES, largest: f
 
     from an arm, which grows with c; f(c) = `ARM_REACH` is a quadratic in c.
     """
-    across, along = (layout.width, layout.height) if sides == "west_east" else (layout.height, layout.width)
+    across, along = (layout.width, layout.height) if _across_x(sides) else (layout.height, layout.width)
     a = (across - 1) ** 2 + ((along - 1) / 2) ** 2
     b = 2 * ARM_STANDOFF * (across - 1)
     c0 = ARM_STANDOFF ** 2 - ARM_REACH ** 2
@@ -116,7 +130,7 @@ def fitting_cell_size(layout: Layout, sides: str = DEFAULT_ARM_SIDES, largest: f
 def _workspace_half_extents(layout: Layout, cell_size: float, sides: str) -> tuple[float, float]:
     """Half extents ``(x, y)`` of the grid and the arms' shoulder axes together, metres."""
     hx, hy = layout.width * cell_size / 2, layout.height * cell_size / 2
-    if sides == "west_east":
+    if _across_x(sides):
         return hx - cell_size / 2 + ARM_STANDOFF, hy
     return hx, hy - cell_size / 2 + ARM_STANDOFF
 
@@ -126,7 +140,7 @@ def build_tabletop(
     cell_size: float | None = None,
     *,
     robot_colours: Mapping[str, tuple[float, float, float, float]] = ROBOT_COLOURS,
-    sides: str = DEFAULT_ARM_SIDES,
+    sides: str | None = None,
 ) -> Scene:
     """Assemble and compile the tabletop scene of a layout, with both paddles at their agents' cells.
 
@@ -135,7 +149,7 @@ def build_tabletop(
         cell_size: Edge of one cell, metres; None takes `fitting_cell_size` (`DEFAULT_CELL_SIZE` where the
             arms reach every cell at that size).
         robot_colours: RGBA of each arm's ``paint`` material.
-        sides: Where the arms stand, one of `ARM_SIDES`.
+        sides: Where the arms stand, one of `ARM_SIDES`; None takes `facing_sides`.
 
     Returns:
         The compiled scene; ``scene.robot_yaw`` is 0 (an arm has no heading on the grid) and
@@ -146,6 +160,7 @@ def build_tabletop(
             paddle, or a grid whose far cells lie beyond the arms' reach.
         FileNotFoundError: naming the path of a missing model file.
     """
+    sides = facing_sides(layout) if sides is None else sides
     arm_base_pose(layout, DEFAULT_CELL_SIZE, AGENTS[0], sides)  # checks `sides`
     fitted = cell_size is None
     cell_size = fitting_cell_size(layout, sides) if fitted else float(cell_size)

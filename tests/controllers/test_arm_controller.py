@@ -241,7 +241,10 @@ def test_two_resting_arms_crossed_over_each_other_do_not_roll_into_each_other():
     for (r, c), symbol in {(3, 2): "Y", (5, 1): "R", (8, 4): "A", (1, 8): "L", (8, 7): "B", (1, 1): "T",
                            (7, 8): "C"}.items():
         rows[r][c] = symbol
-    scene = build_tabletop(parse_layout("\n".join("".join(row) for row in rows), name="resting_crossed"))
+    # the arms mounted west and east as when this was measured (`facing_sides` would mount them the other
+    # way round for a yellow starting east of red, and they would not cross)
+    scene = build_tabletop(parse_layout("\n".join("".join(row) for row in rows), name="resting_crossed"),
+                           sides="west_east")
     guarded = _move_both(scene, RESTING_CROSSED)
     assert guarded.arm_arm_contacts == 0 and guarded.limit_violations == 0
     assert _move_both(scene, RESTING_CROSSED, separation=0.0).arm_arm_contacts > 0

@@ -13,7 +13,9 @@ from socialmdp.physical.tabletop import (
     TABLE_HEIGHT,
     arm_base_pose,
     build_tabletop,
+    facing_sides,
 )
+from socialmdp.scenarios import paper_scenario
 from socialmdp.world.layout import AGENTS, builtin_layout, parse_layout
 
 PROPS = ("axe", "log", "bucket", "tree", "construction_site")
@@ -84,6 +86,8 @@ def test_arms_face_each_other_from_opposite_sides_of_the_table_and_reach_every_s
     half = layout.width * DEFAULT_CELL_SIZE / 2
     if sides == "west_east":
         assert yx < -half and rx > half and yy == ry == 0.0
+    elif sides == "east_west":
+        assert yx > half and rx < -half and yy == ry == 0.0
     else:
         assert yy > half and ry < -half and yx == rx == 0.0
     assert np.cos(yyaw - ryaw) == pytest.approx(-1.0)  # facing each other
@@ -93,6 +97,22 @@ def test_arms_face_each_other_from_opposite_sides_of_the_table_and_reach_every_s
     assert discretise(scene, data, tolerance=0.05).cells == layout.initial_cells()
     with pytest.raises(ValueError, match="arm sides='left_right'"):
         build_tabletop(layout, sides="left_right")
+
+
+def test_each_arm_stands_on_the_side_its_paddle_starts_on():
+    """Column 0 lies toward -x (west): an arm mounted on the far side from its paddle's first cell would cross
+    the other arm from the first step (most of the paper's arrangements start yellow in column 9)."""
+    paper = paper_scenario(1).layout
+    (_, yellow_col), (_, red_col) = (paper.rowcol(c) for c in paper.agent_cells)
+    assert yellow_col > red_col and facing_sides(paper) == "east_west"
+    assert facing_sides(builtin_layout("default")) == "west_east"      # yellow starts west there
+    scene = build_tabletop(paper)                                       # sides=None: facing_sides
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    for agent, cell in zip(AGENTS, paper.agent_cells, strict=True):
+        base_x = arm_base_pose(paper, scene.cell_size, agent, "east_west")[0]
+        assert np.sign(base_x) == np.sign(scene.cell_centers[cell][0])   # the paddle's half of the table
+        assert np.sign(data.xpos[scene.model.body(f"{agent}/shoulder").id][0]) == np.sign(base_x)
 
 
 def test_a_grid_beyond_the_arms_reach_and_a_bad_cell_size_are_refused_in_one_line():
