@@ -3,8 +3,9 @@
 The same grid-to-world contract as `socialmdp.physical.scene` (cell centres, `discretise`, `Scene`), on a
 table: the grid is centred over the origin on the table's surface at ``z = TABLE_HEIGHT``, with cells of
 ``DEFAULT_CELL_SIZE`` (0.07 m, smaller where the arms would not reach every cell: `fitting_cell_size`)
-instead of 0.5 m; row 0 lies toward +y and column 0 toward -x. The yellow arm
-stands on the table's -x side and the red arm on its +x side, each on the grid's middle line ``y = 0`` at
+instead of 0.5 m; row 0 lies toward +y and column 0 toward -x. Each arm stands on the side its paddle
+starts on (`facing_sides`: the yellow arm on the table's -x side and the red arm on its +x side, or the other
+way round where yellow starts east of red), each on the grid's middle line ``y = 0`` at
 ``ARM_STANDOFF`` from the nearest column of cell centres, facing the grid; their workspaces overlap over the
 whole grid.
 
@@ -64,7 +65,7 @@ ARM_SIDES = ("west_east", "east_west", "north_south")
 """Where the two arms stand: yellow on the west (-x) and red on the east (+x) side, the other way round, or
 yellow on the north (+y, grid row 0) and red on the south side; each faces the grid across the table."""
 DEFAULT_ARM_SIDES = "west_east"
-"""The sides of a layout whose robots start in one column (`facing_sides`)."""
+"""The sides `facing_sides` gives unless yellow starts east of red."""
 TOP_CAMERA_ASPECT = 4 / 3
 """Narrowest image aspect (width / height) for which the `top` camera shows the table and both arms."""
 STAGE_ELEVATION_DEG = 40.0
