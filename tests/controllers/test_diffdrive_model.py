@@ -78,6 +78,7 @@ def test_footprint_faces_and_contacts(robot: mujoco.MjModel):
 def test_attaches_twice_with_prefixes_and_recolours_per_robot():
     spec = mujoco.MjSpec()
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST  # the scene's; the child's is not used
+    spec.option.timestep = 0.004                                      # likewise (the arena's and the robot's)
     for prefix, x in (("yellow/", 0.0), ("red/", 1.0)):
         frame = spec.worldbody.add_frame(name=prefix + "mount", pos=[x, 0, 0])
         frame.attach_body(mujoco.MjSpec.from_file(str(ROBOT_FILE)).body("base"), prefix, "")
