@@ -113,19 +113,16 @@ def fitting_cell_size(layout: Layout, sides: str = DEFAULT_ARM_SIDES, largest: f
     shoulder axes, rounded down to 0.1 mm: ``largest`` itself for the 10 x 10 layouts, 0.0632 m for the
     paper's 11 x 11 lattice (whose far corners lie 0.966 m away at 0.07 m cells).
 
-    With the arms at ``s = ARM_STANDOFF`` from the grid's nearest column of centres, a grid W cells across
-    the arms' axis and H along it puts its farthest centre at
-
-        f(c) = sqrt(((W - 1) c + s)^2 + ((H - 1) c / 2)^2)
-
-    from an arm, which grows with c; f(c) = `ARM_REACH` is a quadratic in c.
+    The farthest centre's distance (`_farthest`, the geometry `_check_reach` holds the scene to) grows with
+    the cell edge, so the edge where it meets the reach is found by bisection on it.
     """
-    across, along = (layout.width, layout.height) if _across_x(sides) else (layout.height, layout.width)
-    a = (across - 1) ** 2 + ((along - 1) / 2) ** 2
-    b = 2 * ARM_STANDOFF * (across - 1)
-    c0 = ARM_STANDOFF ** 2 - ARM_REACH ** 2
-    fits = (-b + math.sqrt(b * b - 4 * a * c0)) / (2 * a) if a > 0 else largest
-    return min(float(largest), math.floor(fits * 1e4) / 1e4)
+    if _farthest(layout, largest, sides) <= ARM_REACH:
+        return float(largest)
+    lo, hi = 0.0, float(largest)
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if _farthest(layout, mid, sides) <= ARM_REACH else (lo, mid)
+    return math.floor(lo * 1e4) / 1e4
 
 
 def _workspace_half_extents(layout: Layout, cell_size: float, sides: str) -> tuple[float, float]:
@@ -213,12 +210,21 @@ def build_tabletop(
                  robot_half_extents=paddle, object_half_extents=MappingProxyType(objects))
 
 
+def _distances(layout: Layout, cell_size: float, sides: str) -> dict[str, float]:
+    """Each arm's horizontal distance from its shoulder axis to the farthest cell centre, metres."""
+    centers = _cell_centers(layout, cell_size)
+    return {agent: float(np.max(np.linalg.norm(
+        centers - np.array(arm_base_pose(layout, cell_size, agent, sides)[:2]), axis=1))) for agent in AGENTS}
+
+
+def _farthest(layout: Layout, cell_size: float, sides: str) -> float:
+    """The farther of the two arms' `_distances`."""
+    return max(_distances(layout, cell_size, sides).values())
+
+
 def _check_reach(layout: Layout, cell_size: float, sides: str) -> None:
     """Every cell centre must lie within `ARM_REACH` of both arms' shoulder axes."""
-    centers = _cell_centers(layout, cell_size)
-    for agent in AGENTS:
-        base = np.array(arm_base_pose(layout, cell_size, agent, sides)[:2])
-        far = float(np.max(np.linalg.norm(centers - base, axis=1)))
+    for agent, far in _distances(layout, cell_size, sides).items():
         if far > ARM_REACH:
             raise ValueError(f"cell_size={cell_size} m: the {layout.height}x{layout.width} grid of layout "
                              f"{layout.name!r} puts cells {far:.3f} m from the {agent} arm, beyond its reach "
