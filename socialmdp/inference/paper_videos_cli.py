@@ -18,10 +18,11 @@ from socialmdp.inference.experiments.paper_videos import (
 )
 
 
-def _numbers(text: str) -> list[int]:
-    """``"published"`` (the odd half the paper's trajectories cover), or ranges (`parse_scenarios`)."""
+def _numbers(text: str) -> list[int] | str:
+    """``"published"`` (kept as it is: the scenarios the compared trajectories cover), or ranges
+    (`parse_scenarios`)."""
     if text == "published":
-        return sorted({parse_run_key(k)[0] for k in paper_trajectories()})
+        return text
     try:
         return list(parse_scenarios(text))
     except ValueError as e:
@@ -33,7 +34,11 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("compare-paper", help="run the paper's scenarios and compare them with its videos")
     p.add_argument("--scenarios", type=_numbers, default="published",
-                   help="'published' (default: the odd-numbered half the paper's trajectories cover) or 1-72")
+                   help="'published' (default: the scenarios the paper's trajectories cover, the "
+                        "odd-numbered half unless --trajectories names others) or 1-72")
+    p.add_argument("--trajectories", type=Path, metavar="FILE",
+                   help="the paper's trajectories to compare with, in the format of the shipped odd half "
+                        "(scenarios/data/paper/trajectories_odd.json), e.g. the held-back even half")
     p.add_argument("--levels", default="2", help="yellow's levels, e.g. 1,2 (default 2)")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", type=Path, default=Path("renders/compare_paper"))
@@ -50,11 +55,13 @@ def cmd_compare(args: argparse.Namespace) -> int:
     from socialmdp.settings import settings_from_args
 
     before = read_run_rows(args.against) if args.against else None       # fail before the runs
-    numbers = args.scenarios if isinstance(args.scenarios, list) else _numbers(args.scenarios)
+    paper = paper_trajectories(args.trajectories)                          # a bad file: one line, status 2
+    numbers = (sorted({parse_run_key(k)[0] for k in paper}) if args.scenarios == "published"
+               else args.scenarios)
     levels = [int(x) for x in str(args.levels).split(",")]
     ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
-    results, over_all = write_comparison(levels, ours, args.out, args.figures)
+    results, over_all = write_comparison(levels, ours, args.out, args.figures, paper)
     for result in results:
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))
     if before is not None:

@@ -47,12 +47,64 @@ State = dict[str, Cell]
 """One discrete state: every entity's ``(row, column)``."""
 
 
-@lru_cache(maxsize=1)
-def paper_trajectories() -> dict[str, list[State]]:
-    """The paper's published trajectories, ``{"S35level2": [state, ...]}`` (the odd-numbered scenarios)."""
-    raw = json.loads((PAPER_DATA / "trajectories_odd.json").read_text())
-    return {key: [{name: (int(rc[0]), int(rc[1])) for name, rc in step.items()} for step in run["steps"]]
-            for key, run in raw.items()}
+Trajectories = Mapping[str, Sequence[State]]
+"""The paper's runs: ``{"S35level2": [state, ...]}``, step 0 the arrangement."""
+
+
+@lru_cache(maxsize=4)
+def paper_trajectories(path: Path | None = None) -> dict[str, list[State]]:
+    """The paper's trajectories in the site's format (`read_trajectories`): those of ``path``, or by
+    default the published ones the project ships (the odd-numbered scenarios, both levels)."""
+    if path is None:
+        shipped = PAPER_DATA / "trajectories_odd.json"
+        return read_trajectories(json.loads(shipped.read_text()), "the odd half")
+    try:
+        raw = json.loads(Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        raise ValueError(f"{path}: not a readable JSON file of the paper's trajectories ({e})") from None
+    return read_trajectories(raw, str(path))
+
+
+def read_trajectories(raw: object, where: str) -> dict[str, list[State]]:
+    """``{"S{N}level{L}": {"steps": [{"yellow": [r, c], "red": ..., "axe": ..., ...}, ...]}}`` (the format
+    of ``trajectories_odd.json``; any subset of the 144 runs, such as the held-back even half) as
+    `Trajectories`, each run checked: a known scenario and level, at least one step, every step the same
+    entities (both robots among them), each at a cell ``[row, column]`` of whole numbers.
+
+    Raises:
+        ValueError: naming the run, the step and the field at fault.
+    """
+    if not isinstance(raw, dict) or not raw:
+        raise ValueError(f"{where}: expected an object of runs {{\"S35level2\": {{\"steps\": [...]}}}}, "
+                         f"got {type(raw).__name__}{' (empty)' if isinstance(raw, dict) else ''}")
+    return {key: _read_run(key, run, f"{where}: {key}") for key, run in raw.items()}
+
+
+def _read_run(key: str, run: object, where: str) -> list[State]:
+    """One run of `read_trajectories`."""
+    try:
+        n, level = parse_run_key(key)
+    except ValueError:
+        raise ValueError(f"{where}: a run's name must be S{{N}}level{{L}}, e.g. S35level2") from None
+    if not (1 <= n <= 72 and level in (1, 2)):
+        raise ValueError(f"{where}: scenario {n} at yellow level {level} is not one of the paper's "
+                         "(scenarios 1-72, levels 1 and 2)")
+    steps = run.get("steps") if isinstance(run, dict) else None
+    if not isinstance(steps, list) or not steps:
+        raise ValueError(f"{where}: field 'steps' must be a non-empty list of states, got {steps!r:.60}")
+    states = []
+    for t, step in enumerate(steps):
+        if not isinstance(step, dict) or not set(AGENTS) <= set(step) or set(step) != set(steps[0]):
+            raise ValueError(f"{where}: steps[{t}] must name both robots and the entities of steps[0] "
+                             f"({sorted(steps[0]) if isinstance(steps[0], dict) else steps[0]!r:.60}), "
+                             f"got {step!r:.80}")
+        bad = [name for name, rc in step.items() if not (isinstance(rc, list) and len(rc) == 2
+                                                         and all(isinstance(x, int) for x in rc))]
+        if bad:
+            raise ValueError(f"{where}: steps[{t}].{bad[0]} must be a cell [row, column] of whole numbers, "
+                             f"got {step[bad[0]]!r:.60}")
+        states.append({name: (rc[0], rc[1]) for name, rc in step.items()})
+    return states
 
 
 def run_key(scenario: int, yellow_level: int) -> str:
@@ -153,11 +205,12 @@ def actions_of(states: Sequence[State]) -> np.ndarray:
     return match.argmax(axis=-1)
 
 
-def paper_freezes(key: str, k: int = DEFAULT_K) -> list[Freeze]:
+def paper_freezes(key: str, k: int = DEFAULT_K, paper: Trajectories | None = None) -> list[Freeze]:
     """The freezes, paces, cycles and blocking (`world.freezes.find_freezes`, the robots' social goals
-    given) of the paper's published run ``key``, measured as the benchmarks measure ours."""
+    given) of the paper's run ``key`` (of ``paper``; default: the published ones), measured as the
+    benchmarks measure ours."""
     scenario = run_scenario(key)
-    states = paper_trajectories()[key]
+    states = (paper_trajectories() if paper is None else paper)[key]
     return find_freezes(scenario.layout, cells_of(scenario.layout, states), actions_of(states),
                         (scenario.yellow.goal, scenario.red.goal), k,
                         (scenario.yellow.social, scenario.red.social))
@@ -226,6 +279,12 @@ def compare_run(key: str, layout: Layout, ours: Sequence[State],
     paper = paper_trajectories()[key] if paper is None else paper
     if ours[0] != paper[0]:
         raise ValueError(f"{key}: our run starts from {ours[0]}, the paper's from {paper[0]}")
+    outside = [(t, name, rc) for t, state in enumerate(paper) for name, rc in state.items()
+               if not (0 <= rc[0] < layout.height and 0 <= rc[1] < layout.width)]
+    if outside:
+        t, name, rc = outside[0]
+        raise ValueError(f"{key}: the paper's steps[{t}].{name} is {list(rc)}, off the {layout.height} x "
+                         f"{layout.width} lattice")
     scenario = run_scenario(key)
     goals = {"yellow": scenario.yellow.goal.objects, "red": scenario.red.goal.objects}
     return RunComparison(key, outcome(layout, ours), outcome(layout, paper), labour(ours), labour(paper),
@@ -333,9 +392,11 @@ class PaperComparison:
                    for kind in ("walk", "wait", "wait_hindering") for side in ("", "paper_")}}
 
 
-def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> PaperComparison:
-    """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every published run of it."""
-    paper = paper_trajectories()
+def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]],
+                  paper: Trajectories | None = None) -> PaperComparison:
+    """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every run of it in ``paper``
+    (default: the published ones)."""
+    paper = paper_trajectories() if paper is None else paper
     runs, mine, theirs = [], {}, {}
     for key in sorted(paper, key=parse_run_key):
         n, lv = parse_run_key(key)
@@ -343,7 +404,7 @@ def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]]) -> Pa
             continue
         layout = run_scenario(key).layout
         states = states_of(layout, ours[key])
-        runs.append(compare_run(key, layout, states))
+        runs.append(compare_run(key, layout, states, paper[key]))
         mine[n], theirs[n] = states, paper[key]
     recall, precision = pair_agreement(identical_pairs(mine), identical_pairs(theirs))
     return PaperComparison(level, tuple(runs), recall, precision, len(set(map(_frozen, mine.values()))),
@@ -449,32 +510,36 @@ def labour_table(results: Sequence[PaperComparison]) -> str:
     return "\n".join(lines)
 
 
-def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder) -> None:
-    """`plot_side_by_side` for every run of ``result`` into ``folder``."""
+def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[int]]], folder,
+                 paper: Trajectories | None = None) -> None:
+    """`plot_side_by_side` for every run of ``result`` into ``folder``, against ``paper`` (default: the
+    published runs)."""
+    paper = paper_trajectories() if paper is None else paper
     folder.mkdir(parents=True, exist_ok=True)
     for run in result.runs:
         layout = run_scenario(run.key).layout
         verdict = (f"outcome {'same' if run.same_outcome else 'differs'}, "
                    f"labour {'same' if run.same_labour else 'differs'}")
-        plot_side_by_side(layout, states_of(layout, ours[run.key]), paper_trajectories()[run.key],
+        plot_side_by_side(layout, states_of(layout, ours[run.key]), paper[run.key],
                           folder / f"{run.key}.png", f"{run.key}: {verdict}")
 
 
 def write_comparison(levels: Sequence[int], ours: Mapping[str, Sequence[Sequence[int]]], out: Path,
-                     figures: bool = False) -> tuple[list[PaperComparison], str | None]:
-    """Each level's comparison (`compare_level`) written to ``out/level{L}.csv``, the Markdown summary to
-    ``out/summary.md`` (`summary_row`, `labour_table`, then the sentence on all 72 at level 2 when ``ours``
-    holds them, `groups_over_all`), and with ``figures`` each run beside the paper's
-    (``out/figures/S{N}level{L}.png``).
+                     figures: bool = False, paper: Trajectories | None = None
+                     ) -> tuple[list[PaperComparison], str | None]:
+    """Each level's comparison (`compare_level`, against ``paper``; default: the published runs) written to
+    ``out/level{L}.csv``, the Markdown summary to ``out/summary.md`` (`summary_row`, `labour_table`, then
+    the sentence on all 72 at level 2 when ``ours`` holds them, `groups_over_all`), and with ``figures``
+    each run beside the paper's (``out/figures/S{N}level{L}.png``).
 
     Returns:
         The comparisons, and that sentence (None without all 72 at level 2).
     """
-    results = [compare_level(level, ours) for level in levels]
+    results = [compare_level(level, ours, paper) for level in levels]
     for result in results:
         write_csv_atomic(out / f"level{result.level}.csv", [r.row() for r in result.runs])
         if figures:
-            draw_figures(result, ours, out / "figures")
+            draw_figures(result, ours, out / "figures", paper)
     lines = [summary_header(), *map(summary_row, results),
              "", "Labour robot by robot, per social goal:", "", labour_table(results)]
     over_all, sentence = groups_over_all(ours), None

@@ -1,5 +1,7 @@
 """Our runs against the paper's published trajectories: outcome, labour, identical pairs."""
 
+import re
+
 import pytest
 
 from socialmdp.atomic import write_csv_atomic
@@ -185,3 +187,71 @@ def test_labour_by_social_goal_counts_each_robot_against_the_papers_robot():
     assert rows["coercion"]["idle"] == 1 and rows["coercion"]["paper_idle"] == 0   # S25 at level 2 pushes
     assert rows["cooperation"]["labour_same"] == 0 and rows["neutral"]["idle"] == 1
     assert "| coercion | 1 | 0 | 1 (0) | 0 (1) |" in labour_table([PaperComparison(2, still, 0.0, 0.0, 0, 0)])
+
+
+def test_trajectories_of_another_file_are_read_and_held_against_our_runs(tmp_path):
+    # the held-back even half arrives in the shipped file's format: a file of one run compares that run
+    import json
+
+    from socialmdp.inference.experiments.paper_videos import compare_level
+
+    published = paper_trajectories()
+    mine = {"S1level2": [{name: list(rc) for name, rc in state.items()} for state in published["S1level2"]]}
+    path = tmp_path / "even.json"
+    path.write_text(json.dumps({key: {"steps": steps} for key, steps in mine.items()}))
+    theirs = paper_trajectories(path)
+    assert list(theirs) == ["S1level2"] and theirs["S1level2"] == published["S1level2"]
+    layout = paper_scenario(1).layout
+    ours = {"S1level2": cells_of(layout, published["S1level2"]).tolist(),
+            "S3level2": cells_of(paper_scenario(3).layout, published["S3level2"]).tolist()}
+    result = compare_level(2, ours, theirs)
+    assert [r.key for r in result.runs] == ["S1level2"]          # only the runs the file holds
+    assert result.runs[0].same_outcome and result.runs[0].same_labour
+
+
+@pytest.mark.parametrize("raw, says", [
+    ([], "expected an object of runs"),
+    ({"S1level3": {"steps": [{"yellow": [0, 0], "red": [0, 1]}]}}, "S1level3: scenario 1 at yellow level 3"),
+    ({"S35": {"steps": []}}, "S35: a run's name must be"),
+    ({"S1level2": {"steps": []}}, "field 'steps' must be a non-empty list"),
+    ({"S1level2": {"steps": [{"yellow": [0, 0]}]}}, "steps[0] must name both robots"),
+    ({"S1level2": {"steps": [{"yellow": [0, 0], "red": [1, 1]}, {"yellow": [0, 1], "red": [1, 1.5]}]}},
+     "steps[1].red must be a cell [row, column] of whole numbers"),
+])
+def test_a_malformed_trajectory_file_is_refused_naming_the_run_and_field(tmp_path, raw, says):
+    import json
+
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(raw))
+    with pytest.raises(ValueError, match=re.escape(says)):
+        paper_trajectories(path)
+
+
+def test_a_paper_run_off_the_lattice_is_refused_by_name():
+    published = paper_trajectories()
+    layout = paper_scenario(1).layout
+    off = [dict(s) for s in published["S1level2"]]
+    off[3] = {**off[3], "axe": (11, 4)}
+    says = "S1level2: the paper's steps[3].axe is [11, 4], off the 11 x 11"
+    with pytest.raises(ValueError, match=re.escape(says)):
+        compare_run("S1level2", layout, published["S1level2"], off)
+
+
+def test_compare_paper_compares_with_the_runs_a_trajectory_file_holds(tmp_path, capsys):
+    # `--trajectories`: 'published' then means the file's runs (here one short one, S69 at level 2)
+    import json
+
+    from socialmdp.cli import main
+
+    steps = [{name: list(rc) for name, rc in state.items()} for state in paper_trajectories()["S69level2"]]
+    path = tmp_path / "held_back.json"
+    path.write_text(json.dumps({"S69level2": {"steps": steps}}))
+    assert main(["compare-paper", "--trajectories", str(path), "--workers", "1",
+                 "--out", str(tmp_path / "out")]) == 0
+    rows = read_run_rows(tmp_path / "out")
+    assert list(rows) == ["S69level2"]
+    assert int(rows["S69level2"]["paper_steps"]) == len(steps) - 1
+    (tmp_path / "bad.json").write_text("{}")
+    bad = ["compare-paper", "--trajectories", str(tmp_path / "bad.json"), "--out", str(tmp_path / "o")]
+    assert main(bad) == 2
+    assert "bad.json: expected an object of runs" in capsys.readouterr().err
