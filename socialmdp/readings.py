@@ -131,6 +131,10 @@ register("rollout-level1", "the rollout for every model whose partner is goal-di
          leaf_rollout=30, rollout_from_level=1)
 register("tau-10", "modelled policies at temperature 10", "not adopted: distinct 40 against 51 of 72",
          _ISSUE9 + "#the-temperature-of-the-modelled-policies", tau=10.0)
+register("tau-5", "modelled policies and the belief at temperature 5 (the authors' released code)",
+         "not adopted on the paper's world: against the published trajectories outcome 53 of 72 against 52 "
+         "(5-4, p 1.00), labour 15 against 16, both runs of S35 lose their labour",
+         _RESEARCH + "2026-12-24-paper-world-temperature.md#what-happened-added-after-the-runs", tau=5.0)
 register("tau-1", "modelled policies at temperature 1", "not adopted: frozen cases of the 72 12 against 5",
          _ISSUE9 + "#softer-models-of-the-partner", tau=1.0)
 register("tau-0.5", "modelled policies at temperature 0.5", "not adopted: frozen 11 against 5; random "
