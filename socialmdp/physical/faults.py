@@ -4,7 +4,8 @@
 has gone wrong, per entity; the episode records each fault with its step, ends the step's task of a
 faulty robot instead of letting it run into the time limit, and goes on.
 
-Fault kinds (thresholds below; base origins sit on the ground at rest):
+Fault kinds (thresholds below; base origins sit on the surface at rest: the floor, or the table's top on
+the tabletop, `Scene.surface_z`):
 
 - ``"flipped"``: a robot or object whose up axis leans more than `FLIP_TILT` from the world's z (it lies
   on its side or its back and cannot drive or be pushed as a box);
@@ -31,7 +32,8 @@ FLIP_TILT = math.radians(60.0)
 STUCK_TILT = math.radians(15.0)
 """Tilt of a robot beyond which it counts as stuck on something (not flipped), radians."""
 LIFT_HEIGHT = 0.03
-"""Height of a base origin above the floor beyond which it counts as lifted, metres."""
+"""Height of a base origin above the surface it rests on (`Scene.surface_z`) beyond which it counts as
+lifted, metres."""
 ROBOT_FAULTS = ("flipped", "stuck")
 """Fault kinds that keep a robot from driving (the episode then has it hold)."""
 
@@ -73,8 +75,8 @@ def detect_faults(scene: Scene, data: mujoco.MjData) -> tuple[Fault, ...]:
     """The faults of every free-moving robot and object now, in layout order (empty when all is well).
 
     Tilt is ``arccos(R_zz)``, the angle between a body's up axis (the third column of its rotation
-    matrix ``R``) and the world's z; height is the origin's z; the grid spans ``|x| <= W c / 2`` and
-    ``|y| <= H c / 2`` (`socialmdp.physical.scene`).
+    matrix ``R``) and the world's z; height is the origin's z above the surface (`Scene.surface_z`); the
+    grid spans ``|x| <= W c / 2`` and ``|y| <= H c / 2`` (`socialmdp.physical.scene`).
     """
     layout = scene.layout
     ids, names = _free_bodies(scene)
@@ -82,7 +84,7 @@ def detect_faults(scene: Scene, data: mujoco.MjData) -> tuple[Fault, ...]:
     tilt = np.arccos(np.clip(data.xmat[ids, 8], -1.0, 1.0))                # [E]
     half = np.array([layout.width, layout.height]) * scene.cell_size / 2   # [2]
     outside = np.any(np.abs(pos[:, :2]) > half, axis=1)                    # [E]
-    lifted = pos[:, 2] > LIFT_HEIGHT                                       # [E]
+    lifted = pos[:, 2] - scene.surface_z > LIFT_HEIGHT                     # [E]
     faults = []
     for k, name in enumerate(names):
         robot = name in AGENTS

@@ -89,6 +89,8 @@ class Scene:
         object_half_extents: Object name -> half extent ``(x, y)`` of its collision geoms about its base
             origin, in the world axes at the start, metres.
         cones: Cell of each ``#`` -> the root body of the cone standing there (``cone_r<row>_c<col>/base``).
+        surface_z: Height of the surface the grid lies on, where the robots' and objects' base origins rest:
+            0 on the floor, the table's top on the tabletop (`socialmdp.physical.tabletop`), metres.
     """
 
     model: mujoco.MjModel
@@ -102,6 +104,7 @@ class Scene:
     robot_half_extents: tuple[float, float]
     object_half_extents: Mapping[str, tuple[float, float]]
     cones: Mapping[int, str] = field(default_factory=lambda: MappingProxyType({}))
+    surface_z: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -207,7 +207,8 @@ def build_tabletop(
     centers.setflags(write=False)
     return Scene(model=model, spec=spec, layout=layout, cell_size=cell_size, cell_centers=centers,
                  bodies=MappingProxyType(bodies), robot_yaw=0.0, robot_radius=float(math.hypot(*paddle)),
-                 robot_half_extents=paddle, object_half_extents=MappingProxyType(objects))
+                 robot_half_extents=paddle, object_half_extents=MappingProxyType(objects),
+                 surface_z=TABLE_HEIGHT)
 
 
 def _distances(layout: Layout, cell_size: float, sides: str) -> dict[str, float]:

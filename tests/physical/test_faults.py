@@ -48,3 +48,19 @@ def test_an_object_over_the_boundary_wall_is_out_of_the_grid(default):
     (fault,) = detect_faults(scene, data)
     assert (fault.kind, fault.entity) == ("out_of_grid", "log")
     assert f"({half + 0.3:.2f}, 0.00, 0.00)" in fault.detail
+
+
+def test_the_tabletop_measures_lifts_from_the_tables_top():
+    # the props rest on the table, 0.75 m up: at the start nothing is lifted, one raised 5 cm is
+    from socialmdp.physical.tabletop import build_tabletop
+    from socialmdp.scenarios import paper_scenario
+
+    scene = build_tabletop(paper_scenario(61).layout)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    assert scene.surface_z > 0.5 and detect_faults(scene, data) == ()
+    x, y = scene.cell_centers[scene.layout.object_cells[0]]
+    _place(scene, data, "axe", (x, y, scene.surface_z + 0.05))
+    mujoco.mj_forward(scene.model, data)
+    (fault,) = detect_faults(scene, data)
+    assert (fault.kind, fault.entity) == ("stuck", "axe")
