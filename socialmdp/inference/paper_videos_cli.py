@@ -13,6 +13,7 @@ from socialmdp.inference.experiments.paper_videos import (
     paper_trajectories,
     parse_run_key,
     read_run_rows,
+    run_key,
     run_paper_scenarios,
     write_comparison,
 )
@@ -27,6 +28,33 @@ def _numbers(text: str) -> list[int] | str:
         return list(parse_scenarios(text))
     except ValueError as e:
         raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def comparable_levels(text: str, numbers: list[int], paper: dict) -> list[int]:
+    """Yellow's levels from ``text`` (``"1,2"``), each one the trajectories ``paper`` hold runs of, with at
+    least one of scenarios ``numbers`` among them (the others still run: over the 72 they give distinct
+    trajectories and identical pairs).
+
+    Raises:
+        ValueError: naming the level, or the runs, that have nothing to be compared with.
+    """
+    try:
+        levels = [int(x) for x in str(text).split(",")]
+    except ValueError:
+        raise ValueError(f"--levels must be yellow's levels separated by commas, e.g. 1,2; got {text!r}"
+                         ) from None
+    held = sorted({parse_run_key(k)[1] for k in paper})
+    for level in levels:
+        if level not in held:
+            raise ValueError(f"--levels {level}: the paper's trajectories hold runs of yellow at levels "
+                             f"{', '.join(map(str, held))} only")
+    if not any(run_key(n, level) in paper for n in numbers for level in levels):
+        runs = ", ".join(run_key(n, level) for n in numbers[:4] for level in levels)
+        more = ", ..." if len(numbers) > 4 else ""
+        raise ValueError(f"--scenarios: none of the runs asked for ({runs}{more}) "
+                         "has a trajectory of the paper's to compare with (the shipped ones are the "
+                         "odd-numbered scenarios; others by --trajectories FILE)")
+    return levels
 
 
 def add_compare_parser(sub: argparse._SubParsersAction) -> None:
@@ -58,7 +86,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     paper = paper_trajectories(args.trajectories)                          # a bad file: one line, status 2
     numbers = (sorted({parse_run_key(k)[0] for k in paper}) if args.scenarios == "published"
                else args.scenarios)
-    levels = [int(x) for x in str(args.levels).split(",")]
+    levels = comparable_levels(args.levels, numbers, paper)
     ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
                                progress=lambda m: print(m, file=sys.stderr, flush=True))
     results, over_all = write_comparison(levels, ours, args.out, args.figures, paper)

@@ -255,3 +255,17 @@ def test_compare_paper_compares_with_the_runs_a_trajectory_file_holds(tmp_path, 
     bad = ["compare-paper", "--trajectories", str(tmp_path / "bad.json"), "--out", str(tmp_path / "o")]
     assert main(bad) == 2
     assert "bad.json: expected an object of runs" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--levels", "3", "--scenarios", "1"], "--levels 3: the paper's trajectories hold runs of yellow at "
+                                            "levels 1, 2"),
+    (["--levels", "x"], "--levels must be yellow's levels separated by commas"),
+    (["--scenarios", "2,4"], "none of the runs asked for (S2level2, S4level2) has a trajectory"),
+])
+def test_compare_paper_refuses_before_running_what_it_could_not_compare(tmp_path, capsys, argv, says):
+    from socialmdp.cli import main
+
+    assert main(["compare-paper", *argv, "--out", str(tmp_path / "out")]) == 2
+    assert says in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()                             # nothing was run
