@@ -75,11 +75,10 @@ def describe_freezes(freezes, k: int) -> str:
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
-    from socialmdp.scenarios import paper_scenarios
+    from socialmdp.scenarios import paper_scenario, paper_scenarios
 
-    for s in paper_scenarios():
-        if args.scenario is not None and s.number != args.scenario:
-            continue
+    chosen = paper_scenarios() if args.scenario is None else [paper_scenario(args.scenario)]  # or refused
+    for s in chosen:
         print(f"{s.describe()}  arrangement {s.layout.name}")
         if args.scenario is not None or args.maps:
             print(s.layout.render())

@@ -11,6 +11,14 @@ def test_scenarios_lists_72(capsys):
     assert len(lines) == 72 and lines[34].startswith("#35")
 
 
+def test_scenarios_of_one_draws_it_and_refuses_a_number_beyond_the_72(capsys):
+    assert main(["scenarios", "--scenario", "35"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("#35") and len(out) == 1 + 11                # the line, then the 11 x 11 map
+    assert main(["scenarios", "--scenario", "73"]) == 2                   # it printed nothing, status 0
+    assert "scenario must be between 1 and 72, got 73" in capsys.readouterr().err
+
+
 def run_small(tmp_path, name, *extra):
     scenario = tmp_path / "s.toml"
     scenario.write_text('layout = "small5"\nsteps = 3\n[yellow]\ngoal = "axe->tree"\nsocial = "cooperation"\n'
