@@ -95,7 +95,9 @@ register("default", "the project's settings: Table I with its gaps settled (docs
          "docs/MODEL.md#defaults")
 register("paper", "the paper as written where the project departs from it: Table I's N/A for a level-1 "
          "exchanger, no inert hypothesis, the plain argmax", "reference (measured at levels 2/1 before the "
-         "inert belief: 73/120 signatures but 40 distinct trajectories of 72, no exchange can happen)",
+         "inert belief: 73/120 signatures but 40 distinct trajectories of 72, no exchange can happen; on the "
+         "paper's world, against its published trajectories, outcome 50 of 72 against 52, 1-3, and both "
+         "runs of S35 lose their labour: research/2026-12-24-paper-world-departures.md)",
          _ISSUE9 + "#measured-both-readings-side-by-side", inert_hazard=0.0, noop_margin=0.0,
          params={"level1_exchange": "abort"})
 register("before-issue-10", "the planner before issue 10: lone values walk through the other objects, "
@@ -103,7 +105,8 @@ register("before-issue-10", "the planner before issue 10: lone values walk throu
          _WAITING + "#fourth-round-where-the-freezes-are", leaf_obstacles=False, noop_margin=0.0,
          inert_hazard=0.0)
 register("no-inert", "no inert hypothesis: the other robot is always as modelled", "replaced by the inert "
-         "hypothesis (cases frozen on the 72: 25 to 6)", _WAITING + "#the-table", inert_hazard=0.0)
+         "hypothesis (cases frozen on the 72: 25 to 6; on the paper's world, against its published "
+         "trajectories, outcome 47 of 72 against 52, 0-5: research/2026-12-24-paper-world-departures.md)", _WAITING + "#the-table", inert_hazard=0.0)
 register("closed-loops", "the fast solver values waiting in closed form in every backup", "not adopted: "
          "random-layout signatures 34 against 39 of 74 (with the inert belief: distinct 50 against 51)",
          _WAITING + "#the-table", closed_loops=True)
