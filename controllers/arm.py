@@ -343,9 +343,18 @@ class ArmController(Controller):
         n = np.linalg.norm(x)
         return x / n if n > 1e-6 else np.array([1.0, 0.0])
 
-    def _face_toward(self, data: mujoco.MjData, axis: np.ndarray) -> np.ndarray:
-        """The push axis or its opposite (the paddle is symmetric), whichever needs the smaller turn."""
-        return axis if float(axis @ self._current_face(data)) >= 0.0 else -axis
+    def _face_toward(self, data: mujoco.MjData, axis: np.ndarray, at: np.ndarray) -> np.ndarray:
+        """The push axis or its opposite (the paddle is symmetric): the one of the smaller turn, unless the
+        arm cannot hold that face at ``at`` (2,), the pre-push point, within its joint limits (the IK from
+        the present joint reference does not converge: e.g. `tool_rotate` would pass its limit turning that
+        way); then the other, if it can."""
+        near = axis if float(axis @ self._current_face(data)) >= 0.0 else -axis
+        q0 = self._q(data) if self._q_ref is None else self._q_ref
+        target = np.array([*at, self._work_z(data)])
+        for face in (near, -near):
+            if self._ik.solve(q0, target, tool_down_frame(face))[1]:
+                return face
+        return near
 
     # ------------------------------------------------------------------------------------------ tasks
     def reset(self) -> None:
@@ -428,7 +437,7 @@ class ArmController(Controller):
         g = self.gains
         geo = self.push_geometry(model, data, self._task)
         self._geo = geo
-        face = self._face_toward(data, geo.axis)
+        face = self._face_toward(data, geo.axis, geo.prepush)
         z = self._work_z(data)
         here = self._site(data)[0]
         legs = []
