@@ -321,3 +321,38 @@ def test_a_push_far_from_the_other_arm_keeps_the_paddle_level_and_the_object_squ
     assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
     assert max(edge_slope) < 0.02
     assert np.linalg.norm(data.body(f"{obj}/base").xpos[:2] - target) < 0.002
+
+
+def test_a_paddle_that_cannot_turn_its_face_to_the_push_pushes_with_its_other_face():
+    # Scenario 61 of the paper's world, step 13: the east arm's paddle stands east of the axe facing north,
+    # its wrist's tool_rotate near 172 degrees. Turning +90 degrees to face the push (west) would pass the
+    # joint's 180-degree limit: it stopped at 178, came down side-on onto the axe and pinned it. The paddle
+    # is symmetric, so it turns -90 degrees and pushes with its other face.
+    from socialmdp.scenarios import paper_scenario
+
+    layout = paper_scenario(61).layout
+    scene = build_tabletop(layout)
+    model, data = scene.model, mujoco.MjData(scene.model)
+    joints = [model.joint(f"yellow/{j}") for j in ARM_JOINTS]
+    g = make_controller("arm", "yellow/").gains
+    ik = DifferentialIK(model, ArmChain.bind(model, [j.name for j in joints], f"yellow/{PUSHER}"),
+                        damping=g.damping, rotation_weight=g.rotation_weight, limit_margin=g.limit_margin)
+    start = np.array([*scene.cell_centers[layout.cell(1, 6)], TABLE_HEIGHT + g.work_height])
+    traced = np.radians([-72.2, 9.4, -22.3, 12.8, 0.0, 172.4])       # as traced at the step's start
+    q, reached = ik.solve(traced, start, tool_down_frame([0.0, 1.0]))  # facing north exactly: a tie
+    assert reached and np.degrees(q[5]) > 165
+    for joint, angle in zip(joints, q, strict=True):
+        data.qpos[joint.qposadr[0]] = angle
+        data.ctrl[model.actuator(joint.name).id] = angle
+    axe = model.joint("axe/root").qposadr[0]
+    data.qpos[axe:axe + 2] = scene.cell_centers[layout.cell(1, 5)]            # the axe where it stood
+    mujoco.mj_forward(model, data)
+    _run.ctrls = [make_controller("arm", f"{a}/") for a in AGENTS]
+    monitor = Monitor(model)
+    target = scene.cell_centers[layout.cell(1, 4)]
+    push = Push("axe/base", *target, (-1.0, 0.0), release=tuple(scene.cell_centers[layout.cell(1, 5)]))
+    res = _run(model, data, {"yellow": push}, monitor)
+    assert res.statuses[0] is Status.DONE, _run.ctrls[0].failure_reason
+    assert np.linalg.norm(data.body("axe/base").xpos[:2] - target) < 0.01
+    assert monitor.limit_violations == 0 and monitor.link_object_contacts == 0
+    assert np.degrees(data.qpos[joints[5].qposadr[0]]) < 120                   # it turned the other way
