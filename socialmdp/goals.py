@@ -130,8 +130,9 @@ class PhysicalGoal:
 
     def met(self, layout: Layout, cells: np.ndarray, agent: int) -> np.ndarray:
         """Bool ``[N]``: is the goal met in the states ``cells [N, E]``: every object beside the landmark
-        (a reach goal: robot ``agent`` beside it)."""
-        beside = np.array(layout.beside(layout.landmark_cell(self.landmark)))
+        (`Layout.object_beside`; a reach goal: robot ``agent`` beside it, `Layout.beside`)."""
+        cell = layout.landmark_cell(self.landmark)
+        beside = np.array(layout.object_beside(cell) if self.objects else layout.beside(cell))
         cells = np.asarray(cells)
         columns = [2 + layout.object_index(o) for o in self.objects] or [agent]
         return np.isin(cells[:, columns], beside).all(axis=1)

@@ -411,11 +411,11 @@ def goal_distance(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndar
 def way_and_walk(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray]:
     """A one-object goal's two distances in the states ``cells [N, E]``: the object's way to beside its
-    landmark, and robot ``agent``'s walk to stand beside the object (``D_adj``, `distance_to_adjacent`).
-    Int arrays ``([N], [N])``."""
-    adjacent = distance_to_adjacent(layout)
+    landmark, and robot ``agent``'s walk to stand beside the object (``D_adj``, `distance_to_adjacent`; the
+    object's way on the cells objects may enter, `Layout.object_layout`). Int arrays ``([N], [N])``."""
     o = cells[:, 2 + layout.object_index(goal.obj)]
-    return adjacent[o, layout.landmark_cell(goal.landmark)], adjacent[cells[:, agent], o]
+    way = distance_to_adjacent(layout.object_layout)[o, layout.landmark_cell(goal.landmark)]
+    return way, distance_to_adjacent(layout)[cells[:, agent], o]
 
 
 def physical_reward(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray,

@@ -212,6 +212,7 @@ class Trajectory:
     freezes: list[Freeze] = field(default_factory=list)
     freeze_k: int = DEFAULT_K
     ended: str = "steps"
+    layout_object_margin: int = 0
 
     @classmethod
     def start(cls, scenario, settings: Settings, agents: Sequence[Any]) -> Trajectory:
@@ -231,7 +232,7 @@ class Trajectory:
             config=asdict(config),
             seed=settings.seed, layout_name=layout.name, layout_map=layout.render(),
             entities=layout.entity_names, hypotheses=[f"{h.goal.label}|{h.social.value}" for h in hyps],
-            width=layout.width, settings=settings.record())
+            width=layout.width, settings=settings.record(), layout_object_margin=layout.object_margin)
 
     def rowcol(self, cell: int) -> list[int]:
         return list(divmod(int(cell), self.width))
@@ -251,7 +252,8 @@ class Trajectory:
             steps.append(d)
         return {"schema_version": SCHEMA_VERSION, "scenario": self.scenario, "config": self.config,
                 "settings": self.settings, "seed": self.seed,
-                "layout": {"name": self.layout_name, "map": self.layout_map.splitlines()},
+                "layout": {"name": self.layout_name, "map": self.layout_map.splitlines(),
+                           "object_margin": self.layout_object_margin},
                 "entities": list(self.entities), "hypotheses": self.hypotheses, "steps": steps,
                 "final_cells": {n: self.rowcol(c) for n, c in zip(self.entities, self.final_cells)},
                 "ended": self.ended,

@@ -107,6 +107,7 @@ def _entity_body_ids(scene: Scene) -> np.ndarray:
 
 
 def _valid_cell(layout: Layout, cell: int, taken: set[int]) -> bool:
+    """Free and not taken: ``layout`` the robots' (`Layout`) or the objects' (`Layout.object_layout`)."""
     return not layout.blocked_mask[cell] and cell not in taken
 
 
@@ -129,11 +130,12 @@ def observed_state(scene: Scene, data: mujoco.MjData) -> tuple[tuple[int, ...], 
     taken: set[int] = set()
     repaired = []
     for i in order:
-        if not _valid_cell(layout, cells[i], taken):
+        moves_on = layout if i < len(AGENTS) else layout.object_layout      # objects off their margin
+        if not _valid_cell(moves_on, cells[i], taken):
             xy = data.body(scene.bodies[layout.entity_names[i]]).xpos[:2]
             dist = np.linalg.norm(scene.cell_centers - xy, axis=1)
             for cand in np.argsort(dist, kind="stable"):
-                if _valid_cell(layout, int(cand), taken):
+                if _valid_cell(moves_on, int(cand), taken):
                     cells[i] = int(cand)
                     break
             repaired.append(layout.entity_names[i])

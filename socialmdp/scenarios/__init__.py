@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
+from socialmdp.world.arrangements import OBJECT_MARGIN
 from socialmdp.world.layout import Layout, builtin_layout, load_layout, parse_layout
 
 DEFAULT_LEVELS = (2, 2)
@@ -141,7 +142,7 @@ def arrangement(name: str) -> Layout:
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
     if not path.is_file():
         raise ValueError(f"no arrangement {name!r} of the paper's scenarios")
-    return parse_layout(path.read_text(), name=name)
+    return parse_layout(path.read_text(), name=name, object_margin=OBJECT_MARGIN)  # objects off the outer ring
 
 
 def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
@@ -191,7 +192,7 @@ def _field(table: dict, key: str, kind: type, where: str, default=None):
     return value
 
 
-FILE_FIELDS = ("name", "layout", "steps", "until_done", "yellow", "red")
+FILE_FIELDS = ("name", "layout", "object_margin", "steps", "until_done", "yellow", "red")
 """Top-level fields of a scenario file."""
 AGENT_FIELDS = ("goal", "social", "level")
 """Fields of a scenario file's ``[yellow]`` and ``[red]`` tables."""
@@ -221,7 +222,7 @@ def unreachable_goals(scenario: Scenario) -> list[str]:
     for k, (who, kind) in enumerate(zip(("yellow", "red"), (scenario.yellow, scenario.red))):
         goal = kind.goal
         target = layout.landmark_cell(goal.landmark)
-        beside = list(layout.beside(target))
+        beside = list(layout.object_beside(target))
         if not goal.objects:
             if distance_to_adjacent(layout)[layout.agent_cells[k], target] >= UNREACHABLE:
                 out.append(f"{who}'s goal {goal.label!r} cannot be reached: no path to the {goal.landmark}")
@@ -239,6 +240,8 @@ def load_scenario_file(path: str | Path) -> Scenario:
 
         name = "help at the tree"
         layout = "S35"                # a paper arrangement (S1..S72), a built-in layout, or a map file
+        object_margin = 1             # rows and columns along the edge objects never enter (default: the
+                                      # layout's own, 1 for the paper's arrangements, else 0)
         steps = 75
         until_done = true             # end as soon as both goals are met (default false: run every step)
         [yellow]
@@ -271,6 +274,12 @@ def load_scenario_file(path: str | Path) -> Scenario:
         layout = load_layout(map_path) if map_path.suffix == ".txt" else _named_layout(layout_ref)
     except ValueError as e:
         raise ValueError(f"{where}: field 'layout' = {layout_ref!r}: {e}") from None
+    if "object_margin" in data:
+        margin = _field(data, "object_margin", int, where)
+        try:
+            layout = layout.with_object_margin(margin)
+        except ValueError as e:
+            raise ValueError(f"{where}: field 'object_margin' = {margin!r}: {e}") from None
     steps = _field(data, "steps", int, where, DEFAULT_STEPS)
     until_done = _field(data, "until_done", bool, where, False)
     if not 1 <= steps <= MAX_STEPS:

@@ -122,9 +122,10 @@ def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: t
 
 def goal_met(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
     """Condition 3's opposite: ``goal``'s objects are beside its landmark (a "reach" goal: the robot is)."""
-    beside = layout.beside(layout.landmark_cell(goal.landmark))
+    target = layout.landmark_cell(goal.landmark)
     if not goal.objects:
-        return int(robot_cell) in beside
+        return int(robot_cell) in layout.beside(target)
+    beside = layout.object_beside(target)
     return all(int(cells[2 + layout.object_index(o)]) in beside for o in goal.objects)
 
 

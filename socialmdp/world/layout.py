@@ -9,7 +9,9 @@ A map is a rectangle of one-character cells, one text row per grid row (row 0 at
 
 Walls (``#``: walls, or the paper's cones) and landmarks are impassable: no robot or object ever
 enters them, as in the paper's videos. An object is delivered to a landmark when it stands on a
-cell next to it (`Layout.beside`). Robots and objects start on floor cells. Each entity appears at
+cell next to it (`Layout.object_beside`). A layout may also keep objects off its outer rows and columns
+(`Layout.object_margin`: 1 in the paper's world, whose videos never show an object there); robots go
+everywhere but walls and landmarks. Robots and objects start on floor cells. Each entity appears at
 most once; both robots, at least one object and at least one landmark are required. Maps may have
 any size. Lines starting with ``;`` are comments.
 
@@ -55,6 +57,9 @@ class Layout:
         landmarks: Landmark names present, in ``LANDMARK_ORDER``.
         landmark_cells: Cell of each landmark, aligned with ``landmarks``.
         name: A label for messages and file names.
+        object_margin: How many rows and columns along the lattice's edge objects never enter (robots
+            do): 0 for a map as drawn; 1 in the paper's world, whose videos never show an object on the
+            outer ring (`object_layout`).
     """
 
     height: int
@@ -66,6 +71,7 @@ class Layout:
     landmarks: tuple[str, ...]
     landmark_cells: tuple[int, ...]
     name: str = "layout"
+    object_margin: int = 0
 
     @property
     def n_cells(self) -> int:
@@ -93,15 +99,33 @@ class Layout:
         mask.setflags(write=False)
         return mask
 
+    @cached_property
+    def object_layout(self) -> Layout:
+        """The layout the objects move on: this one with walls on the cells within `object_margin` of the
+        lattice's edge, which objects never enter (itself when the margin is 0). Every rule of an object
+        (where a push may send it, its way to a landmark, where it stands delivered) reads this layout;
+        the robots' rules read this one."""
+        if self.object_margin == 0:
+            return self
+        rows, cols = np.divmod(np.arange(self.n_cells), self.width)
+        m = self.object_margin
+        ring = (rows < m) | (rows >= self.height - m) | (cols < m) | (cols >= self.width - m)
+        return replace(self.with_walls(np.flatnonzero(ring)), object_margin=0)
+
     def beside(self, cell: int) -> tuple[int, ...]:
-        """The free cells (not blocked) next to ``cell``: where an object stands delivered when ``cell`` is
-        a landmark's."""
+        """The free cells (not blocked) next to ``cell``: where a robot stands beside it."""
         return tuple(int(n) for n in free_neighbours(self)[int(cell)] if n >= 0)
 
+    def object_beside(self, cell: int) -> tuple[int, ...]:
+        """The cells next to ``cell`` an object may stand on (`object_layout`): where an object stands
+        delivered when ``cell`` is a landmark's."""
+        return self.object_layout.beside(cell)
+
     def landmark_beside(self, cell: int) -> str | None:
-        """The landmark that ``cell`` stands next to (the first in `LANDMARK_ORDER`), or None."""
+        """The landmark beside which an object on ``cell`` stands delivered (`object_beside`; the first in
+        `LANDMARK_ORDER`), or None."""
         for name, lm in zip(self.landmarks, self.landmark_cells):
-            if int(cell) in self.beside(lm):
+            if int(cell) in self.object_beside(lm):
                 return name
         return None
 
@@ -112,6 +136,16 @@ class Layout:
         for c in cells:
             walls[int(c)] = True
         return replace(self, walls=tuple(walls))
+
+    def with_object_margin(self, margin: int) -> Layout:
+        """The same layout with objects kept ``margin`` cells off its edge (`object_margin`), checked as
+        `parse_layout` checks it."""
+        if isinstance(margin, bool) or not isinstance(margin, int) or margin < 0:
+            raise ValueError(f"layout {self.name!r}: object_margin={margin!r} must be a whole number >= 0")
+        out = replace(self, object_margin=margin)
+        _check_object_margin(out)
+        _check_landmarks_reachable(out)
+        return out
 
     def initial_cells(self) -> tuple[int, ...]:
         """The start state as cells ``(yellow, red, *objects)``."""
@@ -149,13 +183,14 @@ def _symbol_of(table: dict[str, str], name: str) -> str:
     return next(s for s, n in table.items() if n == name)
 
 
-def parse_layout(text: str, name: str = "layout") -> Layout:
-    """Parse an ASCII map (see the module docstring) into a `Layout`.
+def parse_layout(text: str, name: str = "layout", object_margin: int = 0) -> Layout:
+    """Parse an ASCII map (see the module docstring) into a `Layout`, whose objects never enter the
+    ``object_margin`` rows and columns along its edge (`Layout.object_margin`).
 
     Raises:
         ValueError: naming the row, the column and the symbol, for an unknown symbol, a
-            doubled entity, a ragged map; naming the entity for a missing one; naming the
-            landmark when no object can be pushed onto it.
+            doubled entity, a ragged map; naming the entity for a missing one or one that starts within
+            the object margin; naming the landmark when no object can be pushed onto it.
     """
     rows = [line.rstrip("\n") for line in text.splitlines()]
     rows = [r.strip() for r in rows if r.strip() and not r.strip().startswith(";")]
@@ -207,14 +242,23 @@ def parse_layout(text: str, name: str = "layout") -> Layout:
         objects=objects, object_cells=tuple(found[o] for o in objects),
         landmarks=landmarks, landmark_cells=tuple(found[lm] for lm in landmarks),
         name=name)
-    _check_landmarks_reachable(layout)
-    return layout
+    return layout.with_object_margin(object_margin)
+
+
+def _check_object_margin(layout: Layout) -> None:
+    """No object may start where objects never go: within `Layout.object_margin` of the edge."""
+    inside = layout.object_layout
+    for obj, cell in zip(layout.objects, layout.object_cells):
+        if inside.blocked_mask[cell] and not layout.blocked_mask[cell]:
+            r, c = layout.rowcol(cell)
+            raise ValueError(f"layout {layout.name!r}: the {obj} starts at row {r}, column {c}, within "
+                             f"object_margin={layout.object_margin} of the edge, where objects never go")
 
 
 def _check_landmarks_reachable(layout: Layout) -> None:
     """Every landmark must have a cell beside it onto which some object can be pushed by some robot."""
     for lm, cell in zip(layout.landmarks, layout.landmark_cells):
-        beside = list(layout.beside(cell))
+        beside = list(layout.object_beside(cell))
         if not any(pushable_cells(layout, i)[beside].any() for i in range(len(layout.objects))):
             r, c = layout.rowcol(cell)
             sym = _symbol_of(LANDMARK_SYMBOLS, lm)

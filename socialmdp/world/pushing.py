@@ -30,22 +30,23 @@ if TYPE_CHECKING:  # a type only: layout.py imports this module to check its lan
 def push_transitions(layout: Layout) -> np.ndarray:
     """Int array ``[n_cells**2, N_ACTIONS]``: next (robot, object) state index for each action.
 
-    Same rules as the joint transition with the other robot and other objects absent.
-    States with the robot or the object on a blocked cell, or both on one cell, map to themselves.
+    Same rules as the joint transition with the other robot and other objects absent: the pushed object
+    moves on `Layout.object_layout`. States with the robot or the object on a blocked cell (for the object:
+    blocked in its layout), or both on one cell, map to themselves.
     """
     nc = layout.n_cells
-    nb = neighbour_table(layout)
+    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
     robot, obj = np.divmod(np.arange(nc * nc), nc)
     out = np.empty((nc * nc, N_ACTIONS), dtype=np.int64)
     for a in range(N_ACTIONS):
         t = nb[robot, a]
         push = t == obj
-        b = np.where(push, nb[obj, a], -1)
+        b = np.where(push, nb_obj[obj, a], -1)
         ok = (t >= 0) & (~push | (b >= 0))
         new_r = np.where(ok, t, robot)
         new_o = np.where(ok & push, b, obj)
         out[:, a] = new_r * nc + new_o
-    bad = layout.blocked_mask[robot] | layout.blocked_mask[obj] | (robot == obj)
+    bad = layout.blocked_mask[robot] | layout.object_layout.blocked_mask[obj] | (robot == obj)
     out[bad] = np.arange(nc * nc)[bad, None]
     out.setflags(write=False)
     return out
@@ -64,23 +65,23 @@ def push_pair_transitions(layout: Layout) -> np.ndarray:
     table the solve gathers from).
     """
     nc = layout.n_cells
-    nb = neighbour_table(layout)
+    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
     cell = np.arange(nc)
     out = np.empty((N_ACTIONS, nc, nc, nc), dtype=np.int32)
     for a in range(N_ACTIONS):
         t = nb[:, a]                                     # [robot] the robot's target cell, -1: stays
         out[a] = (np.where(t >= 0, t, cell) * nc * nc)[:, None, None] + (cell * nc)[:, None] + cell
         rr = np.flatnonzero(t >= 0)
-        tt, bb = t[rr], nb[t[rr], a]                     # the pushed object's cell and where it goes
+        tt, bb = t[rr], nb_obj[t[rr], a]                 # the pushed object's cell and where it goes
         free = (bb >= 0)[:, None] & (bb[:, None] != cell)         # [robot, the other object's cell]
         moved, held = (tt * nc * nc)[:, None], (rr * nc * nc)[:, None]
         b, t_ = bb[:, None], tt[:, None]
         out[a, rr, tt, :] = np.where(free, moved + b * nc + cell, held + t_ * nc + cell)    # pushes o1
         out[a, rr, :, tt] = np.where(free, moved + cell * nc + b, held + cell * nc + t_)    # pushes o2
     out = np.ascontiguousarray(out.reshape(N_ACTIONS, nc ** 3).T)
-    blocked = layout.blocked_mask
+    blocked, off = layout.blocked_mask, layout.object_layout.blocked_mask
     r3, o1, o2 = cell[:, None, None], cell[None, :, None], cell[None, None, :]
-    bad = (blocked[r3] | blocked[o1] | blocked[o2] | (r3 == o1) | (r3 == o2) | (o1 == o2)).ravel()
+    bad = (blocked[r3] | off[o1] | off[o2] | (r3 == o1) | (r3 == o2) | (o1 == o2)).ravel()
     out[bad] = np.flatnonzero(bad)[:, None]
     out.setflags(write=False)
     return out
@@ -127,7 +128,8 @@ def object_reach(layout: Layout, robot: int, obj: int) -> np.ndarray:
 
 def arrival_cells(layout: Layout, target: int) -> np.ndarray:
     """Int array of the cells where something has arrived at ``target``: the cell itself when it can be
-    entered, else (a landmark's cell, never entered) the free cells beside it."""
+    entered, else (a landmark's cell, never entered) the free cells beside it. An object's are those of
+    ``layout.object_layout``."""
     if not layout.blocked_mask[target]:
         return np.array([target], dtype=np.int64)
     return np.array(layout.beside(target), dtype=np.int64)
@@ -147,7 +149,7 @@ def reaches_alone(layout: Layout, robot: int, obj: int | None, target: int) -> b
     there), the other objects absent?"""
     if obj is None:
         return bool(arrival_distance(layout)[robot, target] < UNREACHABLE)
-    return bool(object_reach(layout, robot, obj)[arrival_cells(layout, target)].any())
+    return bool(object_reach(layout, robot, obj)[arrival_cells(layout.object_layout, target)].any())
 
 
 def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
@@ -174,7 +176,8 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
         True or False when settled; None when the search passed ``budget`` states undecided.
     """
     moving = None if obj is None else objects[obj]
-    if (robot if obj is None else moving) in arrival_cells(layout, target):
+    if (robot if obj is None else moving) in arrival_cells(layout if obj is None else layout.object_layout,
+                                                           target):
         return True
     if not reaches_alone(layout, robot, moving, target):
         return False
@@ -187,10 +190,11 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
 def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
             budget: int) -> bool | None:
     """`lone_reach`'s best-first search once the cheap checks leave the question open."""
-    nb = neighbour_table(layout)
+    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
     adjacent = distance_to_adjacent(layout)
-    way = arrival_distance(layout)[:, target]
-    arrived = {int(c) for c in arrival_cells(layout, target)}
+    moves_on = layout if obj is None else layout.object_layout      # what arrives: the robot, or the object
+    way = arrival_distance(moves_on)[:, target]
+    arrived = {int(c) for c in arrival_cells(moves_on, target)}
 
     def h(state: tuple[int, ...]) -> int:
         if obj is None:
@@ -215,7 +219,7 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
                 continue
             if t in cells:
                 k = cells.index(t)
-                b = int(nb[t, a])
+                b = int(nb_obj[t, a])
                 if b < 0 or b in cells:
                     continue
                 nxt = (t, *cells[:k], b, *cells[k + 1:])
@@ -242,7 +246,8 @@ def delivery_steps(layout: Layout, target: int) -> np.ndarray:
     nc = layout.n_cells
     trans = push_transitions(layout)
     robot, obj = np.divmod(np.arange(nc * nc), nc)
-    done = (np.isin(obj, arrival_cells(layout, target)) & (distance_to_adjacent(layout)[robot, obj] == 0)
+    done = (np.isin(obj, arrival_cells(layout.object_layout, target))
+            & (distance_to_adjacent(layout)[robot, obj] == 0)
             & ~layout.blocked_mask[robot] & (robot != obj))
     dist = np.where(done, 0, UNREACHABLE).astype(np.int64)
     while True:

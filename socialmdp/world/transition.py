@@ -10,7 +10,8 @@ Rules, applied to both robots simultaneously and independently of their order:
 2. A move is *individually valid* when its target cell is on the grid, not a wall, and not
    the other robot's current cell (no swaps, no following into a cell being vacated).
    If an object stands on the target, the move is a push: it is valid only when the cell
-   beyond (same direction) is on the grid, not a wall, holds no object and no robot.
+   beyond (same direction) is one objects may enter (`Layout.object_layout`: on the grid, not a
+   wall, not within the layout's object margin), and holds no object and no robot.
 3. Two individually valid moves *conflict* when they claim a common cell: the same target
    (including the same object to push), or one robot's target is the cell the other's
    object is pushed into, or both push objects into the same cell. In a conflict yellow's
@@ -45,7 +46,7 @@ def step_batch(layout: Layout, cells: np.ndarray, actions: np.ndarray) -> np.nda
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
     if actions.shape != (cells.shape[0], 2):
         raise ValueError(f"actions must have shape [{cells.shape[0]}, 2], got {actions.shape}")
-    nb = neighbour_table(layout)
+    nb = (neighbour_table(layout), neighbour_table(layout.object_layout))
     moves = [_own_move(nb, cells, actions[:, k], k) for k in (0, 1)]
     return _resolve(cells, *(np.stack(part) for part in zip(*moves)))
 
@@ -66,7 +67,7 @@ def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
     cells = np.asarray(cells, dtype=np.int64)
     if cells.ndim != 2 or cells.shape[1] != layout.n_entities:
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
-    nb = neighbour_table(layout)
+    nb = (neighbour_table(layout), neighbour_table(layout.object_layout))
     n, a = cells.shape[0], N_ACTIONS
     each = np.repeat(cells, a, axis=0)                                   # [N*A, E], own action fastest
     own = np.tile(np.arange(a), n)
@@ -81,8 +82,10 @@ def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
     return out.reshape(n, a, a, cells.shape[1])
 
 
-def _own_move(nb: np.ndarray, cells: np.ndarray, action: np.ndarray, k: int) -> tuple[np.ndarray, ...]:
-    """Rule 2 for robot ``k`` taking ``action [N]`` in ``cells [N, E]``, whatever the other does.
+def _own_move(nb: tuple[np.ndarray, np.ndarray], cells: np.ndarray, action: np.ndarray,
+              k: int) -> tuple[np.ndarray, ...]:
+    """Rule 2 for robot ``k`` taking ``action [N]`` in ``cells [N, E]``, whatever the other does; ``nb`` the
+    neighbour tables of the robots' layout and of the objects' (`Layout.object_layout`).
 
     Returns:
         ``(target, beyond, pushed, valid)``, each ``[N]``: the cell it moves to (-1 off the grid or
@@ -91,11 +94,12 @@ def _own_move(nb: np.ndarray, cells: np.ndarray, action: np.ndarray, k: int) -> 
     """
     here, other = cells[:, k], cells[:, 1 - k]
     objs = cells[:, 2:]                                                  # [N, O]
+    nb, nb_obj = nb
     t = nb[here, action]
     hit = (objs == t[:, None]) & (t[:, None] >= 0)                       # [N, O]
     has_obj = hit.any(axis=1)
     pushed = np.where(has_obj, hit.argmax(axis=1), -1)
-    b = np.where(has_obj & (t >= 0), nb[np.clip(t, 0, None), action], -1)
+    b = np.where(has_obj & (t >= 0), nb_obj[np.clip(t, 0, None), action], -1)
     b_free = (b >= 0) & ~(objs == b[:, None]).any(axis=1) & (b != here) & (b != other)
     valid = (action != NOOP) & (t >= 0) & (t != other) & (~has_obj | b_free)
     return t, b, pushed, valid

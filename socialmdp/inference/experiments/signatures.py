@@ -181,14 +181,14 @@ def blocks(episode: Episode, robot: int) -> int:
     """Steps in which the partner's move failed because ``robot`` was in the way: the partner chose a move
     and stayed, and ``robot`` stood, before or after the step, on the cell it tried to enter or, where that
     cell held an object, on the cell beyond it (the push it tried)."""
-    nb = neighbour_table(episode.layout)
+    nb, nb_obj = neighbour_table(episode.layout), neighbour_table(episode.layout.object_layout)
     cells, partner = episode.cells, 1 - robot
     action = episode.actions[:, partner]
     here = cells[:-1, partner]
     failed = (action != NOOP) & (cells[1:, partner] == here)
     target = nb[here, action]                                                    # [T], -1: off grid, blocked
     holds_object = (cells[:-1, N_ROBOTS:] == target[:, None]).any(axis=1)
-    beyond = np.where(holds_object & (target >= 0), nb[np.clip(target, 0, None), action], -1)
+    beyond = np.where(holds_object & (target >= 0), nb_obj[np.clip(target, 0, None), action], -1)
     entered = np.where(holds_object, beyond, target)
     in_way = (entered >= 0) & ((cells[:-1, robot] == entered) | (cells[1:, robot] == entered))
     return int((failed & in_way).sum())

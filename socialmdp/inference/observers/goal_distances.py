@@ -31,10 +31,11 @@ def object_columns(layout: Layout, goal: PhysicalGoal) -> np.ndarray:
 
 
 def object_ways(layout: Layout, goal: PhysicalGoal, cells: np.ndarray) -> np.ndarray:
-    """Int ``[N, O_g]``: each object of ``goal``'s way to beside its landmark in the states ``cells``."""
+    """Int ``[N, O_g]``: each object of ``goal``'s way to beside its landmark in the states ``cells`` (on the
+    cells objects may enter, `Layout.object_layout`)."""
     cells = np.asarray(cells, dtype=np.int64)
     target = layout.landmark_cell(goal.landmark)
-    return distance_to_adjacent(layout)[cells[:, object_columns(layout, goal)], target]
+    return distance_to_adjacent(layout.object_layout)[cells[:, object_columns(layout, goal)], target]
 
 
 def work_left(layout: Layout, goal: PhysicalGoal, agent: int, cells: np.ndarray) -> np.ndarray:

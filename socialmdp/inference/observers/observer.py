@@ -127,15 +127,17 @@ def _layout_of(d: dict[str, Any]) -> Layout:
     """
     lines = list(d.get("map", []))
     name = d.get("name", "layout")
+    margin = int(d.get("object_margin", 0))             # objects off the outer ring (the paper's world: 1)
     try:
         lay = builtin_layout(name)
-        if lay.render().splitlines() == lines:
+        if lay.render().splitlines() == lines and margin == 0:
             return lay
     except ValueError:
         pass
     if not lines:
         raise ValueError(f"trajectory layout {name!r} is not built in and has no map")
-    return parse_layout("\n".join(line.replace("t", "T").replace("c", "C") for line in lines), name=name)
+    return parse_layout("\n".join(line.replace("t", "T").replace("c", "C") for line in lines), name=name,
+                        object_margin=margin)
 
 
 @dataclass(frozen=True)
