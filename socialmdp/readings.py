@@ -106,7 +106,8 @@ register("before-issue-10", "the planner before issue 10: lone values walk throu
          inert_hazard=0.0)
 register("no-inert", "no inert hypothesis: the other robot is always as modelled", "replaced by the inert "
          "hypothesis (cases frozen on the 72: 25 to 6; on the paper's world, against its published "
-         "trajectories, outcome 47 of 72 against 52, 0-5: research/2026-12-24-paper-world-departures.md)", _WAITING + "#the-table", inert_hazard=0.0)
+         "trajectories, outcome 47 of 72 against 52, 0-5: research/2026-12-24-paper-world-departures.md)",
+         _WAITING + "#the-table", inert_hazard=0.0)
 register("closed-loops", "the fast solver values waiting in closed form in every backup", "not adopted: "
          "random-layout signatures 34 against 39 of 74 (with the inert belief: distinct 50 against 51)",
          _WAITING + "#the-table", closed_loops=True)

@@ -142,7 +142,7 @@ def arrangement(name: str) -> Layout:
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
     if not path.is_file():
         raise ValueError(f"no arrangement {name!r} of the paper's scenarios")
-    return parse_layout(path.read_text(), name=name, object_margin=OBJECT_MARGIN)  # objects off the outer ring
+    return parse_layout(path.read_text(), name=name, object_margin=OBJECT_MARGIN)  # objects off the edge
 
 
 def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:

@@ -72,7 +72,7 @@ def _geometry(ep: Episode, goals: tuple[PhysicalGoal, ...]) -> _Geometry:
     c = ep.cells
     robots, ocell = c[:, :N_ROBOTS], c[:, N_ROBOTS:]                           # [T+1, 2], [T+1, O]
     lm_cells = np.array(lay.landmark_cells)
-    ways = distance_to_adjacent(lay.object_layout)[ocell[:, :, None], lm_cells[None, None, :]]  # [T+1, O, n_lm]
+    ways = distance_to_adjacent(lay.object_layout)[ocell[:, :, None], lm_cells[None, None, :]]  # [T+1, O, L]
     member = np.array([[o in g.objects for o in lay.objects] for g in goals], dtype=bool)
     member = member.reshape(len(goals), len(lay.objects))
     glm = np.array([lay.landmarks.index(g.landmark) for g in goals], dtype=np.int64)
