@@ -189,3 +189,71 @@ def test_under_one_d_per_goal_a_goal_with_a_part_beyond_reach_is_no_more_work():
     assert run_discrete(both, PlannerConfig()).ended == "impossible"
     parts = PlannerConfig(params=replace(PlannerConfig().params, goal_distance="parts"))
     assert len(run_discrete(both, parts, steps=3).steps) == 3        # part by part the log is still work
+
+
+RING = """
+.......
+.C...T.
+.......
+...YA..
+.......
+..R.L..
+.......
+"""
+"""A 7 x 7 lattice for the object margin: the axe two cells from the right edge, the log two from the bottom."""
+
+
+def test_with_an_object_margin_a_push_never_sends_an_object_onto_the_outer_ring_but_robots_walk_there():
+    layout = parse_layout(RING, object_margin=1)
+    right, down = action_index("right"), action_index("down")
+    cells = layout.initial_cells()
+    once = step(layout, cells, (right, 0))                   # the axe from column 4 to 5: inside the ring
+    assert layout.rowcol(once[2]) == (3, 5)
+    assert step(layout, once, (right, 0)) == once            # onto column 6, the outer ring: nothing moves
+    free = parse_layout(RING)                                # without the margin the same push goes through
+    assert free.rowcol(step(free, once, (right, 0))[2]) == (3, 6)
+    assert layout.rowcol(step(layout, cells, (0, down))[1]) == (6, 2)    # red walks onto the bottom row
+    # delivered beside a landmark means beside it inside the ring: the tree at (1, 5) has (2, 5), (1, 4)
+    tree = layout.landmark_cell("tree")
+    assert {layout.rowcol(c) for c in layout.object_beside(tree)} == {(2, 5), (1, 4)}
+    assert {layout.rowcol(c) for c in layout.beside(tree)} == {(0, 5), (2, 5), (1, 4), (1, 6)}
+
+
+def test_the_papers_arrangements_and_templates_keep_objects_off_the_outer_ring_as_its_videos_do():
+    from socialmdp.inference.experiments.paper_videos import paper_trajectories
+
+    assert all(paper_scenario(n).layout.object_margin == 1 for n in (1, 35, 52, 63))
+    assert template_arrangement(0, 3).object_margin == 1
+    on_ring = [key for key, states in paper_trajectories().items() for s in states
+               for o in ("axe", "log", "bucket") if min(s[o]) == 0 or max(s[o]) == 10]
+    assert on_ring == []                                     # the published half: never
+    # S15 at level 1 (a competitor): ours pushed the bucket onto the outer ring and stranded it there
+    run = run_discrete(paper_scenario(15).with_levels(yellow=1), PlannerConfig())
+    layout = paper_scenario(15).layout
+    ring = layout.object_layout.blocked_mask & ~layout.blocked_mask
+    assert not ring[np.array([s.cells for s in run.steps])[:, 2:]].any()
+    assert not ring[np.array(run.final_cells[2:])].any()
+
+
+def test_an_object_margin_is_refused_where_an_object_starts_in_it_or_it_is_not_a_count():
+    with pytest.raises(ValueError, match=r"the log starts at row 5, column 4, within object_margin=2"):
+        parse_layout(RING, name="ring", object_margin=2)
+    with pytest.raises(ValueError, match=r"object_margin=-1 must be a whole number >= 0"):
+        parse_layout(RING, object_margin=-1)
+    with pytest.raises(ValueError, match=r"object_margin=True must be a whole number >= 0"):
+        parse_layout(RING).with_object_margin(True)
+
+
+def test_a_trajectory_says_its_object_margin_and_an_observer_reads_it_back(tmp_path):
+    from socialmdp.inference.observers.observer import Episode
+    from socialmdp.scenarios import load_scenario_file
+
+    doc = run_discrete(paper_scenario(69), PlannerConfig(), steps=2).to_dict()
+    assert doc["layout"]["object_margin"] == 1
+    assert Episode.from_json(doc).layout.object_margin == 1
+    file = tmp_path / "s.toml"
+    file.write_text('layout = "S69"\nobject_margin = 0\n[yellow]\ngoal = "tree"\n[red]\ngoal = "tree"\n')
+    assert load_scenario_file(file).layout.object_margin == 0                  # a file may open the ring
+    file.write_text('layout = "S69"\nobject_margin = "one"\n[yellow]\ngoal = "tree"\n[red]\ngoal = "tree"\n')
+    with pytest.raises(ValueError, match="field 'object_margin' must be int"):
+        load_scenario_file(file)
