@@ -200,7 +200,8 @@ RING = """
 ..R.L..
 .......
 """
-"""A 7 x 7 lattice for the object margin: the axe two cells from the right edge, the log two from the bottom."""
+"""A 7 x 7 lattice for the object margin: the axe two cells from the right edge, the log two from the bottom
+row."""
 
 
 def test_with_an_object_margin_a_push_never_sends_an_object_onto_the_outer_ring_but_robots_walk_there():
