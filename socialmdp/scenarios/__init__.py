@@ -33,7 +33,7 @@ took the paper's videos 13 to 74 steps (median 34); an episode a hinderer keeps 
 DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
     "cooperation": 1,
-    "conflict": 14,
+    "conflict": 50,
     "competition": 3,
     "coercion": 4,
     "exchange": 35,
@@ -44,7 +44,8 @@ seed and steps. Per interaction it takes the first scenario, both robots holding
 before one robot with a neutral partner, whose every social robot shows its signature over the demo's steps.
 Under the second round's defaults (docs/research/2026-12-23-paper-world-competition.md) every label shows:
 cooperation is 1, red helping a neutral yellow (in 7 and 43 one of the two cooperators acts as when
-neutral); conflict is 14, both in conflict; competition is 3, red against a neutral yellow (in 21 and 57 one
+neutral); conflict is 50 (14, the first, does not show since the paper's world keeps objects off its
+outer ring: docs/research/2026-12-24-paper-world-object-ring.md), both in conflict; competition is 3, red against a neutral yellow (in 21 and 57 one
 competitor does not show); coercion is 4, red coercing a neutral yellow (28 and 64 do not show); exchange is
 35, both exchanging. tests/test_demo_signatures.py checks the selection and each robot's verdict."""
 DEMO_NOT_SHOWN: frozenset[str] = frozenset()
