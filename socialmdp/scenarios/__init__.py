@@ -44,10 +44,11 @@ seed and steps. Per interaction it takes the first scenario, both robots holding
 before one robot with a neutral partner, whose every social robot shows its signature over the demo's steps.
 Under the second round's defaults (docs/research/2026-12-23-paper-world-competition.md) every label shows:
 cooperation is 1, red helping a neutral yellow (in 7 and 43 one of the two cooperators acts as when
-neutral); conflict is 50 (14, the first, does not show since the paper's world keeps objects off its
-outer ring: docs/research/2026-12-24-paper-world-object-ring.md), both in conflict; competition is 3, red against a neutral yellow (in 21 and 57 one
-competitor does not show); coercion is 4, red coercing a neutral yellow (28 and 64 do not show); exchange is
-35, both exchanging. tests/test_demo_signatures.py checks the selection and each robot's verdict."""
+neutral); conflict is 50, both in conflict (14, the first, no longer shows once the paper's world keeps
+objects off its outer ring: docs/research/2026-12-24-paper-world-object-ring.md); competition is 3, red
+against a neutral yellow (in 21 and 57 one competitor does not show); coercion is 4, red coercing a neutral
+yellow (28 and 64 do not show); exchange is 35, both exchanging. tests/test_demo_signatures.py checks the
+selection and each robot's verdict."""
 DEMO_NOT_SHOWN: frozenset[str] = frozenset()
 """The demo's labels whose video does not show its label over the demo's steps: none under the second
 round's defaults (coercion and exchange did not under the first: docs/SIGNATURES.md); a label listed here is
