@@ -64,6 +64,9 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenarios", type=_numbers, default="published",
                    help="'published' (default: the scenarios the paper's trajectories cover, the "
                         "odd-numbered half unless --trajectories names others) or 1-72")
+    p.add_argument("--object-margin", type=int, default=0, metavar="N",
+                   help="keep the objects N cells off the lattice's edge, as the paper's videos do (1; "
+                        "default 0: docs/research/2026-12-24-paper-world-object-ring.md)")
     p.add_argument("--trajectories", type=Path, metavar="FILE",
                    help="the paper's trajectories to compare with, in the format of the shipped odd half "
                         "(scenarios/data/paper/trajectories_odd.json), e.g. the held-back even half")
@@ -88,7 +91,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
                else args.scenarios)
     levels = comparable_levels(args.levels, numbers, paper)
     ours = run_paper_scenarios(numbers, levels, settings_from_args(args), args.out / "runs", args.workers,
-                               progress=lambda m: print(m, file=sys.stderr, flush=True))
+                               progress=lambda m: print(m, file=sys.stderr, flush=True),
+                               object_margin=args.object_margin)
     results, over_all = write_comparison(levels, ours, args.out, args.figures, paper)
     for result in results:
         print(" ".join(f"{k}={v}" for k, v in result.summary().items()))

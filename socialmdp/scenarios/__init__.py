@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
-from socialmdp.world.arrangements import OBJECT_MARGIN
+from socialmdp.world.arrangements import PAPER_OBJECT_MARGIN as PAPER_OBJECT_MARGIN  # its owner
 from socialmdp.world.layout import Layout, builtin_layout, load_layout, parse_layout
 
 DEFAULT_LEVELS = (2, 2)
@@ -33,7 +33,7 @@ took the paper's videos 13 to 74 steps (median 34); an episode a hinderer keeps 
 DEMO_SCENARIOS: dict[str, int] = {
     "neutral": 6,
     "cooperation": 1,
-    "conflict": 50,
+    "conflict": 14,
     "competition": 3,
     "coercion": 4,
     "exchange": 35,
@@ -44,8 +44,8 @@ seed and steps. Per interaction it takes the first scenario, both robots holding
 before one robot with a neutral partner, whose every social robot shows its signature over the demo's steps.
 Under the second round's defaults (docs/research/2026-12-23-paper-world-competition.md) every label shows:
 cooperation is 1, red helping a neutral yellow (in 7 and 43 one of the two cooperators acts as when
-neutral); conflict is 50, both in conflict (14, the first, no longer shows once the paper's world keeps
-objects off its outer ring: docs/research/2026-12-24-paper-world-object-ring.md); competition is 3, red
+neutral); conflict is 14, both in conflict (50 with the objects kept off the outer ring, where 14 does not
+show: docs/research/2026-12-24-paper-world-object-ring.md); competition is 3, red
 against a neutral yellow (in 21 and 57 one competitor does not show); coercion is 4, red coercing a neutral
 yellow (28 and 64 do not show); exchange is 35, both exchanging. tests/test_demo_signatures.py checks the
 selection and each robot's verdict."""
@@ -139,23 +139,26 @@ PAPER_DATA = resources.files("socialmdp.scenarios") / "data" / "paper"
 
 
 @lru_cache(maxsize=128)
-def arrangement(name: str) -> Layout:
-    """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout."""
+def arrangement(name: str, object_margin: int = 0) -> Layout:
+    """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout, its objects kept
+    ``object_margin`` cells off the edge (`Layout.object_margin`; the videos show `PAPER_OBJECT_MARGIN`,
+    which is not the default: docs/research/2026-12-24-paper-world-object-ring.md)."""
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
     if not path.is_file():
         raise ValueError(f"no arrangement {name!r} of the paper's scenarios")
-    return parse_layout(path.read_text(), name=name, object_margin=OBJECT_MARGIN)  # objects off the edge
+    return parse_layout(path.read_text(), name=name, object_margin=object_margin)
 
 
-def paper_scenarios(layout: Layout | None = None) -> list[Scenario]:
+def paper_scenarios(layout: Layout | None = None, object_margin: int = 0) -> list[Scenario]:
     """The 72 scenarios, in the paper's order, each on its own arrangement (or all on ``layout``), both
-    robots at level 2, each run until its goals are met (at most `PAPER_STEP_CAP` steps)."""
-    return list(_paper_scenarios(layout))
+    robots at level 2, each run until its goals are met (at most `PAPER_STEP_CAP` steps); the arrangements'
+    objects kept ``object_margin`` cells off the edge (`arrangement`)."""
+    return list(_paper_scenarios(layout, object_margin))
 
 
 @lru_cache(maxsize=16)
-def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
-    """`paper_scenarios`, built once per layout (the scenarios are immutable)."""
+def _paper_scenarios(layout: Layout | None, object_margin: int = 0) -> tuple[Scenario, ...]:
+    """`paper_scenarios`, built once per layout and margin (the scenarios are immutable)."""
     out = []
     for row in csv.DictReader((PAPER_DATA / "scenarios_72.csv").read_text().splitlines()):
         n = int(row["scenario"])
@@ -163,8 +166,8 @@ def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
                                  SocialGoal.parse(row[f"{who}_social"])) for who in ("yellow", "red"))
         if layout is None:
             stem = Path(row["arrangement"]).stem
-            here = arrangement(stem)
-            levels = tuple((lv, arrangement(f"{stem}_level{lv}")) for lv in (1,)
+            here = arrangement(stem, object_margin)
+            levels = tuple((lv, arrangement(f"{stem}_level{lv}", object_margin)) for lv in (1,)
                            if (PAPER_DATA / "arrangements" / f"{stem}_level{lv}.txt").is_file())
             arrangements = levels + ((DEFAULT_LEVELS[0], here),) if levels else ()
         else:
@@ -176,11 +179,11 @@ def _paper_scenarios(layout: Layout | None) -> tuple[Scenario, ...]:
     return tuple(out)
 
 
-def paper_scenario(number: int, layout: Layout | None = None) -> Scenario:
-    """Scenario ``number`` (1-72) of the paper."""
+def paper_scenario(number: int, layout: Layout | None = None, object_margin: int = 0) -> Scenario:
+    """Scenario ``number`` (1-72) of the paper (``object_margin``: `paper_scenarios`)."""
     if not 1 <= number <= 72:
         raise ValueError(f"scenario must be between 1 and 72, got {number}")
-    return paper_scenarios(layout)[number - 1]
+    return paper_scenarios(layout, object_margin)[number - 1]
 
 
 def _field(table: dict, key: str, kind: type, where: str, default=None):

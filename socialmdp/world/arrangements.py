@@ -4,9 +4,10 @@ objects placed as the paper's 29 arrangements place them.
 The frame is the paper's (``scenarios/data/paper/arrangements``): the construction site at (1, 1), the tree
 at (1, 9), cones at (3, 2) and (3, 8). Robots start on the bottom rows (``ROBOT_ROWS``: the paper's start on
 rows 7-10), objects on the middle rows (``OBJECT_ROWS``, columns 1-9: the paper's on rows 3-9), never
-beside a landmark (already delivered) and never on a cone; objects never go onto the outer rows and columns
-(`OBJECT_MARGIN`, as in the paper's videos). A draw is kept only when each robot alone can
-bring each object to each landmark and walk to each (`random_layouts.every_goal_reachable`).
+beside a landmark (already delivered) and never on a cone (with ``object_margin``, never onto the outer
+rows and columns either, as the paper's videos show: `PAPER_OBJECT_MARGIN`). A draw is kept only when
+each robot alone can bring each object to each landmark and walk to each
+(`random_layouts.every_goal_reachable`).
 
 Arrangement ``i`` of seed ``S`` depends on ``(S, i)`` only.
 """
@@ -21,10 +22,12 @@ from socialmdp.world.random_layouts import every_goal_reachable
 SIZE = 11
 FRAME = {(1, 1): "C", (1, 9): "T", (3, 2): "#", (3, 8): "#"}
 """The paper's fixed cells: landmarks and cones, ``(row, column): symbol``."""
-OBJECT_MARGIN = 1
+PAPER_OBJECT_MARGIN = 1
 """The paper's objects never stand on the lattice's outer rows and columns (0 and 10): in none of its 144
-videos, though robots walk there and objects stand on the ring inside it (`Layout.object_margin`;
-docs/research/2026-12-24-paper-world-object-ring.md)."""
+videos, though robots walk there and objects stand on the ring inside it (`Layout.object_margin`). Measured
+as a rule of the world and **not the default** (the arrangements load with 0): it reproduces the published
+runs better but makes the 144 videos take longer than issue 28's 15 minutes, a trade left to the issues'
+owner (docs/research/2026-12-24-paper-world-object-ring.md)."""
 ROBOT_ROWS = (8, 9, 10)
 OBJECT_ROWS = (4, 5, 6, 7, 8)
 OBJECT_COLUMNS = tuple(range(1, 10))
@@ -48,8 +51,9 @@ def _draw(rng: np.random.Generator) -> str | None:
     return "\n".join("".join(row) for row in grid)
 
 
-def template_arrangement(seed: int, index: int = 0, max_draws: int = 1000) -> Layout:
-    """Arrangement ``index`` of ``seed`` in the paper's template, named ``template-<seed>-<index>``.
+def template_arrangement(seed: int, index: int = 0, max_draws: int = 1000, object_margin: int = 0) -> Layout:
+    """Arrangement ``index`` of ``seed`` in the paper's template, named ``template-<seed>-<index>``, its
+    objects kept ``object_margin`` cells off the edge (`PAPER_OBJECT_MARGIN` as the videos show).
 
     Raises:
         ValueError: a negative seed or index.
@@ -63,7 +67,7 @@ def template_arrangement(seed: int, index: int = 0, max_draws: int = 1000) -> La
         text = _draw(rng)
         if text is None:
             continue
-        layout = parse_layout(text, name=name, object_margin=OBJECT_MARGIN)
+        layout = parse_layout(text, name=name, object_margin=object_margin)
         if every_goal_reachable(layout):
             return layout
     raise RuntimeError(f"no valid arrangement for seed {seed}, index {index} in {max_draws} draws")

@@ -8,8 +8,8 @@ of readings changed the defaults (one d per goal, xi = 0 at Table I's gap; the c
 tree), and when the archive encoder became "ultrafast" (2026-12-24: each trajectory's settings record
 holds it; nothing else differed), and when the settings record gained `belief_form` (2026-12-24: nothing
 else differed; the factorised belief, a reading, is a sample of its own) and `estimate_costs` (2026-12-24:
-equal with the field stripped), and when the paper's world kept its objects off the lattice's outer ring
-(2026-12-24: a change of the world, on purpose; docs/research/2026-12-24-paper-world-object-ring.md), so
+equal with the field stripped), and when the trajectory JSON's layout gained `object_margin` (2026-12-24:
+0 in all of them, equal with the field stripped; docs/research/2026-12-24-paper-world-object-ring.md), so
 that they go on guarding
 every reading against changes nobody meant. The sample runs a few steps of a few paper scenarios under the
 default and under each planner reading kept as an option, so that moving a reading out of the main path is

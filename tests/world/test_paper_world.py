@@ -220,20 +220,23 @@ def test_with_an_object_margin_a_push_never_sends_an_object_onto_the_outer_ring_
     assert {layout.rowcol(c) for c in layout.beside(tree)} == {(0, 5), (2, 5), (1, 4), (1, 6)}
 
 
-def test_the_papers_arrangements_and_templates_keep_objects_off_the_outer_ring_as_its_videos_do():
+def test_the_papers_arrangements_and_templates_keep_objects_off_the_outer_ring_when_asked_as_its_videos_do():
     from socialmdp.inference.experiments.paper_videos import paper_trajectories
+    from socialmdp.world.arrangements import PAPER_OBJECT_MARGIN
 
-    assert all(paper_scenario(n).layout.object_margin == 1 for n in (1, 35, 52, 63))
-    assert template_arrangement(0, 3).object_margin == 1
+    assert PAPER_OBJECT_MARGIN == 1 and paper_scenario(35).layout.object_margin == 0       # not the default
+    assert all(paper_scenario(n, object_margin=1).layout.object_margin == 1 for n in (1, 35, 52, 63))
+    assert template_arrangement(0, 3, object_margin=1).object_margin == 1
     on_ring = [key for key, states in paper_trajectories().items() for s in states
                for o in ("axe", "log", "bucket") if min(s[o]) == 0 or max(s[o]) == 10]
     assert on_ring == []                                     # the published half: never
-    # S15 at level 1 (a competitor): ours pushed the bucket onto the outer ring and stranded it there
-    run = run_discrete(paper_scenario(15).with_levels(yellow=1), PlannerConfig())
-    layout = paper_scenario(15).layout
-    ring = layout.object_layout.blocked_mask & ~layout.blocked_mask
-    assert not ring[np.array([s.cells for s in run.steps])[:, 2:]].any()
-    assert not ring[np.array(run.final_cells[2:])].any()
+    # S15 at level 1 (a competitor): by default ours push the bucket onto the outer ring and strand it there
+    for margin, strands in ((1, False), (0, True)):
+        scenario = paper_scenario(15, object_margin=margin).with_levels(yellow=1)
+        run = run_discrete(scenario, PlannerConfig())
+        layout = scenario.layout
+        ring = layout.with_object_margin(1).object_layout.blocked_mask & ~layout.blocked_mask
+        assert bool(ring[np.array(run.final_cells[2:])].any()) is strands, margin
 
 
 def test_an_object_margin_is_refused_where_an_object_starts_in_it_or_it_is_not_a_count():
@@ -249,12 +252,12 @@ def test_a_trajectory_says_its_object_margin_and_an_observer_reads_it_back(tmp_p
     from socialmdp.inference.observers.observer import Episode
     from socialmdp.scenarios import load_scenario_file
 
-    doc = run_discrete(paper_scenario(69), PlannerConfig(), steps=2).to_dict()
+    doc = run_discrete(paper_scenario(69, object_margin=1), PlannerConfig(), steps=2).to_dict()
     assert doc["layout"]["object_margin"] == 1
     assert Episode.from_json(doc).layout.object_margin == 1
     file = tmp_path / "s.toml"
-    file.write_text('layout = "S69"\nobject_margin = 0\n[yellow]\ngoal = "tree"\n[red]\ngoal = "tree"\n')
-    assert load_scenario_file(file).layout.object_margin == 0                  # a file may open the ring
+    file.write_text('layout = "S69"\nobject_margin = 1\n[yellow]\ngoal = "tree"\n[red]\ngoal = "tree"\n')
+    assert load_scenario_file(file).layout.object_margin == 1                  # a file may close the ring
     file.write_text('layout = "S69"\nobject_margin = "one"\n[yellow]\ngoal = "tree"\n[red]\ngoal = "tree"\n')
     with pytest.raises(ValueError, match="field 'object_margin' must be int"):
         load_scenario_file(file)

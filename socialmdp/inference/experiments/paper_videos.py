@@ -340,15 +340,17 @@ def groups_over_all(ours: Mapping[str, Sequence[Sequence[int]]]) -> dict[str, ob
 
 # ----- running the 72 beside the paper ------------------------------------------------------------------
 def run_paper_scenarios(numbers: Sequence[int], levels: Sequence[int], settings: Settings, out: Path,
-                        workers: int = 1, progress: Callable[[str], None] | None = None
-                        ) -> dict[str, list[list[int]]]:
-    """Our discrete runs of the paper's scenarios ``numbers`` at each yellow level in ``levels``, kept in the
+                        workers: int = 1, progress: Callable[[str], None] | None = None,
+                        object_margin: int = 0) -> dict[str, list[list[int]]]:
+    """Our discrete runs of the paper's scenarios ``numbers`` at each yellow level in ``levels`` (their
+    objects kept ``object_margin`` cells off the edge: `socialmdp.scenarios.paper_scenarios`), kept in the
     run store under ``out`` (`socialmdp.run_store`), so that an interrupted set resumes.
 
     Returns:
         ``{"S{N}level{L}": cells}``, every state as ``(yellow, red, *objects)`` cells.
     """
-    scenarios = [paper_scenario(n).with_levels(yellow=level) for n in numbers for level in levels]
+    scenarios = [paper_scenario(n, object_margin=object_margin).with_levels(yellow=level)
+                 for n in numbers for level in levels]
     docs = RunStore(out, progress).runs([(s, settings) for s in scenarios], workers)
     return {run_key(s.number, s.levels[0]): Episode.from_json(doc).cells.tolist()
             for s, doc in zip(scenarios, docs, strict=True)}
