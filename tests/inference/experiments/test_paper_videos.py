@@ -269,3 +269,14 @@ def test_compare_paper_refuses_before_running_what_it_could_not_compare(tmp_path
     assert main(["compare-paper", *argv, "--out", str(tmp_path / "out")]) == 2
     assert says in capsys.readouterr().err
     assert not (tmp_path / "out").exists()                             # nothing was run
+
+
+def test_compare_paper_runs_the_scenarios_with_the_object_margin_asked_for(tmp_path):
+    import json
+
+    from socialmdp.cli import main
+
+    assert main(["compare-paper", "--scenarios", "69", "--object-margin", "1", "--workers", "1",
+                 "--out", str(tmp_path / "out")]) == 0
+    (run,) = (tmp_path / "out" / "runs").glob("*.json")
+    assert json.loads(run.read_text())["trajectory"]["layout"]["object_margin"] == 1
