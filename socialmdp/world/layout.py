@@ -10,8 +10,8 @@ A map is a rectangle of one-character cells, one text row per grid row (row 0 at
 Walls (``#``: walls, or the paper's cones) and landmarks are impassable: no robot or object ever
 enters them, as in the paper's videos. An object is delivered to a landmark when it stands on a
 cell next to it (`Layout.object_beside`). A layout may also keep objects off its outer rows and columns
-(`Layout.object_margin`: 1 in the paper's world, whose videos never show an object there); robots go
-everywhere but walls and landmarks. Robots and objects start on floor cells. Each entity appears at
+(`Layout.object_margin`; the paper's videos never show an object on the outer ring, a margin of 1 that is
+measured but not the default); robots go everywhere but walls and landmarks. Robots and objects start on floor cells. Each entity appears at
 most once; both robots, at least one object and at least one landmark are required. Maps may have
 any size. Lines starting with ``;`` are comments.
 
@@ -58,8 +58,8 @@ class Layout:
         landmark_cells: Cell of each landmark, aligned with ``landmarks``.
         name: A label for messages and file names.
         object_margin: How many rows and columns along the lattice's edge objects never enter (robots
-            do): 0 for a map as drawn; 1 in the paper's world, whose videos never show an object on the
-            outer ring (`object_layout`).
+            do; `object_layout`): 0 by default; the paper's videos show 1
+            (`socialmdp.world.arrangements.PAPER_OBJECT_MARGIN`, not the default).
     """
 
     height: int
@@ -104,7 +104,7 @@ class Layout:
         """The layout the objects move on: this one with walls on the cells within `object_margin` of the
         lattice's edge, which objects never enter (itself when the margin is 0). Every rule of an object
         (where a push may send it, its way to a landmark, where it stands delivered) reads this layout;
-        the robots' rules read this one."""
+        the robots' rules read the layout itself."""
         if self.object_margin == 0:
             return self
         rows, cols = np.divmod(np.arange(self.n_cells), self.width)
