@@ -11,9 +11,9 @@ Walls (``#``: walls, or the paper's cones) and landmarks are impassable: no robo
 enters them, as in the paper's videos. An object is delivered to a landmark when it stands on a
 cell next to it (`Layout.object_beside`). A layout may also keep objects off its outer rows and columns
 (`Layout.object_margin`; the paper's videos never show an object on the outer ring, a margin of 1 that is
-measured but not the default); robots go everywhere but walls and landmarks. Robots and objects start on floor cells. Each entity appears at
-most once; both robots, at least one object and at least one landmark are required. Maps may have
-any size. Lines starting with ``;`` are comments.
+measured but not the default); robots go everywhere but walls and landmarks. Robots and objects start
+on floor cells. Each entity appears at most once; both robots, at least one object and at least one
+landmark are required. Maps may have any size. Lines starting with ``;`` are comments.
 
 Cells are indexed row-major, ``cell = row * width + col``, everywhere in the package.
 """
