@@ -128,11 +128,16 @@ class PhysicalGoal:
         for o in self.objects:
             layout.object_index(o)
 
-    def met(self, layout: Layout, cells: np.ndarray, agent: int) -> np.ndarray:
-        """Bool ``[N]``: is the goal met in the states ``cells [N, E]``: every object beside the landmark
-        (`Layout.object_beside`; a reach goal: robot ``agent`` beside it, `Layout.beside`)."""
+    def arrival(self, layout: Layout) -> tuple[int, ...]:
+        """The cells on which the goal's objects stand delivered (`Layout.object_beside` its landmark), or,
+        for a reach goal, on which the robot stands beside it (`Layout.beside`)."""
         cell = layout.landmark_cell(self.landmark)
-        beside = np.array(layout.object_beside(cell) if self.objects else layout.beside(cell))
+        return layout.object_beside(cell) if self.objects else layout.beside(cell)
+
+    def met(self, layout: Layout, cells: np.ndarray, agent: int) -> np.ndarray:
+        """Bool ``[N]``: is the goal met in the states ``cells [N, E]``: every object on its `arrival`
+        cells (a reach goal: robot ``agent``)."""
+        beside = np.array(self.arrival(layout))
         cells = np.asarray(cells)
         columns = [2 + layout.object_index(o) for o in self.objects] or [agent]
         return np.isin(cells[:, columns], beside).all(axis=1)

@@ -22,7 +22,6 @@ from pathlib import Path
 import numpy as np
 
 from socialmdp.rewards import AgentType, PhysicalGoal, SocialGoal, check_level
-from socialmdp.world.arrangements import PAPER_OBJECT_MARGIN as PAPER_OBJECT_MARGIN  # its owner
 from socialmdp.world.layout import Layout, builtin_layout, load_layout, parse_layout
 
 DEFAULT_LEVELS = (2, 2)
@@ -141,8 +140,9 @@ PAPER_DATA = resources.files("socialmdp.scenarios") / "data" / "paper"
 @lru_cache(maxsize=128)
 def arrangement(name: str, object_margin: int = 0) -> Layout:
     """One of the paper's arrangements (``"S1"``, ..., ``"S52_level1"``) as a layout, its objects kept
-    ``object_margin`` cells off the edge (`Layout.object_margin`; the videos show `PAPER_OBJECT_MARGIN`,
-    which is not the default: docs/research/2026-12-24-paper-world-object-ring.md)."""
+    ``object_margin`` cells off the edge (`Layout.object_margin`; the videos show
+    `socialmdp.world.arrangements.PAPER_OBJECT_MARGIN`, not the default:
+    docs/research/2026-12-24-paper-world-object-ring.md)."""
     path = PAPER_DATA / "arrangements" / f"{name}.txt"
     if not path.is_file():
         raise ValueError(f"no arrangement {name!r} of the paper's scenarios")
@@ -245,8 +245,8 @@ def load_scenario_file(path: str | Path) -> Scenario:
 
         name = "help at the tree"
         layout = "S35"                # a paper arrangement (S1..S72), a built-in layout, or a map file
-        object_margin = 1             # rows and columns along the edge objects never enter (default: the
-                                      # layout's own, 1 for the paper's arrangements, else 0)
+        object_margin = 1             # rows and columns along the edge objects never enter (default 0;
+                                      # 1 is what the paper's videos show)
         steps = 75
         until_done = true             # end as soon as both goals are met (default false: run every step)
         [yellow]

@@ -122,10 +122,9 @@ def goal_reachable(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: t
 
 def goal_met(layout: Layout, goal: PhysicalGoal, robot_cell: int, cells: tuple[int, ...]) -> bool:
     """Condition 3's opposite: ``goal``'s objects are beside its landmark (a "reach" goal: the robot is)."""
-    target = layout.landmark_cell(goal.landmark)
+    beside = goal.arrival(layout)
     if not goal.objects:
-        return int(robot_cell) in layout.beside(target)
-    beside = layout.object_beside(target)
+        return int(robot_cell) in beside
     return all(int(cells[2 + layout.object_index(o)]) in beside for o in goal.objects)
 
 

@@ -144,6 +144,11 @@ def arrival_distance(layout: Layout) -> np.ndarray:
     return out
 
 
+def _mover(layout: Layout, obj: int | None) -> Layout:
+    """The layout of what must arrive: the robot's (``obj`` None), or the object's (`object_layout`)."""
+    return layout if obj is None else layout.object_layout
+
+
 def reaches_alone(layout: Layout, robot: int, obj: int | None, target: int) -> bool:
     """Can a lone robot at ``robot`` bring the object at cell ``obj`` beside ``target`` (``obj=None``: walk
     there), the other objects absent?"""
@@ -176,8 +181,7 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
         True or False when settled; None when the search passed ``budget`` states undecided.
     """
     moving = None if obj is None else objects[obj]
-    if (robot if obj is None else moving) in arrival_cells(layout if obj is None else layout.object_layout,
-                                                           target):
+    if (robot if obj is None else moving) in arrival_cells(_mover(layout, obj), target):
         return True
     if not reaches_alone(layout, robot, moving, target):
         return False
@@ -192,7 +196,7 @@ def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | Non
     """`lone_reach`'s best-first search once the cheap checks leave the question open."""
     nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
     adjacent = distance_to_adjacent(layout)
-    moves_on = layout if obj is None else layout.object_layout      # what arrives: the robot, or the object
+    moves_on = _mover(layout, obj)
     way = arrival_distance(moves_on)[:, target]
     arrived = {int(c) for c in arrival_cells(moves_on, target)}
 

@@ -46,8 +46,8 @@ def step_batch(layout: Layout, cells: np.ndarray, actions: np.ndarray) -> np.nda
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
     if actions.shape != (cells.shape[0], 2):
         raise ValueError(f"actions must have shape [{cells.shape[0]}, 2], got {actions.shape}")
-    nb = (neighbour_table(layout), neighbour_table(layout.object_layout))
-    moves = [_own_move(nb, cells, actions[:, k], k) for k in (0, 1)]
+    tables = (neighbour_table(layout), neighbour_table(layout.object_layout))
+    moves = [_own_move(tables, cells, actions[:, k], k) for k in (0, 1)]
     return _resolve(cells, *(np.stack(part) for part in zip(*moves)))
 
 
@@ -67,13 +67,13 @@ def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
     cells = np.asarray(cells, dtype=np.int64)
     if cells.ndim != 2 or cells.shape[1] != layout.n_entities:
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
-    nb = (neighbour_table(layout), neighbour_table(layout.object_layout))
+    tables = (neighbour_table(layout), neighbour_table(layout.object_layout))
     n, a = cells.shape[0], N_ACTIONS
     each = np.repeat(cells, a, axis=0)                                   # [N*A, E], own action fastest
     own = np.tile(np.arange(a), n)
     parts = []
     for k in (0, 1):
-        move = [x.reshape(n, a) for x in _own_move(nb, each, own, k)]
+        move = [x.reshape(n, a) for x in _own_move(tables, each, own, k)]
         # yellow's own action is the middle axis of [N, A_y, A_r], red's the last
         shape = (n, a, 1) if k == 0 else (n, 1, a)
         parts.append([np.broadcast_to(x.reshape(shape), (n, a, a)).ravel() for x in move])
@@ -82,10 +82,10 @@ def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
     return out.reshape(n, a, a, cells.shape[1])
 
 
-def _own_move(nb: tuple[np.ndarray, np.ndarray], cells: np.ndarray, action: np.ndarray,
+def _own_move(tables: tuple[np.ndarray, np.ndarray], cells: np.ndarray, action: np.ndarray,
               k: int) -> tuple[np.ndarray, ...]:
-    """Rule 2 for robot ``k`` taking ``action [N]`` in ``cells [N, E]``, whatever the other does; ``nb`` the
-    neighbour tables of the robots' layout and of the objects' (`Layout.object_layout`).
+    """Rule 2 for robot ``k`` taking ``action [N]`` in ``cells [N, E]``, whatever the other does; ``tables``
+    the neighbour tables of the robots' layout and of the objects' (`Layout.object_layout`).
 
     Returns:
         ``(target, beyond, pushed, valid)``, each ``[N]``: the cell it moves to (-1 off the grid or
@@ -94,7 +94,7 @@ def _own_move(nb: tuple[np.ndarray, np.ndarray], cells: np.ndarray, action: np.n
     """
     here, other = cells[:, k], cells[:, 1 - k]
     objs = cells[:, 2:]                                                  # [N, O]
-    nb, nb_obj = nb
+    nb, nb_obj = tables
     t = nb[here, action]
     hit = (objs == t[:, None]) & (t[:, None] >= 0)                       # [N, O]
     has_obj = hit.any(axis=1)

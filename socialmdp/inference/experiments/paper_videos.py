@@ -107,6 +107,11 @@ def _read_run(key: str, run: object, where: str) -> list[State]:
     return states
 
 
+def _or_published(paper: Trajectories | None) -> Trajectories:
+    """``paper``, or the published trajectories (`paper_trajectories`) when it is None."""
+    return paper_trajectories() if paper is None else paper
+
+
 def run_key(scenario: int, yellow_level: int) -> str:
     """The site's name of a video: ``S{N}level{L}``, L yellow's level."""
     return f"S{scenario}level{yellow_level}"
@@ -210,7 +215,7 @@ def paper_freezes(key: str, k: int = DEFAULT_K, paper: Trajectories | None = Non
     given) of the paper's run ``key`` (of ``paper``; default: the published ones), measured as the
     benchmarks measure ours."""
     scenario = run_scenario(key)
-    states = (paper_trajectories() if paper is None else paper)[key]
+    states = _or_published(paper)[key]
     return find_freezes(scenario.layout, cells_of(scenario.layout, states), actions_of(states),
                         (scenario.yellow.goal, scenario.red.goal), k,
                         (scenario.yellow.social, scenario.red.social))
@@ -398,7 +403,7 @@ def compare_level(level: int, ours: Mapping[str, Sequence[Sequence[int]]],
                   paper: Trajectories | None = None) -> PaperComparison:
     """Our runs ``{"S{N}level{L}": cells}`` of yellow level ``level`` against every run of it in ``paper``
     (default: the published ones)."""
-    paper = paper_trajectories() if paper is None else paper
+    paper = _or_published(paper)
     runs, mine, theirs = [], {}, {}
     for key in sorted(paper, key=parse_run_key):
         n, lv = parse_run_key(key)
@@ -516,7 +521,7 @@ def draw_figures(result: PaperComparison, ours: Mapping[str, Sequence[Sequence[i
                  paper: Trajectories | None = None) -> None:
     """`plot_side_by_side` for every run of ``result`` into ``folder``, against ``paper`` (default: the
     published runs)."""
-    paper = paper_trajectories() if paper is None else paper
+    paper = _or_published(paper)
     folder.mkdir(parents=True, exist_ok=True)
     for run in result.runs:
         layout = run_scenario(run.key).layout

@@ -127,7 +127,7 @@ def _layout_of(d: dict[str, Any]) -> Layout:
     """
     lines = list(d.get("map", []))
     name = d.get("name", "layout")
-    margin = int(d.get("object_margin", 0))             # objects off the outer ring (the paper's world: 1)
+    margin = int(d.get("object_margin", 0))             # `Layout.object_margin`; absent in older files
     try:
         lay = builtin_layout(name)
         if lay.render().splitlines() == lines and margin == 0:
