@@ -112,6 +112,70 @@ def _box_distance(points: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndar
     return np.linalg.norm(outside, axis=-1)
 
 
+@dataclass(frozen=True)
+class _Room:
+    """The push frame's geometry of one approach: the object's footprint box ``[lo, hi]``, the robot's
+    half width and sweep radius, the routing margin and the pre-push point (all in the push frame)."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+    half_width: float
+    sweep: float
+    margin: float
+    prepush: np.ndarray
+
+    @property
+    def drive_lo(self) -> np.ndarray:
+        return self.lo - (self.half_width + self.margin)
+
+    @property
+    def drive_hi(self) -> np.ndarray:
+        return self.hi + (self.half_width + self.margin)
+
+    @property
+    def turn(self) -> float:
+        return self.sweep + self.margin
+
+    def in_line(self, start: np.ndarray, heading_off: float, pg: PushGains) -> bool:
+        """Whether a robot at ``start`` (push frame), ``heading_off`` rad off the push line, is already
+        behind the object facing the push."""
+        return (
+            abs(start[1] - self.prepush[1]) <= 2 * pg.prepush_position_tolerance
+            and self.prepush[0] - pg.prepush_position_tolerance <= start[0] <= self.lo[0]  # lo[0] = -back
+            and abs(heading_off) <= 2 * pg.prepush_heading_tolerance
+        )
+
+    def near(self, start: np.ndarray) -> bool:
+        """Whether turning at ``start`` could sweep the bumper into the object."""
+        return bool(
+            _box_distance(start[None], self.lo, self.hi)[0] < self.sweep
+            or _box_distance(start[None], self.drive_lo, self.drive_hi)[0] == 0
+        )
+
+    def backed_off(self, start: np.ndarray) -> np.ndarray:
+        """The first point straight out from the object's origin through ``start`` (1 cm steps) with room
+        to turn."""
+        radial = start / max(float(np.linalg.norm(start)), 1e-9)
+        steps = start + np.arange(1, 80)[:, None] * 0.01 * radial
+        clear = (_box_distance(steps, self.lo, self.hi) >= self.turn) & (
+            _box_distance(steps, self.drive_lo, self.drive_hi) > 0)
+        return steps[int(np.argmax(clear))] if clear.any() else steps[-1]
+
+    def route_from(self, start: np.ndarray) -> list[np.ndarray] | None:
+        """The fewest corners from ``start`` to the pre-push point whose legs keep off the object's box
+        (straight, round the back corner, or round the front and back corners on ``start``'s side)."""
+        lo, hi, turn = self.lo, self.hi, self.turn
+        lateral = (hi[1] + turn) if start[1] >= 0.0 else (lo[1] - turn)
+        back_corner = np.array([lo[0] - turn, lateral])
+        front_corner = np.array([hi[0] + turn, lateral])
+        for route in ([self.prepush], [back_corner, self.prepush], [front_corner, back_corner, self.prepush]):
+            points = [start, *route]
+            if not any(_segment_hits_box(a, b, self.drive_lo, self.drive_hi)
+                       for a, b in zip(points[:-1], points[1:], strict=False)):
+                return route
+        return None
+
+
 class PushPrimitive(WaypointTracker):
     """Pushes a free body to a target point along an axis with a differential-drive robot.
 
@@ -187,10 +251,32 @@ class PushPrimitive(WaypointTracker):
         Planning happens in the push frame (u along the push line, w to its left, origin at the object's
         origin), where the object's footprint is bounded by the box [-back, front] x [-right, left].
         """
-        pg, wg = self.push_gains, self.gains
         origin, com = self._object_xy(data)
-        # Push along the line from the object to the target, which is the task's axis unless the object has
-        # drifted off it (then the line is re-aimed, within 45 degrees of the task's axis).
+        frame = self._aim(origin)
+        room = self._room(model, data, origin, com)
+        pose = self.pose(data)
+        start = frame @ (pose[:2] - origin)
+        if room.in_line(start, wrap_angle(pose[2] - self._axis_yaw), self.push_gains):
+            # already behind the object, facing the push (e.g. the last push went this way): push on
+            self._legs = []
+            self._begin_push(data)
+            return
+        route: list[np.ndarray] = []
+        near = room.near(start)
+        if near:  # turning here could sweep the bumper into the object: first back straight off, radially
+            start = room.backed_off(start)
+            route.append(start)
+        route += room.route_from(start) or [room.prepush]
+        legs = self._approach_legs([origin + frame.T @ u for u in route], reverse_first=near)
+        self._legs = legs if near else [*self.clear_turn(model, data, legs[0]), *legs]
+        self._phase = _Phase.APPROACH
+
+    def _aim(self, origin: np.ndarray) -> np.ndarray:
+        """Sets the push line (``_axis``, ``_perp``, ``_axis_yaw``); returns ``[2, 2]``, world to push frame.
+
+        The line runs from the object to the target: the task's axis unless the object has drifted off it
+        (then the line is re-aimed, within 45 degrees of the task's axis).
+        """
         to_target = self._target - origin
         distance = float(np.linalg.norm(to_target))
         axis = np.array(self.task.axis)
@@ -199,81 +285,43 @@ class PushPrimitive(WaypointTracker):
         self._axis = axis
         self._perp = np.array([-axis[1], axis[0]])
         self._axis_yaw = math.atan2(axis[1], axis[0])
-        frame = np.stack([self._axis, self._perp])  # rows: world -> push frame
+        return np.stack([self._axis, self._perp])  # rows: world -> push frame
+
+    def _room(self, model: mujoco.MjModel, data: mujoco.MjData, origin: np.ndarray,
+              com: np.ndarray) -> _Room:
+        """The object's footprint and the robot's clearances in the push frame; sets ``_reach`` and
+        ``_contact_distance`` (object origin to robot origin along the line at contact)."""
+        pg = self.push_gains
 
         def support(geoms: np.ndarray, direction: np.ndarray, centre: np.ndarray) -> float:
-            d3 = np.append(direction, 0.0)
-            return _support(data, model, geoms, d3) - direction @ centre
+            return _support(data, model, geoms, np.append(direction, 0.0)) - direction @ centre
 
         obj = self._object_geoms
         front, back = support(obj, self._axis, origin), support(obj, -self._axis, origin)
         left, right = support(obj, self._perp, origin), support(obj, -self._perp, origin)
-        lo, hi = np.array([-back, -right]), np.array([front, left])
         pose = self.pose(data)
         robot = pose[:2]
         heading = np.array([math.cos(pose[2]), math.sin(pose[2])])
         self._reach = support(self._robot_geoms, heading, robot)
         half_width = support(self._robot_geoms, np.array([-heading[1], heading[0]]), robot)
         sweep = planar_radius(data, model, self._robot_geoms, np.append(robot, 0.0))
-        self._contact_distance = back + self._reach  # object origin to robot origin along the line at contact
-
-        drive_lo, drive_hi = lo - (half_width + pg.route_margin), hi + (half_width + pg.route_margin)
-        turn = sweep + pg.route_margin
+        self._contact_distance = back + self._reach
         prepush = np.array([-(back + max(self._reach, sweep) + pg.clearance), self._perp @ (com - origin)])
+        return _Room(lo=np.array([-back, -right]), hi=np.array([front, left]), half_width=half_width,
+                     sweep=sweep, margin=pg.route_margin, prepush=prepush)
 
-        def route_from(start: np.ndarray) -> list[np.ndarray] | None:
-            side = 1 if start[1] >= 0.0 else 0
-            lateral = (hi[1] + turn) if side else (lo[1] - turn)
-            back_corner = np.array([lo[0] - turn, lateral])
-            front_corner = np.array([hi[0] + turn, lateral])
-            for route in ([prepush], [back_corner, prepush], [front_corner, back_corner, prepush]):
-                points = [start, *route]
-                if not any(
-                    _segment_hits_box(a, b, drive_lo, drive_hi)
-                    for a, b in zip(points[:-1], points[1:], strict=False)
-                ):
-                    return route
-            return None
-
-        start = frame @ (robot - origin)
-        in_line = (
-            abs(start[1] - prepush[1]) <= 2 * pg.prepush_position_tolerance
-            and prepush[0] - pg.prepush_position_tolerance <= start[0] <= -back
-            and abs(wrap_angle(pose[2] - self._axis_yaw)) <= 2 * pg.prepush_heading_tolerance
-        )
-        if in_line:  # already behind the object, facing the push (e.g. the last push went this way): push on
-            self._legs = []
-            self._begin_push(data)
-            return
-        route: list[np.ndarray] = []
-        near = (
-            _box_distance(start[None], lo, hi)[0] < sweep
-            or _box_distance(start[None], drive_lo, drive_hi)[0] == 0
-        )
-        if near:  # turning here could sweep the bumper into the object: first back straight off, radially
-            radial = start / max(float(np.linalg.norm(start)), 1e-9)
-            steps = start + np.arange(1, 80)[:, None] * 0.01 * radial
-            clear = (_box_distance(steps, lo, hi) >= turn) & (_box_distance(steps, drive_lo, drive_hi) > 0)
-            start = steps[int(np.argmax(clear))] if clear.any() else steps[-1]
-            route.append(start)
-        route += route_from(start) or [prepush]
-        world = [origin + frame.T @ u for u in route]
+    def _approach_legs(self, points: list[np.ndarray], reverse_first: bool) -> list[DriveLeg]:
+        """Drive legs through ``points`` (world), the last one the pre-push pose facing the push."""
+        pg, wg = self.push_gains, self.gains
         legs = [
-            DriveLeg(
-                w,
-                None,
-                pg.via_tolerance,
-                wg.heading_tolerance,
-                settle=False,
-                reverse_radius=math.inf if near and k == 0 else None,
-            )
-            for k, w in enumerate(world[:-1])
+            DriveLeg(w, None, pg.via_tolerance, wg.heading_tolerance, settle=False,
+                     reverse_radius=math.inf if reverse_first and k == 0 else None)
+            for k, w in enumerate(points[:-1])
         ]
         legs.append(
-            DriveLeg(world[-1], self._axis_yaw, pg.prepush_position_tolerance, pg.prepush_heading_tolerance)
+            DriveLeg(points[-1], self._axis_yaw, pg.prepush_position_tolerance, pg.prepush_heading_tolerance)
         )
-        self._legs = legs if near else [*self.clear_turn(model, data, legs[0]), *legs]
-        self._phase = _Phase.APPROACH
+        return legs
 
     def _begin_push(self, data: mujoco.MjData) -> None:
         self._phase = _Phase.PUSH

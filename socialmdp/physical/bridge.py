@@ -44,7 +44,7 @@ from controllers.tasks import GoTo, Hold, Push, Task
 from socialmdp.physical.defaults import DEFAULT_HOLD_TIME, INFEASIBLE_POLICIES
 from socialmdp.physical.scene import Scene
 from socialmdp.world.grid import ACTION_DELTAS, ACTIONS, NOOP
-from socialmdp.world.layout import AGENTS
+from socialmdp.world.layout import AGENTS, Layout
 from socialmdp.world.transition import step
 
 
@@ -207,63 +207,73 @@ def tasks_for_step(
     Raises:
         ValueError: naming the value, for an unknown policy or an action out of range.
     """
+    cells = _checked_step(scene.layout, cells, actions, infeasible)
+    nxt = step(scene.layout, cells, (int(actions[0]), int(actions[1])))
+    y, r = (_robot_task(scene, cells, nxt, k, int(actions[k]), infeasible=infeasible, hold_time=hold_time,
+                        timeout=timeout, retry=retries[k], disabled=disabled[k]) for k in range(len(AGENTS)))
+    return y, r
+
+
+def _checked_step(layout: Layout, cells: tuple[int, ...], actions: tuple[int, int],
+                  infeasible: str) -> tuple[int, ...]:
+    """``cells`` as ints, once the policy, the state's length and both actions are known to be valid.
+
+    Raises:
+        ValueError: naming the bad value.
+    """
     if infeasible not in INFEASIBLE_POLICIES:
         raise ValueError(f"infeasible={infeasible!r} is not one of {INFEASIBLE_POLICIES}")
-    layout = scene.layout
     cells = tuple(int(c) for c in cells)
     if len(cells) != layout.n_entities:
         raise ValueError(f"cells must hold {layout.n_entities} entries {layout.entity_names}, got {cells}")
     for a in actions:
         if not 0 <= int(a) < len(ACTIONS):
             raise ValueError(f"action {a} is not in 0..{len(ACTIONS) - 1} ({ACTIONS})")
-    nxt = step(layout, cells, (int(actions[0]), int(actions[1])))
-    out = []
-    for k, agent in enumerate(AGENTS):
-        action = int(actions[k])
-        if action == NOOP:
-            out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), True, None, cells[k], None,
-                                 "noop"))
-            continue
-        feasible = nxt[k] != cells[k]
-        if disabled[k] or (retries[k] > 0 and retries[k] % 2 == 0):
-            why = "robot disabled by a physics fault" if disabled[k] else \
-                f"retry {retries[k]} of a move that failed from this state"
-            out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), feasible, None, cells[k], None,
-                                 f"held: {why}"))
-            continue
-        here = cells[k]
-        r, c = layout.rowcol(here)
-        d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
-        on_grid = 0 <= r + d_row < layout.height and 0 <= c + d_col < layout.width
-        target = layout.cell(r + d_row, c + d_col) if on_grid else -1
-        objects = cells[2:]
-        pushed = layout.objects[objects.index(target)] if target in objects else None
-        if not feasible:
-            reason = _blocked_reason(scene, cells, k, action)
-            if infeasible == "hold":
-                out.append(RobotTask(agent, action, "hold", (Hold(hold_time),), False, pushed, here,
-                                     None, f"held: {reason}"))
-                continue
-            note = f"attempted: {reason}"
-        else:
-            note = "push" if pushed is not None else "move"
-        recentre: tuple[Task, ...] = ()
-        if retries[k] > 0:  # odd retry: re-centre on the own cell, facing the move, then try again
-            dx, dy = move_axis(action)
-            cx, cy = scene.cell_centers[here]
-            recentre = (GoTo(float(cx), float(cy), heading=math.atan2(dy, dx), timeout=timeout),)
-            note += f" (retry {retries[k]}: re-centred first)"
-        goal_cell = target if feasible else here
-        if pushed is None:
-            x, y = offset_center(scene, here, action)
-            tasks: tuple[Task, ...] = (*recentre, GoTo(x, y, timeout=timeout))
-            out.append(RobotTask(agent, action, "goto", tasks, feasible, None, goal_cell, None, note))
-            continue
-        ox, oy = offset_center(scene, here, action, cells=2)
-        release = offset_center(scene, here, action) if feasible else None
-        tasks = (*recentre, Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout,
-                                 release=release))
-        obj_cell = nxt[2 + layout.objects.index(pushed)] if feasible else None
-        out.append(RobotTask(agent, action, "push", tasks, feasible, pushed, goal_cell, obj_cell, note))
-    return out[0], out[1]
+    return cells
+
+
+def _robot_task(scene: Scene, cells: tuple[int, ...], nxt: tuple[int, ...], k: int, action: int, *,
+                infeasible: str, hold_time: float, timeout: float | None, retry: int,
+                disabled: bool) -> RobotTask:
+    """Robot ``k``'s task for ``action`` from ``cells``, the discrete transition giving ``nxt``
+    (the arguments as in `tasks_for_step`, ``retry`` and ``disabled`` this robot's)."""
+    agent, here, layout = AGENTS[k], cells[k], scene.layout
+    hold = (Hold(hold_time),)
+    if action == NOOP:
+        return RobotTask(agent, action, "hold", hold, True, None, here, None, "noop")
+    feasible = nxt[k] != here
+    if disabled or (retry > 0 and retry % 2 == 0):
+        why = "robot disabled by a physics fault" if disabled else \
+            f"retry {retry} of a move that failed from this state"
+        return RobotTask(agent, action, "hold", hold, feasible, None, here, None, f"held: {why}")
+    r, c = layout.rowcol(here)
+    d_row, d_col = (int(v) for v in ACTION_DELTAS[action])
+    on_grid = 0 <= r + d_row < layout.height and 0 <= c + d_col < layout.width
+    target = layout.cell(r + d_row, c + d_col) if on_grid else -1
+    objects = cells[2:]
+    pushed = layout.objects[objects.index(target)] if target in objects else None
+    if not feasible:
+        reason = _blocked_reason(scene, cells, k, action)
+        if infeasible == "hold":
+            return RobotTask(agent, action, "hold", hold, False, pushed, here, None, f"held: {reason}")
+        note = f"attempted: {reason}"
+    else:
+        note = "push" if pushed is not None else "move"
+    recentre: tuple[Task, ...] = ()
+    if retry > 0:  # odd retry: re-centre on the own cell, facing the move, then try again
+        dx, dy = move_axis(action)
+        cx, cy = scene.cell_centers[here]
+        recentre = (GoTo(float(cx), float(cy), heading=math.atan2(dy, dx), timeout=timeout),)
+        note += f" (retry {retry}: re-centred first)"
+    goal_cell = target if feasible else here
+    if pushed is None:
+        x, y = offset_center(scene, here, action)
+        return RobotTask(agent, action, "goto", (*recentre, GoTo(x, y, timeout=timeout)), feasible, None,
+                         goal_cell, None, note)
+    ox, oy = offset_center(scene, here, action, cells=2)
+    release = offset_center(scene, here, action) if feasible else None
+    tasks = (*recentre, Push(scene.bodies[pushed], ox, oy, move_axis(action), timeout=timeout,
+                             release=release))
+    obj_cell = nxt[2 + layout.objects.index(pushed)] if feasible else None
+    return RobotTask(agent, action, "push", tasks, feasible, pushed, goal_cell, obj_cell, note)
 

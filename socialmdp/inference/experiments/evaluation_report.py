@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import platform
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -127,34 +128,53 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     """
     path = Path(path)
     rows = table_ii(run)
-    traj_ceiling = trajectory_ceiling(run)
-    ceilings = {"Ceiling: identical trajectories": traj_ceiling,
-                "Ceiling: identical Table I rewards": reward_ceiling(run)}
-    s = run.settings
-    n = len(run.episodes)
-    subset = "all 72 scenarios" if n == 72 else f"a subset of {n} scenarios ({_ranges(sorted(run.episodes))})"
 
     def rel(p: Path) -> str:
         return os.path.relpath(p, path.parent)
 
     kept = marked_sections(path.read_text(encoding="utf-8")) if path.is_file() else []
-    out = ["# Evaluation of the observers (paper Table II, Figs. 2-3)\n\n",
-           f"Regenerate with:\n\n```\n{COMMAND}\n```\n\n",
-           f"(this file was written by `{command}`; `--physical --trajectories DIR` scores physical "
-           "trajectory files.)\n\n",
-           f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
-           f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
-           f"{_steps_text(run)} steps. "
-           f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
-           f"{s.lapse}, Social MDP (point estimates) levels "
-           f"{tuple(s.observer_levels)}; the replay observer replays the generating planner (horizon "
-           f"{s.trajectory_horizon}) at each episode's own levels. "
-           f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
-           f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
-           f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
-           "are cached: delete `renders/evaluation` after a model change).\n\n",
+    out = [*_report_head(run, command),
            *(block + "\n" for block in kept),                 # other writers' sections, kept as they were
-           "## Table II: accuracy of the top social label at the last step\n\n",
+           *_table_ii_part(run, rows, extra_rows, paths, rel)]
+    if targets:
+        out.append("\n" + targets)
+    out += _by_robot_part(run)
+    out += _confusion_part(run, paths, rel)
+    out += _ratings_part(run, ratings)
+    out.append("\n" + METHOD)
+    out.append("\n" + (analysis_text(run) + "\n" + NOTES if analysis is None else analysis))
+    return write_text_atomic(path, "".join(out))
+
+
+def _report_head(run: EvaluationRun, command: str) -> list[str]:
+    """The report's title, how to regenerate it, and what data and code it scores."""
+    s = run.settings
+    n = len(run.episodes)
+    subset = "all 72 scenarios" if n == 72 else f"a subset of {n} scenarios ({_ranges(sorted(run.episodes))})"
+    return ["# Evaluation of the observers (paper Table II, Figs. 2-3)\n\n",
+            f"Regenerate with:\n\n```\n{COMMAND}\n```\n\n",
+            f"(this file was written by `{command}`; `--physical --trajectories DIR` scores physical "
+            "trajectory files.)\n\n",
+            f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
+            f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
+            f"{_steps_text(run)} steps. "
+            f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
+            f"{s.lapse}, Social MDP (point estimates) levels "
+            f"{tuple(s.observer_levels)}; the replay observer replays the generating planner (horizon "
+            f"{s.trajectory_horizon}) at each episode's own levels. "
+            f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
+            f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
+            f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
+            "are cached: delete `renders/evaluation` after a model change).\n\n"]
+
+
+def _table_ii_part(run: EvaluationRun, rows: dict[str, dict[str, float]],
+                   extra_rows: dict[str, dict[str, float]] | None, paths: dict[str, Path],
+                   rel: Callable[[Path], str]) -> list[str]:
+    """Table II with the variant rows and the ceilings, the robots per column, and both orderings."""
+    ceilings = {"Ceiling: identical trajectories": trajectory_ceiling(run),
+                "Ceiling: identical Table I rewards": reward_ceiling(run)}
+    out = ["## Table II: accuracy of the top social label at the last step\n\n",
            table_markdown(rows),
            "".join(f"| {title} (ours) | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS)
                    + f" | {_fmt(r['neutral'])} |\n" for title, r in (extra_rows or {}).items()),
@@ -170,20 +190,27 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
                          key=lambda k: -PAPER_TABLE_II[k][5])
     out.append(f"\nOrdering by overall accuracy: ours {' > '.join(OBSERVER_TITLES[k] for k in order)}; paper "
                f"{' > '.join(PAPER_TITLES[k] for k in paper_order)}.\n")
-    if targets:
-        out.append("\n" + targets)
-    by_robot = accuracy_by_robot(run)
-    out.append(f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n")
-    out.append("| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n")
-    out.append("|" + "---|" * 6 + "\n")
-    for name, accs in by_robot.items():
+    return out
+
+
+def _by_robot_part(run: EvaluationRun) -> list[str]:
+    """Table II's accuracies split by robot (yellow / red)."""
+    out = [f"\nThe same accuracies split by robot (levels {_levels_text(run)}):\n\n",
+           "| Model | " + " | ".join(x.capitalize() for x in TABLE_COLUMNS[:5]) + " |\n",
+           "|" + "---|" * 6 + "\n"]
+    for name, accs in accuracy_by_robot(run).items():
         out.append(f"| {OBSERVER_TITLES[name]} | "
                    + " | ".join(f"{_fmt(accs[x][0])} / {_fmt(accs[x][1])}" for x in TABLE_COLUMNS[:5])
                    + " |\n")
-    out.append("\n## Confusion matrices (every robot, last step, rows normalised)\n\n")
+    return out
+
+
+def _confusion_part(run: EvaluationRun, paths: dict[str, Path], rel: Callable[[Path], str]) -> list[str]:
+    """The confusion matrices (figure and each observer's most frequent label) and Fig. 3's curves."""
+    out = ["\n## Confusion matrices (every robot, last step, rows normalised)\n\n"]
     if "confusion_png" in paths:
         out.append(f"![confusion]({rel(paths['confusion_png'])})\n")
-    for name in s.observers:
+    for name in run.settings.observers:
         M = confusion_matrix(run, name)
         out.append(f"\n{OBSERVER_TITLES[name]}: " + "; ".join(
             f"{SOCIAL_NAMES[i]} -> {SOCIAL_NAMES[int(np.argmax(M[i]))]} "
@@ -192,22 +219,23 @@ def write_report(run: EvaluationRun, path: Path, paths: dict[str, Path], ratings
     if "curves_png" in paths:
         out.append("\n## Per-step posteriors (Fig. 3): yellow's social goal in six scenarios\n\n")
         out.append(f"![curves]({rel(paths['curves_png'])})\n")
-    if ratings is not None:
-        corr = human_correlations(run, ratings)
-        out.append("\n## Correlation with human ratings (Pearson r)\n\n")
-        out.append("| Model | " + " | ".join(c.capitalize() for c in TABLE_COLUMNS[:5]) + " | Overall |\n")
-        out.append("|" + "---|" * 7 + "\n")
-        for name, r in corr.items():
-            out.append(f"| {OBSERVER_TITLES[name]} | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS[:5])
-                       + f" | {_fmt(r['overall'])} |\n")
-    else:
-        out.append("\n## Correlation with human ratings\n\nNo ratings were given (`--human-ratings CSV`, "
-                   "columns scenario, step, robot, neutral, cooperation, conflict, competition, coercion, "
-                   "exchange; step t is compared with the observers' row t). The paper reports r = 0.784 "
-                   "for the Social MDP.\n")
-    out.append("\n" + METHOD)
-    out.append("\n" + (analysis_text(run) + "\n" + NOTES if analysis is None else analysis))
-    return write_text_atomic(path, "".join(out))
+    return out
+
+
+def _ratings_part(run: EvaluationRun, ratings: HumanRatings | None) -> list[str]:
+    """The observers' correlations with human ratings, or how to give them."""
+    if ratings is None:
+        return ["\n## Correlation with human ratings\n\nNo ratings were given (`--human-ratings CSV`, "
+                "columns scenario, step, robot, neutral, cooperation, conflict, competition, coercion, "
+                "exchange; step t is compared with the observers' row t). The paper reports r = 0.784 "
+                "for the Social MDP.\n"]
+    out = ["\n## Correlation with human ratings (Pearson r)\n\n",
+           "| Model | " + " | ".join(c.capitalize() for c in TABLE_COLUMNS[:5]) + " | Overall |\n",
+           "|" + "---|" * 7 + "\n"]
+    for name, r in human_correlations(run, ratings).items():
+        out.append(f"| {OBSERVER_TITLES[name]} | " + " | ".join(_fmt(r[c]) for c in TABLE_COLUMNS[:5])
+                   + f" | {_fmt(r['overall'])} |\n")
+    return out
 
 
 def _levels_text(run: EvaluationRun) -> str:
