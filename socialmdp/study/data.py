@@ -112,6 +112,30 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
     Raises:
         ValueError: one line naming the first problem and its line (the header is line 1).
     """
+    reader, header = _submission_reader(text, name)
+    rows: list[dict[str, Any]] = []
+    seen: dict[str, set[tuple[int, str]]] = defaultdict(set)
+    for line, raw in enumerate(reader, start=2):
+        if None in raw or any(v is None for v in raw.values()):
+            raise ValueError(f"submission {name} line {line}: {len(header)} fields expected")
+        where = f"submission {name} line {line}"
+        answer = _answer({k.strip(): v.strip() for k, v in raw.items()}, study, where, participant,
+                         rows[0] if rows else None)
+        key = (answer["step"], answer["shown_as"])
+        if key in seen[answer["video"]]:
+            raise ValueError(f"{where}: video {answer['video']} step {answer['step']} {answer['shown_as']} "
+                             "answered twice")
+        seen[answer["video"]].add(key)
+        rows.append(answer)
+    if not rows:
+        raise ValueError(f"submission {name}: no answers")
+    number = rows[0]["list"]
+    _check_complete(study, name, number, seen)
+    return Submission(participant=rows[0]["participant"], list=number, rows=tuple(rows))
+
+
+def _submission_reader(text: str, name: str) -> tuple[csv.DictReader, list[str]]:
+    """A reader of the CSV's rows and its header, once the size and the columns are known to be right."""
     if len(text.encode("utf-8")) > MAX_SUBMISSION_BYTES:
         raise ValueError(f"submission {name}: larger than {MAX_SUBMISSION_BYTES} bytes")
     reader = csv.DictReader(io.StringIO(text.lstrip("\ufeff")))
@@ -120,62 +144,63 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
     if missing:
         raise ValueError(f"submission {name}: missing column {missing[0]!r} (a study CSV has "
                          f"{', '.join(DATA_COLUMNS)})")
-    lo, hi = study.scale
-    rows: list[dict[str, Any]] = []
-    seen: dict[str, set[tuple[int, str]]] = defaultdict(set)
-    for line, raw in enumerate(reader, start=2):
-        if None in raw or any(v is None for v in raw.values()):
-            raise ValueError(f"submission {name} line {line}: {len(header)} fields expected")
-        row = {k.strip(): v.strip() for k, v in raw.items()}
-        where = f"submission {name} line {line}"
-        who = row["participant"]
-        try:
-            check_participant_id(who)
-        except ValueError as e:
-            raise ValueError(f"{where}: {e}") from None
-        if participant is not None and who != participant:
-            raise ValueError(f"{where}: participant {who} in the submission of {participant}")
-        if rows and who != rows[0]["participant"]:
-            raise ValueError(f"{where}: a second participant {who!r} (one participant per submission)")
-        video = study.videos.get(row["video"])
-        if video is None:
-            raise ValueError(f"{where}: unknown video {row['video']!r}")
-        try:
-            typed = {"participant": who, "list": int(row["list"]), "trial": int(row["trial"]),
-                     "video": video.id, "step": int(row["step"]), "rt_ms": float(row["rt_ms"] or "nan")}
-            for c in SOCIAL_NAMES:
-                typed[c] = float(row[c])
-        except ValueError:
-            raise ValueError(f"{where}: list, trial, step, rt_ms and the confidences must be "
-                             f"numbers") from None
+    return reader, header
+
+
+def _answer(row: dict[str, str], study: Study, where: str, participant: str | None,
+            first: dict[str, Any] | None) -> dict[str, Any]:
+    """One line of a submission, checked against the study and the submission's ``first`` answer, typed.
+
+    Raises:
+        ValueError: starting with ``where``, naming the field and its value.
+    """
+    who = row["participant"]
+    try:
+        check_participant_id(who)
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    if participant is not None and who != participant:
+        raise ValueError(f"{where}: participant {who} in the submission of {participant}")
+    if first is not None and who != first["participant"]:
+        raise ValueError(f"{where}: a second participant {who!r} (one participant per submission)")
+    video = study.videos.get(row["video"])
+    if video is None:
+        raise ValueError(f"{where}: unknown video {row['video']!r}")
+    try:
+        typed = {"participant": who, "list": int(row["list"]), "trial": int(row["trial"]),
+                 "video": video.id, "step": int(row["step"]), "rt_ms": float(row["rt_ms"] or "nan")}
         for c in SOCIAL_NAMES:
-            if not (math.isfinite(typed[c]) and lo <= typed[c] <= hi):
-                raise ValueError(f"{where}: confidence {c}={row[c]} is outside the scale {lo:g}-{hi:g}")
-        shown = row["shown_as"]
-        if shown not in ROBOTS:
-            raise ValueError(f"{where}: shown_as {shown!r} is not a robot ({', '.join(ROBOTS)})")
-        expect = {"variant": video.variant, "scenario": "" if video.scenario is None else str(video.scenario),
-                  "yellow_level": str(video.levels[0]), "red_level": str(video.levels[1]),
-                  "robot": video.role_of(shown)}
-        for c, want in expect.items():
-            if row[c] != want:
-                raise ValueError(f"{where}: {c} {row[c]!r} is not video {video.id}'s ({want!r})")
-        if row["goal"] not in video.goals:
-            raise ValueError(f"{where}: goal {row['goal']!r} is not one of {', '.join(video.goals)}")
-        if not 1 <= typed["step"] <= video.steps:
-            raise ValueError(f"{where}: step {typed['step']} is outside video {video.id}'s 1-{video.steps}")
-        if rows and typed["list"] != rows[0]["list"]:
-            raise ValueError(f"{where}: list {typed['list']}, but line 2 says {rows[0]['list']}")
-        key = (typed["step"], shown)
-        if key in seen[video.id]:
-            raise ValueError(f"{where}: video {video.id} step {typed['step']} {shown} answered twice")
-        seen[video.id].add(key)
-        rows.append({**typed, "variant": video.variant, "scenario": video.scenario,
-                     "yellow_level": video.levels[0], "red_level": video.levels[1],
-                     "robot": video.role_of(shown), "shown_as": shown, "goal": row["goal"]})
-    if not rows:
-        raise ValueError(f"submission {name}: no answers")
-    number = rows[0]["list"]
+            typed[c] = float(row[c])
+    except ValueError:
+        raise ValueError(f"{where}: list, trial, step, rt_ms and the confidences must be "
+                         f"numbers") from None
+    lo, hi = study.scale
+    for c in SOCIAL_NAMES:
+        if not (math.isfinite(typed[c]) and lo <= typed[c] <= hi):
+            raise ValueError(f"{where}: confidence {c}={row[c]} is outside the scale {lo:g}-{hi:g}")
+    shown = row["shown_as"]
+    if shown not in ROBOTS:
+        raise ValueError(f"{where}: shown_as {shown!r} is not a robot ({', '.join(ROBOTS)})")
+    expect = {"variant": video.variant, "scenario": "" if video.scenario is None else str(video.scenario),
+              "yellow_level": str(video.levels[0]), "red_level": str(video.levels[1]),
+              "robot": video.role_of(shown)}
+    for c, want in expect.items():
+        if row[c] != want:
+            raise ValueError(f"{where}: {c} {row[c]!r} is not video {video.id}'s ({want!r})")
+    if row["goal"] not in video.goals:
+        raise ValueError(f"{where}: goal {row['goal']!r} is not one of {', '.join(video.goals)}")
+    if not 1 <= typed["step"] <= video.steps:
+        raise ValueError(f"{where}: step {typed['step']} is outside video {video.id}'s 1-{video.steps}")
+    if first is not None and typed["list"] != first["list"]:
+        raise ValueError(f"{where}: list {typed['list']}, but line 2 says {first['list']}")
+    return {**typed, "variant": video.variant, "scenario": video.scenario,
+            "yellow_level": video.levels[0], "red_level": video.levels[1],
+            "robot": video.role_of(shown), "shown_as": shown, "goal": row["goal"]}
+
+
+def _check_complete(study: Study, name: str, number: int, seen: dict[str, set[tuple[int, str]]]) -> None:
+    """That list ``number`` exists and the answers ``seen`` (video: (step, robot)) are exactly its videos,
+    each at every step for both robots."""
     if not 1 <= number <= len(study.lists):
         raise ValueError(f"submission {name}: list {number} does not exist (1-{len(study.lists)})")
     wanted = study.lists[number - 1]
@@ -190,7 +215,6 @@ def parse_submission(text: str, study: Study, name: str, participant: str | None
             t, r = lacking[0]
             raise ValueError(f"submission {name}: missing steps: video {vid} has no answer for {r} at "
                              f"step {t} ({len(lacking)} of {2 * video.steps} missing)")
-    return Submission(participant=rows[0]["participant"], list=number, rows=tuple(rows))
 
 
 def read_submission(path: Path, study: Study) -> Submission:
