@@ -35,7 +35,7 @@ import numpy as np
 
 from socialmdp.rewards import PhysicalGoal
 from socialmdp.scenarios import Scenario
-from socialmdp.trajectory import Trajectory
+from socialmdp.trajectory import StepRecord, Trajectory
 from socialmdp.world.layout import AGENTS, Layout
 
 
@@ -76,6 +76,7 @@ def physical_report(traj: Trajectory, scenario: Scenario,
     names = layout.entity_names
     steps, divergences, pushes, blocked, time_limit = [], [], [], [], []
     diverged_at = None
+
     def rowcols(cells: tuple[int, ...]) -> dict[str, list[int]]:
         return {n: _rowcol(layout, c) for n, c in zip(names, cells, strict=True)}
 
@@ -93,24 +94,9 @@ def physical_report(traj: Trajectory, scenario: Scenario,
             entities = {n: {"intended": intended[n], "observed": observed[n]}
                         for n in p.diverged_entities(names)}
             divergences.append({"t": rec.t, "entities": entities})
-        for robot in AGENTS:
-            task = p.task(robot)
-            if task.kind != "push" or observed is None:
-                continue
-            obj = task.pushed
-            start = _rowcol(layout, rec.cells[names.index(obj)])
-            seen = observed[obj]
-            entry = {"t": rec.t, "robot": robot, "object": obj, "from": start, "observed": seen,
-                     "outcome": task.outcome, "reason": task.reason}
-            if task.feasible:
-                aim = _rowcol(layout, task.object_target)
-                entry["intended"] = aim
-                entry["result"] = "delivered" if seen == aim else ("failed" if seen == start else "partial")
-                pushes.append(entry)
-            else:
-                entry["note"] = task.note
-                entry["result"] = "stayed" if seen == start else "moved"
-                blocked.append(entry)
+        if observed is not None:
+            for entry, feasible in _push_entries(layout, rec, observed):
+                (pushes if feasible else blocked).append(entry)
     faults = _new_faults(traj)
     recoveries = _recoveries(traj)
     goals = {}
@@ -118,26 +104,58 @@ def physical_report(traj: Trajectory, scenario: Scenario,
         goal = agent_type.goal
         goals[robot] = {"goal": goal.label, "physical": _goal_progress(layout, goal, k, traj),
                         "discrete": None if discrete is None else _goal_progress(layout, goal, k, discrete)}
-    n_obs = sum(1 for s in steps if s["observed"] is not None)
-    n_match = sum(1 for s in steps if s["matches"])
-    n_ok = sum(1 for p in pushes if p["result"] == "delivered")
-    totals = {"steps": len(steps), "observed_steps": n_obs, "matching_steps": n_match,
-              "match_rate": None if n_obs == 0 else round(n_match / n_obs, 4),
-              "pushes": len(pushes), "pushes_delivered": n_ok,
-              "pushes_partial": sum(1 for p in pushes if p["result"] == "partial"),
-              "pushes_failed": sum(1 for p in pushes if p["result"] == "failed"),
-              "push_success_rate": None if not pushes else round(n_ok / len(pushes), 4),
-              "blocked_pushes": len(blocked),
-              "held_moves": sum(1 for rec in traj.steps for task in rec.physical.tasks
-                                if task.kind == "hold" and not task.feasible),
-              "time_limit_steps": len(time_limit),
-              "failed_commands": len(recoveries),
-              "reissued_unchanged": sum(1 for r in recoveries if r["next"] and r["next"]["unchanged"]),
-              "faults": len(faults),
-              "diverged_step": diverged_at}
+    totals = _totals(traj, steps, pushes, blocked, time_limit, faults, recoveries, diverged_at)
     return {"steps": steps, "divergences": divergences, "pushes": pushes, "blocked_pushes": blocked,
             "time_limit_steps": time_limit, "faults": faults, "recoveries": recoveries, "goals": goals,
             "totals": totals}
+
+
+def _push_entries(layout: Layout, rec: StepRecord,
+                  observed: dict[str, list[int]]) -> list[tuple[dict[str, Any], bool]]:
+    """Each push of step ``rec``, with whether the discrete transition carries it out: a feasible push
+    ``delivered``, ``partial`` or ``failed``, a blocked one ``stayed`` or ``moved``."""
+    out = []
+    for robot in AGENTS:
+        task = rec.physical.task(robot)
+        if task.kind != "push":
+            continue
+        obj = task.pushed
+        start = _rowcol(layout, rec.cells[layout.entity_names.index(obj)])
+        seen = observed[obj]
+        entry = {"t": rec.t, "robot": robot, "object": obj, "from": start, "observed": seen,
+                 "outcome": task.outcome, "reason": task.reason}
+        if task.feasible:
+            aim = _rowcol(layout, task.object_target)
+            entry["intended"] = aim
+            entry["result"] = "delivered" if seen == aim else ("failed" if seen == start else "partial")
+        else:
+            entry["note"] = task.note
+            entry["result"] = "stayed" if seen == start else "moved"
+        out.append((entry, task.feasible))
+    return out
+
+
+def _totals(traj: Trajectory, steps: list[dict[str, Any]], pushes: list[dict[str, Any]],
+            blocked: list[dict[str, Any]], time_limit: list[int], faults: list[dict[str, Any]],
+            recoveries: list[dict[str, Any]], diverged_at: int | None) -> dict[str, Any]:
+    """The report's ``totals``: counts of its parts."""
+    n_obs = sum(1 for s in steps if s["observed"] is not None)
+    n_match = sum(1 for s in steps if s["matches"])
+    n_ok = sum(1 for p in pushes if p["result"] == "delivered")
+    return {"steps": len(steps), "observed_steps": n_obs, "matching_steps": n_match,
+            "match_rate": None if n_obs == 0 else round(n_match / n_obs, 4),
+            "pushes": len(pushes), "pushes_delivered": n_ok,
+            "pushes_partial": sum(1 for p in pushes if p["result"] == "partial"),
+            "pushes_failed": sum(1 for p in pushes if p["result"] == "failed"),
+            "push_success_rate": None if not pushes else round(n_ok / len(pushes), 4),
+            "blocked_pushes": len(blocked),
+            "held_moves": sum(1 for rec in traj.steps for task in rec.physical.tasks
+                              if task.kind == "hold" and not task.feasible),
+            "time_limit_steps": len(time_limit),
+            "failed_commands": len(recoveries),
+            "reissued_unchanged": sum(1 for r in recoveries if r["next"] and r["next"]["unchanged"]),
+            "faults": len(faults),
+            "diverged_step": diverged_at}
 
 
 def _new_faults(traj: Trajectory) -> list[dict[str, Any]]:

@@ -18,6 +18,7 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -273,6 +274,20 @@ def load_scenario_file(path: str | Path) -> Scenario:
         raise ValueError(f"{path}: not valid TOML: {e}") from None
     where = str(path)
     _refuse_unknown(data, FILE_FIELDS, where)
+    layout = _file_layout(data, path, where)
+    steps = _field(data, "steps", int, where, DEFAULT_STEPS)
+    until_done = _field(data, "until_done", bool, where, False)
+    if not 1 <= steps <= MAX_STEPS:
+        raise ValueError(f"{where}: field 'steps' must be in 1..{MAX_STEPS}, got {steps}")
+    (yellow, y_level), (red, r_level) = (_file_agent(data, who, layout, where, default)
+                                         for who, default in zip(("yellow", "red"), DEFAULT_LEVELS,
+                                                                 strict=True))
+    name = _field(data, "name", str, where, path.stem)
+    return Scenario(0, name, layout, yellow, red, (y_level, r_level), steps, until_done)
+
+
+def _file_layout(data: dict[str, Any], path: Path, where: str) -> Layout:
+    """A scenario file's ``layout`` (a map file beside it, or a name) with its ``object_margin``."""
     layout_ref = _field(data, "layout", str, where, "default")
     map_path = path.parent / layout_ref
     try:
@@ -285,32 +300,29 @@ def load_scenario_file(path: str | Path) -> Scenario:
             layout = layout.with_object_margin(margin)
         except ValueError as e:
             raise ValueError(f"{where}: field 'object_margin' = {margin!r}: {e}") from None
-    steps = _field(data, "steps", int, where, DEFAULT_STEPS)
-    until_done = _field(data, "until_done", bool, where, False)
-    if not 1 <= steps <= MAX_STEPS:
-        raise ValueError(f"{where}: field 'steps' must be in 1..{MAX_STEPS}, got {steps}")
-    types, levels = [], []
-    for who in ("yellow", "red"):
-        table = _field(data, who, dict, where)
-        w = f"{where}: [{who}]"
-        _refuse_unknown(table, AGENT_FIELDS, w)
-        goal_text = _field(table, "goal", str, w)
-        try:
-            goal = PhysicalGoal.parse(goal_text)
-            goal.validate(layout)
-        except ValueError as e:
-            raise ValueError(f"{w} field 'goal' = {goal_text!r}: {e}") from None
-        social_text = _field(table, "social", str, w, "neutral")
-        try:
-            social = SocialGoal.parse(social_text)
-        except ValueError as e:
-            raise ValueError(f"{w} field 'social' = {social_text!r}: {e}") from None
-        level = _field(table, "level", int, w, DEFAULT_LEVELS[len(levels)])
-        check_level(level, f"{w} field 'level'")
-        types.append(AgentType(goal, social))
-        levels.append(level)
-    name = _field(data, "name", str, where, path.stem)
-    return Scenario(0, name, layout, types[0], types[1], (levels[0], levels[1]), steps, until_done)
+    return layout
+
+
+def _file_agent(data: dict[str, Any], who: str, layout: Layout, where: str,
+                default_level: int) -> tuple[AgentType, int]:
+    """A scenario file's ``[yellow]`` or ``[red]`` table: the robot's type and level."""
+    table = _field(data, who, dict, where)
+    w = f"{where}: [{who}]"
+    _refuse_unknown(table, AGENT_FIELDS, w)
+    goal_text = _field(table, "goal", str, w)
+    try:
+        goal = PhysicalGoal.parse(goal_text)
+        goal.validate(layout)
+    except ValueError as e:
+        raise ValueError(f"{w} field 'goal' = {goal_text!r}: {e}") from None
+    social_text = _field(table, "social", str, w, "neutral")
+    try:
+        social = SocialGoal.parse(social_text)
+    except ValueError as e:
+        raise ValueError(f"{w} field 'social' = {social_text!r}: {e}") from None
+    level = _field(table, "level", int, w, default_level)
+    check_level(level, f"{w} field 'level'")
+    return AgentType(goal, social), level
 
 
 def _named_layout(name: str) -> Layout:
