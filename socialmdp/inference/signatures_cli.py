@@ -34,6 +34,9 @@ def progress(message: str) -> None:
 def cmd_signatures(args: argparse.Namespace) -> int:
     if args.against is not None and not args.against.is_file():
         raise ValueError(f"--against {str(args.against)!r} is not a file (give a signatures.csv)")
+    if args.random and args.object_margin:
+        raise ValueError(f"--object-margin {args.object_margin}: it keeps the paper's scenarios' objects off "
+                         "the edge; the random layouts (--random) have their own rules")
     config = planner_from_args(args)
     levels = args.levels
     if args.random:
@@ -46,7 +49,7 @@ def cmd_signatures(args: argparse.Namespace) -> int:
                  f"{', partners of the same interaction' if args.partners == 'same' else ''})")
     else:
         wanted = set(parse_scenarios(args.scenarios))
-        scenarios = [s for s in paper_scenarios() if s.number in wanted]
+        scenarios = [s for s in paper_scenarios(object_margin=args.object_margin) if s.number in wanted]
         if levels is not None:
             scenarios = [s.with_levels(*levels) for s in scenarios]
         cases = paper_cases(scenarios)
@@ -76,6 +79,9 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--partners", choices=PARTNERS, default="drawn",
                    help="red's social goal in the random cases: drawn from the six (default), or the same as "
                         "yellow's (every exchanger then has an exchanging partner)")
+    p.add_argument("--object-margin", type=int_at_least(0), default=0, metavar="N",
+                   help="the paper's scenarios with their objects kept N cells off the lattice's edge, as "
+                        "its videos show (1; default 0: docs/research/2026-12-24-paper-world-object-ring.md)")
     p.add_argument("--steps", type=int_at_least(1, maximum=MAX_STEPS), default=30)
     p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)

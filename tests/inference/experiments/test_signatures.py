@@ -429,3 +429,23 @@ def test_a_goal_of_two_objects_is_delivered_when_both_stand_beside_its_landmark(
     delivered = [measure(Episode(PAPER_LAYOUT, np.stack([start, end]), np.zeros((1, 2), int), truth), 1)
                  .own_delivered for end in (one, both)]
     assert delivered == [False, True]
+
+
+def test_signatures_run_the_paper_scenarios_with_the_object_margin_asked_for(tmp_path):
+    import json
+
+    from socialmdp.cli import main
+
+    assert main(["signatures", "--scenarios", "69", "--steps", "2", "--object-margin", "1", "--workers", "1",
+                 "--out", str(tmp_path / "out")]) == 0
+    runs = list((tmp_path / "out" / "runs").glob("*.json"))
+    assert runs                                                     # the case and its neutral counterparts
+    assert {json.loads(r.read_text())["trajectory"]["layout"]["object_margin"] for r in runs} == {1}
+
+
+def test_signatures_refuse_an_object_margin_for_random_layouts(tmp_path, capsys):
+    from socialmdp.cli import main
+
+    assert main(["signatures", "--random", "1", "--object-margin", "1", "--out", str(tmp_path / "out")]) == 2
+    assert "--object-margin 1" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
