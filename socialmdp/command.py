@@ -27,6 +27,14 @@ def int_at_least(minimum: int, meaning: str = "", maximum: int | None = None) ->
     return parse
 
 
+def add_object_margin_flag(parser: argparse.ArgumentParser) -> None:
+    """``--object-margin N``: the paper's scenarios with their objects kept N cells off the lattice's edge
+    (`socialmdp.world.Layout.object_margin`; 1 is what the paper's videos show, 0 the default)."""
+    parser.add_argument("--object-margin", type=int_at_least(0), default=0, metavar="N",
+                        help="keep the paper's objects N cells off the lattice's edge, as its videos do (1; "
+                             "default 0: docs/research/2026-12-24-paper-world-object-ring.md)")
+
+
 def warn(message: str, prog: str = "socialmdp") -> None:
     """Prints ``<prog>: warning: <message>`` on stderr (the run goes on)."""
     print(f"{prog}: warning: {message}", file=sys.stderr, flush=True)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from socialmdp.atomic import write_text_atomic
+from socialmdp.command import add_object_margin_flag
 from socialmdp.inference.experiments.evaluation import parse_scenarios
 from socialmdp.inference.experiments.paper_videos import (
     paired_table,
@@ -64,9 +65,7 @@ def add_compare_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenarios", type=_numbers, default="published",
                    help="'published' (default: the scenarios the paper's trajectories cover, the "
                         "odd-numbered half unless --trajectories names others) or 1-72")
-    p.add_argument("--object-margin", type=int, default=0, metavar="N",
-                   help="keep the objects N cells off the lattice's edge, as the paper's videos do (1; "
-                        "default 0: docs/research/2026-12-24-paper-world-object-ring.md)")
+    add_object_margin_flag(p)
     p.add_argument("--trajectories", type=Path, metavar="FILE",
                    help="the paper's trajectories to compare with, in the format of the shipped odd half "
                         "(scenarios/data/paper/trajectories_odd.json), e.g. the held-back even half")

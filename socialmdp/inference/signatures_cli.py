@@ -13,7 +13,7 @@ import time
 from dataclasses import asdict
 from pathlib import Path
 
-from socialmdp.command import int_at_least
+from socialmdp.command import add_object_margin_flag, int_at_least
 from socialmdp.inference.experiments.evaluation import parse_scenarios
 from socialmdp.inference.experiments.signature_report import write_signatures
 from socialmdp.inference.experiments.signature_runs import (
@@ -79,9 +79,7 @@ def add_signatures_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--partners", choices=PARTNERS, default="drawn",
                    help="red's social goal in the random cases: drawn from the six (default), or the same as "
                         "yellow's (every exchanger then has an exchanging partner)")
-    p.add_argument("--object-margin", type=int_at_least(0), default=0, metavar="N",
-                   help="the paper's scenarios with their objects kept N cells off the lattice's edge, as "
-                        "its videos show (1; default 0: docs/research/2026-12-24-paper-world-object-ring.md)")
+    add_object_margin_flag(p)
     p.add_argument("--steps", type=int_at_least(1, maximum=MAX_STEPS), default=30)
     p.add_argument("--seed", type=int_at_least(0), default=0)
     add_planner_flags(p)
