@@ -90,6 +90,15 @@ _ROLLOUT = _SEARCH + "#both-robots-beyond-the-search-at-once"
 _ISSUE9_CHANGES = _ISSUE9 + "#what-kept-the-interactions-from-showing"
 _LOOKAHEAD = _PARTNER + "#a-planner-that-values-finding-out"
 
+
+def _on_paper_world(outcome: int, wins: int, losses: int, labour: int) -> str:
+    """The verdict's words for a reading of the first world put to the paper's published runs
+    (docs/research/2026-12-24-paper-world-old-readings.md): its outcome and labour of the 72 against the
+    default's 52 and 16, and its outcome wins-losses."""
+    return (f"; on the paper's world, against its published runs: outcome {outcome} of 72 against 52 "
+            f"({wins}-{losses}), labour {labour} against 16 "
+            "(research/2026-12-24-paper-world-old-readings.md)")
+
 register("default", "the project's settings: Table I with its gaps settled (docs/MODEL.md), the inert "
          "hypothesis, the near-tie rule, lone values that see the other objects", "default",
          "docs/MODEL.md#defaults")
@@ -110,23 +119,18 @@ register("no-inert", "no inert hypothesis: the other robot is always as modelled
          _WAITING + "#the-table", inert_hazard=0.0)
 register("closed-loops", "the fast solver values waiting in closed form in every backup", "not adopted: "
          "random-layout signatures 34 against 39 of 74 (with the inert belief: distinct 50 against 51)"
-         "; on the paper's world, against its published runs: outcome 50 of 72 against 52 (3-5), "
-         "labour 13 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(50, 3, 5, 13),
          _WAITING + "#the-table", closed_loops=True)
 register("sweeps-30", "30 backups on the search graph instead of its depth", "not adopted: random-layout "
-         "signatures 31 against 39 of 74"
-         "; on the paper's world, against its published runs: outcome 47 of 72 against 52 (1-6), "
-         "labour 15 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "signatures 31 against 39 of 74" + _on_paper_world(47, 1, 6, 15),
          _SEARCH + "#solving-the-search-graph-to-convergence", sweeps=30)
 register("budget-100k", "a state budget of 100,000, so the 6-step search is cut short far less often",
          "not adopted: random-layout signatures 35 against 39, frozen cases 19 against 14 of 40"
-         "; on the paper's world, against its published runs: outcome 51 of 72 against 52 (3-4), "
-         "labour 14 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(51, 3, 4, 14),
          _SEARCH + "#a-search-that-reaches-its-full-depth", state_budget=100_000)
 register("robot-obstacle", "the other robot, where the search left it, is an obstacle beyond the search",
          "not adopted: distinct trajectories 48 against 51 (measured without the inert belief)"
-         "; on the paper's world, against its published runs: outcome 50 of 72 against 52 (0-2), "
-         "labour 15 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(50, 0, 2, 15),
          _SEARCH + "#the-other-robot-as-an-obstacle-beyond-the-search", leaf_robot_obstacle=True)
 register("rollout", "30 joint steps of both robots beyond the search, then the lone values", "not adopted: "
          "agreement on corridor6's same-goal row falls by 0.10; distinct 53 against 57, frozen 9 against 5; "
@@ -135,9 +139,7 @@ register("rollout", "30 joint steps of both robots beyond the search, then the l
          _ROLLOUT, leaf_rollout=30)
 register("rollout-contested", "the rollout only where the two goals cannot both hold", "not adopted: "
          "agreement on corridor6's same-goal row falls by 0.055; by regret 13 wins against 6 episodes "
-         "(p 0.17)"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (0-0), "
-         "labour 16 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "(p 0.17)" + _on_paper_world(52, 0, 0, 16),
          _ROLLOUT, leaf_rollout=30, rollout_contested=True)
 register("rollout-level1", "the rollout for every model whose partner is goal-directed, level 1 and up",
          "not adopted: the exact solver's regret 20 wins against 12 episodes (p 0.22; the rule: p < 0.05), "
@@ -146,43 +148,32 @@ register("rollout-level1", "the rollout for every model whose partner is goal-di
          _RESEARCH + "2026-12-24-paper-world-both-robots-beyond.md#what-happened-added-after-the-runs",
          leaf_rollout=30, rollout_from_level=1)
 register("tau-10", "modelled policies at temperature 10", "not adopted: distinct 40 against 51 of 72"
-         "; on the paper's world, against its published runs: outcome 51 of 72 against 52 (6-7), "
-         "labour 13 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(51, 6, 7, 13),
          _ISSUE9 + "#the-temperature-of-the-modelled-policies", tau=10.0)
 register("tau-5", "modelled policies and the belief at temperature 5 (the authors' released code)",
          "not adopted on the paper's world: against the published trajectories outcome 53 of 72 against 52 "
          "(5-4, p 1.00), labour 15 against 16, both runs of S35 lose their labour",
          _RESEARCH + "2026-12-24-paper-world-temperature.md#what-happened-added-after-the-runs", tau=5.0)
 register("tau-1", "modelled policies at temperature 1", "not adopted: frozen cases of the 72 12 against 5"
-         "; on the paper's world, against its published runs: outcome 50 of 72 against 52 (1-3), "
-         "labour 9 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(50, 1, 3, 9),
          _ISSUE9 + "#softer-models-of-the-partner", tau=1.0)
 register("tau-0.5", "modelled policies at temperature 0.5", "not adopted: frozen 11 against 5; random "
-         "signatures 36 against 39"
-         "; on the paper's world, against its published runs: outcome 48 of 72 against 52 (2-6), "
-         "labour 8 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "signatures 36 against 39" + _on_paper_world(48, 2, 6, 8),
          _ISSUE9 + "#softer-models-of-the-partner", tau=0.5)
 register("belief-tau-0.5", "the belief scores the other's moves at temperature 0.5 (planning keeps tau)",
-         "not adopted: distinct 55 against 57; frozen 12 against 5"
-         "; on the paper's world, against its published runs: outcome 51 of 72 against 52 (2-3), "
-         "labour 11 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "not adopted: distinct 55 against 57; frozen 12 against 5" + _on_paper_world(51, 2, 3, 11),
          _ISSUE9 + "#a-softer-belief-only",
          belief_tau=0.5)
 register("belief-tau-1", "the belief scores the other's moves at temperature 1", "not adopted: frozen 7 "
-         "against 5; random signatures 31 against 39"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (1-1), "
-         "labour 15 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "against 5; random signatures 31 against 39" + _on_paper_world(52, 1, 1, 15),
          _ISSUE9 + "#a-softer-belief-only", belief_tau=1.0)
 register("delta-layout", "r(g) reaches 0 at the layout's height + width (20) instead of 5", "not adopted: "
-         "random-layout signatures 36 against 39, more freezes"
-         "; on the paper's world, against its published runs: outcome 50 of 72 against 52 (1-3), "
-         "labour 16 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "random-layout signatures 36 against 39, more freezes" + _on_paper_world(50, 1, 3, 16),
          _ISSUE9 + "#the-rewards-range",
          params={"delta": None})
 register("delivered-anywhere", "a delivered object pays its owner wherever the owner stands",
          "not adopted: distinct 55 against 57; random signatures 35 against 39"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (0-0), "
-         "labour 16 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(52, 0, 0, 16),
          _ISSUE9 + "#where-a-delivered-object-pays", params={"delivered": "anywhere"})
 register("agent-distance", "d of an object counts the robot's walk to stand beside it too (agent-centric; "
          "the project's reading before the paper's world)", "not adopted on the paper's world: outcome as in "
@@ -246,43 +237,31 @@ register("leaf-net-terms", "values beyond the search net the two robots' opposit
          _RESEARCH + "2026-12-24-leaf-net-terms.md#what-happened-added-after-the-runs", leaf_net_terms=True)
 register("object-distance-pushed", "d of an object goal is the lone robot's pushing steps", "not adopted: "
          "random signatures 38 against 39 (passed the fresh 40; the demo and tiny-world exchange fall)"
-         "; on the paper's world, against its published runs: outcome 55 of 72 against 52 (8-5), "
-         "labour 13 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(55, 8, 5, 13),
          _ISSUE9 + "#how-far-an-object-is", params={"object_distance": "pushed"})
 register("exchange-text", "exchange as the text's weak copy n r(g~_j) at every level, not Table I's",
-         "not adopted: in the swap world no exchange takes place"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (0-0), "
-         "labour 17 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "not adopted: in the swap world no exchange takes place" + _on_paper_world(52, 0, 0, 17),
          "docs/MODEL.md#what-exchange-does",
          params={"exchange_reading": "text"})
 register("level1-abort", "a level-1 exchanger takes Table I's N/A (xi = 0)", "not adopted: a level-2 robot "
-         "can never tell an exchanger from a neutral partner"
-         "; on the paper's world, against its published runs: outcome 50 of 72 against 52 (0-2), "
-         "labour 15 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "can never tell an exchanger from a neutral partner" + _on_paper_world(50, 0, 2, 15),
          _ISSUE9_CHANGES,
          params={"level1_exchange": "abort"})
 register("social-weight-2", "the social term of every reward doubled (k = 2)", "not adopted: random "
-         "signatures 35 against 39 (distinct on the 72: 65 against 57)"
-         "; on the paper's world, against its published runs: outcome 51 of 72 against 52 (4-5), "
-         "labour 11 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "signatures 35 against 39 (distinct on the 72: 65 against 57)" + _on_paper_world(51, 4, 5, 11),
          _PARTNER + "#the-strength-of-the-social-term", params={"social_weight": 2.0})
 register("tracked-partner", "a level >= 3 robot models the other holding the belief it tracks for it",
          "not adopted (levels 3/3): distinct 52 against 57", _PARTNER + "#a-partner-model-that-tracks",
          partner_belief="tracked")
 register("qmdp", "one value function per type of the other, mixed at the state (QMDP)", "not adopted: "
          "frozen 16 against 5; random signatures 36 against 39; distinct 55 against 57"
-         "; on the paper's world, against its published runs: outcome 54 of 72 against 52 (4-2), "
-         "labour 14 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         + _on_paper_world(54, 4, 2, 14),
          _PARTNER + "#one-value-function-or-one-per-type", mixture="qmdp")
 register("lookahead", "two joint steps in belief space, then QMDP", "not adopted: frozen 14 against 5; "
-         "random signatures 38 against 39"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (4-4), "
-         "labour 13 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "random signatures 38 against 39" + _on_paper_world(52, 4, 4, 13),
          _LOOKAHEAD, mixture="lookahead")
 register("lookahead-shared", "two joint steps in belief space, then the shared mixture", "not adopted: "
-         "distinct 52 against 57; random frozen 9 against 6"
-         "; on the paper's world, against its published runs: outcome 52 of 72 against 52 (3-3), "
-         "labour 12 against 16 (research/2026-12-24-paper-world-old-readings.md)",
+         "distinct 52 against 57; random frozen 9 against 6" + _on_paper_world(52, 3, 3, 12),
          _LOOKAHEAD,
          mixture="lookahead_shared")
 register("factorised-belief", "the belief as Eq. 4-6 write it: the product of the other's goal distribution "
