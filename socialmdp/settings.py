@@ -288,6 +288,8 @@ class ScenarioChoice:
         layout: An ASCII map file to run the paper scenario on (not with `file`).
         yellow_level: Yellow's level instead of the scenario's.
         red_level: Red's level instead of the scenario's.
+        object_margin: The paper scenario's objects kept this many cells off the lattice's edge, on its own
+            arrangement (`socialmdp.world.Layout.object_margin`; not with `file` or `layout`).
     """
 
     number: int | None = None
@@ -295,6 +297,7 @@ class ScenarioChoice:
     layout: str | None = None
     yellow_level: int | None = None
     red_level: int | None = None
+    object_margin: int = 0
 
     def __post_init__(self) -> None:
         if (self.number is None) == (self.file is None):
@@ -302,13 +305,19 @@ class ScenarioChoice:
         if self.file is not None and self.layout is not None:
             raise ValueError(f"--layout {self.layout!r} applies to a paper scenario; a scenario file "
                              "names its own layout")
+        if self.object_margin and (self.file is not None or self.layout is not None):
+            given = f"--file {self.file!r}" if self.file is not None else f"--layout {self.layout!r}"
+            raise ValueError(f"--object-margin {self.object_margin} keeps the objects of the paper's own "
+                             f"arrangements off the edge; {given} brings its own map (a scenario file sets "
+                             "object_margin itself)")
 
     def load(self):
         """The `socialmdp.scenarios.Scenario`, with the chosen levels (checked)."""
         if self.file is not None:
             scenario = load_scenario_file(self.file)
         else:
-            scenario = paper_scenario(self.number, None if self.layout is None else load_layout(self.layout))
+            scenario = paper_scenario(self.number, None if self.layout is None else load_layout(self.layout),
+                                      self.object_margin)
         return scenario.with_levels(self.yellow_level, self.red_level)
 
 

@@ -91,3 +91,12 @@ def test_evaluate_generates_trajectories_with_the_run_flags(tmp_path, monkeypatc
                  "--out", str(tmp_path / "e")]) == 2
     assert seen["numbers"] == (3,)
     assert seen["robots"] == replace(Settings(planner=PlannerConfig(tau=1.5)), seed=2, steps=4)
+
+
+def test_a_scenario_choice_keeps_the_paper_objects_off_the_edge_and_refuses_a_map_of_its_own():
+    assert ScenarioChoice(number=35, object_margin=1).load().layout.object_margin == 1
+    assert ScenarioChoice(number=35).load().layout.object_margin == 0
+    with pytest.raises(ValueError, match="--object-margin 1 .*--layout 'map.txt' brings its own map"):
+        ScenarioChoice(number=35, layout="map.txt", object_margin=1)
+    with pytest.raises(ValueError, match="--object-margin 1 .*--file 's.toml'"):
+        ScenarioChoice(file="s.toml", object_margin=1)

@@ -11,7 +11,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from socialmdp.planning.nested import PlannerConfig
+from socialmdp.command import add_object_margin_flag
 from socialmdp.scenarios import DEFAULT_STEPS, Scenario
 from socialmdp.settings import ScenarioChoice, Settings, add_settings_flags, settings_from_args
 
@@ -51,6 +51,7 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--layout", type=Path, help="an ASCII map file to run the paper scenarios on")
     p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (default: the scenario's)")
     p.add_argument("--red-level", type=int, default=None, help="red's level (default: the scenario's)")
+    add_object_margin_flag(p)
     p.add_argument("--signature-layouts", type=int, default=20, metavar="N",
                    help="the targets' signature verdicts also on N seeded random layouts, 2 cases each "
                         "(default 20; 0: the 72 only)")
@@ -65,23 +66,25 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
 
 def _evaluation_generates(robots: Settings, args: argparse.Namespace) -> bool:
     """Whether the evaluation's own generator (its cache, its workers) makes the trajectories these settings
-    ask for: the paper's layout and levels, the planner's defaults but the horizon, the scenarios' length."""
-    default = PlannerConfig(horizon=robots.planner.horizon)
-    return (robots.planner == default and robots.steps is None and args.layout is None
+    ask for: the paper's arrangements at the scenarios' levels and length (any planner: the evaluation
+    carries the robots' whole `PlannerConfig`)."""
+    return (robots.steps is None and args.layout is None
             and args.yellow_level is None and args.red_level is None)
 
 
 def chosen_scenarios(numbers, args: argparse.Namespace) -> list[Scenario]:
-    """The paper scenarios ``numbers`` on the layout and at the levels the arguments choose."""
+    """The paper scenarios ``numbers`` on the layout, at the levels and with the object margin the arguments
+    choose."""
     return [ScenarioChoice(number=n, layout=None if args.layout is None else str(args.layout),
-                           yellow_level=args.yellow_level, red_level=args.red_level).load() for n in numbers]
+                           yellow_level=args.yellow_level, red_level=args.red_level,
+                           object_margin=args.object_margin).load() for n in numbers]
 
 
 def _paper_set(run, source: str, args: argparse.Namespace) -> bool:
     """Whether this run is the set the targets are defined on: the 72, run discretely here, on the paper's
-    layout at the scenarios' levels."""
+    arrangements as they are (no object margin) at the scenarios' levels."""
     return (source == "discrete" and len(run.episodes) == 72 and args.layout is None
-            and args.yellow_level is None and args.red_level is None)
+            and args.yellow_level is None and args.red_level is None and args.object_margin == 0)
 
 
 def _check_arguments(args: argparse.Namespace) -> None:
@@ -100,6 +103,13 @@ def _check_arguments(args: argparse.Namespace) -> None:
             and not is_study_data(args.human_ratings)):
         what = "is a folder of no study's data" if args.human_ratings.is_dir() else "does not exist"
         raise ValueError(f"--human-ratings {str(args.human_ratings)!r} {what}")
+    if args.object_margin and args.trajectories is not None:
+        raise ValueError(f"--object-margin {args.object_margin} applies to the trajectories evaluate "
+                         f"generates; the files of --trajectories {str(args.trajectories)!r} carry their own "
+                         "layouts")
+    if args.object_margin and args.layout is not None:
+        raise ValueError(f"--object-margin {args.object_margin} keeps the objects of the paper's own "
+                         f"arrangements off the edge; --layout {str(args.layout)!r} brings its own map")
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")
@@ -157,8 +167,13 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
     _check_arguments(args)
     robots = settings_from_args(args)
+    if robots.planner.known_types and "social_mdp_replay" in args.observers:
+        raise ValueError("--known-types: the replay observer replays robots that infer each other's type, "
+                         "and robots told it hold no belief to replay; leave social_mdp_replay out of "
+                         "--observers")
     settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
-                                  trajectory_horizon=robots.planner.horizon, seed=robots.seed,
+                                  trajectory=robots.planner, seed=robots.seed,
+                                  object_margin=args.object_margin,
                                   observer_horizon=args.observer_horizon,
                                   observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
     episodes, source = _given_episodes(args, settings.scenarios)

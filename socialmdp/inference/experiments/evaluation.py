@@ -95,8 +95,11 @@ class EvaluationSettings:
     Attributes:
         scenarios: Paper scenario numbers to evaluate.
         observers: Observer names, from `OBSERVERS`.
-        trajectory_horizon: Planner horizon of the robots when generating discrete trajectories.
+        trajectory: The robots' planner settings when generating discrete trajectories (a reading's
+            included), which the replay observer replays.
         seed: Seed of the generated trajectories.
+        object_margin: The generated scenarios' objects kept this many cells off the lattice's edge
+            (`socialmdp.world.Layout.object_margin`; 0, the default world).
         observer_horizon: Planner horizon of the model-based observers.
         observer_levels: Levels at which the Social MDP observer models ``(yellow, red)``.
         tau: Softmax temperature of the observers' models (how modelled robots model each other).
@@ -108,8 +111,9 @@ class EvaluationSettings:
 
     scenarios: tuple[int, ...] = tuple(range(1, 73))
     observers: tuple[str, ...] = OBSERVERS
-    trajectory_horizon: int = PlannerConfig().horizon
+    trajectory: PlannerConfig = field(default_factory=PlannerConfig)
     seed: int = 0
+    object_margin: int = 0
     observer_horizon: int = OBSERVER_HORIZON
     observer_levels: tuple[int, int] = (2, 2)
     tau: float = 2.0
@@ -124,6 +128,8 @@ class EvaluationSettings:
         bad = [n for n in self.scenarios if not 1 <= n <= 72]
         if bad:
             raise ValueError(f"scenario {bad[0]} is not between 1 and 72")
+        if self.object_margin < 0:
+            raise ValueError(f"object_margin must be >= 0, got {self.object_margin}")
 
     def observer_config(self) -> PlannerConfig:
         """The planner the model-based observers (Social MDP, inverse planning) model the robots with."""
@@ -139,18 +145,20 @@ class EvaluationSettings:
             d["levels"] = list(self.observer_levels)
             d["model"] = SOCIAL_MDP_MODEL
         if name == "social_mdp_replay":
-            d = {"planner": asdict(self.trajectory_config()), "lapse": self.lapse,
+            d = {"planner": asdict(self.trajectory), "lapse": self.lapse,
                  "action_tau": self.action_tau, "levels": "the episode's"}
         return json.dumps(d, sort_keys=True)
 
-    def trajectory_config(self) -> PlannerConfig:
-        """The planner settings that generate the discrete trajectories (and that the replay observer
-        replays)."""
-        return PlannerConfig(horizon=self.trajectory_horizon)
-
     def robots(self) -> Settings:
-        """The settings that generate the discrete trajectories: `trajectory_config` and the seed."""
-        return Settings(planner=self.trajectory_config(), seed=self.seed)
+        """The settings that generate the discrete trajectories: `trajectory` and the seed."""
+        return Settings(planner=self.trajectory, seed=self.seed)
+
+    def scenario(self, number: int) -> Scenario:
+        """Paper scenario ``number`` as the evaluation generates it (its objects `object_margin` off the
+        edge)."""
+        from socialmdp.scenarios import paper_scenario
+
+        return paper_scenario(number, object_margin=self.object_margin)
 
 
 def parse_scenarios(text: str) -> tuple[int, ...]:
@@ -175,9 +183,7 @@ def parse_scenarios(text: str) -> tuple[int, ...]:
 def discrete_episode(number: int, settings: EvaluationSettings, out: Path) -> Episode:
     """Scenario ``number`` run discretely with the robots' settings (`EvaluationSettings.robots`), kept in the
     run store under ``out/runs``."""
-    from socialmdp.scenarios import paper_scenario
-
-    return Episode.from_json(RunStore(out / RUNS).run(paper_scenario(number), settings.robots()))
+    return Episode.from_json(RunStore(out / RUNS).run(settings.scenario(number), settings.robots()))
 
 
 def scenario_episodes(scenarios: Sequence[Scenario], robots: Settings, out: Path,
@@ -238,7 +244,7 @@ def make_observers(settings: EvaluationSettings, model: CueModel | None) -> list
     out: list[Observer] = []
     for name in settings.observers:
         if name == "social_mdp_replay":
-            out.append(ReplayObserver(config=settings.trajectory_config(), lapse=settings.lapse,
+            out.append(ReplayObserver(config=settings.trajectory, lapse=settings.lapse,
                                       action_tau=settings.action_tau))
         elif name == "social_mdp":
             out.append(SocialMDPObserver(settings.observer_levels, lapse=settings.lapse, cache=cache,
@@ -276,9 +282,12 @@ def save_posterior(path: Path, post: Posterior, key: str) -> None:
 
 
 def _episode_digest(ep: Episode) -> str:
-    """What the observers watched, so a cached posterior is reused only for the same episode."""
+    """What the observers watched, so a cached posterior is reused only for the same episode (and, off the
+    default world, the same object margin: it changes the pushes the models can make)."""
     h = hashlib.sha1(np.ascontiguousarray(ep.cells, dtype=np.int64).tobytes())
     h.update(np.ascontiguousarray(ep.actions, dtype=np.int64).tobytes())
+    if ep.layout.object_margin:
+        h.update(f"object_margin {ep.layout.object_margin}".encode())
     return "|episode " + h.hexdigest()[:16]
 
 
@@ -339,14 +348,12 @@ def evaluate(settings: EvaluationSettings, out: Path, episodes: dict[int, Episod
     Returns:
         The `EvaluationRun`.
     """
-    from socialmdp.scenarios import paper_scenario
-
     out = Path(out)
     t0 = time.perf_counter()
     numbers = list(settings.scenarios) if episodes is None else sorted(episodes)
     model = None
     if "cue_based" in settings.observers:
-        test_layouts = {paper_scenario(n).layout for n in numbers}
+        test_layouts = {settings.scenario(n).layout for n in numbers}
         if episodes is not None:
             test_layouts |= {ep.layout for ep in episodes.values()}
         model = cue_model(settings, out, tuple(test_layouts))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import platform
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,8 @@ from socialmdp.inference.experiments.evaluation import (
     trajectory_groups,
 )
 from socialmdp.inference.observers.observer import SOCIAL_NAMES
+from socialmdp.planning.nested import PlannerConfig
+from socialmdp.readings import readings_of
 
 COMMAND = "socialmdp evaluate --out renders/evaluation --docs docs/EVALUATION.md --workers 2"
 """The command that regenerates the report."""
@@ -156,16 +159,28 @@ def _report_head(run: EvaluationRun, command: str) -> list[str]:
             f"(this file was written by `{command}`; `--physical --trajectories DIR` scores physical "
             "trajectory files.)\n\n",
             f"**Data:** {run.source} trajectories of {subset}, robots at the scenarios' levels "
-            f"({_levels_text(run)}), planner horizon {s.trajectory_horizon}, seed {s.seed}, "
-            f"{_steps_text(run)} steps. "
+            f"({_levels_text(run)}), {_planner_text(s)}, seed {s.seed}, "
+            f"{_steps_text(run)} steps{_margin_text(s)}. "
             f"Observers: horizon {s.observer_horizon}, tau {s.tau} (action tau {s.action_tau}), lapse "
             f"{s.lapse}, Social MDP (point estimates) levels "
-            f"{tuple(s.observer_levels)}; the replay observer replays the generating planner (horizon "
-            f"{s.trajectory_horizon}) at each episode's own levels. "
+            f"{tuple(s.observer_levels)}; the replay observer replays the generating planner at each "
+            "episode's own levels. "
             f"Wall time of this run (cached parts excluded): {run.seconds:.0f} s on "
             f"{os.cpu_count()} cores ({platform.machine()}).\n\n",
             f"**Code:** {code_version() or 'unknown'} (at report time; trajectories and posteriors "
             "are cached: delete `renders/evaluation` after a model change).\n\n"]
+
+
+def _planner_text(s) -> str:
+    """The generating planner in words: its horizon and the readings (docs/READINGS.md) it is."""
+    names = readings_of(replace(s.trajectory, horizon=PlannerConfig().horizon))
+    kind = (f"reading {' = '.join(f'`{n}`' for n in names)}" if names
+            else "settings no reading names (`settings` in each trajectory file)")
+    return f"planner horizon {s.trajectory.horizon}, {kind}"
+
+
+def _margin_text(s) -> str:
+    return f", the objects kept {s.object_margin} cells off the edge" if s.object_margin else ""
 
 
 def _table_ii_part(run: EvaluationRun, rows: dict[str, dict[str, float]],

@@ -288,18 +288,46 @@ def test_reward_ceiling_follows_table_one(help_episode):
 
 def test_the_replay_observer_replays_the_generators_planner():
     """The replay observer is only the generator's inverse with the generator's settings: it gets the
-    trajectories' planner config, and its cache key changes with any of it."""
+    trajectories' whole planner config (a reading's fields too, not the horizon alone), and its cache key
+    changes with any of it."""
     from dataclasses import replace
 
     from socialmdp.inference.experiments.evaluation import make_observers
     from socialmdp.inference.observers.replay import ReplayObserver
+    from socialmdp.planning.nested import PlannerConfig
+    from socialmdp.readings import reading
 
-    settings = EvaluationSettings(observers=("social_mdp_replay",), trajectory_horizon=4)
+    settings = EvaluationSettings(observers=("social_mdp_replay",), trajectory=PlannerConfig(horizon=4))
     (obs,) = make_observers(settings, None)
-    assert isinstance(obs, ReplayObserver) and obs.config == settings.trajectory_config()
+    assert isinstance(obs, ReplayObserver) and obs.config == settings.trajectory == settings.robots().planner
     assert obs.config.horizon == 4
-    other = replace(settings, trajectory_horizon=5)
+    other = replace(settings, trajectory=PlannerConfig(horizon=5))
     assert settings.observer_key("social_mdp_replay") != other.observer_key("social_mdp_replay")
+    shared = replace(settings, trajectory=reading("competition-shared-goal").config())
+    (obs,) = make_observers(shared, None)
+    assert obs.config.params.competition == "shared-goal"
+    assert shared.observer_key("social_mdp_replay") != EvaluationSettings().observer_key("social_mdp_replay")
+
+
+def test_the_evaluation_generates_the_arrangements_with_its_object_margin():
+    """`EvaluationSettings.object_margin` reaches the scenarios the evaluation runs, and a negative one is
+    refused naming the field."""
+    settings = EvaluationSettings(object_margin=1)
+    assert settings.scenario(35).layout.object_margin == 1
+    assert EvaluationSettings().scenario(35).layout.object_margin == 0
+    with pytest.raises(ValueError, match="object_margin must be >= 0, got -1"):
+        EvaluationSettings(object_margin=-1)
+
+
+def test_a_posterior_of_one_object_margin_is_not_reused_for_another(help_episode):
+    """The same cells and actions under an object margin are another episode to the observers' cache."""
+    from dataclasses import replace
+
+    from socialmdp.inference.experiments.evaluation import _episode_digest
+
+    ringed = replace(help_episode, layout=help_episode.layout.with_object_margin(1))
+    assert _episode_digest(ringed) != _episode_digest(help_episode)
+    assert _episode_digest(replace(help_episode)) == _episode_digest(help_episode)
 
 
 def test_report_carries_the_targets_it_is_given(help_episode, tmp_path):
@@ -331,3 +359,51 @@ def test_model_based_observers_posteriors_are_keyed_by_the_planner_they_model_wi
     for name in settings.observers:
         assert settings.observer_key(name) != before[name]
     assert evaluation.make_observers(settings, None)[0].cache.config == changed
+
+
+@pytest.mark.parametrize("extra, says", [
+    (["--trajectories", "{tmp}/files"], "carry their own layouts"),
+    (["--layout", "{tmp}/map.txt"], "brings its own map"),
+])
+def test_evaluate_refuses_an_object_margin_with_maps_of_its_own(tmp_path, capsys, extra, says):
+    from socialmdp.cli import main
+
+    (tmp_path / "files").mkdir()
+    argv = ["evaluate", "--object-margin", "1", "--out", str(tmp_path / "out"), "--no-targets"]
+    assert main(argv + [a.format(tmp=tmp_path) for a in extra]) == 2
+    err = capsys.readouterr().err
+    assert "--object-margin 1" in err and says in err
+    assert not (tmp_path / "out" / "runs").exists()
+
+
+def test_evaluate_refuses_the_replay_observer_for_robots_told_each_others_type(tmp_path, capsys):
+    from socialmdp.cli import main
+
+    assert main(["evaluate", "--known-types", "--scenarios", "1", "--out", str(tmp_path / "out")]) == 2
+    assert "social_mdp_replay" in capsys.readouterr().err
+    assert not (tmp_path / "out" / "runs").exists()
+
+
+def test_evaluate_with_a_reading_generates_and_replays_that_reading(tmp_path, monkeypatch):
+    """`evaluate --reading NAME` runs the scenarios under the reading through the evaluation's own generator,
+    and hands the replay observer the same planner (the settings object, not its horizon)."""
+    from socialmdp.inference.cli import main as evaluate_main
+    from socialmdp.inference.experiments import evaluation
+
+    seen = []
+
+    class Stop(Exception):
+        pass
+
+    def stop_at_evaluate(settings, *args, **kwargs):
+        seen.append(settings)
+        raise Stop                     # the settings are what is checked: nothing need run
+
+    monkeypatch.setattr(evaluation, "evaluate", stop_at_evaluate)
+    with pytest.raises(Stop):
+        evaluate_main(["evaluate", "--reading", "competition-shared-goal", "--object-margin", "1",
+                       "--scenarios", "3", "--out", str(tmp_path / "out"), "--no-targets"])
+    (settings,) = seen
+    assert settings.trajectory.params.competition == "shared-goal" and settings.object_margin == 1
+    assert settings.robots().planner == settings.trajectory
+    assert not (tmp_path / "out" / "runs").exists()            # nothing generated before `evaluate`

@@ -54,10 +54,10 @@ def test_evaluate_measures_the_targets_only_on_the_set_they_are_stated_on():
 
     from socialmdp.inference.cli import _paper_set
 
-    paper = SimpleNamespace(layout=None, yellow_level=None, red_level=None)
+    paper = SimpleNamespace(layout=None, yellow_level=None, red_level=None, object_margin=0)
     run = SimpleNamespace(episodes=dict.fromkeys(range(1, 73)))
     assert _paper_set(run, "discrete", paper)
     assert not _paper_set(run, "physical", paper)                            # scored files, not run here
     assert not _paper_set(SimpleNamespace(episodes=dict.fromkeys(range(1, 4))), "discrete", paper)
-    for other in ({"layout": "room.txt"}, {"yellow_level": 1}, {"red_level": 1}):
+    for other in ({"layout": "room.txt"}, {"yellow_level": 1}, {"red_level": 1}, {"object_margin": 1}):
         assert not _paper_set(run, "discrete", SimpleNamespace(**{**vars(paper), **other}))
