@@ -149,10 +149,38 @@ def _ratings(args: argparse.Namespace, numbers, robots: Settings, episodes: dict
     return ratings, None
 
 
+def _evaluation_settings(args: argparse.Namespace, robots: Settings):
+    """The `EvaluationSettings` of the arguments, the robots' whole planner among them (the replay observer
+    replays it)."""
+    from socialmdp.inference.experiments.evaluation import EvaluationSettings, parse_scenarios
+
+    if robots.planner.known_types and "social_mdp_replay" in args.observers:
+        raise ValueError("--known-types: the replay observer replays robots that infer each other's type, "
+                         "and robots told it hold no belief to replay; leave social_mdp_replay out of "
+                         "--observers")
+    return EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
+                              trajectory=robots.planner, seed=robots.seed, object_margin=args.object_margin,
+                              observer_horizon=args.observer_horizon,
+                              observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
+
+
+def _other_levels_rows(args: argparse.Namespace, run, source: str) -> dict:
+    """``--also-levels``: the Social MDP observer's Table II row at those levels, by its label (or none)."""
+    from socialmdp.inference.experiments.evaluation import evaluate, progress, table_ii
+
+    if not args.also_levels or "social_mdp" not in run.settings.observers:
+        return {}
+    levels = tuple(args.also_levels)
+    variant = replace(run.settings, observers=("social_mdp",), observer_levels=levels)
+    progress(f"Social MDP observer with levels {levels}")
+    other = evaluate(variant, args.out / f"levels_{levels[0]}_{levels[1]}", run.episodes, source,
+                     args.workers)
+    return {f"Social MDP, levels {levels}": table_ii(other)["social_mdp"]}
+
+
 def cmd_evaluate(args: argparse.Namespace) -> int:
     """Run the evaluation the arguments describe; print where results went."""
     from socialmdp.inference.experiments.evaluation import (
-        EvaluationSettings,
         evaluate,
         parse_scenarios,
         progress,
@@ -167,15 +195,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
     _check_arguments(args)
     robots = settings_from_args(args)
-    if robots.planner.known_types and "social_mdp_replay" in args.observers:
-        raise ValueError("--known-types: the replay observer replays robots that infer each other's type, "
-                         "and robots told it hold no belief to replay; leave social_mdp_replay out of "
-                         "--observers")
-    settings = EvaluationSettings(scenarios=parse_scenarios(args.scenarios), observers=tuple(args.observers),
-                                  trajectory=robots.planner, seed=robots.seed,
-                                  object_margin=args.object_margin,
-                                  observer_horizon=args.observer_horizon,
-                                  observer_levels=tuple(args.observer_levels), action_tau=args.action_tau)
+    settings = _evaluation_settings(args, robots)
     episodes, source = _given_episodes(args, settings.scenarios)
     ratings, study = _ratings(args, settings.scenarios, robots, episodes)
     if episodes is None and not _evaluation_generates(robots, args):
@@ -183,14 +203,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         episodes = scenario_episodes(scenarios, robots, args.out, args.workers)
     curves = parse_scenarios(args.curves) if args.curves else ()
     run = evaluate(settings, args.out, episodes, source, args.workers)
-    extra = {}
-    if args.also_levels and "social_mdp" in settings.observers:
-        levels = tuple(args.also_levels)
-        variant = replace(settings, observers=("social_mdp",), observer_levels=levels)
-        progress(f"Social MDP observer with levels {levels}")
-        other = evaluate(variant, args.out / f"levels_{levels[0]}_{levels[1]}", run.episodes, source,
-                         args.workers)
-        extra[f"Social MDP, levels {levels}"] = table_ii(other)["social_mdp"]
+    extra = _other_levels_rows(args, run, source)
     figures = args.docs.parent / "figures" if args.docs else None
     paths = write_results(run, args.out, figures, ratings, curves)
     print(table_markdown(table_ii(run)))

@@ -407,3 +407,27 @@ def test_evaluate_with_a_reading_generates_and_replays_that_reading(tmp_path, mo
     assert settings.trajectory.params.competition == "shared-goal" and settings.object_margin == 1
     assert settings.robots().planner == settings.trajectory
     assert not (tmp_path / "out" / "runs").exists()            # nothing generated before `evaluate`
+
+
+def test_also_levels_adds_the_social_mdp_row_scored_at_those_levels(help_episode, tmp_path, monkeypatch):
+    """`--also-levels 2 1` scores the point-estimate observer again with those levels on the same episodes
+    and returns its Table II row by label; without the flag, or without that observer, no row."""
+    from types import SimpleNamespace
+
+    from socialmdp.inference.cli import _other_levels_rows
+    from socialmdp.inference.experiments import evaluation
+
+    run = fake_run(help_episode)
+    asked = []
+    monkeypatch.setattr(evaluation, "evaluate", lambda settings, out, episodes, source, workers:
+                        asked.append((settings.observer_levels, out, episodes)) or run)
+    args = SimpleNamespace(also_levels=[2, 1], out=tmp_path, workers=1)
+    rows = _other_levels_rows(args, run, "discrete")
+    assert list(rows) == ["Social MDP, levels (2, 1)"]
+    assert json.dumps(rows["Social MDP, levels (2, 1)"]) == json.dumps(table_ii(run)["social_mdp"])  # NaN too
+    assert asked == [((2, 1), tmp_path / "levels_2_1", run.episodes)]
+    assert _other_levels_rows(SimpleNamespace(also_levels=None), run, "discrete") == {}
+    from dataclasses import replace
+
+    no_social = replace(run, settings=replace(run.settings, observers=("cue_based",)))
+    assert _other_levels_rows(args, no_social, "discrete") == {}
