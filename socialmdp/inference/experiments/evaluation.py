@@ -132,8 +132,10 @@ class EvaluationSettings:
             raise ValueError(f"object_margin must be >= 0, got {self.object_margin}")
 
     def observer_config(self) -> PlannerConfig:
-        """The planner the model-based observers (Social MDP, inverse planning) model the robots with."""
-        return PlannerConfig(horizon=self.observer_horizon, tau=self.tau)
+        """The planner the model-based observers (Social MDP, inverse planning) model the robots with: the
+        robots' own (`trajectory`, a reading's rewards and fields included) at the observers' horizon and
+        tau."""
+        return replace(self.trajectory, horizon=self.observer_horizon, tau=self.tau)
 
     def observer_key(self, name: str) -> str:
         """The settings an observer's posteriors depend on, as a string stored beside them."""

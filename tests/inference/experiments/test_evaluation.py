@@ -309,6 +309,21 @@ def test_the_replay_observer_replays_the_generators_planner():
     assert shared.observer_key("social_mdp_replay") != EvaluationSettings().observer_key("social_mdp_replay")
 
 
+def test_the_model_based_observers_model_the_robots_planner_at_their_own_horizon():
+    """The point-estimate and inverse-planning observers model the robots with the generating planner (a
+    reading's rewards too), at the observers' horizon and tau; on the defaults that is the default planner."""
+    from socialmdp.inference.observers.hypotheses import OBSERVER_HORIZON
+    from socialmdp.planning.nested import PlannerConfig
+    from socialmdp.readings import reading
+
+    assert EvaluationSettings().observer_config() == PlannerConfig(horizon=OBSERVER_HORIZON, tau=2.0)
+    shared = EvaluationSettings(trajectory=reading("competition-shared-goal").config(), observer_horizon=3)
+    config = shared.observer_config()
+    assert config.params.competition == "shared-goal" and config.horizon == 3 and config.tau == 2.0
+    default = EvaluationSettings(observer_horizon=3)
+    assert shared.observer_key("social_mdp") != default.observer_key("social_mdp")
+
+
 def test_the_evaluation_generates_the_arrangements_with_its_object_margin():
     """`EvaluationSettings.object_margin` reaches the scenarios the evaluation runs, and a negative one is
     refused naming the field."""
