@@ -327,8 +327,9 @@ NOTES = """\
   per-robot posteriors are the exact joint posterior of the model. What it cannot separate are types that
   act alike in the episode (the ceilings below), and it is only as good as the model's fit for behaviour
   the model did not generate (human or hand-made trajectories; the point-estimate observer is softer there).
-- The point-estimate observer and inverse planning plan with their own horizon (`--observer-horizon`; a
-  level-2 solve set costs about 3.5x more per extra step) and the former factorises the joint 36 x 36
+- The point-estimate observer and inverse planning model the robots' own planner (a reading's rewards and
+  settings too) at their own horizon (`--observer-horizon`; a level-2 solve set costs about 3.5x more per
+  extra step) and tau, and the former factorises the joint 36 x 36
   inference into two 36-hypothesis posteriors with point estimates of the other's social goal
   (`social_mdp.py`).
 - Identical Table I rewards make labels indistinguishable for any observer (the second ceiling row): at
