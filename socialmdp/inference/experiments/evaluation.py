@@ -469,10 +469,11 @@ def reward_ceiling(run: EvaluationRun, params=None) -> dict[str, float]:
     """Best Table II row of an observer that knew everything but the social goal: a robot's social
     goal is identifiable only up to the social goals that give it the same Table I reward at its
     true level against the other's true type (the same reward means the same policy); credit
-    1/(number of such goals). Needs the episodes' true levels."""
-    from socialmdp.rewards import RewardParams, level_reward
+    1/(number of such goals). Needs the episodes' true levels. ``params``: the Table I reading (default: the
+    robots', `EvaluationSettings.trajectory`)."""
+    from socialmdp.rewards import level_reward
 
-    params = RewardParams() if params is None else params
+    params = run.settings.trajectory.params if params is None else params
     credit: dict[str, list[float]] = {x.value: [] for x in SOCIALS}
     for ep in run.episodes.values():
         if ep.levels is None:

@@ -284,6 +284,12 @@ def test_reward_ceiling_follows_table_one(help_episode):
     from socialmdp.rewards import RewardParams
 
     assert reward_ceiling(run, RewardParams(level1_exchange="abort"))["neutral"] == 0.5   # N/A: xi = 0
+    from dataclasses import replace
+
+    from socialmdp.readings import reading
+
+    aborting = replace(run, settings=replace(run.settings, trajectory=reading("level1-abort").config()))
+    assert reward_ceiling(aborting)["neutral"] == 0.5      # the robots' own reading, when none is given
 
 
 def test_the_replay_observer_replays_the_generators_planner():
