@@ -11,7 +11,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from socialmdp.command import add_object_margin_flag
+from socialmdp.command import add_object_margin_flag, warn
 from socialmdp.scenarios import DEFAULT_STEPS, Scenario
 from socialmdp.settings import ScenarioChoice, Settings, add_settings_flags, settings_from_args
 
@@ -115,9 +115,10 @@ def _check_arguments(args: argparse.Namespace) -> None:
                          "(the JSON files the physical episode runner writes)")
 
 
-def _given_episodes(args: argparse.Namespace, numbers) -> tuple[dict | None, str]:
-    """The episodes of ``--trajectories`` among scenarios ``numbers`` (None: none given) and their source."""
-    from socialmdp.inference.experiments.evaluation import load_trajectories
+def _given_episodes(args: argparse.Namespace, numbers, robots: Settings) -> tuple[dict | None, str]:
+    """The episodes of ``--trajectories`` among scenarios ``numbers`` (None: none given) and their source;
+    warns when files were made with other planner settings than ``robots``' (the observers' model)."""
+    from socialmdp.inference.experiments.evaluation import load_trajectories, planner_mismatches
 
     if args.trajectories is None:
         return None, "discrete"
@@ -125,6 +126,11 @@ def _given_episodes(args: argparse.Namespace, numbers) -> tuple[dict | None, str
     episodes = {n: ep for n, ep in load_trajectories(args.trajectories).items() if n in wanted}
     if not episodes:
         raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
+    other = planner_mismatches(args.trajectories, robots.planner)
+    if other:
+        warn(f"{len(other)} trajectory file(s) in {str(args.trajectories)!r} were made with other planner "
+             f"settings than the observers model (first: {other[0].name}); give the flags or --reading they "
+             "were made with, or the replay observer does not invert their generator")
     return episodes, "physical" if args.physical else "files"
 
 
@@ -196,7 +202,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     _check_arguments(args)
     robots = settings_from_args(args)
     settings = _evaluation_settings(args, robots)
-    episodes, source = _given_episodes(args, settings.scenarios)
+    episodes, source = _given_episodes(args, settings.scenarios, robots)
     ratings, study = _ratings(args, settings.scenarios, robots, episodes)
     if episodes is None and not _evaluation_generates(robots, args):
         scenarios = chosen_scenarios(settings.scenarios, args)

@@ -221,6 +221,19 @@ def load_trajectories(folder: Path) -> dict[int, Episode]:
     return out
 
 
+def planner_mismatches(folder: Path, planner: PlannerConfig) -> list[Path]:
+    """The trajectory files of ``folder`` whose recorded planner settings (``settings.planner``, which every
+    file this project writes holds) differ from ``planner``: the replay observer inverts their generator only
+    with the same settings. Files that record none are not listed."""
+    want = json.loads(json.dumps(asdict(planner)))
+    out = []
+    for path in sorted(Path(folder).glob("*.json")):
+        recorded = (json.loads(path.read_text()).get("settings") or {}).get("planner")
+        if recorded is not None and recorded != want:
+            out.append(path)
+    return out
+
+
 # ----- observers -----------------------------------------------------------------------------------
 def cue_model(settings: EvaluationSettings, out: Path | None = None, exclude=()) -> CueModel:
     """The cue model fitted on ``settings.training`` episodes (cached as a pickle under ``out``)."""

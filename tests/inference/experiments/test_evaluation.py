@@ -194,27 +194,33 @@ def test_cli_parses_and_rejects_physical_without_files(tmp_path):
         args.func(args)
 
 
-@pytest.mark.parametrize("workers", [1, 2])
-def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path, workers):
-    """Trajectory JSON in, posteriors cached; a second run reads them back instead of recomputing."""
-    from socialmdp.inference.experiments.evaluation import _posterior_path
+def _trajectory_doc(ep) -> dict:
+    """A trajectory JSON document of ``ep`` as scenario 5, in the format trajectory files have."""
     from socialmdp.world.grid import ACTIONS
     from socialmdp.world.layout import AGENTS
 
-    ep = help_episode
     lay = ep.layout
     names = lay.entity_names
 
     def cells(c):
         return {n: list(lay.rowcol(x)) for n, x in zip(names, c, strict=True)}
 
-    doc = {"schema_version": 1, "layout": {"name": "hand", "map": lay.render().splitlines()},
-           "entities": list(names), "final_cells": cells(ep.cells[-1]),
-           "scenario": {"number": 5, "yellow": {"goal": "axe->construction_site", "social": "cooperation"},
-                        "red": {"goal": "log->tree", "social": "neutral"}},
-           "steps": [{"t": t, "cells": cells(ep.cells[t]),
-                      "actions": {a: ACTIONS[int(ep.actions[t, k])] for k, a in enumerate(AGENTS)}}
-                     for t in range(ep.n_steps)]}
+    return {"schema_version": 1, "layout": {"name": "hand", "map": lay.render().splitlines()},
+            "entities": list(names), "final_cells": cells(ep.cells[-1]),
+            "scenario": {"number": 5, "yellow": {"goal": "axe->construction_site", "social": "cooperation"},
+                         "red": {"goal": "log->tree", "social": "neutral"}},
+            "steps": [{"t": t, "cells": cells(ep.cells[t]),
+                       "actions": {a: ACTIONS[int(ep.actions[t, k])] for k, a in enumerate(AGENTS)}}
+                      for t in range(ep.n_steps)]}
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_evaluate_trajectory_files_and_resume(help_episode, tmp_path, workers):
+    """Trajectory JSON in, posteriors cached; a second run reads them back instead of recomputing."""
+    from socialmdp.inference.experiments.evaluation import _posterior_path
+
+    ep = help_episode
+    doc = _trajectory_doc(ep)
     (tmp_path / "traj").mkdir()
     (tmp_path / "traj" / "s5.json").write_text(json.dumps(doc))
     episodes = load_trajectories(tmp_path / "traj")
@@ -452,3 +458,49 @@ def test_also_levels_adds_the_social_mdp_row_scored_at_those_levels(help_episode
 
     no_social = replace(run, settings=replace(run.settings, observers=("cue_based",)))
     assert _other_levels_rows(args, no_social, "discrete") == {}
+
+
+def test_trajectory_files_of_another_planner_are_named(tmp_path):
+    """`planner_mismatches` lists the files whose recorded planner is not the one given (a reading's files
+    scored as the default's), and leaves out files that record the same or none."""
+    from dataclasses import asdict
+
+    from socialmdp.inference.experiments.evaluation import planner_mismatches
+    from socialmdp.planning.nested import PlannerConfig
+    from socialmdp.readings import reading
+
+    shared = reading("competition-shared-goal").config()
+    for name, planner in (("a", PlannerConfig()), ("b", shared), ("c", None)):
+        doc = {} if planner is None else {"settings": {"planner": asdict(planner), "seed": 0}}
+        (tmp_path / f"{name}.json").write_text(json.dumps(doc))
+    assert [p.name for p in planner_mismatches(tmp_path, PlannerConfig())] == ["b.json"]
+    assert [p.name for p in planner_mismatches(tmp_path, shared)] == ["a.json"]
+
+
+def test_evaluate_warns_when_its_files_were_made_by_another_planner(help_episode, tmp_path, capsys,
+                                                                   monkeypatch):
+    from dataclasses import asdict
+
+    from socialmdp.inference.cli import main as evaluate_main
+    from socialmdp.inference.experiments import evaluation
+    from socialmdp.readings import reading
+
+    class Stop(Exception):
+        pass
+
+    def stop(*args, **kwargs):
+        raise Stop
+
+    doc = {**_trajectory_doc(help_episode),
+           "settings": {"planner": asdict(reading("competition-shared-goal").config())}}
+    (tmp_path / "traj").mkdir()
+    (tmp_path / "traj" / "s5.json").write_text(json.dumps(doc))
+    monkeypatch.setattr(evaluation, "evaluate", stop)
+    argv = ["evaluate", "--trajectories", str(tmp_path / "traj"), "--scenarios", "5", "--out",
+            str(tmp_path / "out"), "--no-targets"]
+    with pytest.raises(Stop):
+        evaluate_main(argv)
+    assert "1 trajectory file(s)" in capsys.readouterr().err
+    with pytest.raises(Stop):
+        evaluate_main(argv + ["--reading", "competition-shared-goal"])
+    assert "trajectory file" not in capsys.readouterr().err
