@@ -180,7 +180,8 @@ def _planner_text(s) -> str:
 
 
 def _margin_text(s) -> str:
-    return f", the objects kept {s.object_margin} cells off the edge" if s.object_margin else ""
+    n = s.object_margin
+    return f", the objects kept {n} cell{'s' if n > 1 else ''} off the edge" if n else ""
 
 
 def _table_ii_part(run: EvaluationRun, rows: dict[str, dict[str, float]],
