@@ -8,7 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from socialmdp.atomic import check_output_file
-from socialmdp.command import run_command, warn_slow, warn_unreachable
+from socialmdp.command import add_object_margin_flag, run_command, warn_slow, warn_unreachable
 from socialmdp.env.robots import check_robot
 from socialmdp.settings import ScenarioChoice, add_settings_flags, settings_from_args
 from socialmdp.world.grid import ACTIONS
@@ -23,13 +23,15 @@ def add_scenario_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--yellow-level", type=int, default=None,
                         help="yellow's level (default: the scenario's)")
     parser.add_argument("--red-level", type=int, default=None, help="red's level (default: the scenario's)")
+    add_object_margin_flag(parser)
 
 
 def choice_from_args(args: argparse.Namespace) -> ScenarioChoice:
     """The scenario the flags of `add_scenario_flags` choose."""
     return ScenarioChoice(number=args.scenario, file=None if args.file is None else str(args.file),
                           layout=None if args.layout is None else str(args.layout),
-                          yellow_level=args.yellow_level, red_level=args.red_level)
+                          yellow_level=args.yellow_level, red_level=args.red_level,
+                          object_margin=args.object_margin)
 
 
 def _print_step(layout) -> Callable:

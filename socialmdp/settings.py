@@ -311,6 +311,15 @@ class ScenarioChoice:
                              f"arrangements off the edge; {given} brings its own map (a scenario file sets "
                              "object_margin itself)")
 
+    def record(self) -> dict[str, Any]:
+        """The fields as JSON-ready data (`ScenarioChoice(**record)` gives the choice back); the object margin
+        only when one is set, so that a choice's record, and the video fingerprints made of it, are what
+        they were before the field existed."""
+        out = asdict(self)
+        if not self.object_margin:
+            del out["object_margin"]
+        return out
+
     def load(self):
         """The `socialmdp.scenarios.Scenario`, with the chosen levels (checked)."""
         if self.file is not None:

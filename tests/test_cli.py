@@ -74,3 +74,12 @@ def test_the_freeze_line_names_cycles_and_reports_blocking_apart():
     assert frozen.startswith("freezes") and "yellow goes round a loop of 5 states steps 3-12" in frozen
     assert blocking.startswith("blocking") and "red waits steps 0-5" in blocking
     assert describe_freezes([], 5).startswith("freezes: none")
+
+
+def test_run_keeps_the_paper_objects_off_the_edge_with_an_object_margin(tmp_path, capsys):
+    out = tmp_path / "ring.json"
+    assert main(["run", "--scenario", "35", "--object-margin", "1", "--steps", "1", "--horizon", "2",
+                 "--no-timings", "--out", str(out)]) == 0
+    assert json.loads(out.read_text())["layout"]["object_margin"] == 1
+    assert main(["run", "--file", str(tmp_path / "s.toml"), "--object-margin", "1"]) == 2
+    assert "--object-margin 1" in capsys.readouterr().err

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from socialmdp.command import int_at_least
+from socialmdp.command import add_object_margin_flag, int_at_least
 from socialmdp.scenarios import MAX_STEPS
 
 # This module imports nothing heavy at the top: `socialmdp.cli` imports it to register the commands, and
@@ -78,6 +78,7 @@ def add_render_parsers(subparsers: Any) -> None:
                         "144 with --all)")
     p.add_argument("--yellow-level", type=int, default=None, help="yellow's level (same as --levels L)")
     p.add_argument("--red-level", type=int, default=None, help="red's level (default: 2, or the file's)")
+    add_object_margin_flag(p)
     p.add_argument("--workers", type=_workers, default=None, metavar="K",
                    help="worker processes (default: one per core; 0 renders in this process)")
     cluster = p.add_mutually_exclusive_group()
@@ -183,15 +184,16 @@ def render_choices(args: argparse.Namespace) -> list:
     file = None if args.file is None else str(args.file)
     layout = None if args.layout is None else str(args.layout)
     if file is not None:
-        return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level) for lv in levels]
+        return [ScenarioChoice(file=file, yellow_level=lv, red_level=args.red_level,
+                               object_margin=args.object_margin) for lv in levels]
     if args.scenarios:
         from socialmdp.inference.experiments.evaluation import parse_scenarios
 
         numbers = list(parse_scenarios(args.scenarios))
     else:
         numbers = list(PAPER_SCENARIOS) if args.all else [args.scenario]
-    return [ScenarioChoice(number=n, layout=layout, yellow_level=lv, red_level=args.red_level)
-            for lv in levels for n in numbers]
+    return [ScenarioChoice(number=n, layout=layout, yellow_level=lv, red_level=args.red_level,
+                           object_margin=args.object_margin) for lv in levels for n in numbers]
 
 
 def cmd_render(args: argparse.Namespace) -> int:

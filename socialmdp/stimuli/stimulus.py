@@ -453,10 +453,13 @@ def render_job(video_path: Path, sidecar_path: Path, *, choice: Mapping[str, Any
 
 def choice_stem(choice: ScenarioChoice, levels: Sequence[int], camera: str) -> str:
     """The stem of a video: `stimulus_stem` for a paper scenario (with the map's name when it runs on
-    another layout), the file's stem for a scenario file (``room_y2_r2_top``)."""
+    another layout, and ``_margin1`` with its objects kept a cell off the edge), the file's stem for a
+    scenario file (``room_y2_r2_top``)."""
     if choice.file is not None:
         return f"{Path(choice.file).stem}_y{levels[0]}_r{levels[1]}_{camera}"
     stem = stimulus_stem(choice.number, levels, camera)
+    if choice.object_margin:
+        stem = f"{stem}_margin{choice.object_margin}"
     return stem if choice.layout is None else f"{Path(choice.layout).stem}_{stem}"
 
 
@@ -483,7 +486,7 @@ def scenario_jobs(
         scenario = choice.load()
         settings.render.timing.check_steps(settings.episode_steps(scenario.steps))
         stem = stem_prefix + choice_stem(choice, scenario.levels, settings.render.camera)
-        jobs.append(Job(stem, render_job, {"choice": asdict(choice), "settings": settings.record(),
+        jobs.append(Job(stem, render_job, {"choice": choice.record(), "settings": settings.record(),
                                            "physical_inputs": physical_inputs_digest()},
                         variants=settings.render.variants))
     return jobs

@@ -242,3 +242,18 @@ def test_render_one_scenario_end_to_end_then_resume(tmp_path):
     second = run(argv, env, tmp_path)
     assert second.returncode == 0, second.stderr
     assert "0 rendered, 1 already there" in second.stdout
+
+
+def test_render_with_an_object_margin_names_its_videos_apart_and_keeps_other_fingerprints(monkeypatch):
+    """The ring's videos get stems of their own (a set may hold both), and a choice without a margin
+    fingerprints as it did before the flag existed (its record has no margin field)."""
+    seen = {"jobs": []}
+    monkeypatch.setattr(render_cli, "_check_backend", lambda: "test backend")
+    monkeypatch.setattr(render_cli, "_run",
+                        lambda jobs, out, workers, scheduler=None: seen["jobs"].extend(jobs) or 0)
+    for extra in (["--object-margin", "1"], []):
+        args = parser().parse_args(["render", "--scenario", "35", "--workers", "0", *extra])
+        assert args.func(args) == 0
+    ring, plain = seen["jobs"]
+    assert ring.stem == "s35_y2_r2_stage_margin1" and plain.stem == "s35_y2_r2_stage"
+    assert ring.params["choice"]["object_margin"] == 1 and "object_margin" not in plain.params["choice"]
