@@ -107,9 +107,6 @@ def _check_arguments(args: argparse.Namespace) -> None:
         raise ValueError(f"--object-margin {args.object_margin} applies to the trajectories evaluate "
                          f"generates; the files of --trajectories {str(args.trajectories)!r} carry their own "
                          "layouts")
-    if args.object_margin and args.layout is not None:
-        raise ValueError(f"--object-margin {args.object_margin} keeps the objects of the paper's own "
-                         f"arrangements off the edge; --layout {str(args.layout)!r} brings its own map")
     if args.physical and args.trajectories is None:
         raise ValueError("--physical scores trajectory files: give --trajectories DIR "
                          "(the JSON files the physical episode runner writes)")
