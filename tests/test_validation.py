@@ -116,7 +116,8 @@ def test_bad_steps_or_ratings_in_a_ratings_csv_are_refused(tmp_path, capsys, one
     ratings.write_text(HEADER + "1,0,yellow,1,0,0,0,0,0\n" + row + "\n")
     capsys.readouterr()
     refused(["evaluate", "--scenarios", "1", "--trajectories", str(one_trajectory), "--horizon", "2",
-             "--human-ratings", str(ratings), "--out", str(tmp_path / "evaluation")], capsys, tmp_path, *words)
+             "--human-ratings", str(ratings), "--out", str(tmp_path / "evaluation")],
+            capsys, tmp_path, *words)
 
 
 # The axe is walled into the top-left corner; the log can reach both landmarks.

@@ -123,11 +123,11 @@ def _given_episodes(args: argparse.Namespace, numbers, robots: Settings) -> tupl
     episodes = {n: ep for n, ep in load_trajectories(args.trajectories).items() if n in wanted}
     if not episodes:
         raise ValueError(f"no trajectory in {args.trajectories} is one of the chosen scenarios")
-    other = planner_mismatches(args.trajectories, robots.planner)
+    other = planner_mismatches(episodes, robots.planner)
     if other:
         warn(f"{len(other)} trajectory file(s) in {str(args.trajectories)!r} were made with other planner "
-             f"settings than the observers model (first: {other[0].name}); give the flags or --reading they "
-             "were made with, or the replay observer does not invert their generator")
+             f"settings than the observers model (first: scenario {other[0]}); give the flags or --reading "
+             "they were made with, or the replay observer does not invert their generator")
     return episodes, "physical" if args.physical else "files"
 
 

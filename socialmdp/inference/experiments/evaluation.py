@@ -221,17 +221,12 @@ def load_trajectories(folder: Path) -> dict[int, Episode]:
     return out
 
 
-def planner_mismatches(folder: Path, planner: PlannerConfig) -> list[Path]:
-    """The trajectory files of ``folder`` whose recorded planner settings (``settings.planner``, which every
-    file this project writes holds) differ from ``planner``: the replay observer inverts their generator only
-    with the same settings. Files that record none are not listed."""
+def planner_mismatches(episodes: dict[int, Episode], planner: PlannerConfig) -> list[int]:
+    """The scenarios whose episode records planner settings (`Episode.planner`, which every trajectory file
+    this project writes holds) other than ``planner``: the replay observer inverts their generator only with
+    the same settings. Episodes that record none are not listed."""
     want = json.loads(json.dumps(asdict(planner)))
-    out = []
-    for path in sorted(Path(folder).glob("*.json")):
-        recorded = (json.loads(path.read_text()).get("settings") or {}).get("planner")
-        if recorded is not None and recorded != want:
-            out.append(path)
-    return out
+    return [n for n, ep in sorted(episodes.items()) if ep.planner is not None and ep.planner != want]
 
 
 # ----- observers -----------------------------------------------------------------------------------

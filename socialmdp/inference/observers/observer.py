@@ -14,7 +14,7 @@ Row 0 is the prior (uniform, before any step); row t + 1 is the posterior after 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -42,6 +42,8 @@ class Episode:
         truth: The robots' true types ``(yellow, red)`` when known (for scoring), else None.
         scenario: The paper's scenario number (0 if none).
         levels: The robots' true reasoning levels, when known.
+        planner: The planner settings that made it, as the trajectory JSON records them
+            (``settings.planner``), when it does.
     """
 
     layout: Layout
@@ -50,6 +52,7 @@ class Episode:
     truth: tuple[AgentType, AgentType] | None = None
     scenario: int = 0
     levels: tuple[int, int] | None = None
+    planner: dict[str, Any] | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         T = self.actions.shape[0]
@@ -101,7 +104,8 @@ class Episode:
         actions = [[action_index(s["actions"][a]) for a in AGENTS] for s in data["steps"]]
         scen = data.get("scenario", {})
         return cls(layout, np.array(cells, dtype=np.int64), np.array(actions, dtype=np.int64).reshape(-1, 2),
-                   _truth(scen), int(scen.get("number", 0) or 0), _levels(scen))
+                   _truth(scen), int(scen.get("number", 0) or 0), _levels(scen),
+                   (data.get("settings") or {}).get("planner"))
 
 
 def _truth(scen: dict[str, Any]) -> tuple[AgentType, AgentType] | None:

@@ -460,9 +460,9 @@ def test_also_levels_adds_the_social_mdp_row_scored_at_those_levels(help_episode
     assert _other_levels_rows(args, no_social, "discrete") == {}
 
 
-def test_trajectory_files_of_another_planner_are_named(tmp_path):
-    """`planner_mismatches` lists the files whose recorded planner is not the one given (a reading's files
-    scored as the default's), and leaves out files that record the same or none."""
+def test_episodes_of_another_planner_are_named(help_episode):
+    """`planner_mismatches` lists the scenarios whose trajectory file recorded another planner than the one
+    given (a reading's files scored as the default's), and leaves out those that record the same or none."""
     from dataclasses import asdict
 
     from socialmdp.inference.experiments.evaluation import planner_mismatches
@@ -470,11 +470,15 @@ def test_trajectory_files_of_another_planner_are_named(tmp_path):
     from socialmdp.readings import reading
 
     shared = reading("competition-shared-goal").config()
-    for name, planner in (("a", PlannerConfig()), ("b", shared), ("c", None)):
-        doc = {} if planner is None else {"settings": {"planner": asdict(planner), "seed": 0}}
-        (tmp_path / f"{name}.json").write_text(json.dumps(doc))
-    assert [p.name for p in planner_mismatches(tmp_path, PlannerConfig())] == ["b.json"]
-    assert [p.name for p in planner_mismatches(tmp_path, shared)] == ["a.json"]
+    episodes = {}
+    for n, planner in ((1, PlannerConfig()), (2, shared), (3, None)):
+        doc = _trajectory_doc(help_episode)
+        if planner is not None:
+            doc["settings"] = {"planner": asdict(planner), "seed": 0}
+        episodes[n] = Episode.from_json(json.loads(json.dumps(doc)))
+    assert episodes[2].planner["params"]["competition"] == "shared-goal" and episodes[3].planner is None
+    assert planner_mismatches(episodes, PlannerConfig()) == [2]
+    assert planner_mismatches(episodes, shared) == [1]
 
 
 def test_evaluate_warns_when_its_files_were_made_by_another_planner(help_episode, tmp_path, capsys,
@@ -500,7 +504,8 @@ def test_evaluate_warns_when_its_files_were_made_by_another_planner(help_episode
             str(tmp_path / "out"), "--no-targets"]
     with pytest.raises(Stop):
         evaluate_main(argv)
-    assert "1 trajectory file(s)" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "1 trajectory file(s)" in err and "first: scenario 5" in err
     with pytest.raises(Stop):
         evaluate_main(argv + ["--reading", "competition-shared-goal"])
     assert "trajectory file" not in capsys.readouterr().err
