@@ -44,6 +44,12 @@ def neighbour_table(layout: Layout) -> np.ndarray:
     return target
 
 
+def neighbour_tables(layout: Layout) -> tuple[np.ndarray, np.ndarray]:
+    """`neighbour_table` of the robots' layout and of the objects' (`Layout.object_layout`): where a robot's
+    move leads, and where a push sends the object."""
+    return neighbour_table(layout), neighbour_table(layout.object_layout)
+
+
 @lru_cache(maxsize=64)
 def distance_matrix(layout: Layout) -> np.ndarray:
     """Int array ``[n_cells, n_cells]`` of geodesic distances through floor cells (BFS, 4-connected).

@@ -19,7 +19,7 @@ from socialmdp.world.grid import (
     UNREACHABLE,
     distance_matrix,
     distance_to_adjacent,
-    neighbour_table,
+    neighbour_tables,
 )
 
 if TYPE_CHECKING:  # a type only: layout.py imports this module to check its landmarks
@@ -35,7 +35,7 @@ def push_transitions(layout: Layout) -> np.ndarray:
     blocked in its layout), or both on one cell, map to themselves.
     """
     nc = layout.n_cells
-    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
+    nb, nb_obj = neighbour_tables(layout)
     robot, obj = np.divmod(np.arange(nc * nc), nc)
     out = np.empty((nc * nc, N_ACTIONS), dtype=np.int64)
     for a in range(N_ACTIONS):
@@ -65,7 +65,7 @@ def push_pair_transitions(layout: Layout) -> np.ndarray:
     table the solve gathers from).
     """
     nc = layout.n_cells
-    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
+    nb, nb_obj = neighbour_tables(layout)
     cell = np.arange(nc)
     out = np.empty((N_ACTIONS, nc, nc, nc), dtype=np.int32)
     for a in range(N_ACTIONS):
@@ -194,7 +194,7 @@ def lone_reach(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | 
 def _search(layout: Layout, robot: int, objects: tuple[int, ...], obj: int | None, target: int,
             budget: int) -> bool | None:
     """`lone_reach`'s best-first search once the cheap checks leave the question open."""
-    nb, nb_obj = neighbour_table(layout), neighbour_table(layout.object_layout)
+    nb, nb_obj = neighbour_tables(layout)
     adjacent = distance_to_adjacent(layout)
     moves_on = _mover(layout, obj)
     way = arrival_distance(moves_on)[:, target]

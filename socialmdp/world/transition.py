@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from socialmdp.world.grid import N_ACTIONS, NOOP, neighbour_table
+from socialmdp.world.grid import N_ACTIONS, NOOP, neighbour_tables
 from socialmdp.world.layout import Layout
 
 
@@ -46,7 +46,7 @@ def step_batch(layout: Layout, cells: np.ndarray, actions: np.ndarray) -> np.nda
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
     if actions.shape != (cells.shape[0], 2):
         raise ValueError(f"actions must have shape [{cells.shape[0]}, 2], got {actions.shape}")
-    tables = (neighbour_table(layout), neighbour_table(layout.object_layout))
+    tables = neighbour_tables(layout)
     moves = [_own_move(tables, cells, actions[:, k], k) for k in (0, 1)]
     return _resolve(cells, *(np.stack(part) for part in zip(*moves)))
 
@@ -67,7 +67,7 @@ def step_all(layout: Layout, cells: np.ndarray) -> np.ndarray:
     cells = np.asarray(cells, dtype=np.int64)
     if cells.ndim != 2 or cells.shape[1] != layout.n_entities:
         raise ValueError(f"cells must have shape [N, {layout.n_entities}], got {cells.shape}")
-    tables = (neighbour_table(layout), neighbour_table(layout.object_layout))
+    tables = neighbour_tables(layout)
     n, a = cells.shape[0], N_ACTIONS
     each = np.repeat(cells, a, axis=0)                                   # [N*A, E], own action fastest
     own = np.tile(np.arange(a), n)

@@ -36,7 +36,7 @@ import numpy as np
 from socialmdp.inference.observers.goal_distances import N_ROBOTS, object_columns, object_ways, work_left
 from socialmdp.inference.observers.observer import Episode
 from socialmdp.rewards import AgentType, PhysicalGoal, RewardParams, SocialGoal
-from socialmdp.world.grid import NOOP, neighbour_table
+from socialmdp.world.grid import NOOP, neighbour_tables
 from socialmdp.world.layout import AGENTS, Layout
 
 S = SocialGoal
@@ -181,7 +181,7 @@ def blocks(episode: Episode, robot: int) -> int:
     """Steps in which the partner's move failed because ``robot`` was in the way: the partner chose a move
     and stayed, and ``robot`` stood, before or after the step, on the cell it tried to enter or, where that
     cell held an object, on the cell beyond it (the push it tried)."""
-    nb, nb_obj = neighbour_table(episode.layout), neighbour_table(episode.layout.object_layout)
+    nb, nb_obj = neighbour_tables(episode.layout)
     cells, partner = episode.cells, 1 - robot
     action = episode.actions[:, partner]
     here = cells[:-1, partner]
